@@ -1,0 +1,2 @@
+add_executable(nmpc-sim main.cc)
+target_link_libraries(nmpc-sim PRIVATE nmpc_sim CLI11::CLI11 fmt::fmt)

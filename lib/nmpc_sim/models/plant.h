@@ -1,0 +1,58 @@
+#pragma once
+// A continuous-time plant  xdot = f(x, u, t)  with exact derivatives.
+//
+// The interface works on dynamic-size Eigen vectors so that transcriptions,
+// controllers and the simulator are compiled once for every plant. Concrete
+// plants are written once as a template on the scalar type (see
+// autodiff_plant.h) and get their Jacobians and Hessians from automatic
+// differentiation; no plant carries hand-derived derivatives.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace nmpc {
+
+/// A named, documented plant parameter (used by scenario parsing and docs).
+struct ParameterInfo {
+  std::string name;
+  double value = 0.0;
+  std::string unit;
+  std::string description;
+};
+
+class Plant {
+ public:
+  virtual ~Plant() = default;
+
+  /// The plant's type name as written in scenarios ("quadcopter", ...).
+  virtual const std::string& type_name() const = 0;
+  virtual int num_states() const = 0;
+  virtual int num_controls() const = 0;
+  int num_variables() const { return num_states() + num_controls(); }
+  virtual const std::vector<std::string>& state_names() const = 0;
+  virtual const std::vector<std::string>& control_names() const = 0;
+  /// Parameters with the values this instance uses, in declaration order.
+  virtual std::vector<ParameterInfo> parameters() const = 0;
+
+  /// xdot = f(x, u, t).
+  virtual void Dynamics(const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                        double t, Eigen::VectorXd* xdot) const = 0;
+
+  /// f and its Jacobians fx = df/dx (nx x nx), fu = df/du (nx x nu).
+  virtual void Linearize(const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                         double t, Eigen::VectorXd* f, Eigen::MatrixXd* fx,
+                         Eigen::MatrixXd* fu) const = 0;
+
+  /// f, its Jacobian J = [fx fu] (nx x (nx+nu)), and the Hessian of the
+  /// weighted sum mu' f with respect to v = [x; u] ((nx+nu) x (nx+nu)).
+  /// This is the one second-order kernel every transcription builds on.
+  virtual void WeightedHessian(const Eigen::VectorXd& x,
+                               const Eigen::VectorXd& u, double t,
+                               const Eigen::VectorXd& mu, Eigen::VectorXd* f,
+                               Eigen::MatrixXd* jacobian,
+                               Eigen::MatrixXd* hessian) const = 0;
+};
+
+}  // namespace nmpc

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Installs every build and test dependency of nmpc-sim from Debian 12 packages.
+# Idempotent and non-interactive; run as root (or with sudo available).
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config git
+  libeigen3-dev          # linear algebra and the AutoDiff module (exact derivatives)
+  libyaml-cpp-dev        # scenario files
+  coinor-libipopt-dev    # the NLP solver (with MUMPS)
+  libcli11-dev           # command line
+  libfmt-dev             # formatting
+  catch2                 # unit tests
+  nlohmann-json3-dev     # summary.json
+  libboost-dev           # Boost.Odeint (adaptive Dormand-Prince)
+  libbenchmark-dev       # benchmarks (Google Benchmark)
+)
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ "${#missing[@]}" -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages already installed"
+  exit 0
+fi
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,137 @@
+// Plants: right-hand sides against the spec's values (section 10), and the
+// AutoDiff Jacobians and weighted Hessians against central differences.
+#include <cmath>
+#include <random>
+
+#include <catch2/catch.hpp>
+
+#include "nmpc_sim/models/plant_factory.h"
+
+using nmpc::MakePlant;
+using nmpc::Plant;
+
+namespace {
+
+Eigen::VectorXd Vec(std::initializer_list<double> v) {
+  Eigen::VectorXd out(v.size());
+  int i = 0;
+  for (double x : v) out(i++) = x;
+  return out;
+}
+
+double MaxAbs(const Eigen::MatrixXd& m) { return m.size() ? m.cwiseAbs().maxCoeff() : 0.0; }
+
+// Central differences of f and of mu' J in v = [x; u].
+void CheckDerivatives(const Plant& plant, const Eigen::VectorXd& x, const Eigen::VectorXd& u) {
+  const int nx = plant.num_states(), nu = plant.num_controls(), nv = nx + nu;
+  Eigen::VectorXd f, f_lin;
+  Eigen::MatrixXd fx, fu, jac, hess;
+  plant.Linearize(x, u, 0.0, &f_lin, &fx, &fu);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> normal;
+  Eigen::VectorXd mu(nx);
+  for (int i = 0; i < nx; ++i) mu(i) = normal(rng);
+  plant.WeightedHessian(x, u, 0.0, mu, &f, &jac, &hess);
+  plant.Dynamics(x, u, 0.0, &f);
+  REQUIRE(MaxAbs(f - f_lin) == 0.0);
+  REQUIRE(MaxAbs(jac.leftCols(nx) - fx) == 0.0);
+  REQUIRE(MaxAbs(jac.rightCols(nu) - fu) == 0.0);
+
+  auto eval = [&](const Eigen::VectorXd& v) {
+    Eigen::VectorXd out;
+    plant.Dynamics(v.head(nx), v.tail(nu), 0.0, &out);
+    return out;
+  };
+  auto weighted_gradient = [&](const Eigen::VectorXd& v) {
+    Eigen::VectorXd fv;
+    Eigen::MatrixXd a, b;
+    plant.Linearize(v.head(nx), v.tail(nu), 0.0, &fv, &a, &b);
+    Eigen::MatrixXd j(nx, nv);
+    j << a, b;
+    return Eigen::VectorXd(j.transpose() * mu);
+  };
+  Eigen::VectorXd v(nv);
+  v << x, u;
+  const double h = 1e-6;
+  Eigen::MatrixXd jac_fd(nx, nv), hess_fd(nv, nv);
+  for (int j = 0; j < nv; ++j) {
+    Eigen::VectorXd vp = v, vm = v;
+    vp(j) += h;
+    vm(j) -= h;
+    jac_fd.col(j) = (eval(vp) - eval(vm)) / (2 * h);
+    hess_fd.col(j) = (weighted_gradient(vp) - weighted_gradient(vm)) / (2 * h);
+  }
+  const double jscale = std::max(1.0, MaxAbs(jac));
+  const double hscale = std::max(1.0, MaxAbs(hess));
+  CHECK(MaxAbs(jac - jac_fd) / jscale < 1e-6);
+  CHECK(MaxAbs(hess - hess_fd) / hscale < 1e-6);
+  CHECK(MaxAbs(hess - hess.transpose()) < 1e-12);
+}
+
+}  // namespace
+
+TEST_CASE("quadcopter right-hand side matches the spec", "[models]") {
+  auto plant = MakePlant("quadcopter");
+  REQUIRE(plant->num_states() == 12);
+  REQUIRE(plant->num_controls() == 4);
+  const Eigen::VectorXd x = Vec({0.1, -0.2, 0.3, 0.1, -0.2, 0.3, 0.5, -0.4, 0.3, 0.2, -0.1, 0.05});
+  const Eigen::VectorXd u = Vec({4, 5, 6, 5.5});
+  const Eigen::VectorXd expected =
+      Vec({0.5, -0.4, 0.3, 0.2, -0.1, 0.05, -1.633287062907, -1.576367979387, 0.185495853819,
+           0.132223417657, 0.653326541168, 0.176677397464});
+  Eigen::VectorXd xdot;
+  plant->Dynamics(x, u, 0.0, &xdot);
+  CHECK(MaxAbs(xdot - expected) < 1e-10);
+  CheckDerivatives(*plant, x, u);
+
+  // Hover: u_i = m g / (4 k) = 4.905 balances gravity.
+  plant->Dynamics(Eigen::VectorXd::Zero(12), Eigen::VectorXd::Constant(4, 4.905), 0.0, &xdot);
+  CHECK(MaxAbs(xdot) < 1e-12);
+}
+
+TEST_CASE("acrobot right-hand side matches the spec", "[models]") {
+  const Eigen::VectorXd x = Vec({0.3, -0.2, 0.5, -0.4});
+  const Eigen::VectorXd u = Vec({1.0});
+  Eigen::VectorXd xdot;
+  auto notebook = MakePlant("acrobot");
+  notebook->Dynamics(x, u, 0.0, &xdot);
+  CHECK(MaxAbs(xdot - Vec({0.5, -0.4, -8.844795475089, 15.415314233261})) < 1e-10);
+  CheckDerivatives(*notebook, x, u);
+
+  auto class_defaults = MakePlant("acrobot", {{"m1", 2.4367}, {"m2", 0.6178}, {"l1", 0.2563},
+                                              {"lc1", 1.6738}, {"lc2", 1.5651}, {"I1", -4.7443},
+                                              {"I2", -1.0068}, {"g", 9.81}});
+  class_defaults->Dynamics(x, u, 0.0, &xdot);
+  CHECK(MaxAbs(xdot - Vec({0.5, -0.4, 2.856264057369, -2.232116392021})) < 1e-10);
+
+  // The torque is applied (the reference's scalar-torque bug is not reproduced).
+  Eigen::VectorXd xdot0;
+  notebook->Dynamics(x, Vec({0.0}), 0.0, &xdot0);
+  CHECK(std::abs(xdot(3) - xdot0(3)) > 1e-3);
+}
+
+TEST_CASE("pendulum and planar quadrotor dynamics and derivatives", "[models]") {
+  auto pendulum = MakePlant("pendulum", {{"b", 0.3}});
+  Eigen::VectorXd xdot;
+  pendulum->Dynamics(Vec({1.0, 0.5}), Vec({2.0}), 0.0, &xdot);
+  CHECK(xdot(0) == Approx(0.5));
+  CHECK(xdot(1) == Approx(-9.81 * std::sin(1.0) - 0.3 * 0.5 + 2.0).epsilon(1e-14));
+  CheckDerivatives(*pendulum, Vec({1.0, 0.5}), Vec({2.0}));
+
+  auto pq = MakePlant("planar_quadrotor");
+  pq->Dynamics(Eigen::VectorXd::Zero(6), Vec({4.905, 4.905}), 0.0, &xdot);
+  CHECK(MaxAbs(xdot) < 1e-12);
+  Eigen::VectorXd f;
+  Eigen::MatrixXd A, B;
+  pq->Linearize(Eigen::VectorXd::Zero(6), Vec({4.905, 4.905}), 0.0, &f, &A, &B);
+  CHECK(A(0, 3) == 1.0);
+  CHECK(A(3, 2) == Approx(-9.81));
+  CHECK(B(4, 0) == 1.0);
+  CHECK(B(5, 1) == -0.5);
+  CheckDerivatives(*pq, Vec({0.1, 0.2, 0.7, -0.3, 0.4, 0.5}), Vec({3.0, 6.0}));
+}
+
+TEST_CASE("unknown plants and parameters are rejected", "[models]") {
+  CHECK_THROWS_AS(MakePlant("hovercraft"), std::invalid_argument);
+  CHECK_THROWS_AS(MakePlant("pendulum", {{"mass", 1.0}}), std::invalid_argument);
+}
