@@ -1,0 +1,67 @@
+#pragma once
+// The controller interface the closed-loop simulator drives.
+//
+// A controller is either *sampled* (sample_period() > 0): the simulator calls
+// Compute at t0, t0 + dt, ..., and at t_end, and holds the result constant
+// (zero-order hold) until the next sample; or *continuous*
+// (sample_period() == 0): Compute is called at every evaluation of the plant's
+// right-hand side, so it must be a pure function of (t, x) (feedthrough).
+//
+// Controllers that solve optimisation problems record one SolveRecord per
+// solve; a failed solve is recorded and a fallback control returned, never
+// thrown (a thrown exception means a fault that ends the run).
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace nmpc {
+
+/// One optimisation solve inside a controller.
+struct SolveRecord {
+  double t = 0.0;                    ///< sample time of the solve, s
+  std::string status;                ///< solver status, e.g. "Solve_Succeeded"
+  bool success = false;              ///< Solve_Succeeded or Solved_To_Acceptable_Level
+  bool fallback_used = false;        ///< the applied control came from the fallback
+  int iterations = 0;
+  double objective = 0.0;
+  double constraint_violation = 0.0;
+  double solve_wall_s = 0.0;         ///< wall time of the whole solve
+  double eval_wall_s = 0.0;          ///< wall time inside our derivative callbacks
+};
+
+/// The predicted trajectory of one solve (for plans.csv).
+struct PlanRecord {
+  double t_solve = 0.0;
+  Eigen::VectorXd times;             ///< knot times, size K
+  Eigen::MatrixXd states;            ///< K x nx (rows beyond the predicted states are NaN)
+  Eigen::MatrixXd controls;          ///< K x nu (NaN where the method has no control)
+};
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+
+  virtual const std::string& type_name() const = 0;
+  virtual int num_controls() const = 0;
+
+  /// Seconds between samples; 0 for a continuous (feedthrough) controller.
+  virtual double sample_period() const = 0;
+
+  /// Called once before a simulation starts; clears any memory (warm starts,
+  /// records) so that the same controller object can run again identically.
+  virtual void Reset() {}
+
+  /// The control to apply at (t, x). Throws only on a fault that must end
+  /// the run (for example a non-finite state).
+  virtual void Compute(double t, const Eigen::VectorXd& x, Eigen::VectorXd* u) = 0;
+
+  /// Solves recorded since Reset(); null for controllers that do not solve.
+  virtual const std::vector<SolveRecord>* solve_records() const { return nullptr; }
+
+  /// Plans recorded since Reset() if recording was asked for; else null.
+  virtual const std::vector<PlanRecord>* plan_records() const { return nullptr; }
+};
+
+}  // namespace nmpc
