@@ -1,0 +1,33 @@
+#pragma once
+// Open-loop control: u(t) read from the control part of a Reference (the
+// flatness feed-forward u_ref(t), or a tabulated control linearly
+// interpolated in time), evaluated continuously like the notebooks'
+// InterpArray block. The state is ignored.
+
+#include <memory>
+#include <string>
+
+#include "nmpc_sim/controllers/controller.h"
+#include "nmpc_sim/references/reference.h"
+
+namespace nmpc {
+
+class OpenLoopController final : public Controller {
+ public:
+  explicit OpenLoopController(std::shared_ptr<const Reference> source)
+      : source_(std::move(source)) {}
+  const std::string& type_name() const override {
+    static const std::string name = "open_loop";
+    return name;
+  }
+  int num_controls() const override { return source_->num_controls(); }
+  double sample_period() const override { return 0.0; }
+  void Compute(double t, const Eigen::VectorXd&, Eigen::VectorXd* u) override {
+    source_->Control(t, u);
+  }
+
+ private:
+  std::shared_ptr<const Reference> source_;
+};
+
+}  // namespace nmpc
