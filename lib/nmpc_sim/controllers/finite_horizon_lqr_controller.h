@@ -1,0 +1,131 @@
+#pragma once
+// Finite-horizon, time-varying LQR about a nominal trajectory
+// (Underactuated Robotics, Tedrake, sec. 8.5 "finite-horizon formulations",
+// sec. 8.5.1 "tracking a trajectory"; pycollimator's
+// FiniteHorizonLinearQuadraticRegulator, project spec section 4).
+//
+// Nominal x0(t), u0(t) (a NominalTrajectory, with x0dot its derivative);
+// desired xd(t), ud(t) (default: the nominal). Deviations xb = x - x0,
+// ub = u - u0 obey, to first order,
+//   xb' = A(t) xb + B(t) ub + c(t),   A = df/dx, B = df/du at (x0, u0, t)
+//   (by automatic differentiation), c = f(x0, u0, t) - x0dot(t),
+// and the cost is
+//   (x(tf) - xd(tf))' Qf (x(tf) - xd(tf))
+//   + int_t0^tf [ (x - xd)' Q (x - xd) + (u - ud)' R (u - ud)
+//                 + 2 (x - xd)' N (u - ud) ] dt.
+// With xbd = xd - x0, ubd = ud - u0, q_x = -Q xbd - N ubd and
+// r_u = -R ubd - N' xbd, the value function xb'S xb + 2 xb's + s0 satisfies
+//   -dS/dt = Q - (N + SB) R^-1 (N + SB)' + SA + A'S,
+//   -ds/dt = q_x - (N + SB) R^-1 (r_u + B's) + A's + S c,
+//   S(tf) = Qf,  s(tf) = -Qf (xd(tf) - x0(tf)),
+// integrated once, at construction, backward from tf to t0 (in tau = -t)
+// with the adaptive Dormand-Prince 5(4) pair (Boost.Odeint
+// runge_kutta_dopri5, controlled; error |err_i| / (atol + rtol |y_i|),
+// max norm; steps capped at max_step). S is symmetrized inside the
+// right-hand side (the stored S is not). The accepted steps (tau_j, y_j,
+// dy/dtau_j) are stored, and S, s are read between them by cubic Hermite
+// interpolation with the right-hand side as the derivative (O(h^4) error).
+// The control (a continuous, feedthrough law) is
+//   u(t, x) = u0(t) - R^-1 (N' + B'S)(x - x0(t)) - R^-1 (r_u + B's),
+// with S, s at clip(t, t0, tf) and x0, u0, xd, ud, B, R, N at the unclipped t
+// (spec section 4).
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "nmpc_sim/controllers/controller.h"
+#include "nmpc_sim/models/plant.h"
+#include "nmpc_sim/references/nominal_trajectory.h"
+#include "nmpc_sim/references/reference.h"
+
+namespace nmpc {
+
+/// A matrix-valued function of time (weights Q(t), R(t), N(t)).
+using TimeVaryingMatrix = std::function<Eigen::MatrixXd(double t)>;
+
+/// The problem data of a finite-horizon LQR.
+struct FiniteHorizonLqrProblem {
+  double t0 = 0.0;  ///< start of the horizon, s
+  double tf = 0.0;  ///< end of the horizon, s (> t0)
+  /// The nominal x0(t), u0(t) the plant is linearized along (required).
+  std::shared_ptr<const NominalTrajectory> nominal;
+  /// The desired xd(t), ud(t); null means the nominal. A reference without a
+  /// state (control) part uses the nominal's state (control).
+  std::shared_ptr<const Reference> desired;
+  TimeVaryingMatrix Q;  ///< nx x nx, required
+  TimeVaryingMatrix R;  ///< nu x nu, positive definite, required
+  TimeVaryingMatrix N;  ///< nx x nu cross weight; empty function means 0
+  Eigen::MatrixXd Qf;   ///< nx x nx terminal weight
+
+  /// A TimeVaryingMatrix that always returns M.
+  static TimeVaryingMatrix Constant(const Eigen::MatrixXd& M);
+  /// Structural checks (presence, horizon, Qf finite); sizes against the
+  /// plant are checked by the controller.
+  bool IsValid(std::string* error) const;
+};
+
+struct FiniteHorizonLqrOptions {
+  /// Relative and absolute tolerances of the Riccati ODE integration
+  /// (the reference uses 1e-5 for both).
+  double relative_tolerance = 1e-5;
+  double absolute_tolerance = 1e-5;
+  /// Largest integration step, s (the reference's dtmax).
+  double max_step = 0.1;
+  /// First trial step, s (the reference's dt0).
+  double initial_step = 1e-4;
+  /// Limit on accepted + rejected steps.
+  int max_steps = 100000;
+
+  bool IsValid(std::string* error) const;
+};
+
+class FiniteHorizonLqrController final : public Controller {
+ public:
+  /// Solves the Riccati ODEs. Throws std::invalid_argument for invalid or
+  /// inconsistent problem data or options, std::runtime_error if R(t) is not
+  /// positive definite or the integration fails.
+  FiniteHorizonLqrController(std::shared_ptr<const Plant> plant, FiniteHorizonLqrProblem problem,
+                             const FiniteHorizonLqrOptions& options = FiniteHorizonLqrOptions());
+
+  /// "finite_horizon_lqr".
+  const std::string& type_name() const override;
+  int num_controls() const override { return nu_; }
+  double sample_period() const override { return 0.0; }
+  void Compute(double t, const Eigen::VectorXd& x, Eigen::VectorXd* u) override;
+
+  /// The cost-to-go terms S and s at clip(t, t0, tf) (S symmetrized), from
+  /// the dense interpolant.
+  void CostToGo(double t, Eigen::MatrixXd* S, Eigen::VectorXd* s) const;
+  /// The feedback gain K(t) = R^-1 (N' + B'S) at t (S at the clipped time).
+  Eigen::MatrixXd Gain(double t) const;
+
+  const FiniteHorizonLqrProblem& problem() const { return problem_; }
+  const FiniteHorizonLqrOptions& options() const { return options_; }
+  /// Times of the stored (accepted) steps, ascending from t0 to tf.
+  std::vector<double> solution_times() const;
+  int num_accepted_steps() const { return num_accepted_; }
+  int num_rejected_steps() const { return num_rejected_; }
+  long num_rhs_evaluations() const { return num_rhs_evaluations_; }
+
+ private:
+  struct TimeData;  // everything evaluated at one t
+  void Evaluate(double t, TimeData* data) const;
+  void RiccatiRhs(double tau, const std::vector<double>& y, std::vector<double>* dy) const;
+  void Solve();
+
+  std::shared_ptr<const Plant> plant_;
+  FiniteHorizonLqrProblem problem_;
+  FiniteHorizonLqrOptions options_;
+  int nx_ = 0, nu_ = 0;
+  // Stored steps in tau = -t, ascending (tau_0 = -tf).
+  std::vector<double> taus_;
+  std::vector<std::vector<double>> values_, slopes_;
+  int num_accepted_ = 0, num_rejected_ = 0;
+  mutable long num_rhs_evaluations_ = 0;
+};
+
+}  // namespace nmpc
