@@ -1,0 +1,65 @@
+#include "nmpc_sim/io/result_writers.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace nmpc {
+
+std::string FormatNumber(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  return fmt::format("{}", v);
+}
+
+std::string TrajectoryCsv(const Plant& plant, const Reference* reference,
+                          const SimulationResult& result) {
+  const bool with_ref = reference != nullptr && reference->has_state();
+  std::string out = "t";
+  for (const auto& n : plant.state_names()) out += "," + n;
+  for (const auto& n : plant.control_names()) out += "," + n;
+  if (with_ref)
+    for (const auto& n : plant.state_names()) out += ",ref_" + n;
+  out += "\n";
+  Eigen::VectorXd xr;
+  for (size_t i = 0; i < result.times.size(); ++i) {
+    out += FormatNumber(result.times[i]);
+    for (Eigen::Index j = 0; j < result.states[i].size(); ++j) out += "," + FormatNumber(result.states[i](j));
+    for (Eigen::Index j = 0; j < result.controls[i].size(); ++j) out += "," + FormatNumber(result.controls[i](j));
+    if (with_ref) {
+      reference->State(result.times[i], &xr);
+      for (Eigen::Index j = 0; j < xr.size(); ++j) out += "," + FormatNumber(xr(j));
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+std::string SolvesCsv(const std::vector<SolveRecord>& solves) {
+  std::string out = "t,status,iterations,objective,constraint_violation,solve_wall_s,eval_wall_s\n";
+  for (const auto& s : solves)
+    out += fmt::format("{},{},{},{},{},{},{}\n", FormatNumber(s.t), s.status, s.iterations,
+                       FormatNumber(s.objective), FormatNumber(s.constraint_violation),
+                       FormatNumber(s.solve_wall_s), FormatNumber(s.eval_wall_s));
+  return out;
+}
+
+std::string PlansCsv(const Plant& plant, const std::vector<PlanRecord>& plans) {
+  std::string out = "t_solve,k,t";
+  for (const auto& n : plant.state_names()) out += "," + n;
+  for (const auto& n : plant.control_names()) out += "," + n;
+  out += "\n";
+  for (const auto& p : plans) {
+    for (Eigen::Index k = 0; k < p.times.size(); ++k) {
+      out += fmt::format("{},{},{}", FormatNumber(p.t_solve), k, FormatNumber(p.times(k)));
+      for (Eigen::Index j = 0; j < p.states.cols(); ++j)
+        out += "," + FormatNumber(k < p.states.rows() ? p.states(k, j) : NAN);
+      for (Eigen::Index j = 0; j < p.controls.cols(); ++j)
+        out += "," + FormatNumber(k < p.controls.rows() ? p.controls(k, j) : NAN);
+      out += "\n";
+    }
+  }
+  return out;
+}
+
+}  // namespace nmpc

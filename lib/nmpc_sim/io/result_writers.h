@@ -1,0 +1,30 @@
+#pragma once
+// Text formats of the results: trajectory CSV, solves CSV, plans CSV.
+// Numbers are written in the shortest form that reads back to the same
+// double, so identical runs give byte-identical files.
+
+#include <string>
+#include <vector>
+
+#include "nmpc_sim/controllers/controller.h"
+#include "nmpc_sim/models/plant.h"
+#include "nmpc_sim/references/reference.h"
+#include "nmpc_sim/simulation/simulator.h"
+
+namespace nmpc {
+
+/// Shortest round-trip decimal; "nan", "inf", "-inf" for non-finite values.
+std::string FormatNumber(double v);
+
+/// Header t, states, controls, ref_<state> (if the reference has states);
+/// one row per simulation row.
+std::string TrajectoryCsv(const Plant& plant, const Reference* reference,
+                          const SimulationResult& result);
+
+/// t, status, iterations, objective, constraint_violation, solve_wall_s, eval_wall_s.
+std::string SolvesCsv(const std::vector<SolveRecord>& solves);
+
+/// t_solve, k, t, states..., controls...
+std::string PlansCsv(const Plant& plant, const std::vector<PlanRecord>& plans);
+
+}  // namespace nmpc

@@ -1,0 +1,105 @@
+#include "nmpc_sim/runner/run_scenario.h"
+
+#include <chrono>
+#include <cmath>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "nmpc_sim/io/atomic_output.h"
+#include "nmpc_sim/io/result_writers.h"
+#include "nmpc_sim/runner/run_summary.h"
+#include "nmpc_sim/runner/scenario_objects.h"
+#include "nmpc_sim/scenario/scenario_io.h"
+#include "nmpc_sim/simulation/simulator.h"
+
+namespace nmpc {
+
+SimulatorOptions MakeSimulatorOptions(const Scenario& s) {
+  SimulatorOptions o;
+  o.t0 = s.simulation.t0;
+  o.t_end = s.simulation.t_end;
+  o.rtol = s.simulation.rtol;
+  o.atol = s.simulation.atol;
+  o.output_dt = s.output.dt;
+  if (s.simulation.max_step > 0) o.max_step = s.simulation.max_step;
+  o.wall_time_budget_s = s.simulation.wall_time_budget;
+  return o;
+}
+
+RunReport RunScenario(const Scenario& scenario, const RunOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  AtomicOutputDirectory out(options.output_dir, options.force);  // refuses before any work
+
+  auto plant = BuildPlant(scenario);
+  auto reference = BuildReference(scenario, *plant);
+  const Eigen::VectorXd x0 = BuildInitialState(scenario, reference.get());
+  auto controller = BuildController(scenario, *plant, reference);
+  SimulatorOptions sim_options = MakeSimulatorOptions(scenario);
+  if (controller->sample_period() <= 0 && sim_options.output_dt <= 0)
+    sim_options.output_dt = 0.01;  // a continuous controller has no samples to record at
+
+  const SimulationResult result = Simulate(*plant, *controller, x0, sim_options, options.progress);
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  out.WriteFile("trajectory.csv", TrajectoryCsv(*plant, reference.get(), result));
+  nlohmann::ordered_json summary;
+  summary["nmpc_sim_version"] = NMPC_SIM_VERSION;
+  summary["scenario"] = scenario.name;
+  summary["scenario_file"] = scenario.source_file;
+  summary["plant"] = plant->type_name();
+  summary["controller"] = {{"type", controller->type_name()}};
+  if (scenario.controller && scenario.controller->type == "nmpc")
+    summary["controller"]["method"] = scenario.controller->nmpc.method;
+  summary["status"] = result.ok ? "ok" : "failed";
+  if (!result.ok) {
+    summary["message"] = result.message;
+    summary["failure_time"] = result.failure_time;
+  }
+  summary["t0"] = sim_options.t0;
+  summary["t_end"] = sim_options.t_end;
+  summary["t_reached"] = result.times.empty() ? sim_options.t0 : result.times.back();
+  summary["samples"] = result.num_samples;
+  summary["rows"] = result.times.size();
+  summary["integrator"] = {{"steps", result.num_steps}, {"rejected_steps", result.num_rejected_steps}};
+  summary["simulation_wall_s"] = result.wall_s;
+  summary["wall_s"] = wall_s;
+  summary["real_time_factor"] =
+      result.wall_s > 0 ? (summary["t_reached"].get<double>() - sim_options.t0) / result.wall_s : 0.0;
+  if (!result.states.empty())
+    summary["final_state"] = NamedVector(plant->state_names(), result.states.back());
+  nlohmann::ordered_json solves_json;
+  if (const auto* solves = controller->solve_records()) {
+    solves_json = SolveStatistics(*solves);
+    summary["solves"] = solves_json;
+    out.WriteFile("solves.csv", SolvesCsv(*solves));
+  }
+  if (const auto* plans = controller->plan_records()) out.WriteFile("plans.csv", PlansCsv(*plant, *plans));
+  std::map<std::string, double> rmse;
+  if (reference) {
+    rmse = TrackingRmse(*plant, *reference, result);
+    if (!rmse.empty()) summary["tracking_rmse"] = rmse;
+  }
+  out.WriteFile("summary.json", summary.dump(2) + "\n");
+  out.WriteFile("scenario.resolved.yaml", WriteScenarioYaml(scenario));
+  out.Commit();
+
+  RunReport report;
+  report.ok = result.ok;
+  report.message = result.message;
+  report.output_dir = out.target();
+  std::string brief = fmt::format("{}: {} in {:.3f} s wall, {} samples", scenario.name,
+                                  result.ok ? "ok" : "FAILED", wall_s, result.num_samples);
+  if (!solves_json.is_null())
+    brief += fmt::format(", {} solves ({} failed, median {:.2f} ms, {:.1f} iterations mean)",
+                         solves_json["count"].get<int>(), solves_json["failures"].get<int>(),
+                         1e3 * solves_json["solve_wall_s"]["median"].get<double>(),
+                         solves_json["iterations"]["mean"].get<double>());
+  if (rmse.count("position")) brief += fmt::format(", position RMSE {:.3g} m", rmse["position"]);
+  if (!result.ok) brief += fmt::format(" — {}", result.message);
+  report.brief = brief;
+  return report;
+}
+
+}  // namespace nmpc

@@ -1,0 +1,171 @@
+#pragma once
+// The typed scenario: plain structs with documented in-class defaults.
+//
+// One templated Serialize() per struct (scenario_serialize.h) is used for
+// reading YAML (with every error located), writing the resolved scenario back,
+// and listing the format in docs/scenarios.md, so the three cannot drift.
+// Sizes that depend on the plant (x0, weights, bounds) are checked by
+// ValidateScenario() after reading, in the same error list.
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace nmpc {
+
+/// A vector given as a scalar (broadcast to the needed size) or as a list.
+struct VectorSpec {
+  bool is_set = false;
+  Eigen::VectorXd values;  ///< size 1 means "broadcast"
+  Eigen::VectorXd Resolve(int n, double default_value) const;
+};
+
+/// A weight matrix: a scalar s (s I), a list d (diag(d)) or a list of rows.
+struct MatrixSpec {
+  bool is_set = false;
+  enum class Form { kScalar, kDiagonal, kFull } form = Form::kScalar;
+  Eigen::MatrixXd values;  ///< 1x1, n x 1 or n x n
+  Eigen::MatrixXd Resolve(int n) const;
+};
+
+/// plant.x0: a vector, or the word "reference" (x_ref at t0).
+struct InitialStateSpec {
+  bool from_reference = false;
+  Eigen::VectorXd values;
+};
+
+struct PlantSpec {
+  std::string type;                          ///< required
+  std::map<std::string, double> params;      ///< overrides of the plant's defaults
+  InitialStateSpec x0;                       ///< required
+};
+
+struct FlatTrajectorySpec {
+  std::string type = "lemniscate";           ///< lemniscate | circle | hover
+  double tfac = 1.2;                         ///< lemniscate time scale
+  double amplitude = 2.0;                    ///< m, lemniscate half-width
+  double radius = 1.0;                       ///< m, circle
+  double omega = 1.0;                        ///< rad/s, circle
+  double altitude = 0.0;                     ///< m (lemniscate, circle)
+  VectorSpec point;                          ///< hover: [x, y, z, psi]
+};
+
+struct ReferenceSpec {
+  std::string type = "none";                 ///< none | flatness | constant | table
+  FlatTrajectorySpec trajectory;             ///< flatness
+  VectorSpec state;                          ///< constant
+  VectorSpec control;                        ///< constant
+  std::string file;                          ///< table: CSV with t and named columns
+};
+
+struct IpoptSpec {
+  double tol = 1e-7;
+  std::string mu_strategy = "adaptive";
+  int print_level = 0;
+  int max_iter = 3000;
+  double max_cpu_time = 1e6;                 ///< s per solve
+  std::string linear_solver = "mumps";
+  std::map<std::string, std::string> options;  ///< any other Ipopt option by name
+};
+
+struct NmpcSpec {
+  std::string method;                        ///< direct_transcription | direct_shooting | hermite_simpson
+  int N = 10;                                ///< horizon intervals
+  double dt = 0.1;                           ///< s, horizon step and sample period
+  int nh = 2;                                ///< RK4 substeps per interval (DT, DS)
+  MatrixSpec Q, QN, R;                       ///< QN defaults to Q
+  VectorSpec x_lower, x_upper, u_lower, u_upper;  ///< default unbounded
+  bool terminal_state_constraint = false;
+  bool terminal_control_constraint = false;
+  bool dt_weighted = false;                  ///< cost.dt_weighted
+  std::string control_hold = "linear";       ///< hermite_simpson: linear | zero_order
+  std::string warm_start = "shift";          ///< shift | none
+  IpoptSpec ipopt;
+};
+
+struct LqrSpec {
+  std::string mode = "continuous";           ///< continuous | discrete
+  double dt = 0.1;                           ///< s, discrete only
+  VectorSpec x_eq, u_eq;                     ///< equilibrium (default 0)
+  MatrixSpec Q, R;
+};
+
+struct FiniteHorizonLqrSpec {
+  MatrixSpec Q, R, Qf;                       ///< Qf defaults to Q
+  double t0 = 0.0, tf = 0.0;                 ///< s; tf <= t0 means the simulation's t_end
+  std::string nominal_interpolation = "cubic";  ///< linear | cubic
+  double rtol = 1e-5, atol = 1e-5;           ///< Riccati integration
+};
+
+struct ControllerSpec {
+  std::string type;                          ///< constant | open_loop | nmpc | lqr | finite_horizon_lqr
+  VectorSpec u;                              ///< constant
+  std::string source = "reference";          ///< open_loop: reference
+  NmpcSpec nmpc;
+  LqrSpec lqr;
+  FiniteHorizonLqrSpec fh_lqr;
+};
+
+struct SimulationSpec {
+  double t0 = 0.0;
+  double t_end = 0.0;                        ///< required, > t0
+  double rtol = 1e-6;
+  double atol = 1e-8;
+  double max_step = 0.0;                     ///< 0 = unlimited
+  double wall_time_budget = 0.0;             ///< s, 0 = unlimited
+};
+
+struct OutputSpec {
+  double dt = 0.0;                           ///< s, extra uniform grid (0 = samples only)
+  bool plans = false;                        ///< write plans.csv
+};
+
+/// Trajectory optimisation (nmpc-sim trajopt).
+struct GuessSpec {
+  std::string type = "none";                 ///< none | line | waypoints | table
+  std::vector<double> times;                 ///< waypoints
+  std::vector<Eigen::VectorXd> values;       ///< waypoints
+  VectorSpec value;                          ///< line: goal; constant control
+  std::string file;                          ///< table
+};
+
+struct TrajoptSpec {
+  std::string method = "hermite_simpson";
+  int N = 20;
+  double tf = 1.0;                           ///< s, plan over [t0, t0 + tf]
+  int nh = 2;
+  MatrixSpec Q, QN, R;
+  VectorSpec x_lower, x_upper, u_lower, u_upper;
+  VectorSpec x_goal, u_goal;                 ///< reference at the last knot (and terminal constraints)
+  bool terminal_state_constraint = false;
+  bool terminal_control_constraint = false;
+  bool dt_weighted = false;
+  std::string control_hold = "linear";
+  GuessSpec state_guess, control_guess;
+  IpoptSpec ipopt;
+};
+
+struct ReplaySpec {
+  bool open_loop = true;
+  bool stabilized = true;
+  double t_end = 0.0;                        ///< s; 0 means the plan's end
+  FiniteHorizonLqrSpec lqr;
+};
+
+struct Scenario {
+  std::string name;                          ///< required
+  std::string description;
+  PlantSpec plant;
+  ReferenceSpec reference;
+  std::optional<ControllerSpec> controller;  ///< run
+  std::optional<TrajoptSpec> trajopt;        ///< trajopt
+  ReplaySpec replay;                         ///< trajopt
+  SimulationSpec simulation;
+  OutputSpec output;
+  std::string source_file;                   ///< not serialized
+};
+
+}  // namespace nmpc

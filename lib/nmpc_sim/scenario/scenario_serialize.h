@@ -1,0 +1,198 @@
+#pragma once
+// The one description of the scenario format. Each Serialize(archive, struct)
+// names every key with its documentation; the reading, writing and
+// documenting archives (scenario_io.cc) all walk these same functions.
+//
+// Archive interface:
+//   a->Field(key, &value, doc, required = false)
+//   a->Choice(key, &string_value, {choices}, doc, required = false)
+//   a->Section(key, doc, [&] { ... nested fields ... })
+//   a->OptionalSection(key, doc, &std::optional<T>, [&](T*) { ... })
+//   a->Variants(type_value)  -> the type names whose fields to visit
+
+#include "nmpc_sim/scenario/scenario.h"
+
+namespace nmpc {
+
+template <class A>
+void SerializeIpopt(A* a, IpoptSpec* s) {
+  a->Field("tol", &s->tol, "Ipopt convergence tolerance");
+  a->Field("mu_strategy", &s->mu_strategy, "Ipopt barrier strategy (monotone | adaptive)");
+  a->Field("print_level", &s->print_level, "Ipopt verbosity, 0-12");
+  a->Field("max_iter", &s->max_iter, "iteration limit per solve");
+  a->Field("max_cpu_time", &s->max_cpu_time, "CPU-time limit per solve [s]");
+  a->Field("linear_solver", &s->linear_solver, "Ipopt linear solver (mumps in Debian's build)");
+  a->Field("options", &s->options, "any other Ipopt option by name: {name: value}");
+}
+
+template <class A>
+void SerializeBoundsAndWeights(A* a, MatrixSpec* Q, MatrixSpec* QN, MatrixSpec* R,
+                               VectorSpec* xl, VectorSpec* xu, VectorSpec* ul, VectorSpec* uu) {
+  a->Field("Q", Q, "stage state weight: scalar (times I), diagonal list, or rows", true);
+  a->Field("QN", QN, "terminal state weight (default: Q)");
+  a->Field("R", R, "control weight: scalar, diagonal list, or rows", true);
+  a->Field("x_lower", xl, "state lower bounds: scalar or per state; -.inf = none");
+  a->Field("x_upper", xu, "state upper bounds: scalar or per state; .inf = none");
+  a->Field("u_lower", ul, "control lower bounds: scalar or per control");
+  a->Field("u_upper", uu, "control upper bounds: scalar or per control");
+}
+
+template <class A>
+void SerializeFhLqr(A* a, FiniteHorizonLqrSpec* s) {
+  a->Field("Q", &s->Q, "state weight along the nominal", true);
+  a->Field("R", &s->R, "control weight", true);
+  a->Field("Qf", &s->Qf, "final state weight (default: Q)");
+  a->Field("t0", &s->t0, "start of the Riccati horizon [s]");
+  a->Field("tf", &s->tf, "end of the Riccati horizon [s]; 0 = the run's end");
+  a->Choice("nominal_interpolation", &s->nominal_interpolation, {"cubic", "linear"},
+            "state interpolation of the nominal between knots");
+  a->Field("rtol", &s->rtol, "relative tolerance of the Riccati integration");
+  a->Field("atol", &s->atol, "absolute tolerance of the Riccati integration");
+}
+
+template <class A>
+void SerializeGuess(A* a, GuessSpec* s) {
+  a->Choice("type", &s->type, {"none", "line", "waypoints", "constant", "table"},
+            "initial guess: none (zeros), line (x0 to goal), waypoints, constant, table (CSV)");
+  for (const std::string& v : a->Variants(s->type)) {
+    if (v == "waypoints") {
+      a->Field("times", &s->times, "waypoint times [s], increasing", true);
+      a->Field("values", &s->values, "one vector per waypoint time", true);
+    } else if (v == "constant") {
+      a->Field("value", &s->value, "the constant guess: scalar or vector", true);
+    } else if (v == "table") {
+      a->Field("file", &s->file, "CSV with a t column and named columns", true);
+    }
+  }
+}
+
+template <class A>
+void Serialize(A* a, Scenario* s) {
+  a->Field("name", &s->name, "scenario name (used in reports)", true);
+  a->Field("description", &s->description, "free text");
+  a->Section("plant", "the simulated plant", [&] {
+    a->Choice("type", &s->plant.type, {"quadcopter", "acrobot", "pendulum", "planar_quadrotor"},
+              "plant model", true);
+    a->Field("params", &s->plant.params, "parameter overrides {name: value}; see docs for names");
+    a->Field("x0", &s->plant.x0, "initial state: a vector, or 'reference' for x_ref(t0)", true);
+  });
+  a->Section("reference", "the reference trajectory (x_ref, u_ref)", [&] {
+    ReferenceSpec& r = s->reference;
+    a->Choice("type", &r.type, {"none", "flatness", "constant", "table"},
+              "none | flatness (quadcopter) | constant | table (CSV)");
+    for (const std::string& v : a->Variants(r.type)) {
+      if (v == "flatness") {
+        a->Section("trajectory", "flat outputs [x, y, z, psi]", [&] {
+          FlatTrajectorySpec& f = r.trajectory;
+          a->Choice("type", &f.type, {"lemniscate", "circle", "hover"}, "trajectory shape");
+          for (const std::string& tv : a->Variants(f.type)) {
+            if (tv == "lemniscate") {
+              a->Field("tfac", &f.tfac, "time scale: w = sqrt(2)/tfac");
+              a->Field("amplitude", &f.amplitude, "half-width along x [m]");
+              a->Field("altitude", &f.altitude, "constant z [m]");
+            } else if (tv == "circle") {
+              a->Field("radius", &f.radius, "radius [m]");
+              a->Field("omega", &f.omega, "angular rate [rad/s]");
+              a->Field("altitude", &f.altitude, "constant z [m]");
+            } else if (tv == "hover") {
+              a->Field("point", &f.point, "[x, y, z, psi] [m, m, m, rad]", true);
+            }
+          }
+        });
+      } else if (v == "constant") {
+        a->Field("state", &r.state, "x_ref: scalar or vector (omit for none)");
+        a->Field("control", &r.control, "u_ref: scalar or vector (omit for none)");
+      } else if (v == "table") {
+        a->Field("file", &r.file, "CSV: a t column, then state and/or control names", true);
+      }
+    }
+  });
+  a->OptionalSection("controller", "the controller (nmpc-sim run)", &s->controller,
+                     [&](ControllerSpec* c) {
+    a->Choice("type", &c->type, {"constant", "open_loop", "nmpc", "lqr", "finite_horizon_lqr"},
+              "controller kind", true);
+    for (const std::string& v : a->Variants(c->type)) {
+      if (v == "constant") {
+        a->Field("u", &c->u, "the constant control: scalar or vector", true);
+      } else if (v == "open_loop") {
+        a->Choice("source", &c->source, {"reference"}, "where u(t) comes from");
+      } else if (v == "nmpc") {
+        NmpcSpec& n = c->nmpc;
+        a->Choice("method", &n.method, {"direct_transcription", "direct_shooting", "hermite_simpson"},
+                  "transcription", true);
+        a->Field("N", &n.N, "horizon intervals");
+        a->Field("dt", &n.dt, "horizon step and sample period [s]");
+        a->Field("nh", &n.nh, "RK4 substeps per interval (direct_transcription, direct_shooting)");
+        SerializeBoundsAndWeights(a, &n.Q, &n.QN, &n.R, &n.x_lower, &n.x_upper, &n.u_lower,
+                                  &n.u_upper);
+        a->Field("terminal_state_constraint", &n.terminal_state_constraint,
+                 "impose x_N = x_ref,N (hermite_simpson, direct_transcription)");
+        a->Field("terminal_control_constraint", &n.terminal_control_constraint,
+                 "impose u_N = u_ref,N (hermite_simpson)");
+        a->Section("cost", "cost convention", [&] {
+          a->Field("dt_weighted", &n.dt_weighted,
+                   "false: the reference's plain sum; true: quadrature weighted by dt");
+        });
+        a->Choice("control_hold", &n.control_hold, {"linear", "zero_order"},
+                  "hermite_simpson control between knots");
+        a->Choice("warm_start", &n.warm_start, {"shift", "none"},
+                  "shift: previous solution shifted one sample; none: cold start from zeros");
+        a->Section("ipopt", "Ipopt options", [&] { SerializeIpopt(a, &n.ipopt); });
+      } else if (v == "lqr") {
+        LqrSpec& l = c->lqr;
+        a->Choice("mode", &l.mode, {"continuous", "discrete"}, "CARE or DARE (ZOH discretised)");
+        a->Field("dt", &l.dt, "sample period for mode: discrete [s]");
+        a->Field("x_eq", &l.x_eq, "equilibrium state (default 0)");
+        a->Field("u_eq", &l.u_eq, "equilibrium control (default 0)");
+        a->Field("Q", &l.Q, "state weight", true);
+        a->Field("R", &l.R, "control weight", true);
+      } else if (v == "finite_horizon_lqr") {
+        SerializeFhLqr(a, &c->fh_lqr);
+      }
+    }
+  });
+  a->OptionalSection("trajopt", "a trajectory optimisation (nmpc-sim trajopt)", &s->trajopt,
+                     [&](TrajoptSpec* t) {
+    a->Choice("method", &t->method, {"hermite_simpson", "direct_transcription"}, "transcription");
+    a->Field("N", &t->N, "intervals");
+    a->Field("tf", &t->tf, "duration of the plan [s]", true);
+    a->Field("nh", &t->nh, "RK4 substeps per interval (direct_transcription)");
+    SerializeBoundsAndWeights(a, &t->Q, &t->QN, &t->R, &t->x_lower, &t->x_upper, &t->u_lower,
+                              &t->u_upper);
+    a->Field("x_goal", &t->x_goal, "reference state at the last knot (default 0)");
+    a->Field("u_goal", &t->u_goal, "reference control at the last knot (default 0)");
+    a->Field("terminal_state_constraint", &t->terminal_state_constraint, "impose x_N = x_goal");
+    a->Field("terminal_control_constraint", &t->terminal_control_constraint,
+             "impose u_N = u_goal (hermite_simpson)");
+    a->Section("cost", "cost convention", [&] {
+      a->Field("dt_weighted", &t->dt_weighted, "false: plain sum; true: weighted by dt");
+    });
+    a->Choice("control_hold", &t->control_hold, {"linear", "zero_order"},
+              "hermite_simpson control between knots");
+    a->Section("state_guess", "initial guess of the states", [&] { SerializeGuess(a, &t->state_guess); });
+    a->Section("control_guess", "initial guess of the controls",
+               [&] { SerializeGuess(a, &t->control_guess); });
+    a->Section("ipopt", "Ipopt options", [&] { SerializeIpopt(a, &t->ipopt); });
+  });
+  if (a->documenting() || s->trajopt) a->Section("replay", "replays of a trajopt plan", [&] {
+    a->Field("open_loop", &s->replay.open_loop, "replay the planned controls open loop");
+    a->Field("stabilized", &s->replay.stabilized, "replay under a finite-horizon LQR");
+    a->Field("t_end", &s->replay.t_end, "end of the replays [s]; 0 = the plan's end");
+    a->Section("lqr", "the stabilizing finite-horizon LQR", [&] { SerializeFhLqr(a, &s->replay.lqr); });
+  });
+  a->Section("simulation", "closed-loop simulation", [&] {
+    a->Field("t0", &s->simulation.t0, "start time [s]");
+    a->Field("t_end", &s->simulation.t_end, "end time [s] (trajopt: default the plan's end)");
+    a->Field("rtol", &s->simulation.rtol, "integrator relative tolerance");
+    a->Field("atol", &s->simulation.atol, "integrator absolute tolerance");
+    a->Field("max_step", &s->simulation.max_step, "integrator step cap [s]; 0 = none");
+    a->Field("wall_time_budget", &s->simulation.wall_time_budget,
+             "stop the run after this many wall seconds; 0 = none");
+  });
+  a->Section("output", "what a run writes", [&] {
+    a->Field("dt", &s->output.dt, "extra uniform output grid [s]; 0 = controller samples only");
+    a->Field("plans", &s->output.plans, "write every solve's predicted trajectory to plans.csv");
+  });
+}
+
+}  // namespace nmpc

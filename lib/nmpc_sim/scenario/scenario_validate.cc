@@ -1,0 +1,371 @@
+#include "nmpc_sim/scenario/scenario_validate.h"
+
+#include <cmath>
+#include <filesystem>
+
+#include <Eigen/Eigenvalues>
+#include <fmt/format.h>
+
+#include "nmpc_sim/models/plant_factory.h"
+#include "nmpc_sim/references/table_reference.h"
+
+namespace nmpc {
+
+std::string ResolveScenarioPath(const Scenario& scenario, const std::string& path) {
+  namespace fs = std::filesystem;
+  fs::path p(path);
+  if (p.is_absolute() || scenario.source_file.empty()) return p.string();
+  return (fs::path(scenario.source_file).parent_path() / p).lexically_normal().string();
+}
+
+namespace {
+
+class Checker {
+ public:
+  Checker(const Scenario& s, const ScenarioMarks& marks, std::vector<ScenarioIssue>* issues)
+      : s_(s), marks_(marks), issues_(issues) {}
+
+  void Error(const std::string& path, const std::string& message) {
+    ScenarioIssue issue{s_.source_file, 0, 0, path, message};
+    // The closest recorded mark: the key itself or its nearest parent.
+    std::string p = path;
+    while (true) {
+      auto it = marks_.find(p);
+      if (it != marks_.end()) {
+        issue.line = it->second.first;
+        issue.column = it->second.second;
+        break;
+      }
+      const auto dot = p.find_last_of(".[");
+      if (dot == std::string::npos) break;
+      p = p.substr(0, dot);
+    }
+    issues_->push_back(issue);
+  }
+
+  void Positive(const std::string& path, double v) {
+    if (!(v > 0)) Error(path, fmt::format("expected a number > 0, found {}", v));
+  }
+  void PositiveInt(const std::string& path, int v, int max) {
+    if (v <= 0) Error(path, fmt::format("expected an integer > 0, found {}", v));
+    else if (v > max) Error(path, fmt::format("expected at most {}, found {}", max, v));
+  }
+
+  void Vector(const std::string& path, const VectorSpec& v, int n, const char* what) {
+    if (!v.is_set) return;
+    if (v.values.size() != 1 && v.values.size() != n)
+      Error(path, fmt::format("expected a scalar or {} numbers (one per {}), found {}", n, what,
+                              v.values.size()));
+  }
+  void FiniteVector(const std::string& path, const VectorSpec& v, int n, const char* what) {
+    Vector(path, v, n, what);
+    if (v.is_set && !v.values.allFinite())
+      Error(path, "expected finite numbers, found an infinite value");
+  }
+  void Bounds(const std::string& lower_path, const VectorSpec& lower, const std::string& upper_path,
+              const VectorSpec& upper, int n, const char* what) {
+    Vector(lower_path, lower, n, what);
+    Vector(upper_path, upper, n, what);
+    if ((lower.is_set && lower.values.size() != 1 && lower.values.size() != n) ||
+        (upper.is_set && upper.values.size() != 1 && upper.values.size() != n))
+      return;
+    const Eigen::VectorXd lo = lower.Resolve(n, -INFINITY), hi = upper.Resolve(n, INFINITY);
+    for (int i = 0; i < n; ++i) {
+      if (lo(i) > hi(i))
+        Error(lower_path, fmt::format("lower bound {} is above the upper bound {} (component {})",
+                                      lo(i), hi(i), i));
+      if (lo(i) == INFINITY) Error(lower_path, "a lower bound of +inf admits nothing");
+      if (hi(i) == -INFINITY) Error(upper_path, "an upper bound of -inf admits nothing");
+    }
+  }
+
+  // kind: 0 = positive semidefinite, 1 = positive definite
+  void Weight(const std::string& path, const MatrixSpec& m, int n, bool definite, bool required) {
+    if (!m.is_set) {
+      if (required) Error(path, "required key is missing");
+      return;
+    }
+    if (m.form == MatrixSpec::Form::kDiagonal && m.values.rows() != n) {
+      Error(path, fmt::format("expected a diagonal of {} numbers, found {}", n, m.values.rows()));
+      return;
+    }
+    if (m.form == MatrixSpec::Form::kFull && m.values.rows() != n) {
+      Error(path, fmt::format("expected a {0}x{0} matrix, found {1}x{1}", n, m.values.rows()));
+      return;
+    }
+    const Eigen::MatrixXd M = m.Resolve(n);
+    const double scale = std::max(1.0, M.cwiseAbs().maxCoeff());
+    if ((M - M.transpose()).cwiseAbs().maxCoeff() > 1e-12 * scale) {
+      Error(path, "expected a symmetric matrix, found an asymmetric one");
+      return;
+    }
+    const double lambda_min = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M).eigenvalues().minCoeff();
+    if (definite && !(lambda_min > 1e-12 * scale))
+      Error(path, fmt::format("expected a symmetric positive definite matrix, found smallest "
+                              "eigenvalue {:.6g}", lambda_min));
+    else if (!definite && lambda_min < -1e-12 * scale)
+      Error(path, fmt::format("expected a symmetric positive semidefinite matrix, found smallest "
+                              "eigenvalue {:.6g}", lambda_min));
+  }
+
+  void Ipopt(const std::string& path, const IpoptSpec& o) {
+    Positive(path + ".tol", o.tol);
+    if (o.max_iter < 0) Error(path + ".max_iter", fmt::format("expected >= 0, found {}", o.max_iter));
+    Positive(path + ".max_cpu_time", o.max_cpu_time);
+    if (o.print_level < 0 || o.print_level > 12)
+      Error(path + ".print_level", fmt::format("expected 0..12, found {}", o.print_level));
+    if (o.mu_strategy != "adaptive" && o.mu_strategy != "monotone")
+      Error(path + ".mu_strategy", fmt::format("expected adaptive | monotone, found '{}'{}",
+                                                o.mu_strategy, DidYouMean(o.mu_strategy, {"adaptive", "monotone"})));
+  }
+
+  void Run() {
+    const auto& types = PlantTypeNames();
+    const bool plant_known =
+        std::find(types.begin(), types.end(), s_.plant.type) != types.end();
+    if (plant_known) {
+      const auto defaults = DefaultPlantParameters(s_.plant.type);
+      std::vector<std::string> names;
+      for (const auto& p : defaults) names.push_back(p.name);
+      for (const auto& [name, value] : s_.plant.params) {
+        if (std::find(names.begin(), names.end(), name) == names.end()) {
+          std::string list;
+          for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+          Error("plant.params." + name, fmt::format("unknown parameter '{}' for plant '{}'{}; expected one of {}",
+                                                    name, s_.plant.type, DidYouMean(name, names), list));
+        }
+      }
+      auto plant = MakePlantOrNull();
+      if (plant) {
+        nx_ = plant->num_states();
+        nu_ = plant->num_controls();
+        state_names_ = plant->state_names();
+        control_names_ = plant->control_names();
+      }
+    }
+    CheckSimulation();
+    if (nx_ == 0) return;  // sizes cannot be checked without a plant
+    if (!s_.plant.x0.from_reference && s_.plant.x0.values.size() != 0 &&
+        s_.plant.x0.values.size() != nx_)
+      Error("plant.x0", fmt::format("expected {} numbers (one per state of {}), found {}", nx_,
+                                    s_.plant.type, s_.plant.x0.values.size()));
+    CheckReference();
+    if (s_.plant.x0.from_reference && !reference_has_state_)
+      Error("plant.x0", "x0: reference needs a reference with a state part (reference.type "
+                        "flatness, table with state columns, or constant with state)");
+    if (s_.controller) CheckController(*s_.controller);
+    if (s_.trajopt) CheckTrajopt(*s_.trajopt);
+    if (s_.controller && s_.trajopt)
+      Error("trajopt", "a scenario has either a controller (run) or a trajopt section, not both");
+    if (!s_.controller && !s_.trajopt)
+      Error("controller", "required key is missing (or give a trajopt section)");
+  }
+
+ private:
+  std::unique_ptr<Plant> MakePlantOrNull() {
+    try {
+      return MakePlant(s_.plant.type, s_.plant.params);
+    } catch (const std::exception&) {
+      return nullptr;
+    }
+  }
+
+  void CheckSimulation() {
+    const SimulationSpec& sim = s_.simulation;
+    if (!s_.trajopt && !(sim.t_end > sim.t0))
+      Error("simulation.t_end", fmt::format("expected t_end > t0 = {}, found {}", sim.t0, sim.t_end));
+    Positive("simulation.rtol", sim.rtol);
+    Positive("simulation.atol", sim.atol);
+    if (sim.max_step < 0) Error("simulation.max_step", fmt::format("expected >= 0, found {}", sim.max_step));
+    if (sim.wall_time_budget < 0)
+      Error("simulation.wall_time_budget", fmt::format("expected >= 0, found {}", sim.wall_time_budget));
+    if (s_.output.dt < 0) Error("output.dt", fmt::format("expected >= 0, found {}", s_.output.dt));
+    const double span = sim.t_end - sim.t0;
+    if (s_.output.dt > 0 && span / s_.output.dt > ScenarioLimits::kMaxRows)
+      Error("output.dt", fmt::format("{:.3g} output rows exceed the limit of {:.0g}",
+                                     span / s_.output.dt, ScenarioLimits::kMaxRows));
+  }
+
+  void CheckReference() {
+    const ReferenceSpec& r = s_.reference;
+    if (r.type == "flatness") {
+      reference_has_state_ = reference_has_control_ = true;
+      if (s_.plant.type != "quadcopter")
+        Error("reference.type", fmt::format("the flatness reference needs plant.type quadcopter, found '{}'",
+                                            s_.plant.type));
+      const FlatTrajectorySpec& f = r.trajectory;
+      if (f.type == "lemniscate") {
+        if (f.tfac == 0) Error("reference.trajectory.tfac", "expected a non-zero number, found 0");
+      } else if (f.type == "hover") {
+        if (!f.point.is_set || f.point.values.size() != 4)
+          Error("reference.trajectory.point", "expected 4 numbers [x, y, z, psi]");
+        else if (!f.point.values.allFinite())
+          Error("reference.trajectory.point", "expected finite numbers");
+      }
+    } else if (r.type == "constant") {
+      FiniteVector("reference.state", r.state, nx_, "state");
+      FiniteVector("reference.control", r.control, nu_, "control");
+      reference_has_state_ = r.state.is_set;
+      reference_has_control_ = r.control.is_set;
+    } else if (r.type == "table") {
+      const std::string path = ResolveScenarioPath(s_, r.file);
+      try {
+        CsvTable table = ReadCsvTable(path);
+        if (table.header.empty() || table.header[0] != "t") {
+          Error("reference.file", fmt::format("{}: expected the first column to be 't', found '{}'",
+                                              path, table.header.empty() ? "" : table.header[0]));
+          return;
+        }
+        if (table.rows.rows() < 1) Error("reference.file", fmt::format("{}: no data rows", path));
+        for (Eigen::Index i = 1; i < table.rows.rows(); ++i)
+          if (!(table.rows(i, 0) > table.rows(i - 1, 0))) {
+            Error("reference.file", fmt::format("{}: times must increase strictly (data row {})", path, i + 1));
+            break;
+          }
+        int states = 0, controls = 0;
+        for (size_t c = 1; c < table.header.size(); ++c) {
+          const std::string& name = table.header[c];
+          const bool is_state = std::find(state_names_.begin(), state_names_.end(), name) != state_names_.end();
+          const bool is_control = std::find(control_names_.begin(), control_names_.end(), name) != control_names_.end();
+          states += is_state;
+          controls += is_control;
+          if (!is_state && !is_control) {
+            std::vector<std::string> all = state_names_;
+            all.insert(all.end(), control_names_.begin(), control_names_.end());
+            Error("reference.file", fmt::format("{}: unknown column '{}'{}", path, name, DidYouMean(name, all)));
+          }
+        }
+        if (states != 0 && states != nx_)
+          Error("reference.file", fmt::format("{}: expected all {} state columns or none, found {}", path, nx_, states));
+        if (controls != 0 && controls != nu_)
+          Error("reference.file", fmt::format("{}: expected all {} control columns or none, found {}", path, nu_, controls));
+        reference_has_state_ = states == nx_;
+        reference_has_control_ = controls == nu_;
+        table_end_ = table.rows.rows() ? table.rows(table.rows.rows() - 1, 0) : 0.0;
+        has_table_ = true;
+      } catch (const std::exception& e) {
+        Error("reference.file", e.what());
+      }
+    }
+  }
+
+  void CheckController(const ControllerSpec& c) {
+    if (c.type == "constant") {
+      if (!c.u.is_set) return;  // reported as missing
+      FiniteVector("controller.u", c.u, nu_, "control");
+    } else if (c.type == "open_loop") {
+      if (!reference_has_control_)
+        Error("controller.source", "open_loop needs a reference with a control part");
+    } else if (c.type == "nmpc") {
+      const NmpcSpec& n = c.nmpc;
+      PositiveInt("controller.N", n.N, ScenarioLimits::kMaxHorizon);
+      Positive("controller.dt", n.dt);
+      PositiveInt("controller.nh", n.nh, 1000);
+      Weight("controller.Q", n.Q, nx_, false, false);
+      Weight("controller.QN", n.QN, nx_, false, false);
+      Weight("controller.R", n.R, nu_, true, false);
+      Bounds("controller.x_lower", n.x_lower, "controller.x_upper", n.x_upper, nx_, "state");
+      Bounds("controller.u_lower", n.u_lower, "controller.u_upper", n.u_upper, nu_, "control");
+      if (n.method == "direct_shooting" && (n.x_lower.is_set || n.x_upper.is_set))
+        Error("controller.x_lower", "direct_shooting has no state variables, so no state bounds");
+      if (n.method == "direct_shooting" && n.terminal_state_constraint)
+        Error("controller.terminal_state_constraint", "not available for direct_shooting");
+      if (n.method != "hermite_simpson" && n.terminal_control_constraint)
+        Error("controller.terminal_control_constraint", "only hermite_simpson has a control at the last knot");
+      if (n.method != "hermite_simpson" && n.control_hold != "linear")
+        Error("controller.control_hold", "only hermite_simpson has a control_hold option");
+      Ipopt("controller.ipopt", n.ipopt);
+      if (n.dt > 0 && (s_.simulation.t_end - s_.simulation.t0) / n.dt > ScenarioLimits::kMaxRows)
+        Error("controller.dt", "more than 1e7 controller samples");
+      if (has_table_ && n.dt > 0 && n.N > 0 && table_end_ < s_.simulation.t_end + n.N * n.dt - 1e-9)
+        Error("reference.file", fmt::format("the table ends at t = {} but the horizon reaches t = {} "
+                                            "(t_end + N dt)", table_end_, s_.simulation.t_end + n.N * n.dt));
+    } else if (c.type == "lqr") {
+      const LqrSpec& l = c.lqr;
+      Weight("controller.Q", l.Q, nx_, false, false);
+      Weight("controller.R", l.R, nu_, true, false);
+      FiniteVector("controller.x_eq", l.x_eq, nx_, "state");
+      FiniteVector("controller.u_eq", l.u_eq, nu_, "control");
+      if (l.mode == "discrete") Positive("controller.dt", l.dt);
+    } else if (c.type == "finite_horizon_lqr") {
+      CheckFhLqr("controller", c.fh_lqr);
+      if (!reference_has_state_ || !reference_has_control_)
+        Error("controller.type", "finite_horizon_lqr tracks the reference as its nominal: it needs a "
+                                 "reference with state and control parts");
+    }
+  }
+
+  void CheckFhLqr(const std::string& path, const FiniteHorizonLqrSpec& l) {
+    Weight(path + ".Q", l.Q, nx_, false, false);
+    Weight(path + ".R", l.R, nu_, true, false);
+    Weight(path + ".Qf", l.Qf, nx_, false, false);
+    Positive(path + ".rtol", l.rtol);
+    Positive(path + ".atol", l.atol);
+  }
+
+  void CheckGuess(const std::string& path, const GuessSpec& g, int n, const char* what) {
+    if (g.type == "waypoints") {
+      if (g.times.size() != g.values.size())
+        Error(path + ".values", fmt::format("expected one vector per time ({}), found {}",
+                                            g.times.size(), g.values.size()));
+      for (size_t i = 1; i < g.times.size(); ++i)
+        if (!(g.times[i] > g.times[i - 1])) {
+          Error(path + ".times", "expected strictly increasing times");
+          break;
+        }
+      for (size_t i = 0; i < g.values.size(); ++i)
+        if (g.values[i].size() != n)
+          Error(fmt::format("{}.values[{}]", path, i),
+                fmt::format("expected {} numbers (one per {}), found {}", n, what, g.values[i].size()));
+    } else if (g.type == "constant") {
+      FiniteVector(path + ".value", g.value, n, what);
+    } else if (g.type == "table") {
+      const std::string file = ResolveScenarioPath(s_, g.file);
+      try {
+        ReadCsvTable(file);
+      } catch (const std::exception& e) {
+        Error(path + ".file", e.what());
+      }
+    }
+  }
+
+  void CheckTrajopt(const TrajoptSpec& t) {
+    PositiveInt("trajopt.N", t.N, ScenarioLimits::kMaxHorizon);
+    Positive("trajopt.tf", t.tf);
+    PositiveInt("trajopt.nh", t.nh, 1000);
+    Weight("trajopt.Q", t.Q, nx_, false, false);
+    Weight("trajopt.QN", t.QN, nx_, false, false);
+    Weight("trajopt.R", t.R, nu_, true, false);
+    Bounds("trajopt.x_lower", t.x_lower, "trajopt.x_upper", t.x_upper, nx_, "state");
+    Bounds("trajopt.u_lower", t.u_lower, "trajopt.u_upper", t.u_upper, nu_, "control");
+    FiniteVector("trajopt.x_goal", t.x_goal, nx_, "state");
+    FiniteVector("trajopt.u_goal", t.u_goal, nu_, "control");
+    if (t.method != "hermite_simpson" && t.terminal_control_constraint)
+      Error("trajopt.terminal_control_constraint", "only hermite_simpson has a control at the last knot");
+    CheckGuess("trajopt.state_guess", t.state_guess, nx_, "state");
+    CheckGuess("trajopt.control_guess", t.control_guess, nu_, "control");
+    if (t.state_guess.type == "line" && !t.x_goal.is_set)
+      Error("trajopt.state_guess.type", "a line guess needs trajopt.x_goal");
+    Ipopt("trajopt.ipopt", t.ipopt);
+    CheckFhLqr("replay.lqr", s_.replay.lqr);
+    if (s_.replay.t_end < 0) Error("replay.t_end", "expected >= 0");
+  }
+
+  const Scenario& s_;
+  const ScenarioMarks& marks_;
+  std::vector<ScenarioIssue>* issues_;
+  int nx_ = 0, nu_ = 0;
+  std::vector<std::string> state_names_, control_names_;
+  bool reference_has_state_ = false, reference_has_control_ = false;
+  bool has_table_ = false;
+  double table_end_ = 0.0;
+};
+
+}  // namespace
+
+void ValidateScenario(const Scenario& scenario, const ScenarioMarks& marks,
+                      std::vector<ScenarioIssue>* issues) {
+  Checker(scenario, marks, issues).Run();
+}
+
+}  // namespace nmpc
