@@ -1,0 +1,58 @@
+#pragma once
+// DirectShooting: single shooting over RK4 intervals (project spec, section
+// 3.3; Betts 2010, section 3.5).
+//
+//   z = [u_0 .. u_{N-1}]                                  n = N nu, m = 0
+//   x_0 = x0_measured,  x_{k+1} = Phi(x_k, u_k, t0 + k dt)  (rolled out)
+//   J(z) = sum_{k<N} w (x_k-xr_k)'Q(x_k-xr_k) + (x_N-xr_N)'QN(x_N-xr_N)
+//        + sum_{k<N} w (u_k-ur_k)'R(u_k-ur_k)
+// (the k = 0 state term is a constant, kept for the reference's J values).
+//
+// Derivatives (exact; dense n x n Hessian):
+//   gradient by the adjoint recursion  p_N = 2 QN e_N,
+//     p_k = 2 w Q e_k + A_k' p_{k+1},  dJ/du_k = 2 w R (u_k-ur_k) + B_k' p_{k+1};
+//   Hessian = sum_k Dx_k' (2 w_k Q_k) Dx_k + blockdiag(2 w R)       (Gauss-Newton part)
+//           + sum_k M_k' Hess_{x,u}(p_{k+1}' Phi_k) M_k               (second-order adjoint)
+//   with forward sensitivities Dx_{k+1} = A_k Dx_k + B_k E_k, M_k = [Dx_k; E_k],
+//   E_k selecting u_k, and Hess(p' Phi) from Rk4Step::WeightedHessian.
+// No terminal constraints (they are rejected).
+
+#include <memory>
+#include <vector>
+
+#include "nmpc_sim/ocp/rk4_step.h"
+#include "nmpc_sim/ocp/transcription.h"
+
+namespace nmpc {
+
+class DirectShooting final : public Transcription {
+ public:
+  explicit DirectShooting(const OptimalControlProblem& problem);
+
+  const char* method_name() const override { return "direct_shooting"; }
+  double Objective(const ConstVectorRef& z) override;
+  void Gradient(const ConstVectorRef& z, VectorRef gradient) override;
+  void Constraints(const ConstVectorRef& z, VectorRef constraints) override;
+  void JacobianValues(const ConstVectorRef& z, VectorRef values) override;
+  void HessianValues(const ConstVectorRef& z, double sigma_f, const ConstVectorRef& lambda,
+                     VectorRef values) override;
+  /// X is the RK4 rollout from x0 (N+1 rows).
+  void Extract(const Eigen::VectorXd& z, Eigen::MatrixXd* X, Eigen::MatrixXd* U) override;
+  Eigen::VectorXd ShiftConstraintMultipliers(const Eigen::VectorXd& lambda) const override {
+    return lambda;
+  }
+
+ private:
+  void Rollout(const ConstVectorRef& z, bool linearize);
+  double Cost(const ConstVectorRef& z);
+  void Adjoint(const ConstVectorRef& z, double scale);  // p_ from the rolled-out xs_
+
+  std::vector<std::unique_ptr<Rk4Step>> steps_;
+  int hess_block_ = -1;
+  std::vector<Eigen::VectorXd> xs_, p_;
+  std::vector<Eigen::MatrixXd> A_, B_, Dx_;
+  Eigen::VectorXd u_, e_, we_, wu_;
+  Eigen::MatrixXd H_, H_step_, M_, T_;
+};
+
+}  // namespace nmpc

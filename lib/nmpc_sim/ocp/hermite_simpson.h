@@ -1,0 +1,85 @@
+#pragma once
+// HermiteSimpson: direct collocation with the compressed Hermite-Simpson
+// scheme (Hargraves & Paris, "Direct trajectory optimization using nonlinear
+// programming and collocation", J. Guidance 10(4), 1987; Betts 2010, 4.6.6;
+// project spec, section 3.4).
+//
+//   z = [u_0 .. u_N, x_0 .. x_N]                         n = (N+1)(nx+nu)
+//   knots t_k = t0 + k h, h = dt; on interval k (k < N), with the interval's
+//   end controls u_a, u_b and midpoint control u_c:
+//     f_a = f(x_k, u_a, t_k),  f_b = f(x_{k+1}, u_b, t_{k+1})
+//     x_c    = (x_k + x_{k+1})/2 + h/8 (f_a - f_b)
+//     xdot_c = 3/(2h) (x_{k+1} - x_k) - (f_a + f_b)/4
+//     d_k    = f(x_c, u_c, t_k + h/2) - xdot_c
+//   control_hold = linear (reference): u_a = u_k, u_b = u_{k+1},
+//     u_c = (u_k + u_{k+1})/2.
+//   control_hold = zero_order: the plant holds u_k over [t_k, t_{k+1}), so on
+//     that interval the true trajectory is smooth and solves xdot = f(x, u_k, t);
+//     the cubic Hermite interpolant must therefore use the interval's own
+//     one-sided slopes: u_a = u_b = u_c = u_k, i.e. f_b = f(x_{k+1}, u_k, t_{k+1})
+//     (the left limit of xdot at t_{k+1}), which differs from the next
+//     interval's f(x_{k+1}, u_{k+1}, t_{k+1}). This keeps the scheme's
+//     O(h^4) local accuracy for a ZOH plant (the linear hold incurs an O(h)
+//     model mismatch). u_N then appears only in the cost and the optional
+//     terminal control row.
+//
+// Constraints, in order (all = 0):
+//   c_0 = x0_measured - x_0 (nx);  d_0 .. d_{N-1} (N nx);
+//   xr_N - x_N (nx, only if terminal_state_constraint);
+//   ur_N - u_N (nu, only if terminal_control_constraint).
+// Unlike the reference, the terminal rows are not declared when off (no
+// identically-zero rows).
+// Cost: sum_{k<N} w (x_k-xr_k)'Q(.) + (x_N-xr_N)'QN(.) + sum_{k<=N} w (u_k-ur_k)'R(.)
+//
+// Derivatives: each defect depends on the interval's local variables
+// v = [x_k, x_{k+1}, u_k, (u_{k+1})]. With J_a = [fx fu](a) etc.,
+//   dx_c/dv, dxdot_c/dv are linear in J_a, J_b; dd/dv = J_c [dx_c; du_c]/dv - dxdot_c/dv,
+// and the Hessian of lambda' d_k is exactly
+//   Dy_c' W_c(lambda) Dy_c + P_a' W_a(mu_a) P_a + P_b' W_b(mu_b) P_b,
+//   mu_a = lambda/4 + h/8 fx_c' lambda,  mu_b = lambda/4 - h/8 fx_c' lambda,
+// where W(mu) = Plant::WeightedHessian and P_a, P_b select the end points.
+
+#include <vector>
+
+#include "nmpc_sim/ocp/transcription.h"
+
+namespace nmpc {
+
+class HermiteSimpson final : public Transcription {
+ public:
+  explicit HermiteSimpson(const OptimalControlProblem& problem);
+
+  const char* method_name() const override { return "hermite_simpson"; }
+  double Objective(const ConstVectorRef& z) override;
+  void Gradient(const ConstVectorRef& z, VectorRef gradient) override;
+  void Constraints(const ConstVectorRef& z, VectorRef constraints) override;
+  void JacobianValues(const ConstVectorRef& z, VectorRef values) override;
+  void HessianValues(const ConstVectorRef& z, double sigma_f, const ConstVectorRef& lambda,
+                     VectorRef values) override;
+  /// Defect multipliers shifted one interval (last repeated); the x_0 and
+  /// terminal multipliers kept.
+  Eigen::VectorXd ShiftConstraintMultipliers(const Eigen::VectorXd& lambda) const override;
+
+  /// Size of an interval's local variable vector (2 nx + nu or 2 nx + 2 nu).
+  int num_local_variables() const { return nl_; }
+
+ private:
+  void Load(const ConstVectorRef& z, int k);  // xa_, xb_, ua_, ub_, uc_ and times
+  void Midpoint();                            // xc_, xdc_ from fa_, fb_
+  void BuildLocalJacobians();                 // Dyc_ (top rows), Dxdc_ from fxa_.. fub_
+
+  bool linear_;
+  int nl_, lu0_, lub_;
+  double h_;
+  int terminal_x_row_ = -1, terminal_u_row_ = -1;
+  int jac_x0_ = -1, jac_terminal_x_ = -1, jac_terminal_u_ = -1;
+  std::vector<int> jac_defect_, hess_interval_, hess_state_, hess_control_;
+  std::vector<int> ia_, ib_;  // local indices of the end points' (x, u)
+  double ta_ = 0, tb_ = 0, tc_ = 0;
+  Eigen::VectorXd xa_, xb_, ua_, ub_, uc_, xc_, xdc_, fa_, fb_, fc_, e_, we_, wu_, lam_, mua_,
+      mub_;
+  Eigen::MatrixXd fxa_, fua_, fxb_, fub_, fxc_, fuc_, Ja_, Jb_, Jc_, Wa_, Wb_, Wc_;
+  Eigen::MatrixXd Dyc_, Dxdc_, Ddef_, Hl_, T_, identity_x_, identity_u_;
+};
+
+}  // namespace nmpc

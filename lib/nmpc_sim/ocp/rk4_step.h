@@ -1,0 +1,77 @@
+#pragma once
+// Rk4Step: the fixed-step discretisation  x+ = Phi(x, u, t0)  of one horizon
+// interval with exact first and second derivatives.
+//
+// Phi takes nh classic Runge-Kutta 4 substeps of size h = dt / nh with u held
+// constant (project spec, section 3.1; Butcher tableau of Kutta 1901):
+//   k1 = f(s, u, t_i),            k2 = f(s + h/2 k1, u, t_i + h/2),
+//   k3 = f(s + h/2 k2, u, t_i + h/2), k4 = f(s + h k3, u, t_i + h),
+//   s <- s + h/6 (k1 + 2 k2 + 2 k3 + k4),   t_i = t0 + i h.
+//
+// Derivatives come only from the plant's AD kernels (Plant::Linearize and
+// Plant::WeightedHessian); nothing is nested over the whole step.
+//  * Jacobian: every stage input y_j = (s_j, u) is an affine function of the
+//    previous stage outputs, so dy_j/d(x,u) is propagated forward from the
+//    stage Jacobians  dk_j/d(x,u) = [fx_j fu_j] dy_j/d(x,u).
+//  * Hessian of lambda' Phi with respect to v = [x; u]: because the step is
+//    a composition of f-evaluations and linear maps, it equals exactly
+//        sum_j  J_j' * W_j * J_j,   J_j = dy_j/dv,  W_j = Hess_v(mu_j' f)(y_j),
+//    where mu_j = d(lambda' Phi)/dk_j is the adjoint of stage j's output,
+//    obtained by one reverse sweep (second-order adjoint / "edge pushing",
+//    cf. Griewank & Walther, Evaluating Derivatives, 2008, ch. 4).
+//
+// All workspace is allocated in the constructor; Evaluate, Linearize and
+// WeightedHessian do not allocate when their outputs are pre-sized.
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "nmpc_sim/models/plant.h"
+
+namespace nmpc {
+
+class Rk4Step {
+ public:
+  Rk4Step(const Plant& plant, double dt, int num_substeps);
+
+  int num_states() const { return nx_; }
+  int num_controls() const { return nu_; }
+  double dt() const { return dt_; }
+  int num_substeps() const { return nh_; }
+
+  /// x_next = Phi(x, u, t0). Does not disturb the point recorded by Linearize.
+  void Evaluate(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t0,
+                Eigen::VectorXd* x_next);
+
+  /// Phi and its Jacobians A = dPhi/dx (nx x nx), B = dPhi/du (nx x nu).
+  /// Remembers the stage points for a following WeightedHessian call.
+  void Linearize(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t0,
+                 Eigen::VectorXd* x_next, Eigen::MatrixXd* A, Eigen::MatrixXd* B);
+
+  /// hessian = Hess_v(lambda' Phi) ((nx+nu) x (nx+nu)) at the point of the
+  /// most recent Linearize call.
+  void WeightedHessian(const Eigen::VectorXd& lambda, Eigen::MatrixXd* hessian);
+
+ private:
+  struct Stage {
+    double t = 0.0;
+    Eigen::VectorXd y;    // stage state input (nx)
+    Eigen::MatrixXd Jy;   // d(y, u)/d(x, u), (nx+nu) x (nx+nu); bottom rows [0 I]
+    Eigen::VectorXd k;    // stage output f(y, u, t)
+    Eigen::MatrixXd fx, fu;
+    Eigen::MatrixXd K;    // dk/d(x, u), nx x (nx+nu)
+    Eigen::VectorXd mu;   // adjoint of k
+  };
+  void StageDerivatives(Stage* stage);
+
+  const Plant& plant_;
+  int nx_, nu_, nv_, nh_;
+  double dt_, h_;
+  std::vector<Stage> stages_;  // 4 per substep
+  Eigen::VectorXd u_, s_, a_, g_, f_scratch_;
+  Eigen::VectorXd eu_, es_, ey_, ek_[4];  // Evaluate's scratch
+  Eigen::MatrixXd S_, jac_scratch_, W_, T_;
+};
+
+}  // namespace nmpc

@@ -1,0 +1,141 @@
+#pragma once
+// Transcription: an OptimalControlProblem turned into a finite nonlinear
+// program  min_z J(z)  s.t.  c_lower <= c(z) <= c_upper, z_lower <= z <= z_upper
+// with exact, sparse first and second derivatives (Betts, Practical Methods
+// for Optimal Control Using Nonlinear Programming, 2nd ed., 2010, ch. 4).
+//
+// A transcription is built once per controller (immutable problem, fixed
+// sparsity structures, all workspace preallocated, Crocoddyl-style) and is
+// then re-targeted at every sample with SetProblemData(t0, x0, X_ref, U_ref).
+// The evaluation callbacks (Objective ... HessianValues) do not allocate.
+//
+// Decision-variable layout (controls first, spec 3.2-3.4):
+//   z = [u_0, ..., u_{K_u - 1}, x_0, ..., x_{K_x - 1}]
+// with K_u = num_control_knots() (N for DT/DS, N+1 for HS) and K_x =
+// num_state_knots() (N+1 for DT/HS, 0 for DS). All constraints are
+// equalities c(z) = 0.
+//
+// The Lagrangian is  L = sigma_f J(z) + lambda' c(z)  (Ipopt's convention);
+// HessianValues returns its lower triangle on HessianStructure().
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "nmpc_sim/ocp/optimal_control_problem.h"
+#include "nmpc_sim/ocp/sparsity_pattern.h"
+
+namespace nmpc {
+
+class Transcription {
+ public:
+  using ConstVectorRef = Eigen::Ref<const Eigen::VectorXd>;
+  using VectorRef = Eigen::Ref<Eigen::VectorXd>;
+
+  virtual ~Transcription() = default;
+  Transcription(const Transcription&) = delete;
+  Transcription& operator=(const Transcription&) = delete;
+
+  /// "direct_transcription", "direct_shooting" or "hermite_simpson".
+  virtual const char* method_name() const = 0;
+
+  const OptimalControlProblem& problem() const { return problem_; }
+  int num_states() const { return nx_; }
+  int num_controls() const { return nu_; }
+  int horizon() const { return N_; }
+  double dt() const { return dt_; }
+
+  int num_variables() const { return num_variables_; }
+  int num_constraints() const { return num_constraints_; }
+  int num_control_knots() const { return num_control_knots_; }
+  int num_state_knots() const { return num_state_knots_; }
+  /// Rows of U_ref SetProblemData expects (= num_control_knots()).
+  int num_control_reference_rows() const { return num_control_knots_; }
+  /// Offset of u_k / x_k in z (x offsets only when num_state_knots() > 0).
+  int control_offset(int k) const { return k * nu_; }
+  int state_offset(int k) const { return num_control_knots_ * nu_ + k * nx_; }
+
+  /// Variable bounds with infinities mapped to +-infinity (the solver maps
+  /// them to +-1e20).
+  void VariableBounds(Eigen::VectorXd* lower, Eigen::VectorXd* upper) const;
+  /// All constraints are equalities: lower = upper = 0.
+  void ConstraintBounds(Eigen::VectorXd* lower, Eigen::VectorXd* upper) const;
+
+  /// Sets the sample time, the measured state and the reference rows
+  /// (X_ref: (N+1) x nx; U_ref: num_control_reference_rows() x nu; row k is
+  /// the reference at t0 + k dt). Throws std::invalid_argument on bad sizes.
+  void SetProblemData(double t0, const Eigen::VectorXd& x0, const Eigen::MatrixXd& X_ref,
+                      const Eigen::MatrixXd& U_ref);
+  double t0() const { return t0_; }
+  const Eigen::VectorXd& x0() const { return x0_; }
+
+  // --- NLP functions (z has num_variables() entries) ---
+  virtual double Objective(const ConstVectorRef& z) = 0;
+  virtual void Gradient(const ConstVectorRef& z, VectorRef gradient) = 0;
+  virtual void Constraints(const ConstVectorRef& z, VectorRef constraints) = 0;
+
+  /// Fixed (row, col) pattern of dc/dz; values follow in the same order.
+  const std::vector<int>& jacobian_rows() const { return jacobian_.rows(); }
+  const std::vector<int>& jacobian_cols() const { return jacobian_.cols(); }
+  int num_jacobian_nonzeros() const { return jacobian_.num_nonzeros(); }
+  virtual void JacobianValues(const ConstVectorRef& z, VectorRef values) = 0;
+
+  /// Fixed lower-triangle (row >= col) pattern of the Lagrangian Hessian.
+  const std::vector<int>& hessian_rows() const { return hessian_.rows(); }
+  const std::vector<int>& hessian_cols() const { return hessian_.cols(); }
+  int num_hessian_nonzeros() const { return hessian_.num_nonzeros(); }
+  virtual void HessianValues(const ConstVectorRef& z, double sigma_f, const ConstVectorRef& lambda,
+                             VectorRef values) = 0;
+
+  // --- helpers ---
+  /// z from a state trajectory X ((N+1) x nx; ignored by DS) and controls U
+  /// (num_control_knots() x nu). Throws std::invalid_argument on bad sizes.
+  Eigen::VectorXd MakeGuess(const Eigen::MatrixXd& X, const Eigen::MatrixXd& U) const;
+  /// X ((N+1) x nx; rolled out from x0 for DS) and U (num_control_knots() x nu).
+  virtual void Extract(const Eigen::VectorXd& z, Eigen::MatrixXd* X, Eigen::MatrixXd* U);
+  /// u_0.
+  Eigen::VectorXd FirstControl(const Eigen::VectorXd& z) const { return z.head(nu_); }
+  /// Warm start one sample ahead: drop the first knot of every block and
+  /// repeat the last. Also valid for the bound multipliers (same layout).
+  Eigen::VectorXd Shift(const Eigen::VectorXd& z) const;
+  /// The constraint multipliers shifted one sample ahead (see each method).
+  virtual Eigen::VectorXd ShiftConstraintMultipliers(const Eigen::VectorXd& lambda) const = 0;
+
+ protected:
+  /// Validates `problem` (throws std::invalid_argument).
+  Transcription(const OptimalControlProblem& problem, int num_control_knots,
+                int num_state_knots);
+  /// Derived constructors call this after registering their blocks.
+  void FinalizeStructures(int num_constraints);
+
+  // Cost pieces. Stage weights already include dt weighting.
+  double StateStageWeight(int k) const { return k < N_ ? stage_weight_ : 1.0; }
+  double ControlStageWeight() const { return stage_weight_; }
+  const Eigen::MatrixXd& StateWeight(int k) const { return k < N_ ? Q_ : QN_; }
+
+  OptimalControlProblem problem_;
+  const Plant& plant_;
+  int nx_, nu_, N_;
+  double dt_;
+  double stage_weight_;
+  Eigen::MatrixXd Q_, QN_, R_;  // symmetric parts
+  Eigen::VectorXd z_lower_, z_upper_;
+  SparsityPattern jacobian_{false};
+  SparsityPattern hessian_{true};
+
+  double t0_ = 0.0;
+  Eigen::VectorXd x0_;
+  Eigen::MatrixXd X_ref_, U_ref_;
+
+ private:
+  int num_control_knots_, num_state_knots_;
+  int num_variables_ = 0, num_constraints_ = 0;
+};
+
+/// Sparsity mask of a weight matrix (its structurally nonzero entries).
+Eigen::Array<bool, Eigen::Dynamic, Eigen::Dynamic> NonzeroMask(const Eigen::MatrixXd& m);
+/// Consecutive indices [first, first + count).
+std::vector<int> IndexRange(int first, int count);
+
+}  // namespace nmpc

@@ -1,0 +1,484 @@
+// Transcriptions: the spec's pendulum values (section 10), and exact sparse
+// derivatives against central differences of the NLP's own functions on the
+// pendulum and the quadcopter.
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+#include <random>
+#include <set>
+
+#include <catch2/catch.hpp>
+
+#include "nmpc_sim/models/plant_factory.h"
+#include "nmpc_sim/ocp/direct_shooting.h"
+#include "nmpc_sim/ocp/direct_transcription.h"
+#include "nmpc_sim/ocp/hermite_simpson.h"
+#include "nmpc_sim/ocp/make_transcription.h"
+#include "nmpc_sim/ocp/rk4_step.h"
+
+// Counting global allocator: lets a test assert that the evaluation
+// callbacks never touch the heap.
+namespace {
+std::atomic<long> g_allocations{0};
+}
+void* operator new(std::size_t size) {
+  ++g_allocations;
+  if (void* p = std::malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+using nmpc::MakePlant;
+using nmpc::MakeTranscription;
+using nmpc::OptimalControlProblem;
+using nmpc::Plant;
+using nmpc::Transcription;
+
+namespace {
+
+double MaxAbs(const Eigen::MatrixXd& m) { return m.size() ? m.cwiseAbs().maxCoeff() : 0.0; }
+
+// The spec's pendulum test problem (section 7.1 / 10).
+OptimalControlProblem PendulumProblem(const Plant& plant) {
+  OptimalControlProblem p;
+  p.plant = &plant;
+  p.N = 5;
+  p.nh = 2;
+  p.dt = 0.1;
+  p.Q = Eigen::MatrixXd::Identity(2, 2);
+  p.QN = p.Q;
+  p.R = 0.1 * Eigen::MatrixXd::Identity(1, 1);
+  p.x_lower = Eigen::Vector2d(-M_PI / 2, -5);
+  p.x_upper = Eigen::Vector2d(M_PI / 2, 5);
+  p.u_lower = Eigen::VectorXd::Constant(1, -10);
+  p.u_upper = Eigen::VectorXd::Constant(1, 10);
+  return p;
+}
+
+void SetZeroReference(Transcription* tr) {
+  tr->SetProblemData(0.0, Eigen::Vector2d(1, 0), Eigen::MatrixXd::Zero(6, 2),
+                     Eigen::MatrixXd::Zero(tr->num_control_reference_rows(), 1));
+}
+
+Eigen::MatrixXd Z2States() {
+  Eigen::MatrixXd X(6, 2);
+  for (int k = 0; k <= 5; ++k) X.row(k) << 1 - 0.1 * k, -0.2 * k;
+  return X;
+}
+Eigen::MatrixXd Z2Controls(int rows) {
+  Eigen::MatrixXd U(rows, 1);
+  for (int k = 0; k < rows; ++k) U(k, 0) = 0.5 * (k + 1);
+  return U;
+}
+
+Eigen::VectorXd Constraints(Transcription* tr, const Eigen::VectorXd& z) {
+  Eigen::VectorXd c(tr->num_constraints());
+  tr->Constraints(z, c);
+  return c;
+}
+
+void RequireClose(const Eigen::VectorXd& got, const std::vector<double>& want, double tol) {
+  REQUIRE(got.size() == static_cast<int>(want.size()));
+  for (int i = 0; i < got.size(); ++i) {
+    INFO("entry " << i);
+    CHECK(std::abs(got(i) - want[i]) <= tol);
+  }
+}
+
+Eigen::MatrixXd DenseJacobian(Transcription* tr, const Eigen::VectorXd& z) {
+  Eigen::VectorXd v(tr->num_jacobian_nonzeros());
+  tr->JacobianValues(z, v);
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(tr->num_constraints(), tr->num_variables());
+  for (int i = 0; i < v.size(); ++i) J(tr->jacobian_rows()[i], tr->jacobian_cols()[i]) += v(i);
+  return J;
+}
+
+Eigen::MatrixXd DenseHessian(Transcription* tr, const Eigen::VectorXd& z, double sigma,
+                             const Eigen::VectorXd& lambda) {
+  Eigen::VectorXd v(tr->num_hessian_nonzeros());
+  tr->HessianValues(z, sigma, lambda, v);
+  const int n = tr->num_variables();
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 0; i < v.size(); ++i) {
+    const int r = tr->hessian_rows()[i], c = tr->hessian_cols()[i];
+    H(r, c) += v(i);
+    if (r != c) H(c, r) += v(i);
+  }
+  return H;
+}
+
+Eigen::VectorXd Gradient(Transcription* tr, const Eigen::VectorXd& z) {
+  Eigen::VectorXd g(tr->num_variables());
+  tr->Gradient(z, g);
+  return g;
+}
+
+void CheckStructures(const Transcription& tr) {
+  std::set<std::pair<int, int>> seen;
+  for (int i = 0; i < tr.num_jacobian_nonzeros(); ++i) {
+    const int r = tr.jacobian_rows()[i], c = tr.jacobian_cols()[i];
+    REQUIRE(r >= 0);
+    REQUIRE(r < tr.num_constraints());
+    REQUIRE(c >= 0);
+    REQUIRE(c < tr.num_variables());
+    REQUIRE(seen.insert({r, c}).second);
+  }
+  seen.clear();
+  for (int i = 0; i < tr.num_hessian_nonzeros(); ++i) {
+    const int r = tr.hessian_rows()[i], c = tr.hessian_cols()[i];
+    REQUIRE(c >= 0);
+    REQUIRE(r >= c);
+    REQUIRE(r < tr.num_variables());
+    REQUIRE(seen.insert({r, c}).second);
+  }
+}
+
+// Gradient, Jacobian and Lagrangian Hessian against central differences
+// (relative error <= 1e-6); FD entries outside the declared structure would
+// show up as errors because the dense matrices are built from the triplets.
+void CheckDerivatives(Transcription* tr, const Eigen::VectorXd& z, double sigma,
+                      const Eigen::VectorXd& lambda) {
+  CheckStructures(*tr);
+  const int n = tr->num_variables(), m = tr->num_constraints();
+  const Eigen::VectorXd g = Gradient(tr, z);
+  const Eigen::MatrixXd J = DenseJacobian(tr, z);
+  const Eigen::MatrixXd H = DenseHessian(tr, z, sigma, lambda);
+  Eigen::VectorXd g_fd(n);
+  Eigen::MatrixXd J_fd(m, n), H_fd(n, n);
+  for (int j = 0; j < n; ++j) {
+    const double h1 = 1e-6 * std::max(1.0, std::abs(z(j)));
+    const double h2 = 1e-5 * std::max(1.0, std::abs(z(j)));
+    Eigen::VectorXd zp = z, zm = z;
+    zp(j) += h1;
+    zm(j) -= h1;
+    g_fd(j) = (tr->Objective(zp) - tr->Objective(zm)) / (2 * h1);
+    J_fd.col(j) = (Constraints(tr, zp) - Constraints(tr, zm)) / (2 * h1);
+    zp = z;
+    zm = z;
+    zp(j) += h2;
+    zm(j) -= h2;
+    const Eigen::VectorXd lp = sigma * Gradient(tr, zp) + DenseJacobian(tr, zp).transpose() * lambda;
+    const Eigen::VectorXd lm = sigma * Gradient(tr, zm) + DenseJacobian(tr, zm).transpose() * lambda;
+    H_fd.col(j) = (lp - lm) / (2 * h2);
+  }
+  const double g_err = MaxAbs(g - g_fd) / std::max(1.0, MaxAbs(g));
+  const double J_err = MaxAbs(J - J_fd) / std::max(1.0, MaxAbs(J));
+  const double H_err = MaxAbs(H - H_fd) / std::max(1.0, MaxAbs(H));
+  INFO(tr->method_name() << ": gradient " << g_err << ", jacobian " << J_err << ", hessian "
+                         << H_err);
+  CHECK(g_err <= 1e-6);
+  CHECK(J_err <= 1e-6);
+  CHECK(H_err <= 1e-6);
+}
+
+struct RandomCase {
+  Eigen::VectorXd z, lambda;
+  double sigma;
+};
+
+// Random data and a random point: states around `x_center`, controls
+// around `u_center`, both perturbed by `spread`.
+RandomCase Randomize(Transcription* tr, const Eigen::VectorXd& x_center,
+                     const Eigen::VectorXd& u_center, double spread, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  const int nx = tr->num_states(), nu = tr->num_controls(), N = tr->horizon();
+  auto rnd = [&](int r, int c) {
+    Eigen::MatrixXd m(r, c);
+    for (int i = 0; i < r; ++i)
+      for (int j = 0; j < c; ++j) m(i, j) = spread * uni(rng);
+    return m;
+  };
+  Eigen::MatrixXd X_ref = rnd(N + 1, nx).rowwise() + x_center.transpose();
+  Eigen::MatrixXd U_ref = rnd(tr->num_control_reference_rows(), nu).rowwise() + u_center.transpose();
+  Eigen::VectorXd x0 = x_center + rnd(nx, 1);
+  tr->SetProblemData(0.37, x0, X_ref, U_ref);
+  Eigen::MatrixXd X = rnd(N + 1, nx).rowwise() + x_center.transpose();
+  Eigen::MatrixXd U = rnd(tr->num_control_knots(), nu).rowwise() + u_center.transpose();
+  RandomCase rc;
+  rc.z = tr->MakeGuess(X, U);
+  rc.lambda = rnd(tr->num_constraints(), 1);
+  rc.sigma = 0.5 + 0.5 * std::abs(uni(rng));
+  return rc;
+}
+
+OptimalControlProblem RandomWeights(const Plant& plant, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> uni(0.1, 1.0);
+  const int nx = plant.num_states(), nu = plant.num_controls();
+  OptimalControlProblem p;
+  p.plant = &plant;
+  p.N = 4;
+  p.nh = 2;
+  p.dt = 0.1;
+  Eigen::MatrixXd a = Eigen::MatrixXd::NullaryExpr(nx, nx, [&]() { return uni(rng); });
+  p.Q = a * a.transpose() / nx;
+  p.QN = 3.0 * Eigen::MatrixXd::Identity(nx, nx);
+  p.R = Eigen::MatrixXd::Identity(nu, nu) * 0.1;
+  p.R(0, nu - 1) = p.R(nu - 1, 0) = 0.02;
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("problem validation reports bad sizes", "[ocp]") {
+  auto plant = MakePlant("pendulum");
+  OptimalControlProblem p = PendulumProblem(*plant);
+  std::string error;
+  REQUIRE(p.IsValid(&error));
+  p.R = Eigen::MatrixXd::Identity(2, 2);
+  REQUIRE_FALSE(p.IsValid(&error));
+  CHECK(error.find("R must be 1x1") != std::string::npos);
+  p = PendulumProblem(*plant);
+  p.u_lower(0) = 20;
+  REQUIRE_FALSE(p.IsValid(&error));
+  p = PendulumProblem(*plant);
+  p.N = 0;
+  REQUIRE_FALSE(p.IsValid(&error));
+  CHECK_THROWS_AS(MakeTranscription("direct_shooting", p), std::invalid_argument);
+  p = PendulumProblem(*plant);
+  p.terminal_state_constraint = true;
+  CHECK_THROWS_AS(MakeTranscription("direct_shooting", p), std::invalid_argument);
+  CHECK_THROWS_AS(MakeTranscription("nope", p), std::invalid_argument);
+}
+
+TEST_CASE("pendulum problem sizes match spec 3.6", "[ocp]") {
+  auto plant = MakePlant("pendulum");
+  const OptimalControlProblem p = PendulumProblem(*plant);
+  auto dt = MakeTranscription("direct_transcription", p);
+  auto ds = MakeTranscription("direct_shooting", p);
+  auto hs = MakeTranscription("hermite_simpson", p);
+  CHECK(dt->num_variables() == 17);
+  CHECK(dt->num_constraints() == 12);
+  CHECK(ds->num_variables() == 5);
+  CHECK(ds->num_constraints() == 0);
+  CHECK(hs->num_variables() == 18);
+  CHECK(hs->num_constraints() == 12);  // spec's 15 minus the 3 identically-zero terminal rows
+  OptimalControlProblem pt = p;
+  pt.terminal_state_constraint = pt.terminal_control_constraint = true;
+  CHECK(MakeTranscription("hermite_simpson", pt)->num_constraints() == 15);
+  auto quad = MakePlant("quadcopter");
+  OptimalControlProblem q = RandomWeights(*quad, 1);
+  q.N = 10;
+  CHECK(MakeTranscription("direct_transcription", q)->num_variables() == 172);
+  CHECK(MakeTranscription("direct_transcription", q)->num_constraints() == 132);
+  CHECK(MakeTranscription("direct_shooting", q)->num_variables() == 40);
+  CHECK(MakeTranscription("hermite_simpson", q)->num_variables() == 176);
+  CHECK(MakeTranscription("hermite_simpson", q)->num_constraints() == 12 * 11);
+}
+
+TEST_CASE("direct transcription matches the spec's pendulum values", "[ocp]") {
+  auto plant = MakePlant("pendulum");
+  nmpc::DirectTranscription tr(PendulumProblem(*plant));
+  SetZeroReference(&tr);
+  Eigen::VectorXd z = tr.MakeGuess(Eigen::MatrixXd(Eigen::RowVector2d(1, 0).replicate(6, 1)),
+                                   Eigen::MatrixXd::Zero(5, 1));
+  CHECK(std::abs(tr.Objective(z) - 6.0) <= 1e-12);
+  std::vector<double> want = {0, 0};
+  for (int k = 0; k < 5; ++k) {
+    want.push_back(0.04108973722);
+    want.push_back(0.818068040984);
+  }
+  RequireClose(Constraints(&tr, z), want, 1e-9);
+
+  z = tr.MakeGuess(Z2States(), Z2Controls(5));
+  CHECK(std::abs(tr.Objective(z) - 7.125) <= 1e-12);
+  RequireClose(Constraints(&tr, z),
+               {0, 0, -0.061398958995, 0.568525134936, -0.046955268402, 0.45534146213,
+                -0.032934539129, 0.333423391815, -0.019297205516, 0.203636899599,
+                -0.005999655632, 0.066929559716},
+               1e-9);
+}
+
+TEST_CASE("direct shooting matches the spec's pendulum values", "[ocp]") {
+  auto plant = MakePlant("pendulum");
+  nmpc::DirectShooting tr(PendulumProblem(*plant));
+  SetZeroReference(&tr);
+  Eigen::MatrixXd X, U;
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(5);
+  CHECK(std::abs(tr.Objective(z) - 27.91522962946675) <= 1e-9);
+  tr.Extract(z, &X, &U);
+  CHECK(std::abs(X(5, 0) - 0.104263405438) <= 1e-9);
+  CHECK(std::abs(X(5, 1) - -2.985417300257) <= 1e-9);
+  z = tr.MakeGuess(Eigen::MatrixXd(), Z2Controls(5));
+  CHECK(std::abs(tr.Objective(z) - 22.335625224446318) <= 1e-9);
+  tr.Extract(z, &X, &U);
+  CHECK(std::abs(X(5, 0) - 0.226361890931) <= 1e-9);
+  CHECK(std::abs(X(5, 1) - -2.387002369443) <= 1e-9);
+}
+
+TEST_CASE("Hermite-Simpson matches the spec's pendulum values", "[ocp]") {
+  auto plant = MakePlant("pendulum");
+  OptimalControlProblem p = PendulumProblem(*plant);
+  {
+    nmpc::HermiteSimpson tr(p);
+    SetZeroReference(&tr);
+    Eigen::VectorXd z = tr.MakeGuess(Eigen::MatrixXd(Eigen::RowVector2d(1, 0).replicate(6, 1)),
+                                     Eigen::MatrixXd::Zero(6, 1));
+    CHECK(std::abs(tr.Objective(z) - 6.0) <= 1e-12);
+    std::vector<double> want = {0, 0};
+    for (int k = 0; k < 5; ++k) {
+      want.push_back(0.0);
+      want.push_back(-12.382245541448);
+    }
+    RequireClose(Constraints(&tr, z), want, 1e-9);  // the reference's 3 zero rows are not declared
+  }
+  p.terminal_state_constraint = p.terminal_control_constraint = true;
+  nmpc::HermiteSimpson tr(p);
+  SetZeroReference(&tr);
+  Eigen::MatrixXd U = Z2Controls(6);
+  U(5, 0) = 3.0;
+  Eigen::VectorXd z = tr.MakeGuess(Z2States(), U);
+  CHECK(std::abs(tr.Objective(z) - 8.025) <= 1e-12);
+  RequireClose(Constraints(&tr, z),
+               {0, 0, 1.336620082781, -7.853663764739, 1.035660328353, -6.191648871583,
+                0.734781403251, -4.41905968105, 0.433992089403, -2.546113566308, 0.133300273371,
+                -0.58403063374, -0.5, 1.0, -3.0},
+               1e-9);
+}
+
+TEST_CASE("RK4 step derivatives match central differences", "[ocp]") {
+  auto plant = MakePlant("quadcopter");
+  nmpc::Rk4Step step(*plant, 0.1, 2);
+  Eigen::VectorXd x(12), u(4), lambda(12), next, next2;
+  x << 0.1, -0.2, 0.3, 0.1, -0.2, 0.3, 0.5, -0.4, 0.3, 0.2, -0.1, 0.05;
+  u << 4, 5, 6, 5.5;
+  lambda << 0.3, -1, 0.5, 0.2, 0.7, -0.4, 1.1, -0.6, 0.25, 0.9, -0.8, 0.1;
+  Eigen::MatrixXd A, B, H;
+  step.Linearize(x, u, 0.2, &next, &A, &B);
+  step.Evaluate(x, u, 0.2, &next2);
+  CHECK(MaxAbs(next - next2) == 0.0);
+  step.WeightedHessian(lambda, &H);
+  const double h = 1e-5;
+  Eigen::MatrixXd J(12, 16), H_fd(16, 16);
+  J << A, B;
+  for (int j = 0; j < 16; ++j) {
+    Eigen::VectorXd xp = x, xm = x, up = u, um = u;
+    if (j < 12) {
+      xp(j) += h;
+      xm(j) -= h;
+    } else {
+      up(j - 12) += h;
+      um(j - 12) -= h;
+    }
+    Eigen::MatrixXd Ap, Bp, Am, Bm;
+    Eigen::VectorXd np, nm;
+    step.Linearize(xp, up, 0.2, &np, &Ap, &Bp);
+    step.Linearize(xm, um, 0.2, &nm, &Am, &Bm);
+    Eigen::MatrixXd Jp(12, 16), Jm(12, 16);
+    Jp << Ap, Bp;
+    Jm << Am, Bm;
+    CHECK(MaxAbs((np - nm) / (2 * h) - J.col(j)) / std::max(1.0, MaxAbs(J)) < 1e-8);
+    H_fd.col(j) = (Jp - Jm).transpose() * lambda / (2 * h);
+  }
+  CHECK(MaxAbs(H - H_fd) / std::max(1.0, MaxAbs(H)) < 1e-7);
+  CHECK(MaxAbs(H - H.transpose()) < 1e-12);
+}
+
+TEST_CASE("transcription derivatives match finite differences", "[ocp]") {
+  const std::vector<std::string> methods = {"direct_transcription", "direct_shooting",
+                                            "hermite_simpson"};
+  struct PlantCase {
+    std::string type;
+    Eigen::VectorXd x_center, u_center;
+    double spread;
+  };
+  std::vector<PlantCase> plants = {
+      {"pendulum", Eigen::Vector2d(0.5, -0.3), Eigen::VectorXd::Constant(1, 0.5), 0.8},
+      {"quadcopter", Eigen::VectorXd::Zero(12), Eigen::VectorXd::Constant(4, 4.905), 0.3},
+  };
+  unsigned seed = 11;
+  for (const PlantCase& pc : plants) {
+    auto plant = MakePlant(pc.type);
+    for (const std::string& method : methods) {
+      for (int variant = 0; variant < 4; ++variant) {
+        OptimalControlProblem p = RandomWeights(*plant, seed);
+        if (method != "hermite_simpson" && variant >= 2) continue;
+        if (variant == 1) p.dt_weighted = true;
+        if (variant == 2) p.terminal_state_constraint = p.terminal_control_constraint = true;
+        if (variant == 3) p.control_hold = OptimalControlProblem::ControlHold::kZeroOrder;
+        if (variant == 1 && method == "direct_transcription") p.terminal_state_constraint = true;
+        auto tr = MakeTranscription(method, p);
+        for (int trial = 0; trial < 2; ++trial) {
+          INFO(pc.type << " " << method << " variant " << variant << " trial " << trial);
+          RandomCase rc = Randomize(tr.get(), pc.x_center, pc.u_center, pc.spread, ++seed);
+          CheckDerivatives(tr.get(), rc.z, rc.sigma, rc.lambda);
+        }
+      }
+    }
+  }
+}
+
+TEST_CASE("zero-order-hold Hermite-Simpson is consistent with a held control", "[ocp]") {
+  // For a constant control the two holds coincide; for a varying control the
+  // zero-order defects vanish on the exact ZOH trajectory to O(h^5) per interval.
+  auto plant = MakePlant("pendulum");
+  OptimalControlProblem p = PendulumProblem(*plant);
+  p.N = 4;
+  p.dt = 0.05;
+  p.control_hold = OptimalControlProblem::ControlHold::kZeroOrder;
+  nmpc::HermiteSimpson zoh(p);
+  p.control_hold = OptimalControlProblem::ControlHold::kLinear;
+  nmpc::HermiteSimpson lin(p);
+  p.nh = 50;
+  nmpc::DirectTranscription exact(p);  // fine RK4 as the ZOH truth
+  Eigen::MatrixXd U(5, 1);
+  U << 1.0, -2.0, 3.0, 0.5, 0.5;
+  Eigen::MatrixXd X(5, 2);
+  Eigen::VectorXd x = Eigen::Vector2d(0.3, 0.0);
+  nmpc::Rk4Step fine(*plant, p.dt, 50);
+  for (int k = 0; k <= 4; ++k) {
+    X.row(k) = x.transpose();
+    if (k < 4) {
+      Eigen::VectorXd next;
+      fine.Evaluate(x, U.row(k).transpose(), k * p.dt, &next);
+      x = next;
+    }
+  }
+  for (Transcription* tr : std::vector<Transcription*>{&zoh, &lin})
+    tr->SetProblemData(0.0, X.row(0).transpose(), Eigen::MatrixXd::Zero(5, 2),
+                       Eigen::MatrixXd::Zero(5, 1));
+  const double zoh_defect = MaxAbs(Constraints(&zoh, zoh.MakeGuess(X, U)));
+  const double lin_defect = MaxAbs(Constraints(&lin, lin.MakeGuess(X, U)));
+  INFO("zoh " << zoh_defect << " linear " << lin_defect);
+  CHECK(zoh_defect < 1e-4);
+  CHECK(lin_defect > 100 * zoh_defect);
+}
+
+TEST_CASE("warm-start shift drops the first knot and repeats the last", "[ocp]") {
+  auto plant = MakePlant("pendulum");
+  auto tr = MakeTranscription("direct_transcription", PendulumProblem(*plant));
+  Eigen::VectorXd z = tr->MakeGuess(Z2States(), Z2Controls(5));
+  Eigen::MatrixXd X, U;
+  tr->Extract(tr->Shift(z), &X, &U);
+  CHECK(U(0, 0) == 1.0);
+  CHECK(U(4, 0) == 2.5);
+  CHECK(X(0, 0) == Approx(0.9));
+  CHECK(X(5, 1) == Approx(-1.0));
+  CHECK(tr->FirstControl(z)(0) == 0.5);
+}
+
+TEST_CASE("evaluation callbacks do not allocate", "[ocp]") {
+  auto plant = MakePlant("quadcopter");
+  for (const std::string& method : nmpc::TranscriptionMethodNames()) {
+    OptimalControlProblem p = RandomWeights(*plant, 3);
+    p.N = 10;
+    auto tr = MakeTranscription(method, p);
+    RandomCase rc = Randomize(tr.get(), Eigen::VectorXd::Zero(12), Eigen::VectorXd::Constant(4, 4.9),
+                              0.2, 5);
+    Eigen::VectorXd g(tr->num_variables()), c(tr->num_constraints()),
+        jv(tr->num_jacobian_nonzeros()), hv(tr->num_hessian_nonzeros());
+    const long before = g_allocations.load();
+    double J = tr->Objective(rc.z);
+    tr->Gradient(rc.z, g);
+    tr->Constraints(rc.z, c);
+    tr->JacobianValues(rc.z, jv);
+    tr->HessianValues(rc.z, 1.0, rc.lambda, hv);
+    const long after = g_allocations.load();
+    INFO(method << " allocations: " << (after - before));
+    CHECK(after == before);
+    CHECK(std::isfinite(J));
+  }
+}
