@@ -1,8 +1,11 @@
 #include "nmpc_sim/runner/scenario_objects.h"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "nmpc_sim/controllers/constant_controller.h"
+#include "nmpc_sim/controllers/finite_horizon_lqr_controller.h"
+#include "nmpc_sim/controllers/lqr_controller.h"
 #include "nmpc_sim/controllers/open_loop_controller.h"
 #include "nmpc_sim/models/autodiff_plant.h"
 #include "nmpc_sim/models/plant_factory.h"
@@ -79,6 +82,44 @@ Eigen::VectorXd BuildInitialState(const Scenario& scenario, const Reference* ref
   return scenario.plant.x0.values;
 }
 
+NominalTrajectory NominalFromReference(const Reference& reference, const Plant& plant, double t0,
+                                       double tf, NominalInterpolation interpolation) {
+  // Knots every 10 ms; the knot derivatives of the cubic interpolant are
+  // f(x_ref, u_ref), exact for a dynamically consistent reference (flatness).
+  const int K = std::max(1, static_cast<int>(std::ceil((tf - t0) / 0.01 - 1e-9)));
+  Eigen::VectorXd times(K + 1);
+  Eigen::MatrixXd states(K + 1, plant.num_states()), controls(K + 1, plant.num_controls());
+  Eigen::VectorXd x, u;
+  for (int k = 0; k <= K; ++k) {
+    times(k) = t0 + (tf - t0) * k / K;
+    reference.State(times(k), &x);
+    reference.Control(times(k), &u);
+    states.row(k) = x.transpose();
+    controls.row(k) = u.transpose();
+  }
+  if (interpolation == NominalInterpolation::kCubic)
+    return NominalTrajectory::FromCollocation(plant, times, states, controls);
+  return NominalTrajectory(times, states, controls, interpolation);
+}
+
+std::unique_ptr<Controller> MakeFiniteHorizonLqr(std::shared_ptr<const Plant> plant,
+                                                 std::shared_ptr<const NominalTrajectory> nominal,
+                                                 const FiniteHorizonLqrSpec& spec, double t0,
+                                                 double tf) {
+  const int nx = plant->num_states(), nu = plant->num_controls();
+  FiniteHorizonLqrProblem problem;
+  problem.t0 = t0;
+  problem.tf = tf;
+  problem.nominal = std::move(nominal);
+  problem.Q = FiniteHorizonLqrProblem::Constant(spec.Q.Resolve(nx));
+  problem.R = FiniteHorizonLqrProblem::Constant(spec.R.Resolve(nu));
+  problem.Qf = spec.Qf.is_set ? spec.Qf.Resolve(nx) : spec.Q.Resolve(nx);
+  FiniteHorizonLqrOptions options;
+  options.relative_tolerance = spec.rtol;
+  options.absolute_tolerance = spec.atol;
+  return std::make_unique<FiniteHorizonLqrController>(std::move(plant), std::move(problem), options);
+}
+
 std::unique_ptr<Controller> BuildController(const Scenario& scenario, const Plant& plant,
                                             std::shared_ptr<const Reference> reference) {
   if (!scenario.controller) throw std::invalid_argument("the scenario has no controller");
@@ -89,6 +130,24 @@ std::unique_ptr<Controller> BuildController(const Scenario& scenario, const Plan
     if (!reference || !reference->has_control())
       throw std::invalid_argument("open_loop needs a reference with controls");
     return std::make_unique<OpenLoopController>(reference);
+  }
+  if (c.type == "lqr") {
+    const LqrSpec& l = c.lqr;
+    LqrControllerOptions options;
+    options.sample_period = l.mode == "discrete" ? l.dt : 0.0;
+    options.linearization_time = scenario.simulation.t0;
+    return std::make_unique<LqrController>(plant, l.x_eq.Resolve(plant.num_states(), 0.0),
+                                           l.u_eq.Resolve(nu, 0.0), l.Q.Resolve(plant.num_states()),
+                                           l.R.Resolve(nu), Eigen::MatrixXd(), options);
+  }
+  if (c.type == "finite_horizon_lqr") {
+    if (!reference) throw std::invalid_argument("finite_horizon_lqr needs a reference");
+    const FiniteHorizonLqrSpec& l = c.fh_lqr;
+    const double t0 = l.t0;
+    const double tf = l.tf > l.t0 ? l.tf : scenario.simulation.t_end;
+    auto nominal = std::make_shared<NominalTrajectory>(
+        NominalFromReference(*reference, plant, t0, tf, ParseNominalInterpolation(l.nominal_interpolation)));
+    return MakeFiniteHorizonLqr(MakePlant(scenario.plant.type, scenario.plant.params), nominal, l, t0, tf);
   }
   throw std::invalid_argument("controller type '" + c.type + "' is not available in this build");
 }

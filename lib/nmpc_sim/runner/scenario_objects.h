@@ -7,6 +7,7 @@
 
 #include "nmpc_sim/controllers/controller.h"
 #include "nmpc_sim/models/plant.h"
+#include "nmpc_sim/references/nominal_trajectory.h"
 #include "nmpc_sim/references/reference.h"
 #include "nmpc_sim/scenario/scenario.h"
 
@@ -18,6 +19,17 @@ std::unique_ptr<Plant> BuildPlant(const Scenario& scenario);
 std::shared_ptr<const Reference> BuildReference(const Scenario& scenario, const Plant& plant);
 
 Eigen::VectorXd BuildInitialState(const Scenario& scenario, const Reference* reference);
+
+/// The reference sampled every 10 ms over [t0, tf] as a nominal trajectory
+/// (cubic: knot derivatives f(x_ref, u_ref)).
+NominalTrajectory NominalFromReference(const Reference& reference, const Plant& plant, double t0,
+                                       double tf, NominalInterpolation interpolation);
+
+/// A finite-horizon LQR tracking `nominal` over [t0, tf] with the spec's weights.
+std::unique_ptr<Controller> MakeFiniteHorizonLqr(std::shared_ptr<const Plant> plant,
+                                                 std::shared_ptr<const NominalTrajectory> nominal,
+                                                 const FiniteHorizonLqrSpec& spec, double t0,
+                                                 double tf);
 
 std::unique_ptr<Controller> BuildController(const Scenario& scenario, const Plant& plant,
                                             std::shared_ptr<const Reference> reference);

@@ -1,0 +1,1 @@
+# expect: expected a map of scenario keys, found an empty file

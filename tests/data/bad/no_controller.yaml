@@ -1,0 +1,7 @@
+# expect: controller: required key is missing
+name: bad
+plant:
+  type: pendulum
+  x0: [1.0, 0.0]
+simulation:
+  t_end: 1.0

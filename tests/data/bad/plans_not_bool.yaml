@@ -1,0 +1,11 @@
+# expect: output.plans: expected true or false, found 'maybe'
+name: bad
+plant:
+  type: pendulum
+  x0: [1.0, 0.0]
+controller:
+  type: constant
+  u: [0.0]
+simulation:
+  t_end: 1.0
+output: {plans: maybe}

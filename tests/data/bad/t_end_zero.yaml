@@ -1,0 +1,10 @@
+# expect: simulation.t_end: expected t_end > t0 = 0, found 0
+name: bad
+plant:
+  type: pendulum
+  x0: [1.0, 0.0]
+controller:
+  type: constant
+  u: [0.0]
+simulation:
+  t_end: 0.0

@@ -1,0 +1,3 @@
+# expect: YAML syntax error
+name: bad
+plant: {type: pendulum, x0: [1, 0]

@@ -1,0 +1,144 @@
+// End to end: the nmpc-sim binary on shipped scenarios.
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <boost/numeric/odeint.hpp>
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include "nmpc_sim/models/plant_factory.h"
+#include "nmpc_sim/references/flatness_reference.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+const fs::path kSource = NMPC_SIM_SOURCE_DIR;
+
+int RunBinary(const std::string& args) {
+  const std::string cmd = std::string(NMPC_SIM_BINARY) + " " + args + " > /dev/null 2>&1";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+fs::path FreshDir(const std::string& name) {
+  fs::path p = fs::temp_directory_path() / ("nmpc_sim_e2e_" + name);
+  fs::remove_all(p);
+  return p;
+}
+
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+  int column(const std::string& name) const {
+    for (size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return static_cast<int>(i);
+    return -1;
+  }
+};
+
+Csv ReadCsv(const fs::path& path) {
+  Csv csv;
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::stringstream hs(line);
+  for (std::string cell; std::getline(hs, cell, ',');) csv.header.push_back(cell);
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::vector<double> row;
+    for (std::string cell; std::getline(ss, cell, ',');) row.push_back(std::stod(cell));
+    csv.rows.push_back(row);
+  }
+  return csv;
+}
+
+std::string ReadText(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+}  // namespace
+
+TEST_CASE("e2e: acrobot free swing matches a 1e-10 integration to 1e-5", "[e2e]") {
+  const fs::path out = FreshDir("acrobot");
+  REQUIRE(RunBinary("run " + (kSource / "scenarios/acrobot_free_swing.yaml").string() + " -o " +
+                    out.string()) == 0);
+  for (const char* f : {"trajectory.csv", "summary.json", "scenario.resolved.yaml"})
+    CHECK(fs::exists(out / f));
+  const Csv csv = ReadCsv(out / "trajectory.csv");
+  REQUIRE(csv.header.front() == "t");
+  REQUIRE(csv.rows.back()[0] == 4.0);
+  REQUIRE(csv.rows.front()[0] == 0.0);
+
+  auto plant = nmpc::MakePlant("acrobot");
+  namespace odeint = boost::numeric::odeint;
+  std::vector<double> s = {M_PI / 16, M_PI / 16, 0, 0};
+  const Eigen::VectorXd u = Eigen::VectorXd::Zero(1);
+  auto rhs = [&](const std::vector<double>& y, std::vector<double>& dy, double t) {
+    Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(y.data(), 4), f;
+    plant->Dynamics(x, u, t, &f);
+    for (int i = 0; i < 4; ++i) dy[i] = f(i);
+  };
+  odeint::integrate_adaptive(
+      odeint::make_controlled(1e-10, 1e-10, odeint::runge_kutta_dopri5<std::vector<double>>()), rhs,
+      s, 0.0, 4.0, 1e-4);
+  for (int i = 0; i < 4; ++i) CHECK(std::abs(csv.rows.back()[1 + i] - s[i]) < 1e-5);
+  const auto summary = nlohmann::json::parse(ReadText(out / "summary.json"));
+  CHECK(summary["status"] == "ok");
+  CHECK(summary["t_end"] == 4.0);
+}
+
+TEST_CASE("e2e: flatness feed-forward stays within 1e-3 m of the lemniscate", "[e2e]") {
+  const fs::path out = FreshDir("feedforward");
+  REQUIRE(RunBinary("run " + (kSource / "scenarios/quad_lemniscate_feedforward.yaml").string() +
+                    " -o " + out.string()) == 0);
+  const Csv csv = ReadCsv(out / "trajectory.csv");
+  REQUIRE(csv.column("ref_x") > 0);
+  double worst = 0.0;
+  for (const auto& row : csv.rows)
+    for (const char* n : {"x", "y", "z"})
+      worst = std::max(worst, std::abs(row[csv.column(n)] - row[csv.column(std::string("ref_") + n)]));
+  CHECK(worst < 1e-3);
+  CHECK(csv.rows.back()[0] == 2.5);
+}
+
+TEST_CASE("e2e: planar quadrotor LQR variants reach 1e-4 of zero at 10 s", "[e2e]") {
+  for (const char* name : {"planar_quadrotor_lqr_continuous", "planar_quadrotor_lqr_discrete",
+                           "planar_quadrotor_lqr_finite_horizon"}) {
+    INFO(name);
+    const fs::path out = FreshDir(name);
+    REQUIRE(RunBinary("run " + (kSource / "scenarios" / (std::string(name) + ".yaml")).string() +
+                      " -o " + out.string()) == 0);
+    const Csv csv = ReadCsv(out / "trajectory.csv");
+    REQUIRE(csv.rows.back()[0] == 10.0);
+    for (int i = 1; i <= 6; ++i) CHECK(std::abs(csv.rows.back()[i]) < 1e-4);
+  }
+}
+
+TEST_CASE("e2e: bad scenarios exit 2 and create nothing", "[e2e]") {
+  const fs::path out = FreshDir("bad");
+  CHECK(RunBinary("run " + (kSource / "tests/data/bad/x0_wrong_size.yaml").string() + " -o " +
+                  out.string()) == 2);
+  CHECK_FALSE(fs::exists(out));
+  CHECK(RunBinary("validate " + (kSource / "tests/data/bad/unknown_top_key.yaml").string()) == 2);
+  CHECK(RunBinary("validate " + (kSource / "scenarios/acrobot_free_swing.yaml").string()) == 0);
+  CHECK(RunBinary("run /nonexistent.yaml -o " + out.string()) == 2);
+  CHECK(RunBinary("--version") == 0);
+}
+
+TEST_CASE("e2e: an existing results directory needs --force; runs are byte-identical", "[e2e]") {
+  const fs::path out = FreshDir("force");
+  const std::string scenario = (kSource / "scenarios/quad_lemniscate_feedforward.yaml").string();
+  REQUIRE(RunBinary("run " + scenario + " -o " + out.string()) == 0);
+  const std::string first = ReadText(out / "trajectory.csv");
+  CHECK(RunBinary("run " + scenario + " -o " + out.string()) == 2);
+  REQUIRE(RunBinary("run " + scenario + " -o " + out.string() + " --force") == 0);
+  CHECK(ReadText(out / "trajectory.csv") == first);
+  CHECK(RunBinary("run " + scenario + " -o -") == 2);
+  // nothing but the results: no staging folders left beside them
+  for (const auto& e : fs::directory_iterator(out.parent_path()))
+    CHECK(e.path().filename().string().find("nmpc_sim_e2e_force.staging") == std::string::npos);
+}

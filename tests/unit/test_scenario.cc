@@ -1,0 +1,115 @@
+// Scenario parsing: the malformed corpus (tests/data/bad, each file's first
+// line names the message it must produce), located messages, overrides,
+// defaults, and the resolved scenario reading back to itself.
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <catch2/catch.hpp>
+
+#include "nmpc_sim/scenario/scenario_io.h"
+
+using namespace nmpc;
+namespace fs = std::filesystem;
+
+namespace {
+std::string ReadFile(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+const fs::path kSource = NMPC_SIM_SOURCE_DIR;
+}  // namespace
+
+TEST_CASE("every malformed scenario is rejected with its expected message", "[scenario]") {
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator(kSource / "tests/data/bad")) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++count;
+    const std::string text = ReadFile(entry.path());
+    const std::string first_line = text.substr(0, text.find('\n'));
+    REQUIRE(first_line.rfind("# expect: ", 0) == 0);
+    const std::string expected = first_line.substr(10);
+    INFO(entry.path().filename().string() << " should say: " << expected);
+    try {
+      LoadScenario(entry.path().string());
+      FAIL("accepted");
+    } catch (const ScenarioError& e) {
+      REQUIRE(!e.issues().empty());
+      CHECK_THAT(std::string(e.what()), Catch::Contains(expected));
+      for (const auto& issue : e.issues()) CHECK(issue.file == entry.path().string());
+    }
+  }
+  CHECK(count >= 30);
+}
+
+TEST_CASE("messages carry file, line:column and key path", "[scenario]") {
+  const std::string yaml =
+      "name: x\n"
+      "plant:\n"
+      "  type: pendulum\n"
+      "  x0: [1.0, 0.0, 2.0]\n"
+      "controller: {type: constant, u: 0}\n"
+      "simulation:\n"
+      "  t_end: 1.0\n"
+      "  rtoll: 1e-6\n";
+  try {
+    LoadScenarioFromString(yaml, "mem.yaml");
+    FAIL("accepted");
+  } catch (const ScenarioError& e) {
+    REQUIRE(e.issues().size() == 2);  // every error, not only the first
+    std::vector<std::string> lines;
+    for (const auto& i : e.issues()) lines.push_back(i.ToString());
+    CHECK_THAT(e.what(), Catch::Contains("mem.yaml:8:3: simulation.rtoll: unknown key 'rtoll' (did you mean 'rtol'?)"));
+    CHECK_THAT(e.what(), Catch::Contains("mem.yaml:4:7: plant.x0: expected 2 numbers"));
+  }
+}
+
+TEST_CASE("defaults are filled in and the resolved scenario reads back identically", "[scenario]") {
+  for (const char* name : {"acrobot_free_swing.yaml", "quad_lemniscate_feedforward.yaml",
+                           "planar_quadrotor_lqr_discrete.yaml"}) {
+    const Scenario s = LoadScenario((kSource / "scenarios" / name).string());
+    const std::string resolved = WriteScenarioYaml(s);
+    const Scenario again = LoadScenarioFromString(resolved, "resolved.yaml");
+    CHECK(WriteScenarioYaml(again) == resolved);
+    CHECK(s.simulation.rtol == 1e-6);
+    CHECK_THAT(resolved, Catch::Contains("rtol: 1e-06"));
+  }
+}
+
+TEST_CASE("--set overrides any key, and is validated like the file", "[scenario]") {
+  const std::string path = (kSource / "scenarios/acrobot_free_swing.yaml").string();
+  Scenario s = LoadScenario(path, {ParseOverride("simulation.t_end=1.5"),
+                                   ParseOverride("plant.params.m1=2.0")});
+  CHECK(s.simulation.t_end == 1.5);
+  CHECK(s.plant.params.at("m1") == 2.0);
+  CHECK_THROWS_AS(LoadScenario(path, {ParseOverride("simulation.t_end=-1")}), ScenarioError);
+  CHECK_THROWS_WITH(LoadScenario(path, {ParseOverride("simulation.tend=3")}),
+                    Catch::Contains("did you mean 't_end'"));
+  CHECK_THROWS_AS(ParseOverride("novalue"), std::invalid_argument);
+}
+
+TEST_CASE("every shipped scenario validates", "[scenario]") {
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator(kSource / "scenarios")) {
+    if (entry.path().extension() != ".yaml") continue;
+    INFO(entry.path().string());
+    CHECK_NOTHROW(LoadScenario(entry.path().string()));
+    ++count;
+  }
+  CHECK(count >= 2);
+}
+
+TEST_CASE("the key documentation covers the format", "[scenario]") {
+  const auto docs = DescribeScenarioKeys();
+  auto has = [&](const std::string& prefix) {
+    for (const auto& d : docs)
+      if (d.path.rfind(prefix, 0) == 0) return true;
+    return false;
+  };
+  CHECK(has("controller.N (when controller.type = nmpc)"));
+  CHECK(has("simulation.rtol"));
+  CHECK(has("reference.trajectory.tfac"));
+  CHECK(has("trajopt.state_guess.times"));
+}
