@@ -14,12 +14,14 @@
 #include <Eigen/Eigenvalues>
 #include <boost/numeric/odeint.hpp>
 #include <catch2/catch.hpp>
+#include <unsupported/Eigen/MatrixFunctions>
 
 #include "nmpc_sim/controllers/finite_horizon_lqr_controller.h"
 #include "nmpc_sim/controllers/lqr_controller.h"
 #include "nmpc_sim/lqr/riccati.h"
 #include "nmpc_sim/models/plant_factory.h"
 #include "nmpc_sim/references/nominal_trajectory.h"
+#include "nmpc_sim/simulation/simulator.h"
 
 namespace {
 
@@ -516,6 +518,105 @@ TEST_CASE("time-invariant FH-LQR converges to the CARE solution", "[lqr]") {
   }
 }
 
+TEST_CASE("FH-LQR S(t) matches the closed-form Riccati solution", "[lqr]") {
+  // For xdot = Ax + Bu the Riccati ODE -dS/dt = A'S + SA - S B R^-1 B'S + Q,
+  // S(tf) = Qf, is solved by S(t) = Y X^-1 with
+  // [X; Y](t) = exp(H (t - tf)) [I; Qf], H = [A -B R^-1 B'; -Q -A'].
+  std::shared_ptr<const Plant> plant = MakePlant("planar_quadrotor");
+  LqrController lqr(*plant, VectorXd::Zero(6), QuadrotorUeq(), QuadrotorQ(), QuadrotorR());
+  const MatrixXd& A = lqr.A();
+  const MatrixXd& B = lqr.B();
+  const MatrixXd Qf = 3.0 * MatrixXd::Identity(6, 6);
+  MatrixXd H(12, 12);
+  H << A, -B * QuadrotorR().inverse() * B.transpose(), -QuadrotorQ(), -A.transpose();
+  FiniteHorizonLqrProblem problem;
+  problem.t0 = 0.0;
+  problem.tf = 2.0;
+  problem.nominal = std::make_shared<NominalTrajectory>(
+      Vec({0.0}), MatrixXd::Zero(1, 6), QuadrotorUeq().transpose());
+  problem.Q = FiniteHorizonLqrProblem::Constant(QuadrotorQ());
+  problem.R = FiniteHorizonLqrProblem::Constant(QuadrotorR());
+  problem.Qf = Qf;
+  for (double tolerance : {1e-5, 1e-10}) {
+    FiniteHorizonLqrOptions options;
+    options.relative_tolerance = options.absolute_tolerance = tolerance;
+    FiniteHorizonLqrController fh(plant, problem, options);
+    double worst = 0.0;
+    for (double t : {0.0, 0.3, 0.777, 1.2, 1.5, 1.9, 1.99, 2.0}) {
+      MatrixXd XY0(12, 6);
+      XY0 << MatrixXd::Identity(6, 6), Qf;
+      const MatrixXd XY = (H * (t - problem.tf)).exp() * XY0;
+      const MatrixXd S_exact = XY.bottomRows(6) * XY.topRows(6).inverse();
+      MatrixXd S;
+      VectorXd s;
+      fh.CostToGo(t, &S, &s);
+      worst = std::max(worst, MaxAbs(S - S_exact) / MaxAbs(S_exact));
+    }
+    INFO("tolerance " << tolerance << ": worst relative S(t) error " << worst << " over "
+                      << fh.num_accepted_steps() << " steps");
+    CHECK(worst < 10.0 * tolerance);
+  }
+}
+
+TEST_CASE("FH-LQR stabilizes a time-varying acrobot trajectory", "[lqr]") {
+  // The nominal: the acrobot falling from near upright under u0(t) =
+  // 0.5 sin(2t), integrated tightly and stored at 41 knots with their plant
+  // derivatives (cubic Hermite), so c(t) = f(x0, u0) - x0dot is small but not
+  // zero. The FH-LQR must hold a perturbed start on it; open loop diverges.
+  std::shared_ptr<const Plant> acrobot = MakePlant("acrobot");
+  const int knots = 41;
+  const double tf = 2.0;
+  VectorXd times(knots);
+  MatrixXd states(knots, 4), controls(knots, 1);
+  auto u_nominal = [](double t) { return 0.5 * std::sin(2.0 * t); };
+  std::vector<double> y = ToStd(Vec({kPi - 0.1, 0.05, 0.0, 0.0}));
+  auto open_loop = [&](const std::vector<double>& s, std::vector<double>& ds, double t) {
+    VectorXd f;
+    acrobot->Dynamics(FromStd(s), Vec({u_nominal(t)}), t, &f);
+    ds = ToStd(f);
+  };
+  for (int k = 0; k < knots; ++k) {
+    times(k) = tf * k / (knots - 1);
+    if (k > 0)
+      odeint::integrate_adaptive(
+          odeint::make_controlled(1e-12, 1e-12, odeint::runge_kutta_dopri5<std::vector<double>>()),
+          open_loop, y, times(k - 1), times(k), 1e-4);
+    states.row(k) = FromStd(y).transpose();
+    controls(k, 0) = u_nominal(times(k));
+  }
+  auto nominal = std::make_shared<NominalTrajectory>(
+      NominalTrajectory::FromCollocation(*acrobot, times, states, controls));
+  FiniteHorizonLqrProblem problem;
+  problem.t0 = 0.0;
+  problem.tf = tf;
+  problem.nominal = nominal;
+  problem.Q = FiniteHorizonLqrProblem::Constant(Vec({10.0, 10.0, 1.0, 1.0}).asDiagonal());
+  problem.R = [](double t) { return MatrixXd::Constant(1, 1, 1.0 + 0.5 * t); };  // time-varying
+  problem.Qf = problem.Q(tf);
+  FiniteHorizonLqrController fh(acrobot, problem);
+  const VectorXd perturbation = Vec({0.02, -0.02, 0.0, 0.0});
+  const VectorXd x_start = states.row(0).transpose() + perturbation;
+  const VectorXd x_end = SimulateClosedLoop(*acrobot, fh, x_start, 0.0, tf);
+  const VectorXd nominal_end = states.row(knots - 1).transpose();
+  // Open loop from the same perturbed start.
+  std::vector<double> z = ToStd(x_start);
+  odeint::integrate_adaptive(
+      odeint::make_controlled(1e-10, 1e-10, odeint::runge_kutta_dopri5<std::vector<double>>()),
+      open_loop, z, 0.0, tf, 1e-4);
+  const double closed_deviation = MaxAbs(x_end - nominal_end);
+  const double open_deviation = MaxAbs(FromStd(z) - nominal_end);
+  // From the nominal's own start, the closed loop stays on it.
+  const VectorXd x_end_exact = SimulateClosedLoop(*acrobot, fh, states.row(0).transpose(), 0.0, tf);
+  const double tracking = MaxAbs(x_end_exact - nominal_end);
+  INFO("deviation at tf: closed loop " << closed_deviation << " ("
+                                       << (x_end - nominal_end).transpose() << "), open loop "
+                                       << open_deviation
+                                       << ", unperturbed closed loop " << tracking);
+  CHECK(open_deviation > 0.1);
+  CHECK(closed_deviation < 0.1 * open_deviation);
+  CHECK(tracking < 1e-3);
+}
+
 TEST_CASE("planar quadrotor closed loops reach the origin (spec 7.2)", "[lqr]") {
   auto plant = MakePlant("planar_quadrotor");
   const VectorXd x0 = QuadrotorX0();
@@ -552,5 +653,31 @@ TEST_CASE("planar quadrotor closed loops reach the origin (spec 7.2)", "[lqr]") 
     INFO("||x(10)||_inf = " << MaxAbs(x10) << ", Riccati steps " << fh.num_accepted_steps()
                             << " accepted, " << fh.num_rejected_steps() << " rejected");
     CHECK(MaxAbs(x10) < 1e-4);
+  }
+}
+
+TEST_CASE("the project simulator agrees on the LQR closed loops", "[lqr]") {
+  // Cross-check of the test-local loop above against nmpc::Simulate (same
+  // Dormand-Prince tolerances, sampled controllers held between samples).
+  std::shared_ptr<const Plant> plant = MakePlant("planar_quadrotor");
+  nmpc::SimulatorOptions options;
+  options.t0 = 0.0;
+  options.t_end = 10.0;
+  LqrController lqr(*plant, VectorXd::Zero(6), QuadrotorUeq(), QuadrotorQ(), QuadrotorR());
+  LqrControllerOptions discrete_options;
+  discrete_options.sample_period = 0.1;
+  LqrController dlqr(*plant, VectorXd::Zero(6), QuadrotorUeq(), QuadrotorQ(), QuadrotorR(),
+                     MatrixXd(), discrete_options);
+  for (LqrController* controller : {&lqr, &dlqr}) {
+    const nmpc::SimulationResult result = nmpc::Simulate(*plant, *controller, QuadrotorX0(), options);
+    INFO(controller->type_name() << ": " << result.message);
+    REQUIRE(result.ok);
+    REQUIRE(!result.states.empty());
+    CHECK(result.times.back() == 10.0);
+    const VectorXd local = SimulateClosedLoop(*plant, *controller, QuadrotorX0(), 0.0, 10.0);
+    INFO("||x(10)||_inf = " << MaxAbs(result.states.back()) << ", local loop "
+                            << MaxAbs(local));
+    CHECK(MaxAbs(result.states.back()) < 1e-4);
+    CHECK(MaxAbs(result.states.back() - local) < 1e-6);
   }
 }

@@ -158,6 +158,7 @@ void FiniteHorizonLqrController::Solve() {
   taus_.assign(1, tau);
   values_.assign(1, y);
   slopes_.assign(1, dy);
+  midpoints_.clear();
   double h = std::min(options_.initial_step, options_.max_step);
   const double min_step = 1e-14 * std::max(1.0, std::max(std::abs(tau_begin), std::abs(tau_end)));
   int attempts = 0;
@@ -172,7 +173,14 @@ void FiniteHorizonLqrController::Solve() {
     double tau_try = tau;
     const auto result = stepper.try_step(system, y, dy, tau_try, y_new, dy_new, step);
     if (result == odeint::success) {
-      tau = last ? tau_end : tau_try;
+      // The Dormand-Prince continuous extension (4th order) at the step's
+      // midpoint, from the stages of the step just accepted.
+      const double tau_new = last ? tau_end : tau_try;
+      State y_mid(size);
+      stepper.stepper().calc_state(0.5 * (tau + tau_new), y_mid, y, dy, tau, y_new, dy_new,
+                                   tau_new);
+      midpoints_.push_back(y_mid);
+      tau = tau_new;
       y.swap(y_new);
       dy.swap(dy_new);
       for (double v : y)
@@ -208,14 +216,20 @@ void FiniteHorizonLqrController::CostToGo(double t, Eigen::MatrixXd* S, Eigen::V
   if (taus_.size() < 2) {
     y = Eigen::Map<const Eigen::VectorXd>(values_[0].data(), size);
   } else {
+    // Quartic through y_j, y_j+1, their slopes and the stored midpoint:
+    // cubic Hermite + 16 (y_mid - hermite(1/2)) r^2 (1 - r)^2.
     const double h = taus_[j + 1] - taus_[j];
     const double r = std::min(1.0, std::max(0.0, (tau - taus_[j]) / h));
     const double r2 = r * r, r3 = r2 * r;
     const double h00 = 2 * r3 - 3 * r2 + 1, h10 = r3 - 2 * r2 + r;
     const double h01 = -2 * r3 + 3 * r2, h11 = r3 - r2;
+    const double bubble = 16.0 * r2 * (1.0 - r) * (1.0 - r);
     using Map = Eigen::Map<const Eigen::VectorXd>;
-    y = h00 * Map(values_[j].data(), size) + (h * h10) * Map(slopes_[j].data(), size) +
-        h01 * Map(values_[j + 1].data(), size) + (h * h11) * Map(slopes_[j + 1].data(), size);
+    const Map y0(values_[j].data(), size), y1(values_[j + 1].data(), size);
+    const Map f0(slopes_[j].data(), size), f1(slopes_[j + 1].data(), size);
+    const Map ym(midpoints_[j].data(), size);
+    y = h00 * y0 + (h * h10) * f0 + h01 * y1 + (h * h11) * f1 +
+        bubble * (ym - 0.5 * (y0 + y1) - (h / 8.0) * (f0 - f1));
   }
   const Eigen::Map<const Eigen::MatrixXd> S_raw(y.data(), nx_, nx_);
   *S = 0.5 * (S_raw + S_raw.transpose());

@@ -22,9 +22,13 @@
 // with the adaptive Dormand-Prince 5(4) pair (Boost.Odeint
 // runge_kutta_dopri5, controlled; error |err_i| / (atol + rtol |y_i|),
 // max norm; steps capped at max_step). S is symmetrized inside the
-// right-hand side (the stored S is not). The accepted steps (tau_j, y_j,
-// dy/dtau_j) are stored, and S, s are read between them by cubic Hermite
-// interpolation with the right-hand side as the derivative (O(h^4) error).
+// right-hand side (the stored S is not). For every accepted step the end
+// points (tau_j, y_j, dy/dtau_j) and the Dormand-Prince continuous extension
+// at the step's midpoint (Hairer, Norsett & Wanner, Solving ODEs I, sec. II.6)
+// are stored; S, s are read in between from the quartic through those five
+// values (cubic Hermite plus a midpoint correction), which is as accurate as
+// the 4th-order continuous extension (a plain cubic Hermite would limit the
+// read-out to O(h^4) and dominate the error at tight tolerances).
 // The control (a continuous, feedthrough law) is
 //   u(t, x) = u0(t) - R^-1 (N' + B'S)(x - x0(t)) - R^-1 (r_u + B's),
 // with S, s at clip(t, t0, tf) and x0, u0, xd, ud, B, R, N at the unclipped t
@@ -124,6 +128,7 @@ class FiniteHorizonLqrController final : public Controller {
   // Stored steps in tau = -t, ascending (tau_0 = -tf).
   std::vector<double> taus_;
   std::vector<std::vector<double>> values_, slopes_;
+  std::vector<std::vector<double>> midpoints_;  // dense output at interval midpoints
   int num_accepted_ = 0, num_rejected_ = 0;
   mutable long num_rhs_evaluations_ = 0;
 };
