@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "nmpc_sim/runner/run_scenario.h"
+#include "nmpc_sim/runner/run_trajopt.h"
 #include "nmpc_sim/scenario/scenario_io.h"
 
 namespace {
@@ -58,6 +59,8 @@ int main(int argc, char** argv) {
   };
   CLI::App* run = app.add_subcommand("run", "simulate a closed loop and write its results");
   add_common(run, true);
+  CLI::App* trajopt = app.add_subcommand("trajopt", "optimise a trajectory, replay it open loop and stabilized");
+  add_common(trajopt, true);
   CLI::App* validate = app.add_subcommand("validate", "check a scenario and report every error");
   add_common(validate, false);
   bool dump = false;
@@ -86,9 +89,13 @@ int main(int argc, char** argv) {
     return kExitOk;
   }
 
-  if (*run) {
-    if (!scenario.controller) {
+  if (*run || *trajopt) {
+    if (*run && !scenario.controller) {
       std::cerr << "error: " << scenario_path << ": 'run' needs a controller section (use 'trajopt' for a trajopt scenario)\n";
+      return kExitBadInput;
+    }
+    if (*trajopt && !scenario.trajopt) {
+      std::cerr << "error: " << scenario_path << ": 'trajopt' needs a trajopt section\n";
       return kExitBadInput;
     }
     nmpc::RunOptions options;
@@ -96,13 +103,15 @@ int main(int argc, char** argv) {
     options.force = force;
     const bool tty = isatty(fileno(stderr)) && !quiet;
     if (tty) {
-      const double t0 = scenario.simulation.t0, t1 = scenario.simulation.t_end;
+      const double t0 = scenario.simulation.t0;
+      const double t1 = scenario.simulation.t_end > t0 ? scenario.simulation.t_end : t0 + 1.0;
       options.progress = [t0, t1](double t) {
         std::fprintf(stderr, "\r  t = %.3f / %.3f s (%3.0f%%)", t, t1, 100.0 * (t - t0) / (t1 - t0));
       };
     }
     try {
-      const nmpc::RunReport report = nmpc::RunScenario(scenario, options);
+      const nmpc::RunReport report =
+          *run ? nmpc::RunScenario(scenario, options) : nmpc::RunTrajopt(scenario, options);
       if (tty) std::fprintf(stderr, "\r\033[K");
       if (!quiet) std::cout << report.brief << "\n  results: " << report.output_dir << "\n";
       return report.ok ? kExitOk : kExitRunFailed;

@@ -1,0 +1,254 @@
+#include "nmpc_sim/runner/run_trajopt.h"
+
+#include <chrono>
+#include <cmath>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "nmpc_sim/controllers/open_loop_controller.h"
+#include "nmpc_sim/io/atomic_output.h"
+#include "nmpc_sim/io/result_writers.h"
+#include "nmpc_sim/ocp/make_transcription.h"
+#include "nmpc_sim/references/nominal_trajectory.h"
+#include "nmpc_sim/references/table_reference.h"
+#include "nmpc_sim/runner/run_summary.h"
+#include "nmpc_sim/runner/scenario_objects.h"
+#include "nmpc_sim/runner/solver_options.h"
+#include "nmpc_sim/scenario/scenario_io.h"
+#include "nmpc_sim/scenario/scenario_validate.h"
+#include "nmpc_sim/simulation/simulator.h"
+#include "nmpc_sim/solvers/ipopt_solver.h"
+
+namespace nmpc {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+// Rows of a guess at the knot times (K x n).
+Eigen::MatrixXd GuessRows(const Scenario& scenario, const GuessSpec& g, const Eigen::VectorXd& times,
+                          int n, const Eigen::VectorXd& start, const Eigen::VectorXd& goal,
+                          const std::vector<std::string>& names) {
+  const Eigen::Index K = times.size();
+  Eigen::MatrixXd rows = Eigen::MatrixXd::Zero(K, n);
+  const double t0 = times(0), t1 = times(K - 1);
+  Eigen::VectorXd v;
+  if (g.type == "line") {
+    for (Eigen::Index k = 0; k < K; ++k)
+      rows.row(k) = (start + (times(k) - t0) / (t1 - t0) * (goal - start)).transpose();
+  } else if (g.type == "constant") {
+    rows.rowwise() = g.value.Resolve(n, 0.0).transpose();
+  } else if (g.type == "waypoints") {
+    Eigen::VectorXd wt(g.times.size());
+    Eigen::MatrixXd wv(g.values.size(), n);
+    for (size_t i = 0; i < g.times.size(); ++i) {
+      wt(i) = g.times[i];
+      wv.row(i) = g.values[i].transpose();
+    }
+    for (Eigen::Index k = 0; k < K; ++k) {
+      InterpolateRows(wt, wv, times(k), &v);
+      rows.row(k) = v.transpose();
+    }
+  } else if (g.type == "table") {
+    const CsvTable table = ReadCsvTable(ResolveScenarioPath(scenario, g.file));
+    Eigen::MatrixXd values(table.rows.rows(), n);
+    for (int j = 0; j < n; ++j) {
+      int col = -1;
+      for (size_t c = 0; c < table.header.size(); ++c)
+        if (table.header[c] == names[j]) col = static_cast<int>(c);
+      if (col < 0) throw std::invalid_argument("guess table " + g.file + " has no column " + names[j]);
+      values.col(j) = table.rows.col(col);
+    }
+    for (Eigen::Index k = 0; k < K; ++k) {
+      InterpolateRows(table.rows.col(0), values, times(k), &v);
+      rows.row(k) = v.transpose();
+    }
+  }
+  return rows;
+}
+
+std::string PlanCsv(const Plant& plant, const Eigen::VectorXd& times, const Eigen::MatrixXd& X,
+                    const Eigen::MatrixXd& U) {
+  std::string out = "t";
+  for (const auto& n : plant.state_names()) out += "," + n;
+  for (const auto& n : plant.control_names()) out += "," + n;
+  out += "\n";
+  for (Eigen::Index k = 0; k < times.size(); ++k) {
+    out += FormatNumber(times(k));
+    for (Eigen::Index j = 0; j < X.cols(); ++j) out += "," + FormatNumber(X(k, j));
+    for (Eigen::Index j = 0; j < U.cols(); ++j)
+      out += "," + FormatNumber(k < U.rows() ? U(k, j) : U(U.rows() - 1, j));
+    out += "\n";
+  }
+  return out;
+}
+
+Json ReplaySummary(const Plant& plant, const SimulationResult& r, const Reference& plan,
+                   const Eigen::VectorXd& goal) {
+  Json j;
+  j["status"] = r.ok ? "ok" : "failed";
+  if (!r.ok) j["message"] = r.message;
+  j["t_end"] = r.times.empty() ? 0.0 : r.times.back();
+  double worst = 0.0, worst_t = 0.0;
+  Eigen::VectorXd xp, per_state = Eigen::VectorXd::Zero(plant.num_states());
+  for (size_t i = 0; i < r.times.size(); ++i) {
+    plan.State(r.times[i], &xp);
+    per_state = per_state.cwiseMax((r.states[i] - xp).cwiseAbs());
+    const double d = (r.states[i] - xp).cwiseAbs().maxCoeff();
+    if (d > worst) {
+      worst = d;
+      worst_t = r.times[i];
+    }
+  }
+  if (!r.states.empty()) {
+    j["final_state"] = NamedVector(plant.state_names(), r.states.back());
+    j["terminal_error"] = (r.states.back() - goal).cwiseAbs().maxCoeff();
+  }
+  j["max_deviation_from_plan"] = worst;
+  j["max_deviation_time"] = worst_t;
+  j["max_deviation_per_state"] = NamedVector(plant.state_names(), per_state);
+  j["wall_s"] = r.wall_s;
+  return j;
+}
+
+}  // namespace
+
+RunReport RunTrajopt(const Scenario& scenario, const RunOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  AtomicOutputDirectory out(options.output_dir, options.force);
+  const TrajoptSpec& spec = *scenario.trajopt;
+  std::shared_ptr<const Plant> plant = BuildPlant(scenario);
+  const int nx = plant->num_states(), nu = plant->num_controls();
+  auto reference = BuildReference(scenario, *plant);
+  const Eigen::VectorXd x0 = BuildInitialState(scenario, reference.get());
+  const double t0 = scenario.simulation.t0, tf = t0 + spec.tf;
+
+  OptimalControlProblem problem;
+  problem.plant = plant.get();
+  problem.N = spec.N;
+  problem.dt = spec.tf / spec.N;
+  problem.nh = spec.nh;
+  problem.Q = spec.Q.Resolve(nx);
+  problem.QN = spec.QN.is_set ? spec.QN.Resolve(nx) : problem.Q;
+  problem.R = spec.R.Resolve(nu);
+  problem.x_lower = spec.x_lower.Resolve(nx, -INFINITY);
+  problem.x_upper = spec.x_upper.Resolve(nx, INFINITY);
+  problem.u_lower = spec.u_lower.Resolve(nu, -INFINITY);
+  problem.u_upper = spec.u_upper.Resolve(nu, INFINITY);
+  problem.terminal_state_constraint = spec.terminal_state_constraint;
+  problem.terminal_control_constraint = spec.terminal_control_constraint;
+  problem.dt_weighted = spec.dt_weighted;
+  ParseControlHold(spec.control_hold, &problem.control_hold);
+  std::string error;
+  if (!problem.IsValid(&error)) throw std::invalid_argument("trajopt: " + error);
+  auto transcription = MakeTranscription(spec.method, problem);
+
+  // References: the scenario's reference if it has one, else zeros with the
+  // goal at the last knot (the reference's trajopt convention, spec 3.5).
+  const Eigen::VectorXd x_goal = spec.x_goal.Resolve(nx, 0.0);
+  const Eigen::VectorXd u_goal = spec.u_goal.Resolve(nu, 0.0);
+  const int control_rows = transcription->num_control_reference_rows();
+  Eigen::MatrixXd X_ref = Eigen::MatrixXd::Zero(spec.N + 1, nx);
+  Eigen::MatrixXd U_ref = Eigen::MatrixXd::Zero(control_rows, nu);
+  if (reference && reference->has_state()) SampleStates(*reference, t0, problem.dt, spec.N, &X_ref);
+  if (reference && reference->has_control()) {
+    SampleControls(*reference, t0, problem.dt, control_rows - 1, &U_ref);
+  }
+  if (spec.x_goal.is_set || !(reference && reference->has_state())) X_ref.row(spec.N) = x_goal.transpose();
+  if (spec.u_goal.is_set || !(reference && reference->has_control()))
+    U_ref.row(control_rows - 1) = u_goal.transpose();
+  transcription->SetProblemData(t0, x0, X_ref, U_ref);
+
+  Eigen::VectorXd knot_times(spec.N + 1);
+  for (int k = 0; k <= spec.N; ++k) knot_times(k) = t0 + k * problem.dt;
+  const Eigen::MatrixXd X_guess =
+      GuessRows(scenario, spec.state_guess, knot_times, nx, x0, x_goal, plant->state_names());
+  Eigen::MatrixXd U_guess = GuessRows(scenario, spec.control_guess, knot_times, nu,
+                                      Eigen::VectorXd::Zero(nu), u_goal, plant->control_names())
+                                .topRows(control_rows);
+  IpoptSolver solver(transcription.get(), MakeIpoptOptions(spec.ipopt));
+  const IpoptSolver::Summary solve = solver.Solve(transcription->MakeGuess(X_guess, U_guess));
+  Eigen::MatrixXd X, U;
+  transcription->Extract(solver.solution(), &X, &U);
+  if (U.rows() == spec.N) {  // DT: hold the last control at the last knot
+    U.conservativeResize(spec.N + 1, Eigen::NoChange);
+    U.row(spec.N) = U.row(spec.N - 1);
+  }
+
+  Json summary;
+  summary["nmpc_sim_version"] = NMPC_SIM_VERSION;
+  summary["scenario"] = scenario.name;
+  summary["scenario_file"] = scenario.source_file;
+  summary["plant"] = plant->type_name();
+  summary["method"] = spec.method;
+  summary["N"] = spec.N;
+  summary["tf"] = spec.tf;
+  summary["solve"] = {{"status", solve.status},
+                      {"success", solve.success},
+                      {"iterations", solve.iterations},
+                      {"objective", solve.objective},
+                      {"constraint_violation", solve.constraint_violation},
+                      {"solve_wall_s", solve.solve_wall_s},
+                      {"eval_wall_s", solve.eval_wall_s}};
+  if (spec.terminal_state_constraint)
+    summary["solve"]["terminal_state_error"] = (X.row(spec.N).transpose() - x_goal).cwiseAbs().maxCoeff();
+  if (spec.terminal_control_constraint)
+    summary["solve"]["terminal_control_error"] = (U.row(spec.N).transpose() - u_goal).cwiseAbs().maxCoeff();
+  out.WriteFile("plan.csv", PlanCsv(*plant, knot_times, X, U));
+
+  // Replays.
+  const double t_end = scenario.replay.t_end > 0
+                           ? scenario.replay.t_end
+                           : (scenario.simulation.t_end > t0 ? scenario.simulation.t_end : tf);
+  SimulatorOptions sim;
+  sim.t0 = t0;
+  sim.t_end = t_end;
+  sim.rtol = scenario.simulation.rtol;
+  sim.atol = scenario.simulation.atol;
+  sim.output_dt = scenario.output.dt > 0 ? scenario.output.dt : 0.01;
+  if (scenario.simulation.max_step > 0) sim.max_step = scenario.simulation.max_step;
+  const NominalInterpolation interpolation =
+      ParseNominalInterpolation(scenario.replay.lqr.nominal_interpolation);
+  std::shared_ptr<const NominalTrajectory> plan =
+      interpolation == NominalInterpolation::kCubic
+          ? std::make_shared<NominalTrajectory>(NominalTrajectory::FromCollocation(*plant, knot_times, X, U))
+          : std::make_shared<NominalTrajectory>(knot_times, X, U, interpolation);
+  Json replays = Json::object();
+  bool replays_ok = true;
+  std::string brief_replays;
+  if (scenario.replay.open_loop) {
+    OpenLoopController open_loop(plan);
+    const SimulationResult r = Simulate(*plant, open_loop, x0, sim);
+    out.WriteFile("open_loop.csv", TrajectoryCsv(*plant, plan.get(), r));
+    replays["open_loop"] = ReplaySummary(*plant, r, *plan, x_goal);
+    brief_replays += fmt::format(", open loop ends {:.3g} from the goal",
+                                 replays["open_loop"].value("terminal_error", NAN));
+  }
+  if (scenario.replay.stabilized) {
+    auto lqr = MakeFiniteHorizonLqr(plant, plan, scenario.replay.lqr, t0, t_end);
+    const SimulationResult r = Simulate(*plant, *lqr, x0, sim);
+    replays_ok = replays_ok && r.ok;
+    out.WriteFile("stabilized.csv", TrajectoryCsv(*plant, plan.get(), r));
+    replays["stabilized"] = ReplaySummary(*plant, r, *plan, x_goal);
+    brief_replays += fmt::format(", stabilized ends {:.3g} from the goal (max deviation {:.3g})",
+                                 replays["stabilized"].value("terminal_error", NAN),
+                                 replays["stabilized"]["max_deviation_from_plan"].get<double>());
+  }
+  summary["replays"] = replays;
+  summary["status"] = solve.success && replays_ok ? "ok" : "failed";
+  if (!solve.success) summary["message"] = "trajectory optimisation failed: " + solve.status;
+  summary["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out.WriteFile("summary.json", summary.dump(2) + "\n");
+  out.WriteFile("scenario.resolved.yaml", WriteScenarioYaml(scenario));
+  out.Commit();
+
+  RunReport report;
+  report.ok = solve.success && replays_ok;
+  report.output_dir = out.target();
+  report.message = solve.success ? "" : solve.status;
+  report.brief = fmt::format("{}: {} ({} iterations, {:.1f} ms){}", scenario.name, solve.status,
+                             solve.iterations, 1e3 * solve.solve_wall_s, brief_replays);
+  return report;
+}
+
+}  // namespace nmpc
