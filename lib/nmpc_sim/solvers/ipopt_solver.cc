@@ -1,0 +1,387 @@
+#include "nmpc_sim/solvers/ipopt_solver.h"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include <IpIpoptApplication.hpp>
+#include <IpSolveStatistics.hpp>
+#include <IpTNLP.hpp>
+#include <fmt/format.h>
+
+namespace nmpc {
+namespace {
+
+using Ipopt::Index;
+using Ipopt::Number;
+using Clock = std::chrono::steady_clock;
+
+constexpr double kIpoptInfinity = 1e20;
+
+const char* StatusName(Ipopt::ApplicationReturnStatus s) {
+  switch (s) {
+    case Ipopt::Solve_Succeeded: return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
+    case Ipopt::Infeasible_Problem_Detected: return "Infeasible_Problem_Detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates: return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop: return "User_Requested_Stop";
+    case Ipopt::Feasible_Point_Found: return "Feasible_Point_Found";
+    case Ipopt::Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
+    case Ipopt::Restoration_Failed: return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation: return "Error_In_Step_Computation";
+    case Ipopt::Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::Invalid_Problem_Definition: return "Invalid_Problem_Definition";
+    case Ipopt::Invalid_Option: return "Invalid_Option";
+    case Ipopt::Invalid_Number_Detected: return "Invalid_Number_Detected";
+    case Ipopt::Unrecoverable_Exception: return "Unrecoverable_Exception";
+    case Ipopt::NonIpopt_Exception_Thrown: return "NonIpopt_Exception_Thrown";
+    case Ipopt::Insufficient_Memory: return "Insufficient_Memory";
+    case Ipopt::Internal_Error: return "Internal_Error";
+  }
+  return "Unknown_Status";
+}
+
+// Sets one option through Ipopt's registry; on failure writes a message.
+bool SetOption(Ipopt::IpoptApplication* app, const std::string& name,
+               const IpoptOptionValue& value, std::string* error) {
+  Ipopt::SmartPtr<const Ipopt::RegisteredOption> reg = app->RegOptions()->GetOption(name);
+  if (!Ipopt::IsValid(reg)) {
+    *error = fmt::format("unknown Ipopt option '{}'", name);
+    return false;
+  }
+  const Ipopt::RegisteredOptionType type = reg->Type();
+  const char* type_name =
+      type == Ipopt::OT_Number ? "number" : type == Ipopt::OT_Integer ? "integer" : "string";
+  auto bad = [&](const std::string& shown) {
+    *error = fmt::format("invalid value {} for Ipopt option '{}' ({})", shown, name, type_name);
+    return false;
+  };
+  Ipopt::OptionsList* list = Ipopt::GetRawPtr(app->Options());
+  if (type == Ipopt::OT_Number) {
+    double v = 0.0;
+    if (const auto* s = std::get_if<std::string>(&value)) {
+      size_t used = 0;
+      try {
+        v = std::stod(*s, &used);
+      } catch (...) {
+        return bad("'" + *s + "'");
+      }
+      if (used != s->size()) return bad("'" + *s + "'");
+    } else if (const auto* i = std::get_if<int>(&value)) {
+      v = *i;
+    } else {
+      v = std::get<double>(value);
+    }
+    if (!list->SetNumericValue(name, v, true, true)) return bad(fmt::format("{}", v));
+    return true;
+  }
+  if (type == Ipopt::OT_Integer) {
+    long v = 0;
+    if (const auto* s = std::get_if<std::string>(&value)) {
+      size_t used = 0;
+      try {
+        v = std::stol(*s, &used);
+      } catch (...) {
+        return bad("'" + *s + "'");
+      }
+      if (used != s->size()) return bad("'" + *s + "'");
+    } else if (const auto* i = std::get_if<int>(&value)) {
+      v = *i;
+    } else {
+      const double d = std::get<double>(value);
+      if (d != std::floor(d) || std::abs(d) > 2e9) return bad(fmt::format("{}", d));
+      v = static_cast<long>(d);
+    }
+    if (!list->SetIntegerValue(name, static_cast<Index>(v), true, true))
+      return bad(fmt::format("{}", v));
+    return true;
+  }
+  const auto* s = std::get_if<std::string>(&value);
+  if (!s) return bad("(not a string)");
+  if (!list->SetStringValue(name, *s, true, true)) return bad("'" + *s + "'");
+  return true;
+}
+
+// Builds an application configured with `options`; null + error on failure.
+Ipopt::SmartPtr<Ipopt::IpoptApplication> MakeApplication(const IpoptSolver::Options& o,
+                                                         std::string* error) {
+  // Without a console journal nothing is ever printed (banner included).
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication(o.print_level > 0);
+  app->Options()->SetIntegerValue("print_level", o.print_level);
+  app->Options()->SetStringValue("sb", "yes", true, true);  // banner off where registered
+  if (app->Initialize("") != Ipopt::Solve_Succeeded) {
+    *error = "Ipopt initialisation failed";
+    return nullptr;
+  }
+  const std::pair<const char*, IpoptOptionValue> fields[] = {
+      {"tol", o.tol},
+      {"mu_strategy", o.mu_strategy},
+      {"max_iter", o.max_iter},
+      {"max_cpu_time", o.max_cpu_time},
+      {"linear_solver", o.linear_solver},
+      {"warm_start_bound_push", o.warm_start_push},
+      {"warm_start_mult_bound_push", o.warm_start_push},
+      {"warm_start_slack_bound_push", o.warm_start_push},
+  };
+  for (const auto& [name, value] : fields)
+    if (!SetOption(GetRawPtr(app), name, value, error)) return nullptr;
+  for (const auto& [name, value] : o.options)
+    if (!SetOption(GetRawPtr(app), name, value, error)) return nullptr;
+  return app;
+}
+
+}  // namespace
+
+bool IpoptSolver::Options::IsValid(std::string* error) const {
+  std::string message;
+  if (!(tol > 0.0)) message = fmt::format("tol must be positive, got {}", tol);
+  else if (max_iter < 0) message = fmt::format("max_iter must be >= 0, got {}", max_iter);
+  else if (!(max_cpu_time > 0.0))
+    message = fmt::format("max_cpu_time must be positive, got {}", max_cpu_time);
+  else if (print_level < 0 || print_level > 12)
+    message = fmt::format("print_level must be in 0..12, got {}", print_level);
+  else if (!(warm_start_push > 0.0))
+    message = fmt::format("warm_start_push must be positive, got {}", warm_start_push);
+  else if (!Ipopt::IsValid(MakeApplication(*this, &message)) && message.empty())
+    message = "Ipopt rejected the options";
+  if (message.empty()) return true;
+  if (error) *error = message;
+  return false;
+}
+
+std::string IpoptSolver::Summary::BriefReport() const {
+  return fmt::format("Ipopt {}: {} iterations, objective {:.9g}, max constraint violation {:.3g}, "
+                     "{:.3f} ms ({:.3f} ms in callbacks){}",
+                     status, iterations, objective, constraint_violation, 1e3 * solve_wall_s,
+                     1e3 * eval_wall_s, warm_started ? ", warm start" : "");
+}
+
+namespace {
+
+// The TNLP: thin, allocation-free callbacks over the transcription.
+class TranscriptionTnlp final : public Ipopt::TNLP {
+ public:
+  using Multipliers = IpoptSolver::Multipliers;
+  explicit TranscriptionTnlp(Transcription* tr) : tr_(tr) {
+    n_ = tr->num_variables();
+    m_ = tr->num_constraints();
+    tr->VariableBounds(&z_lower_, &z_upper_);
+    tr->ConstraintBounds(&c_lower_, &c_upper_);
+    start_.setZero(n_);
+    z_.setZero(n_);
+    result_.bound_lower.setZero(n_);
+    result_.bound_upper.setZero(n_);
+    result_.constraints.setZero(m_);
+  }
+
+  // Per-solve inputs and outputs.
+  Eigen::VectorXd start_;
+  const Multipliers* warm_ = nullptr;
+  Eigen::VectorXd z_;
+  Multipliers result_;
+  double objective_ = 0.0, violation_ = 0.0, eval_s_ = 0.0;
+  bool finalized_ = false;
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
+                    IndexStyleEnum& index_style) override {
+    n = n_;
+    m = m_;
+    nnz_jac_g = tr_->num_jacobian_nonzeros();
+    nnz_h_lag = tr_->num_hessian_nonzeros();
+    index_style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l,
+                       Number* g_u) override {
+    for (Index i = 0; i < n; ++i) {
+      x_l[i] = std::isinf(z_lower_(i)) ? -kIpoptInfinity : z_lower_(i);
+      x_u[i] = std::isinf(z_upper_(i)) ? kIpoptInfinity : z_upper_(i);
+    }
+    for (Index i = 0; i < m; ++i) {
+      g_l[i] = c_lower_(i);
+      g_u[i] = c_upper_(i);
+    }
+    return true;
+  }
+
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_L, Number* z_U,
+                          Index m, bool init_lambda, Number* lambda) override {
+    if (init_x) Eigen::Map<Eigen::VectorXd>(x, n) = start_;
+    if (init_z) {
+      if (!warm_) return false;
+      Eigen::Map<Eigen::VectorXd>(z_L, n) = warm_->bound_lower;
+      Eigen::Map<Eigen::VectorXd>(z_U, n) = warm_->bound_upper;
+    }
+    if (init_lambda && m > 0) {
+      if (!warm_) return false;
+      Eigen::Map<Eigen::VectorXd>(lambda, m) = warm_->constraints;
+    }
+    return true;
+  }
+
+  bool eval_f(Index n, const Number* x, bool, Number& obj_value) override {
+    const auto t = Clock::now();
+    obj_value = tr_->Objective(Eigen::Map<const Eigen::VectorXd>(x, n));
+    eval_s_ += Seconds(t);
+    return std::isfinite(obj_value);
+  }
+
+  bool eval_grad_f(Index n, const Number* x, bool, Number* grad_f) override {
+    const auto t = Clock::now();
+    Eigen::Map<Eigen::VectorXd> g(grad_f, n);
+    tr_->Gradient(Eigen::Map<const Eigen::VectorXd>(x, n), g);
+    eval_s_ += Seconds(t);
+    return true;
+  }
+
+  bool eval_g(Index n, const Number* x, bool, Index m, Number* g) override {
+    if (m == 0) return true;
+    const auto t = Clock::now();
+    Eigen::Map<Eigen::VectorXd> c(g, m);
+    tr_->Constraints(Eigen::Map<const Eigen::VectorXd>(x, n), c);
+    eval_s_ += Seconds(t);
+    return true;
+  }
+
+  bool eval_jac_g(Index n, const Number* x, bool, Index, Index nele_jac, Index* iRow, Index* jCol,
+                  Number* values) override {
+    if (values == nullptr) {
+      for (Index i = 0; i < nele_jac; ++i) {
+        iRow[i] = tr_->jacobian_rows()[i];
+        jCol[i] = tr_->jacobian_cols()[i];
+      }
+      return true;
+    }
+    if (nele_jac == 0) return true;
+    const auto t = Clock::now();
+    Eigen::Map<Eigen::VectorXd> v(values, nele_jac);
+    tr_->JacobianValues(Eigen::Map<const Eigen::VectorXd>(x, n), v);
+    eval_s_ += Seconds(t);
+    return true;
+  }
+
+  bool eval_h(Index n, const Number* x, bool, Number obj_factor, Index m, const Number* lambda,
+              bool, Index nele_hess, Index* iRow, Index* jCol, Number* values) override {
+    if (values == nullptr) {
+      for (Index i = 0; i < nele_hess; ++i) {
+        iRow[i] = tr_->hessian_rows()[i];
+        jCol[i] = tr_->hessian_cols()[i];
+      }
+      return true;
+    }
+    const auto t = Clock::now();
+    Eigen::Map<Eigen::VectorXd> v(values, nele_hess);
+    static const double kNoMultipliers = 0.0;
+    Eigen::Map<const Eigen::VectorXd> lam(m > 0 ? lambda : &kNoMultipliers, m);
+    tr_->HessianValues(Eigen::Map<const Eigen::VectorXd>(x, n), obj_factor, lam, v);
+    eval_s_ += Seconds(t);
+    return true;
+  }
+
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* z_L,
+                         const Number* z_U, Index m, const Number* g, const Number* lambda,
+                         Number obj_value, const Ipopt::IpoptData*,
+                         Ipopt::IpoptCalculatedQuantities*) override {
+    z_ = Eigen::Map<const Eigen::VectorXd>(x, n);
+    if (z_L) result_.bound_lower = Eigen::Map<const Eigen::VectorXd>(z_L, n);
+    if (z_U) result_.bound_upper = Eigen::Map<const Eigen::VectorXd>(z_U, n);
+    if (m > 0 && lambda) result_.constraints = Eigen::Map<const Eigen::VectorXd>(lambda, m);
+    objective_ = obj_value;
+    violation_ = 0.0;
+    for (Index i = 0; i < m && g; ++i) {
+      const double below = c_lower_(i) - g[i], above = g[i] - c_upper_(i);
+      violation_ = std::max(violation_, std::max(below, above));
+    }
+    finalized_ = true;
+  }
+
+ private:
+  static double Seconds(Clock::time_point since) {
+    return std::chrono::duration<double>(Clock::now() - since).count();
+  }
+  Transcription* tr_;
+  int n_ = 0, m_ = 0;
+  Eigen::VectorXd z_lower_, z_upper_, c_lower_, c_upper_;
+};
+
+}  // namespace
+
+// Ipopt objects are reference counted; they live here for the solver's life.
+class IpoptSolver::Impl {
+ public:
+  Ipopt::SmartPtr<TranscriptionTnlp> tnlp;
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+  bool optimized_once = false;
+};
+
+IpoptSolver::IpoptSolver(Transcription* transcription, const Options& options)
+    : transcription_(transcription), options_(options) {
+  if (transcription == nullptr) throw std::invalid_argument("IpoptSolver: null transcription");
+  std::string error;
+  if (!options_.IsValid(&error)) throw std::invalid_argument("invalid Ipopt options: " + error);
+  impl_ = std::make_unique<Impl>();
+  impl_->tnlp = new TranscriptionTnlp(transcription);
+  impl_->app = MakeApplication(options_, &error);
+  if (!Ipopt::IsValid(impl_->app)) throw std::invalid_argument("invalid Ipopt options: " + error);
+}
+
+IpoptSolver::~IpoptSolver() = default;
+
+IpoptSolver::Summary IpoptSolver::Solve(const Eigen::VectorXd& z0, const Multipliers* warm) {
+  Summary summary;
+  const int n = transcription_->num_variables(), m = transcription_->num_constraints();
+  if (z0.size() != n)
+    throw std::invalid_argument(fmt::format("IpoptSolver: z0 has {} entries, expected {}",
+                                            z0.size(), n));
+  if (warm && (warm->bound_lower.size() != n || warm->bound_upper.size() != n ||
+               warm->constraints.size() != m))
+    throw std::invalid_argument("IpoptSolver: warm-start multipliers have the wrong sizes");
+  TranscriptionTnlp& impl = *impl_->tnlp;
+  impl.start_ = z0;
+  impl.warm_ = warm;
+  impl.eval_s_ = 0.0;
+  impl.finalized_ = false;
+  Ipopt::IpoptApplication& app = *impl_->app;
+  app.Options()->SetStringValue("warm_start_init_point", warm ? "yes" : "no");
+  const Ipopt::SmartPtr<Ipopt::TNLP> tnlp = Ipopt::GetRawPtr(impl_->tnlp);
+  const auto start = Clock::now();
+  Ipopt::ApplicationReturnStatus status = Ipopt::Internal_Error;
+  bool done = false;
+  if (impl_->optimized_once) {
+    try {
+      status = app.ReOptimizeTNLP(tnlp);
+      done = true;
+    } catch (...) {
+      done = false;  // e.g. the previous attempt never built the algorithm
+    }
+  }
+  if (!done) {
+    status = app.OptimizeTNLP(tnlp);
+    impl_->optimized_once = true;
+  }
+  summary.solve_wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+  summary.eval_wall_s = impl.eval_s_;
+  summary.status = StatusName(status);
+  summary.success = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
+  summary.warm_started = warm != nullptr;
+  Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app.Statistics();
+  if (Ipopt::IsValid(stats)) summary.iterations = stats->IterationCount();
+  if (impl.finalized_) {
+    summary.objective = impl.objective_;
+    summary.constraint_violation = impl.violation_;
+  } else {
+    impl.z_ = z0;
+    summary.objective = NAN;
+    summary.constraint_violation = NAN;
+  }
+  impl.warm_ = nullptr;
+  return summary;
+}
+
+const Eigen::VectorXd& IpoptSolver::solution() const { return impl_->tnlp->z_; }
+const IpoptSolver::Multipliers& IpoptSolver::multipliers() const { return impl_->tnlp->result_; }
+
+}  // namespace nmpc

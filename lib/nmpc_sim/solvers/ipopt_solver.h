@@ -1,0 +1,105 @@
+#pragma once
+// IpoptSolver: Ipopt (Waechter & Biegler, "On the implementation of an
+// interior-point filter line-search algorithm for large-scale nonlinear
+// programming", Math. Prog. 106, 2006) over a Transcription.
+//
+// The IpoptApplication and the TNLP adapter are built once and reused for
+// every solve: the first Solve calls OptimizeTNLP, later ones ReOptimizeTNLP
+// (the structure of a Transcription never changes). Between solves the
+// caller re-targets the transcription (SetProblemData) and passes a new
+// starting point; with multipliers the solve uses warm_start_init_point=yes.
+//
+// The Ipopt header is kept out of this file (pimpl); Ipopt is a private
+// dependency of the library.
+
+#include <map>
+#include <memory>
+#include <string>
+#include <variant>
+
+#include <Eigen/Core>
+
+#include "nmpc_sim/ocp/transcription.h"
+
+namespace nmpc {
+
+/// An Ipopt option value; a string is converted to the option's registered
+/// type (number, integer or string) by Ipopt's own option registry.
+using IpoptOptionValue = std::variant<std::string, int, double>;
+
+class IpoptSolver {
+ public:
+  struct Options {
+    /// Ipopt "tol": desired convergence tolerance (relative, scaled NLP).
+    double tol = 1e-7;
+    /// Ipopt "mu_strategy": "adaptive" (reference) or "monotone".
+    std::string mu_strategy = "adaptive";
+    /// Ipopt "print_level" 0..12; 0 prints nothing (the banner is always off).
+    int print_level = 0;
+    /// Ipopt "max_iter" per solve.
+    int max_iter = 3000;
+    /// Ipopt "max_cpu_time" per solve, s.
+    double max_cpu_time = 1e6;
+    /// Ipopt "linear_solver" ("mumps" is the one in Debian's build).
+    std::string linear_solver = "mumps";
+    /// Warm starts (solves given multipliers) also set these Ipopt options,
+    /// unless `options` sets them: warm_start_bound_push,
+    /// warm_start_mult_bound_push and warm_start_slack_bound_push (all
+    /// default 1e-3 in Ipopt, which undoes much of a good warm start).
+    double warm_start_push = 1e-6;
+    /// Any other Ipopt option by name; applied last (so it overrides the
+    /// fields above). Unknown names or bad values are errors.
+    std::map<std::string, IpoptOptionValue> options;
+
+    /// Checks the fields and every option name/value against Ipopt's own
+    /// registry (builds a throw-away IpoptApplication).
+    bool IsValid(std::string* error) const;
+  };
+
+  /// Optional multipliers for a warm start (same layout as Ipopt's).
+  struct Multipliers {
+    Eigen::VectorXd bound_lower;  ///< z_L, size n
+    Eigen::VectorXd bound_upper;  ///< z_U, size n
+    Eigen::VectorXd constraints;  ///< lambda, size m
+  };
+
+  struct Summary {
+    std::string status = "Not_Solved";  ///< Ipopt's ApplicationReturnStatus name
+    bool success = false;               ///< Solve_Succeeded or Solved_To_Acceptable_Level
+    int iterations = 0;
+    double objective = 0.0;
+    double constraint_violation = 0.0;  ///< max |c_i(z*)| (all rows are equalities)
+    double solve_wall_s = 0.0;          ///< whole Optimize/ReOptimize call
+    double eval_wall_s = 0.0;           ///< inside our f/grad/g/jac/h callbacks
+    bool warm_started = false;          ///< multipliers were supplied
+    std::string BriefReport() const;
+  };
+
+  /// `transcription` is not owned and must outlive the solver. Throws
+  /// std::invalid_argument if the options are invalid.
+  IpoptSolver(Transcription* transcription, const Options& options);
+  ~IpoptSolver();
+  IpoptSolver(const IpoptSolver&) = delete;
+  IpoptSolver& operator=(const IpoptSolver&) = delete;
+
+  /// Solves from z0 (Ipopt projects it into the bounds). With `warm`
+  /// non-null, the multipliers are used too (warm_start_init_point=yes).
+  /// Never throws for solver failures: they are reported in the summary.
+  Summary Solve(const Eigen::VectorXd& z0, const Multipliers* warm = nullptr);
+
+  /// The last solve's final iterate and multipliers (valid after any solve
+  /// that reached finalize_solution).
+  const Eigen::VectorXd& solution() const;
+  const Multipliers& multipliers() const;
+
+  const Options& options() const { return options_; }
+  Transcription* transcription() const { return transcription_; }
+
+ private:
+  class Impl;
+  Transcription* transcription_;
+  Options options_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace nmpc
