@@ -1,0 +1,168 @@
+#include "nmpc_sim/controllers/nmpc_controller.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace nmpc {
+
+bool NmpcControllerOptions::IsValid(std::string* error) const {
+  if (!(sample_period >= 0.0) || !std::isfinite(sample_period)) {
+    if (error) *error = fmt::format("sample_period must be >= 0, got {}", sample_period);
+    return false;
+  }
+  std::string message;
+  if (!ipopt.IsValid(&message)) {
+    if (error) *error = "ipopt: " + message;
+    return false;
+  }
+  return true;
+}
+
+const char* WarmStartName(NmpcControllerOptions::WarmStart warm_start) {
+  return warm_start == NmpcControllerOptions::WarmStart::kShift ? "shift" : "none";
+}
+
+bool ParseWarmStart(const std::string& name, NmpcControllerOptions::WarmStart* warm_start) {
+  if (name == "shift") *warm_start = NmpcControllerOptions::WarmStart::kShift;
+  else if (name == "none") *warm_start = NmpcControllerOptions::WarmStart::kNone;
+  else return false;
+  return true;
+}
+
+NmpcController::NmpcController(const OptimalControlProblem& problem,
+                               std::shared_ptr<const Reference> reference,
+                               const NmpcControllerOptions& options)
+    : options_(options), reference_(std::move(reference)) {
+  std::string error;
+  if (!options_.IsValid(&error)) throw std::invalid_argument("invalid NMPC options: " + error);
+  transcription_ = MakeTranscription(options_.method, problem);
+  const int nx = transcription_->num_states(), nu = transcription_->num_controls();
+  if (reference_) {
+    if (reference_->has_state() && reference_->num_states() != nx)
+      throw std::invalid_argument(fmt::format(
+          "NMPC reference has {} states, the plant {}", reference_->num_states(), nx));
+    if (reference_->has_control() && reference_->num_controls() != nu)
+      throw std::invalid_argument(fmt::format(
+          "NMPC reference has {} controls, the plant {}", reference_->num_controls(), nu));
+  }
+  solver_ = std::make_unique<IpoptSolver>(transcription_.get(), options_.ipopt);
+  sample_period_ = options_.sample_period > 0.0 ? options_.sample_period : problem.dt;
+  transcription_->VariableBounds(&z_lower_, &z_upper_);
+  X_ref_.setZero(problem.N + 1, nx);
+  U_ref_.setZero(transcription_->num_control_reference_rows(), nu);
+}
+
+void NmpcController::Reset() {
+  have_plan_ = false;
+  plan_z_.resize(0);
+  solve_records_.clear();
+  plan_records_.clear();
+  last_summary_ = IpoptSolver::Summary();
+}
+
+Eigen::VectorXd NmpcController::Clamp(const Eigen::VectorXd& z) const {
+  return z.cwiseMax(z_lower_).cwiseMin(z_upper_);
+}
+
+void NmpcController::ColdGuess(const Eigen::VectorXd& x, Eigen::VectorXd* z) const {
+  const Transcription& tr = *transcription_;
+  const Eigen::MatrixXd X = x.transpose().replicate(tr.horizon() + 1, 1);
+  *z = Clamp(tr.MakeGuess(X, U_ref_));
+}
+
+void NmpcController::ShiftPlan() {
+  plan_z_ = transcription_->Shift(plan_z_);
+  plan_multipliers_.bound_lower = transcription_->Shift(plan_multipliers_.bound_lower);
+  plan_multipliers_.bound_upper = transcription_->Shift(plan_multipliers_.bound_upper);
+  plan_multipliers_.constraints =
+      transcription_->ShiftConstraintMultipliers(plan_multipliers_.constraints);
+}
+
+void NmpcController::Compute(double t, const Eigen::VectorXd& x, Eigen::VectorXd* u) {
+  Transcription& tr = *transcription_;
+  const int nx = tr.num_states(), nu = tr.num_controls(), N = tr.horizon();
+  if (x.size() != nx)
+    throw std::runtime_error(fmt::format("NMPC: state has {} entries, expected {}", x.size(), nx));
+  if (!x.allFinite() || !std::isfinite(t))
+    throw std::runtime_error(fmt::format("NMPC: non-finite state or time at t = {}", t));
+
+  const double dt = tr.dt();
+  const int control_rows = tr.num_control_reference_rows();
+  if (reference_ && reference_->has_state())
+    SampleStates(*reference_, t, dt, N, &X_ref_);
+  else
+    X_ref_.setZero(N + 1, nx);
+  if (reference_ && reference_->has_control())
+    SampleControls(*reference_, t, dt, control_rows - 1, &U_ref_);
+  else
+    U_ref_.setZero(control_rows, nu);
+  tr.SetProblemData(t, x, X_ref_, U_ref_);
+
+  Eigen::VectorXd z0;
+  IpoptSolver::Multipliers warm;
+  bool use_multipliers = false;
+  if (options_.warm_start == NmpcControllerOptions::WarmStart::kNone) {
+    z0.setZero(tr.num_variables());
+  } else if (have_plan_) {
+    z0 = tr.Shift(plan_z_);
+    if (tr.num_state_knots() > 0) z0.segment(tr.state_offset(0), nx) = x;
+    warm.bound_lower = tr.Shift(plan_multipliers_.bound_lower);
+    warm.bound_upper = tr.Shift(plan_multipliers_.bound_upper);
+    warm.constraints = tr.ShiftConstraintMultipliers(plan_multipliers_.constraints);
+    use_multipliers = true;
+  } else {
+    ColdGuess(x, &z0);
+  }
+
+  last_summary_ = solver_->Solve(z0, use_multipliers ? &warm : nullptr);
+  const Eigen::VectorXd& z = solver_->solution();
+  const bool usable = last_summary_.success && z.allFinite();
+
+  SolveRecord record;
+  record.t = t;
+  record.status = last_summary_.status;
+  record.success = last_summary_.success;
+  record.iterations = last_summary_.iterations;
+  record.objective = last_summary_.objective;
+  record.constraint_violation = last_summary_.constraint_violation;
+  record.solve_wall_s = last_summary_.solve_wall_s;
+  record.eval_wall_s = last_summary_.eval_wall_s;
+
+  if (usable) {
+    plan_z_ = z;
+    plan_multipliers_ = solver_->multipliers();
+    have_plan_ = true;
+    *u = tr.FirstControl(plan_z_);
+  } else {
+    record.fallback_used = true;
+    if (have_plan_) {
+      ShiftPlan();  // the plan now starts at this sample
+      *u = tr.FirstControl(plan_z_);
+    } else {
+      Eigen::VectorXd u_ref = U_ref_.row(0).transpose();
+      const auto& p = tr.problem();
+      if (p.u_lower.size()) u_ref = u_ref.cwiseMax(p.u_lower);
+      if (p.u_upper.size()) u_ref = u_ref.cwiseMin(p.u_upper);
+      *u = u_ref;
+    }
+  }
+  solve_records_.push_back(record);
+
+  if (options_.record_plans) {
+    PlanRecord plan;
+    plan.t_solve = t;
+    plan.times.resize(N + 1);
+    for (int k = 0; k <= N; ++k) plan.times(k) = t + k * dt;
+    Eigen::MatrixXd X, U;
+    tr.Extract(z.allFinite() ? z : z0, &X, &U);
+    plan.states = X;
+    plan.controls.setConstant(N + 1, nu, std::numeric_limits<double>::quiet_NaN());
+    plan.controls.topRows(U.rows()) = U;
+    plan_records_.push_back(std::move(plan));
+  }
+}
+
+}  // namespace nmpc

@@ -1,0 +1,118 @@
+#pragma once
+// NmpcController: receding-horizon nonlinear MPC (Rawlings, Mayne & Diehl,
+// Model Predictive Control: Theory, Computation, and Design, 2nd ed., 2017,
+// ch. 2 and 8) over one of the three transcriptions of nmpc_sim/ocp, solved
+// by Ipopt (spec section 3).
+//
+// At every sample t (period dt of the problem unless overridden), with the
+// measured state x:
+//   X_ref row k = reference state at t + k dt (k = 0..N; zeros if the
+//   reference has no state part), U_ref row k = reference control at
+//   t + k dt (k = 0..N-1, or 0..N for Hermite-Simpson; zeros if it has no
+//   control part); solve the NLP; apply u_0 with zero-order hold.
+//
+// Initial guess:
+//   warm_start = none : the all-zeros vector, Ipopt's own multipliers
+//                       (the reference's cold start, spec 3.0).
+//   warm_start = shift: the previous plan (primal and all multipliers)
+//                       shifted one sample (drop the first knot, repeat the
+//                       last), with x_0 replaced by the measured state. The
+//                       first solve (and any solve without a plan) starts
+//                       from x repeated and the U_ref rows, each clamped into
+//                       its bounds. Measured in test_nmpc_controller.cc and
+//                       bench/bench_transcriptions.cc: on the pendulum this
+//                       guess needs fewer Ipopt iterations than zeros.
+//
+// Failures: a solve whose status is not Solve_Succeeded or
+// Solved_To_Acceptable_Level is recorded (SolveRecord::success = false,
+// fallback_used = true) and never thrown: the controller applies the next
+// control of the previous successful plan (advanced by one sample per
+// failure; the plan's last control is repeated), or, without such a plan,
+// u_ref(t) clamped into the control bounds. A non-finite or wrongly sized
+// state throws std::runtime_error (a fault that must end the run).
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "nmpc_sim/controllers/controller.h"
+#include "nmpc_sim/ocp/make_transcription.h"
+#include "nmpc_sim/ocp/optimal_control_problem.h"
+#include "nmpc_sim/references/reference.h"
+#include "nmpc_sim/solvers/ipopt_solver.h"
+
+namespace nmpc {
+
+struct NmpcControllerOptions {
+  enum class WarmStart {
+    kShift,  ///< shifted previous primal-dual solution (default)
+    kNone,   ///< zeros at every sample (the reference)
+  };
+  /// Transcription of the horizon problem.
+  TranscriptionMethod method = TranscriptionMethod::kDirectTranscription;
+  WarmStart warm_start = WarmStart::kShift;
+  /// Keep one PlanRecord per solve (plan_records()).
+  bool record_plans = false;
+  /// Seconds between samples; 0 means the problem's dt.
+  double sample_period = 0.0;
+  /// Ipopt options (defaults: the reference's tol 1e-7, adaptive mu, silent).
+  IpoptSolver::Options ipopt;
+
+  bool IsValid(std::string* error) const;
+};
+
+/// "shift" / "none".
+const char* WarmStartName(NmpcControllerOptions::WarmStart warm_start);
+bool ParseWarmStart(const std::string& name, NmpcControllerOptions::WarmStart* warm_start);
+
+class NmpcController final : public Controller {
+ public:
+  /// `problem.plant` (the controller's model) must outlive the controller.
+  /// `reference` may be null (zero references). Throws std::invalid_argument
+  /// for an invalid problem, options or reference dimensions.
+  NmpcController(const OptimalControlProblem& problem,
+                 std::shared_ptr<const Reference> reference,
+                 const NmpcControllerOptions& options = NmpcControllerOptions());
+
+  /// "nmpc".
+  const std::string& type_name() const override { return type_name_; }
+  int num_controls() const override { return transcription_->num_controls(); }
+  double sample_period() const override { return sample_period_; }
+  /// Forgets the plan and the records.
+  void Reset() override;
+  void Compute(double t, const Eigen::VectorXd& x, Eigen::VectorXd* u) override;
+  const std::vector<SolveRecord>* solve_records() const override { return &solve_records_; }
+  const std::vector<PlanRecord>* plan_records() const override {
+    return options_.record_plans ? &plan_records_ : nullptr;
+  }
+
+  const NmpcControllerOptions& options() const { return options_; }
+  const Transcription& transcription() const { return *transcription_; }
+  /// The summary of the most recent solve.
+  const IpoptSolver::Summary& last_summary() const { return last_summary_; }
+
+ private:
+  void ColdGuess(const Eigen::VectorXd& x, Eigen::VectorXd* z) const;
+  void ShiftPlan();  // advance plan_ by one sample
+  Eigen::VectorXd Clamp(const Eigen::VectorXd& z) const;
+
+  std::string type_name_ = "nmpc";
+  NmpcControllerOptions options_;
+  std::shared_ptr<const Reference> reference_;
+  std::unique_ptr<Transcription> transcription_;
+  std::unique_ptr<IpoptSolver> solver_;
+  double sample_period_;
+  Eigen::VectorXd z_lower_, z_upper_;
+
+  bool have_plan_ = false;
+  Eigen::VectorXd plan_z_;
+  IpoptSolver::Multipliers plan_multipliers_;
+  Eigen::MatrixXd X_ref_, U_ref_;
+  IpoptSolver::Summary last_summary_;
+  std::vector<SolveRecord> solve_records_;
+  std::vector<PlanRecord> plan_records_;
+};
+
+}  // namespace nmpc

@@ -1,0 +1,221 @@
+// NmpcController::Compute on the pendulum with a constant (zero) reference:
+// closed loop by a fine RK4 plant, warm starts, recorded failures.
+#include <cmath>
+
+#include <catch2/catch.hpp>
+
+#include "nmpc_sim/controllers/nmpc_controller.h"
+#include "nmpc_sim/models/plant_factory.h"
+#include "nmpc_sim/ocp/rk4_step.h"
+
+using nmpc::MakePlant;
+using nmpc::NmpcController;
+using nmpc::NmpcControllerOptions;
+using nmpc::OptimalControlProblem;
+using nmpc::TranscriptionMethod;
+
+namespace {
+
+class FixedReference final : public nmpc::Reference {
+ public:
+  FixedReference(Eigen::VectorXd x, Eigen::VectorXd u, bool has_state, bool has_control)
+      : x_(std::move(x)), u_(std::move(u)), has_state_(has_state), has_control_(has_control) {}
+  int num_states() const override { return static_cast<int>(x_.size()); }
+  int num_controls() const override { return static_cast<int>(u_.size()); }
+  bool has_state() const override { return has_state_; }
+  bool has_control() const override { return has_control_; }
+  void State(double, Eigen::VectorXd* x) const override { *x = x_; }
+  void Control(double, Eigen::VectorXd* u) const override { *u = u_; }
+
+ private:
+  Eigen::VectorXd x_, u_;
+  bool has_state_, has_control_;
+};
+
+OptimalControlProblem PendulumProblem(const nmpc::Plant& plant) {
+  OptimalControlProblem p;
+  p.plant = &plant;
+  p.N = 5;
+  p.nh = 2;
+  p.dt = 0.1;
+  p.Q = Eigen::MatrixXd::Identity(2, 2);
+  p.QN = p.Q;
+  p.R = 0.1 * Eigen::MatrixXd::Identity(1, 1);
+  p.x_lower = Eigen::Vector2d(-M_PI / 2, -5);
+  p.x_upper = Eigen::Vector2d(M_PI / 2, 5);
+  p.u_lower = Eigen::VectorXd::Constant(1, -10);
+  p.u_upper = Eigen::VectorXd::Constant(1, 10);
+  return p;
+}
+
+std::shared_ptr<const nmpc::Reference> ZeroReference() {
+  return std::make_shared<FixedReference>(Eigen::Vector2d::Zero(), Eigen::VectorXd::Zero(1), true,
+                                          true);
+}
+
+struct LoopResult {
+  int total_iterations = 0;
+  Eigen::VectorXd final_state;
+};
+
+// Closed loop over `samples` samples with an accurate ZOH plant.
+LoopResult RunLoop(NmpcController* controller, const nmpc::Plant& plant, int samples) {
+  nmpc::Rk4Step truth(plant, controller->sample_period(), 40);
+  Eigen::VectorXd x = Eigen::Vector2d(1, 0), u, next;
+  LoopResult r;
+  for (int i = 0; i < samples; ++i) {
+    const double t = i * controller->sample_period();
+    controller->Compute(t, x, &u);
+    truth.Evaluate(x, u, t, &next);
+    x = next;
+  }
+  for (const nmpc::SolveRecord& s : *controller->solve_records()) {
+    CHECK(s.success);
+    CHECK_FALSE(s.fallback_used);
+    r.total_iterations += s.iterations;
+  }
+  r.final_state = x;
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("NMPC stabilizes the pendulum with every transcription", "[nmpc]") {
+  auto plant = MakePlant("pendulum");
+  for (TranscriptionMethod method : {TranscriptionMethod::kDirectTranscription,
+                                     TranscriptionMethod::kDirectShooting,
+                                     TranscriptionMethod::kHermiteSimpson}) {
+    INFO(nmpc::TranscriptionMethodName(method));
+    NmpcControllerOptions options;
+    options.method = method;
+    options.record_plans = true;
+    NmpcController controller(PendulumProblem(*plant), ZeroReference(), options);
+    CHECK(controller.type_name() == "nmpc");
+    CHECK(controller.sample_period() == 0.1);
+    const LoopResult r = RunLoop(&controller, *plant, 80);
+    // Hermite-Simpson with the reference's linear control hold mis-models the
+    // zero-order-hold plant and converges more slowly (see the next test).
+    CHECK(r.final_state.norm() < (method == TranscriptionMethod::kHermiteSimpson ? 0.1 : 1e-2));
+    REQUIRE(controller.plan_records() != nullptr);
+    REQUIRE(controller.plan_records()->size() == 80);
+    const nmpc::PlanRecord& plan = controller.plan_records()->front();
+    CHECK(plan.times.size() == 6);
+    CHECK(plan.states.rows() == 6);
+    CHECK(plan.states(0, 0) == Approx(1.0));
+    CHECK(plan.controls.rows() == 6);
+    CHECK(std::isnan(plan.controls(5, 0)) == (method != TranscriptionMethod::kHermiteSimpson));
+    // Reset forgets everything: the same run again gives the same records.
+    const std::vector<nmpc::SolveRecord> first = *controller.solve_records();
+    controller.Reset();
+    CHECK(controller.solve_records()->empty());
+    RunLoop(&controller, *plant, 80);
+    CHECK(controller.solve_records()->at(3).iterations == first.at(3).iterations);
+  }
+}
+
+TEST_CASE("zero-order-hold Hermite-Simpson matches a ZOH plant better", "[nmpc]") {
+  auto plant = MakePlant("pendulum");
+  NmpcControllerOptions options;
+  options.method = TranscriptionMethod::kHermiteSimpson;
+  OptimalControlProblem p = PendulumProblem(*plant);
+  NmpcController linear(p, ZeroReference(), options);
+  p.control_hold = OptimalControlProblem::ControlHold::kZeroOrder;
+  NmpcController zoh(p, ZeroReference(), options);
+  const LoopResult rl = RunLoop(&linear, *plant, 80);
+  const LoopResult rz = RunLoop(&zoh, *plant, 80);
+  INFO("final |x| after 8 s: linear hold " << rl.final_state.norm() << ", zero-order hold "
+                                           << rz.final_state.norm());
+  CHECK(rz.final_state.norm() < 1e-2);
+  CHECK(rz.final_state.norm() < rl.final_state.norm());
+}
+
+TEST_CASE("NMPC warm start reduces Ipopt iterations", "[nmpc]") {
+  auto plant = MakePlant("pendulum");
+  for (TranscriptionMethod method : {TranscriptionMethod::kDirectTranscription,
+                                     TranscriptionMethod::kDirectShooting,
+                                     TranscriptionMethod::kHermiteSimpson}) {
+    NmpcControllerOptions options;
+    options.method = method;
+    options.warm_start = NmpcControllerOptions::WarmStart::kNone;
+    NmpcController cold(PendulumProblem(*plant), ZeroReference(), options);
+    options.warm_start = NmpcControllerOptions::WarmStart::kShift;
+    NmpcController warm(PendulumProblem(*plant), ZeroReference(), options);
+    const LoopResult rc = RunLoop(&cold, *plant, 20);
+    const LoopResult rw = RunLoop(&warm, *plant, 20);
+    const auto& c = *cold.solve_records();
+    const auto& w = *warm.solve_records();
+    INFO(nmpc::TranscriptionMethodName(method)
+         << ": total iterations over 20 samples, zeros " << rc.total_iterations << ", shift "
+         << rw.total_iterations << "; first solve zeros " << c[0].iterations
+         << ", x0/u_ref guess " << w[0].iterations);
+    CHECK(rw.total_iterations < rc.total_iterations);
+    // Same closed loop (both converge to tol 1e-7).
+    CHECK((rw.final_state - rc.final_state).norm() < 1e-5);
+  }
+}
+
+TEST_CASE("NMPC records a failed solve and applies the fallback", "[nmpc]") {
+  auto plant = MakePlant("pendulum");
+  SECTION("no plan yet: u_ref(t) clamped into the bounds") {
+    NmpcControllerOptions options;
+    options.ipopt.max_iter = 1;
+    auto ref = std::make_shared<FixedReference>(Eigen::Vector2d::Zero(),
+                                                Eigen::VectorXd::Constant(1, 25.0), true, true);
+    NmpcController controller(PendulumProblem(*plant), ref, options);
+    Eigen::VectorXd u;
+    REQUIRE_NOTHROW(controller.Compute(0.0, Eigen::Vector2d(1, 0), &u));
+    REQUIRE(controller.solve_records()->size() == 1);
+    const nmpc::SolveRecord& s = controller.solve_records()->back();
+    CHECK(s.status == "Maximum_Iterations_Exceeded");
+    CHECK_FALSE(s.success);
+    CHECK(s.fallback_used);
+    CHECK(s.iterations == 1);
+    CHECK(u(0) == 10.0);  // u_ref = 25 clamped to u_upper
+    REQUIRE_NOTHROW(controller.Compute(0.1, Eigen::Vector2d(0.9, 0), &u));
+    CHECK(controller.solve_records()->size() == 2);
+  }
+  SECTION("with a plan: its next control") {
+    NmpcControllerOptions options;
+    options.record_plans = true;
+    NmpcController controller(PendulumProblem(*plant), ZeroReference(), options);
+    Eigen::VectorXd u;
+    controller.Compute(0.0, Eigen::Vector2d(1, 0), &u);
+    REQUIRE(controller.solve_records()->back().success);
+    const Eigen::MatrixXd plan_controls = controller.plan_records()->front().controls;
+    CHECK(u(0) == plan_controls(0, 0));
+    // x_0 = 3 violates the state bound |theta| <= pi/2: the NLP is infeasible.
+    REQUIRE_NOTHROW(controller.Compute(0.1, Eigen::Vector2d(3.0, 0), &u));
+    const nmpc::SolveRecord& s = controller.solve_records()->back();
+    INFO(s.status);
+    CHECK_FALSE(s.success);
+    CHECK(s.fallback_used);
+    CHECK(u(0) == plan_controls(1, 0));
+    REQUIRE_NOTHROW(controller.Compute(0.2, Eigen::Vector2d(3.0, 0), &u));
+    CHECK(controller.solve_records()->back().fallback_used);
+    CHECK(u(0) == plan_controls(2, 0));
+  }
+  SECTION("non-finite state throws") {
+    NmpcController controller(PendulumProblem(*plant), ZeroReference());
+    Eigen::VectorXd u;
+    CHECK_THROWS_AS(controller.Compute(0.0, Eigen::Vector2d(NAN, 0), &u), std::runtime_error);
+    CHECK_THROWS_AS(controller.Compute(0.0, Eigen::Vector3d(0, 0, 0), &u), std::runtime_error);
+  }
+}
+
+TEST_CASE("NMPC works without reference parts", "[nmpc]") {
+  auto plant = MakePlant("pendulum");
+  NmpcControllerOptions options;
+  options.method = TranscriptionMethod::kHermiteSimpson;
+  auto ref = std::make_shared<FixedReference>(Eigen::Vector2d(0.2, 0), Eigen::VectorXd::Zero(1),
+                                              true, false);
+  NmpcController controller(PendulumProblem(*plant), ref, options);
+  Eigen::VectorXd u;
+  controller.Compute(0.0, Eigen::Vector2d(0.2, 0), &u);
+  CHECK(controller.solve_records()->back().success);
+  NmpcController no_ref(PendulumProblem(*plant), nullptr, options);
+  no_ref.Compute(0.0, Eigen::Vector2d(0.2, 0), &u);
+  CHECK(no_ref.solve_records()->back().success);
+  auto bad = std::make_shared<FixedReference>(Eigen::Vector3d::Zero(), Eigen::VectorXd::Zero(1),
+                                              true, true);
+  CHECK_THROWS_AS(NmpcController(PendulumProblem(*plant), bad, options), std::invalid_argument);
+}
