@@ -612,6 +612,41 @@ TEST_CASE("FH-LQR stabilizes a time-varying acrobot trajectory", "[lqr]") {
                                        << (x_end - nominal_end).transpose() << "), open loop "
                                        << open_deviation
                                        << ", unperturbed closed loop " << tracking);
+  // A linear nominal through the same knots has a discontinuous x0dot, hence
+  // c(t): the integration breaks at the knots (default) and agrees with
+  // stepping across them.
+  auto linear = std::make_shared<NominalTrajectory>(times, states, controls);
+  problem.nominal = linear;
+  FiniteHorizonLqrController with_breaks(acrobot, problem);
+  FiniteHorizonLqrOptions no_break_options;
+  no_break_options.break_at_knots = false;
+  FiniteHorizonLqrController without_breaks(acrobot, problem, no_break_options);
+  FiniteHorizonLqrOptions tight_options;
+  tight_options.relative_tolerance = tight_options.absolute_tolerance = 1e-10;
+  FiniteHorizonLqrController tight(acrobot, problem, tight_options);
+  MatrixXd S1, S2, S3;
+  VectorXd s1, s2, s3;
+  double S_scale = 0.0, s_scale = 0.0, S_err1 = 0.0, S_err2 = 0.0, s_err1 = 0.0, s_err2 = 0.0;
+  for (double t : {0.0, 0.33, 1.01, 1.5, 1.97}) {
+    with_breaks.CostToGo(t, &S1, &s1);
+    without_breaks.CostToGo(t, &S2, &s2);
+    tight.CostToGo(t, &S3, &s3);
+    S_scale = std::max(S_scale, MaxAbs(S3));
+    s_scale = std::max(s_scale, MaxAbs(s3));
+    S_err1 = std::max(S_err1, MaxAbs(S1 - S3));
+    S_err2 = std::max(S_err2, MaxAbs(S2 - S3));
+    s_err1 = std::max(s_err1, MaxAbs(s1 - s3));
+    s_err2 = std::max(s_err2, MaxAbs(s2 - s3));
+  }
+  const double error_breaks = std::max(S_err1 / S_scale, s_err1 / s_scale);
+  const double error_no_breaks = std::max(S_err2 / S_scale, s_err2 / s_scale);
+  INFO("linear nominal: with breaks " << with_breaks.num_accepted_steps() << " accepted / "
+       << with_breaks.num_rejected_steps() << " rejected, error " << error_breaks
+       << "; without " << without_breaks.num_accepted_steps() << " / "
+       << without_breaks.num_rejected_steps() << ", error " << error_no_breaks);
+  CHECK(error_breaks < 1e-3);
+  CHECK(error_no_breaks < 1e-2);
+  CHECK(with_breaks.num_rejected_steps() <= without_breaks.num_rejected_steps());
   CHECK(open_deviation > 0.1);
   CHECK(closed_deviation < 0.1 * open_deviation);
   CHECK(tracking < 1e-3);

@@ -97,8 +97,8 @@ const std::string& FiniteHorizonLqrController::type_name() const {
   return name;
 }
 
-void FiniteHorizonLqrController::Evaluate(double t, TimeData* d) const {
-  problem_.nominal->Evaluate(t, &d->x0, &d->x0dot, &d->u0);
+void FiniteHorizonLqrController::Evaluate(double t, TimeData* d, bool left_limit) const {
+  problem_.nominal->Evaluate(t, &d->x0, &d->x0dot, &d->u0, left_limit);
   const Reference* desired = problem_.desired.get();
   if (desired && desired->has_state()) desired->State(t, &d->xd); else d->xd = d->x0;
   if (desired && desired->has_control()) desired->Control(t, &d->ud); else d->ud = d->u0;
@@ -112,11 +112,11 @@ void FiniteHorizonLqrController::Evaluate(double t, TimeData* d) const {
 
 // y = [vec(S) (column-major); s]; dy/dtau at t = -tau.
 void FiniteHorizonLqrController::RiccatiRhs(double tau, const std::vector<double>& y,
-                                            std::vector<double>* dy) const {
+                                            std::vector<double>* dy, bool left_limit) const {
   ++num_rhs_evaluations_;
   const double t = -tau;
   TimeData d;
-  Evaluate(t, &d);
+  Evaluate(t, &d, left_limit);
   const Eigen::Map<const Eigen::MatrixXd> S_raw(y.data(), nx_, nx_);
   const Eigen::Map<const Eigen::VectorXd> s(y.data() + nx_ * nx_, nx_);
   const Eigen::MatrixXd S = 0.5 * (S_raw + S_raw.transpose());
@@ -151,38 +151,61 @@ void FiniteHorizonLqrController::Solve() {
   Eigen::Map<Eigen::VectorXd>(y.data() + nx_ * nx_, nx_) = -problem_.Qf * (d.xd - d.x0);
 
   auto system = [this](const State& in, State& out, double tau) { RiccatiRhs(tau, in, &out); };
+  auto system_left = [this](const State& in, State& out, double tau) {
+    RiccatiRhs(tau, in, &out, /*left_limit=*/true);
+  };
   auto stepper = odeint::make_controlled(options_.absolute_tolerance, options_.relative_tolerance,
                                          options_.max_step, odeint::runge_kutta_dopri5<State>());
   double tau = tau_begin;
   system(y, dy, tau);
   taus_.assign(1, tau);
   values_.assign(1, y);
-  slopes_.assign(1, dy);
+  start_slopes_.clear();
+  end_slopes_.clear();
   midpoints_.clear();
   double h = std::min(options_.initial_step, options_.max_step);
   const double min_step = 1e-14 * std::max(1.0, std::max(std::abs(tau_begin), std::abs(tau_end)));
+  // Break points: the nominal's knots strictly inside the horizon, in tau.
+  std::vector<double> stops;
+  if (options_.break_at_knots) {
+    const Eigen::VectorXd& knots = problem_.nominal->times();
+    for (Eigen::Index k = knots.size() - 1; k >= 0; --k)
+      if (knots(k) > problem_.t0 && knots(k) < problem_.tf) stops.push_back(-knots(k));
+  }
+  stops.push_back(tau_end);
+  size_t next_stop = 0;
   int attempts = 0;
   while (tau < tau_end) {
     if (++attempts > options_.max_steps)
       throw std::runtime_error(fmt::format(
           "FiniteHorizonLqrController: the Riccati integration exceeded max_steps = {} at "
           "t = {}", options_.max_steps, -tau));
-    const double remaining = tau_end - tau;
-    const bool last = h >= remaining;
+    while (stops[next_stop] <= tau) ++next_stop;
+    const double stop = stops[next_stop];
+    const double remaining = stop - tau;
+    const bool last = h >= remaining;  // this step ends on the break point
     double step = last ? remaining : h;
     double tau_try = tau;
     const auto result = stepper.try_step(system, y, dy, tau_try, y_new, dy_new, step);
     if (result == odeint::success) {
       // The Dormand-Prince continuous extension (4th order) at the step's
       // midpoint, from the stages of the step just accepted.
-      const double tau_new = last ? tau_end : tau_try;
+      const double tau_new = last ? stop : tau_try;
       State y_mid(size);
       stepper.stepper().calc_state(0.5 * (tau + tau_new), y_mid, y, dy, tau, y_new, dy_new,
                                    tau_new);
       midpoints_.push_back(y_mid);
+      start_slopes_.push_back(dy);
+      end_slopes_.push_back(dy_new);
       tau = tau_new;
       y.swap(y_new);
       dy.swap(dy_new);
+      // On a break point, restart with the derivative from the far side
+      // (t < t_k); the stepper's FSAL derivative came from t > t_k.
+      if (last && tau < tau_end) {
+        system_left(y, dy, tau);
+        stepper.reset();
+      }
       for (double v : y)
         if (!std::isfinite(v))
           throw std::runtime_error(fmt::format(
@@ -190,9 +213,10 @@ void FiniteHorizonLqrController::Solve() {
               -tau));
       taus_.push_back(tau);
       values_.push_back(y);
-      slopes_.push_back(dy);
       ++num_accepted_;
-      if (!last) h = std::min(step, options_.max_step);  // step is the suggestion
+      // step is now the stepper's suggestion; after a step shortened to hit a
+      // break point, keep the longer step that was planned.
+      h = std::min(last ? std::max(step, h) : step, options_.max_step);
     } else {
       ++num_rejected_;
       h = step;
@@ -226,7 +250,7 @@ void FiniteHorizonLqrController::CostToGo(double t, Eigen::MatrixXd* S, Eigen::V
     const double bubble = 16.0 * r2 * (1.0 - r) * (1.0 - r);
     using Map = Eigen::Map<const Eigen::VectorXd>;
     const Map y0(values_[j].data(), size), y1(values_[j + 1].data(), size);
-    const Map f0(slopes_[j].data(), size), f1(slopes_[j + 1].data(), size);
+    const Map f0(start_slopes_[j].data(), size), f1(end_slopes_[j].data(), size);
     const Map ym(midpoints_[j].data(), size);
     y = h00 * y0 + (h * h10) * f0 + h01 * y1 + (h * h11) * f1 +
         bubble * (ym - 0.5 * (y0 + y1) - (h / 8.0) * (f0 - f1));

@@ -5,6 +5,9 @@
 // FiniteHorizonLinearQuadraticRegulator, project spec section 4).
 //
 // Nominal x0(t), u0(t) (a NominalTrajectory, with x0dot its derivative);
+// by default the integration steps end on the nominal's knots, where x0dot
+// may jump, and restart there with the one-sided derivative (the stages of a
+// step then never straddle a knot);
 // desired xd(t), ud(t) (default: the nominal). Deviations xb = x - x0,
 // ub = u - u0 obey, to first order,
 //   xb' = A(t) xb + B(t) ub + c(t),   A = df/dx, B = df/du at (x0, u0, t)
@@ -83,6 +86,11 @@ struct FiniteHorizonLqrOptions {
   double initial_step = 1e-4;
   /// Limit on accepted + rejected steps.
   int max_steps = 100000;
+  /// End integration steps exactly at the nominal's knot times inside the
+  /// horizon, where the right-hand side may be non-smooth (a linear
+  /// nominal's x0dot, hence c(t), jumps there); stepping across a jump
+  /// costs rejected steps and accuracy.
+  bool break_at_knots = true;
 
   bool IsValid(std::string* error) const;
 };
@@ -117,8 +125,12 @@ class FiniteHorizonLqrController final : public Controller {
 
  private:
   struct TimeData;  // everything evaluated at one t
-  void Evaluate(double t, TimeData* data) const;
-  void RiccatiRhs(double tau, const std::vector<double>& y, std::vector<double>* dy) const;
+  // left_limit: the nominal's derivative from t- at a knot (see
+  // NominalTrajectory::Evaluate), for the first stage of a step that starts
+  // on a break point.
+  void Evaluate(double t, TimeData* data, bool left_limit = false) const;
+  void RiccatiRhs(double tau, const std::vector<double>& y, std::vector<double>* dy,
+                  bool left_limit = false) const;
   void Solve();
 
   std::shared_ptr<const Plant> plant_;
@@ -127,8 +139,11 @@ class FiniteHorizonLqrController final : public Controller {
   int nx_ = 0, nu_ = 0;
   // Stored steps in tau = -t, ascending (tau_0 = -tf).
   std::vector<double> taus_;
-  std::vector<std::vector<double>> values_, slopes_;
-  std::vector<std::vector<double>> midpoints_;  // dense output at interval midpoints
+  std::vector<std::vector<double>> values_;  // y at taus_[j]
+  // Per interval j = [taus_[j], taus_[j+1]]: dy/dtau at its two ends (they
+  // differ from the neighbours' at break points) and the dense output at its
+  // midpoint.
+  std::vector<std::vector<double>> start_slopes_, end_slopes_, midpoints_;
   int num_accepted_ = 0, num_rejected_ = 0;
   mutable long num_rhs_evaluations_ = 0;
 };

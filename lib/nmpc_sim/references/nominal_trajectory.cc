@@ -77,9 +77,9 @@ NominalTrajectory NominalTrajectory::FromCollocation(const Plant& plant,
   return NominalTrajectory(times, states, controls, NominalInterpolation::kCubic, derivatives);
 }
 
-bool NominalTrajectory::Locate(double t, int* k, double* s) const {
+bool NominalTrajectory::Locate(double t, bool left_limit, int* k, double* s) const {
   const int last = num_knots() - 1;
-  if (last == 0 || t < times_(0)) {
+  if (last == 0 || t < times_(0) || (left_limit && t == times_(0))) {
     *k = 0;
     *s = 0.0;
     return false;
@@ -94,16 +94,17 @@ bool NominalTrajectory::Locate(double t, int* k, double* s) const {
   const double* begin = times_.data();
   const int upper = static_cast<int>(std::upper_bound(begin, begin + last + 1, t) - begin);
   *k = std::min(upper - 1, last - 1);
+  if (left_limit && *k > 0 && t == times_(*k)) --*k;  // the left segment, s = 1
   *s = (t - times_(*k)) / (times_(*k + 1) - times_(*k));
   return true;
 }
 
 void NominalTrajectory::Evaluate(double t, Eigen::VectorXd* x, Eigen::VectorXd* xdot,
-                                 Eigen::VectorXd* u) const {
+                                 Eigen::VectorXd* u, bool left_limit) const {
   if (std::isnan(t)) throw std::invalid_argument("NominalTrajectory: time is NaN");
   int k = 0;
   double s = 0.0;
-  const bool inside = Locate(t, &k, &s);
+  const bool inside = Locate(t, left_limit, &k, &s);
   if (!inside) {
     if (x) *x = states_.row(k).transpose();
     if (xdot) xdot->setZero(states_.cols());

@@ -68,8 +68,12 @@ class NominalTrajectory final : public Reference {
   void Control(double t, Eigen::VectorXd* u) const override;
   /// d/dt of State(t) (see the knot conventions above).
   void StateDerivative(double t, Eigen::VectorXd* xdot) const;
-  /// State and derivative in one lookup.
-  void Evaluate(double t, Eigen::VectorXd* x, Eigen::VectorXd* xdot, Eigen::VectorXd* u) const;
+  /// State, derivative and control in one lookup (any pointer may be null).
+  /// With left_limit, xdot at a knot t_k is the limit from t < t_k (the left
+  /// segment's slope for a linear trajectory, 0 at t_0), as an integration
+  /// backward in time from t_k needs; x and u are continuous either way.
+  void Evaluate(double t, Eigen::VectorXd* x, Eigen::VectorXd* xdot, Eigen::VectorXd* u,
+                bool left_limit = false) const;
 
   int num_knots() const { return static_cast<int>(times_.size()); }
   double start_time() const { return times_(0); }
@@ -83,8 +87,9 @@ class NominalTrajectory final : public Reference {
 
  private:
   // Segment k and local coordinate s in [0, 1] for t in [t_0, t_N]; returns
-  // false (hold) outside, with k = 0 or N.
-  bool Locate(double t, int* k, double* s) const;
+  // false (hold) outside, with k = 0 or N. At an interior knot the right
+  // segment is used, or the left one with left_limit (then t_0 is a hold).
+  bool Locate(double t, bool left_limit, int* k, double* s) const;
 
   Eigen::VectorXd times_;
   Eigen::MatrixXd states_, controls_, state_derivatives_;
