@@ -142,3 +142,83 @@ TEST_CASE("e2e: an existing results directory needs --force; runs are byte-ident
   for (const auto& e : fs::directory_iterator(out.parent_path()))
     CHECK(e.path().filename().string().find("nmpc_sim_e2e_force.staging") == std::string::npos);
 }
+
+TEST_CASE("e2e: quadcopter NMPC tracks the lemniscate with every solve succeeding", "[e2e][nmpc]") {
+  struct Case {
+    const char* name;
+    double rmse_bound;
+  };
+  for (const Case c : {Case{"quad_lemniscate_dt", 0.01}, Case{"quad_lemniscate_ds", 0.01},
+                       Case{"quad_lemniscate_hs", 0.05}}) {
+    INFO(c.name);
+    const fs::path out = FreshDir(c.name);
+    REQUIRE(RunBinary("run " + (kSource / "scenarios" / (std::string(c.name) + ".yaml")).string() +
+                      " -o " + out.string()) == 0);
+    const auto summary = nlohmann::json::parse(ReadText(out / "summary.json"));
+    CHECK(summary["status"] == "ok");
+    CHECK(summary["samples"] == 26);
+    CHECK(summary["solves"]["count"] == 26);
+    CHECK(summary["solves"]["failures"] == 0);
+    const double rmse = summary["tracking_rmse"]["position"].get<double>();
+    CHECK(rmse <= c.rmse_bound);
+    CHECK(rmse > 0.0);
+    // solves.csv has one row per solve, all successful.
+    std::ifstream in(out / "solves.csv");
+    std::string line;
+    int rows = 0;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      ++rows;
+      CHECK(line.find("Solve_Succeeded") != std::string::npos);
+    }
+    CHECK(rows == 26);
+  }
+}
+
+TEST_CASE("e2e: pendulum NMPC scenarios of the reference's tests succeed", "[e2e][nmpc]") {
+  for (const char* name : {"pendulum_nmpc_dt", "pendulum_nmpc_ds", "pendulum_nmpc_hs"}) {
+    INFO(name);
+    const fs::path out = FreshDir(name);
+    REQUIRE(RunBinary("run " + (kSource / "scenarios" / (std::string(name) + ".yaml")).string() +
+                      " -o " + out.string()) == 0);
+    const auto summary = nlohmann::json::parse(ReadText(out / "summary.json"));
+    CHECK(summary["solves"]["failures"] == 0);
+    CHECK(summary["solves"]["count"] == 3);  // t = 0, 0.1 and the final sample at 0.2
+  }
+}
+
+TEST_CASE("e2e: NMPC results are byte-identical across runs (but timing columns)", "[e2e][nmpc]") {
+  const std::string scenario = (kSource / "scenarios/pendulum_nmpc_hs.yaml").string();
+  const fs::path a = FreshDir("det_a"), b = FreshDir("det_b");
+  REQUIRE(RunBinary("run " + scenario + " -o " + a.string()) == 0);
+  REQUIRE(RunBinary("run " + scenario + " -o " + b.string()) == 0);
+  CHECK(ReadText(a / "trajectory.csv") == ReadText(b / "trajectory.csv"));
+  auto strip_timing = [](const std::string& text) {
+    std::stringstream in(text), out;
+    for (std::string line; std::getline(in, line);) {
+      std::vector<std::string> cells;
+      std::stringstream ls(line);
+      for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
+      for (size_t i = 0; i < cells.size() && i < 5; ++i) out << cells[i] << ",";
+      out << "\n";
+    }
+    return out.str();
+  };
+  CHECK(strip_timing(ReadText(a / "solves.csv")) == strip_timing(ReadText(b / "solves.csv")));
+}
+
+TEST_CASE("e2e: acrobot swing-up plan, open-loop and stabilized replays", "[e2e][trajopt]") {
+  const fs::path out = FreshDir("swingup");
+  REQUIRE(RunBinary("trajopt " + (kSource / "scenarios/acrobot_swingup.yaml").string() + " -o " +
+                    out.string()) == 0);
+  for (const char* f : {"plan.csv", "open_loop.csv", "stabilized.csv", "summary.json"})
+    CHECK(fs::exists(out / f));
+  const auto summary = nlohmann::json::parse(ReadText(out / "summary.json"));
+  CHECK(summary["solve"]["status"] == "Solve_Succeeded");
+  CHECK(summary["solve"]["terminal_state_error"].get<double>() <= 1e-6);
+  CHECK(summary["solve"]["terminal_control_error"].get<double>() <= 1e-6);
+  CHECK(summary["replays"]["open_loop"]["terminal_error"].get<double>() > 1.0);
+  CHECK(summary["replays"]["stabilized"]["terminal_error"].get<double>() < 1e-2);
+  const Csv plan = ReadCsv(out / "plan.csv");
+  CHECK(plan.rows.size() == 22);
+}

@@ -6,6 +6,8 @@
 #include "nmpc_sim/controllers/constant_controller.h"
 #include "nmpc_sim/controllers/finite_horizon_lqr_controller.h"
 #include "nmpc_sim/controllers/lqr_controller.h"
+#include "nmpc_sim/controllers/nmpc_controller.h"
+#include "nmpc_sim/runner/solver_options.h"
 #include "nmpc_sim/controllers/open_loop_controller.h"
 #include "nmpc_sim/models/autodiff_plant.h"
 #include "nmpc_sim/models/plant_factory.h"
@@ -130,6 +132,33 @@ std::unique_ptr<Controller> BuildController(const Scenario& scenario, const Plan
     if (!reference || !reference->has_control())
       throw std::invalid_argument("open_loop needs a reference with controls");
     return std::make_unique<OpenLoopController>(reference);
+  }
+  if (c.type == "nmpc") {
+    const NmpcSpec& n = c.nmpc;
+    const int nx = plant.num_states();
+    OptimalControlProblem problem;
+    problem.plant = &plant;
+    problem.N = n.N;
+    problem.dt = n.dt;
+    problem.nh = n.nh;
+    problem.Q = n.Q.Resolve(nx);
+    problem.QN = n.QN.is_set ? n.QN.Resolve(nx) : problem.Q;
+    problem.R = n.R.Resolve(nu);
+    problem.x_lower = n.x_lower.Resolve(nx, -INFINITY);
+    problem.x_upper = n.x_upper.Resolve(nx, INFINITY);
+    problem.u_lower = n.u_lower.Resolve(nu, -INFINITY);
+    problem.u_upper = n.u_upper.Resolve(nu, INFINITY);
+    problem.terminal_state_constraint = n.terminal_state_constraint;
+    problem.terminal_control_constraint = n.terminal_control_constraint;
+    problem.dt_weighted = n.dt_weighted;
+    ParseControlHold(n.control_hold, &problem.control_hold);
+    NmpcControllerOptions options;
+    ParseTranscriptionMethod(n.method, &options.method);
+    ParseWarmStart(n.warm_start, &options.warm_start);
+    options.record_plans = scenario.output.plans;
+    options.sample_period = n.dt;
+    options.ipopt = MakeIpoptOptions(n.ipopt);
+    return std::make_unique<NmpcController>(problem, reference, options);
   }
   if (c.type == "lqr") {
     const LqrSpec& l = c.lqr;
