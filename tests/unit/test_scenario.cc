@@ -78,7 +78,7 @@ TEST_CASE("defaults are filled in and the resolved scenario reads back identical
   }
 }
 
-TEST_CASE("--set overrides any key, and is validated like the file", "[scenario]") {
+TEST_CASE("command-line overrides (--set) reach any key and are validated like the file", "[scenario]") {
   const std::string path = (kSource / "scenarios/acrobot_free_swing.yaml").string();
   Scenario s = LoadScenario(path, {ParseOverride("simulation.t_end=1.5"),
                                    ParseOverride("plant.params.m1=2.0")});
