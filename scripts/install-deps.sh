@@ -14,6 +14,8 @@ packages=(
   nlohmann-json3-dev     # summary.json
   libboost-dev           # Boost.Odeint (adaptive Dormand-Prince)
   libbenchmark-dev       # benchmarks (Google Benchmark)
+  python3-matplotlib     # scripts/plot.py: PNG plots of results
+  python3-numpy          # scripts/plot.py
 )
 
 SUDO=""

@@ -880,8 +880,9 @@ def animation_data(res):
             for src in (tr["x"], tr["r"] or {}):
                 for a in ("x", "y", "z"):
                     if a in src and src[a]:
-                        lim[a] = [min(lim[a][0], math.floor(min(src[a]) - 0.3)),
-                                  max(lim[a][1], math.ceil(max(src[a]) + 0.3))]
+                        lo, hi = min(src[a]) - 0.3, max(src[a]) + 0.3  # widen only when needed
+                        lim[a] = [min(lim[a][0], math.floor(2 * lo) / 2),
+                                  max(lim[a][1], math.ceil(2 * hi) / 2)]
         plant["lim"] = lim
     elif res.plant == "acrobot":
         plant.update(l1=_param(res, "l1", 1.0))
@@ -1016,7 +1017,7 @@ _SCRIPT = r"""
         umax = Math.max.apply(null, us.map(function (q) { return q[0]; })),
         vmin = Math.min.apply(null, us.map(function (q) { return q[1]; })),
         vmax = Math.max.apply(null, us.map(function (q) { return q[1]; }));
-    var top = 40, margin = 30, s = Math.min((W - 2 * margin) / (umax - umin), (H - top - margin) / (vmax - vmin));
+    var top = 56, margin = 30, s = Math.min((W - 2 * margin) / (umax - umin), (H - top - margin) / (vmax - vmin));
     var ox = W / 2 - s * (umin + umax) / 2, oy = top + (H - top - margin) / 2 + s * (vmin + vmax) / 2;
     function pr(p) { var q = uv(p); return [ox + s * q[0], oy - s * q[1]]; }
     // floor grid and box
@@ -1299,7 +1300,7 @@ def plot_dir(d):
 def main(argv):
     args = argv[1:]
     if not args or any(a in ("-h", "--help") for a in args):
-        sys.stdout.write(__doc__)
+        (sys.stdout if args else sys.stderr).write(__doc__)
         return 0 if args else 2
     _import_plotting()
     failures = 0
