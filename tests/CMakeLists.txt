@@ -8,3 +8,14 @@ target_compile_definitions(nmpc_sim_tests PRIVATE
   NMPC_SIM_BINARY="$<TARGET_FILE:nmpc-sim>")
 add_dependencies(nmpc_sim_tests nmpc-sim)
 catch_discover_tests(nmpc_sim_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# Plots and animations of every shipped scenario (scripts/plot_all.sh,
+# scripts/plot.py): the files exist and are valid PNG / self-contained HTML.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_FOUND)
+  add_test(NAME plots.all_scenarios
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plots/test_plots.sh $<TARGET_FILE:nmpc-sim>)
+  set_tests_properties(plots.all_scenarios PROPERTIES
+    TIMEOUT 1200
+    ENVIRONMENT "PYTHON=${Python3_EXECUTABLE}")
+endif()
