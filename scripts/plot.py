@@ -1111,7 +1111,7 @@ _SCRIPT = r"""
       var pn = panel(ti, lim), sm = sample(tr, t), c = pn.map([0, 0]);
       mk('circle', {cx: n1(c[0]), cy: n1(c[1]), r: n1(pn.s * (P.l1 + P.l2)), fill: 'none', stroke: '#eee', 'stroke-dasharray': '4 4'});
       links(pn, [[-R, 0], [R, 0]], '#eee', 1, 1);
-      links(pn, acrobotPoints(Math.PI, 0), '#2ca02c', 2, 0.35, '5 4');  // upright goal
+      links(pn, acrobotPoints(Math.PI, 0), '#2ca02c', 2, 0.35, '5 4');  // upright
       if (sm.r) links(pn, acrobotPoints(sm.r.q1, sm.r.q2), '#000', 5, 0.18);  // the plan
       var i0 = firstIndexAfter(tr.t, t - 1.0);
       mk('polyline', {points: pts(trail(tr, ['q1', 'q2'], t, i0, function (q) { return pn.map(acrobotPoints(q[0], q[1])[2]); })),
@@ -1125,7 +1125,7 @@ _SCRIPT = r"""
       panelFrame(pn, tr, ['q1 = ' + fmt(sm.x.q1, 3) + ' rad  q2 = ' + fmt(sm.x.q2, 3) + ' rad',
                           (sm.r ? 'grey: plan' : '') + tau]);
     });
-    legend2d([['link 1 (l1 = ' + P.l1 + ' m)', '#1f4e79'], ['link 2 (l2 = ' + P.l2 + ' m)', '#e07b00'], ['upright goal', '#2ca02c']]);
+    legend2d([['link 1 (l1 = ' + P.l1 + ' m)', '#1f4e79'], ['link 2 (l2 = ' + P.l2 + ' m)', '#e07b00'], ['upright (q1 = pi)', '#2ca02c']]);
   }
   function drawPendulum(t) {
     var R = P.L * 1.15, lim = {x: [-R, R], y: [-R, R]};
