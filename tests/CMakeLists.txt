@@ -19,3 +19,8 @@ if(Python3_FOUND)
     TIMEOUT 1200
     ENVIRONMENT "PYTHON=${Python3_EXECUTABLE}")
 endif()
+
+# The CI horizon sweep: N = 5, 10, 20, 40 of the Hermite-Simpson quadcopter, -j 2.
+add_test(NAME sweep.horizons
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/sweep_horizons.sh ${CMAKE_CURRENT_BINARY_DIR}/sweep_horizons)
+set_tests_properties(sweep.horizons PROPERTIES ENVIRONMENT "NMPC_SIM=$<TARGET_FILE:nmpc-sim>" TIMEOUT 900)

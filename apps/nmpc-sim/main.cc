@@ -1,6 +1,9 @@
 // nmpc-sim: the command line. Parses arguments, loads a scenario, calls the
 // library, reports. Exit codes: 0 success, 1 a run that failed, 2 bad input.
+#include <chrono>
 #include <cstdio>
+#include <fstream>
+#include <thread>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -11,8 +14,10 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "nmpc_sim/models/plant_factory.h"
 #include "nmpc_sim/runner/run_scenario.h"
 #include "nmpc_sim/runner/run_trajopt.h"
+#include "nmpc_sim/runner/sweep.h"
 #include "nmpc_sim/scenario/scenario_io.h"
 
 namespace {
@@ -35,6 +40,76 @@ void PrintIssues(const nmpc::ScenarioError& e) {
   for (const auto& issue : e.issues()) std::cerr << "error: " << issue.ToString() << "\n";
   std::cerr << fmt::format("{} error{} in the scenario; nothing was run\n", e.issues().size(),
                            e.issues().size() == 1 ? "" : "s");
+}
+
+std::string SelfExecutable(const char* argv0) {
+  std::error_code ec;
+  const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string(argv0) : self.string();
+}
+
+int RunSweepCommand(const std::string& scenario_path, const std::vector<std::string>& grid_texts,
+                    const std::vector<std::string>& sets, int jobs, std::string output_dir,
+                    bool force, bool quiet, const std::string& emit_jobs,
+                    const std::string& collect_dir) {
+  namespace fs = std::filesystem;
+  try {
+    if (!collect_dir.empty()) {
+      const int rows = nmpc::CollectSweep(collect_dir);
+      if (!quiet) std::cout << fmt::format("{}: {} points gathered into sweep.csv\n", collect_dir, rows);
+      return kExitOk;
+    }
+    if (scenario_path.empty()) {
+      std::cerr << "error: sweep needs a scenario file (or --collect DIR)\n";
+      return kExitBadInput;
+    }
+    std::vector<nmpc::SweepGrid> grids;
+    for (const auto& g : grid_texts) grids.push_back(nmpc::ParseSweepGrid(g));
+    if (output_dir.empty())
+      output_dir = (fs::path("results") / (fs::path(scenario_path).stem().string() + "_sweep")).string();
+    const nmpc::SweepPlan plan =
+        nmpc::MakeSweepPlan(scenario_path, output_dir, grids, ParseOverrides(sets));
+    std::error_code ec;
+    if (fs::exists(output_dir, ec) && !fs::is_empty(output_dir, ec)) {
+      if (!force) {
+        std::cerr << "error: sweep directory '" << output_dir
+                  << "' exists and is not empty (use --force to replace it)\n";
+        return kExitBadInput;
+      }
+      fs::remove_all(output_dir);
+    }
+    const std::string self = SelfExecutable("nmpc-sim");
+    if (!emit_jobs.empty()) {
+      nmpc::WriteSweepPlanFile(plan);
+      std::ofstream out(emit_jobs);
+      for (const auto& p : plan.points) out << nmpc::ShellJoin(nmpc::PointCommand(self, plan, p)) << "\n";
+      if (!out) throw std::runtime_error("cannot write " + emit_jobs);
+      if (!quiet)
+        std::cout << fmt::format("{} commands written to {}; afterwards: nmpc-sim sweep --collect {}\n",
+                                 plan.points.size(), emit_jobs, output_dir);
+      return kExitOk;
+    }
+    if (jobs <= 0) jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    const bool tty = isatty(fileno(stderr)) && !quiet;
+    const auto start = std::chrono::steady_clock::now();
+    const int failed = nmpc::RunSweep(self, plan, jobs, [&](const nmpc::SweepProgress& p) {
+      if (!tty) return;
+      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double eta = p.done ? el / p.done * (p.total - p.done) : 0.0;
+      std::fprintf(stderr, "\r  %d / %d points, %d failed, ETA %.0f s   ", p.done, p.total, p.failed, eta);
+    });
+    if (tty) std::fprintf(stderr, "\r\033[K");
+    if (!quiet)
+      std::cout << fmt::format("sweep: {} points, {} failed, {} jobs\n  results: {}/sweep.csv\n",
+                               plan.points.size(), failed, jobs, output_dir);
+    return failed == 0 ? kExitOk : kExitRunFailed;
+  } catch (const nmpc::ScenarioError& e) {
+    PrintIssues(e);
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
 }
 
 }  // namespace
@@ -66,11 +141,36 @@ int main(int argc, char** argv) {
   bool dump = false;
   validate->add_flag("--dump", dump, "print the resolved scenario (every default filled in)");
 
+  CLI::App* keys = app.add_subcommand("keys", "print every scenario key (type, default, meaning) as a Markdown table");
+  CLI::App* sweep = app.add_subcommand(
+      "sweep", "run the cartesian product of --grid values, in parallel, and gather sweep.csv");
+  std::vector<std::string> grids;
+  int jobs = 0;
+  std::string emit_jobs, collect_dir;
+  sweep->add_option("scenario", scenario_path, "scenario YAML file");
+  sweep->add_option("--grid", grids, "key.path=v1,v2,... (repeat for a cartesian product)");
+  sweep->add_option("--set", sets, "override a scenario key for every point: key.path=value");
+  sweep->add_option("-j,--jobs", jobs, "points run at once (default: all cores)");
+  sweep->add_option("-o,--output", output_dir, "sweep directory (default results/<stem>_sweep)");
+  sweep->add_flag("--force", force, "replace an existing non-empty sweep directory");
+  sweep->add_flag("-q,--quiet", quiet, "print nothing but errors");
+  sweep->add_option("--emit-jobs", emit_jobs,
+                    "write one command line per point to this file instead of running "
+                    "(for GNU parallel or a Slurm array); gather with --collect");
+  sweep->add_option("--collect", collect_dir, "gather the finished points of DIR into DIR/sweep.csv");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? kExitOk : kExitBadInput;
   }
+
+  if (*keys) {
+    std::cout << nmpc::ScenarioKeysMarkdown();
+    return kExitOk;
+  }
+  if (*sweep) return RunSweepCommand(scenario_path, grids, sets, jobs, output_dir, force, quiet,
+                                     emit_jobs, collect_dir);
 
   nmpc::Scenario scenario;
   try {

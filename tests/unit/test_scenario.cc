@@ -113,3 +113,15 @@ TEST_CASE("the key documentation covers the format", "[scenario]") {
   CHECK(has("reference.trajectory.tfac"));
   CHECK(has("trajopt.state_guess.times"));
 }
+
+TEST_CASE("issues about --set keys point at the command line", "[scenario]") {
+  const std::string path = (kSource / "scenarios/pendulum_nmpc_hs.yaml").string();
+  try {
+    LoadScenario(path, {ParseOverride("controller.N=-1")});
+    FAIL("accepted");
+  } catch (const ScenarioError& e) {
+    REQUIRE(e.issues().size() == 1);
+    CHECK(e.issues()[0].line == 0);
+    CHECK_THAT(e.issues()[0].ToString(), Catch::Contains("(from --set controller.N=-1)"));
+  }
+}

@@ -58,4 +58,8 @@ struct ScenarioKeyDoc {
 };
 std::vector<ScenarioKeyDoc> DescribeScenarioKeys();
 
+/// Every key (type, default, meaning) and every plant parameter as Markdown
+/// tables: the generated part of docs/scenarios.md.
+std::string ScenarioKeysMarkdown();
+
 }  // namespace nmpc
