@@ -1,15 +1,16 @@
 #include "nmpc_sim/scenario/scenario_io.h"
 
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <functional>
 #include <limits>
 #include <set>
+#include <cctype>
 #include <sstream>
-
-#include <fmt/format.h>
-#include <yaml-cpp/yaml.h>
 
 #include "nmpc_sim/models/plant_factory.h"
 #include "nmpc_sim/scenario/scenario_serialize.h"
@@ -18,65 +19,57 @@
 namespace nmpc {
 
 std::string ScenarioIssue::ToString() const {
-  if (line > 0)
-    return fmt::format("{}:{}:{}: {}: {}", file, line, column, path, message);
+  if (line > 0) return fmt::format("{}:{}:{}: {}: {}", file, line, column, path, message);
   return fmt::format("{}: {}: {}", file, path, message);
 }
 
 namespace {
-std::string JoinIssues(const std::vector<ScenarioIssue> &issues) {
+std::string JoinIssues(const std::vector<ScenarioIssue>& issues) {
   std::string out;
-  for (const auto &i : issues)
-    out += i.ToString() + "\n";
+  for (const auto& i : issues) out += i.ToString() + "\n";
   return out;
 }
-} // namespace
+}  // namespace
 
 ScenarioError::ScenarioError(std::vector<ScenarioIssue> issues)
     : std::runtime_error(JoinIssues(issues)), issues_(std::move(issues)) {}
 
 Eigen::VectorXd VectorSpec::Resolve(int n, double default_value) const {
-  if (!is_set)
-    return Eigen::VectorXd::Constant(n, default_value);
-  if (values.size() == 1)
-    return Eigen::VectorXd::Constant(n, values(0));
+  if (!is_set) return Eigen::VectorXd::Constant(n, default_value);
+  if (values.size() == 1) return Eigen::VectorXd::Constant(n, values(0));
   return values;
 }
 
 Eigen::MatrixXd MatrixSpec::Resolve(int n) const {
   switch (form) {
-  case Form::kScalar:
-    return values.size()
-               ? Eigen::MatrixXd(values(0, 0) * Eigen::MatrixXd::Identity(n, n))
-               : Eigen::MatrixXd::Zero(n, n);
-  case Form::kDiagonal:
-    return Eigen::MatrixXd(values.col(0).asDiagonal());
-  case Form::kFull:
-    return values;
+    case Form::kScalar:
+      return values.size() ? Eigen::MatrixXd(values(0, 0) * Eigen::MatrixXd::Identity(n, n))
+                           : Eigen::MatrixXd::Zero(n, n);
+    case Form::kDiagonal:
+      return Eigen::MatrixXd(values.col(0).asDiagonal());
+    case Form::kFull:
+      return values;
   }
   return values;
 }
 
-std::string DidYouMean(const std::string &word,
-                       const std::vector<std::string> &candidates) {
-  auto distance = [](const std::string &a, const std::string &b) {
+std::string DidYouMean(const std::string& word, const std::vector<std::string>& candidates) {
+  auto distance = [](const std::string& a, const std::string& b) {
     std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
-    for (size_t j = 0; j <= b.size(); ++j)
-      prev[j] = j;
+    for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
     for (size_t i = 1; i <= a.size(); ++i) {
       cur[0] = i;
       for (size_t j = 1; j <= b.size(); ++j)
-        cur[j] = std::min(
-            {prev[j] + 1, cur[j - 1] + 1,
-             prev[j - 1] +
-                 (std::tolower(a[i - 1]) == std::tolower(b[j - 1]) ? 0 : 1)});
+        cur[j] =
+            std::min({prev[j] + 1, cur[j - 1] + 1,
+                      prev[j - 1] + (std::tolower(a[i - 1]) == std::tolower(b[j - 1]) ? 0 : 1)});
       std::swap(prev, cur);
     }
     return prev[b.size()];
   };
   std::string best;
   size_t best_d = std::numeric_limits<size_t>::max();
-  for (const auto &c : candidates) {
+  for (const auto& c : candidates) {
     const size_t d = distance(word, c);
     if (d < best_d) {
       best_d = d;
@@ -92,32 +85,24 @@ namespace {
 
 // ---------------------------------------------------------------- reading
 
-std::string Describe(const YAML::Node &n) {
-  if (!n || n.IsNull())
-    return "nothing (null)";
-  if (n.IsScalar())
-    return fmt::format("'{}'", n.Scalar());
-  if (n.IsSequence())
-    return fmt::format("a list of {} item{}", n.size(),
-                       n.size() == 1 ? "" : "s");
-  if (n.IsMap())
-    return "a map";
+std::string Describe(const YAML::Node& n) {
+  if (!n || n.IsNull()) return "nothing (null)";
+  if (n.IsScalar()) return fmt::format("'{}'", n.Scalar());
+  if (n.IsSequence()) return fmt::format("a list of {} item{}", n.size(), n.size() == 1 ? "" : "s");
+  if (n.IsMap()) return "a map";
   return "an unknown node";
 }
 
 class Reader {
-public:
-  Reader(std::string file, std::vector<ScenarioIssue> *issues,
-         ScenarioMarks *marks)
+ public:
+  Reader(std::string file, std::vector<ScenarioIssue>* issues, ScenarioMarks* marks)
       : file_(std::move(file)), issues_(issues), marks_(marks) {}
 
   bool documenting() const { return false; }
 
-  void Begin(const YAML::Node &root) {
+  void Begin(const YAML::Node& root) {
     if (!root.IsMap()) {
-      Error(root, "",
-            fmt::format("expected a map of scenario keys, found {}",
-                        Describe(root)));
+      Error(root, "", fmt::format("expected a map of scenario keys, found {}", Describe(root)));
       frames_.push_back({root, "", {}, false, false});
       return;
     }
@@ -129,27 +114,23 @@ public:
   }
 
   template <class T>
-  void Field(const char *key, T *value, const char * /*doc*/,
-             bool required = false) {
-    Frame &f = frames_.back();
+  void Field(const char* key, T* value, const char* /*doc*/, bool required = false) {
+    Frame& f = frames_.back();
     f.visited.push_back(key);
-    if (!f.valid)
-      return;
+    if (!f.valid) return;
     const std::string path = Join(f.path, key);
     const YAML::Node n = Get(f, key);
     if (!n || n.IsNull()) {
-      if (required)
-        Error(f.node, path, "required key is missing");
+      if (required) Error(f.node, path, "required key is missing");
       return;
     }
     Mark(path, n);
     Parse(n, path, value);
   }
 
-  void Choice(const char *key, std::string *value,
-              const std::vector<std::string> &choices, const char *doc,
-              bool required = false) {
-    Frame &f = frames_.back();
+  void Choice(const char* key, std::string* value, const std::vector<std::string>& choices,
+              const char* doc, bool required = false) {
+    Frame& f = frames_.back();
     const size_t before = issues_->size();
     Field(key, value, doc, required);
     if (issues_->size() != before || !f.valid) {
@@ -158,12 +139,10 @@ public:
       return;
     }
     const YAML::Node n = Get(f, key);
-    if (!n || n.IsNull())
-      return;
+    if (!n || n.IsNull()) return;
     if (std::find(choices.begin(), choices.end(), *value) == choices.end()) {
       std::string list;
-      for (const auto &c : choices)
-        list += (list.empty() ? "" : " | ") + c;
+      for (const auto& c : choices) list += (list.empty() ? "" : " | ") + c;
       Error(n, Join(f.path, key),
             fmt::format("expected one of {}, found '{}'{}", list, *value,
                         DidYouMean(*value, choices)));
@@ -172,15 +151,14 @@ public:
     }
   }
 
-  std::vector<std::string> Variants(const std::string &type) {
-    if (type.empty())
-      return {};
+  std::vector<std::string> Variants(const std::string& type) {
+    if (type.empty()) return {};
     return {type};
   }
 
   template <class F>
-  void Section(const char *key, const char * /*doc*/, F &&body) {
-    Frame &f = frames_.back();
+  void Section(const char* key, const char* /*doc*/, F&& body) {
+    Frame& f = frames_.back();
     f.visited.push_back(key);
     const std::string path = Join(f.path, key);
     YAML::Node n = f.valid ? Get(f, key) : YAML::Node();
@@ -204,9 +182,8 @@ public:
   }
 
   template <class T, class F>
-  void OptionalSection(const char *key, const char *doc,
-                       std::optional<T> *value, F &&body) {
-    Frame &f = frames_.back();
+  void OptionalSection(const char* key, const char* doc, std::optional<T>* value, F&& body) {
+    Frame& f = frames_.back();
     if (!f.valid) {
       f.visited.push_back(key);
       return;
@@ -220,7 +197,7 @@ public:
     Section(key, doc, [&] { body(&**value); });
   }
 
-private:
+ private:
   struct Frame {
     YAML::Node node;
     std::string path;
@@ -231,29 +208,25 @@ private:
     YAML::Node missing_mark;
   };
 
-  static std::string Join(const std::string &a, const std::string &b) {
+  static std::string Join(const std::string& a, const std::string& b) {
     return a.empty() ? b : a + "." + b;
   }
-  static YAML::Node Get(const Frame &f, const char *key) {
-    if (!f.node_present || !f.node.IsMap())
-      return YAML::Node();
-    const YAML::Node &cn = f.node;
+  static YAML::Node Get(const Frame& f, const char* key) {
+    if (!f.node_present || !f.node.IsMap()) return YAML::Node();
+    const YAML::Node& cn = f.node;
     return cn[key];
   }
 
-  void Mark(const std::string &path, const YAML::Node &n) {
+  void Mark(const std::string& path, const YAML::Node& n) {
     const YAML::Mark m = n.Mark();
-    (*marks_)[path] = {m.line >= 0 ? m.line + 1 : 0,
-                       m.column >= 0 ? m.column + 1 : 0};
+    (*marks_)[path] = {m.line >= 0 ? m.line + 1 : 0, m.column >= 0 ? m.column + 1 : 0};
   }
 
-  void Error(const YAML::Node &at, const std::string &path,
-             const std::string &message) {
+  void Error(const YAML::Node& at, const std::string& path, const std::string& message) {
     ScenarioIssue issue;
     issue.file = file_;
     YAML::Node where = at;
-    if (!frames_.empty() && !frames_.back().node_present &&
-        frames_.back().missing_mark)
+    if (!frames_.empty() && !frames_.back().node_present && frames_.back().missing_mark)
       where = frames_.back().missing_mark;
     if (where) {
       const YAML::Mark m = where.Mark();
@@ -265,30 +238,27 @@ private:
     issues_->push_back(issue);
   }
 
-  void CheckUnknown(const Frame &f) {
-    if (!f.valid || !f.node_present || !f.node.IsMap() || f.suppress_unknown)
-      return;
-    for (const auto &kv : f.node) {
+  void CheckUnknown(const Frame& f) {
+    if (!f.valid || !f.node_present || !f.node.IsMap() || f.suppress_unknown) return;
+    for (const auto& kv : f.node) {
       const std::string key = kv.first.Scalar();
-      if (std::find(f.visited.begin(), f.visited.end(), key) != f.visited.end())
-        continue;
+      if (std::find(f.visited.begin(), f.visited.end(), key) != f.visited.end()) continue;
       Error(kv.first, Join(f.path, key),
             fmt::format("unknown key '{}'{}", key, DidYouMean(key, f.visited)));
     }
   }
 
   // Scalars -------------------------------------------------------------
-  bool ParseNumber(const YAML::Node &n, const std::string &path, double *v,
-                   bool allow_inf) {
+  bool ParseNumber(const YAML::Node& n, const std::string& path, double* v, bool allow_inf) {
     if (!n.IsScalar()) {
       Error(n, path, fmt::format("expected a number, found {}", Describe(n)));
       return false;
     }
-    const std::string &text = n.Scalar();
+    const std::string& text = n.Scalar();
     double value = 0.0;
     try {
       value = n.as<double>();
-    } catch (const YAML::Exception &) {
+    } catch (const YAML::Exception&) {
       Error(n, path, fmt::format("expected a number, found '{}'", text));
       return false;
     }
@@ -299,40 +269,34 @@ private:
     *v = value;
     return true;
   }
-  void Parse(const YAML::Node &n, const std::string &path, double *v) {
+  void Parse(const YAML::Node& n, const std::string& path, double* v) {
     ParseNumber(n, path, v, false);
   }
-  void Parse(const YAML::Node &n, const std::string &path, int *v) {
+  void Parse(const YAML::Node& n, const std::string& path, int* v) {
     if (!n.IsScalar()) {
       Error(n, path, fmt::format("expected an integer, found {}", Describe(n)));
       return;
     }
     try {
       const long long value = n.as<long long>();
-      if (value > std::numeric_limits<int>::max() ||
-          value < std::numeric_limits<int>::min()) {
-        Error(n, path,
-              fmt::format("expected an integer in range, found '{}'",
-                          n.Scalar()));
+      if (value > std::numeric_limits<int>::max() || value < std::numeric_limits<int>::min()) {
+        Error(n, path, fmt::format("expected an integer in range, found '{}'", n.Scalar()));
         return;
       }
       *v = static_cast<int>(value);
-    } catch (const YAML::Exception &) {
-      Error(n, path,
-            fmt::format("expected an integer, found '{}'", n.Scalar()));
+    } catch (const YAML::Exception&) {
+      Error(n, path, fmt::format("expected an integer, found '{}'", n.Scalar()));
     }
   }
-  void Parse(const YAML::Node &n, const std::string &path, bool *v) {
+  void Parse(const YAML::Node& n, const std::string& path, bool* v) {
     try {
-      if (!n.IsScalar())
-        throw YAML::Exception(YAML::Mark(), "");
+      if (!n.IsScalar()) throw YAML::Exception(YAML::Mark(), "");
       *v = n.as<bool>();
-    } catch (const YAML::Exception &) {
-      Error(n, path,
-            fmt::format("expected true or false, found {}", Describe(n)));
+    } catch (const YAML::Exception&) {
+      Error(n, path, fmt::format("expected true or false, found {}", Describe(n)));
     }
   }
-  void Parse(const YAML::Node &n, const std::string &path, std::string *v) {
+  void Parse(const YAML::Node& n, const std::string& path, std::string* v) {
     if (!n.IsScalar()) {
       Error(n, path, fmt::format("expected a string, found {}", Describe(n)));
       return;
@@ -340,56 +304,48 @@ private:
     *v = n.Scalar();
   }
   // Vectors and matrices ------------------------------------------------
-  bool ParseList(const YAML::Node &n, const std::string &path, bool allow_inf,
-                 Eigen::VectorXd *out) {
+  bool ParseList(const YAML::Node& n, const std::string& path, bool allow_inf,
+                 Eigen::VectorXd* out) {
     if (!n.IsSequence()) {
-      Error(n, path,
-            fmt::format("expected a list of numbers, found {}", Describe(n)));
+      Error(n, path, fmt::format("expected a list of numbers, found {}", Describe(n)));
       return false;
     }
     out->resize(static_cast<Eigen::Index>(n.size()));
     bool ok = true;
     for (size_t i = 0; i < n.size(); ++i) {
       double v = 0.0;
-      if (!ParseNumber(n[i], fmt::format("{}[{}]", path, i), &v, allow_inf))
-        ok = false;
+      if (!ParseNumber(n[i], fmt::format("{}[{}]", path, i), &v, allow_inf)) ok = false;
       (*out)(static_cast<Eigen::Index>(i)) = v;
     }
     if (ok && n.size() == 0) {
-      Error(n, path,
-            "expected a non-empty list of numbers, found an empty list");
+      Error(n, path, "expected a non-empty list of numbers, found an empty list");
       return false;
     }
     return ok;
   }
-  void Parse(const YAML::Node &n, const std::string &path, VectorSpec *v) {
+  void Parse(const YAML::Node& n, const std::string& path, VectorSpec* v) {
     if (n.IsScalar()) {
       double value = 0.0;
-      if (!ParseNumber(n, path, &value, true))
-        return;
+      if (!ParseNumber(n, path, &value, true)) return;
       v->values = Eigen::VectorXd::Constant(1, value);
       v->is_set = true;
       return;
     }
-    if (ParseList(n, path, true, &v->values))
-      v->is_set = true;
+    if (ParseList(n, path, true, &v->values)) v->is_set = true;
   }
-  void Parse(const YAML::Node &n, const std::string &path, MatrixSpec *m) {
+  void Parse(const YAML::Node& n, const std::string& path, MatrixSpec* m) {
     if (n.IsScalar()) {
       double value = 0.0;
-      if (!ParseNumber(n, path, &value, false))
-        return;
+      if (!ParseNumber(n, path, &value, false)) return;
       m->form = MatrixSpec::Form::kScalar;
       m->values = Eigen::MatrixXd::Constant(1, 1, value);
       m->is_set = true;
       return;
     }
     if (!n.IsSequence() || n.size() == 0) {
-      Error(
-          n, path,
-          fmt::format(
-              "expected a scalar, a diagonal list or a list of rows, found {}",
-              Describe(n)));
+      Error(n, path,
+            fmt::format("expected a scalar, a diagonal list or a list of rows, found {}",
+                        Describe(n)));
       return;
     }
     if (n[0].IsSequence()) {
@@ -404,54 +360,45 @@ private:
         }
         if (row.size() != static_cast<Eigen::Index>(rows)) {
           Error(n[r], fmt::format("{}[{}]", path, r),
-                fmt::format(
-                    "expected a row of {} numbers (a square matrix), found {}",
-                    rows, row.size()));
+                fmt::format("expected a row of {} numbers (a square matrix), found {}", rows,
+                            row.size()));
           ok = false;
           continue;
         }
         full.row(r) = row.transpose();
       }
-      if (!ok)
-        return;
+      if (!ok) return;
       m->form = MatrixSpec::Form::kFull;
       m->values = full;
       m->is_set = true;
       return;
     }
     Eigen::VectorXd diag;
-    if (!ParseList(n, path, false, &diag))
-      return;
+    if (!ParseList(n, path, false, &diag)) return;
     m->form = MatrixSpec::Form::kDiagonal;
     m->values = diag;
     m->is_set = true;
   }
-  void Parse(const YAML::Node &n, const std::string &path,
-             InitialStateSpec *x0) {
+  void Parse(const YAML::Node& n, const std::string& path, InitialStateSpec* x0) {
     if (n.IsScalar() && n.Scalar() == "reference") {
       x0->from_reference = true;
       return;
     }
     if (!n.IsSequence()) {
       Error(n, path,
-            fmt::format("expected a list of numbers or 'reference', found {}",
-                        Describe(n)));
+            fmt::format("expected a list of numbers or 'reference', found {}", Describe(n)));
       return;
     }
     ParseList(n, path, false, &x0->values);
   }
-  void Parse(const YAML::Node &n, const std::string &path,
-             std::vector<double> *v) {
+  void Parse(const YAML::Node& n, const std::string& path, std::vector<double>* v) {
     Eigen::VectorXd values;
-    if (!ParseList(n, path, false, &values))
-      return;
+    if (!ParseList(n, path, false, &values)) return;
     v->assign(values.data(), values.data() + values.size());
   }
-  void Parse(const YAML::Node &n, const std::string &path,
-             std::vector<Eigen::VectorXd> *v) {
+  void Parse(const YAML::Node& n, const std::string& path, std::vector<Eigen::VectorXd>* v) {
     if (!n.IsSequence()) {
-      Error(n, path,
-            fmt::format("expected a list of vectors, found {}", Describe(n)));
+      Error(n, path, fmt::format("expected a list of vectors, found {}", Describe(n)));
       return;
     }
     v->clear();
@@ -463,37 +410,29 @@ private:
         v->push_back(Eigen::VectorXd());
     }
   }
-  void Parse(const YAML::Node &n, const std::string &path,
-             std::map<std::string, double> *m) {
+  void Parse(const YAML::Node& n, const std::string& path, std::map<std::string, double>* m) {
     if (!n.IsMap()) {
-      Error(
-          n, path,
-          fmt::format("expected a map of name: number, found {}", Describe(n)));
+      Error(n, path, fmt::format("expected a map of name: number, found {}", Describe(n)));
       return;
     }
-    for (const auto &kv : n) {
+    for (const auto& kv : n) {
       const std::string key = kv.first.Scalar();
       double value = 0.0;
       Mark(path + "." + key, kv.first);
-      if (ParseNumber(kv.second, path + "." + key, &value, false))
-        (*m)[key] = value;
+      if (ParseNumber(kv.second, path + "." + key, &value, false)) (*m)[key] = value;
     }
   }
-  void Parse(const YAML::Node &n, const std::string &path,
-             std::map<std::string, std::string> *m) {
+  void Parse(const YAML::Node& n, const std::string& path, std::map<std::string, std::string>* m) {
     if (!n.IsMap()) {
-      Error(n, path,
-            fmt::format("expected a map of option: value, found {}",
-                        Describe(n)));
+      Error(n, path, fmt::format("expected a map of option: value, found {}", Describe(n)));
       return;
     }
-    for (const auto &kv : n) {
+    for (const auto& kv : n) {
       const std::string key = kv.first.Scalar();
       Mark(path + "." + key, kv.first);
       if (!kv.second.IsScalar()) {
         Error(kv.second, path + "." + key,
-              fmt::format("expected a number or a string, found {}",
-                          Describe(kv.second)));
+              fmt::format("expected a number or a string, found {}", Describe(kv.second)));
         continue;
       }
       (*m)[key] = kv.second.Scalar();
@@ -501,16 +440,15 @@ private:
   }
 
   std::string file_;
-  std::vector<ScenarioIssue> *issues_;
-  ScenarioMarks *marks_;
+  std::vector<ScenarioIssue>* issues_;
+  ScenarioMarks* marks_;
   std::vector<Frame> frames_;
 };
 
 // ---------------------------------------------------------------- writing
 
 std::string Number(double v) {
-  if (std::isinf(v))
-    return v > 0 ? ".inf" : "-.inf";
+  if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
   std::string s = fmt::format("{}", v);
   return s;
 }
@@ -522,8 +460,9 @@ YAML::Node FlowSeq() {
 }
 
 class Writer {
-public:
-  template <class T> static std::string Text(const T &value) {
+ public:
+  template <class T>
+  static std::string Text(const T& value) {
     YAML::Emitter e;
     e << YAML::Flow << Encode(value);
     return e.c_str();
@@ -531,107 +470,89 @@ public:
   explicit Writer(YAML::Node root) { stack_.push_back(root); }
   bool documenting() const { return false; }
   template <class T>
-  void Field(const char *key, const T *value, const char *, bool = false) {
+  void Field(const char* key, const T* value, const char*, bool = false) {
     YAML::Node n = Encode(*value);
-    if (n && !n.IsNull())
-      stack_.back()[key] = n;
+    if (n && !n.IsNull()) stack_.back()[key] = n;
   }
-  void Choice(const char *key, const std::string *value,
-              const std::vector<std::string> &, const char *, bool = false) {
-    if (!value->empty())
-      stack_.back()[key] = *value;
+  void Choice(const char* key, const std::string* value, const std::vector<std::string>&,
+              const char*, bool = false) {
+    if (!value->empty()) stack_.back()[key] = *value;
   }
-  std::vector<std::string> Variants(const std::string &type) {
-    return type.empty() ? std::vector<std::string>{}
-                        : std::vector<std::string>{type};
+  std::vector<std::string> Variants(const std::string& type) {
+    return type.empty() ? std::vector<std::string>{} : std::vector<std::string>{type};
   }
-  template <class F> void Section(const char *key, const char *, F &&body) {
+  template <class F>
+  void Section(const char* key, const char*, F&& body) {
     YAML::Node child(YAML::NodeType::Map);
     stack_.push_back(child);
     body();
     stack_.pop_back();
-    if (child.size() > 0)
-      stack_.back()[key] = child;
+    if (child.size() > 0) stack_.back()[key] = child;
   }
   template <class T, class F>
-  void OptionalSection(const char *key, const char *doc,
-                       std::optional<T> *value, F &&body) {
-    if (!value->has_value())
-      return;
+  void OptionalSection(const char* key, const char* doc, std::optional<T>* value, F&& body) {
+    if (!value->has_value()) return;
     Section(key, doc, [&] { body(&**value); });
   }
 
-private:
-  static YAML::Node Scalar(const std::string &s) { return YAML::Node(s); }
+ private:
+  static YAML::Node Scalar(const std::string& s) { return YAML::Node(s); }
   static YAML::Node Encode(double v) { return Scalar(Number(v)); }
   static YAML::Node Encode(int v) { return YAML::Node(v); }
   static YAML::Node Encode(bool v) { return YAML::Node(v); }
-  static YAML::Node Encode(const std::string &v) {
+  static YAML::Node Encode(const std::string& v) {
     return v.empty() ? YAML::Node() : YAML::Node(v);
   }
-  static YAML::Node Encode(const Eigen::VectorXd &v) {
+  static YAML::Node Encode(const Eigen::VectorXd& v) {
     YAML::Node n = FlowSeq();
-    for (Eigen::Index i = 0; i < v.size(); ++i)
-      n.push_back(Number(v(i)));
+    for (Eigen::Index i = 0; i < v.size(); ++i) n.push_back(Number(v(i)));
     return n;
   }
-  static YAML::Node Encode(const VectorSpec &v) {
-    if (!v.is_set)
-      return YAML::Node();
-    if (v.values.size() == 1)
-      return Scalar(Number(v.values(0)));
+  static YAML::Node Encode(const VectorSpec& v) {
+    if (!v.is_set) return YAML::Node();
+    if (v.values.size() == 1) return Scalar(Number(v.values(0)));
     return Encode(v.values);
   }
-  static YAML::Node Encode(const MatrixSpec &m) {
-    if (!m.is_set)
-      return YAML::Node();
+  static YAML::Node Encode(const MatrixSpec& m) {
+    if (!m.is_set) return YAML::Node();
     switch (m.form) {
-    case MatrixSpec::Form::kScalar:
-      return Scalar(Number(m.values(0, 0)));
-    case MatrixSpec::Form::kDiagonal:
-      return Encode(Eigen::VectorXd(m.values.col(0)));
-    case MatrixSpec::Form::kFull: {
-      YAML::Node rows(YAML::NodeType::Sequence);
-      for (Eigen::Index r = 0; r < m.values.rows(); ++r)
-        rows.push_back(Encode(Eigen::VectorXd(m.values.row(r).transpose())));
-      return rows;
-    }
+      case MatrixSpec::Form::kScalar:
+        return Scalar(Number(m.values(0, 0)));
+      case MatrixSpec::Form::kDiagonal:
+        return Encode(Eigen::VectorXd(m.values.col(0)));
+      case MatrixSpec::Form::kFull: {
+        YAML::Node rows(YAML::NodeType::Sequence);
+        for (Eigen::Index r = 0; r < m.values.rows(); ++r)
+          rows.push_back(Encode(Eigen::VectorXd(m.values.row(r).transpose())));
+        return rows;
+      }
     }
     return YAML::Node();
   }
-  static YAML::Node Encode(const InitialStateSpec &x0) {
-    if (x0.from_reference)
-      return Scalar("reference");
+  static YAML::Node Encode(const InitialStateSpec& x0) {
+    if (x0.from_reference) return Scalar("reference");
     return Encode(x0.values);
   }
-  static YAML::Node Encode(const std::vector<double> &v) {
-    if (v.empty())
-      return YAML::Node();
-    return Encode(
-        Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(), v.size())));
+  static YAML::Node Encode(const std::vector<double>& v) {
+    if (v.empty()) return YAML::Node();
+    return Encode(Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(), v.size())));
   }
-  static YAML::Node Encode(const std::vector<Eigen::VectorXd> &v) {
-    if (v.empty())
-      return YAML::Node();
+  static YAML::Node Encode(const std::vector<Eigen::VectorXd>& v) {
+    if (v.empty()) return YAML::Node();
     YAML::Node rows(YAML::NodeType::Sequence);
-    for (const auto &r : v)
-      rows.push_back(Encode(r));
+    for (const auto& r : v) rows.push_back(Encode(r));
     return rows;
   }
-  static YAML::Node Encode(const std::map<std::string, double> &m) {
-    if (m.empty())
-      return YAML::Node();
+  static YAML::Node Encode(const std::map<std::string, double>& m) {
+    if (m.empty()) return YAML::Node();
     YAML::Node n(YAML::NodeType::Map);
-    for (const auto &[k, v] : m)
-      n[k] = Number(v);
+    for (const auto& [k, v] : m) n[k] = Number(v);
     return n;
   }
-  static YAML::Node Encode(const std::map<std::string, std::string> &m) {
-    if (m.empty())
-      return YAML::Node();
+  static YAML::Node Encode(const std::map<std::string, std::string>& m) {
+    if (m.empty()) return YAML::Node();
     YAML::Node n(YAML::NodeType::Map);
-    for (const auto &[k, v] : m)
-      n[k] = v;
+    for (const auto& [k, v] : m) n[k] = v;
     return n;
   }
   std::vector<YAML::Node> stack_;
@@ -640,133 +561,114 @@ private:
 // ------------------------------------------------------------ documenting
 
 class Documenter {
-public:
-  explicit Documenter(std::vector<ScenarioKeyDoc> *docs) : docs_(docs) {}
+ public:
+  explicit Documenter(std::vector<ScenarioKeyDoc>* docs) : docs_(docs) {}
   bool documenting() const { return true; }
 
   template <class T>
-  void Field(const char *key, const T *value, const char *doc,
-             bool required = false) {
-    docs_->push_back({Path(key), TypeName(*value),
-                      required ? "(required)" : Default(*value), doc,
-                      required});
+  void Field(const char* key, const T* value, const char* doc, bool required = false) {
+    docs_->push_back(
+        {Path(key), TypeName(*value), required ? "(required)" : Default(*value), doc, required});
   }
-  void Choice(const char *key, const std::string *value,
-              const std::vector<std::string> &choices, const char *doc,
-              bool required = false) {
+  void Choice(const char* key, const std::string* value, const std::vector<std::string>& choices,
+              const char* doc, bool required = false) {
     std::string list;
-    for (const auto &c : choices)
-      list += (list.empty() ? "" : " | ") + c;
+    for (const auto& c : choices) list += (list.empty() ? "" : " | ") + c;
     docs_->push_back({Path(key), "one of " + list,
-                      required || value->empty() ? "(required)" : *value, doc,
-                      required});
+                      required || value->empty() ? "(required)" : *value, doc, required});
     last_choice_path_ = RawPath(key);
     last_choices_ = choices;
   }
 
   // Visits every variant; the iterator records which one is current.
   class VariantRange {
-  public:
-    VariantRange(Documenter *d, std::vector<std::string> names,
-                 std::string path)
+   public:
+    VariantRange(Documenter* d, std::vector<std::string> names, std::string path)
         : d_(d), names_(std::move(names)), path_(std::move(path)) {}
     class Iterator {
-    public:
-      Iterator(VariantRange *r, size_t i) : r_(r), i_(i) {}
-      const std::string &operator*() const {
+     public:
+      Iterator(VariantRange* r, size_t i) : r_(r), i_(i) {}
+      const std::string& operator*() const {
         r_->d_->condition_.push_back(r_->path_ + " = " + r_->names_[i_]);
         return r_->names_[i_];
       }
-      Iterator &operator++() {
+      Iterator& operator++() {
         r_->d_->condition_.pop_back();
         ++i_;
         return *this;
       }
-      bool operator!=(const Iterator &o) const { return i_ != o.i_; }
+      bool operator!=(const Iterator& o) const { return i_ != o.i_; }
 
-    private:
-      VariantRange *r_;
+     private:
+      VariantRange* r_;
       size_t i_;
     };
     Iterator begin() { return Iterator(this, 0); }
     Iterator end() { return Iterator(this, names_.size()); }
 
-  private:
+   private:
     friend class Iterator;
-    Documenter *d_;
+    Documenter* d_;
     std::vector<std::string> names_;
     std::string path_;
   };
-  VariantRange Variants(const std::string &) {
+  VariantRange Variants(const std::string&) {
     return VariantRange(this, last_choices_, last_choice_path_);
   }
 
-  template <class F> void Section(const char *key, const char *doc, F &&body) {
+  template <class F>
+  void Section(const char* key, const char* doc, F&& body) {
     docs_->push_back({Path(key), "map", "", doc, false});
     prefix_.push_back(key);
     body();
     prefix_.pop_back();
   }
   template <class T, class F>
-  void OptionalSection(const char *key, const char *doc, std::optional<T> *,
-                       F &&body) {
+  void OptionalSection(const char* key, const char* doc, std::optional<T>*, F&& body) {
     T value;
     Section(key, doc, [&] { body(&value); });
   }
 
-private:
-  std::string RawPath(const char *key) const {
+ private:
+  std::string RawPath(const char* key) const {
     std::string p;
-    for (const auto &s : prefix_)
-      p += s + ".";
+    for (const auto& s : prefix_) p += s + ".";
     return p + key;
   }
-  std::string Path(const char *key) const {
+  std::string Path(const char* key) const {
     std::string p = RawPath(key);
-    if (!condition_.empty())
-      p += " (when " + condition_.back() + ")";
+    if (!condition_.empty()) p += " (when " + condition_.back() + ")";
     return p;
   }
   static std::string TypeName(double) { return "number"; }
   static std::string TypeName(int) { return "integer"; }
   static std::string TypeName(bool) { return "bool"; }
-  static std::string TypeName(const std::string &) { return "string"; }
-  static std::string TypeName(const VectorSpec &) {
-    return "number or list of numbers";
-  }
-  static std::string TypeName(const MatrixSpec &) {
+  static std::string TypeName(const std::string&) { return "string"; }
+  static std::string TypeName(const VectorSpec&) { return "number or list of numbers"; }
+  static std::string TypeName(const MatrixSpec&) {
     return "scalar, diagonal list, or list of rows";
   }
-  static std::string TypeName(const InitialStateSpec &) {
-    return "list of numbers or 'reference'";
-  }
-  static std::string TypeName(const std::vector<double> &) {
-    return "list of numbers";
-  }
-  static std::string TypeName(const std::vector<Eigen::VectorXd> &) {
+  static std::string TypeName(const InitialStateSpec&) { return "list of numbers or 'reference'"; }
+  static std::string TypeName(const std::vector<double>&) { return "list of numbers"; }
+  static std::string TypeName(const std::vector<Eigen::VectorXd>&) {
     return "list of lists of numbers";
   }
-  static std::string TypeName(const std::map<std::string, double> &) {
-    return "map name: number";
-  }
-  static std::string TypeName(const std::map<std::string, std::string> &) {
+  static std::string TypeName(const std::map<std::string, double>&) { return "map name: number"; }
+  static std::string TypeName(const std::map<std::string, std::string>&) {
     return "map name: value";
   }
   static std::string Default(double v) { return Number(v); }
   static std::string Default(int v) { return std::to_string(v); }
   static std::string Default(bool v) { return v ? "true" : "false"; }
-  static std::string Default(const std::string &v) {
-    return v.empty() ? "\"\"" : v;
+  static std::string Default(const std::string& v) { return v.empty() ? "\"\"" : v; }
+  static std::string Default(const VectorSpec& v) { return v.is_set ? Writer::Text(v) : "unset"; }
+  static std::string Default(const MatrixSpec& m) { return m.is_set ? Writer::Text(m) : "unset"; }
+  template <class T>
+  static std::string Default(const T&) {
+    return "empty";
   }
-  static std::string Default(const VectorSpec &v) {
-    return v.is_set ? Writer::Text(v) : "unset";
-  }
-  static std::string Default(const MatrixSpec &m) {
-    return m.is_set ? Writer::Text(m) : "unset";
-  }
-  template <class T> static std::string Default(const T &) { return "empty"; }
 
-  std::vector<ScenarioKeyDoc> *docs_;
+  std::vector<ScenarioKeyDoc>* docs_;
   std::vector<std::string> prefix_;
   std::vector<std::string> condition_;
   std::string last_choice_path_;
@@ -774,29 +676,25 @@ private:
 };
 
 // Applies key.path=value to the tree (creating maps as needed).
-void ApplyOverride(YAML::Node root, const ScenarioOverride &o,
-                   const std::string &file,
-                   std::vector<ScenarioIssue> *issues) {
+void ApplyOverride(YAML::Node root, const ScenarioOverride& o, const std::string& file,
+                   std::vector<ScenarioIssue>* issues) {
   std::vector<std::string> keys;
   std::stringstream ss(o.path);
   std::string k;
-  while (std::getline(ss, k, '.'))
-    keys.push_back(k);
+  while (std::getline(ss, k, '.')) keys.push_back(k);
   YAML::Node value;
   try {
     value = YAML::Load(o.value);
-  } catch (const YAML::Exception &e) {
+  } catch (const YAML::Exception& e) {
     issues->push_back(
-        {file, 0, 0, o.path,
-         fmt::format("--set value '{}' is not valid YAML", o.value)});
+        {file, 0, 0, o.path, fmt::format("--set value '{}' is not valid YAML", o.value)});
     return;
   }
   std::vector<YAML::Node> chain{root};
   for (size_t i = 0; i + 1 < keys.size(); ++i) {
     YAML::Node next = chain.back()[keys[i]];
     if (next && !next.IsNull() && !next.IsMap()) {
-      issues->push_back({file, 0, 0, o.path,
-                         fmt::format("--set: '{}' is not a map", keys[i])});
+      issues->push_back({file, 0, 0, o.path, fmt::format("--set: '{}' is not a map", keys[i])});
       return;
     }
     if (!next || next.IsNull()) {
@@ -808,40 +706,36 @@ void ApplyOverride(YAML::Node root, const ScenarioOverride &o,
   chain.back()[keys.back()] = value;
 }
 
-} // namespace
+}  // namespace
 
-ScenarioOverride ParseOverride(const std::string &text) {
+ScenarioOverride ParseOverride(const std::string& text) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw std::invalid_argument("--set expects key.path=value, found '" + text +
-                                "'");
+    throw std::invalid_argument("--set expects key.path=value, found '" + text + "'");
   ScenarioOverride o{text.substr(0, eq), text.substr(eq + 1)};
-  if (o.path.front() == '.' || o.path.back() == '.' ||
-      o.path.find("..") != std::string::npos)
+  if (o.path.front() == '.' || o.path.back() == '.' || o.path.find("..") != std::string::npos)
     throw std::invalid_argument("--set: malformed key path '" + o.path + "'");
   return o;
 }
 
-Scenario
-LoadScenarioFromString(const std::string &yaml, const std::string &file_label,
-                       const std::vector<ScenarioOverride> &overrides) {
+Scenario LoadScenarioFromString(const std::string& yaml, const std::string& file_label,
+                                const std::vector<ScenarioOverride>& overrides) {
   std::vector<ScenarioIssue> issues;
   YAML::Node root;
   try {
     root = YAML::Load(yaml);
-  } catch (const YAML::ParserException &e) {
-    issues.push_back({file_label, e.mark.line + 1, e.mark.column + 1,
-                      "(syntax)", "YAML syntax error: " + e.msg});
+  } catch (const YAML::ParserException& e) {
+    issues.push_back({file_label, e.mark.line + 1, e.mark.column + 1, "(syntax)",
+                      "YAML syntax error: " + e.msg});
     throw ScenarioError(issues);
   }
   if (!root || root.IsNull()) {
-    issues.push_back({file_label, 1, 1, "(top level)",
-                      "expected a map of scenario keys, found an empty file"});
+    issues.push_back(
+        {file_label, 1, 1, "(top level)", "expected a map of scenario keys, found an empty file"});
     throw ScenarioError(issues);
   }
-  for (const auto &o : overrides) {
-    if (root.IsMap())
-      ApplyOverride(root, o, file_label, &issues);
+  for (const auto& o : overrides) {
+    if (root.IsMap()) ApplyOverride(root, o, file_label, &issues);
   }
   Scenario scenario;
   scenario.source_file = file_label;
@@ -852,37 +746,31 @@ LoadScenarioFromString(const std::string &yaml, const std::string &file_label,
   reader.End();
   ValidateScenario(scenario, marks, &issues);
   // Issues about overridden keys point at the command line, not the file.
-  for (auto &issue : issues) {
-    for (const auto &o : overrides) {
-      const bool inside = issue.path == o.path ||
-                          issue.path.rfind(o.path + ".", 0) == 0 ||
+  for (auto& issue : issues) {
+    for (const auto& o : overrides) {
+      const bool inside = issue.path == o.path || issue.path.rfind(o.path + ".", 0) == 0 ||
                           issue.path.rfind(o.path + "[", 0) == 0;
-      if (!inside)
-        continue;
+      if (!inside) continue;
       issue.line = issue.column = 0;
       issue.message += fmt::format(" (from --set {}={})", o.path, o.value);
     }
   }
-  if (!issues.empty())
-    throw ScenarioError(issues);
+  if (!issues.empty()) throw ScenarioError(issues);
   return scenario;
 }
 
-Scenario LoadScenario(const std::string &path,
-                      const std::vector<ScenarioOverride> &overrides) {
+Scenario LoadScenario(const std::string& path, const std::vector<ScenarioOverride>& overrides) {
   std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw ScenarioError(
-        {{path, 0, 0, "(file)", "cannot open the scenario file"}});
+  if (!in) throw ScenarioError({{path, 0, 0, "(file)", "cannot open the scenario file"}});
   std::stringstream ss;
   ss << in.rdbuf();
   return LoadScenarioFromString(ss.str(), path, overrides);
 }
 
-std::string WriteScenarioYaml(const Scenario &scenario) {
+std::string WriteScenarioYaml(const Scenario& scenario) {
   YAML::Node root(YAML::NodeType::Map);
   Writer writer(root);
-  Serialize(&writer, const_cast<Scenario *>(&scenario));
+  Serialize(&writer, const_cast<Scenario*>(&scenario));
   YAML::Emitter out;
   out << root;
   return std::string(out.c_str()) + "\n";
@@ -899,12 +787,10 @@ std::vector<ScenarioKeyDoc> DescribeScenarioKeys() {
 std::string ScenarioKeysMarkdown() {
   std::string out;
   out += "| key | type | default | meaning |\n|---|---|---|---|\n";
-  for (const auto &k : DescribeScenarioKeys()) {
-    if (k.type == "map")
-      continue;
+  for (const auto& k : DescribeScenarioKeys()) {
+    if (k.type == "map") continue;
     auto escape = [](std::string text) {
-      for (size_t pos = 0; (pos = text.find('|', pos)) != std::string::npos;
-           pos += 2)
+      for (size_t pos = 0; (pos = text.find('|', pos)) != std::string::npos; pos += 2)
         text.replace(pos, 1, "\\|");
       return text;
     };
@@ -914,16 +800,17 @@ std::string ScenarioKeysMarkdown() {
       path = path.substr(0, open);
     }
     out += fmt::format("| `{}`{} | {} | {} | {} |\n", path,
-                       condition.empty() ? "" : " (when `" + condition + "`)",
-                       escape(k.type), escape(k.default_value), escape(k.doc));
+                       condition.empty() ? "" : " (when `" + condition + "`)", escape(k.type),
+                       escape(k.default_value), escape(k.doc));
   }
-  out += "\nPlant parameters (`plant.params`):\n\n| plant | parameter | "
-         "default | unit | meaning |\n|---|---|---|---|---|\n";
-  for (const auto &type : PlantTypeNames())
-    for (const auto &p : DefaultPlantParameters(type))
-      out += fmt::format("| {} | `{}` | {} | {} | {} |\n", type, p.name,
-                         p.value, p.unit, p.description);
+  out +=
+      "\nPlant parameters (`plant.params`):\n\n| plant | parameter | "
+      "default | unit | meaning |\n|---|---|---|---|---|\n";
+  for (const auto& type : PlantTypeNames())
+    for (const auto& p : DefaultPlantParameters(type))
+      out += fmt::format("| {} | `{}` | {} | {} | {} |\n", type, p.name, p.value, p.unit,
+                         p.description);
   return out;
 }
 
-} // namespace nmpc
+}  // namespace nmpc
