@@ -24,3 +24,8 @@ endif()
 add_test(NAME sweep.horizons
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/sweep_horizons.sh ${CMAKE_CURRENT_BINARY_DIR}/sweep_horizons)
 set_tests_properties(sweep.horizons PROPERTIES ENVIRONMENT "NMPC_SIM=$<TARGET_FILE:nmpc-sim>" TIMEOUT 900)
+
+# cmake --install, then an outside project (examples/closed_loop) built with find_package(nmpc_sim).
+add_test(NAME install.find_package_example
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/test_install.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(install.find_package_example PROPERTIES TIMEOUT 900)
