@@ -153,7 +153,8 @@ void Serialize(A* a, Scenario* s) {
   });
   a->OptionalSection("trajopt", "a trajectory optimisation (nmpc-sim trajopt)", &s->trajopt,
                      [&](TrajoptSpec* t) {
-    a->Choice("method", &t->method, {"hermite_simpson", "direct_transcription"}, "transcription");
+    a->Choice("method", &t->method, {"hermite_simpson", "direct_transcription", "direct_shooting"},
+              "transcription");
     a->Field("N", &t->N, "intervals");
     a->Field("tf", &t->tf, "duration of the plan [s]", true);
     a->Field("nh", &t->nh, "RK4 substeps per interval (direct_transcription)");

@@ -342,6 +342,10 @@ class Checker {
     FiniteVector("trajopt.u_goal", t.u_goal, nu_, "control");
     if (t.method != "hermite_simpson" && t.terminal_control_constraint)
       Error("trajopt.terminal_control_constraint", "only hermite_simpson has a control at the last knot");
+    if (t.method == "direct_shooting" && t.terminal_state_constraint)
+      Error("trajopt.terminal_state_constraint", "not available for direct_shooting (use QN)");
+    if (t.method == "direct_shooting" && (t.x_lower.is_set || t.x_upper.is_set))
+      Error("trajopt.x_lower", "direct_shooting has no state variables, so no state bounds");
     CheckGuess("trajopt.state_guess", t.state_guess, nx_, "state");
     CheckGuess("trajopt.control_guess", t.control_guess, nu_, "control");
     if (t.state_guess.type == "line" && !t.x_goal.is_set)
