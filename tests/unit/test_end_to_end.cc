@@ -222,3 +222,18 @@ TEST_CASE("e2e: acrobot swing-up plan, open-loop and stabilized replays", "[e2e]
   const Csv plan = ReadCsv(out / "plan.csv");
   CHECK(plan.rows.size() == 22);
 }
+
+TEST_CASE("e2e: output.plans writes every solve's predicted trajectory", "[e2e][nmpc]") {
+  const fs::path out = FreshDir("plans");
+  REQUIRE(RunBinary("run " + (kSource / "scenarios/pendulum_nmpc_dt.yaml").string() + " -o " +
+                    out.string() + " --set output.plans=true") == 0);
+  REQUIRE(fs::exists(out / "plans.csv"));
+  const Csv plans = ReadCsv(out / "plans.csv");
+  const std::vector<std::string> header = {"t_solve", "k", "t", "theta", "omega", "tau"};
+  CHECK(plans.header == header);
+  CHECK(plans.rows.size() == 3 * 6);  // 3 solves x (N + 1) knots
+  // The first knot of each plan is the measured state at its sample time.
+  const Csv traj = ReadCsv(out / "trajectory.csv");
+  CHECK(std::abs(plans.rows[0][3] - traj.rows[0][1]) < 1e-6);
+  CHECK(plans.rows[6][0] == Approx(0.1));
+}
