@@ -123,22 +123,7 @@ RunReport RunTrajopt(const Scenario& scenario, const RunOptions& options) {
   const Eigen::VectorXd x0 = BuildInitialState(scenario, reference.get());
   const double t0 = scenario.simulation.t0, tf = t0 + spec.tf;
 
-  OptimalControlProblem problem;
-  problem.plant = plant.get();
-  problem.N = spec.N;
-  problem.dt = spec.tf / spec.N;
-  problem.nh = spec.nh;
-  problem.Q = spec.Q.Resolve(nx);
-  problem.QN = spec.QN.is_set ? spec.QN.Resolve(nx) : problem.Q;
-  problem.R = spec.R.Resolve(nu);
-  problem.x_lower = spec.x_lower.Resolve(nx, -INFINITY);
-  problem.x_upper = spec.x_upper.Resolve(nx, INFINITY);
-  problem.u_lower = spec.u_lower.Resolve(nu, -INFINITY);
-  problem.u_upper = spec.u_upper.Resolve(nu, INFINITY);
-  problem.terminal_state_constraint = spec.terminal_state_constraint;
-  problem.terminal_control_constraint = spec.terminal_control_constraint;
-  problem.dt_weighted = spec.dt_weighted;
-  ParseControlHold(spec.control_hold, &problem.control_hold);
+  const OptimalControlProblem problem = MakeOptimalControlProblem(spec, *plant, spec.tf / spec.N);
   std::string error;
   if (!problem.IsValid(&error)) throw std::invalid_argument("trajopt: " + error);
   auto transcription = MakeTranscription(spec.method, problem);

@@ -135,23 +135,7 @@ std::unique_ptr<Controller> BuildController(const Scenario& scenario, const Plan
   }
   if (c.type == "nmpc") {
     const NmpcSpec& n = c.nmpc;
-    const int nx = plant.num_states();
-    OptimalControlProblem problem;
-    problem.plant = &plant;
-    problem.N = n.N;
-    problem.dt = n.dt;
-    problem.nh = n.nh;
-    problem.Q = n.Q.Resolve(nx);
-    problem.QN = n.QN.is_set ? n.QN.Resolve(nx) : problem.Q;
-    problem.R = n.R.Resolve(nu);
-    problem.x_lower = n.x_lower.Resolve(nx, -INFINITY);
-    problem.x_upper = n.x_upper.Resolve(nx, INFINITY);
-    problem.u_lower = n.u_lower.Resolve(nu, -INFINITY);
-    problem.u_upper = n.u_upper.Resolve(nu, INFINITY);
-    problem.terminal_state_constraint = n.terminal_state_constraint;
-    problem.terminal_control_constraint = n.terminal_control_constraint;
-    problem.dt_weighted = n.dt_weighted;
-    ParseControlHold(n.control_hold, &problem.control_hold);
+    const OptimalControlProblem problem = MakeOptimalControlProblem(n, plant, n.dt);
     NmpcControllerOptions options;
     ParseTranscriptionMethod(n.method, &options.method);
     ParseWarmStart(n.warm_start, &options.warm_start);

@@ -1,6 +1,8 @@
 #pragma once
 // Scenario Ipopt and OCP sections -> library option structs.
 
+#include <limits>
+
 #include "nmpc_sim/ocp/optimal_control_problem.h"
 #include "nmpc_sim/scenario/scenario.h"
 #include "nmpc_sim/solvers/ipopt_solver.h"
@@ -8,5 +10,30 @@
 namespace nmpc {
 
 IpoptSolver::Options MakeIpoptOptions(const IpoptSpec& spec);
+
+/// The optimal control problem of an NmpcSpec or a TrajoptSpec (the two share
+/// these keys) for `plant` with horizon step `dt`; QN defaults to Q and
+/// missing bounds are infinite.
+template <class Spec>
+OptimalControlProblem MakeOptimalControlProblem(const Spec& spec, const Plant& plant, double dt) {
+  const int nx = plant.num_states(), nu = plant.num_controls();
+  OptimalControlProblem problem;
+  problem.plant = &plant;
+  problem.N = spec.N;
+  problem.dt = dt;
+  problem.nh = spec.nh;
+  problem.Q = spec.Q.Resolve(nx);
+  problem.QN = spec.QN.is_set ? spec.QN.Resolve(nx) : problem.Q;
+  problem.R = spec.R.Resolve(nu);
+  problem.x_lower = spec.x_lower.Resolve(nx, -std::numeric_limits<double>::infinity());
+  problem.x_upper = spec.x_upper.Resolve(nx, std::numeric_limits<double>::infinity());
+  problem.u_lower = spec.u_lower.Resolve(nu, -std::numeric_limits<double>::infinity());
+  problem.u_upper = spec.u_upper.Resolve(nu, std::numeric_limits<double>::infinity());
+  problem.terminal_state_constraint = spec.terminal_state_constraint;
+  problem.terminal_control_constraint = spec.terminal_control_constraint;
+  problem.dt_weighted = spec.dt_weighted;
+  ParseControlHold(spec.control_hold, &problem.control_hold);
+  return problem;
+}
 
 }  // namespace nmpc
