@@ -1,5 +1,7 @@
 #include "nmpc_sim/ocp/hermite_simpson.h"
 
+#include "nmpc_sim/models/hessian_structure.h"
+
 namespace nmpc {
 
 HermiteSimpson::HermiteSimpson(const OptimalControlProblem& problem)
@@ -72,6 +74,66 @@ HermiteSimpson::HermiteSimpson(const OptimalControlProblem& problem)
   T_.setZero(nv, nl_);
   identity_x_ = Eigen::MatrixXd::Identity(nx_, nx_);
   identity_u_ = Eigen::MatrixXd::Identity(nu_, nu_);
+
+  nonlinear_ = NonlinearVariables(plant_);
+  const int m = static_cast<int>(nonlinear_.size());
+  Ws_.setZero(m, m);
+  Ds_.setZero(m, nl_);
+  T_.setZero(m, nl_);
+  xp_.setZero(nx_);
+  up_.setZero(nu_);
+  num_points_ = linear_ ? N_ + 1 : 2 * N_;
+  fp_.assign(num_points_, Eigen::VectorXd::Zero(nx_));
+  mup_.assign(num_points_, Eigen::VectorXd::Zero(nx_));
+  Jp_.assign(num_points_, Eigen::MatrixXd::Zero(nx_, nv));
+  fmid_.assign(N_, Eigen::VectorXd::Zero(nx_));
+  Jmid_.assign(N_, Eigen::MatrixXd::Zero(nx_, nv));
+  cache_z_.setZero(num_variables());
+}
+
+void HermiteSimpson::LoadPoint(const ConstVectorRef& z, int p, Eigen::VectorXd* x,
+                               Eigen::VectorXd* u, double* t) const {
+  int knot = p, control = p;  // linear hold: the knots
+  if (!linear_) {             // zero-order hold: (x_k, u_k), (x_{k+1}, u_k)
+    control = p / 2;
+    knot = control + p % 2;
+  }
+  *x = z.segment(state_offset(knot), nx_);
+  *u = z.segment(control_offset(control), nu_);
+  *t = t0_ + knot * h_;
+}
+
+void HermiteSimpson::FirstOrder(const ConstVectorRef& z) {
+  if (cache_valid_ && cache_t0_ == t0_ && (z.array() == cache_z_.array()).all()) return;
+  cache_valid_ = false;
+  double t = 0.0;
+  for (int p = 0; p < num_points_; ++p) {
+    LoadPoint(z, p, &xp_, &up_, &t);
+    plant_.Linearize(xp_, up_, t, &fp_[p], &fxa_, &fua_);
+    Jp_[p].leftCols(nx_) = fxa_;
+    Jp_[p].rightCols(nu_) = fua_;
+  }
+  for (int k = 0; k < N_; ++k) {
+    Load(z, k);
+    fa_ = fp_[PointA(k)];
+    fb_ = fp_[PointB(k)];
+    Midpoint();
+    plant_.Linearize(xc_, uc_, tc_, &fmid_[k], &fxc_, &fuc_);
+    Jmid_[k].leftCols(nx_) = fxc_;
+    Jmid_[k].rightCols(nu_) = fuc_;
+  }
+  cache_z_ = z;
+  cache_t0_ = t0_;
+  cache_valid_ = true;
+}
+
+void HermiteSimpson::LoadEndJacobians(int k) {
+  const Eigen::MatrixXd& Ja = Jp_[PointA(k)];
+  const Eigen::MatrixXd& Jb = Jp_[PointB(k)];
+  fxa_ = Ja.leftCols(nx_);
+  fua_ = Ja.rightCols(nu_);
+  fxb_ = Jb.leftCols(nx_);
+  fub_ = Jb.rightCols(nu_);
 }
 
 void HermiteSimpson::Load(const ConstVectorRef& z, int k) {
@@ -158,15 +220,13 @@ void HermiteSimpson::JacobianValues(const ConstVectorRef& z, VectorRef values) {
   values.setZero();
   double* v = values.data();
   jacobian_.Add(jac_x0_, identity_x_, -1.0, v);
+  FirstOrder(z);
   for (int k = 0; k < N_; ++k) {
-    Load(z, k);
-    plant_.Linearize(xa_, ua_, ta_, &fa_, &fxa_, &fua_);
-    plant_.Linearize(xb_, ub_, tb_, &fb_, &fxb_, &fub_);
-    Midpoint();
-    plant_.Linearize(xc_, uc_, tc_, &fc_, &fxc_, &fuc_);
+    LoadEndJacobians(k);
     BuildLocalJacobians();
-    Ddef_.noalias() = fxc_ * Dyc_.topRows(nx_);
-    Ddef_.noalias() += fuc_ * Dyc_.bottomRows(nu_);
+    const Eigen::MatrixXd& Jc = Jmid_[k];
+    Ddef_.noalias() = Jc.leftCols(nx_) * Dyc_.topRows(nx_);
+    Ddef_.noalias() += Jc.rightCols(nu_) * Dyc_.bottomRows(nu_);
     Ddef_ -= Dxdc_;
     jacobian_.Add(jac_defect_[k], Ddef_, 1.0, v);
   }
@@ -182,34 +242,55 @@ void HermiteSimpson::HessianValues(const ConstVectorRef& z, double sigma_f,
     hessian_.Add(hess_state_[k], StateWeight(k), 2.0 * sigma_f * StateStageWeight(k), v);
     hessian_.Add(hess_control_[k], R_, 2.0 * sigma_f * ControlStageWeight(), v);
   }
-  const int nv = nx_ + nu_;
+  const int m = static_cast<int>(nonlinear_.size());
+  if (m == 0) return;  // f affine: the defects have no curvature
+  FirstOrder(z);
+  // Adjoints of the end points' f: d_k enters through x_c (+-h/8) and
+  // -xdot_c (+1/4); a point shared by two intervals sums both.
+  for (Eigen::VectorXd& mu : mup_) mu.setZero();
   for (int k = 0; k < N_; ++k) {
     lam_ = lambda.segment(nx_ + k * nx_, nx_);
-    if (lam_.isZero(0.0)) continue;
-    Load(z, k);
-    plant_.Dynamics(xa_, ua_, ta_, &fa_);
-    plant_.Dynamics(xb_, ub_, tb_, &fb_);
-    Midpoint();
-    plant_.WeightedHessian(xc_, uc_, tc_, lam_, &fc_, &Jc_, &Wc_);
-    // Adjoints of f_a and f_b: d enters through x_c (+-h/8) and -xdot_c (+1/4).
-    we_.noalias() = Jc_.leftCols(nx_).transpose() * lam_;
-    mua_ = 0.25 * lam_ + (h_ / 8.0) * we_;
-    mub_ = 0.25 * lam_ - (h_ / 8.0) * we_;
-    plant_.WeightedHessian(xa_, ua_, ta_, mua_, &fa_, &Ja_, &Wa_);
-    plant_.WeightedHessian(xb_, ub_, tb_, mub_, &fb_, &Jb_, &Wb_);
-    fxa_ = Ja_.leftCols(nx_);
-    fua_ = Ja_.rightCols(nu_);
-    fxb_ = Jb_.leftCols(nx_);
-    fub_ = Jb_.rightCols(nu_);
-    BuildLocalJacobians();
-    T_.noalias() = Wc_ * Dyc_;
-    Hl_.noalias() = Dyc_.transpose() * T_;
-    for (int i = 0; i < nv; ++i)
-      for (int j = 0; j < nv; ++j) {
-        Hl_(ia_[i], ia_[j]) += Wa_(i, j);
-        Hl_(ib_[i], ib_[j]) += Wb_(i, j);
+    we_.noalias() = Jmid_[k].leftCols(nx_).transpose() * lam_;
+    mup_[PointA(k)] += 0.25 * lam_ + (h_ / 8.0) * we_;
+    mup_[PointB(k)] += 0.25 * lam_ - (h_ / 8.0) * we_;
+  }
+  double t = 0.0;
+  for (int k = 0; k < N_; ++k) {
+    lam_ = lambda.segment(nx_ + k * nx_, nx_);
+    bool any = false;
+    Hl_.setZero();
+    if (!lam_.isZero(0.0)) {
+      // Midpoint: Dy_c' W_c(lambda) Dy_c over the nonlinear rows of Dy_c.
+      Load(z, k);
+      fa_ = fp_[PointA(k)];
+      fb_ = fp_[PointB(k)];
+      Midpoint();
+      plant_.WeightedHessian(xc_, uc_, tc_, lam_, &fc_, &Jc_, &Wc_);
+      LoadEndJacobians(k);
+      BuildLocalJacobians();
+      for (int a = 0; a < m; ++a) {
+        Ds_.row(a) = Dyc_.row(nonlinear_[a]);
+        for (int b = 0; b < m; ++b) Ws_(a, b) = Wc_(nonlinear_[a], nonlinear_[b]);
       }
-    hessian_.Add(hess_interval_[k], Hl_, 1.0, v);
+      T_.noalias() = Ws_.lazyProduct(Ds_);
+      Hl_.noalias() = Ds_.transpose().lazyProduct(T_);
+      any = true;
+    }
+    // End points owned by this interval: its own two (zero-order hold), or
+    // knot k (linear hold; the last interval also owns knot N).
+    const int points[2] = {PointA(k), PointB(k)};
+    for (int side = 0; side < 2; ++side) {
+      const int p = points[side];
+      if (linear_ && side == 1 && k != N_ - 1) continue;
+      if (mup_[p].isZero(0.0)) continue;
+      LoadPoint(z, p, &xp_, &up_, &t);
+      plant_.WeightedHessian(xp_, up_, t, mup_[p], &fc_, &Ja_, &Wa_);
+      const std::vector<int>& local = side == 0 ? ia_ : ib_;
+      for (int a : nonlinear_)
+        for (int b : nonlinear_) Hl_(local[a], local[b]) += Wa_(a, b);
+      any = true;
+    }
+    if (any) hessian_.Add(hess_interval_[k], Hl_, 1.0, v);
   }
 }
 

@@ -38,6 +38,18 @@
 //   Dy_c' W_c(lambda) Dy_c + P_a' W_a(mu_a) P_a + P_b' W_b(mu_b) P_b,
 //   mu_a = lambda/4 + h/8 fx_c' lambda,  mu_b = lambda/4 - h/8 fx_c' lambda,
 // where W(mu) = Plant::WeightedHessian and P_a, P_b select the end points.
+//
+// Evaluation (exact, fewer plant calls): the end-point evaluations are
+// "points" p = (x, u, t). With the linear hold the N+1 knots are the points
+// (f_b of interval k is f_a of interval k+1), so their first-order data is
+// computed once per knot, and their second-order terms once per knot with the
+// summed weight mu_p = mu_a(k = p) + mu_b(k = p-1) (the Hessian is linear in
+// mu): 2N+1 second-order calls per Hessian instead of 3N. With the zero-order
+// hold interval k has its own points (x_k, u_k) and (x_{k+1}, u_k).
+// JacobianValues keeps the points' and midpoints' f and Jacobians for the z
+// and t0 it was called with; HessianValues at the same z (Ipopt's next call)
+// reuses them. Only the rows/columns of W for the variables the plant is
+// nonlinear in are used in the products (NonlinearVariables).
 
 #include <vector>
 
@@ -67,6 +79,15 @@ class HermiteSimpson final : public Transcription {
   void Load(const ConstVectorRef& z, int k);  // xa_, xb_, ua_, ub_, uc_ and times
   void Midpoint();                            // xc_, xdc_ from fa_, fb_
   void BuildLocalJacobians();                 // Dyc_ (top rows), Dxdc_ from fxa_.. fub_
+  /// Point p's (x, u, t) from z (p < num_points_).
+  void LoadPoint(const ConstVectorRef& z, int p, Eigen::VectorXd* x, Eigen::VectorXd* u,
+                 double* t) const;
+  int PointA(int k) const { return linear_ ? k : 2 * k; }
+  int PointB(int k) const { return linear_ ? k + 1 : 2 * k + 1; }
+  /// f and [fx fu] at every point and every midpoint for z (cached per z, t0).
+  void FirstOrder(const ConstVectorRef& z);
+  /// fxa_.. fub_ from the cached point Jacobians of interval k.
+  void LoadEndJacobians(int k);
 
   bool linear_;
   int nl_, lu0_, lub_;
@@ -75,11 +96,19 @@ class HermiteSimpson final : public Transcription {
   int jac_x0_ = -1, jac_terminal_x_ = -1, jac_terminal_u_ = -1;
   std::vector<int> jac_defect_, hess_interval_, hess_state_, hess_control_;
   std::vector<int> ia_, ib_;  // local indices of the end points' (x, u)
+  std::vector<int> nonlinear_;  // plant variables (indices into [x; u]) f is nonlinear in
   double ta_ = 0, tb_ = 0, tc_ = 0;
   Eigen::VectorXd xa_, xb_, ua_, ub_, uc_, xc_, xdc_, fa_, fb_, fc_, e_, we_, wu_, lam_, mua_,
-      mub_;
+      mub_, xp_, up_;
   Eigen::MatrixXd fxa_, fua_, fxb_, fub_, fxc_, fuc_, Ja_, Jb_, Jc_, Wa_, Wb_, Wc_;
-  Eigen::MatrixXd Dyc_, Dxdc_, Ddef_, Hl_, T_, identity_x_, identity_u_;
+  Eigen::MatrixXd Dyc_, Dxdc_, Ddef_, Hl_, T_, identity_x_, identity_u_, Ws_, Ds_;
+  // First-order cache (FirstOrder): per point and per interval's midpoint.
+  int num_points_ = 0;
+  bool cache_valid_ = false;
+  double cache_t0_ = 0.0;
+  Eigen::VectorXd cache_z_;
+  std::vector<Eigen::VectorXd> fp_, fmid_, mup_;
+  std::vector<Eigen::MatrixXd> Jp_, Jmid_;
 };
 
 }  // namespace nmpc

@@ -9,7 +9,8 @@ Rk4Step::Rk4Step(const Plant& plant, double dt, int num_substeps)
       nv_(nx_ + nu_),
       nh_(num_substeps),
       dt_(dt),
-      h_(dt / num_substeps) {
+      h_(dt / num_substeps),
+      nonlinear_(NonlinearVariables(plant)) {
   stages_.resize(4 * nh_);
   for (Stage& st : stages_) {
     st.y.setZero(nx_);
@@ -33,7 +34,12 @@ Rk4Step::Rk4Step(const Plant& plant, double dt, int num_substeps)
   S_.setZero(nx_, nv_);
   jac_scratch_.setZero(nx_, nv_);
   W_.setZero(nv_, nv_);
-  T_.setZero(nv_, nv_);
+  const int m = static_cast<int>(nonlinear_.size());
+  T_.setZero(m, nv_);
+  Ws_.setZero(m, m);
+  Js_.setZero(m, nv_);
+  x_point_.setZero(nx_);
+  x_next_.setZero(nx_);
 }
 
 void Rk4Step::Evaluate(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t0,
@@ -63,7 +69,16 @@ void Rk4Step::StageDerivatives(Stage* st) {
 
 void Rk4Step::Linearize(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t0,
                         Eigen::VectorXd* x_next, Eigen::MatrixXd* A, Eigen::MatrixXd* B) {
+  if (have_point_ && t0 == t0_point_ && x == x_point_ && u == u_) {
+    *x_next = x_next_;
+    *A = S_.leftCols(nx_);
+    *B = S_.rightCols(nu_);
+    return;
+  }
+  have_point_ = false;
   u_ = u;
+  x_point_ = x;
+  t0_point_ = t0;
   s_ = x;
   S_.setZero();
   S_.leftCols(nx_).setIdentity();
@@ -85,6 +100,8 @@ void Rk4Step::Linearize(const Eigen::VectorXd& x, const Eigen::VectorXd& u, doub
     s_ += (h_ / 6.0) * (st[0].k + 2.0 * st[1].k + 2.0 * st[2].k + st[3].k);
     S_ += (h_ / 6.0) * (st[0].K + 2.0 * st[1].K + 2.0 * st[2].K + st[3].K);
   }
+  x_next_ = s_;
+  have_point_ = true;
   *x_next = s_;
   *A = S_.leftCols(nx_);
   *B = S_.rightCols(nu_);
@@ -114,10 +131,16 @@ void Rk4Step::WeightedHessian(const Eigen::VectorXd& lambda, Eigen::MatrixXd* he
     a_ = s_;
   }
   hessian->setZero(nv_, nv_);
+  const int m = static_cast<int>(nonlinear_.size());
+  if (m == 0) return;
   for (Stage& st : stages_) {
     plant_.WeightedHessian(st.y, u_, st.t, st.mu, &f_scratch_, &jac_scratch_, &W_);
-    T_.noalias() = W_ * st.Jy;
-    hessian->noalias() += st.Jy.transpose() * T_;
+    for (int a = 0; a < m; ++a) {
+      Js_.row(a) = st.Jy.row(nonlinear_[a]);
+      for (int b = 0; b < m; ++b) Ws_(a, b) = W_(nonlinear_[a], nonlinear_[b]);
+    }
+    T_.noalias() = Ws_.lazyProduct(Js_);
+    hessian->noalias() += Js_.transpose().lazyProduct(T_);
   }
 }
 

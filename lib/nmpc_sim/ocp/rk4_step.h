@@ -20,6 +20,14 @@
 //    obtained by one reverse sweep (second-order adjoint / "edge pushing",
 //    cf. Griewank & Walther, Evaluating Derivatives, 2008, ch. 4).
 //
+// Only the rows/columns S of W_j for the variables the plant is nonlinear in
+// (NonlinearVariables, hessian_structure.h) can be nonzero, so the products
+// use J_j restricted to those rows: sum_j J_j(S,:)' W_j(S,S) J_j(S,:).
+//
+// Linearize remembers its point: a second call at the same (x, u, t0) (Ipopt
+// evaluates the constraint Jacobian and then the Hessian at the same iterate)
+// returns the stored result without re-evaluating the plant.
+//
 // All workspace is allocated in the constructor; Evaluate, Linearize and
 // WeightedHessian do not allocate when their outputs are pre-sized.
 
@@ -27,6 +35,7 @@
 
 #include <Eigen/Core>
 
+#include "nmpc_sim/models/hessian_structure.h"
 #include "nmpc_sim/models/plant.h"
 
 namespace nmpc {
@@ -45,7 +54,8 @@ class Rk4Step {
                 Eigen::VectorXd* x_next);
 
   /// Phi and its Jacobians A = dPhi/dx (nx x nx), B = dPhi/du (nx x nu).
-  /// Remembers the stage points for a following WeightedHessian call.
+  /// Remembers the stage points for a following WeightedHessian call; a call
+  /// at the remembered point only copies the remembered results.
   void Linearize(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t0,
                  Eigen::VectorXd* x_next, Eigen::MatrixXd* A, Eigen::MatrixXd* B);
 
@@ -67,11 +77,15 @@ class Rk4Step {
 
   const Plant& plant_;
   int nx_, nu_, nv_, nh_;
+  std::vector<int> nonlinear_;  // S, indices into v = [x; u]
+  bool have_point_ = false;     // Linearize's point (x_point_, u_, t0_point_) is valid
+  double t0_point_ = 0.0;
+  Eigen::VectorXd x_point_;
   double dt_, h_;
   std::vector<Stage> stages_;  // 4 per substep
-  Eigen::VectorXd u_, s_, a_, g_, f_scratch_;
+  Eigen::VectorXd u_, s_, a_, g_, f_scratch_, x_next_;
   Eigen::VectorXd eu_, es_, ey_, ek_[4];  // Evaluate's scratch
-  Eigen::MatrixXd S_, jac_scratch_, W_, T_;
+  Eigen::MatrixXd S_, jac_scratch_, W_, T_, Ws_, Js_;
 };
 
 }  // namespace nmpc

@@ -1,0 +1,110 @@
+// The plant AD kernels on the quadcopter (nv = 16) and the acrobot (nv = 5):
+// Dynamics, Linearize and WeightedHessian of AutoDiffPlant (ad_kernels.h),
+// against the previous kernels on nested Eigen::AutoDiffScalar (kept here
+// only as the measured baseline: forward-over-forward over all nv inputs).
+//
+//   ./bench_plant_kernels [--benchmark_filter=...]
+#include <benchmark/benchmark.h>
+#include <Eigen/Core>
+#include <unsupported/Eigen/AutoDiff>
+
+#include "nmpc_sim/models/acrobot.h"
+#include "nmpc_sim/models/autodiff_plant.h"
+#include "nmpc_sim/models/quadcopter.h"
+
+namespace {
+
+// The previous forward-over-forward kernel (Eigen AutoDiff nested).
+template <typename Model>
+void NestedEigenHessian(const typename Model::Parameters& p, const Eigen::VectorXd& x,
+                        const Eigen::VectorXd& u, const Eigen::VectorXd& mu,
+                        Eigen::MatrixXd* jacobian, Eigen::MatrixXd* hessian) {
+  constexpr int kNx = Model::kNumStates, kNu = Model::kNumControls, kNv = kNx + kNu;
+  using FirstOrder = Eigen::AutoDiffScalar<Eigen::Matrix<double, kNv, 1>>;
+  using SecondOrder = Eigen::AutoDiffScalar<Eigen::Matrix<FirstOrder, kNv, 1>>;
+  Eigen::Matrix<SecondOrder, kNx, 1> xa;
+  Eigen::Matrix<SecondOrder, kNu, 1> ua;
+  for (int i = 0; i < kNv; ++i) {
+    SecondOrder s;
+    s.value() = FirstOrder(i < kNx ? x(i) : u(i - kNx), kNv, i);
+    s.derivatives().resize(kNv);
+    for (int j = 0; j < kNv; ++j)
+      s.derivatives()(j) = FirstOrder(i == j ? 1.0 : 0.0, Eigen::Matrix<double, kNv, 1>::Zero());
+    if (i < kNx) xa(i) = s; else ua(i - kNx) = s;
+  }
+  Eigen::Matrix<SecondOrder, kNx, 1> out;
+  Model::Rhs(p, xa, ua, 0.0, &out);
+  jacobian->resize(kNx, kNv);
+  hessian->setZero(kNv, kNv);
+  for (int i = 0; i < kNx; ++i) {
+    const auto& d = out(i).derivatives();
+    if (d.size() == 0) { jacobian->row(i).setZero(); continue; }
+    for (int j = 0; j < kNv; ++j) {
+      (*jacobian)(i, j) = d(j).value();
+      const auto& dd = d(j).derivatives();
+      if (dd.size() != 0 && mu(i) != 0.0) hessian->col(j) += mu(i) * dd;
+    }
+  }
+}
+
+template <typename Model>
+struct Point {
+  static constexpr int kNx = Model::kNumStates, kNu = Model::kNumControls;
+  nmpc::AutoDiffPlant<Model> plant;
+  Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(kNx, -0.3, 0.4);
+  Eigen::VectorXd u = Eigen::VectorXd::LinSpaced(kNu, 4.0, 6.0);
+  Eigen::VectorXd mu = Eigen::VectorXd::LinSpaced(kNx, -1.0, 1.0);
+  Eigen::VectorXd f;
+  Eigen::MatrixXd fx, fu, jac, hess;
+};
+
+template <typename Model>
+void BM_Dynamics(benchmark::State& state) {
+  Point<Model> s;
+  for (auto _ : state) {
+    s.plant.Dynamics(s.x, s.u, 0.0, &s.f);
+    benchmark::DoNotOptimize(s.f.data());
+  }
+}
+template <typename Model>
+void BM_Linearize(benchmark::State& state) {
+  Point<Model> s;
+  for (auto _ : state) {
+    s.plant.Linearize(s.x, s.u, 0.0, &s.f, &s.fx, &s.fu);
+    benchmark::DoNotOptimize(s.fx.data());
+  }
+}
+template <typename Model>
+void BM_WeightedHessian(benchmark::State& state) {
+  Point<Model> s;
+  for (auto _ : state) {
+    s.plant.WeightedHessian(s.x, s.u, 0.0, s.mu, &s.f, &s.jac, &s.hess);
+    benchmark::DoNotOptimize(s.hess.data());
+  }
+  state.SetLabel("nonlinear variables: " + std::to_string(s.plant.nonlinear_variables().size()) +
+                 " of " + std::to_string(s.plant.num_variables()));
+}
+template <typename Model>
+void BM_WeightedHessianNestedEigen(benchmark::State& state) {
+  Point<Model> s;
+  Eigen::MatrixXd jac, hess;
+  for (auto _ : state) {
+    NestedEigenHessian<Model>(s.plant.model_parameters(), s.x, s.u, s.mu, &jac, &hess);
+    benchmark::DoNotOptimize(hess.data());
+  }
+  s.plant.WeightedHessian(s.x, s.u, 0.0, s.mu, &s.f, &s.jac, &s.hess);
+  const double err = (hess - s.hess).cwiseAbs().maxCoeff() + (jac - s.jac).cwiseAbs().maxCoeff();
+  state.SetLabel("max |difference| to AutoDiffPlant: " + std::to_string(err));
+}
+
+}  // namespace
+
+BENCHMARK_TEMPLATE(BM_Dynamics, nmpc::QuadcopterModel);
+BENCHMARK_TEMPLATE(BM_Linearize, nmpc::QuadcopterModel);
+BENCHMARK_TEMPLATE(BM_WeightedHessian, nmpc::QuadcopterModel);
+BENCHMARK_TEMPLATE(BM_WeightedHessianNestedEigen, nmpc::QuadcopterModel);
+BENCHMARK_TEMPLATE(BM_Linearize, nmpc::AcrobotModel);
+BENCHMARK_TEMPLATE(BM_WeightedHessian, nmpc::AcrobotModel);
+BENCHMARK_TEMPLATE(BM_WeightedHessianNestedEigen, nmpc::AcrobotModel);
+
+BENCHMARK_MAIN();

@@ -1,0 +1,35 @@
+#pragma once
+// Which variables of v = [x; u] enter a plant's f nonlinearly.
+//
+// Only those rows and columns of Plant::WeightedHessian (the Hessian of
+// mu' f over v) can be nonzero, for every mu and every point; the other
+// variables enter f affinely. Transcriptions use this to skip structural
+// zeros in their chain-rule products. AutoDiffPlant determines the set
+// exactly from the model's Rhs (ad::SparsityScalar); for any other Plant
+// every variable is reported.
+
+#include <numeric>
+#include <vector>
+
+#include "nmpc_sim/models/plant.h"
+
+namespace nmpc {
+
+/// Implemented by plants that know their Hessian structure.
+class PlantHessianStructure {
+ public:
+  virtual ~PlantHessianStructure() = default;
+  /// Sorted indices into v = [x; u] of the variables f is nonlinear in.
+  virtual const std::vector<int>& nonlinear_variables() const = 0;
+};
+
+/// The plant's nonlinear variables (all of 0..nx+nu-1 if it does not say).
+inline std::vector<int> NonlinearVariables(const Plant& plant) {
+  if (const auto* s = dynamic_cast<const PlantHessianStructure*>(&plant))
+    return s->nonlinear_variables();
+  std::vector<int> all(plant.num_variables());
+  std::iota(all.begin(), all.end(), 0);
+  return all;
+}
+
+}  // namespace nmpc
