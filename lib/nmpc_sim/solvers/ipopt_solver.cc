@@ -12,6 +12,25 @@
 #include <IpTNLP.hpp>
 #include <fmt/format.h>
 
+// Ipopt's clock. Ipopt 3.11 times every task it runs (TimedTask::Start/End,
+// always on: 3.11 has no option to switch its timing statistics off) and
+// reads the CPU clock through Ipopt::CpuTime() and Ipopt::SysTime(), each a
+// getrusage system call: about 870 calls per warm NMPC solve here, 10-25 % of
+// a whole closed-loop run on this (virtualised) machine. These definitions
+// take precedence over libipopt's own (ELF symbol interposition: the
+// library calls them through its PLT) and read the monotonic clock instead,
+// which costs no system call (vDSO). Consequences: Ipopt's timing statistics
+// and its max_cpu_time limit count elapsed (wall) time rather than process
+// CPU time, and SysTime reports 0. With a libipopt linked -Bsymbolic the
+// library's own definitions would be used and nothing changes.
+namespace Ipopt {
+Number CpuTime() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+Number SysTime() { return 0.0; }
+}  // namespace Ipopt
+
 namespace nmpc {
 namespace {
 
