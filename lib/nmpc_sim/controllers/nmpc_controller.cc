@@ -69,7 +69,16 @@ Eigen::VectorXd NmpcController::Clamp(const Eigen::VectorXd& z) const {
 
 void NmpcController::ColdGuess(const Eigen::VectorXd& x, Eigen::VectorXd* z) const {
   const Transcription& tr = *transcription_;
-  const Eigen::MatrixXd X = x.transpose().replicate(tr.horizon() + 1, 1);
+  // With a state reference, its samples (from the measured state at k = 0):
+  // a flatness reference and its u_ref are a trajectory of the model, so the
+  // guess is nearly feasible and optimal when the plant is near the reference.
+  Eigen::MatrixXd X;
+  if (reference_ && reference_->has_state()) {
+    X = X_ref_;
+    X.row(0) = x.transpose();
+  } else {
+    X = x.transpose().replicate(tr.horizon() + 1, 1);
+  }
   *z = Clamp(tr.MakeGuess(X, U_ref_));
 }
 
