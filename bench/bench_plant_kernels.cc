@@ -4,6 +4,9 @@
 // only as the measured baseline: forward-over-forward over all nv inputs).
 //
 //   ./bench_plant_kernels [--benchmark_filter=...]
+#include <cstdio>
+#include <string>
+
 #include <benchmark/benchmark.h>
 #include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>
@@ -13,6 +16,12 @@
 #include "nmpc_sim/models/quadcopter.h"
 
 namespace {
+
+std::string Sci(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1e", v);
+  return buf;
+}
 
 // The previous forward-over-forward kernel (Eigen AutoDiff nested).
 template <typename Model>
@@ -85,6 +94,20 @@ void BM_WeightedHessian(benchmark::State& state) {
                  " of " + std::to_string(s.plant.num_variables()));
 }
 template <typename Model>
+void BM_WeightedHessianForward(benchmark::State& state) {
+  Point<Model> s;
+  nmpc::AdKernels<Model> kernels(s.plant.model_parameters());
+  Eigen::MatrixXd jac, hess;
+  for (auto _ : state) {
+    kernels.WeightedHessianForward(s.plant.model_parameters(), s.x, s.u, 0.0, s.mu, &s.f, &jac,
+                                   &hess);
+    benchmark::DoNotOptimize(hess.data());
+  }
+  s.plant.WeightedHessian(s.x, s.u, 0.0, s.mu, &s.f, &s.jac, &s.hess);
+  const double err = (hess - s.hess).cwiseAbs().maxCoeff() + (jac - s.jac).cwiseAbs().maxCoeff();
+  state.SetLabel("forward HessianScalar; max |difference| to the tape: " + Sci(err));
+}
+template <typename Model>
 void BM_WeightedHessianNestedEigen(benchmark::State& state) {
   Point<Model> s;
   Eigen::MatrixXd jac, hess;
@@ -94,7 +117,7 @@ void BM_WeightedHessianNestedEigen(benchmark::State& state) {
   }
   s.plant.WeightedHessian(s.x, s.u, 0.0, s.mu, &s.f, &s.jac, &s.hess);
   const double err = (hess - s.hess).cwiseAbs().maxCoeff() + (jac - s.jac).cwiseAbs().maxCoeff();
-  state.SetLabel("max |difference| to AutoDiffPlant: " + std::to_string(err));
+  state.SetLabel("max |difference| to AutoDiffPlant: " + Sci(err));
 }
 
 }  // namespace
@@ -102,9 +125,11 @@ void BM_WeightedHessianNestedEigen(benchmark::State& state) {
 BENCHMARK_TEMPLATE(BM_Dynamics, nmpc::QuadcopterModel);
 BENCHMARK_TEMPLATE(BM_Linearize, nmpc::QuadcopterModel);
 BENCHMARK_TEMPLATE(BM_WeightedHessian, nmpc::QuadcopterModel);
+BENCHMARK_TEMPLATE(BM_WeightedHessianForward, nmpc::QuadcopterModel);
 BENCHMARK_TEMPLATE(BM_WeightedHessianNestedEigen, nmpc::QuadcopterModel);
 BENCHMARK_TEMPLATE(BM_Linearize, nmpc::AcrobotModel);
 BENCHMARK_TEMPLATE(BM_WeightedHessian, nmpc::AcrobotModel);
+BENCHMARK_TEMPLATE(BM_WeightedHessianForward, nmpc::AcrobotModel);
 BENCHMARK_TEMPLATE(BM_WeightedHessianNestedEigen, nmpc::AcrobotModel);
 
 BENCHMARK_MAIN();

@@ -1,20 +1,25 @@
 #pragma once
 // AdKernels<Model>: the AD kernels behind AutoDiffPlant (f, its Jacobian, and
-// the Hessian of mu' f) on the scalar types of second_order_ad.h.
+// the Hessian of mu' f), all from the model's one templated Rhs.
 //
 // At construction the model's Rhs is run on ad::SparsityScalar at a few
 // fixed points; the union of the outputs' `nl` sets is the set S of
-// variables f is nonlinear in (m = |S|). The variables are then numbered
-// with S first, and WeightedHessian runs Rhs once on
-// ad::HessianScalar<nv, m>: a gradient over all nv variables (the Jacobian)
-// and a packed Hessian over the m nonlinear ones. The Hessian of mu' f over
-// v is exactly that m x m block (every other entry is structurally zero).
-// The scalar type's m is a template argument, chosen at run time from a
-// table of the nv + 1 instantiations.
+// variables f is nonlinear in (m = |S|), exactly (structural, no numerical
+// test). The variables are then numbered with S first.
 //
-// For the quadcopter (nv = 16; positions and linear velocities enter
-// affinely, so m = 10) this does about a tenth of the work per operation of
-// nested Eigen::AutoDiffScalar.
+//  * Linearize: forward mode, ad::HessianScalar<nv, 0> (value + gradient).
+//  * WeightedHessian: Rhs is recorded on a tape (ad::TapeScalar, tape_ad.h)
+//    with forward tangents over all nv inputs (the Jacobian); one reverse
+//    sweep of scalar adjoints weighted by mu, and one symmetric rank update
+//    of the m x m block per nonlinear tape node, give Hess_v(mu' f). Every
+//    entry outside S x S is structurally zero.
+//  * WeightedHessianForward: the same by second-order forward mode,
+//    ad::HessianScalar<nv, m> (Hessian part over S only, active prefixes);
+//    m is a template argument chosen from a table of nv + 1 instantiations.
+//
+// Measured on the quadcopter (nv = 16, m = 10; bench/bench_plant_kernels):
+// tape about 4 us, forward 4.5-6.5 us, the former nested
+// Eigen::AutoDiffScalar<AutoDiffScalar> forward-over-forward 45 us.
 
 #include <array>
 #include <cstdint>
@@ -24,6 +29,7 @@
 #include <Eigen/Core>
 
 #include "nmpc_sim/models/second_order_ad.h"
+#include "nmpc_sim/models/tape_ad.h"
 
 namespace nmpc {
 
@@ -60,6 +66,14 @@ class AdKernels {
     for (int i = 0; i < kNv; ++i)
       if (!(nl >> i & 1)) order_[p++] = i;
     for (int q = 0; q < kNv; ++q) position_[order_[q]] = q;
+    // Size this thread's tape (twice the length of one recording) so that
+    // WeightedHessian does not allocate.
+    Eigen::VectorXd x = Eigen::VectorXd::Constant(kNx, 0.3), u = Eigen::VectorXd::Constant(kNu, 0.3),
+                    mu = Eigen::VectorXd::Ones(kNx), f;
+    Eigen::MatrixXd jacobian, hessian;
+    WeightedHessian(params, x, u, 0.0, mu, &f, &jacobian, &hessian);
+    ThreadTape().Reserve(2 * ThreadTape().size() + 64);
+    ThreadAdjoint().reserve(2 * ThreadTape().size() + 64);
   }
 
   /// Sorted indices into v = [x; u] of the variables f is nonlinear in.
@@ -85,15 +99,95 @@ class AdKernels {
     }
   }
 
-  /// f, J = [fx fu] and Hess_v(mu' f) in one second-order forward pass.
+  /// f, J = [fx fu] and Hess_v(mu' f): one taped forward pass (values and
+  /// tangents), one reverse sweep of scalar adjoints, and a rank update per
+  /// nonlinear node (tape_ad.h).
   void WeightedHessian(const Parameters& params, const Eigen::VectorXd& x,
                        const Eigen::VectorXd& u, double t, const Eigen::VectorXd& mu,
                        Eigen::VectorXd* f, Eigen::MatrixXd* jacobian,
                        Eigen::MatrixXd* hessian) const {
+    using S = ad::TapeScalar<kNv>;
+    ad::HessianTape<kNv>& tape = ThreadTape();
+    std::vector<double>& adjoint = ThreadAdjoint();
+    tape.Clear();
+    S::tape = &tape;
+    Eigen::Matrix<S, kNx, 1> xa;
+    Eigen::Matrix<S, kNu, 1> ua;
+    for (int i = 0; i < kNx; ++i) xa(i) = S(x(i), tape.Leaf(position_[i]));
+    for (int j = 0; j < kNu; ++j) ua(j) = S(u(j), tape.Leaf(position_[kNx + j]));
+    Eigen::Matrix<S, kNx, 1> out;
+    Model::Rhs(params, xa, ua, t, &out);
+    S::tape = nullptr;
+    const int size = tape.size();
+    adjoint.assign(size, 0.0);
+    f->resize(kNx);
+    jacobian->resize(kNx, kNv);
+    for (int i = 0; i < kNx; ++i) {
+      (*f)(i) = out(i).v;
+      if (out(i).i < 0) {
+        jacobian->row(i).setZero();
+        continue;
+      }
+      const auto& g = tape.tangent(out(i).i);
+      for (int j = 0; j < kNv; ++j) (*jacobian)(i, j) = g[position_[j]];
+      adjoint[out(i).i] += mu(i);
+    }
+    // Reverse sweep and the local second-order terms, abar_n T_n' d2phi_n T_n,
+    // over the first m tangent entries (the nonlinear variables).
+    const int m = static_cast<int>(nonlinear_.size());
+    double w[kNv * kNv] = {};  // lower triangle, row-major m x m
+    for (int n = size - 1; n >= 0; --n) {
+      const double abar = adjoint[n];
+      if (abar == 0.0) continue;
+      const auto& node = tape.node(n);
+      if (node.a >= 0) adjoint[node.a] += node.da * abar;
+      if (node.b >= 0) adjoint[node.b] += node.db * abar;
+      if (node.daa == 0.0 && node.dab == 0.0 && node.dbb == 0.0) continue;
+      const auto& ta = tape.tangent(node.a);
+      if (node.b < 0) {
+        const double c = abar * node.daa;
+        for (int p = 0; p < m; ++p) {
+          const double cp = c * ta[p];
+          if (cp == 0.0) continue;
+          for (int q = 0; q <= p; ++q) w[p * m + q] += cp * ta[q];
+        }
+        continue;
+      }
+      const auto& tb = tape.tangent(node.b);
+      const double caa = abar * node.daa, cab = abar * node.dab, cbb = abar * node.dbb;
+      for (int p = 0; p < m; ++p) {
+        const double ap = caa * ta[p] + cab * tb[p], bp = cab * ta[p] + cbb * tb[p];
+        if (ap == 0.0 && bp == 0.0) continue;
+        for (int q = 0; q <= p; ++q) w[p * m + q] += ap * ta[q] + bp * tb[q];
+      }
+    }
+    hessian->setZero(kNv, kNv);
+    for (int p = 0; p < m; ++p)
+      for (int q = 0; q <= p; ++q) {
+        (*hessian)(order_[p], order_[q]) = w[p * m + q];
+        (*hessian)(order_[q], order_[p]) = w[p * m + q];
+      }
+  }
+
+  /// The same by second-order forward mode (ad::HessianScalar): the
+  /// previous kernel, kept for comparison (bench/bench_plant_kernels.cc).
+  void WeightedHessianForward(const Parameters& params, const Eigen::VectorXd& x,
+                              const Eigen::VectorXd& u, double t, const Eigen::VectorXd& mu,
+                              Eigen::VectorXd* f, Eigen::MatrixXd* jacobian,
+                              Eigen::MatrixXd* hessian) const {
     (this->*kTable[nonlinear_.size()])(params, x, u, t, mu, f, jacobian, hessian);
   }
 
  private:
+  static ad::HessianTape<kNv>& ThreadTape() {
+    thread_local ad::HessianTape<kNv> tape;
+    return tape;
+  }
+  static std::vector<double>& ThreadAdjoint() {
+    thread_local std::vector<double> adjoint;
+    return adjoint;
+  }
+
   using Kernel = void (AdKernels::*)(const Parameters&, const Eigen::VectorXd&,
                                      const Eigen::VectorXd&, double, const Eigen::VectorXd&,
                                      Eigen::VectorXd*, Eigen::MatrixXd*, Eigen::MatrixXd*) const;

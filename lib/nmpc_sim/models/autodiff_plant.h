@@ -14,12 +14,12 @@
 //                   const Eigen::Matrix<T, kNumControls, 1>& u, double t,
 //                   Eigen::Matrix<T, kNumStates, 1>* xdot);
 //
-// Derivatives come from AdKernels<Model> (ad_kernels.h): forward mode on
-// small fixed-size scalar types (second_order_ad.h). The Jacobian is one
-// forward pass with an nv-vector of derivatives; the Hessian of mu' f is one
-// second-order forward pass whose Hessian part spans only the variables f is
-// nonlinear in (found exactly, once, by a sparsity probe of Rhs). Sizes are
-// fixed at compile time so nothing is allocated on the heap per evaluation.
+// Derivatives come from AdKernels<Model> (ad_kernels.h) on small
+// fixed-size scalar types (second_order_ad.h, tape_ad.h): the Jacobian by
+// forward mode, the Hessian of mu' f from a taped pass, a reverse sweep and
+// rank updates restricted to the variables f is nonlinear in (found exactly,
+// once, by a sparsity probe of Rhs). Nothing is allocated on the heap per
+// evaluation (the per-thread tape keeps its storage).
 
 #include <string>
 #include <vector>

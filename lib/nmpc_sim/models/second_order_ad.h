@@ -302,8 +302,10 @@ inline HessianScalar<N, M> operator/(const HessianScalar<N, M>& a, const Hessian
   S r{typename S::Uninitialized()};
   r.v = a.v / b.v;
   if constexpr (M > 0) r.n = a.n > b.n ? a.n : b.n;
-  const double inv = 1.0 / b.v, q = r.v;
-  for (int i = 0; i < N; ++i) r.g[i] = (a.g[i] - q * b.g[i]) * inv;
+  const double inv = 1.0 / b.v, q = r.v, db = -q * inv;
+  // The tape's form (tape_ad.h) rounds identically, so that Linearize and
+  // WeightedHessian return bitwise the same Jacobian.
+  for (int i = 0; i < N; ++i) r.g[i] = inv * a.g[i] + db * b.g[i];
   const int rows = S::Rows(r.n);
   for (int i = 0; i < rows; ++i) {
     const double qi = r.g[i], bi = b.g[i];
