@@ -118,6 +118,17 @@ void NmpcController::Compute(double t, const Eigen::VectorXd& x, Eigen::VectorXd
   } else if (have_plan_) {
     z0 = tr.Shift(plan_z_);
     if (tr.num_state_knots() > 0) z0.segment(tr.state_offset(0), nx) = x;
+    // The knot the shift appends (a copy of the old last one) is a poor guess
+    // for a moving reference: its defect is about |xdot| dt. With a state
+    // reference, the new last knot starts from the reference instead (and
+    // the new last control from the control reference, if there is one).
+    if (tr.num_state_knots() > 0 && reference_ && reference_->has_state())
+      z0.segment(tr.state_offset(tr.num_state_knots() - 1), nx) = X_ref_.row(N).transpose();
+    if (reference_ && reference_->has_control()) {
+      const int last = tr.num_control_knots() - 1;
+      z0.segment(tr.control_offset(last), nu) = Clamp(tr.MakeGuess(
+          Eigen::MatrixXd::Zero(tr.num_state_knots(), nx), U_ref_)).segment(tr.control_offset(last), nu);
+    }
     warm.bound_lower = tr.Shift(plan_multipliers_.bound_lower);
     warm.bound_upper = tr.Shift(plan_multipliers_.bound_upper);
     warm.constraints = tr.ShiftConstraintMultipliers(plan_multipliers_.constraints);
