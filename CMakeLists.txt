@@ -27,6 +27,15 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
 add_subdirectory(lib)
+if(NMPC_SIM_SANITIZE)
+  # Whoever uses the sanitized library, also once installed (the install
+  # test's examples/closed_loop), must be built the same way: Eigen allocates
+  # differently under __SANITIZE_ADDRESS__ (its handmade aligned malloc), so
+  # mixing instrumented and plain code frees Eigen storage with the wrong
+  # function; and the static library needs the sanitizer runtimes.
+  target_compile_options(nmpc_sim INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(nmpc_sim INTERFACE -fsanitize=address,undefined)
+endif()
 add_subdirectory(apps/nmpc-sim)
 
 if(NMPC_SIM_BUILD_TESTS)

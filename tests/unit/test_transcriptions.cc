@@ -27,8 +27,16 @@ void* operator new(std::size_t size) {
   if (void* p = std::malloc(size ? size : 1)) return p;
   throw std::bad_alloc();
 }
+// The nothrow forms too: with every new and delete of one family replaced,
+// no allocation can reach a delete of another (AddressSanitizer intercepts
+// the ones not replaced, and reported operator new(nothrow) vs free here).
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+  ++g_allocations;
+  return std::malloc(size ? size : 1);
+}
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
 
 using nmpc::MakePlant;
 using nmpc::MakeTranscription;
