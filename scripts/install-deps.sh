@@ -16,6 +16,7 @@ packages=(
   libbenchmark-dev       # benchmarks (Google Benchmark)
   python3-matplotlib     # scripts/plot.py: PNG plots of results
   python3-numpy          # scripts/plot.py
+  clang-14 libclang-rt-14-dev  # scripts/fuzz.sh: libFuzzer + ASan/UBSan runtimes (clang++-14)
 )
 
 SUDO=""

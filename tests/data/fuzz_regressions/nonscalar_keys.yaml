@@ -1,0 +1,6 @@
+? [a, b]
+: 1
+? {c: d}
+: 2
+name: x
+plant: {? [type]: pendulum}

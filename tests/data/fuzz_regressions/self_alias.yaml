@@ -1,0 +1,2 @@
+name: &a [*a]
+plant: &p {type: *p, x0: *a}
