@@ -1,6 +1,7 @@
 #include "nmpc_sim/io/result_writers.h"
 
 #include <cmath>
+#include <exception>
 
 #include <fmt/format.h>
 
@@ -27,7 +28,14 @@ std::string TrajectoryCsv(const Plant& plant, const Reference* reference,
     for (Eigen::Index j = 0; j < result.states[i].size(); ++j) out += "," + FormatNumber(result.states[i](j));
     for (Eigen::Index j = 0; j < result.controls[i].size(); ++j) out += "," + FormatNumber(result.controls[i](j));
     if (with_ref) {
-      reference->State(result.times[i], &xr);
+      // A reference that is singular at this time (it may be what ended the
+      // run) gives nan columns, never a lost file.
+      try {
+        reference->State(result.times[i], &xr);
+      } catch (const std::exception&) {
+        xr.setConstant(plant.num_states(), NAN);
+      }
+      if (xr.size() != plant.num_states()) xr.setConstant(plant.num_states(), NAN);
       for (Eigen::Index j = 0; j < xr.size(); ++j) out += "," + FormatNumber(xr(j));
     }
     out += "\n";

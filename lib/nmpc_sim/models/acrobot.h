@@ -15,6 +15,8 @@
 // Source: pycollimator `models/acrobot.py`; Underactuated Robotics ch. 3;
 // the project's spec, section 2.
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -59,6 +61,21 @@ struct AcrobotModel {
     else if (name == "I2") p->I2 = v; else if (name == "g") p->g = v;
     else return false;
     return true;
+  }
+
+  /// det M(q) over the square of M's largest entry: zero where the mass
+  /// matrix is singular (only for non-physical parameters).
+  static double SingularityMargin(const Parameters& p, const Eigen::Matrix<double, 4, 1>& s) {
+    const double c2 = std::cos(s(1));
+    const double a = p.m2 * p.l1 * p.lc2;
+    const double m11 = p.I1 + p.I2 + p.m2 * p.l1 * p.l1 + 2.0 * a * c2;
+    const double m12 = p.I2 + a * c2;
+    const double m22 = p.I2;
+    const double entry = std::max({std::abs(m11), std::abs(m12), std::abs(m22)});
+    return entry > 0 ? (m11 * m22 - m12 * m12) / (entry * entry) : 0.0;
+  }
+  static const char* SingularityDescription() {
+    return "the mass matrix M(q) is singular (det M = 0)";
   }
 
   template <typename T>

@@ -13,6 +13,7 @@
 // Source: pycollimator `models/quadcopter/quadcopter.py`; the project's
 // reference-implementation spec, section 1.
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -60,6 +61,14 @@ struct QuadcopterModel {
     else if (name == "m") p->m = v; else if (name == "g") p->g = v;
     else return false;
     return true;
+  }
+
+  /// W^-1 (the Euler-angle rates) is singular where cos(theta) = 0.
+  static double SingularityMargin(const Parameters&, const Eigen::Matrix<double, 12, 1>& s) {
+    return std::cos(s(4));
+  }
+  static const char* SingularityDescription() {
+    return "pitch theta at +-pi/2 (cos theta = 0: the ZYX Euler-angle rates are singular)";
   }
 
   template <typename T>

@@ -32,14 +32,28 @@ RunReport RunScenario(const Scenario& scenario, const RunOptions& options) {
   AtomicOutputDirectory out(options.output_dir, options.force);  // refuses before any work
 
   auto plant = BuildPlant(scenario);
-  auto reference = BuildReference(scenario, *plant);
-  const Eigen::VectorXd x0 = BuildInitialState(scenario, reference.get());
-  auto controller = BuildController(scenario, *plant, reference);
   SimulatorOptions sim_options = MakeSimulatorOptions(scenario);
-  if (controller->sample_period() <= 0 && sim_options.output_dt <= 0)
-    sim_options.output_dt = 0.01;  // a continuous controller has no samples to record at
+  // A validated scenario whose objects cannot be set up (the reference is
+  // singular at t0 for x0: reference, a Riccati equation without a
+  // stabilising solution, ...) is a run that failed at t0, with its files.
+  std::shared_ptr<const Reference> reference;
+  std::unique_ptr<Controller> controller;
+  SimulationResult result;
+  Eigen::VectorXd x0;
+  try {
+    reference = BuildReference(scenario, *plant);
+    x0 = BuildInitialState(scenario, reference.get());
+    controller = BuildController(scenario, *plant, reference);
+    if (controller->sample_period() <= 0 && sim_options.output_dt <= 0)
+      sim_options.output_dt = 0.01;  // a continuous controller has no samples to record at
+  } catch (const std::exception& e) {
+    controller.reset();
+    result.ok = false;
+    result.failure_time = sim_options.t0;
+    result.message = fmt::format("the run could not start at t = {}: {}", sim_options.t0, e.what());
+  }
 
-  const SimulationResult result = Simulate(*plant, *controller, x0, sim_options, options.progress);
+  if (controller) result = Simulate(*plant, *controller, x0, sim_options, options.progress);
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -49,7 +63,8 @@ RunReport RunScenario(const Scenario& scenario, const RunOptions& options) {
   summary["scenario"] = scenario.name;
   summary["scenario_file"] = scenario.source_file;
   summary["plant"] = plant->type_name();
-  summary["controller"] = {{"type", controller->type_name()}};
+  summary["controller"] = {
+      {"type", controller ? controller->type_name() : scenario.controller->type}};
   if (scenario.controller && scenario.controller->type == "nmpc")
     summary["controller"]["method"] = scenario.controller->nmpc.method;
   summary["status"] = result.ok ? "ok" : "failed";
@@ -70,12 +85,12 @@ RunReport RunScenario(const Scenario& scenario, const RunOptions& options) {
   if (!result.states.empty())
     summary["final_state"] = NamedVector(plant->state_names(), result.states.back());
   nlohmann::ordered_json solves_json;
-  if (const auto* solves = controller->solve_records()) {
+  if (const auto* solves = controller ? controller->solve_records() : nullptr) {
     solves_json = SolveStatistics(*solves);
     summary["solves"] = solves_json;
     out.WriteFile("solves.csv", SolvesCsv(*solves));
   }
-  if (const auto* plans = controller->plan_records()) out.WriteFile("plans.csv", PlansCsv(*plant, *plans));
+  if (const auto* plans = controller ? controller->plan_records() : nullptr) out.WriteFile("plans.csv", PlansCsv(*plant, *plans));
   std::map<std::string, double> rmse;
   if (reference) {
     rmse = TrackingRmse(*plant, *reference, result);

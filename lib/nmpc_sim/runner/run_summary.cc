@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 
 namespace nmpc {
 
@@ -56,10 +57,15 @@ std::map<std::string, double> TrackingRmse(const Plant& plant, const Reference& 
   int count = 0;
   for (size_t i = 0; i < result.times.size(); ++i) {
     if (any_sample && !result.is_sample[i]) continue;
-    reference.State(result.times[i], &xr);
+    try {
+      reference.State(result.times[i], &xr);
+    } catch (const std::exception&) {
+      continue;  // a singular reference at this row (reported by the run)
+    }
     sum += (result.states[i] - xr).array().square().matrix();
     ++count;
   }
+  if (count == 0) return out;
   const auto& names = plant.state_names();
   for (int i = 0; i < nx; ++i) out[names[i]] = std::sqrt(sum(i) / count);
   const auto has = [&](const char* n) { return std::find(names.begin(), names.end(), n) != names.end(); };

@@ -8,6 +8,8 @@
 #include <boost/numeric/odeint.hpp>
 #include <fmt/format.h>
 
+#include "nmpc_sim/models/plant_singularity.h"
+
 namespace nmpc {
 namespace odeint = boost::numeric::odeint;
 
@@ -121,6 +123,8 @@ SimulationResult Simulate(const Plant& plant, Controller& controller, const Eige
   const std::vector<double> row_times =
       RowTimes(options.t0, options.t_end, sample_dt, output_dt, &is_sample);
 
+  const long max_steps =
+      std::max(options.max_steps, 1000L * static_cast<long>(row_times.size()));
   controller.Reset();
   ClosedLoopRhs rhs(plant, controller, continuous);
   using Stepper = odeint::runge_kutta_dopri5<State>;
@@ -142,9 +146,21 @@ SimulationResult Simulate(const Plant& plant, Controller& controller, const Eige
     result.message = message;
   };
 
+  // The plant's own singular set (models/plant_singularity.h): a fault when the
+  // margin is tiny, not a number, or changes sign over an accepted step.
+  const double kSingularMargin = 1e-9;
+  auto singular = [&](double margin) { return !(std::abs(margin) >= kSingularMargin); };
+  auto singular_message = [&](double when, double margin) {
+    return fmt::format("singular configuration at t = {}: {} (margin {:.3g})", when,
+                       SingularityDescription(plant), margin);
+  };
+  double margin = 1.0;
+
   try {
     if (!AllFinite(x0)) {
       fail(t, "non-finite initial state");
+    } else if (singular(margin = SingularityMargin(plant, x0))) {
+      fail(t, singular_message(t, margin));
     }
     for (size_t row = 0; row < row_times.size() && result.ok; ++row) {
       const double t_row = row_times[row];
@@ -168,12 +184,19 @@ SimulationResult Simulate(const Plant& plant, Controller& controller, const Eige
         if (h < 1e-13 * std::max(1.0, std::abs(t_before)))
           throw std::runtime_error(
               fmt::format("integrator step size collapsed ({:.3g} s) at t = {}", h, t_before));
-        if (result.num_steps + result.num_rejected_steps > options.max_steps)
+        if (result.num_steps + result.num_rejected_steps > max_steps)
           throw std::runtime_error(fmt::format("integrator exceeded {} steps at t = {}",
-                                               options.max_steps, t));
+                                               max_steps, t));
         for (double v : s)
           if (!std::isfinite(v))
             throw std::runtime_error(fmt::format("non-finite plant state at t = {}", t));
+        if (r == odeint::success) {
+          x = Eigen::Map<const Eigen::VectorXd>(s.data(), static_cast<Eigen::Index>(s.size()));
+          const double next = SingularityMargin(plant, x);
+          if (singular(next) || (next > 0) != (margin > 0))
+            throw std::runtime_error(singular_message(t, next));
+          margin = next;
+        }
       }
       x = Eigen::Map<const Eigen::VectorXd>(s.data(), static_cast<Eigen::Index>(s.size()));
       if (continuous) {
@@ -200,7 +223,16 @@ SimulationResult Simulate(const Plant& plant, Controller& controller, const Eige
                                 options.wall_time_budget_s, t_row));
     }
   } catch (const std::exception& e) {
-    fail(t, e.what());
+    // Derivatives that blow up near the plant's singular set: say so.
+    std::string message = e.what();
+    x = Eigen::Map<const Eigen::VectorXd>(s.data(), static_cast<Eigen::Index>(s.size()));
+    const double here = SingularityMargin(plant, x);
+    if (message.find("singular configuration") == std::string::npos &&
+        !SingularityDescription(plant).empty() && std::isfinite(here) &&
+        (std::abs(here) < 1e-3 || (here > 0) != (margin > 0)))
+      message += fmt::format(" (near a singular configuration: {}, margin {:.3g})",
+                             SingularityDescription(plant), here);
+    fail(t, message);
   }
   result.wall_s = elapsed();
   return result;

@@ -14,8 +14,10 @@
 // uniform grid t0 + j output_dt; the first row is at t0 and the last at t_end.
 // Steps are clipped to land exactly on every row time.
 //
-// Faults (a non-finite state or control, the step size collapsing, an
-// exception from the plant or controller, the wall-time budget) end the run
+// Faults (a non-finite state or control, the step size collapsing, a
+// singular configuration of the plant (models/plant_singularity.h: the margin vanishing or
+// changing sign), an exception from the plant or controller, the wall-time
+// budget) end the run
 // with status "failed": the rows up to the fault are kept and the message says
 // what happened and when. Nothing is thrown.
 
@@ -38,7 +40,10 @@ struct SimulatorOptions {
   double atol = 1e-8;              ///< absolute tolerance of the integrator
   double output_dt = 0.0;          ///< s; 0 records only controller samples
   double max_step = std::numeric_limits<double>::infinity();  ///< s, integrator step cap
-  long max_steps = 10000000;       ///< accepted + rejected steps over the whole run
+  /// Accepted + rejected steps over the whole run, but at least 1000 per
+  /// row: a run whose dynamics demand more (a tumbling or exploding plant)
+  /// ends as a fault in about a second instead of minutes.
+  long max_steps = 1000000;
   double wall_time_budget_s = 0.0; ///< 0 = unlimited; checked between rows
   bool IsValid(std::string* error) const;
 };
