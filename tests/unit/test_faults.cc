@@ -2,7 +2,7 @@
 // (trajectory.csv parses, summary.json parses and says status, message and
 // failure_time), exit code 1 for a run that failed and 0 for one whose solver
 // failures were recovered by the fallback -- never a crash, a hang or a
-// partial file.
+// partial file. Also the output-safety rules of `-o` and `--force`.
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -386,4 +386,76 @@ TEST_CASE("faults: the acrobot with a singular mass matrix ends the run (exit 1)
   const json s2 = CheckFailedRun(Run("run " + scenario2.string() + " -o " + out2.string()), out2, "");
   CHECK(s2["failure_time"].get<double>() > 0.0);
   CHECK(s2["failure_time"].get<double>() < 2.0);
+}
+
+// ------------------------------------------------------------ output safety
+
+TEST_CASE("output safety: '-o -', '.', '..' and '/' are refused clearly with nothing written", "[faults][output]") {
+  const std::string scenario = Scenario("acrobot_free_swing");
+  for (const char* target : {"-", ".", "..", "/", "results/.."}) {
+    INFO(target);
+    const Outcome o = Run("run " + scenario + " -o " + target + " --force");
+    INFO(o.output);
+    CHECK(o.exit_code == 2);
+    CHECK_THAT(o.output, Catch::Contains("is not allowed"));
+  }
+}
+
+TEST_CASE("output safety: --force replaces a results folder as a whole, and only a results folder", "[faults][output]") {
+  const std::string scenario = Scenario("acrobot_free_swing");
+  const fs::path parent = FreshDir("force_parent");
+  const fs::path out = parent / "out";
+  fs::create_directories(out);
+  std::ofstream(out / "notes.txt") << "not a result\n";
+  // Not a results folder: refused even with --force, and left untouched.
+  Outcome o = Run("run " + scenario + " -o " + out.string() + " --force");
+  CHECK(o.exit_code == 2);
+  CHECK_THAT(o.output, Catch::Contains("not a previous results folder"));
+  CHECK(ReadText(out / "notes.txt") == "not a result\n");
+  fs::remove(out / "notes.txt");
+  // Into the (now empty) folder.
+  REQUIRE(Run("run " + scenario + " -o " + out.string()).exit_code == 0);
+  std::ofstream(out / "stale.csv") << "left over\n";
+  // Without --force: refused, untouched.
+  o = Run("run " + scenario + " -o " + out.string());
+  CHECK(o.exit_code == 2);
+  CHECK_THAT(o.output, Catch::Contains("--force"));
+  CHECK(fs::exists(out / "stale.csv"));
+  // With --force: replaced as a whole (the stale file is gone), nothing else
+  // is left in the parent (no staging or old folders).
+  REQUIRE(Run("run " + scenario + " -o " + out.string() + " --force").exit_code == 0);
+  CHECK(!fs::exists(out / "stale.csv"));
+  CheckCompleteRun(out);
+  std::vector<std::string> entries;
+  for (const auto& e : fs::directory_iterator(parent)) entries.push_back(e.path().filename().string());
+  CHECK(entries == std::vector<std::string>{"out"});
+  // Every file a run writes is inside the chosen folder.
+  for (const auto& e : fs::recursive_directory_iterator(parent))
+    if (e.path() != out) CHECK(e.path().parent_path() == out);
+}
+
+TEST_CASE("output safety: --force never replaces a folder holding the working directory", "[faults][output]") {
+  const fs::path parent = FreshDir("force_cwd");
+  const fs::path out = parent / "res";
+  REQUIRE(Run("run " + Scenario("acrobot_free_swing") + " -o " + out.string()).exit_code == 0);
+  fs::create_directories(out / "sub");
+  const std::string cmd = "cd " + (out / "sub").string() + " && " + NMPC_SIM_BINARY + " run " +
+                          Scenario("acrobot_free_swing") + " -o " + out.string() + " --force > /dev/null 2>&1";
+  const int status = std::system(cmd.c_str());
+  CHECK(WEXITSTATUS(status) == 2);
+  CHECK(fs::exists(out / "sub"));
+  CHECK(fs::exists(out / "summary.json"));
+}
+
+TEST_CASE("output safety: a failed run writes its files atomically too", "[faults][output]") {
+  const fs::path parent = FreshDir("failed_atomic");
+  const fs::path out = parent / "out";
+  const fs::path scenario = WriteScenario("failed_atomic", "name: failed_atomic\n"
+                                                           "plant: {type: acrobot, params: {m2: 0, I1: 0}, x0: [0.1, 0.1, 0, 0]}\n"
+                                                           "controller: {type: constant, u: 0}\n"
+                                                           "simulation: {t_end: 2}\n");
+  CheckFailedRun(Run("run " + scenario.string() + " -o " + out.string()), out, "mass matrix");
+  std::vector<std::string> entries;
+  for (const auto& e : fs::directory_iterator(parent)) entries.push_back(e.path().filename().string());
+  CHECK(entries == std::vector<std::string>{"out"});
 }
