@@ -203,10 +203,15 @@ int main(int argc, char** argv) {
     options.force = force;
     const bool tty = isatty(fileno(stderr)) && !quiet;
     if (tty) {
-      const double t0 = scenario.simulation.t0;
-      const double t1 = scenario.simulation.t_end > t0 ? scenario.simulation.t_end : t0 + 1.0;
-      options.progress = [t0, t1](double t) {
-        std::fprintf(stderr, "\r  t = %.3f / %.3f s (%3.0f%%)", t, t1, 100.0 * (t - t0) / (t1 - t0));
+      // At most ten updates a second; the line is rewritten in place.
+      options.progress = [last = -1.0](const nmpc::RunProgress& p) mutable {
+        if (last >= 0.0 && p.wall_s - last < 0.1 && p.t < p.t_end) return;
+        last = p.wall_s;
+        const double span = p.t_end > p.t0 ? p.t_end - p.t0 : 1.0;
+        const double eta = p.eta_s();
+        std::fprintf(stderr, "\r\033[K  t = %.3f / %.3f s (%3.0f%%)  solves %d  failures %d  ETA %s", p.t,
+                     p.t_end, 100.0 * (p.t - p.t0) / span, p.solves, p.failures,
+                     eta < 0.0 ? "--" : fmt::format("{:.1f} s", eta).c_str());
       };
     }
     try {

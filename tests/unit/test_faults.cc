@@ -21,6 +21,8 @@
 #include <nlohmann/json.hpp>
 
 #include "nmpc_sim/io/result_writers.h"
+#include "nmpc_sim/runner/run_scenario.h"
+#include "nmpc_sim/scenario/scenario_io.h"
 #include "nmpc_sim/models/plant_factory.h"
 #include "nmpc_sim/simulation/simulator.h"
 
@@ -458,4 +460,34 @@ TEST_CASE("output safety: a failed run writes its files atomically too", "[fault
   std::vector<std::string> entries;
   for (const auto& e : fs::directory_iterator(parent)) entries.push_back(e.path().filename().string());
   CHECK(entries == std::vector<std::string>{"out"});
+}
+
+TEST_CASE("faults: run progress counts solves and failures and ends with ETA 0", "[faults][nmpc]") {
+  const fs::path out = fs::temp_directory_path() / "nmpc_sim_progress_test";
+  fs::remove_all(out);
+  const nmpc::Scenario scenario = nmpc::LoadScenario(
+      (fs::path(NMPC_SIM_SOURCE_DIR) / "scenarios/pendulum_nmpc_dt.yaml").string(),
+      {nmpc::ParseOverride("controller.ipopt.max_iter=1")});
+  nmpc::RunOptions options;
+  options.output_dir = out.string();
+  std::vector<nmpc::RunProgress> seen;
+  options.progress = [&](const nmpc::RunProgress& p) { seen.push_back(p); };
+  const nmpc::RunReport report = nmpc::RunScenario(scenario, options);
+  REQUIRE(report.ok);
+  REQUIRE(!seen.empty());
+  const nmpc::RunProgress& last = seen.back();
+  CHECK(last.t == Approx(scenario.simulation.t_end));
+  CHECK(last.eta_s() == 0.0);
+  // The counts match solves.csv: every solve fails at max_iter 1.
+  std::ifstream csv(out / "solves.csv");
+  int rows = -1;  // header
+  for (std::string line; std::getline(csv, line);) ++rows;
+  CHECK(last.solves == rows);
+  CHECK(last.failures == rows);
+  CHECK(rows >= 2);
+  for (std::size_t i = 1; i < seen.size(); ++i) {
+    CHECK(seen[i].t >= seen[i - 1].t);
+    CHECK(seen[i].solves >= seen[i - 1].solves);
+  }
+  fs::remove_all(out);
 }

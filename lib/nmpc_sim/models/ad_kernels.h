@@ -133,9 +133,12 @@ class AdKernels {
       adjoint[out(i).i] += mu(i);
     }
     // Reverse sweep and the local second-order terms, abar_n T_n' d2phi_n T_n,
-    // over the first m tangent entries (the nonlinear variables).
+    // over the nonlinear variables (the first m tangent entries) in the
+    // node's support only.
     const int m = static_cast<int>(nonlinear_.size());
+    const std::uint64_t nonlinear_mask = m >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << m) - 1;
     double w[kNv * kNv] = {};  // lower triangle, row-major m x m
+    int support[kNv];
     for (int n = size - 1; n >= 0; --n) {
       const double abar = adjoint[n];
       if (abar == 0.0) continue;
@@ -143,22 +146,28 @@ class AdKernels {
       if (node.a >= 0) adjoint[node.a] += node.da * abar;
       if (node.b >= 0) adjoint[node.b] += node.db * abar;
       if (node.daa == 0.0 && node.dab == 0.0 && node.dbb == 0.0) continue;
+      int c = 0;
+      for (std::uint64_t bits = node.support & nonlinear_mask; bits != 0; bits &= bits - 1)
+        support[c++] = __builtin_ctzll(bits);  // ascending
       const auto& ta = tape.tangent(node.a);
       if (node.b < 0) {
-        const double c = abar * node.daa;
-        for (int p = 0; p < m; ++p) {
-          const double cp = c * ta[p];
-          if (cp == 0.0) continue;
-          for (int q = 0; q <= p; ++q) w[p * m + q] += cp * ta[q];
+        const double cc = abar * node.daa;
+        for (int i = 0; i < c; ++i) {
+          const int p = support[i];
+          const double cp = cc * ta[p];
+          for (int j = 0; j <= i; ++j) w[p * m + support[j]] += cp * ta[support[j]];
         }
         continue;
       }
       const auto& tb = tape.tangent(node.b);
       const double caa = abar * node.daa, cab = abar * node.dab, cbb = abar * node.dbb;
-      for (int p = 0; p < m; ++p) {
+      for (int i = 0; i < c; ++i) {
+        const int p = support[i];
         const double ap = caa * ta[p] + cab * tb[p], bp = cab * ta[p] + cbb * tb[p];
-        if (ap == 0.0 && bp == 0.0) continue;
-        for (int q = 0; q <= p; ++q) w[p * m + q] += ap * ta[q] + bp * tb[q];
+        for (int j = 0; j <= i; ++j) {
+          const int q = support[j];
+          w[p * m + q] += ap * ta[q] + bp * tb[q];
+        }
       }
     }
     hessian->setZero(kNv, kNv);

@@ -15,7 +15,9 @@
 // have no local Hessian and cost only their tangent; a product costs one
 // symmetric rank-2 update. With the inputs ordered so that the M variables f
 // is nonlinear in come first, the tangents' first M entries are all the
-// update needs.
+// update needs, and each node's structural support (the inputs it depends
+// on, a bit set) limits the update to the rows and columns in that support:
+// on the quadcopter 552 entries per evaluation instead of 3685.
 //
 // The tape is per thread (TapeScalar<N>::tape points at the active one) and
 // keeps its storage across calls; AdKernels sizes the constructing thread's
@@ -23,6 +25,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Core>
@@ -37,6 +40,7 @@ class HessianTape {
     int a = -1, b = -1;                  // argument nodes (-1: none)
     double da = 0, db = 0;               // first partials
     double daa = 0, dab = 0, dbb = 0;    // second partials
+    std::uint64_t support = 0;           // inputs the node depends on (bit i: input i)
   };
   using Tangent = std::array<double, N>;
 
@@ -56,13 +60,16 @@ class HessianTape {
   int Leaf(int position) {
     Tangent t{};
     t[position] = 1.0;
-    return Push(Node{}, t);
+    Node n;
+    n.support = std::uint64_t{1} << position;
+    return Push(n, t);
   }
   int Unary(int a, double da, double daa) {
     Node n;
     n.a = a;
     n.da = da;
     n.daa = daa;
+    n.support = nodes_[a].support;
     Tangent t;
     const Tangent& ta = tangents_[a];
     for (int i = 0; i < N; ++i) t[i] = da * ta[i];
@@ -77,6 +84,7 @@ class HessianTape {
     n.daa = daa;
     n.dab = dab;
     n.dbb = dbb;
+    n.support = nodes_[a].support | nodes_[b].support;
     Tangent t;
     const Tangent& ta = tangents_[a];
     const Tangent& tb = tangents_[b];

@@ -53,7 +53,24 @@ RunReport RunScenario(const Scenario& scenario, const RunOptions& options) {
     result.message = fmt::format("the run could not start at t = {}: {}", sim_options.t0, e.what());
   }
 
-  if (controller) result = Simulate(*plant, *controller, x0, sim_options, options.progress);
+  if (controller) {
+    ProgressCallback progress;
+    if (options.progress) {
+      const auto sim_start = std::chrono::steady_clock::now();
+      progress = [&, sim_start, counted = std::size_t{0}, p = RunProgress{}](double t) mutable {
+        p.t = t;
+        p.t0 = sim_options.t0;
+        p.t_end = sim_options.t_end;
+        if (const std::vector<SolveRecord>* records = controller->solve_records()) {
+          for (; counted < records->size(); ++counted) p.failures += (*records)[counted].success ? 0 : 1;
+          p.solves = static_cast<int>(records->size());
+        }
+        p.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - sim_start).count();
+        options.progress(p);
+      };
+    }
+    result = Simulate(*plant, *controller, x0, sim_options, progress);
+  }
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 

@@ -10,11 +10,27 @@
 
 namespace nmpc {
 
+/// What a running closed loop has done so far (for a live progress line).
+struct RunProgress {
+  double t = 0.0;           ///< simulated time reached, s
+  double t0 = 0.0;          ///< start of the run, s
+  double t_end = 0.0;       ///< end of the run, s
+  int solves = 0;           ///< NLP solves so far
+  int failures = 0;         ///< solves that did not succeed (recovered by the fallback)
+  double wall_s = 0.0;      ///< wall time since the simulation started, s
+  /// Estimated wall time to t_end at the rate so far; negative while unknown.
+  double eta_s() const {
+    const double done = t - t0, left = t_end - t;
+    if (done <= 0.0 || wall_s <= 0.0) return -1.0;
+    return left > 0.0 ? wall_s * left / done : 0.0;
+  }
+};
+
 struct RunOptions {
   std::string output_dir;   ///< required
   bool force = false;       ///< replace an existing non-empty output directory
-  /// Called with the simulated time after every recorded row (progress).
-  std::function<void(double t)> progress;
+  /// Called after every recorded row of the simulation (progress).
+  std::function<void(const RunProgress&)> progress;
 };
 
 struct RunReport {
