@@ -300,6 +300,33 @@ TEST_CASE("direct transcription matches the spec's pendulum values", "[ocp]") {
                1e-9);
 }
 
+TEST_CASE("direct transcription with x_0 fixed by bounds drops the x_0 rows", "[ocp]") {
+  auto plant = MakePlant("pendulum");
+  OptimalControlProblem p = PendulumProblem(*plant);
+  nmpc::DirectTranscription rows(p);
+  p.initial_state = OptimalControlProblem::InitialState::kBounds;
+  nmpc::DirectTranscription bounds(p);
+  SetZeroReference(&rows);
+  SetZeroReference(&bounds);
+  REQUIRE(bounds.num_variables() == rows.num_variables());
+  REQUIRE(bounds.num_constraints() == rows.num_constraints() - 2);
+  const Eigen::VectorXd z = rows.MakeGuess(Z2States(), Z2Controls(5));
+  const Eigen::VectorXd c_rows = Constraints(&rows, z), c_bounds = Constraints(&bounds, z);
+  CHECK(MaxAbs(c_bounds - c_rows.tail(c_rows.size() - 2)) <= 1e-15);
+  CHECK(std::abs(bounds.Objective(z) - rows.Objective(z)) <= 1e-15);
+  // x_0's bounds are the measured state; the other bounds are the problem's.
+  Eigen::VectorXd lo_rows, up_rows, lo, up;
+  rows.VariableBounds(&lo_rows, &up_rows);
+  bounds.VariableBounds(&lo, &up);
+  const int x0 = bounds.state_offset(0);
+  CHECK(lo.segment(x0, 2) == bounds.x0());
+  CHECK(up.segment(x0, 2) == bounds.x0());
+  lo.segment(x0, 2) = lo_rows.segment(x0, 2);
+  up.segment(x0, 2) = up_rows.segment(x0, 2);
+  CHECK(lo == lo_rows);
+  CHECK(up == up_rows);
+}
+
 TEST_CASE("direct shooting matches the spec's pendulum values", "[ocp]") {
   auto plant = MakePlant("pendulum");
   nmpc::DirectShooting tr(PendulumProblem(*plant));
@@ -403,9 +430,13 @@ TEST_CASE("transcription derivatives match finite differences", "[ocp]") {
     for (const std::string& method : methods) {
       for (int variant = 0; variant < 4; ++variant) {
         OptimalControlProblem p = RandomWeights(*plant, seed);
-        if (method != "hermite_simpson" && variant >= 2) continue;
+        if (method != "hermite_simpson" && variant >= 2 &&
+            !(method == "direct_transcription" && variant == 2))
+          continue;
         if (variant == 1) p.dt_weighted = true;
-        if (variant == 2) p.terminal_state_constraint = p.terminal_control_constraint = true;
+        if (variant == 2 && method == "direct_transcription")
+          p.initial_state = OptimalControlProblem::InitialState::kBounds;
+        else if (variant == 2) p.terminal_state_constraint = p.terminal_control_constraint = true;
         if (variant == 3) p.control_hold = OptimalControlProblem::ControlHold::kZeroOrder;
         if (variant == 1 && method == "direct_transcription") p.terminal_state_constraint = true;
         auto tr = MakeTranscription(method, p);

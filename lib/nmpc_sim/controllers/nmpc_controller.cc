@@ -109,6 +109,7 @@ void NmpcController::Compute(double t, const Eigen::VectorXd& x, Eigen::VectorXd
   else
     U_ref_.setZero(control_rows, nu);
   tr.SetProblemData(t, x, X_ref_, U_ref_);
+  tr.VariableBounds(&z_lower_, &z_upper_);  // x_0 may be fixed by bounds to x
 
   Eigen::VectorXd z0;
   IpoptSolver::Multipliers warm;

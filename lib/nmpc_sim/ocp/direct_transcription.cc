@@ -12,9 +12,13 @@ DirectTranscription::DirectTranscription(const OptimalControlProblem& problem)
         "false");
   for (int k = 0; k < N_; ++k) steps_.push_back(std::make_unique<Rk4Step>(plant_, dt_, problem.nh));
   const Eigen::Array<bool, -1, -1> diag = NonzeroMask(Eigen::MatrixXd::Identity(nx_, nx_));
+  x0_by_bounds_ = problem.initial_state == OptimalControlProblem::InitialState::kBounds;
   int rows = 0;
-  jac_x0_ = jacobian_.AddBlock(IndexRange(0, nx_), IndexRange(state_offset(0), nx_), diag);
-  rows += nx_;
+  if (!x0_by_bounds_) {
+    jac_x0_ = jacobian_.AddBlock(IndexRange(0, nx_), IndexRange(state_offset(0), nx_), diag);
+    rows += nx_;
+  }
+  defect_row0_ = rows;
   for (int k = 0; k < N_; ++k) {
     const std::vector<int> r = IndexRange(rows, nx_);
     jac_next_.push_back(jacobian_.AddBlock(r, IndexRange(state_offset(k + 1), nx_), diag));
@@ -88,12 +92,19 @@ void DirectTranscription::Gradient(const ConstVectorRef& z, VectorRef gradient) 
   }
 }
 
+void DirectTranscription::VariableBounds(Eigen::VectorXd* lower, Eigen::VectorXd* upper) const {
+  Transcription::VariableBounds(lower, upper);
+  if (!x0_by_bounds_) return;
+  lower->segment(state_offset(0), nx_) = x0_;
+  upper->segment(state_offset(0), nx_) = x0_;
+}
+
 void DirectTranscription::Constraints(const ConstVectorRef& z, VectorRef c) {
-  c.head(nx_) = x0_ - z.segment(state_offset(0), nx_);
+  if (!x0_by_bounds_) c.head(nx_) = x0_ - z.segment(state_offset(0), nx_);
   for (int k = 0; k < N_; ++k) {
     LoadInterval(z, k);
     steps_[k]->Evaluate(x_, u_, t0_ + k * dt_, &x_next_);
-    c.segment((k + 1) * nx_, nx_) = z.segment(state_offset(k + 1), nx_) - x_next_;
+    c.segment(defect_row0_ + k * nx_, nx_) = z.segment(state_offset(k + 1), nx_) - x_next_;
   }
   if (terminal_row_ >= 0)
     c.segment(terminal_row_, nx_) = X_ref_.row(N_).transpose() - z.segment(state_offset(N_), nx_);
@@ -102,7 +113,7 @@ void DirectTranscription::Constraints(const ConstVectorRef& z, VectorRef c) {
 void DirectTranscription::JacobianValues(const ConstVectorRef& z, VectorRef values) {
   values.setZero();
   double* v = values.data();
-  jacobian_.Add(jac_x0_, identity_, -1.0, v);
+  if (jac_x0_ >= 0) jacobian_.Add(jac_x0_, identity_, -1.0, v);
   for (int k = 0; k < N_; ++k) {
     LoadInterval(z, k);
     steps_[k]->Linearize(x_, u_, t0_ + k * dt_, &x_next_, &A_, &B_);
@@ -122,7 +133,7 @@ void DirectTranscription::HessianValues(const ConstVectorRef& z, double sigma_f,
   for (int k = 0; k < N_; ++k)
     hessian_.Add(hess_control_[k], R_, 2.0 * sigma_f * ControlStageWeight(), v);
   for (int k = 0; k < N_; ++k) {
-    lambda_k_ = lambda.segment((k + 1) * nx_, nx_);
+    lambda_k_ = lambda.segment(defect_row0_ + k * nx_, nx_);
     if (lambda_k_.isZero(0.0)) continue;
     LoadInterval(z, k);
     steps_[k]->Linearize(x_, u_, t0_ + k * dt_, &x_next_, &A_, &B_);
@@ -138,6 +149,10 @@ void DirectTranscription::HessianValues(const ConstVectorRef& z, double sigma_f,
 
 Eigen::VectorXd DirectTranscription::ShiftConstraintMultipliers(const Eigen::VectorXd& lambda) const {
   Eigen::VectorXd out = lambda;
+  if (x0_by_bounds_) {  // rows k = 0..N-1 are the defects c_{k+1}
+    for (int k = 0; k + 1 < N_; ++k) out.segment(k * nx_, nx_) = lambda.segment((k + 1) * nx_, nx_);
+    return out;
+  }
   if (N_ >= 1) out.head(nx_) = -lambda.segment(nx_, nx_);
   for (int k = 1; k < N_; ++k) out.segment(k * nx_, nx_) = lambda.segment((k + 1) * nx_, nx_);
   return out;

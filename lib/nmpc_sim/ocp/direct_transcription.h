@@ -5,6 +5,8 @@
 //   z = [u_0 .. u_{N-1}, x_0 .. x_N]                       n = N nu + (N+1) nx
 //   c_0     = x0_measured - x_0                            (nx rows)
 //   c_{k+1} = x_{k+1} - Phi(x_k, u_k, t0 + k dt), k < N     (nx rows each)
+// With initial_state: bounds there is no c_0 (the defect rows start at row
+// 0) and x_0 is fixed by x0_measured <= x_0 <= x0_measured instead.
 //   [c_T    = xr_N - x_N  if terminal_state_constraint]    (nx rows)
 //   J = sum_{k<N} w (x_k-xr_k)'Q(x_k-xr_k) + (x_N-xr_N)'QN(x_N-xr_N)
 //     + sum_{k<N} w (u_k-ur_k)'R(u_k-ur_k)
@@ -38,11 +40,15 @@ class DirectTranscription final : public Transcription {
   /// rows, whose multipliers are the costates), lambda_k <- lambda_{k+1},
   /// the last defect and terminal multipliers repeated.
   Eigen::VectorXd ShiftConstraintMultipliers(const Eigen::VectorXd& lambda) const override;
+  /// The problem's bounds, and x_0 = x0_measured with initial_state: bounds.
+  void VariableBounds(Eigen::VectorXd* lower, Eigen::VectorXd* upper) const override;
 
  private:
   void LoadInterval(const ConstVectorRef& z, int k);  // x_, u_ <- x_k, u_k
 
   std::vector<std::unique_ptr<Rk4Step>> steps_;
+  bool x0_by_bounds_ = false;
+  int defect_row0_ = 0;  // row of the first defect c_1 (nx, or 0 with x_0 by bounds)
   int terminal_row_ = -1;
   // Jacobian blocks
   int jac_x0_ = -1, jac_terminal_ = -1;

@@ -59,6 +59,22 @@ const char* ControlHoldName(OptimalControlProblem::ControlHold hold) {
   return hold == OptimalControlProblem::ControlHold::kLinear ? "linear" : "zero_order";
 }
 
+const char* InitialStateName(OptimalControlProblem::InitialState form) {
+  return form == OptimalControlProblem::InitialState::kConstraint ? "constraint" : "bounds";
+}
+
+bool ParseInitialState(const std::string& name, OptimalControlProblem::InitialState* form) {
+  if (name == "constraint") {
+    *form = OptimalControlProblem::InitialState::kConstraint;
+    return true;
+  }
+  if (name == "bounds") {
+    *form = OptimalControlProblem::InitialState::kBounds;
+    return true;
+  }
+  return false;
+}
+
 bool ParseControlHold(const std::string& name, OptimalControlProblem::ControlHold* hold) {
   if (name == "linear") {
     *hold = OptimalControlProblem::ControlHold::kLinear;

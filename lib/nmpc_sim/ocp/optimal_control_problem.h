@@ -50,6 +50,16 @@ struct OptimalControlProblem {
     kZeroOrder,
   };
 
+  /// How direct transcription pins x_0 to the measured state.
+  enum class InitialState {
+    /// nx equality rows  x0_measured - x_0 = 0  (the reference's form).
+    kConstraint,
+    /// x_0 fixed by its bounds, x0_measured <= x_0 <= x0_measured; Ipopt
+    /// then removes it from the problem (fixed_variable_treatment
+    /// make_parameter), so there are nx fewer variables and rows.
+    kBounds,
+  };
+
   /// The controller's model of the plant; not owned, must outlive the problem.
   const Plant* plant = nullptr;
   /// Number of horizon intervals (N >= 1).
@@ -70,6 +80,8 @@ struct OptimalControlProblem {
   bool dt_weighted = false;
   /// Hermite-Simpson control interpolation.
   ControlHold control_hold = ControlHold::kLinear;
+  /// Direct transcription: x_0 by equality rows or by bounds.
+  InitialState initial_state = InitialState::kConstraint;
 
   int num_states() const { return plant ? plant->num_states() : 0; }
   int num_controls() const { return plant ? plant->num_controls() : 0; }
@@ -77,6 +89,11 @@ struct OptimalControlProblem {
   /// Checks sizes, finiteness and signs; on failure writes a message.
   bool IsValid(std::string* error) const;
 };
+
+/// "constraint" / "bounds".
+const char* InitialStateName(OptimalControlProblem::InitialState form);
+/// Parses "constraint" or "bounds"; returns false for anything else.
+bool ParseInitialState(const std::string& name, OptimalControlProblem::InitialState* form);
 
 /// "linear" / "zero_order".
 const char* ControlHoldName(OptimalControlProblem::ControlHold hold);

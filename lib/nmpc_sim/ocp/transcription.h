@@ -57,8 +57,9 @@ class Transcription {
   int state_offset(int k) const { return num_control_knots_ * nu_ + k * nx_; }
 
   /// Variable bounds with infinities mapped to +-infinity (the solver maps
-  /// them to +-1e20).
-  void VariableBounds(Eigen::VectorXd* lower, Eigen::VectorXd* upper) const;
+  /// them to +-1e20). They may depend on SetProblemData (direct
+  /// transcription with x_0 fixed by bounds), so read them after it.
+  virtual void VariableBounds(Eigen::VectorXd* lower, Eigen::VectorXd* upper) const;
   /// All constraints are equalities: lower = upper = 0.
   void ConstraintBounds(Eigen::VectorXd* lower, Eigen::VectorXd* upper) const;
 

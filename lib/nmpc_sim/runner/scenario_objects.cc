@@ -135,7 +135,8 @@ std::unique_ptr<Controller> BuildController(const Scenario& scenario, const Plan
   }
   if (c.type == "nmpc") {
     const NmpcSpec& n = c.nmpc;
-    const OptimalControlProblem problem = MakeOptimalControlProblem(n, plant, n.dt);
+    OptimalControlProblem problem = MakeOptimalControlProblem(n, plant, n.dt);
+    ParseInitialState(n.initial_state, &problem.initial_state);
     NmpcControllerOptions options;
     ParseTranscriptionMethod(n.method, &options.method);
     ParseWarmStart(n.warm_start, &options.warm_start);

@@ -82,6 +82,7 @@ struct NmpcSpec {
   bool terminal_control_constraint = false;
   bool dt_weighted = false;                  ///< cost.dt_weighted
   std::string control_hold = "linear";       ///< hermite_simpson: linear | zero_order
+  std::string initial_state = "constraint";  ///< direct_transcription: constraint | bounds
   std::string warm_start = "shift";          ///< shift | none
   IpoptSpec ipopt;
 };

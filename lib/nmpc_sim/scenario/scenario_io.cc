@@ -103,10 +103,10 @@ class Reader {
   void Begin(const YAML::Node& root) {
     if (!root.IsMap()) {
       Error(root, "", fmt::format("expected a map of scenario keys, found {}", Describe(root)));
-      frames_.push_back({root, "", {}, false, false});
+      frames_.push_back({root, "", {}, false, false, true, YAML::Node()});
       return;
     }
-    frames_.push_back({root, "", {}, true, false});
+    frames_.push_back({root, "", {}, true, false, true, YAML::Node()});
   }
   void End() {
     CheckUnknown(frames_.back());
@@ -162,7 +162,7 @@ class Reader {
     f.visited.push_back(key);
     const std::string path = Join(f.path, key);
     YAML::Node n = f.valid ? Get(f, key) : YAML::Node();
-    Frame child{YAML::Node(YAML::NodeType::Map), path, {}, f.valid, false};
+    Frame child{YAML::Node(YAML::NodeType::Map), path, {}, f.valid, false, true, YAML::Node()};
     if (f.valid && n && !n.IsNull()) {
       Mark(path, n);
       if (!n.IsMap()) {

@@ -135,6 +135,8 @@ void Serialize(A* a, Scenario* s) {
         });
         a->Choice("control_hold", &n.control_hold, {"linear", "zero_order"},
                   "hermite_simpson control between knots");
+        a->Choice("initial_state", &n.initial_state, {"constraint", "bounds"},
+                  "direct_transcription: x_0 = measured state by equality rows or by bounds");
         a->Choice("warm_start", &n.warm_start, {"shift", "none"},
                   "shift: previous solution shifted one sample; none: cold start from zeros");
         a->Section("ipopt", "Ipopt options", [&] { SerializeIpopt(a, &n.ipopt); });

@@ -274,6 +274,8 @@ class Checker {
         Error("controller.terminal_control_constraint", "only hermite_simpson has a control at the last knot");
       if (n.method != "hermite_simpson" && n.control_hold != "linear")
         Error("controller.control_hold", "only hermite_simpson has a control_hold option");
+      if (n.method != "direct_transcription" && n.initial_state != "constraint")
+        Error("controller.initial_state", "only direct_transcription has an initial_state option");
       Ipopt("controller.ipopt", n.ipopt);
       if (n.dt > 0 && (s_.simulation.t_end - s_.simulation.t0) / n.dt > ScenarioLimits::kMaxRows)
         Error("controller.dt", "more than 1e7 controller samples");

@@ -235,6 +235,7 @@ class TranscriptionTnlp final : public Ipopt::TNLP {
 
   bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l,
                        Number* g_u) override {
+    tr_->VariableBounds(&z_lower_, &z_upper_);  // may follow the problem data (x_0 by bounds)
     for (Index i = 0; i < n; ++i) {
       x_l[i] = std::isinf(z_lower_(i)) ? -kIpoptInfinity : z_lower_(i);
       x_u[i] = std::isinf(z_upper_(i)) ? kIpoptInfinity : z_upper_(i);

@@ -1,0 +1,10 @@
+# expect: controller.initial_state: only direct_transcription has an initial_state option
+name: bad
+plant: {type: pendulum, x0: [1, 0]}
+controller:
+  type: nmpc
+  method: hermite_simpson
+  N: 5
+  dt: 0.1
+  initial_state: bounds
+simulation: {t_end: 0.2}
