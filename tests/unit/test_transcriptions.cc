@@ -412,6 +412,36 @@ TEST_CASE("RK4 step derivatives match central differences", "[ocp]") {
   CHECK(MaxAbs(H - H.transpose()) < 1e-12);
 }
 
+TEST_CASE("RK4 step: fixed-size and dynamic-size arithmetic agree", "[ocp]") {
+  for (const std::string type : {"quadcopter", "acrobot", "pendulum", "planar_quadrotor"}) {
+    INFO(type);
+    auto plant = MakePlant(type);
+    const int nx = plant->num_states(), nu = plant->num_controls();
+    nmpc::Rk4Step fixed(*plant, 0.1, 2);
+    nmpc::Rk4Step dynamic(*plant, 0.1, 2, nmpc::Rk4Step::Arithmetic::kDynamicSize);
+    CHECK(fixed.fixed_size());
+    CHECK(!dynamic.fixed_size());
+    const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(nx, -0.4, 0.3);
+    const Eigen::VectorXd u = Eigen::VectorXd::LinSpaced(nu, 1.0, 3.0);
+    const Eigen::VectorXd lambda = Eigen::VectorXd::LinSpaced(nx, 0.7, -0.9);
+    Eigen::VectorXd n1, n2;
+    Eigen::MatrixXd A1, B1, A2, B2, H1, H2;
+    fixed.Linearize(x, u, 0.3, &n1, &A1, &B1);
+    dynamic.Linearize(x, u, 0.3, &n2, &A2, &B2);
+    // An Evaluate at another point must not disturb the recorded point.
+    fixed.Evaluate(x * 2.0, u * 0.5, 0.0, &n2);
+    fixed.WeightedHessian(lambda, &H1);
+    dynamic.WeightedHessian(lambda, &H2);
+    dynamic.Linearize(x, u, 0.3, &n2, &A2, &B2);
+    const double scale = std::max(1.0, MaxAbs(H2));
+    CHECK(MaxAbs(n1 - n2) <= 1e-14);
+    CHECK(MaxAbs(A1 - A2) <= 1e-13);
+    CHECK(MaxAbs(B1 - B2) <= 1e-13);
+    CHECK(MaxAbs(H1 - H2) <= 1e-13 * scale);
+    CHECK(MaxAbs(H1) > 0.0);
+  }
+}
+
 TEST_CASE("transcription derivatives match finite differences", "[ocp]") {
   const std::vector<std::string> methods = {"direct_transcription", "direct_shooting",
                                             "hermite_simpson"};

@@ -1,147 +1,281 @@
 #include "nmpc_sim/ocp/rk4_step.h"
 
+#include <vector>
+
+#include "nmpc_sim/models/hessian_structure.h"
+
 namespace nmpc {
 
-Rk4Step::Rk4Step(const Plant& plant, double dt, int num_substeps)
-    : plant_(plant),
-      nx_(plant.num_states()),
+class Rk4Step::Impl {
+ public:
+  virtual ~Impl() = default;
+  virtual bool fixed_size() const = 0;
+  virtual void Evaluate(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t0,
+                        Eigen::VectorXd* x_next) = 0;
+  virtual void Linearize(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t0,
+                         Eigen::VectorXd* x_next, Eigen::MatrixXd* A, Eigen::MatrixXd* B) = 0;
+  virtual void WeightedHessian(const Eigen::VectorXd& lambda, Eigen::MatrixXd* hessian) = 0;
+};
+
+namespace {
+
+// NX, NU: compile-time sizes, or Eigen::Dynamic for both.
+template <int NX, int NU>
+class Rk4StepArithmetic final : public Rk4Step::Impl {
+  static constexpr int NV = (NX == Eigen::Dynamic || NU == Eigen::Dynamic) ? Eigen::Dynamic : NX + NU;
+  using VecX = Eigen::Matrix<double, NX, 1>;
+  using VecU = Eigen::Matrix<double, NU, 1>;
+  using MatXX = Eigen::Matrix<double, NX, NX>;
+  using MatXU = Eigen::Matrix<double, NX, NU>;
+  using MatXV = Eigen::Matrix<double, NX, NV>;
+  // Row-major so that a row (length nv) is contiguous for the rank updates.
+  using RowsV = Eigen::Matrix<double, Eigen::Dynamic, NV, Eigen::RowMajor, NV, NV>;
+  using MatVV = Eigen::Matrix<double, NV, NV, Eigen::RowMajor>;
+
+ public:
+  Rk4StepArithmetic(const Plant& plant, double dt, int num_substeps)
+      : plant_(plant),
+        nx_(plant.num_states()),
+        nu_(plant.num_controls()),
+        nv_(nx_ + nu_),
+        nh_(num_substeps),
+        h_(dt / num_substeps),
+        nonlinear_(NonlinearVariables(plant)) {
+    stages_.resize(4 * nh_);
+    for (Stage& st : stages_) {
+      st.y.setZero(nx_);
+      st.Sy.setZero(nx_, nv_);
+      st.k.setZero(nx_);
+      st.fx.setZero(nx_, nx_);
+      st.fu.setZero(nx_, nu_);
+      st.K.setZero(nx_, nv_);
+      st.mu.setZero(nx_);
+    }
+    u_.setZero(nu_);
+    s_.setZero(nx_);
+    a_.setZero(nx_);
+    g_.setZero(nx_);
+    S_.setZero(nx_, nv_);
+    x_point_.setZero(nx_);
+    x_next_.setZero(nx_);
+    du_.setZero(nu_);
+    dy_.setZero(nx_);
+    dmu_.setZero(nx_);
+    df_.setZero(nx_);
+    dfx_.setZero(nx_, nx_);
+    dfu_.setZero(nx_, nu_);
+    djac_.setZero(nx_, nv_);
+    dW_.setZero(nv_, nv_);
+    for (VecX& k : ek_) k.setZero(nx_);
+    es_.setZero(nx_);
+    const int m = static_cast<int>(nonlinear_.size());
+    Js_.setZero(m, nv_);
+    T_.setZero(m, nv_);
+    Ws_.setZero(m, m);
+    H_.setZero(nv_, nv_);
+  }
+
+  bool fixed_size() const override { return NX != Eigen::Dynamic; }
+
+  void Evaluate(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t0,
+                Eigen::VectorXd* x_next) override {
+    // Uses its own scratch so that a recorded Linearize point stays valid.
+    du_ = u;  // du_ is Evaluate's only (Linearize and WeightedHessian use u_)
+    es_ = x;
+    for (int i = 0; i < nh_; ++i) {
+      const double ti = t0 + i * h_;
+      Dynamics(es_, ti, &ek_[0]);
+      Dynamics(es_ + 0.5 * h_ * ek_[0], ti + 0.5 * h_, &ek_[1]);
+      Dynamics(es_ + 0.5 * h_ * ek_[1], ti + 0.5 * h_, &ek_[2]);
+      Dynamics(es_ + h_ * ek_[2], ti + h_, &ek_[3]);
+      es_ += (h_ / 6.0) * (ek_[0] + 2.0 * ek_[1] + 2.0 * ek_[2] + ek_[3]);
+    }
+    *x_next = es_;
+  }
+
+  void Linearize(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t0,
+                 Eigen::VectorXd* x_next, Eigen::MatrixXd* A, Eigen::MatrixXd* B) override {
+    if (have_point_ && t0 == t0_point_ && x == x_point_ && u == u_) {
+      CopyOut(x_next, A, B);
+      return;
+    }
+    have_point_ = false;
+    u_ = u;
+    x_point_ = x;
+    t0_point_ = t0;
+    s_ = x;
+    S_.setZero();
+    S_.leftCols(nx_).setIdentity();
+    const double c[4] = {0.0, 0.5 * h_, 0.5 * h_, h_};  // stage input = s + c_j k_{j-1}
+    for (int i = 0; i < nh_; ++i) {
+      Stage* st = stages_.data() + 4 * i;
+      const double ti = t0 + i * h_;
+      for (int j = 0; j < 4; ++j) {
+        st[j].t = ti + c[j];
+        if (j == 0) {
+          st[j].y = s_;
+          st[j].Sy = S_;
+        } else {
+          st[j].y = s_ + c[j] * st[j - 1].k;
+          st[j].Sy = S_ + c[j] * st[j - 1].K;
+        }
+        StageDerivatives(&st[j]);
+      }
+      s_ += (h_ / 6.0) * (st[0].k + 2.0 * st[1].k + 2.0 * st[2].k + st[3].k);
+      S_ += (h_ / 6.0) * (st[0].K + 2.0 * st[1].K + 2.0 * st[2].K + st[3].K);
+    }
+    x_next_ = s_;
+    have_point_ = true;
+    CopyOut(x_next, A, B);
+  }
+
+  void WeightedHessian(const Eigen::VectorXd& lambda, Eigen::MatrixXd* hessian) override {
+    // Reverse sweep over the substeps; a_ is the adjoint of the substep's
+    // output state s+ = s + h/6 (k1 + 2 k2 + 2 k3 + k4), with stage inputs
+    // y2 = s + h/2 k1, y3 = s + h/2 k2, y4 = s + h k3. The adjoint of the
+    // substep's input state is a_ + sum_j fx_j' mu_j (accumulated in s_).
+    a_ = lambda;
+    for (int i = nh_ - 1; i >= 0; --i) {
+      Stage* st = stages_.data() + 4 * i;
+      s_ = a_;
+      st[3].mu = (h_ / 6.0) * a_;
+      g_.noalias() = st[3].fx.transpose() * st[3].mu;  // adjoint of y4
+      s_ += g_;
+      st[2].mu = (h_ / 3.0) * a_ + h_ * g_;
+      g_.noalias() = st[2].fx.transpose() * st[2].mu;  // adjoint of y3
+      s_ += g_;
+      st[1].mu = (h_ / 3.0) * a_ + (0.5 * h_) * g_;
+      g_.noalias() = st[1].fx.transpose() * st[1].mu;  // adjoint of y2
+      s_ += g_;
+      st[0].mu = (h_ / 6.0) * a_ + (0.5 * h_) * g_;
+      g_.noalias() = st[0].fx.transpose() * st[0].mu;  // adjoint of y1 = s
+      s_ += g_;
+      a_ = s_;
+    }
+    H_.setZero();
+    const int m = static_cast<int>(nonlinear_.size());
+    for (Stage& st : stages_) {
+      if (m == 0) break;
+      dy_ = st.y;
+      dmu_ = st.mu;
+      plant_.WeightedHessian(dy_, u_, st.t, dmu_, &df_, &djac_, &dW_);
+      // J_j(S,:): state rows from Sy, control rows are unit rows.
+      for (int a = 0; a < m; ++a) {
+        const int ia = nonlinear_[a];
+        if (ia < nx_) {
+          Js_.row(a) = st.Sy.row(ia);
+        } else {
+          Js_.row(a).setZero();
+          Js_(a, ia) = 1.0;
+        }
+        for (int b = 0; b < m; ++b) Ws_(a, b) = dW_(ia, nonlinear_[b]);
+      }
+      // H += Js' (Ws Js), as row updates of length nv (contiguous rows).
+      T_.setZero();
+      for (int a = 0; a < m; ++a)
+        for (int b = 0; b < m; ++b) {
+          const double w = Ws_(a, b);
+          if (w != 0.0) T_.row(a) += w * Js_.row(b);
+        }
+      for (int a = 0; a < m; ++a)
+        for (int p = 0; p < nv_; ++p) {
+          const double j = Js_(a, p);
+          if (j != 0.0) H_.row(p) += j * T_.row(a);
+        }
+    }
+    *hessian = H_;
+  }
+
+ private:
+  struct Stage {
+    double t = 0.0;
+    VecX y;    // stage state input
+    MatXV Sy;  // dy/d(x, u)
+    VecX k;    // stage output f(y, u, t)
+    MatXX fx;
+    MatXU fu;
+    MatXV K;   // dk/d(x, u)
+    VecX mu;   // adjoint of k
+  };
+
+  template <typename Derived>
+  void Dynamics(const Eigen::MatrixBase<Derived>& y, double t, VecX* k) {
+    dy_ = y;
+    plant_.Dynamics(dy_, du_, t, &df_);
+    *k = df_;
+  }
+
+  void StageDerivatives(Stage* st) {
+    dy_ = st->y;
+    plant_.Linearize(dy_, u_, st->t, &df_, &dfx_, &dfu_);
+    st->k = df_;
+    st->fx = dfx_;
+    st->fu = dfu_;
+    st->K.noalias() = st->fx * st->Sy;
+    st->K.rightCols(nu_) += st->fu;
+  }
+
+  void CopyOut(Eigen::VectorXd* x_next, Eigen::MatrixXd* A, Eigen::MatrixXd* B) const {
+    *x_next = x_next_;
+    *A = S_.leftCols(nx_);
+    *B = S_.rightCols(nu_);
+  }
+
+  const Plant& plant_;
+  int nx_, nu_, nv_, nh_;
+  double h_;
+  std::vector<int> nonlinear_;  // S, indices into v = [x; u]
+  bool have_point_ = false;     // Linearize's point (x_point_, u_, t0_point_) is valid
+  double t0_point_ = 0.0;
+  Eigen::VectorXd x_point_, u_;
+  std::vector<Stage> stages_;  // 4 per substep
+  VecX s_, a_, g_, x_next_, es_, ek_[4];
+  MatXV S_;
+  RowsV Js_, T_;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, NV, NV> Ws_;
+  MatVV H_;
+  // The plant's dynamic-size interface.
+  Eigen::VectorXd du_, dy_, dmu_, df_;  // du_: Evaluate's control
+  Eigen::MatrixXd dfx_, dfu_, djac_, dW_;
+};
+
+std::unique_ptr<Rk4Step::Impl> MakeArithmetic(const Plant& plant, double dt, int nh,
+                                              Rk4Step::Arithmetic arithmetic) {
+  const int nx = plant.num_states(), nu = plant.num_controls();
+  if (arithmetic == Rk4Step::Arithmetic::kFixedSizeWhereAvailable) {
+    if (nx == 12 && nu == 4) return std::make_unique<Rk4StepArithmetic<12, 4>>(plant, dt, nh);
+    if (nx == 6 && nu == 2) return std::make_unique<Rk4StepArithmetic<6, 2>>(plant, dt, nh);
+    if (nx == 4 && nu == 1) return std::make_unique<Rk4StepArithmetic<4, 1>>(plant, dt, nh);
+    if (nx == 2 && nu == 1) return std::make_unique<Rk4StepArithmetic<2, 1>>(plant, dt, nh);
+  }
+  return std::make_unique<Rk4StepArithmetic<Eigen::Dynamic, Eigen::Dynamic>>(plant, dt, nh);
+}
+
+}  // namespace
+
+Rk4Step::Rk4Step(const Plant& plant, double dt, int num_substeps, Arithmetic arithmetic)
+    : nx_(plant.num_states()),
       nu_(plant.num_controls()),
-      nv_(nx_ + nu_),
       nh_(num_substeps),
       dt_(dt),
-      h_(dt / num_substeps),
-      nonlinear_(NonlinearVariables(plant)) {
-  stages_.resize(4 * nh_);
-  for (Stage& st : stages_) {
-    st.y.setZero(nx_);
-    st.Jy.setZero(nv_, nv_);
-    st.Jy.bottomRightCorner(nu_, nu_).setIdentity();
-    st.k.setZero(nx_);
-    st.fx.setZero(nx_, nx_);
-    st.fu.setZero(nx_, nu_);
-    st.K.setZero(nx_, nv_);
-    st.mu.setZero(nx_);
-  }
-  u_.setZero(nu_);
-  eu_.setZero(nu_);
-  s_.setZero(nx_);
-  es_.setZero(nx_);
-  ey_.setZero(nx_);
-  for (Eigen::VectorXd& k : ek_) k.setZero(nx_);
-  a_.setZero(nx_);
-  g_.setZero(nx_);
-  f_scratch_.setZero(nx_);
-  S_.setZero(nx_, nv_);
-  jac_scratch_.setZero(nx_, nv_);
-  W_.setZero(nv_, nv_);
-  const int m = static_cast<int>(nonlinear_.size());
-  T_.setZero(m, nv_);
-  Ws_.setZero(m, m);
-  Js_.setZero(m, nv_);
-  x_point_.setZero(nx_);
-  x_next_.setZero(nx_);
-}
+      impl_(MakeArithmetic(plant, dt, num_substeps, arithmetic)) {}
+
+Rk4Step::~Rk4Step() = default;
+
+bool Rk4Step::fixed_size() const { return impl_->fixed_size(); }
 
 void Rk4Step::Evaluate(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t0,
                        Eigen::VectorXd* x_next) {
-  // Uses its own scratch so that a recorded Linearize point stays valid.
-  eu_ = u;
-  es_ = x;
-  for (int i = 0; i < nh_; ++i) {
-    const double ti = t0 + i * h_;
-    plant_.Dynamics(es_, eu_, ti, &ek_[0]);
-    ey_ = es_ + 0.5 * h_ * ek_[0];
-    plant_.Dynamics(ey_, eu_, ti + 0.5 * h_, &ek_[1]);
-    ey_ = es_ + 0.5 * h_ * ek_[1];
-    plant_.Dynamics(ey_, eu_, ti + 0.5 * h_, &ek_[2]);
-    ey_ = es_ + h_ * ek_[2];
-    plant_.Dynamics(ey_, eu_, ti + h_, &ek_[3]);
-    es_ += (h_ / 6.0) * (ek_[0] + 2.0 * ek_[1] + 2.0 * ek_[2] + ek_[3]);
-  }
-  *x_next = es_;
-}
-
-void Rk4Step::StageDerivatives(Stage* st) {
-  plant_.Linearize(st->y, u_, st->t, &st->k, &st->fx, &st->fu);
-  st->K.noalias() = st->fx * st->Jy.topRows(nx_);
-  st->K.rightCols(nu_) += st->fu;
+  impl_->Evaluate(x, u, t0, x_next);
 }
 
 void Rk4Step::Linearize(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t0,
                         Eigen::VectorXd* x_next, Eigen::MatrixXd* A, Eigen::MatrixXd* B) {
-  if (have_point_ && t0 == t0_point_ && x == x_point_ && u == u_) {
-    *x_next = x_next_;
-    *A = S_.leftCols(nx_);
-    *B = S_.rightCols(nu_);
-    return;
-  }
-  have_point_ = false;
-  u_ = u;
-  x_point_ = x;
-  t0_point_ = t0;
-  s_ = x;
-  S_.setZero();
-  S_.leftCols(nx_).setIdentity();
-  for (int i = 0; i < nh_; ++i) {
-    Stage* st = stages_.data() + 4 * i;
-    const double ti = t0 + i * h_;
-    const double c[4] = {0.0, 0.5 * h_, 0.5 * h_, h_};  // stage input = s + c_j k_{j-1}
-    for (int j = 0; j < 4; ++j) {
-      st[j].t = ti + (j == 0 ? 0.0 : (j == 3 ? h_ : 0.5 * h_));
-      if (j == 0) {
-        st[j].y = s_;
-        st[j].Jy.topRows(nx_) = S_;
-      } else {
-        st[j].y = s_ + c[j] * st[j - 1].k;
-        st[j].Jy.topRows(nx_) = S_ + c[j] * st[j - 1].K;
-      }
-      StageDerivatives(&st[j]);
-    }
-    s_ += (h_ / 6.0) * (st[0].k + 2.0 * st[1].k + 2.0 * st[2].k + st[3].k);
-    S_ += (h_ / 6.0) * (st[0].K + 2.0 * st[1].K + 2.0 * st[2].K + st[3].K);
-  }
-  x_next_ = s_;
-  have_point_ = true;
-  *x_next = s_;
-  *A = S_.leftCols(nx_);
-  *B = S_.rightCols(nu_);
+  impl_->Linearize(x, u, t0, x_next, A, B);
 }
 
 void Rk4Step::WeightedHessian(const Eigen::VectorXd& lambda, Eigen::MatrixXd* hessian) {
-  // Reverse sweep over the substeps; a_ is the adjoint of the substep's
-  // output state s+ = s + h/6 (k1 + 2 k2 + 2 k3 + k4), with stage inputs
-  // y2 = s + h/2 k1, y3 = s + h/2 k2, y4 = s + h k3. The adjoint of the
-  // substep's input state is a_ + sum_j fx_j' mu_j (accumulated in s_).
-  a_ = lambda;
-  for (int i = nh_ - 1; i >= 0; --i) {
-    Stage* st = stages_.data() + 4 * i;
-    s_ = a_;
-    st[3].mu = (h_ / 6.0) * a_;
-    g_.noalias() = st[3].fx.transpose() * st[3].mu;  // adjoint of y4
-    s_ += g_;
-    st[2].mu = (h_ / 3.0) * a_ + h_ * g_;
-    g_.noalias() = st[2].fx.transpose() * st[2].mu;  // adjoint of y3
-    s_ += g_;
-    st[1].mu = (h_ / 3.0) * a_ + (0.5 * h_) * g_;
-    g_.noalias() = st[1].fx.transpose() * st[1].mu;  // adjoint of y2
-    s_ += g_;
-    st[0].mu = (h_ / 6.0) * a_ + (0.5 * h_) * g_;
-    g_.noalias() = st[0].fx.transpose() * st[0].mu;  // adjoint of y1 = s
-    s_ += g_;
-    a_ = s_;
-  }
-  hessian->setZero(nv_, nv_);
-  const int m = static_cast<int>(nonlinear_.size());
-  if (m == 0) return;
-  for (Stage& st : stages_) {
-    plant_.WeightedHessian(st.y, u_, st.t, st.mu, &f_scratch_, &jac_scratch_, &W_);
-    for (int a = 0; a < m; ++a) {
-      Js_.row(a) = st.Jy.row(nonlinear_[a]);
-      for (int b = 0; b < m; ++b) Ws_(a, b) = W_(nonlinear_[a], nonlinear_[b]);
-    }
-    T_.noalias() = Ws_.lazyProduct(Js_);
-    hessian->noalias() += Js_.transpose().lazyProduct(T_);
-  }
+  impl_->WeightedHessian(lambda, hessian);
 }
 
 }  // namespace nmpc

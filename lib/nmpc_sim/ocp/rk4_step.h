@@ -24,6 +24,11 @@
 // (NonlinearVariables, hessian_structure.h) can be nonzero, so the products
 // use J_j restricted to those rows: sum_j J_j(S,:)' W_j(S,S) J_j(S,:).
 //
+// The arithmetic runs on fixed-size Eigen matrices for the shipped plants'
+// sizes (nx, nu) = (12, 4), (6, 2), (4, 1), (2, 1), and on dynamic-size ones
+// for any other plant (the same template, instantiated with Eigen::Dynamic;
+// cf. the fixed block-size specialisations of Ceres' Schur eliminator).
+//
 // Linearize remembers its point: a second call at the same (x, u, t0) (Ipopt
 // evaluates the constraint Jacobian and then the Hessian at the same iterate)
 // returns the stored result without re-evaluating the plant.
@@ -31,23 +36,33 @@
 // All workspace is allocated in the constructor; Evaluate, Linearize and
 // WeightedHessian do not allocate when their outputs are pre-sized.
 
-#include <vector>
+#include <memory>
 
 #include <Eigen/Core>
 
-#include "nmpc_sim/models/hessian_structure.h"
 #include "nmpc_sim/models/plant.h"
 
 namespace nmpc {
 
 class Rk4Step {
  public:
-  Rk4Step(const Plant& plant, double dt, int num_substeps);
+  enum class Arithmetic {
+    kFixedSizeWhereAvailable,  ///< fixed-size matrices for the sizes listed above
+    kDynamicSize,              ///< always dynamic-size (for tests and new plants)
+  };
+
+  Rk4Step(const Plant& plant, double dt, int num_substeps,
+          Arithmetic arithmetic = Arithmetic::kFixedSizeWhereAvailable);
+  ~Rk4Step();
+  Rk4Step(const Rk4Step&) = delete;
+  Rk4Step& operator=(const Rk4Step&) = delete;
 
   int num_states() const { return nx_; }
   int num_controls() const { return nu_; }
   double dt() const { return dt_; }
   int num_substeps() const { return nh_; }
+  /// True when this step runs on fixed-size matrices.
+  bool fixed_size() const;
 
   /// x_next = Phi(x, u, t0). Does not disturb the point recorded by Linearize.
   void Evaluate(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t0,
@@ -63,29 +78,12 @@ class Rk4Step {
   /// most recent Linearize call.
   void WeightedHessian(const Eigen::VectorXd& lambda, Eigen::MatrixXd* hessian);
 
- private:
-  struct Stage {
-    double t = 0.0;
-    Eigen::VectorXd y;    // stage state input (nx)
-    Eigen::MatrixXd Jy;   // d(y, u)/d(x, u), (nx+nu) x (nx+nu); bottom rows [0 I]
-    Eigen::VectorXd k;    // stage output f(y, u, t)
-    Eigen::MatrixXd fx, fu;
-    Eigen::MatrixXd K;    // dk/d(x, u), nx x (nx+nu)
-    Eigen::VectorXd mu;   // adjoint of k
-  };
-  void StageDerivatives(Stage* stage);
+  class Impl;  // the size-templated arithmetic (rk4_step.cc)
 
-  const Plant& plant_;
-  int nx_, nu_, nv_, nh_;
-  std::vector<int> nonlinear_;  // S, indices into v = [x; u]
-  bool have_point_ = false;     // Linearize's point (x_point_, u_, t0_point_) is valid
-  double t0_point_ = 0.0;
-  Eigen::VectorXd x_point_;
-  double dt_, h_;
-  std::vector<Stage> stages_;  // 4 per substep
-  Eigen::VectorXd u_, s_, a_, g_, f_scratch_, x_next_;
-  Eigen::VectorXd eu_, es_, ey_, ek_[4];  // Evaluate's scratch
-  Eigen::MatrixXd S_, jac_scratch_, W_, T_, Ws_, Js_;
+ private:
+  int nx_, nu_, nh_;
+  double dt_;
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace nmpc
