@@ -94,6 +94,18 @@ void BM_WeightedHessian(benchmark::State& state) {
                  " of " + std::to_string(s.plant.num_variables()));
 }
 template <typename Model>
+void BM_WeightedHessianOnly(benchmark::State& state) {
+  Point<Model> s;
+  Eigen::MatrixXd hess;
+  for (auto _ : state) {
+    s.plant.WeightedHessianOnly(s.x, s.u, 0.0, s.mu, &hess);
+    benchmark::DoNotOptimize(hess.data());
+  }
+  s.plant.WeightedHessian(s.x, s.u, 0.0, s.mu, &s.f, &s.jac, &s.hess);
+  state.SetLabel("tangents over the nonlinear variables only; max |difference|: " +
+                 Sci((hess - s.hess).cwiseAbs().maxCoeff()));
+}
+template <typename Model>
 void BM_WeightedHessianForward(benchmark::State& state) {
   Point<Model> s;
   nmpc::AdKernels<Model> kernels(s.plant.model_parameters());
@@ -125,10 +137,12 @@ void BM_WeightedHessianNestedEigen(benchmark::State& state) {
 BENCHMARK_TEMPLATE(BM_Dynamics, nmpc::QuadcopterModel);
 BENCHMARK_TEMPLATE(BM_Linearize, nmpc::QuadcopterModel);
 BENCHMARK_TEMPLATE(BM_WeightedHessian, nmpc::QuadcopterModel);
+BENCHMARK_TEMPLATE(BM_WeightedHessianOnly, nmpc::QuadcopterModel);
 BENCHMARK_TEMPLATE(BM_WeightedHessianForward, nmpc::QuadcopterModel);
 BENCHMARK_TEMPLATE(BM_WeightedHessianNestedEigen, nmpc::QuadcopterModel);
 BENCHMARK_TEMPLATE(BM_Linearize, nmpc::AcrobotModel);
 BENCHMARK_TEMPLATE(BM_WeightedHessian, nmpc::AcrobotModel);
+BENCHMARK_TEMPLATE(BM_WeightedHessianOnly, nmpc::AcrobotModel);
 BENCHMARK_TEMPLATE(BM_WeightedHessianForward, nmpc::AcrobotModel);
 BENCHMARK_TEMPLATE(BM_WeightedHessianNestedEigen, nmpc::AcrobotModel);
 

@@ -32,6 +32,9 @@ void CheckDerivatives(const Plant& plant, const Eigen::VectorXd& x, const Eigen:
   Eigen::VectorXd mu(nx);
   for (int i = 0; i < nx; ++i) mu(i) = normal(rng);
   plant.WeightedHessian(x, u, 0.0, mu, &f, &jac, &hess);
+  Eigen::MatrixXd hess_only;
+  plant.WeightedHessianOnly(x, u, 0.0, mu, &hess_only);
+  REQUIRE(MaxAbs(hess_only - hess) <= 1e-15 * std::max(1.0, MaxAbs(hess)));
   plant.Dynamics(x, u, 0.0, &f);
   REQUIRE(MaxAbs(f - f_lin) == 0.0);
   REQUIRE(MaxAbs(jac.leftCols(nx) - fx) == 0.0);

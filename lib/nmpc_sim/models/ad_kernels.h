@@ -11,15 +11,19 @@
 //  * WeightedHessian: Rhs is recorded on a tape (ad::TapeScalar, tape_ad.h)
 //    with forward tangents over all nv inputs (the Jacobian); one reverse
 //    sweep of scalar adjoints weighted by mu, and one symmetric rank update
-//    of the m x m block per nonlinear tape node, give Hess_v(mu' f). Every
-//    entry outside S x S is structurally zero.
+//    per nonlinear tape node over the nonlinear variables in that node's
+//    support, give Hess_v(mu' f). Every entry outside S x S is structurally
+//    zero. WeightedHessianOnly skips f and J and keeps the tangents m wide.
 //  * WeightedHessianForward: the same by second-order forward mode,
 //    ad::HessianScalar<nv, m> (Hessian part over S only, active prefixes);
 //    m is a template argument chosen from a table of nv + 1 instantiations.
 //
 // Measured on the quadcopter (nv = 16, m = 10; bench/bench_plant_kernels):
-// tape about 4 us, forward 4.5-6.5 us, the former nested
-// Eigen::AutoDiffScalar<AutoDiffScalar> forward-over-forward 45 us.
+// tape 2.6-4 us (about 41k instructions for WeightedHessianOnly, 44k with
+// f and J, 46k before the support-limited updates; valgrind instruction
+// counts, as wall times on this shared machine vary by 30 %), forward
+// 4.5-6.5 us, the former nested Eigen::AutoDiffScalar<AutoDiffScalar>
+// forward-over-forward 45 us.
 
 #include <array>
 #include <cstdint>
@@ -106,10 +110,27 @@ class AdKernels {
                        const Eigen::VectorXd& u, double t, const Eigen::VectorXd& mu,
                        Eigen::VectorXd* f, Eigen::MatrixXd* jacobian,
                        Eigen::MatrixXd* hessian) const {
+    Hessian(params, x, u, t, mu, f, jacobian, hessian);
+  }
+
+  /// Hess_v(mu' f) alone: the tangents then span only the m nonlinear
+  /// variables, not all nv.
+  void WeightedHessianOnly(const Parameters& params, const Eigen::VectorXd& x,
+                           const Eigen::VectorXd& u, double t, const Eigen::VectorXd& mu,
+                           Eigen::MatrixXd* hessian) const {
+    Hessian(params, x, u, t, mu, nullptr, nullptr, hessian);
+  }
+
+ private:
+  // f and jacobian are both set or both null (then the tangents are m wide).
+  void Hessian(const Parameters& params, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+               double t, const Eigen::VectorXd& mu, Eigen::VectorXd* f,
+               Eigen::MatrixXd* jacobian, Eigen::MatrixXd* hessian) const {
     using S = ad::TapeScalar<kNv>;
     ad::HessianTape<kNv>& tape = ThreadTape();
     std::vector<double>& adjoint = ThreadAdjoint();
-    tape.Clear();
+    const int m = static_cast<int>(nonlinear_.size());
+    tape.Clear(jacobian ? kNv : m);
     S::tape = &tape;
     Eigen::Matrix<S, kNx, 1> xa;
     Eigen::Matrix<S, kNu, 1> ua;
@@ -120,22 +141,25 @@ class AdKernels {
     S::tape = nullptr;
     const int size = tape.size();
     adjoint.assign(size, 0.0);
-    f->resize(kNx);
-    jacobian->resize(kNx, kNv);
+    if (jacobian) {
+      f->resize(kNx);
+      jacobian->resize(kNx, kNv);
+    }
     for (int i = 0; i < kNx; ++i) {
-      (*f)(i) = out(i).v;
-      if (out(i).i < 0) {
-        jacobian->row(i).setZero();
-        continue;
+      if (jacobian) {
+        (*f)(i) = out(i).v;
+        if (out(i).i < 0) {
+          jacobian->row(i).setZero();
+        } else {
+          const auto& g = tape.tangent(out(i).i);
+          for (int j = 0; j < kNv; ++j) (*jacobian)(i, j) = g[position_[j]];
+        }
       }
-      const auto& g = tape.tangent(out(i).i);
-      for (int j = 0; j < kNv; ++j) (*jacobian)(i, j) = g[position_[j]];
-      adjoint[out(i).i] += mu(i);
+      if (out(i).i >= 0) adjoint[out(i).i] += mu(i);
     }
     // Reverse sweep and the local second-order terms, abar_n T_n' d2phi_n T_n,
     // over the nonlinear variables (the first m tangent entries) in the
     // node's support only.
-    const int m = static_cast<int>(nonlinear_.size());
     const std::uint64_t nonlinear_mask = m >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << m) - 1;
     double w[kNv * kNv] = {};  // lower triangle, row-major m x m
     int support[kNv];
@@ -178,6 +202,8 @@ class AdKernels {
       }
   }
 
+
+ public:
   /// The same by second-order forward mode (ad::HessianScalar): the
   /// previous kernel, kept for comparison (bench/bench_plant_kernels.cc).
   void WeightedHessianForward(const Parameters& params, const Eigen::VectorXd& x,

@@ -77,6 +77,11 @@ class AutoDiffPlant final : public Plant, public PlantHessianStructure {
     kernels_.WeightedHessian(parameters_, x, u, t, mu, f, jacobian, hessian);
   }
 
+  void WeightedHessianOnly(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t,
+                           const Eigen::VectorXd& mu, Eigen::MatrixXd* hessian) const override {
+    kernels_.WeightedHessianOnly(parameters_, x, u, t, mu, hessian);
+  }
+
   /// The variables of v = [x; u] that f is nonlinear in (the only nonzero
   /// rows/columns of WeightedHessian).
   const std::vector<int>& nonlinear_variables() const override {

@@ -53,6 +53,16 @@ class Plant {
                                const Eigen::VectorXd& mu, Eigen::VectorXd* f,
                                Eigen::MatrixXd* jacobian,
                                Eigen::MatrixXd* hessian) const = 0;
+
+  /// The Hessian of mu' f alone, for callers that have f and J already (the
+  /// RK4 stages). The default calls WeightedHessian on scratch it allocates;
+  /// AutoDiffPlant overrides it with a cheaper pass.
+  virtual void WeightedHessianOnly(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t,
+                                   const Eigen::VectorXd& mu, Eigen::MatrixXd* hessian) const {
+    Eigen::VectorXd f;
+    Eigen::MatrixXd jacobian;
+    WeightedHessian(x, u, t, mu, &f, &jacobian, hessian);
+  }
 };
 
 }  // namespace nmpc

@@ -44,10 +44,14 @@ class HessianTape {
   };
   using Tangent = std::array<double, N>;
 
-  void Clear() {
+  /// Clears the tape; tangents are kept for the first `width` inputs only
+  /// (the rest are left undefined), N by default.
+  void Clear(int width = N) {
     nodes_.clear();
     tangents_.clear();
+    width_ = width;
   }
+  int width() const { return width_; }
   void Reserve(int n) {
     nodes_.reserve(n);
     tangents_.reserve(n);
@@ -59,7 +63,7 @@ class HessianTape {
   /// An input: unit tangent in direction `position`.
   int Leaf(int position) {
     Tangent t{};
-    t[position] = 1.0;
+    if (position < width_) t[position] = 1.0;
     Node n;
     n.support = std::uint64_t{1} << position;
     return Push(n, t);
@@ -72,7 +76,7 @@ class HessianTape {
     n.support = nodes_[a].support;
     Tangent t;
     const Tangent& ta = tangents_[a];
-    for (int i = 0; i < N; ++i) t[i] = da * ta[i];
+    for (int i = 0; i < width_; ++i) t[i] = da * ta[i];
     return Push(n, t);
   }
   int Binary(int a, int b, double da, double db, double daa, double dab, double dbb) {
@@ -88,7 +92,7 @@ class HessianTape {
     Tangent t;
     const Tangent& ta = tangents_[a];
     const Tangent& tb = tangents_[b];
-    for (int i = 0; i < N; ++i) t[i] = da * ta[i] + db * tb[i];
+    for (int i = 0; i < width_; ++i) t[i] = da * ta[i] + db * tb[i];
     return Push(n, t);
   }
 
@@ -98,6 +102,7 @@ class HessianTape {
     tangents_.push_back(t);
     return static_cast<int>(nodes_.size()) - 1;
   }
+  int width_ = N;
   std::vector<Node> nodes_;
   std::vector<Tangent> tangents_;
 };

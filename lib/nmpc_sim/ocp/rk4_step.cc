@@ -64,7 +64,6 @@ class Rk4StepArithmetic final : public Rk4Step::Impl {
     df_.setZero(nx_);
     dfx_.setZero(nx_, nx_);
     dfu_.setZero(nx_, nu_);
-    djac_.setZero(nx_, nv_);
     dW_.setZero(nv_, nv_);
     for (VecX& k : ek_) k.setZero(nx_);
     es_.setZero(nx_);
@@ -158,7 +157,7 @@ class Rk4StepArithmetic final : public Rk4Step::Impl {
       if (m == 0) break;
       dy_ = st.y;
       dmu_ = st.mu;
-      plant_.WeightedHessian(dy_, u_, st.t, dmu_, &df_, &djac_, &dW_);
+      plant_.WeightedHessianOnly(dy_, u_, st.t, dmu_, &dW_);
       // J_j(S,:): state rows from Sy, control rows are unit rows.
       for (int a = 0; a < m; ++a) {
         const int ia = nonlinear_[a];
@@ -236,7 +235,7 @@ class Rk4StepArithmetic final : public Rk4Step::Impl {
   MatVV H_;
   // The plant's dynamic-size interface.
   Eigen::VectorXd du_, dy_, dmu_, df_;  // du_: Evaluate's control
-  Eigen::MatrixXd dfx_, dfu_, djac_, dW_;
+  Eigen::MatrixXd dfx_, dfu_, dW_;
 };
 
 std::unique_ptr<Rk4Step::Impl> MakeArithmetic(const Plant& plant, double dt, int nh,
