@@ -21,8 +21,6 @@ DirectShooting::DirectShooting(const OptimalControlProblem& problem)
   Dx_.assign(N_ + 1, Eigen::MatrixXd::Zero(nx_, n));
   u_.setZero(nu_);
   e_.setZero(nx_);
-  we_.setZero(nx_);
-  wu_.setZero(nu_);
   H_.setZero(n, n);
   H_step_.setZero(nv, nv);
   M_.setZero(nv, n);
@@ -42,16 +40,8 @@ void DirectShooting::Rollout(const ConstVectorRef& z, bool linearize) {
 
 double DirectShooting::Cost(const ConstVectorRef& z) {
   double J = 0.0;
-  for (int k = 0; k <= N_; ++k) {
-    e_ = xs_[k] - X_ref_.row(k).transpose();
-    we_.noalias() = StateWeight(k) * e_;
-    J += StateStageWeight(k) * e_.dot(we_);
-  }
-  for (int k = 0; k < N_; ++k) {
-    u_ = z.segment(control_offset(k), nu_) - U_ref_.row(k).transpose();
-    wu_.noalias() = R_ * u_;
-    J += ControlStageWeight() * u_.dot(wu_);
-  }
+  for (int k = 0; k <= N_; ++k) J += StateCost(k, xs_[k]);
+  for (int k = 0; k < N_; ++k) J += ControlCost(k, z.segment(control_offset(k), nu_));
   return J;
 }
 
@@ -74,9 +64,8 @@ void DirectShooting::Gradient(const ConstVectorRef& z, VectorRef gradient) {
   Rollout(z, true);
   Adjoint(z, 1.0);
   for (int k = 0; k < N_; ++k) {
-    u_ = z.segment(control_offset(k), nu_) - U_ref_.row(k).transpose();
     auto g = gradient.segment(control_offset(k), nu_);
-    g.noalias() = (2.0 * ControlStageWeight()) * R_ * u_;
+    ControlCostGradient(k, z.segment(control_offset(k), nu_), g);
     g.noalias() += B_[k].transpose() * p_[k + 1];
   }
 }

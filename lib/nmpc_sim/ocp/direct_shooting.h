@@ -51,7 +51,7 @@ class DirectShooting final : public Transcription {
   int hess_block_ = -1;
   std::vector<Eigen::VectorXd> xs_, p_;
   std::vector<Eigen::MatrixXd> A_, B_, Dx_;
-  Eigen::VectorXd u_, e_, we_, wu_;
+  Eigen::VectorXd u_, e_;
   Eigen::MatrixXd H_, H_step_, M_, T_;
 };
 

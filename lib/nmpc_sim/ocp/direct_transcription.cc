@@ -50,9 +50,6 @@ DirectTranscription::DirectTranscription(const OptimalControlProblem& problem)
   x_.setZero(nx_);
   u_.setZero(nu_);
   x_next_.setZero(nx_);
-  e_.setZero(nx_);
-  we_.setZero(nx_);
-  wu_.setZero(nu_);
   lambda_k_.setZero(nx_);
   A_.setZero(nx_, nx_);
   B_.setZero(nx_, nu_);
@@ -68,28 +65,17 @@ void DirectTranscription::LoadInterval(const ConstVectorRef& z, int k) {
 
 double DirectTranscription::Objective(const ConstVectorRef& z) {
   double J = 0.0;
-  for (int k = 0; k <= N_; ++k) {
-    e_ = z.segment(state_offset(k), nx_) - X_ref_.row(k).transpose();
-    we_.noalias() = StateWeight(k) * e_;
-    J += StateStageWeight(k) * e_.dot(we_);
-  }
-  for (int k = 0; k < N_; ++k) {
-    u_ = z.segment(control_offset(k), nu_) - U_ref_.row(k).transpose();
-    wu_.noalias() = R_ * u_;
-    J += ControlStageWeight() * u_.dot(wu_);
-  }
+  for (int k = 0; k <= N_; ++k) J += StateCost(k, z.segment(state_offset(k), nx_));
+  for (int k = 0; k < N_; ++k) J += ControlCost(k, z.segment(control_offset(k), nu_));
   return J;
 }
 
 void DirectTranscription::Gradient(const ConstVectorRef& z, VectorRef gradient) {
-  for (int k = 0; k <= N_; ++k) {
-    e_ = z.segment(state_offset(k), nx_) - X_ref_.row(k).transpose();
-    gradient.segment(state_offset(k), nx_).noalias() = (2.0 * StateStageWeight(k)) * StateWeight(k) * e_;
-  }
-  for (int k = 0; k < N_; ++k) {
-    u_ = z.segment(control_offset(k), nu_) - U_ref_.row(k).transpose();
-    gradient.segment(control_offset(k), nu_).noalias() = (2.0 * ControlStageWeight()) * R_ * u_;
-  }
+  for (int k = 0; k <= N_; ++k)
+    StateCostGradient(k, z.segment(state_offset(k), nx_), gradient.segment(state_offset(k), nx_));
+  for (int k = 0; k < N_; ++k)
+    ControlCostGradient(k, z.segment(control_offset(k), nu_),
+                        gradient.segment(control_offset(k), nu_));
 }
 
 void DirectTranscription::VariableBounds(Eigen::VectorXd* lower, Eigen::VectorXd* upper) const {

@@ -58,7 +58,7 @@ class DirectTranscription final : public Transcription {
   std::vector<int> hess_state_;     // Q (or QN) on x_k, k = 0..N
   std::vector<int> hess_control_;   // R on u_k
   // workspace
-  Eigen::VectorXd x_, u_, x_next_, e_, we_, wu_, lambda_k_;
+  Eigen::VectorXd x_, u_, x_next_, lambda_k_;
   Eigen::MatrixXd A_, B_, identity_, H_step_, H_local_;
 };
 

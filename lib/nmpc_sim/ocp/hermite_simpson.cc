@@ -53,10 +53,10 @@ HermiteSimpson::HermiteSimpson(const OptimalControlProblem& problem)
   }
   FinalizeStructures(rows);
 
-  for (Eigen::VectorXd* v : {&xa_, &xb_, &xc_, &xdc_, &fa_, &fb_, &fc_, &e_, &we_, &lam_, &mua_,
+  for (Eigen::VectorXd* v : {&xa_, &xb_, &xc_, &xdc_, &fa_, &fb_, &fc_, &we_, &lam_, &mua_,
                              &mub_})
     v->setZero(nx_);
-  for (Eigen::VectorXd* v : {&ua_, &ub_, &uc_, &wu_}) v->setZero(nu_);
+  for (Eigen::VectorXd* v : {&ua_, &ub_, &uc_}) v->setZero(nu_);
   for (Eigen::MatrixXd* m : {&fxa_, &fxb_, &fxc_}) m->setZero(nx_, nx_);
   for (Eigen::MatrixXd* m : {&fua_, &fub_, &fuc_}) m->setZero(nx_, nu_);
   for (Eigen::MatrixXd* m : {&Ja_, &Jb_, &Jc_}) m->setZero(nx_, nv);
@@ -178,24 +178,17 @@ void HermiteSimpson::BuildLocalJacobians() {
 
 double HermiteSimpson::Objective(const ConstVectorRef& z) {
   double J = 0.0;
-  for (int k = 0; k <= N_; ++k) {
-    e_ = z.segment(state_offset(k), nx_) - X_ref_.row(k).transpose();
-    we_.noalias() = StateWeight(k) * e_;
-    J += StateStageWeight(k) * e_.dot(we_);
-    ua_ = z.segment(control_offset(k), nu_) - U_ref_.row(k).transpose();
-    wu_.noalias() = R_ * ua_;
-    J += ControlStageWeight() * ua_.dot(wu_);
-  }
+  for (int k = 0; k <= N_; ++k)
+    J += StateCost(k, z.segment(state_offset(k), nx_)) +
+         ControlCost(k, z.segment(control_offset(k), nu_));
   return J;
 }
 
 void HermiteSimpson::Gradient(const ConstVectorRef& z, VectorRef gradient) {
   for (int k = 0; k <= N_; ++k) {
-    e_ = z.segment(state_offset(k), nx_) - X_ref_.row(k).transpose();
-    gradient.segment(state_offset(k), nx_).noalias() =
-        (2.0 * StateStageWeight(k)) * StateWeight(k) * e_;
-    ua_ = z.segment(control_offset(k), nu_) - U_ref_.row(k).transpose();
-    gradient.segment(control_offset(k), nu_).noalias() = (2.0 * ControlStageWeight()) * R_ * ua_;
+    StateCostGradient(k, z.segment(state_offset(k), nx_), gradient.segment(state_offset(k), nx_));
+    ControlCostGradient(k, z.segment(control_offset(k), nu_),
+                        gradient.segment(control_offset(k), nu_));
   }
 }
 

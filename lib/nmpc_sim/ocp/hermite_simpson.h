@@ -98,7 +98,7 @@ class HermiteSimpson final : public Transcription {
   std::vector<int> ia_, ib_;  // local indices of the end points' (x, u)
   std::vector<int> nonlinear_;  // plant variables (indices into [x; u]) f is nonlinear in
   double ta_ = 0, tb_ = 0, tc_ = 0;
-  Eigen::VectorXd xa_, xb_, ua_, ub_, uc_, xc_, xdc_, fa_, fb_, fc_, e_, we_, wu_, lam_, mua_,
+  Eigen::VectorXd xa_, xb_, ua_, ub_, uc_, xc_, xdc_, fa_, fb_, fc_, we_, lam_, mua_,
       mub_, xp_, up_;
   Eigen::MatrixXd fxa_, fua_, fxb_, fub_, fxc_, fuc_, Ja_, Jb_, Jc_, Wa_, Wb_, Wc_;
   Eigen::MatrixXd Dyc_, Dxdc_, Ddef_, Hl_, T_, identity_x_, identity_u_, Ws_, Ds_;

@@ -56,6 +56,32 @@ Transcription::Transcription(const OptimalControlProblem& problem, int num_contr
   x0_.setZero(nx_);
   X_ref_.setZero(N_ + 1, nx_);
   U_ref_.setZero(num_control_knots_, nu_);
+  cost_ex_.setZero(nx_);
+  cost_wx_.setZero(nx_);
+  cost_eu_.setZero(nu_);
+  cost_wu_.setZero(nu_);
+}
+
+double Transcription::StateCost(int k, const ConstVectorRef& x) {
+  cost_ex_ = x - X_ref_.row(k).transpose();
+  cost_wx_.noalias() = StateWeight(k) * cost_ex_;
+  return StateStageWeight(k) * cost_ex_.dot(cost_wx_);
+}
+
+void Transcription::StateCostGradient(int k, const ConstVectorRef& x, VectorRef gradient) {
+  cost_ex_ = x - X_ref_.row(k).transpose();
+  gradient.noalias() = (2.0 * StateStageWeight(k)) * StateWeight(k) * cost_ex_;
+}
+
+double Transcription::ControlCost(int k, const ConstVectorRef& u) {
+  cost_eu_ = u - U_ref_.row(k).transpose();
+  cost_wu_.noalias() = R_ * cost_eu_;
+  return ControlStageWeight() * cost_eu_.dot(cost_wu_);
+}
+
+void Transcription::ControlCostGradient(int k, const ConstVectorRef& u, VectorRef gradient) {
+  cost_eu_ = u - U_ref_.row(k).transpose();
+  gradient.noalias() = (2.0 * ControlStageWeight()) * R_ * cost_eu_;
 }
 
 void Transcription::FinalizeStructures(int num_constraints) {

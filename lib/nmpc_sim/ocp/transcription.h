@@ -114,6 +114,13 @@ class Transcription {
   double StateStageWeight(int k) const { return k < N_ ? stage_weight_ : 1.0; }
   double ControlStageWeight() const { return stage_weight_; }
   const Eigen::MatrixXd& StateWeight(int k) const { return k < N_ ? Q_ : QN_; }
+  /// The cost terms of state knot k and control knot k (problem 3.0):
+  /// w (x - xr_k)' W_k (x - xr_k) and w (u - ur_k)' R (u - ur_k), and their
+  /// gradients (written to `gradient`, nx / nu entries).
+  double StateCost(int k, const ConstVectorRef& x);
+  void StateCostGradient(int k, const ConstVectorRef& x, VectorRef gradient);
+  double ControlCost(int k, const ConstVectorRef& u);
+  void ControlCostGradient(int k, const ConstVectorRef& u, VectorRef gradient);
 
   OptimalControlProblem problem_;
   const Plant& plant_;
@@ -132,6 +139,7 @@ class Transcription {
  private:
   int num_control_knots_, num_state_knots_;
   int num_variables_ = 0, num_constraints_ = 0;
+  Eigen::VectorXd cost_ex_, cost_wx_, cost_eu_, cost_wu_;  // cost scratch
 };
 
 /// Sparsity mask of a weight matrix (its structurally nonzero entries).
