@@ -13,6 +13,7 @@
 #include "nmpc_sim/ocp/make_transcription.h"
 #include "nmpc_sim/references/flatness_reference.h"
 #include "nmpc_sim/solvers/ipopt_solver.h"
+#include "nmpc_sim/solvers/malloc_tuning.h"
 
 namespace {
 
@@ -149,4 +150,9 @@ BENCHMARK(BM_Hessian)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Solve)->ArgsProduct({{0, 1, 2}, {1, 0}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FirstSolveGuess)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  nmpc::TuneMallocForRepeatedSolves();  // as nmpc-sim does
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  return 0;
+}

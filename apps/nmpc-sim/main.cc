@@ -19,6 +19,7 @@
 #include "nmpc_sim/runner/run_trajopt.h"
 #include "nmpc_sim/runner/sweep.h"
 #include "nmpc_sim/scenario/scenario_io.h"
+#include "nmpc_sim/solvers/malloc_tuning.h"
 
 namespace {
 
@@ -115,6 +116,7 @@ int RunSweepCommand(const std::string& scenario_path, const std::vector<std::str
 }  // namespace
 
 int main(int argc, char** argv) {
+  nmpc::TuneMallocForRepeatedSolves();  // this process solves NLP after NLP
   CLI::App app{"nmpc-sim: nonlinear MPC and trajectory optimization from YAML scenarios"};
   app.set_version_flag("--version", std::string("nmpc-sim ") + NMPC_SIM_VERSION);
   app.require_subcommand(1);

@@ -1,10 +1,8 @@
 #include "nmpc_sim/solvers/ipopt_solver.h"
 
-#include <malloc.h>
 
 #include <chrono>
 #include <cmath>
-#include <mutex>
 #include <stdexcept>
 
 #include <IpIpoptApplication.hpp>
@@ -152,23 +150,6 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> MakeApplication(const IpoptSolver::Opti
   for (const auto& [name, value] : o.options)
     if (!SetOption(GetRawPtr(app), name, value, error)) return nullptr;
   return app;
-}
-
-// Ipopt and MUMPS allocate and free their work arrays at every solve (and
-// MUMPS at every factorisation). With glibc's defaults, freeing the top of
-// the heap returns it to the system (brk) and large blocks are mmap'ed and
-// unmapped each time, so every solve pays for fresh pages again: measured
-// 10-20 % of a closed-loop NMPC run here (page faults, brk and munmap). A
-// process that builds an IpoptSolver keeps freed memory instead: trim only
-// above 256 MB, grow the heap in 16 MB steps, serve blocks below 64 MB from
-// the heap. Applied once per process.
-void TuneMallocForRepeatedSolves() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    mallopt(M_MMAP_THRESHOLD, 64 << 20);
-    mallopt(M_TRIM_THRESHOLD, 256 << 20);
-    mallopt(M_TOP_PAD, 16 << 20);
-  });
 }
 
 }  // namespace
@@ -360,7 +341,6 @@ class IpoptSolver::Impl {
 IpoptSolver::IpoptSolver(Transcription* transcription, const Options& options)
     : transcription_(transcription), options_(options) {
   if (transcription == nullptr) throw std::invalid_argument("IpoptSolver: null transcription");
-  TuneMallocForRepeatedSolves();
   std::string error;
   if (!options_.IsValid(&error)) throw std::invalid_argument("invalid Ipopt options: " + error);
   impl_ = std::make_unique<Impl>();
