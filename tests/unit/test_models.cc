@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "nmpc_sim/models/hessian_structure.h"
 #include "nmpc_sim/models/plant_factory.h"
 
 using nmpc::MakePlant;
@@ -137,4 +138,44 @@ TEST_CASE("pendulum and planar quadrotor dynamics and derivatives", "[models]") 
 TEST_CASE("unknown plants and parameters are rejected", "[models]") {
   CHECK_THROWS_AS(MakePlant("hovercraft"), std::invalid_argument);
   CHECK_THROWS_AS(MakePlant("pendulum", {{"mass", 1.0}}), std::invalid_argument);
+}
+
+TEST_CASE("AD sparsity: Jacobian structure and nonlinear variables cover every nonzero", "[models]") {
+  for (const std::string type : {"quadcopter", "acrobot", "pendulum", "planar_quadrotor"}) {
+    INFO(type);
+    auto plant = MakePlant(type);
+    const int nx = plant->num_states(), nu = plant->num_controls(), nv = nx + nu;
+    const std::vector<std::vector<int>> structure = nmpc::JacobianStructure(*plant);
+    const std::vector<int> nonlinear = nmpc::NonlinearVariables(*plant);
+    REQUIRE(static_cast<int>(structure.size()) == nx);
+    Eigen::MatrixXd seen_j = Eigen::MatrixXd::Zero(nx, nv), seen_h = Eigen::MatrixXd::Zero(nv, nv);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+    for (int trial = 0; trial < 20; ++trial) {
+      Eigen::VectorXd x(nx), u(nu), mu(nx), f;
+      for (int i = 0; i < nx; ++i) x(i) = uniform(rng), mu(i) = uniform(rng);
+      for (int i = 0; i < nu; ++i) u(i) = 2.0 + uniform(rng);
+      Eigen::MatrixXd jac, hess;
+      plant->WeightedHessian(x, u, 0.0, mu, &f, &jac, &hess);
+      seen_j += jac.cwiseAbs();
+      seen_h += hess.cwiseAbs();
+    }
+    // Every entry that is ever nonzero is structural (a structural entry may
+    // be zero for some parameter values: the pendulum's damping b = 0).
+    Eigen::MatrixXd mask_j = Eigen::MatrixXd::Zero(nx, nv);
+    for (int i = 0; i < nx; ++i)
+      for (int j : structure[i]) mask_j(i, j) = 1.0;
+    for (int i = 0; i < nx; ++i)
+      for (int j = 0; j < nv; ++j)
+        if (seen_j(i, j) != 0.0) CHECK(mask_j(i, j) != 0.0);
+    if (type == "quadcopter") CHECK(mask_j.sum() == (seen_j.array() != 0.0).count());
+    // The Hessian vanishes outside the nonlinear variables' rows and columns,
+    // and every nonlinear variable has some nonzero second derivative.
+    std::vector<bool> is_nonlinear(nv, false);
+    for (int j : nonlinear) is_nonlinear[j] = true;
+    for (int p = 0; p < nv; ++p) {
+      if (!is_nonlinear[p]) CHECK(seen_h.row(p).isZero(0.0));
+      else CHECK(!seen_h.row(p).isZero(0.0));
+    }
+  }
 }

@@ -50,6 +50,7 @@ class AdKernels {
     // Probe points: deterministic, spread over [-1, 1] and distinct per
     // component (the union covers value-dependent branches at these points).
     std::uint64_t nl = 0, state = 0x9E3779B97F4A7C15ull;
+    std::array<std::uint64_t, kNx> dep{};
     for (int point = 0; point < 3; ++point) {
       Eigen::Matrix<ad::SparsityScalar, kNx, 1> x;
       Eigen::Matrix<ad::SparsityScalar, kNu, 1> u;
@@ -61,8 +62,15 @@ class AdKernels {
       }
       Eigen::Matrix<ad::SparsityScalar, kNx, 1> out;
       Model::Rhs(params, x, u, 0.1 * point, &out);
-      for (int i = 0; i < kNx; ++i) nl |= out(i).nl;
+      for (int i = 0; i < kNx; ++i) {
+        nl |= out(i).nl;
+        dep[i] |= out(i).dep;
+      }
     }
+    jacobian_structure_.resize(kNx);
+    for (int i = 0; i < kNx; ++i)
+      for (int j = 0; j < kNv; ++j)
+        if (dep[i] >> j & 1) jacobian_structure_[i].push_back(j);
     for (int i = 0; i < kNv; ++i)
       if (nl >> i & 1) nonlinear_.push_back(i);
     int p = 0;
@@ -82,6 +90,8 @@ class AdKernels {
 
   /// Sorted indices into v = [x; u] of the variables f is nonlinear in.
   const std::vector<int>& nonlinear_variables() const { return nonlinear_; }
+  /// Per output f_i, the sorted indices into v it depends on (structural).
+  const std::vector<std::vector<int>>& jacobian_structure() const { return jacobian_structure_; }
 
   /// f, fx, fu by forward mode (HessianScalar<nv, 0>).
   void Linearize(const Parameters& params, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
@@ -266,6 +276,7 @@ class AdKernels {
       MakeTable(std::make_index_sequence<kNv + 1>());
 
   std::vector<int> nonlinear_;
+  std::vector<std::vector<int>> jacobian_structure_;
   std::array<int, kNv> order_{};     // AD position -> variable index in v
   std::array<int, kNv> position_{};  // variable index in v -> AD position
 };

@@ -87,6 +87,9 @@ class AutoDiffPlant final : public Plant, public PlantHessianStructure {
   const std::vector<int>& nonlinear_variables() const override {
     return kernels_.nonlinear_variables();
   }
+  const std::vector<std::vector<int>>& jacobian_structure() const override {
+    return kernels_.jacobian_structure();
+  }
 
  private:
   Parameters parameters_;

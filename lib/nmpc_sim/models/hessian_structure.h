@@ -1,5 +1,6 @@
 #pragma once
-// Which variables of v = [x; u] enter a plant's f nonlinearly.
+// Which variables of v = [x; u] enter a plant's f at all (per output: the
+// sparsity of the Jacobian [fx fu]) and which enter it nonlinearly.
 //
 // Only those rows and columns of Plant::WeightedHessian (the Hessian of
 // mu' f over v) can be nonzero, for every mu and every point; the other
@@ -21,7 +22,19 @@ class PlantHessianStructure {
   virtual ~PlantHessianStructure() = default;
   /// Sorted indices into v = [x; u] of the variables f is nonlinear in.
   virtual const std::vector<int>& nonlinear_variables() const = 0;
+  /// For each output f_i, the sorted indices into v that f_i depends on
+  /// (the structurally nonzero entries of row i of [fx fu]).
+  virtual const std::vector<std::vector<int>>& jacobian_structure() const = 0;
 };
+
+/// The plant's Jacobian structure (every row dense if it does not say).
+inline std::vector<std::vector<int>> JacobianStructure(const Plant& plant) {
+  if (const auto* s = dynamic_cast<const PlantHessianStructure*>(&plant))
+    return s->jacobian_structure();
+  std::vector<int> all(plant.num_variables());
+  std::iota(all.begin(), all.end(), 0);
+  return std::vector<std::vector<int>>(plant.num_states(), all);
+}
 
 /// The plant's nonlinear variables (all of 0..nx+nu-1 if it does not say).
 inline std::vector<int> NonlinearVariables(const Plant& plant) {

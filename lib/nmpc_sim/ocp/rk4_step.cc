@@ -27,7 +27,8 @@ class Rk4StepArithmetic final : public Rk4Step::Impl {
   using VecU = Eigen::Matrix<double, NU, 1>;
   using MatXX = Eigen::Matrix<double, NX, NX>;
   using MatXU = Eigen::Matrix<double, NX, NU>;
-  using MatXV = Eigen::Matrix<double, NX, NV>;
+  // Row-major: K = fx Sy is formed from rows of Sy (fx is sparse).
+  using MatXV = Eigen::Matrix<double, NX, NV, Eigen::RowMajor>;
   // Row-major so that a row (length nv) is contiguous for the rank updates.
   using RowsV = Eigen::Matrix<double, Eigen::Dynamic, NV, Eigen::RowMajor, NV, NV>;
   using MatVV = Eigen::Matrix<double, NV, NV, Eigen::RowMajor>;
@@ -41,6 +42,12 @@ class Rk4StepArithmetic final : public Rk4Step::Impl {
         nh_(num_substeps),
         h_(dt / num_substeps),
         nonlinear_(NonlinearVariables(plant)) {
+    for (const std::vector<int>& row : JacobianStructure(plant)) {
+      std::vector<int> xs, us;
+      for (int j : row) (j < nx_ ? xs : us).push_back(j < nx_ ? j : j - nx_);
+      fx_structure_.push_back(xs);
+      fu_structure_.push_back(us);
+    }
     stages_.resize(4 * nh_);
     for (Stage& st : stages_) {
       st.y.setZero(nx_);
@@ -210,8 +217,12 @@ class Rk4StepArithmetic final : public Rk4Step::Impl {
     st->k = df_;
     st->fx = dfx_;
     st->fu = dfu_;
-    st->K.noalias() = st->fx * st->Sy;
-    st->K.rightCols(nu_) += st->fu;
+    // K = fx Sy + [0 fu] over the structural nonzeros of fx and fu.
+    st->K.setZero();
+    for (int i = 0; i < nx_; ++i) {
+      for (int j : fx_structure_[i]) st->K.row(i) += st->fx(i, j) * st->Sy.row(j);
+      for (int j : fu_structure_[i]) st->K(i, nx_ + j) += st->fu(i, j);
+    }
   }
 
   void CopyOut(Eigen::VectorXd* x_next, Eigen::MatrixXd* A, Eigen::MatrixXd* B) const {
@@ -224,6 +235,7 @@ class Rk4StepArithmetic final : public Rk4Step::Impl {
   int nx_, nu_, nv_, nh_;
   double h_;
   std::vector<int> nonlinear_;  // S, indices into v = [x; u]
+  std::vector<std::vector<int>> fx_structure_, fu_structure_;  // per row: nonzero columns
   bool have_point_ = false;     // Linearize's point (x_point_, u_, t0_point_) is valid
   double t0_point_ = 0.0;
   Eigen::VectorXd x_point_, u_;
