@@ -83,27 +83,29 @@ void DirectShooting::HessianValues(const ConstVectorRef& z, double sigma_f, cons
     if (c > 0) Dx_[k + 1].leftCols(c).noalias() = A_[k] * Dx_[k].leftCols(c);
     Dx_[k + 1].middleCols(c, nu_) = B_[k];
   }
+  // One product per interval: M_k' (Hess(p_{k+1}' Phi_k) + 2 w blockdiag(Q, R)) M_k
+  // (the k = 0 state term is constant: Dx_0 = 0), then the terminal term.
   H_.setZero();
-  for (int k = 1; k <= N_; ++k) {  // Gauss-Newton part of the state cost
-    const int c = k * nu_;
-    const double w = 2.0 * sigma_f * StateStageWeight(k);
-    auto Tq = T_.topRows(nx_).leftCols(c);
-    Tq.noalias() = StateWeight(k) * Dx_[k].leftCols(c);
-    H_.topLeftCorner(c, c).noalias() += w * Dx_[k].leftCols(c).transpose() * Tq;
-  }
-  for (int k = 0; k < N_; ++k)
-    H_.block(control_offset(k), control_offset(k), nu_, nu_) +=
-        (2.0 * sigma_f * ControlStageWeight()) * R_;
-  for (int k = 0; k < N_; ++k) {  // second-order adjoint part
-    if (p_[k + 1].isZero(0.0)) continue;
+  for (int k = 0; k < N_; ++k) {
     const int c = (k + 1) * nu_;
-    steps_[k]->WeightedHessian(p_[k + 1], &H_step_);
+    if (p_[k + 1].isZero(0.0))
+      H_step_.setZero();
+    else
+      steps_[k]->WeightedHessian(p_[k + 1], &H_step_);
+    if (k > 0) H_step_.topLeftCorner(nx_, nx_) += (2.0 * sigma_f * StateStageWeight(k)) * Q_;
+    H_step_.bottomRightCorner(nu_, nu_) += (2.0 * sigma_f * ControlStageWeight()) * R_;
     M_.topRows(nx_).leftCols(c) = Dx_[k].leftCols(c);
     M_.bottomRows(nu_).leftCols(c).setZero();
     M_.bottomRows(nu_).middleCols(k * nu_, nu_).setIdentity();
     auto T = T_.leftCols(c);
     T.noalias() = H_step_ * M_.leftCols(c);
     H_.topLeftCorner(c, c).noalias() += M_.leftCols(c).transpose() * T;
+  }
+  {
+    const int c = N_ * nu_;
+    auto Tq = T_.topRows(nx_).leftCols(c);
+    Tq.noalias() = QN_ * Dx_[N_].leftCols(c);
+    H_.topLeftCorner(c, c).noalias() += (2.0 * sigma_f) * Dx_[N_].leftCols(c).transpose() * Tq;
   }
   values.setZero();
   hessian_.Add(hess_block_, H_, 1.0, values.data());

@@ -11,10 +11,12 @@
 // Derivatives (exact; dense n x n Hessian):
 //   gradient by the adjoint recursion  p_N = 2 QN e_N,
 //     p_k = 2 w Q e_k + A_k' p_{k+1},  dJ/du_k = 2 w R (u_k-ur_k) + B_k' p_{k+1};
-//   Hessian = sum_k Dx_k' (2 w_k Q_k) Dx_k + blockdiag(2 w R)       (Gauss-Newton part)
-//           + sum_k M_k' Hess_{x,u}(p_{k+1}' Phi_k) M_k               (second-order adjoint)
-//   with forward sensitivities Dx_{k+1} = A_k Dx_k + B_k E_k, M_k = [Dx_k; E_k],
-//   E_k selecting u_k, and Hess(p' Phi) from Rk4Step::WeightedHessian.
+//   Hessian = sum_{k<N} M_k' (Hess_{x,u}(p_{k+1}' Phi_k) + blockdiag(2 w Q [k > 0], 2 w R)) M_k
+//           + Dx_N' (2 QN) Dx_N
+//   (the cost's Gauss-Newton part and the second-order adjoint part in one
+//   product per interval), with forward sensitivities Dx_0 = 0,
+//   Dx_{k+1} = A_k Dx_k + B_k E_k, M_k = [Dx_k; E_k], E_k selecting u_k, and
+//   Hess(p' Phi) from Rk4Step::WeightedHessian.
 // No terminal constraints (they are rejected).
 
 #include <memory>
