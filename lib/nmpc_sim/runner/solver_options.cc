@@ -1,7 +1,5 @@
 #include "nmpc_sim/runner/solver_options.h"
 
-#include <cstdlib>
-
 namespace nmpc {
 
 IpoptSolver::Options MakeIpoptOptions(const IpoptSpec& spec) {
@@ -12,22 +10,9 @@ IpoptSolver::Options MakeIpoptOptions(const IpoptSpec& spec) {
   o.max_iter = spec.max_iter;
   o.max_cpu_time = spec.max_cpu_time;
   o.linear_solver = spec.linear_solver;
-  for (const auto& [name, text] : spec.options) {
-    // The YAML scalar's own form decides the type: 12 -> integer, 1e-3 or
-    // 2.0 -> number, anything else -> string.
-    char* end = nullptr;
-    const long as_int = std::strtol(text.c_str(), &end, 10);
-    if (!text.empty() && *end == '\0') {
-      o.options[name] = static_cast<int>(as_int);
-      continue;
-    }
-    const double as_double = std::strtod(text.c_str(), &end);
-    if (!text.empty() && *end == '\0') {
-      o.options[name] = as_double;
-      continue;
-    }
-    o.options[name] = text;
-  }
+  // The YAML scalar's own form decides the type: 12 -> integer, 1e-3 or
+  // 2.0 -> number, anything else -> string.
+  for (const auto& [name, text] : spec.options) o.options[name] = IpoptOptionValueFromText(text);
   return o;
 }
 

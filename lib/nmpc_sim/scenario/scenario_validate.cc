@@ -1,5 +1,7 @@
 #include "nmpc_sim/scenario/scenario_validate.h"
 
+#include "nmpc_sim/solvers/ipopt_solver.h"
+
 #include <cmath>
 #include <filesystem>
 
@@ -8,6 +10,7 @@
 
 #include "nmpc_sim/models/plant_factory.h"
 #include "nmpc_sim/references/table_reference.h"
+#include "nmpc_sim/solvers/ipopt_solver.h"
 
 namespace nmpc {
 
@@ -23,9 +26,13 @@ namespace {
 class Checker {
  public:
   Checker(const Scenario& s, const ScenarioMarks& marks, std::vector<ScenarioIssue>* issues)
-      : s_(s), marks_(marks), issues_(issues) {}
+      : s_(s), marks_(marks), issues_(issues), parse_issues_(issues->size()) {}
 
   void Error(const std::string& path, const std::string& message) {
+    // A key that could not be read holds its default: checks of that value
+    // would only repeat the reader's error in a misleading form.
+    for (std::size_t i = 0; i < parse_issues_; ++i)
+      if ((*issues_)[i].path == path) return;
     ScenarioIssue issue{s_.source_file, 0, 0, path, message};
     // The closest recorded mark: the key itself or its nearest parent.
     std::string p = path;
@@ -117,6 +124,15 @@ class Checker {
     if (o.mu_strategy != "adaptive" && o.mu_strategy != "monotone")
       Error(path + ".mu_strategy", fmt::format("expected adaptive | monotone, found '{}'{}",
                                                 o.mu_strategy, DidYouMean(o.mu_strategy, {"adaptive", "monotone"})));
+    // Everything else Ipopt checks itself, through its option registry.
+    std::string message;
+    if (!IpoptSolver::CheckOption("linear_solver", o.linear_solver, &message))
+      Error(path + ".linear_solver", message);
+    for (const auto& [name, text] : o.options) {
+      if (IpoptSolver::CheckOption(name, IpoptOptionValueFromText(text), &message)) continue;
+      if (message.rfind("unknown Ipopt option", 0) == 0) message += DidYouMean(name, IpoptSolver::OptionNames());
+      Error(path + ".options." + name, message);
+    }
   }
 
   void Run() {
@@ -360,6 +376,7 @@ class Checker {
   const Scenario& s_;
   const ScenarioMarks& marks_;
   std::vector<ScenarioIssue>* issues_;
+  std::size_t parse_issues_;  // issues_[0, parse_issues_) come from reading
   int nx_ = 0, nu_ = 0;
   std::vector<std::string> state_names_, control_names_;
   bool reference_has_state_ = false, reference_has_control_ = false;

@@ -1,8 +1,11 @@
 #include "nmpc_sim/solvers/ipopt_solver.h"
 
-
+#include <cerrno>
 #include <chrono>
+#include <climits>
 #include <cmath>
+#include <cstdlib>
+#include <mutex>
 #include <stdexcept>
 
 #include <IpIpoptApplication.hpp>
@@ -169,6 +172,57 @@ bool IpoptSolver::Options::IsValid(std::string* error) const {
   if (message.empty()) return true;
   if (error) *error = message;
   return false;
+}
+
+IpoptOptionValue IpoptOptionValueFromText(const std::string& text) {
+  char* end = nullptr;
+  errno = 0;
+  const long as_int = std::strtol(text.c_str(), &end, 10);
+  if (!text.empty() && *end == '\0' && errno == 0 && as_int >= INT_MIN && as_int <= INT_MAX)
+    return static_cast<int>(as_int);
+  const double as_double = std::strtod(text.c_str(), &end);
+  if (!text.empty() && *end == '\0') return as_double;
+  return text;
+}
+
+namespace {
+
+// One silent application whose registry answers option checks.
+Ipopt::IpoptApplication* RegistryApplication() {
+  static Ipopt::SmartPtr<Ipopt::IpoptApplication> app = [] {
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> a = new Ipopt::IpoptApplication(false);
+    a->Initialize("");
+    return a;
+  }();
+  return Ipopt::GetRawPtr(app);
+}
+std::mutex registry_mutex;
+
+}  // namespace
+
+bool IpoptSolver::CheckOption(const std::string& name, const IpoptOptionValue& value,
+                              std::string* error) {
+  std::lock_guard<std::mutex> lock(registry_mutex);
+  Ipopt::IpoptApplication* app = RegistryApplication();
+  std::string message;
+  if (SetOption(app, name, value, &message)) return true;
+  Ipopt::SmartPtr<const Ipopt::RegisteredOption> reg = app->RegOptions()->GetOption(name);
+  if (Ipopt::IsValid(reg) && reg->Type() == Ipopt::OT_String) {
+    std::string valid;
+    for (const auto& entry : reg->GetValidStrings())
+      if (entry.value_ != "*") valid += (valid.empty() ? "" : " | ") + entry.value_;
+    if (!valid.empty()) message += "; expected " + valid;
+  }
+  if (error) *error = message;
+  return false;
+}
+
+std::vector<std::string> IpoptSolver::OptionNames() {
+  std::lock_guard<std::mutex> lock(registry_mutex);
+  std::vector<std::string> names;
+  for (const auto& [name, option] : RegistryApplication()->RegOptions()->RegisteredOptionsList())
+    names.push_back(name);
+  return names;
 }
 
 std::string IpoptSolver::Summary::BriefReport() const {
