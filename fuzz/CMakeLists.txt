@@ -11,9 +11,10 @@ add_executable(fuzz_scenario
   ${NMPC_SIM_LIB_DIR}/scenario/scenario_validate.cc
   ${NMPC_SIM_LIB_DIR}/models/plant_factory.cc
   ${NMPC_SIM_LIB_DIR}/references/table_reference.cc
-  ${NMPC_SIM_LIB_DIR}/references/reference.cc)
+  ${NMPC_SIM_LIB_DIR}/references/reference.cc
+  ${NMPC_SIM_LIB_DIR}/solvers/ipopt_options.cc)
 target_include_directories(fuzz_scenario PRIVATE ${PROJECT_SOURCE_DIR}/lib)
 target_compile_options(fuzz_scenario PRIVATE ${NMPC_SIM_FUZZ_FLAGS})
 target_link_options(fuzz_scenario PRIVATE -fsanitize=fuzzer,address,undefined)
-target_link_libraries(fuzz_scenario PRIVATE Eigen3::Eigen fmt::fmt yaml-cpp)
+target_link_libraries(fuzz_scenario PRIVATE Eigen3::Eigen fmt::fmt yaml-cpp PkgConfig::IPOPT)
 target_compile_definitions(fuzz_scenario PRIVATE NMPC_SIM_VERSION="${PROJECT_VERSION}")

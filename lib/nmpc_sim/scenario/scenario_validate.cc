@@ -1,6 +1,6 @@
 #include "nmpc_sim/scenario/scenario_validate.h"
 
-#include "nmpc_sim/solvers/ipopt_solver.h"
+#include "nmpc_sim/solvers/ipopt_options.h"
 
 #include <cmath>
 #include <filesystem>
@@ -10,7 +10,7 @@
 
 #include "nmpc_sim/models/plant_factory.h"
 #include "nmpc_sim/references/table_reference.h"
-#include "nmpc_sim/solvers/ipopt_solver.h"
+#include "nmpc_sim/solvers/ipopt_options.h"
 
 namespace nmpc {
 
@@ -126,11 +126,11 @@ class Checker {
                                                 o.mu_strategy, DidYouMean(o.mu_strategy, {"adaptive", "monotone"})));
     // Everything else Ipopt checks itself, through its option registry.
     std::string message;
-    if (!IpoptSolver::CheckOption("linear_solver", o.linear_solver, &message))
+    if (!CheckIpoptOption("linear_solver", o.linear_solver, &message))
       Error(path + ".linear_solver", message);
     for (const auto& [name, text] : o.options) {
-      if (IpoptSolver::CheckOption(name, IpoptOptionValueFromText(text), &message)) continue;
-      if (message.rfind("unknown Ipopt option", 0) == 0) message += DidYouMean(name, IpoptSolver::OptionNames());
+      if (CheckIpoptOption(name, IpoptOptionValueFromText(text), &message)) continue;
+      if (message.rfind("unknown Ipopt option", 0) == 0) message += DidYouMean(name, IpoptOptionNames());
       Error(path + ".options." + name, message);
     }
   }

@@ -16,21 +16,14 @@
 #include <memory>
 #include <string>
 #include <variant>
-#include <vector>
 
 #include <Eigen/Core>
 
 #include "nmpc_sim/ocp/transcription.h"
+#include "nmpc_sim/solvers/ipopt_options.h"
 
 namespace nmpc {
 
-/// An Ipopt option value; a string is converted to the option's registered
-/// type (number, integer or string) by Ipopt's own option registry.
-using IpoptOptionValue = std::variant<std::string, int, double>;
-
-/// An option value written as text (a YAML scalar): an integer if the whole
-/// text parses as one (12), else a number (1e-3, 2.0), else the text.
-IpoptOptionValue IpoptOptionValueFromText(const std::string& text);
 
 class IpoptSolver {
  public:
@@ -60,15 +53,6 @@ class IpoptSolver {
     /// registry (builds a throw-away IpoptApplication).
     bool IsValid(std::string* error) const;
   };
-
-  /// Whether Ipopt's option registry accepts `value` for option `name` (an
-  /// unknown name, a value of the wrong type or outside the option's range
-  /// or list is refused, with a message naming the valid values where Ipopt
-  /// lists them). Used to validate scenarios before anything runs.
-  static bool CheckOption(const std::string& name, const IpoptOptionValue& value,
-                          std::string* error);
-  /// Every option name Ipopt registers (for "did you mean" suggestions).
-  static std::vector<std::string> OptionNames();
 
   /// Optional multipliers for a warm start (same layout as Ipopt's).
   struct Multipliers {

@@ -1,0 +1,39 @@
+#pragma once
+// Ipopt options by name, through Ipopt's own option registry: the value
+// type of scenario options, their conversion from YAML text, and the check
+// that validation runs before anything is built. Only this file and
+// ipopt_solver.cc include Ipopt's headers.
+
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace Ipopt {
+class IpoptApplication;
+}
+
+namespace nmpc {
+
+/// An Ipopt option value; a string is converted to the option's registered
+/// type (number, integer or string) by Ipopt's own option registry.
+using IpoptOptionValue = std::variant<std::string, int, double>;
+
+/// An option value written as text (a YAML scalar): an integer if the whole
+/// text parses as one (12), else a number (1e-3, 2.0), else the text.
+IpoptOptionValue IpoptOptionValueFromText(const std::string& text);
+
+/// Whether Ipopt's option registry accepts `value` for option `name`: an
+/// unknown name, a value of the wrong type or outside the option's range or
+/// list is refused, with a message (naming the valid strings where Ipopt
+/// lists them). Thread-safe.
+bool CheckIpoptOption(const std::string& name, const IpoptOptionValue& value, std::string* error);
+
+/// Every option name Ipopt registers (for "did you mean" suggestions).
+std::vector<std::string> IpoptOptionNames();
+
+/// Sets one option on `app` through its registry; on failure writes a
+/// message and returns false.
+bool SetIpoptOption(Ipopt::IpoptApplication* app, const std::string& name,
+                    const IpoptOptionValue& value, std::string* error);
+
+}  // namespace nmpc
