@@ -62,6 +62,7 @@ RunReport RunScenario(const Scenario& scenario, const RunOptions& options) {
         p.t0 = sim_options.t0;
         p.t_end = sim_options.t_end;
         if (const std::vector<SolveRecord>* records = controller->solve_records()) {
+          if (records->size() < counted) counted = 0, p.failures = 0;  // the controller was reset
           for (; counted < records->size(); ++counted) p.failures += (*records)[counted].success ? 0 : 1;
           p.solves = static_cast<int>(records->size());
         }
