@@ -21,12 +21,17 @@ std::string ReadBytes(const fs::path& p) {
   return ss.str();
 }
 
-// The fuzz target's body: returns "ok", "rejected" or "exception".
+// The fuzz target's body: returns "ok", "rejected" or "exception" (or what
+// went wrong when an accepted scenario's resolved form does not read back).
 std::string Load(const std::string& bytes) {
   try {
     const nmpc::Scenario s = nmpc::LoadScenarioFromString(bytes, "fuzz.yaml");
     // An accepted scenario's resolved form must read back.
-    (void)nmpc::LoadScenarioFromString(nmpc::WriteScenarioYaml(s), "fuzz.resolved.yaml");
+    try {
+      (void)nmpc::LoadScenarioFromString(nmpc::WriteScenarioYaml(s), "fuzz.resolved.yaml");
+    } catch (const std::exception& e) {
+      return std::string("resolved form rejected: ") + e.what();
+    }
     return "ok";
   } catch (const nmpc::ScenarioError& e) {
     REQUIRE(!e.issues().empty());

@@ -9,6 +9,7 @@
 #include <functional>
 #include <limits>
 #include <set>
+#include <type_traits>
 #include <cctype>
 #include <sstream>
 
@@ -126,6 +127,10 @@ class Reader {
     }
     Mark(path, n);
     Parse(n, path, value);
+    if constexpr (std::is_same_v<T, std::string>) {
+      // A required text (e.g. `name: !!str`, a tag with no content) must say something.
+      if (required && value->empty()) Error(n, path, "expected a non-empty string, found ''");
+    }
   }
 
   void Choice(const char* key, std::string* value, const std::vector<std::string>& choices,
