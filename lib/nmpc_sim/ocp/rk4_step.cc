@@ -24,7 +24,6 @@ template <int NX, int NU>
 class Rk4StepArithmetic final : public Rk4Step::Impl {
   static constexpr int NV = (NX == Eigen::Dynamic || NU == Eigen::Dynamic) ? Eigen::Dynamic : NX + NU;
   using VecX = Eigen::Matrix<double, NX, 1>;
-  using VecU = Eigen::Matrix<double, NU, 1>;
   using MatXX = Eigen::Matrix<double, NX, NX>;
   using MatXU = Eigen::Matrix<double, NX, NU>;
   // Row-major: K = fx Sy is formed from rows of Sy (fx is sparse).

@@ -13,6 +13,31 @@ namespace nmpc {
 
 using Ipopt::Index;
 
+namespace {
+
+// The whole of `text` as a number (std::stod / std::stol: no trailing
+// characters); false when it is not one or is out of range.
+bool ParseWhole(const std::string& text, double* v) {
+  std::size_t used = 0;
+  try {
+    *v = std::stod(text, &used);
+  } catch (...) {
+    return false;
+  }
+  return used == text.size();
+}
+bool ParseWhole(const std::string& text, long* v) {
+  std::size_t used = 0;
+  try {
+    *v = std::stol(text, &used);
+  } catch (...) {
+    return false;
+  }
+  return used == text.size();
+}
+
+}  // namespace
+
 // Sets one option through Ipopt's registry; on failure writes a message.
 bool SetIpoptOption(Ipopt::IpoptApplication* app, const std::string& name,
                const IpoptOptionValue& value, std::string* error) {
@@ -32,13 +57,7 @@ bool SetIpoptOption(Ipopt::IpoptApplication* app, const std::string& name,
   if (type == Ipopt::OT_Number) {
     double v = 0.0;
     if (const auto* s = std::get_if<std::string>(&value)) {
-      size_t used = 0;
-      try {
-        v = std::stod(*s, &used);
-      } catch (...) {
-        return bad("'" + *s + "'");
-      }
-      if (used != s->size()) return bad("'" + *s + "'");
+      if (!ParseWhole(*s, &v)) return bad("'" + *s + "'");
     } else if (const auto* i = std::get_if<int>(&value)) {
       v = *i;
     } else {
@@ -50,13 +69,7 @@ bool SetIpoptOption(Ipopt::IpoptApplication* app, const std::string& name,
   if (type == Ipopt::OT_Integer) {
     long v = 0;
     if (const auto* s = std::get_if<std::string>(&value)) {
-      size_t used = 0;
-      try {
-        v = std::stol(*s, &used);
-      } catch (...) {
-        return bad("'" + *s + "'");
-      }
-      if (used != s->size()) return bad("'" + *s + "'");
+      if (!ParseWhole(*s, &v)) return bad("'" + *s + "'");
     } else if (const auto* i = std::get_if<int>(&value)) {
       v = *i;
     } else {
