@@ -1,6 +1,9 @@
 // Derivative evaluation per transcription and warm/cold Ipopt solves on the
 // notebook-03 quadcopter NMPC problem: N = 10, nh = 2, dt = 0.1, Q = I,
 // QN = 3 I, R = 0.01 I, u in [0, 20], lemniscate reference (tfac = 1.2).
+// The derivative benchmarks take (method, threads) and alternate between two
+// points, as Ipopt's iterates do, so that no remembered linearisation is
+// reused across iterations.
 //
 //   ./bench_transcriptions [--benchmark_filter=...]
 #include <memory>
@@ -27,9 +30,10 @@ struct Setup {
                                     nmpc::QuadcopterParameters()};
   std::unique_ptr<Transcription> tr;
   Eigen::MatrixXd X_ref, U_ref;
-  Eigen::VectorXd x0, z, lambda;
+  Eigen::VectorXd x0, z, z_other, lambda;
+  long evaluations = 0;
 
-  explicit Setup(TranscriptionMethod method) {
+  explicit Setup(TranscriptionMethod method, int threads = 1) {
     nmpc::OptimalControlProblem p;
     p.plant = plant.get();
     p.N = 10;
@@ -41,11 +45,14 @@ struct Setup {
     p.u_lower = Eigen::VectorXd::Zero(4);
     p.u_upper = Eigen::VectorXd::Constant(4, 20.0);
     tr = nmpc::MakeTranscription(method, p);
+    tr->SetNumThreads(threads);
     Load(0.0);
     reference.State(0.0, &x0);
     z = tr->MakeGuess(X_ref, U_ref);
+    z_other = z.array() + 1e-6;
     lambda = Eigen::VectorXd::Constant(tr->num_constraints(), 0.3);
   }
+  const Eigen::VectorXd& NextPoint() { return (evaluations++ & 1) ? z_other : z; }
   void Load(double t) {
     nmpc::SampleStates(reference, t, 0.1, 10, &X_ref);
     nmpc::SampleControls(reference, t, 0.1, tr->num_control_reference_rows() - 1, &U_ref);
@@ -58,37 +65,44 @@ struct Setup {
 TranscriptionMethod Method(int64_t i) { return static_cast<TranscriptionMethod>(i); }
 
 void Label(benchmark::State& state, const Setup& s) {
-  state.SetLabel(std::string(s.tr->method_name()) + " n=" + std::to_string(s.tr->num_variables()) +
+  state.SetLabel(std::string(s.tr->method_name()) + " threads=" + std::to_string(s.tr->num_threads()) +
+                 " n=" + std::to_string(s.tr->num_variables()) +
                  " m=" + std::to_string(s.tr->num_constraints()) +
                  " nnz_jac=" + std::to_string(s.tr->num_jacobian_nonzeros()) +
                  " nnz_hess=" + std::to_string(s.tr->num_hessian_nonzeros()));
 }
 
 void BM_Gradient(benchmark::State& state) {
-  Setup s(Method(state.range(0)));
+  Setup s(Method(state.range(0)), state.range(1));
   Eigen::VectorXd g(s.tr->num_variables());
   for (auto _ : state) {
-    s.tr->Gradient(s.z, g);
+    s.tr->Gradient(s.NextPoint(), g);
     benchmark::DoNotOptimize(g.data());
   }
   Label(state, s);
 }
 
 void BM_Jacobian(benchmark::State& state) {
-  Setup s(Method(state.range(0)));
+  Setup s(Method(state.range(0)), state.range(1));
   Eigen::VectorXd v(s.tr->num_jacobian_nonzeros());
   for (auto _ : state) {
-    s.tr->JacobianValues(s.z, v);
+    s.tr->JacobianValues(s.NextPoint(), v);
     benchmark::DoNotOptimize(v.data());
   }
   Label(state, s);
 }
 
-void BM_Hessian(benchmark::State& state) {
-  Setup s(Method(state.range(0)));
-  Eigen::VectorXd v(s.tr->num_hessian_nonzeros());
+// Ipopt evaluates the Jacobian (DT, HS) or the gradient (DS) at an iterate
+// before the Hessian there; so does this benchmark, and times the pair.
+void BM_JacobianAndHessian(benchmark::State& state) {
+  Setup s(Method(state.range(0)), state.range(1));
+  Eigen::VectorXd v(s.tr->num_hessian_nonzeros()), jv(s.tr->num_jacobian_nonzeros()),
+      g(s.tr->num_variables());
   for (auto _ : state) {
-    s.tr->HessianValues(s.z, 1.0, s.lambda, v);
+    const Eigen::VectorXd& z = s.NextPoint();
+    if (s.tr->num_constraints() > 0) s.tr->JacobianValues(z, jv);
+    else s.tr->Gradient(z, g);
+    s.tr->HessianValues(z, 1.0, s.lambda, v);
     benchmark::DoNotOptimize(v.data());
   }
   Label(state, s);
@@ -144,9 +158,9 @@ void BM_FirstSolveGuess(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_Gradient)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Jacobian)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Hessian)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Gradient)->ArgsProduct({{0, 1, 2}, {1, 2}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Jacobian)->ArgsProduct({{0, 1, 2}, {1, 2}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_JacobianAndHessian)->ArgsProduct({{0, 1, 2}, {1, 2}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Solve)->ArgsProduct({{0, 1, 2}, {1, 0}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FirstSolveGuess)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
 

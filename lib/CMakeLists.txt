@@ -6,7 +6,7 @@ target_include_directories(nmpc_sim PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_compile_options(nmpc_sim PRIVATE -Wall -Wextra -Wno-deprecated-copy -Wno-class-memaccess)
 target_link_libraries(nmpc_sim
-  PUBLIC Eigen3::Eigen fmt::fmt
+  PUBLIC Eigen3::Eigen fmt::fmt Threads::Threads
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json Boost::boost PkgConfig::IPOPT)
 target_compile_definitions(nmpc_sim PUBLIC NMPC_SIM_VERSION="${PROJECT_VERSION}")
 

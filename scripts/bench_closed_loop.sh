@@ -3,6 +3,7 @@
 # acrobot swing-up solve (issue 4). A benchmark, not a test: it only prints.
 #
 #   scripts/bench_closed_loop.sh [-r RUNS] [-b BINARY] [-s "dt ds hs"] [--no-swingup]
+#                                [--set KEY=VALUE]...
 #
 # For each scenarios/quad_lemniscate_<m>.yaml it runs the whole process
 #   nmpc-sim run scenarios/quad_lemniscate_<m>.yaml -o DIR --force
@@ -14,6 +15,8 @@
 # the position RMSE at the samples (all from summary.json). Then the same for
 #   nmpc-sim trajopt scenarios/acrobot_swingup.yaml
 # with the median solve_wall_s and iterations of the one Ipopt solve.
+# --set overrides are passed to every quadcopter run (e.g. --set
+# controller.threads=2).
 # Needs jq (or python3) to read summary.json.
 set -euo pipefail
 
@@ -22,13 +25,15 @@ runs=7
 bin="$root/build/apps/nmpc-sim/nmpc-sim"
 methods="dt ds hs"
 swingup=1
+overrides=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
     -r|--runs) runs="$2"; shift 2 ;;
     -b|--binary) bin="$2"; shift 2 ;;
     -s|--scenarios) methods="$2"; shift 2 ;;
     --no-swingup) swingup=0; shift ;;
-    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
+    --set) overrides+=(--set "$2"); shift 2 ;;
+    -h|--help) sed -n '2,21p' "$0"; exit 0 ;;
     *) echo "unknown argument: $1" >&2; exit 2 ;;
   esac
 done
@@ -47,6 +52,7 @@ json() {
 now() { date +%s.%N; }
 
 declare -A name=([dt]="direct transcription" [ds]="direct shooting" [hs]="Hermite–Simpson")
+if [[ ${#overrides[@]} -gt 0 ]]; then echo "overrides: ${overrides[*]}"; echo; fi
 echo "| method | runs | whole process (median) | median solve | total solve | callbacks / solve | mean iterations | failed solves | position RMSE |"
 echo "|---|---|---|---|---|---|---|---|---|"
 for m in $methods; do
@@ -56,7 +62,7 @@ for m in $methods; do
   for ((i = 0; i < runs; ++i)); do
     out="$tmp/run_$m"
     t0=$(now)
-    "$bin" run "$scenario" -o "$out" --force >/dev/null
+    "$bin" run "$scenario" -o "$out" --force "${overrides[@]}" >/dev/null
     t1=$(now)
     echo "$t1 - $t0" | bc -l >>"$tmp/wall"
     s="$out/summary.json"

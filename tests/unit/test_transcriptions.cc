@@ -4,9 +4,12 @@
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <new>
 #include <random>
 #include <set>
+#include <stdexcept>
+#include <thread>
 
 #include <catch2/catch.hpp>
 
@@ -14,6 +17,7 @@
 #include "nmpc_sim/ocp/direct_shooting.h"
 #include "nmpc_sim/ocp/direct_transcription.h"
 #include "nmpc_sim/ocp/hermite_simpson.h"
+#include "nmpc_sim/ocp/interval_workers.h"
 #include "nmpc_sim/ocp/make_transcription.h"
 #include "nmpc_sim/ocp/rk4_step.h"
 
@@ -549,5 +553,105 @@ TEST_CASE("evaluation callbacks do not allocate", "[ocp]") {
     INFO(method << " allocations: " << (after - before));
     CHECK(after == before);
     CHECK(std::isfinite(J));
+  }
+}
+
+TEST_CASE("interval workers run every index once, on a partition fixed by the thread count",
+          "[ocp][threads]") {
+  for (int threads : {1, 2, 3, 5}) {
+    nmpc::IntervalWorkers workers(threads);
+    CHECK(workers.num_threads() == threads);
+    for (int count : {0, 1, 2, 7, 10, 64}) {
+      for (int repeat = 0; repeat < 50; ++repeat) {  // many hand-offs, sleeping and spinning
+        std::vector<int> hits(count, 0);
+        std::vector<std::thread::id> owner(count);
+        workers.ForEach(count, [&](int i) {
+          ++hits[i];
+          owner[i] = std::this_thread::get_id();
+        });
+        INFO("threads " << threads << " count " << count);
+        for (int i = 0; i < count; ++i) REQUIRE(hits[i] == 1);
+        // Contiguous blocks: the owner changes at most threads - 1 times.
+        int changes = 0;
+        for (int i = 1; i < count; ++i) changes += owner[i] != owner[i - 1];
+        CHECK(changes <= threads - 1);
+        if (count >= threads) CHECK(owner[0] == std::this_thread::get_id());  // block 0 is the caller's
+      }
+    }
+  }
+  CHECK_THROWS_AS(nmpc::IntervalWorkers(0), std::invalid_argument);
+  CHECK_THROWS_AS(nmpc::IntervalWorkers(nmpc::IntervalWorkers::kMaxThreads + 1),
+                  std::invalid_argument);
+  nmpc::IntervalWorkers two(2);  // an exception on the calling thread's block propagates
+  CHECK_THROWS_AS(two.ForEach(4, [](int i) { if (i == 0) throw std::runtime_error("x"); }),
+                  std::runtime_error);
+  int after = 0;
+  two.ForEach(4, [&](int i) { if (i < 2) ++after; });  // and the workers stay usable
+  CHECK(after == 2);
+}
+
+TEST_CASE("transcription values are bit-for-bit the same for any thread count",
+          "[ocp][threads]") {
+  auto plant = MakePlant("quadcopter");
+  for (const std::string& method : nmpc::TranscriptionMethodNames()) {
+    OptimalControlProblem p = RandomWeights(*plant, 7);
+    p.N = 7;  // uneven blocks
+    std::vector<Eigen::VectorXd> reference;
+    for (int threads : {1, 2, 3}) {
+      auto tr = MakeTranscription(method, p);
+      tr->SetNumThreads(threads);
+      CHECK(tr->num_threads() == threads);
+      std::vector<Eigen::VectorXd> out;
+      for (int trial = 0; trial < 3; ++trial) {
+        RandomCase rc = Randomize(tr.get(), Eigen::VectorXd::Zero(12),
+                                  Eigen::VectorXd::Constant(4, 4.9), 0.3, 40 + trial);
+        Eigen::VectorXd g(tr->num_variables()), c(tr->num_constraints()),
+            jv(tr->num_jacobian_nonzeros()), hv(tr->num_hessian_nonzeros());
+        tr->Gradient(rc.z, g);
+        tr->Constraints(rc.z, c);
+        tr->JacobianValues(rc.z, jv);
+        tr->HessianValues(rc.z, rc.sigma, rc.lambda, hv);
+        out.push_back(Eigen::VectorXd::Constant(1, tr->Objective(rc.z)));
+        out.insert(out.end(), {g, c, jv, hv});
+      }
+      if (threads == 1) {
+        reference = out;
+        continue;
+      }
+      INFO(method << " with " << threads << " threads");
+      REQUIRE(out.size() == reference.size());
+      for (std::size_t i = 0; i < out.size(); ++i) {
+        REQUIRE(out[i].size() == reference[i].size());
+        CHECK(std::memcmp(out[i].data(), reference[i].data(), sizeof(double) * out[i].size()) == 0);
+      }
+    }
+  }
+}
+
+TEST_CASE("evaluation callbacks do not allocate with worker threads", "[ocp][threads]") {
+  auto plant = MakePlant("quadcopter");
+  for (const std::string& method : {"direct_transcription", "direct_shooting"}) {
+    OptimalControlProblem p = RandomWeights(*plant, 3);
+    p.N = 10;
+    auto tr = MakeTranscription(method, p);
+    tr->SetNumThreads(2);
+    RandomCase rc = Randomize(tr.get(), Eigen::VectorXd::Zero(12), Eigen::VectorXd::Constant(4, 4.9),
+                              0.2, 5);
+    Eigen::VectorXd g(tr->num_variables()), c(tr->num_constraints()),
+        jv(tr->num_jacobian_nonzeros()), hv(tr->num_hessian_nonzeros());
+    auto evaluate = [&] {
+      tr->Objective(rc.z);
+      tr->Gradient(rc.z, g);
+      tr->Constraints(rc.z, c);
+      tr->JacobianValues(rc.z, jv);
+      tr->HessianValues(rc.z, 1.0, rc.lambda, hv);
+    };
+    evaluate();  // the worker's per-thread AD tape grows to size once
+    rc.z *= 1.01;
+    const long before = g_allocations.load();
+    evaluate();
+    const long after = g_allocations.load();
+    INFO(method << " allocations: " << (after - before));
+    CHECK(after == before);
   }
 }

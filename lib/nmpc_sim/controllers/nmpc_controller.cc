@@ -6,11 +6,19 @@
 
 #include <fmt/format.h>
 
+#include "nmpc_sim/ocp/interval_workers.h"
+
 namespace nmpc {
 
 bool NmpcControllerOptions::IsValid(std::string* error) const {
   if (!(sample_period >= 0.0) || !std::isfinite(sample_period)) {
     if (error) *error = fmt::format("sample_period must be >= 0, got {}", sample_period);
+    return false;
+  }
+  if (num_threads < 1 || num_threads > IntervalWorkers::kMaxThreads) {
+    if (error)
+      *error = fmt::format("num_threads must be in 1..{}, got {}", IntervalWorkers::kMaxThreads,
+                           num_threads);
     return false;
   }
   std::string message;
@@ -39,6 +47,7 @@ NmpcController::NmpcController(const OptimalControlProblem& problem,
   std::string error;
   if (!options_.IsValid(&error)) throw std::invalid_argument("invalid NMPC options: " + error);
   transcription_ = MakeTranscription(options_.method, problem);
+  transcription_->SetNumThreads(options_.num_threads);
   const int nx = transcription_->num_states(), nu = transcription_->num_controls();
   if (reference_) {
     if (reference_->has_state() && reference_->num_states() != nx)

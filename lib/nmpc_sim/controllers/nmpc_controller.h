@@ -59,6 +59,10 @@ struct NmpcControllerOptions {
   double sample_period = 0.0;
   /// Ipopt options (defaults: the reference's tol 1e-7, adaptive mu, silent).
   IpoptSolver::Options ipopt;
+  /// Threads sharing the horizon intervals' derivative work
+  /// (Transcription::SetNumThreads; direct transcription and direct
+  /// shooting). The results are bit-for-bit the same for any count.
+  int num_threads = 1;
 
   bool IsValid(std::string* error) const;
 };

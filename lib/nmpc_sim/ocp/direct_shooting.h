@@ -18,6 +18,14 @@
 //   Dx_{k+1} = A_k Dx_k + B_k E_k, M_k = [Dx_k; E_k], E_k selecting u_k, and
 //   Hess(p' Phi) from Rk4Step::WeightedHessian.
 // No terminal constraints (they are rejected).
+//
+// Evaluation: the states x_k are always rolled out by Rk4Step::Evaluate (the
+// objective's rollout); given them, the intervals' linearisations (A_k, B_k)
+// and their Hessian products are independent and run on the
+// transcription's IntervalWorkers. With M_k = [D_k 0; 0 I] over the first
+// c_k = k nu controls and u_k (D_k = Dx_k's nonzero columns), interval k
+// contributes  [D_k' Hxx D_k, D_k' Hxu; Hux D_k, Huu]  to the top-left
+// (c_k + nu)^2 block; the contributions are summed in interval order.
 
 #include <memory>
 #include <vector>
@@ -45,16 +53,32 @@ class DirectShooting final : public Transcription {
   }
 
  private:
-  void Rollout(const ConstVectorRef& z, bool linearize);
+  // One interval's workspace (intervals may be evaluated concurrently).
+  struct IntervalWork {
+    Eigen::VectorXd u, x_next;
+    Eigen::MatrixXd A, B;
+    Eigen::MatrixXd H_step;  // Hess_{x,u} of interval k's Lagrangian terms
+    Eigen::MatrixXd T;       // Hxx D_k (nx x c_k)
+    Eigen::MatrixXd C;       // the contribution, (c_k + nu)^2
+  };
+  void Rollout(const ConstVectorRef& z);    // xs_ and work_[k].u (remembers z, t0, x0)
+  void Linearize();                         // work_[k].A, .B at the rolled-out xs_
   double Cost(const ConstVectorRef& z);
-  void Adjoint(const ConstVectorRef& z, double scale);  // p_ from the rolled-out xs_
+  void Adjoint(double scale);               // p_ from xs_ and the A_k
+  void IntervalHessian(int k, double sigma_f);  // work_[k].C
 
   std::vector<std::unique_ptr<Rk4Step>> steps_;
   int hess_block_ = -1;
   std::vector<Eigen::VectorXd> xs_, p_;
-  std::vector<Eigen::MatrixXd> A_, B_, Dx_;
-  Eigen::VectorXd u_, e_;
-  Eigen::MatrixXd H_, H_step_, M_, T_;
+  std::vector<Eigen::MatrixXd> Dx_;
+  std::vector<IntervalWork> work_;  // per interval
+  Eigen::VectorXd e_;
+  Eigen::MatrixXd H_, Tq_;
+  // The point of the last rollout (Ipopt evaluates f, the gradient and the
+  // Hessian at the same iterate).
+  bool have_rollout_ = false;
+  Eigen::VectorXd rollout_z_, rollout_x0_;
+  double rollout_t0_ = 0.0;
 };
 
 }  // namespace nmpc

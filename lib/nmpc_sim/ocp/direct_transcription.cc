@@ -47,20 +47,23 @@ DirectTranscription::DirectTranscription(const OptimalControlProblem& problem)
   }
   FinalizeStructures(rows);
 
-  x_.setZero(nx_);
-  u_.setZero(nu_);
-  x_next_.setZero(nx_);
-  lambda_k_.setZero(nx_);
-  A_.setZero(nx_, nx_);
-  B_.setZero(nx_, nu_);
+  work_.resize(N_);
+  for (IntervalWork& w : work_) {
+    w.x.setZero(nx_);
+    w.u.setZero(nu_);
+    w.x_next.setZero(nx_);
+    w.lambda.setZero(nx_);
+    w.A.setZero(nx_, nx_);
+    w.B.setZero(nx_, nu_);
+    w.H_step.setZero(nx_ + nu_, nx_ + nu_);
+    w.H_local.setZero(nx_ + nu_, nx_ + nu_);
+  }
   identity_ = Eigen::MatrixXd::Identity(nx_, nx_);
-  H_step_.setZero(nx_ + nu_, nx_ + nu_);
-  H_local_.setZero(nx_ + nu_, nx_ + nu_);
 }
 
 void DirectTranscription::LoadInterval(const ConstVectorRef& z, int k) {
-  x_ = z.segment(state_offset(k), nx_);
-  u_ = z.segment(control_offset(k), nu_);
+  work_[k].x = z.segment(state_offset(k), nx_);
+  work_[k].u = z.segment(control_offset(k), nu_);
 }
 
 double DirectTranscription::Objective(const ConstVectorRef& z) {
@@ -88,9 +91,10 @@ void DirectTranscription::VariableBounds(Eigen::VectorXd* lower, Eigen::VectorXd
 void DirectTranscription::Constraints(const ConstVectorRef& z, VectorRef c) {
   if (!x0_by_bounds_) c.head(nx_) = x0_ - z.segment(state_offset(0), nx_);
   for (int k = 0; k < N_; ++k) {
+    IntervalWork& w = work_[k];
     LoadInterval(z, k);
-    steps_[k]->Evaluate(x_, u_, t0_ + k * dt_, &x_next_);
-    c.segment(defect_row0_ + k * nx_, nx_) = z.segment(state_offset(k + 1), nx_) - x_next_;
+    steps_[k]->Evaluate(w.x, w.u, t0_ + k * dt_, &w.x_next);
+    c.segment(defect_row0_ + k * nx_, nx_) = z.segment(state_offset(k + 1), nx_) - w.x_next;
   }
   if (terminal_row_ >= 0)
     c.segment(terminal_row_, nx_) = X_ref_.row(N_).transpose() - z.segment(state_offset(N_), nx_);
@@ -100,14 +104,18 @@ void DirectTranscription::JacobianValues(const ConstVectorRef& z, VectorRef valu
   values.setZero();
   double* v = values.data();
   if (jac_x0_ >= 0) jacobian_.Add(jac_x0_, identity_, -1.0, v);
-  for (int k = 0; k < N_; ++k) {
-    LoadInterval(z, k);
-    steps_[k]->Linearize(x_, u_, t0_ + k * dt_, &x_next_, &A_, &B_);
-    jacobian_.Add(jac_next_[k], identity_, 1.0, v);
-    jacobian_.Add(jac_x_[k], A_, -1.0, v);
-    jacobian_.Add(jac_u_[k], B_, -1.0, v);
-  }
+  workers_->ForEach(N_, [&](int k) { IntervalJacobian(z, k, v); });
   if (jac_terminal_ >= 0) jacobian_.Add(jac_terminal_, identity_, -1.0, v);
+}
+
+// Interval k's blocks are the defect rows c_{k+1}: no other interval's.
+void DirectTranscription::IntervalJacobian(const ConstVectorRef& z, int k, double* v) {
+  IntervalWork& w = work_[k];
+  LoadInterval(z, k);
+  steps_[k]->Linearize(w.x, w.u, t0_ + k * dt_, &w.x_next, &w.A, &w.B);
+  jacobian_.Add(jac_next_[k], identity_, 1.0, v);
+  jacobian_.Add(jac_x_[k], w.A, -1.0, v);
+  jacobian_.Add(jac_u_[k], w.B, -1.0, v);
 }
 
 void DirectTranscription::HessianValues(const ConstVectorRef& z, double sigma_f,
@@ -118,19 +126,25 @@ void DirectTranscription::HessianValues(const ConstVectorRef& z, double sigma_f,
     hessian_.Add(hess_state_[k], StateWeight(k), 2.0 * sigma_f * StateStageWeight(k), v);
   for (int k = 0; k < N_; ++k)
     hessian_.Add(hess_control_[k], R_, 2.0 * sigma_f * ControlStageWeight(), v);
-  for (int k = 0; k < N_; ++k) {
-    lambda_k_ = lambda.segment(defect_row0_ + k * nx_, nx_);
-    if (lambda_k_.isZero(0.0)) continue;
-    LoadInterval(z, k);
-    steps_[k]->Linearize(x_, u_, t0_ + k * dt_, &x_next_, &A_, &B_);
-    steps_[k]->WeightedHessian(lambda_k_, &H_step_);  // over [x_k; u_k]
-    // Reorder to the block's variable order [u_k; x_k].
-    H_local_.topLeftCorner(nu_, nu_) = H_step_.bottomRightCorner(nu_, nu_);
-    H_local_.bottomRightCorner(nx_, nx_) = H_step_.topLeftCorner(nx_, nx_);
-    H_local_.bottomLeftCorner(nx_, nu_) = H_step_.topRightCorner(nx_, nu_);
-    H_local_.topRightCorner(nu_, nx_) = H_step_.bottomLeftCorner(nu_, nx_);
-    hessian_.Add(hess_interval_[k], H_local_, -1.0, v);
-  }
+  // After the cost blocks, as each entry's additions must keep their order.
+  workers_->ForEach(N_, [&](int k) { IntervalHessian(z, lambda, k, v); });
+}
+
+// Interval k's block is over (u_k, x_k): no other interval's variables.
+void DirectTranscription::IntervalHessian(const ConstVectorRef& z, const ConstVectorRef& lambda,
+                                          int k, double* v) {
+  IntervalWork& w = work_[k];
+  w.lambda = lambda.segment(defect_row0_ + k * nx_, nx_);
+  if (w.lambda.isZero(0.0)) return;
+  LoadInterval(z, k);
+  steps_[k]->Linearize(w.x, w.u, t0_ + k * dt_, &w.x_next, &w.A, &w.B);
+  steps_[k]->WeightedHessian(w.lambda, &w.H_step);  // over [x_k; u_k]
+  // Reorder to the block's variable order [u_k; x_k].
+  w.H_local.topLeftCorner(nu_, nu_) = w.H_step.bottomRightCorner(nu_, nu_);
+  w.H_local.bottomRightCorner(nx_, nx_) = w.H_step.topLeftCorner(nx_, nx_);
+  w.H_local.bottomLeftCorner(nx_, nu_) = w.H_step.topRightCorner(nx_, nu_);
+  w.H_local.topRightCorner(nu_, nx_) = w.H_step.bottomLeftCorner(nu_, nx_);
+  hessian_.Add(hess_interval_[k], w.H_local, -1.0, v);
 }
 
 Eigen::VectorXd DirectTranscription::ShiftConstraintMultipliers(const Eigen::VectorXd& lambda) const {

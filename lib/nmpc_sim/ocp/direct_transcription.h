@@ -16,6 +16,10 @@
 // block of -lambda_{k+1}' Phi (exact, by the stage-adjoint formula of
 // rk4_step.h) plus the cost's Q, QN, R blocks. terminal_control_constraint
 // is rejected (DT has no u_N).
+//
+// The intervals' step derivatives are independent: JacobianValues and
+// HessianValues evaluate them on the transcription's IntervalWorkers, each
+// interval writing only its own value slots.
 
 #include <memory>
 #include <vector>
@@ -44,7 +48,15 @@ class DirectTranscription final : public Transcription {
   void VariableBounds(Eigen::VectorXd* lower, Eigen::VectorXd* upper) const override;
 
  private:
-  void LoadInterval(const ConstVectorRef& z, int k);  // x_, u_ <- x_k, u_k
+  // One interval's workspace (intervals may be evaluated concurrently).
+  struct IntervalWork {
+    Eigen::VectorXd x, u, x_next, lambda;
+    Eigen::MatrixXd A, B, H_step, H_local;
+  };
+  void LoadInterval(const ConstVectorRef& z, int k);  // work_[k].x, .u <- x_k, u_k
+  void IntervalJacobian(const ConstVectorRef& z, int k, double* values);
+  void IntervalHessian(const ConstVectorRef& z, const ConstVectorRef& lambda, int k,
+                       double* values);
 
   std::vector<std::unique_ptr<Rk4Step>> steps_;
   bool x0_by_bounds_ = false;
@@ -58,8 +70,8 @@ class DirectTranscription final : public Transcription {
   std::vector<int> hess_state_;     // Q (or QN) on x_k, k = 0..N
   std::vector<int> hess_control_;   // R on u_k
   // workspace
-  Eigen::VectorXd x_, u_, x_next_, lambda_k_;
-  Eigen::MatrixXd A_, B_, identity_, H_step_, H_local_;
+  std::vector<IntervalWork> work_;  // per interval
+  Eigen::MatrixXd identity_;
 };
 
 }  // namespace nmpc

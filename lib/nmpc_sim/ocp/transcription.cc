@@ -27,6 +27,11 @@ const OptimalControlProblem& Validated(const OptimalControlProblem& problem) {
 }
 }  // namespace
 
+void Transcription::SetNumThreads(int num_threads) {
+  if (num_threads == workers_->num_threads()) return;
+  workers_ = std::make_unique<IntervalWorkers>(num_threads);
+}
+
 Transcription::Transcription(const OptimalControlProblem& problem, int num_control_knots,
                              int num_state_knots)
     : problem_(Validated(problem)),
@@ -36,6 +41,7 @@ Transcription::Transcription(const OptimalControlProblem& problem, int num_contr
       N_(problem.N),
       dt_(problem.dt),
       stage_weight_(problem.dt_weighted ? problem.dt : 1.0),
+      workers_(std::make_unique<IntervalWorkers>(1)),
       num_control_knots_(num_control_knots),
       num_state_knots_(num_state_knots) {
   Q_ = 0.5 * (problem.Q + problem.Q.transpose());

@@ -18,11 +18,13 @@
 // The Lagrangian is  L = sigma_f J(z) + lambda' c(z)  (Ipopt's convention);
 // HessianValues returns its lower triangle on HessianStructure().
 
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "nmpc_sim/ocp/interval_workers.h"
 #include "nmpc_sim/ocp/optimal_control_problem.h"
 #include "nmpc_sim/ocp/sparsity_pattern.h"
 
@@ -70,6 +72,16 @@ class Transcription {
                       const Eigen::MatrixXd& U_ref);
   double t0() const { return t0_; }
   const Eigen::VectorXd& x0() const { return x0_; }
+
+  /// Threads that share the per-interval derivative work (the RK4 step
+  /// Jacobians and Hessians of direct transcription and direct shooting;
+  /// Hermite-Simpson, whose intervals share knots, evaluates on the calling
+  /// thread); 1 (the default) evaluates on the calling thread only. Every result is bit-for-bit the same for any
+  /// count (interval_workers.h). Starts the worker threads: call it once,
+  /// after construction. Throws std::invalid_argument outside
+  /// 1..IntervalWorkers::kMaxThreads.
+  void SetNumThreads(int num_threads);
+  int num_threads() const { return workers_->num_threads(); }
 
   // --- NLP functions (z has num_variables() entries) ---
   virtual double Objective(const ConstVectorRef& z) = 0;
@@ -131,6 +143,7 @@ class Transcription {
   Eigen::VectorXd z_lower_, z_upper_;
   SparsityPattern jacobian_{false};
   SparsityPattern hessian_{true};
+  std::unique_ptr<IntervalWorkers> workers_;  // never null
 
   double t0_ = 0.0;
   Eigen::VectorXd x0_;

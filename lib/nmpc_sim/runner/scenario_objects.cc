@@ -143,6 +143,7 @@ std::unique_ptr<Controller> BuildController(const Scenario& scenario, const Plan
     options.record_plans = scenario.output.plans;
     options.sample_period = n.dt;
     options.ipopt = MakeIpoptOptions(n.ipopt);
+    options.num_threads = n.threads;
     return std::make_unique<NmpcController>(problem, reference, options);
   }
   if (c.type == "lqr") {

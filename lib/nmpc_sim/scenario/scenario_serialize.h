@@ -139,6 +139,9 @@ void Serialize(A* a, Scenario* s) {
                   "direct_transcription: x_0 = measured state by equality rows or by bounds");
         a->Choice("warm_start", &n.warm_start, {"shift", "none"},
                   "shift: previous solution shifted one sample; none: cold start from zeros");
+        a->Field("threads", &n.threads,
+                 "threads sharing the intervals' derivative work (direct_transcription, "
+                 "direct_shooting); the results are identical for any count");
         a->Section("ipopt", "Ipopt options", [&] { SerializeIpopt(a, &n.ipopt); });
       } else if (v == "lqr") {
         LqrSpec& l = c->lqr;

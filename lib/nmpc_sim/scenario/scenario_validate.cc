@@ -1,7 +1,5 @@
 #include "nmpc_sim/scenario/scenario_validate.h"
 
-#include "nmpc_sim/solvers/ipopt_options.h"
-
 #include <cmath>
 #include <filesystem>
 
@@ -9,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "nmpc_sim/models/plant_factory.h"
+#include "nmpc_sim/ocp/interval_workers.h"
 #include "nmpc_sim/references/table_reference.h"
 #include "nmpc_sim/solvers/ipopt_options.h"
 
@@ -292,6 +291,9 @@ class Checker {
         Error("controller.control_hold", "only hermite_simpson has a control_hold option");
       if (n.method != "direct_transcription" && n.initial_state != "constraint")
         Error("controller.initial_state", "only direct_transcription has an initial_state option");
+      PositiveInt("controller.threads", n.threads, IntervalWorkers::kMaxThreads);
+      if (n.method == "hermite_simpson" && n.threads > 1)
+        Error("controller.threads", "hermite_simpson evaluates on one thread (its intervals share knots)");
       Ipopt("controller.ipopt", n.ipopt);
       if (n.dt > 0 && (s_.simulation.t_end - s_.simulation.t0) / n.dt > ScenarioLimits::kMaxRows)
         Error("controller.dt", "more than 1e7 controller samples");
