@@ -19,5 +19,6 @@ controller:
   u_lower: 0
   u_upper: 20
   warm_start: shift
+  threads: 2     # the intervals' derivatives on both cores; results identical to threads: 1
 simulation:
   t_end: 2.5

@@ -207,6 +207,24 @@ TEST_CASE("e2e: NMPC results are byte-identical across runs (but timing columns)
   CHECK(strip_timing(ReadText(a / "solves.csv")) == strip_timing(ReadText(b / "solves.csv")));
 }
 
+TEST_CASE("e2e: controller.threads leaves the quadcopter closed loop byte-identical",
+          "[e2e][nmpc][threads]") {
+  for (const char* method : {"dt", "ds"}) {
+    const std::string scenario =
+        (kSource / (std::string("scenarios/quad_lemniscate_") + method + ".yaml")).string();
+    const fs::path one = FreshDir(std::string("threads1_") + method),
+                   two = FreshDir(std::string("threads2_") + method);
+    REQUIRE(RunBinary("run " + scenario + " -o " + one.string() + " -q --set controller.threads=1") ==
+            0);
+    REQUIRE(RunBinary("run " + scenario + " -o " + two.string() + " -q --set controller.threads=2") ==
+            0);
+    INFO(method);
+    CHECK(ReadText(one / "trajectory.csv") == ReadText(two / "trajectory.csv"));
+    const auto summary = nlohmann::json::parse(ReadText(two / "summary.json"));
+    CHECK(summary["solves"]["failures"] == 0);
+  }
+}
+
 TEST_CASE("e2e: acrobot swing-up plan, open-loop and stabilized replays", "[e2e][trajopt]") {
   const fs::path out = FreshDir("swingup");
   REQUIRE(RunBinary("trajopt " + (kSource / "scenarios/acrobot_swingup.yaml").string() + " -o " +

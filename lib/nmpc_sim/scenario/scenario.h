@@ -84,7 +84,7 @@ struct NmpcSpec {
   std::string control_hold = "linear";       ///< hermite_simpson: linear | zero_order
   std::string initial_state = "constraint";  ///< direct_transcription: constraint | bounds
   std::string warm_start = "shift";          ///< shift | none
-  int threads = 1;                           ///< derivative threads (DT, DS)
+  int threads = 1;                           ///< derivative threads (DT, DS; HS uses one)
   IpoptSpec ipopt;
 };
 

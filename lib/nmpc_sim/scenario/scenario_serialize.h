@@ -141,7 +141,8 @@ void Serialize(A* a, Scenario* s) {
                   "shift: previous solution shifted one sample; none: cold start from zeros");
         a->Field("threads", &n.threads,
                  "threads sharing the intervals' derivative work (direct_transcription, "
-                 "direct_shooting); the results are identical for any count");
+                 "direct_shooting; hermite_simpson uses one); results are identical for any "
+                 "count");
         a->Section("ipopt", "Ipopt options", [&] { SerializeIpopt(a, &n.ipopt); });
       } else if (v == "lqr") {
         LqrSpec& l = c->lqr;

@@ -292,8 +292,6 @@ class Checker {
       if (n.method != "direct_transcription" && n.initial_state != "constraint")
         Error("controller.initial_state", "only direct_transcription has an initial_state option");
       PositiveInt("controller.threads", n.threads, IntervalWorkers::kMaxThreads);
-      if (n.method == "hermite_simpson" && n.threads > 1)
-        Error("controller.threads", "hermite_simpson evaluates on one thread (its intervals share knots)");
       Ipopt("controller.ipopt", n.ipopt);
       if (n.dt > 0 && (s_.simulation.t_end - s_.simulation.t0) / n.dt > ScenarioLimits::kMaxRows)
         Error("controller.dt", "more than 1e7 controller samples");
