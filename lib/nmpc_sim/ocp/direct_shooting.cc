@@ -41,6 +41,7 @@ void DirectShooting::Rollout(const ConstVectorRef& z) {
   rollout_x0_ = x0_;
   rollout_t0_ = t0_;
   have_rollout_ = true;
+  have_linearization_ = false;
   xs_[0] = x0_;
   for (int k = 0; k < N_; ++k) {
     work_[k].u = z.segment(control_offset(k), nu_);
@@ -49,6 +50,8 @@ void DirectShooting::Rollout(const ConstVectorRef& z) {
 }
 
 void DirectShooting::Linearize() {
+  if (have_linearization_) return;
+  have_linearization_ = true;
   workers_->ForEach(N_, [this](int k) {
     IntervalWork& w = work_[k];
     steps_[k]->Linearize(xs_[k], w.u, t0_ + k * dt_, &w.x_next, &w.A, &w.B);
@@ -113,7 +116,7 @@ void DirectShooting::IntervalHessian(int k, double sigma_f) {
 void DirectShooting::HessianValues(const ConstVectorRef& z, double sigma_f, const ConstVectorRef&,
                                    VectorRef values) {
   Rollout(z);
-  Linearize();  // Rk4Step returns its remembered linearisation at the same point
+  Linearize();  // usually done already, by the gradient at this iterate
   Adjoint(sigma_f);
   // Forward sensitivities: Dx_k only has nonzero columns for u_0..u_{k-1}.
   for (int k = 0; k < N_; ++k) {

@@ -62,7 +62,7 @@ class DirectShooting final : public Transcription {
     Eigen::MatrixXd C;       // the contribution, (c_k + nu)^2
   };
   void Rollout(const ConstVectorRef& z);    // xs_ and work_[k].u (remembers z, t0, x0)
-  void Linearize();                         // work_[k].A, .B at the rolled-out xs_
+  void Linearize();                         // work_[k].A, .B at the rolled-out xs_ (once per rollout)
   double Cost(const ConstVectorRef& z);
   void Adjoint(double scale);               // p_ from xs_ and the A_k
   void IntervalHessian(int k, double sigma_f);  // work_[k].C
@@ -77,6 +77,7 @@ class DirectShooting final : public Transcription {
   // The point of the last rollout (Ipopt evaluates f, the gradient and the
   // Hessian at the same iterate).
   bool have_rollout_ = false;
+  bool have_linearization_ = false;  // work_[k].A, .B belong to the current rollout
   Eigen::VectorXd rollout_z_, rollout_x0_;
   double rollout_t0_ = 0.0;
 };
