@@ -622,6 +622,7 @@ TEST_CASE("transcription values are bit-for-bit the same for any thread count",
       REQUIRE(out.size() == reference.size());
       for (std::size_t i = 0; i < out.size(); ++i) {
         REQUIRE(out[i].size() == reference[i].size());
+        if (out[i].size() == 0) continue;  // DS has no constraints (and memcmp no null pointers)
         CHECK(std::memcmp(out[i].data(), reference[i].data(), sizeof(double) * out[i].size()) == 0);
       }
     }
