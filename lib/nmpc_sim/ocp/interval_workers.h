@@ -14,10 +14,12 @@
 // so a body that writes only its own index's outputs gives bit-for-bit the
 // same results for any thread count.
 //
-// Hand-off: a worker spins briefly on an atomic generation counter (the
-// calls come in bursts, one per Ipopt callback, milliseconds apart) and then
-// sleeps on a condition variable; the calling thread spins on a counter of
-// unfinished blocks. With num_threads() == 1 ForEach is a plain loop.
+// Hand-off: an idle worker polls an atomic generation counter for up to 1 ms
+// (the calls come one to three per Ipopt iteration, 0.1-1 ms apart; see
+// interval_workers.cc for the measurement) and then sleeps on a condition
+// variable; the calling thread spins on a counter of unfinished blocks. So
+// during a solve a worker keeps its core busy. With num_threads() == 1 there
+// are no workers and ForEach is a plain loop.
 //
 // ForEach does not allocate (the body is passed by reference, not wrapped in
 // a std::function). An exception thrown by the body on the calling thread

@@ -76,10 +76,10 @@ class Transcription {
   /// Threads that share the per-interval derivative work (the RK4 step
   /// Jacobians and Hessians of direct transcription and direct shooting;
   /// Hermite-Simpson, whose intervals share knots, evaluates on the calling
-  /// thread); 1 (the default) evaluates on the calling thread only. Every result is bit-for-bit the same for any
-  /// count (interval_workers.h). Starts the worker threads: call it once,
-  /// after construction. Throws std::invalid_argument outside
-  /// 1..IntervalWorkers::kMaxThreads.
+  /// thread); 1 (the default) evaluates on the calling thread only. Every
+  /// result is bit-for-bit the same for any count (interval_workers.h).
+  /// Starts the worker threads: call it once, after construction. Throws
+  /// std::invalid_argument outside 1..IntervalWorkers::kMaxThreads.
   void SetNumThreads(int num_threads);
   int num_threads() const { return workers_->num_threads(); }
 
