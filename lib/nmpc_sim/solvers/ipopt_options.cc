@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <mutex>
+#include <type_traits>
 
 #include <IpIpoptApplication.hpp>
 #include <fmt/format.h>
@@ -15,21 +16,15 @@ using Ipopt::Index;
 
 namespace {
 
-// The whole of `text` as a number (std::stod / std::stol: no trailing
-// characters); false when it is not one or is out of range.
-bool ParseWhole(const std::string& text, double* v) {
+// The whole of `text` as a double or a long (std::stod / std::stol: no
+// trailing characters); false when it is not one or is out of range.
+template <typename T>
+bool ParseWhole(const std::string& text, T* v) {
+  static_assert(std::is_same_v<T, double> || std::is_same_v<T, long>);
   std::size_t used = 0;
   try {
-    *v = std::stod(text, &used);
-  } catch (...) {
-    return false;
-  }
-  return used == text.size();
-}
-bool ParseWhole(const std::string& text, long* v) {
-  std::size_t used = 0;
-  try {
-    *v = std::stol(text, &used);
+    if constexpr (std::is_same_v<T, double>) *v = std::stod(text, &used);
+    else *v = std::stol(text, &used);
   } catch (...) {
     return false;
   }
@@ -40,7 +35,7 @@ bool ParseWhole(const std::string& text, long* v) {
 
 // Sets one option through Ipopt's registry; on failure writes a message.
 bool SetIpoptOption(Ipopt::IpoptApplication* app, const std::string& name,
-               const IpoptOptionValue& value, std::string* error) {
+                    const IpoptOptionValue& value, std::string* error) {
   Ipopt::SmartPtr<const Ipopt::RegisteredOption> reg = app->RegOptions()->GetOption(name);
   if (!Ipopt::IsValid(reg)) {
     *error = fmt::format("unknown Ipopt option '{}'", name);
