@@ -2,10 +2,14 @@
 // AutoDiff Jacobians and weighted Hessians against central differences.
 #include <cmath>
 #include <random>
+#include <string>
+#include <vector>
 
 #include <catch2/catch.hpp>
 
+#include "nmpc_sim/models/autodiff_plant.h"
 #include "nmpc_sim/models/hessian_structure.h"
+#include "nmpc_sim/models/lanes.h"
 #include "nmpc_sim/models/plant_factory.h"
 
 using nmpc::MakePlant;
@@ -177,5 +181,116 @@ TEST_CASE("AD sparsity: Jacobian structure and nonlinear variables cover every n
       if (!is_nonlinear[p]) CHECK(seen_h.row(p).isZero(0.0));
       else CHECK(!seen_h.row(p).isZero(0.0));
     }
+  }
+}
+
+namespace {
+
+// Test-only models for the lane kernel: one whose Rhs branches on its values
+// (lanes can disagree) and one that reads t (no kTimeInvariant).
+struct BranchingModel {
+  static constexpr int kNumStates = 2;
+  static constexpr int kNumControls = 1;
+  static constexpr bool kTimeInvariant = true;
+  struct Parameters {};
+  static const char* TypeName() { return "branching"; }
+  static std::vector<std::string> StateNames() { return {"a", "b"}; }
+  static std::vector<std::string> ControlNames() { return {"u"}; }
+  static std::vector<nmpc::ParameterInfo> Describe(const Parameters&) { return {}; }
+  static bool Assign(const std::string&, double, Parameters*) { return false; }
+  template <typename T>
+  static void Rhs(const Parameters&, const Eigen::Matrix<T, 2, 1>& x, const Eigen::Matrix<T, 1, 1>& u,
+                  double, Eigen::Matrix<T, 2, 1>* xdot) {
+    using std::sin;
+    if (x(0) > 0.0) (*xdot)(0) = x(0) * x(1) * u(0);
+    else (*xdot)(0) = sin(x(1)) - x(0) * x(0);
+    (*xdot)(1) = x(1) * u(0) * u(0);
+  }
+};
+
+struct TimeVaryingModel {
+  static constexpr int kNumStates = 2;
+  static constexpr int kNumControls = 1;
+  struct Parameters {};
+  static const char* TypeName() { return "time_varying"; }
+  static std::vector<std::string> StateNames() { return {"a", "b"}; }
+  static std::vector<std::string> ControlNames() { return {"u"}; }
+  static std::vector<nmpc::ParameterInfo> Describe(const Parameters&) { return {}; }
+  static bool Assign(const std::string&, double, Parameters*) { return false; }
+  template <typename T>
+  static void Rhs(const Parameters&, const Eigen::Matrix<T, 2, 1>& x, const Eigen::Matrix<T, 1, 1>& u,
+                  double t, Eigen::Matrix<T, 2, 1>* xdot) {
+    using std::cos;
+    (*xdot)(0) = x(0) * x(1) * (1.0 + t);
+    (*xdot)(1) = cos(x(0) * t) * u(0);
+  }
+};
+
+// NonlinearWeightedHessians at `count` points against WeightedHessianOnly
+// point by point, restricted to the nonlinear variables.
+void CheckBatchedHessians(const Plant& plant, int count, std::mt19937* rng, bool distinct_times) {
+  const auto& structure = dynamic_cast<const nmpc::PlantHessianStructure&>(plant);
+  const std::vector<int>& S = structure.nonlinear_variables();
+  const int nx = plant.num_states(), nu = plant.num_controls(), m = static_cast<int>(S.size());
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  Eigen::MatrixXd X(nx, count), Mu(nx, count), W;
+  Eigen::VectorXd u(nu);
+  std::vector<double> t(count);
+  for (int i = 0; i < nu; ++i) u(i) = 2.0 + uniform(*rng);
+  for (int l = 0; l < count; ++l) {
+    for (int i = 0; i < nx; ++i) X(i, l) = uniform(*rng), Mu(i, l) = uniform(*rng);
+    t[l] = distinct_times ? 0.1 * l : 0.3;
+  }
+  structure.NonlinearWeightedHessians(X, u, t.data(), Mu, &W);
+  REQUIRE(W.rows() == m);
+  REQUIRE(W.cols() == count * m);
+  for (int l = 0; l < count; ++l) {
+    Eigen::MatrixXd full;
+    plant.WeightedHessianOnly(X.col(l), u, t[l], Mu.col(l), &full);
+    Eigen::MatrixXd expected(m, m);
+    for (int a = 0; a < m; ++a)
+      for (int b = 0; b < m; ++b) expected(a, b) = full(S[a], S[b]);
+    INFO("point " << l << " of " << count);
+    // Each lane does the scalar kernel's arithmetic.
+    CHECK(MaxAbs(W.middleCols(l * m, m) - expected) <= 1e-15 * std::max(1.0, MaxAbs(expected)));
+  }
+}
+
+}  // namespace
+
+TEST_CASE("lane-batched stage Hessians equal the point-by-point kernel", "[models]") {
+  std::mt19937 rng(11);
+  for (const std::string type : {"quadcopter", "acrobot", "pendulum", "planar_quadrotor"}) {
+    INFO(type);
+    auto plant = MakePlant(type);
+    // 1 (scalar), 2..4 (the few-lanes block), 8 and more (full blocks + rest).
+    for (int count : {1, 2, 3, 4, 5, 8, 9, 12, 16}) CheckBatchedHessians(*plant, count, &rng, true);
+  }
+}
+
+TEST_CASE("lane-batched Hessians fall back where lanes branch apart or t differs", "[models]") {
+  std::mt19937 rng(5);
+  const nmpc::AutoDiffPlant<BranchingModel> branching;
+  // Points on both sides of x(0) = 0: the lanes disagree and the block is
+  // evaluated point by point (the flag is what triggers it).
+  for (int count : {2, 4, 8, 9}) CheckBatchedHessians(branching, count, &rng, false);
+  {
+    nmpc::ad::lanes_diverged = false;
+    const nmpc::ad::Lanes<2> a = [] {
+      nmpc::ad::Lanes<2> v;
+      v[0] = -1.0;
+      v[1] = 1.0;
+      return v;
+    }();
+    CHECK_FALSE(a > 0.0);  // lane 0's answer
+    CHECK(nmpc::ad::lanes_diverged);
+    nmpc::ad::lanes_diverged = false;
+    CHECK(a < 2.0);
+    CHECK_FALSE(nmpc::ad::lanes_diverged);
+  }
+  const nmpc::AutoDiffPlant<TimeVaryingModel> time_varying;
+  for (int count : {2, 4, 8, 9}) {
+    CheckBatchedHessians(time_varying, count, &rng, true);   // per point
+    CheckBatchedHessians(time_varying, count, &rng, false);  // shared t: lanes
   }
 }

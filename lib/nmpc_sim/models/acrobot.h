@@ -40,6 +40,7 @@ struct AcrobotParameters {
 struct AcrobotModel {
   static constexpr int kNumStates = 4;
   static constexpr int kNumControls = 1;
+  static constexpr bool kTimeInvariant = true;  ///< Rhs does not read t
   using Parameters = AcrobotParameters;
   static const char* TypeName() { return "acrobot"; }
   static std::vector<std::string> StateNames() { return {"q1", "q2", "dq1", "dq2"}; }

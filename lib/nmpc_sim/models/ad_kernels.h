@@ -25,8 +25,12 @@
 // 4.5-6.5 us, the former nested Eigen::AutoDiffScalar<AutoDiffScalar>
 // forward-over-forward 45 us.
 
+#include <algorithm>
 #include <array>
+#include <cstddef>
 #include <cstdint>
+#include <cstring>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -78,14 +82,19 @@ class AdKernels {
     for (int i = 0; i < kNv; ++i)
       if (!(nl >> i & 1)) order_[p++] = i;
     for (int q = 0; q < kNv; ++q) position_[order_[q]] = q;
-    // Size this thread's tape (twice the length of one recording) so that
-    // WeightedHessian does not allocate.
+    // Size this thread's tapes (twice the length of one recording) so that
+    // the Hessian kernels do not allocate.
     Eigen::VectorXd x = Eigen::VectorXd::Constant(kNx, 0.3), u = Eigen::VectorXd::Constant(kNu, 0.3),
                     mu = Eigen::VectorXd::Ones(kNx), f;
     Eigen::MatrixXd jacobian, hessian;
     WeightedHessian(params, x, u, 0.0, mu, &f, &jacobian, &hessian);
-    ThreadTape().Reserve(2 * ThreadTape().size() + 64);
-    ThreadAdjoint().reserve(2 * ThreadTape().size() + 64);
+    ReserveThreadTape<double>();
+    const Eigen::MatrixXd X = x.replicate(1, kLanes + kFewLanes),
+                          Mu = mu.replicate(1, kLanes + kFewLanes);
+    const std::array<double, kLanes + kFewLanes> t{};
+    NonlinearWeightedHessians(params, X, u, t.data(), Mu, &hessian);
+    ReserveThreadTape<ad::Lanes<kLanes>>();
+    ReserveThreadTape<ad::Lanes<kFewLanes>>();
   }
 
   /// Sorted indices into v = [x; u] of the variables f is nonlinear in.
@@ -120,7 +129,13 @@ class AdKernels {
                        const Eigen::VectorXd& u, double t, const Eigen::VectorXd& mu,
                        Eigen::VectorXd* f, Eigen::MatrixXd* jacobian,
                        Eigen::MatrixXd* hessian) const {
-    Hessian(params, x, u, t, mu, f, jacobian, hessian);
+    f->resize(kNx);
+    jacobian->resize(kNx, kNv);
+    hessian->setZero(kNv, kNv);
+    const double* xs[1] = {x.data()};
+    const double* mus[1] = {mu.data()};
+    double* out[1] = {hessian->data()};
+    TapedHessian<double, 1>(params, xs, u.data(), t, mus, out, f->data(), jacobian->data(), false);
   }
 
   /// Hess_v(mu' f) alone: the tangents then span only the m nonlinear
@@ -128,90 +143,197 @@ class AdKernels {
   void WeightedHessianOnly(const Parameters& params, const Eigen::VectorXd& x,
                            const Eigen::VectorXd& u, double t, const Eigen::VectorXd& mu,
                            Eigen::MatrixXd* hessian) const {
-    Hessian(params, x, u, t, mu, nullptr, nullptr, hessian);
+    hessian->setZero(kNv, kNv);
+    const double* xs[1] = {x.data()};
+    const double* mus[1] = {mu.data()};
+    double* out[1] = {hessian->data()};
+    TapedHessian<double, 1>(params, xs, u.data(), t, mus, out, nullptr, nullptr, false);
   }
 
+  /// Points per lane recording (NonlinearWeightedHessians).
+  static constexpr int kLanes = 8;
+  /// Lanes for the last few points (an RK4 substep's 4 stages).
+  static constexpr int kFewLanes = 4;
+
+  /// Hess_S(mu_l' f)(x_l, u, t_l) over the nonlinear variables S for the
+  /// points l < count = X.cols() that share the control u (the stages of
+  /// one RK4 interval): block l of `hessians` (m x count m, columns l m ..)
+  /// for column l of X and Mu, in the order of nonlinear_variables(). The
+  /// points are taped kLanes (the last few kFewLanes) at a time on
+  /// ad::Lanes values, so that one recording's bookkeeping serves several
+  /// points and the arithmetic runs in vector instructions; each lane does exactly WeightedHessianOnly's
+  /// arithmetic. Lanes are used where the model is time-invariant
+  /// (Model::kTimeInvariant) or the points share t; where a comparison in
+  /// Rhs answers differently between lanes (ad::lanes_diverged) those
+  /// points are evaluated one at a time.
+  void NonlinearWeightedHessians(const Parameters& params, const Eigen::MatrixXd& X,
+                                 const Eigen::VectorXd& u, const double* t,
+                                 const Eigen::MatrixXd& Mu, Eigen::MatrixXd* hessians) const {
+    const int count = static_cast<int>(X.cols());
+    const int m = static_cast<int>(nonlinear_.size());
+    hessians->resize(m, count * m);  // every entry is written
+    for (int first = 0; first < count;) {
+      const int left = count - first;
+      if (left > kFewLanes) {
+        first += LaneBlock<kLanes>(params, X, u, t, Mu, first, std::min(kLanes, left), hessians);
+      } else if (left > 1) {
+        first += LaneBlock<kFewLanes>(params, X, u, t, Mu, first, left, hessians);
+      } else {
+        first += LaneBlock<1>(params, X, u, t, Mu, first, 1, hessians);
+      }
+    }
+  }
+
+
  private:
-  // f and jacobian are both set or both null (then the tangents are m wide).
-  void Hessian(const Parameters& params, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
-               double t, const Eigen::VectorXd& mu, Eigen::VectorXd* f,
-               Eigen::MatrixXd* jacobian, Eigen::MatrixXd* hessian) const {
-    using S = ad::TapeScalar<kNv>;
-    ad::HessianTape<kNv>& tape = ThreadTape();
-    std::vector<double>& adjoint = ThreadAdjoint();
+  template <typename M, typename = void>
+  struct TimeInvariant : std::false_type {};
+  template <typename M>
+  struct TimeInvariant<M, std::void_t<decltype(M::kTimeInvariant)>>
+      : std::integral_constant<bool, M::kTimeInvariant> {};
+  /// The model declares that Rhs does not read t.
+  static constexpr bool kTimeInvariant = TimeInvariant<Model>::value;
+
+  // NonlinearWeightedHessians for the c <= L points from `first` on L lanes
+  // (lanes past c repeat the first point, with no output; L = 1: scalar).
+  // Returns c.
+  template <int L>
+  int LaneBlock(const Parameters& params, const Eigen::MatrixXd& X, const Eigen::VectorXd& u,
+                const double* t, const Eigen::MatrixXd& Mu, int first, int c,
+                Eigen::MatrixXd* hessians) const {
+    const int m = static_cast<int>(nonlinear_.size());
+    const double* xs[L];
+    const double* mus[L];
+    double* out[L];
+    bool same_time = true;
+    for (int l = 0; l < L; ++l) {
+      const int k = first + (l < c ? l : 0);
+      xs[l] = X.col(k).data();
+      mus[l] = Mu.col(k).data();
+      out[l] = l < c ? hessians->data() + static_cast<std::size_t>(k) * m * m : nullptr;
+      same_time = same_time && t[k] == t[first];
+    }
+    if constexpr (L > 1) {
+      if ((kTimeInvariant || same_time) &&
+          TapedHessian<ad::Lanes<L>, L>(params, xs, u.data(), t[first], mus, out, nullptr,
+                                        nullptr, true))
+        return c;
+    }
+    for (int l = 0; l < c; ++l)
+      TapedHessian<double, 1>(params, xs + l, u.data(), t[first + l], mus + l, out + l, nullptr,
+                              nullptr, true);
+    return c;
+  }
+
+  static double Lane(double v, int) { return v; }
+  template <int L>
+  static double Lane(const ad::Lanes<L>& v, int l) {
+    return v[l];
+  }
+  template <typename V, int L>
+  static V Gather(const double* const* p, int i) {
+    V v;
+    if constexpr (L == 1) {
+      v = p[0][i];
+    } else {
+      for (int l = 0; l < L; ++l) v[l] = p[l][i];
+    }
+    return v;
+  }
+
+  // The taped Hessian of mu' f for L points at once (V = ad::Lanes<L>) or
+  // one (V = double, L = 1): x and mu of point l at xs[l], mus[l]; its
+  // Hessian goes to out[l] (null: not wanted), column-major: over S (m x m,
+  // every entry written) if `over_nonlinear`, else nv x nv with only the
+  // S x S entries written (the rest zero on entry). f and jacobian
+  // (column-major nx x nv) are both set (only with L = 1) or both null (then
+  // the tangents are m wide). Returns false, with nothing written, when the
+  // lanes took different branches.
+  template <typename V, int L>
+  bool TapedHessian(const Parameters& params, const double* const* xs, const double* u, double t,
+                    const double* const* mus, double* const* out, double* f, double* jacobian,
+                    bool over_nonlinear) const {
+    using S = ad::TapeScalar<kNv, V>;
+    ad::HessianTape<kNv, V>& tape = ThreadTape<V>();
+    std::vector<V>& adjoint = ThreadAdjoint<V>();
     const int m = static_cast<int>(nonlinear_.size());
     tape.Clear(jacobian ? kNv : m);
     S::tape = &tape;
+    ad::lanes_diverged = false;
     Eigen::Matrix<S, kNx, 1> xa;
     Eigen::Matrix<S, kNu, 1> ua;
-    for (int i = 0; i < kNx; ++i) xa(i) = S(x(i), tape.Leaf(position_[i]));
-    for (int j = 0; j < kNu; ++j) ua(j) = S(u(j), tape.Leaf(position_[kNx + j]));
-    Eigen::Matrix<S, kNx, 1> out;
-    Model::Rhs(params, xa, ua, t, &out);
+    for (int i = 0; i < kNx; ++i) xa(i) = S(Gather<V, L>(xs, i), tape.Leaf(position_[i]));
+    for (int j = 0; j < kNu; ++j) ua(j) = S(V(u[j]), tape.Leaf(position_[kNx + j]));
+    Eigen::Matrix<S, kNx, 1> out_f;
+    Model::Rhs(params, xa, ua, t, &out_f);
     S::tape = nullptr;
+    if (ad::lanes_diverged) return false;
     const int size = tape.size();
-    adjoint.assign(size, 0.0);
-    if (jacobian) {
-      f->resize(kNx);
-      jacobian->resize(kNx, kNv);
-    }
+    if (static_cast<int>(adjoint.size()) < size) adjoint.resize(size);
+    std::memset(static_cast<void*>(adjoint.data()), 0, sizeof(V) * size);  // V: double or doubles
     for (int i = 0; i < kNx; ++i) {
       if (jacobian) {
-        (*f)(i) = out(i).v;
-        if (out(i).i < 0) {
-          jacobian->row(i).setZero();
-        } else {
-          const auto& g = tape.tangent(out(i).i);
-          for (int j = 0; j < kNv; ++j) (*jacobian)(i, j) = g[position_[j]];
-        }
+        f[i] = Lane(out_f(i).v, 0);
+        for (int j = 0; j < kNv; ++j)
+          jacobian[j * kNx + i] = out_f(i).i < 0 ? 0.0 : Lane(tape.tangent(out_f(i).i)[position_[j]], 0);
       }
-      if (out(i).i >= 0) adjoint[out(i).i] += mu(i);
+      if (out_f(i).i >= 0) adjoint[out_f(i).i] += Gather<V, L>(mus, i);
     }
     // Reverse sweep and the local second-order terms, abar_n T_n' d2phi_n T_n,
     // over the nonlinear variables (the first m tangent entries) in the
     // node's support only.
     const std::uint64_t nonlinear_mask = m >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << m) - 1;
-    double w[kNv * kNv] = {};  // lower triangle, row-major m x m
+    V w[kNv * kNv];  // lower triangle, row-major m x m
+    for (int k = 0; k < m * m; ++k) w[k] = 0.0;
     int support[kNv];
     for (int n = size - 1; n >= 0; --n) {
-      const double abar = adjoint[n];
-      if (abar == 0.0) continue;
+      const V abar = adjoint[n];
+      if (ad::AllZero(abar)) continue;
       const auto& node = tape.node(n);
       if (node.a >= 0) adjoint[node.a] += node.da * abar;
       if (node.b >= 0) adjoint[node.b] += node.db * abar;
-      if (node.daa == 0.0 && node.dab == 0.0 && node.dbb == 0.0) continue;
+      if (ad::AllZero(node.daa) && ad::AllZero(node.dab) && ad::AllZero(node.dbb)) continue;
       int c = 0;
       for (std::uint64_t bits = node.support & nonlinear_mask; bits != 0; bits &= bits - 1)
         support[c++] = __builtin_ctzll(bits);  // ascending
       const auto& ta = tape.tangent(node.a);
       if (node.b < 0) {
-        const double cc = abar * node.daa;
+        const V cc = abar * node.daa;
         for (int i = 0; i < c; ++i) {
           const int p = support[i];
-          const double cp = cc * ta[p];
+          const V cp = cc * ta[p];
           for (int j = 0; j <= i; ++j) w[p * m + support[j]] += cp * ta[support[j]];
         }
         continue;
       }
       const auto& tb = tape.tangent(node.b);
-      const double caa = abar * node.daa, cab = abar * node.dab, cbb = abar * node.dbb;
+      const V caa = abar * node.daa, cab = abar * node.dab, cbb = abar * node.dbb;
       for (int i = 0; i < c; ++i) {
         const int p = support[i];
-        const double ap = caa * ta[p] + cab * tb[p], bp = cab * ta[p] + cbb * tb[p];
+        const V ap = caa * ta[p] + cab * tb[p], bp = cab * ta[p] + cbb * tb[p];
         for (int j = 0; j <= i; ++j) {
           const int q = support[j];
           w[p * m + q] += ap * ta[q] + bp * tb[q];
         }
       }
     }
-    hessian->setZero(kNv, kNv);
-    for (int p = 0; p < m; ++p)
-      for (int q = 0; q <= p; ++q) {
-        (*hessian)(order_[p], order_[q]) = w[p * m + q];
-        (*hessian)(order_[q], order_[p]) = w[p * m + q];
-      }
+    for (int l = 0; l < L; ++l) {
+      double* h = out[l];
+      if (!h) continue;
+      for (int p = 0; p < m; ++p)
+        for (int q = 0; q <= p; ++q) {
+          const double value = Lane(w[p * m + q], l);
+          if (over_nonlinear) {
+            h[q * m + p] = value;
+            h[p * m + q] = value;
+          } else {
+            h[order_[q] * kNv + order_[p]] = value;
+            h[order_[p] * kNv + order_[q]] = value;
+          }
+        }
+    }
+    return true;
   }
-
 
  public:
   /// The same by second-order forward mode (ad::HessianScalar): the
@@ -224,12 +346,20 @@ class AdKernels {
   }
 
  private:
-  static ad::HessianTape<kNv>& ThreadTape() {
-    thread_local ad::HessianTape<kNv> tape;
+  template <typename V>
+  static void ReserveThreadTape() {
+    const int n = 2 * ThreadTape<V>().size() + 64;
+    ThreadTape<V>().Reserve(n);
+    ThreadAdjoint<V>().reserve(n);
+  }
+  template <typename V>
+  static ad::HessianTape<kNv, V>& ThreadTape() {
+    thread_local ad::HessianTape<kNv, V> tape;
     return tape;
   }
-  static std::vector<double>& ThreadAdjoint() {
-    thread_local std::vector<double> adjoint;
+  template <typename V>
+  static std::vector<V>& ThreadAdjoint() {
+    thread_local std::vector<V> adjoint;
     return adjoint;
   }
 

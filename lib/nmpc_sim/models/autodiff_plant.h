@@ -9,6 +9,7 @@
 //   static std::vector<std::string> StateNames(), ControlNames();
 //   static std::vector<ParameterInfo> Describe(const Parameters&);
 //   static void Assign(const std::string& name, double value, Parameters*);
+//   static constexpr bool kTimeInvariant = true;  // optional: Rhs ignores t
 //   template <typename T>
 //   static void Rhs(const Parameters&, const Eigen::Matrix<T, kNumStates, 1>& x,
 //                   const Eigen::Matrix<T, kNumControls, 1>& u, double t,
@@ -82,6 +83,7 @@ class AutoDiffPlant final : public Plant, public PlantHessianStructure {
     kernels_.WeightedHessianOnly(parameters_, x, u, t, mu, hessian);
   }
 
+
   /// The variables of v = [x; u] that f is nonlinear in (the only nonzero
   /// rows/columns of WeightedHessian).
   const std::vector<int>& nonlinear_variables() const override {
@@ -89,6 +91,11 @@ class AutoDiffPlant final : public Plant, public PlantHessianStructure {
   }
   const std::vector<std::vector<int>>& jacobian_structure() const override {
     return kernels_.jacobian_structure();
+  }
+  void NonlinearWeightedHessians(const Eigen::MatrixXd& X, const Eigen::VectorXd& u,
+                                 const double* t, const Eigen::MatrixXd& Mu,
+                                 Eigen::MatrixXd* hessians) const override {
+    kernels_.NonlinearWeightedHessians(parameters_, X, u, t, Mu, hessians);
   }
 
  private:

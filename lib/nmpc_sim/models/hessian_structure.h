@@ -25,6 +25,15 @@ class PlantHessianStructure {
   /// For each output f_i, the sorted indices into v that f_i depends on
   /// (the structurally nonzero entries of row i of [fx fu]).
   virtual const std::vector<std::vector<int>>& jacobian_structure() const = 0;
+  /// Plant::WeightedHessianOnly restricted to the nonlinear variables S (its
+  /// only nonzero rows and columns), at several points sharing the control
+  /// u (the stages of one RK4 interval): column l of X and Mu and time t[l]
+  /// give block l of `hessians`, the m x m matrix over S in the order of
+  /// nonlinear_variables() (m = |S|; columns l m .. (l+1) m - 1 of an
+  /// m x count m matrix, count = X.cols()).
+  virtual void NonlinearWeightedHessians(const Eigen::MatrixXd& X, const Eigen::VectorXd& u,
+                                         const double* t, const Eigen::MatrixXd& Mu,
+                                         Eigen::MatrixXd* hessians) const = 0;
 };
 
 /// The plant's Jacobian structure (every row dense if it does not say).

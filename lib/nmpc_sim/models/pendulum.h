@@ -23,6 +23,7 @@ struct PendulumParameters {
 struct PendulumModel {
   static constexpr int kNumStates = 2;
   static constexpr int kNumControls = 1;
+  static constexpr bool kTimeInvariant = true;  ///< Rhs does not read t
   using Parameters = PendulumParameters;
   static const char* TypeName() { return "pendulum"; }
   static std::vector<std::string> StateNames() { return {"theta", "omega"}; }

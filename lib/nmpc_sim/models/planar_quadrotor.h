@@ -23,6 +23,7 @@ struct PlanarQuadrotorParameters {
 struct PlanarQuadrotorModel {
   static constexpr int kNumStates = 6;
   static constexpr int kNumControls = 2;
+  static constexpr bool kTimeInvariant = true;  ///< Rhs does not read t
   using Parameters = PlanarQuadrotorParameters;
   static const char* TypeName() { return "planar_quadrotor"; }
   static std::vector<std::string> StateNames() {

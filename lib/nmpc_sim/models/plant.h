@@ -63,6 +63,7 @@ class Plant {
     Eigen::MatrixXd jacobian;
     WeightedHessian(x, u, t, mu, &f, &jacobian, hessian);
   }
+
 };
 
 }  // namespace nmpc

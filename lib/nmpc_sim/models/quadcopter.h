@@ -37,6 +37,7 @@ struct QuadcopterParameters {
 struct QuadcopterModel {
   static constexpr int kNumStates = 12;
   static constexpr int kNumControls = 4;
+  static constexpr bool kTimeInvariant = true;  ///< Rhs does not read t
   using Parameters = QuadcopterParameters;
   static const char* TypeName() { return "quadcopter"; }
   static std::vector<std::string> StateNames() {

@@ -26,98 +26,134 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "nmpc_sim/models/lanes.h"
+
 namespace nmpc {
 namespace ad {
 
-template <int N>
+// V is the value type: double, or Lanes<L> to record one evaluation for L
+// points at once (the same operations, so one node list; values, partials
+// and tangents per lane).
+template <int N, typename V = double>
 class HessianTape {
  public:
   struct Node {
     int a = -1, b = -1;                  // argument nodes (-1: none)
-    double da = 0, db = 0;               // first partials
-    double daa = 0, dab = 0, dbb = 0;    // second partials
+    V da = 0, db = 0;                    // first partials
+    V daa = 0, dab = 0, dbb = 0;         // second partials
     std::uint64_t support = 0;           // inputs the node depends on (bit i: input i)
   };
-  using Tangent = std::array<double, N>;
+  using Tangent = std::array<V, N>;
 
   /// Clears the tape; tangents are kept for the first `width` inputs only
-  /// (the rest are left undefined), N by default.
+  /// (the rest are left undefined), N by default. The storage is kept: a
+  /// recording no longer than an earlier one does not allocate.
   void Clear(int width = N) {
-    nodes_.clear();
-    tangents_.clear();
+    size_ = 0;
     width_ = width;
+    width_mask_ = width >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << width) - 1;
   }
   int width() const { return width_; }
   void Reserve(int n) {
     nodes_.reserve(n);
     tangents_.reserve(n);
   }
-  int size() const { return static_cast<int>(nodes_.size()); }
+  int size() const { return size_; }
   const Node& node(int i) const { return nodes_[i]; }
   const Tangent& tangent(int i) const { return tangents_[i]; }
 
   /// An input: unit tangent in direction `position`.
   int Leaf(int position) {
-    Tangent t{};
+    const int n = Grow();
+    Tangent& t = tangents_[n];
+    Zero(&t);
     if (position < width_) t[position] = 1.0;
-    Node n;
-    n.support = std::uint64_t{1} << position;
-    return Push(n, t);
+    Node& node = nodes_[n];
+    node.a = node.b = -1;
+    node.da = node.db = node.daa = node.dab = node.dbb = 0.0;
+    node.support = std::uint64_t{1} << position;
+    return n;
   }
-  int Unary(int a, double da, double daa) {
-    Node n;
-    n.a = a;
-    n.da = da;
-    n.daa = daa;
-    n.support = nodes_[a].support;
-    Tangent t;
+  int Unary(int a, const V& da, const V& daa) {
+    const int n = Grow();
+    Node& node = nodes_[n];
+    node.a = a;
+    node.b = -1;
+    node.da = da;
+    node.daa = daa;
+    node.db = node.dab = node.dbb = 0.0;
+    node.support = nodes_[a].support;
+    Tangent& t = tangents_[n];
     const Tangent& ta = tangents_[a];
-    for (int i = 0; i < width_; ++i) t[i] = da * ta[i];
-    return Push(n, t);
+    Zero(&t);
+    for (std::uint64_t bits = node.support & width_mask_; bits != 0; bits &= bits - 1) {
+      const int i = __builtin_ctzll(bits);
+      t[i] = da * ta[i];
+    }
+    return n;
   }
-  int Binary(int a, int b, double da, double db, double daa, double dab, double dbb) {
-    Node n;
-    n.a = a;
-    n.b = b;
-    n.da = da;
-    n.db = db;
-    n.daa = daa;
-    n.dab = dab;
-    n.dbb = dbb;
-    n.support = nodes_[a].support | nodes_[b].support;
-    Tangent t;
+  int Binary(int a, int b, const V& da, const V& db, const V& daa, const V& dab, const V& dbb) {
+    const int n = Grow();
+    Node& node = nodes_[n];
+    node.a = a;
+    node.b = b;
+    node.da = da;
+    node.db = db;
+    node.daa = daa;
+    node.dab = dab;
+    node.dbb = dbb;
+    node.support = nodes_[a].support | nodes_[b].support;
+    Tangent& t = tangents_[n];
     const Tangent& ta = tangents_[a];
     const Tangent& tb = tangents_[b];
-    for (int i = 0; i < width_; ++i) t[i] = da * ta[i] + db * tb[i];
-    return Push(n, t);
+    Zero(&t);
+    for (std::uint64_t bits = node.support & width_mask_; bits != 0; bits &= bits - 1) {
+      const int i = __builtin_ctzll(bits);
+      t[i] = da * ta[i] + db * tb[i];
+    }
+    return n;
   }
 
  private:
-  int Push(const Node& n, const Tangent& t) {
-    nodes_.push_back(n);
-    tangents_.push_back(t);
-    return static_cast<int>(nodes_.size()) - 1;
+  // A new node's index; the slots are reused from earlier recordings (they
+  // are grown here, before any reference into them is taken).
+  void Zero(Tangent* t) const {
+    for (int i = 0; i < width_; ++i) (*t)[i] = 0.0;
+  }
+  int Grow() {
+    if (size_ == static_cast<int>(nodes_.size())) {
+      nodes_.emplace_back();
+      tangents_.emplace_back();
+    }
+    return size_++;
   }
   int width_ = N;
+  std::uint64_t width_mask_ = N >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << N) - 1;
+  int size_ = 0;
   std::vector<Node> nodes_;
   std::vector<Tangent> tangents_;
 };
 
-template <int N>
+template <int N, typename V = double>
 struct TapeScalar {
-  double v = 0.0;
+  V v = 0.0;
   int i = -1;  ///< tape node; -1 for a constant
 
   TapeScalar() = default;
-  TapeScalar(double value) : v(value) {}  // NOLINT: constants convert implicitly
-  TapeScalar(double value, int node) : v(value), i(node) {}
+  TapeScalar(const V& value) : v(value) {}  // NOLINT: constants convert implicitly
+  TapeScalar(const V& value, int node) : v(value), i(node) {}
+  // With lanes, plain numbers convert as well (broadcast to every lane).
+  template <typename D, std::enable_if_t<std::is_arithmetic<D>::value &&
+                                             !std::is_same<V, double>::value, int> = 0>
+  TapeScalar(D value) : v(static_cast<double>(value)) {}  // NOLINT
 
   /// The tape operations record on (set by the kernel for its thread).
-  static inline thread_local HessianTape<N>* tape = nullptr;
+  static inline thread_local HessianTape<N, V>* tape = nullptr;
 
   TapeScalar& operator+=(const TapeScalar& b) { return *this = *this + b; }
   TapeScalar& operator-=(const TapeScalar& b) { return *this = *this - b; }
@@ -125,97 +161,105 @@ struct TapeScalar {
   TapeScalar& operator/=(const TapeScalar& b) { return *this = *this / b; }
 };
 
+// The value-type arguments of Apply take their type from the TapeScalar (so
+// that plain numbers convert to lanes).
+template <typename T>
+using NonDeduced = typename std::common_type<T>::type;
+
 // A nonlinear unary function with value `value` and derivatives d1, d2.
-template <int N>
-inline TapeScalar<N> Apply(const TapeScalar<N>& a, double value, double d1, double d2) {
-  if (a.i < 0) return TapeScalar<N>(value);
-  return TapeScalar<N>(value, TapeScalar<N>::tape->Unary(a.i, d1, d2));
+template <int N, typename V>
+inline TapeScalar<N, V> Apply(const TapeScalar<N, V>& a, const NonDeduced<V>& value,
+                              const NonDeduced<V>& d1, const NonDeduced<V>& d2) {
+  if (a.i < 0) return TapeScalar<N, V>(value);
+  return TapeScalar<N, V>(value, TapeScalar<N, V>::tape->Unary(a.i, d1, d2));
 }
 // A binary function; constants fold into unary nodes.
-template <int N>
-inline TapeScalar<N> Apply(const TapeScalar<N>& a, const TapeScalar<N>& b, double value,
-                           double da, double db, double daa, double dab, double dbb) {
-  if (a.i < 0 && b.i < 0) return TapeScalar<N>(value);
-  HessianTape<N>& t = *TapeScalar<N>::tape;
-  if (b.i < 0) return TapeScalar<N>(value, t.Unary(a.i, da, daa));
-  if (a.i < 0) return TapeScalar<N>(value, t.Unary(b.i, db, dbb));
-  return TapeScalar<N>(value, t.Binary(a.i, b.i, da, db, daa, dab, dbb));
+template <int N, typename V>
+inline TapeScalar<N, V> Apply(const TapeScalar<N, V>& a, const TapeScalar<N, V>& b,
+                              const NonDeduced<V>& value, const NonDeduced<V>& da,
+                              const NonDeduced<V>& db, const NonDeduced<V>& daa,
+                              const NonDeduced<V>& dab, const NonDeduced<V>& dbb) {
+  if (a.i < 0 && b.i < 0) return TapeScalar<N, V>(value);
+  HessianTape<N, V>& t = *TapeScalar<N, V>::tape;
+  if (b.i < 0) return TapeScalar<N, V>(value, t.Unary(a.i, da, daa));
+  if (a.i < 0) return TapeScalar<N, V>(value, t.Unary(b.i, db, dbb));
+  return TapeScalar<N, V>(value, t.Binary(a.i, b.i, da, db, daa, dab, dbb));
 }
 
-template <int N>
-inline TapeScalar<N> operator+(const TapeScalar<N>& a) {
+template <int N, typename V>
+inline TapeScalar<N, V> operator+(const TapeScalar<N, V>& a) {
   return a;
 }
-template <int N>
-inline TapeScalar<N> operator-(const TapeScalar<N>& a) {
+template <int N, typename V>
+inline TapeScalar<N, V> operator-(const TapeScalar<N, V>& a) {
   return Apply(a, -a.v, -1.0, 0.0);
 }
-template <int N>
-inline TapeScalar<N> operator+(const TapeScalar<N>& a, const TapeScalar<N>& b) {
-  if (b.i < 0) return TapeScalar<N>(a.v + b.v, a.i);  // same derivatives as a
-  if (a.i < 0) return TapeScalar<N>(a.v + b.v, b.i);
+template <int N, typename V>
+inline TapeScalar<N, V> operator+(const TapeScalar<N, V>& a, const TapeScalar<N, V>& b) {
+  if (b.i < 0) return TapeScalar<N, V>(a.v + b.v, a.i);  // same derivatives as a
+  if (a.i < 0) return TapeScalar<N, V>(a.v + b.v, b.i);
   return Apply(a, b, a.v + b.v, 1.0, 1.0, 0.0, 0.0, 0.0);
 }
-template <int N>
-inline TapeScalar<N> operator-(const TapeScalar<N>& a, const TapeScalar<N>& b) {
-  if (b.i < 0) return TapeScalar<N>(a.v - b.v, a.i);
+template <int N, typename V>
+inline TapeScalar<N, V> operator-(const TapeScalar<N, V>& a, const TapeScalar<N, V>& b) {
+  if (b.i < 0) return TapeScalar<N, V>(a.v - b.v, a.i);
   return Apply(a, b, a.v - b.v, 1.0, -1.0, 0.0, 0.0, 0.0);
 }
-template <int N>
-inline TapeScalar<N> operator*(const TapeScalar<N>& a, const TapeScalar<N>& b) {
+template <int N, typename V>
+inline TapeScalar<N, V> operator*(const TapeScalar<N, V>& a, const TapeScalar<N, V>& b) {
   return Apply(a, b, a.v * b.v, b.v, a.v, 0.0, 1.0, 0.0);
 }
-template <int N>
-inline TapeScalar<N> operator/(const TapeScalar<N>& a, const TapeScalar<N>& b) {
-  const double q = a.v / b.v, inv = 1.0 / b.v;
+template <int N, typename V>
+inline TapeScalar<N, V> operator/(const TapeScalar<N, V>& a, const TapeScalar<N, V>& b) {
+  const V q = a.v / b.v, inv = 1.0 / b.v;
   return Apply(a, b, q, inv, -q * inv, 0.0, -inv * inv, 2.0 * q * inv * inv);
 }
-template <int N>
-inline TapeScalar<N> operator+(const TapeScalar<N>& a, double c) {
-  return TapeScalar<N>(a.v + c, a.i);
+template <int N, typename V>
+inline TapeScalar<N, V> operator+(const TapeScalar<N, V>& a, double c) {
+  return TapeScalar<N, V>(a.v + c, a.i);
 }
-template <int N>
-inline TapeScalar<N> operator+(double c, const TapeScalar<N>& a) {
-  return TapeScalar<N>(c + a.v, a.i);
+template <int N, typename V>
+inline TapeScalar<N, V> operator+(double c, const TapeScalar<N, V>& a) {
+  return TapeScalar<N, V>(c + a.v, a.i);
 }
-template <int N>
-inline TapeScalar<N> operator-(const TapeScalar<N>& a, double c) {
-  return TapeScalar<N>(a.v - c, a.i);
+template <int N, typename V>
+inline TapeScalar<N, V> operator-(const TapeScalar<N, V>& a, double c) {
+  return TapeScalar<N, V>(a.v - c, a.i);
 }
-template <int N>
-inline TapeScalar<N> operator-(double c, const TapeScalar<N>& a) {
+template <int N, typename V>
+inline TapeScalar<N, V> operator-(double c, const TapeScalar<N, V>& a) {
   return Apply(a, c - a.v, -1.0, 0.0);
 }
-template <int N>
-inline TapeScalar<N> operator*(const TapeScalar<N>& a, double c) {
+template <int N, typename V>
+inline TapeScalar<N, V> operator*(const TapeScalar<N, V>& a, double c) {
   return Apply(a, a.v * c, c, 0.0);
 }
-template <int N>
-inline TapeScalar<N> operator*(double c, const TapeScalar<N>& a) {
+template <int N, typename V>
+inline TapeScalar<N, V> operator*(double c, const TapeScalar<N, V>& a) {
   return Apply(a, c * a.v, c, 0.0);
 }
-template <int N>
-inline TapeScalar<N> operator/(const TapeScalar<N>& a, double c) {
+template <int N, typename V>
+inline TapeScalar<N, V> operator/(const TapeScalar<N, V>& a, double c) {
   return Apply(a, a.v / c, 1.0 / c, 0.0);
 }
-template <int N>
-inline TapeScalar<N> operator/(double c, const TapeScalar<N>& a) {
-  const double q = c / a.v, inv = 1.0 / a.v;
+template <int N, typename V>
+inline TapeScalar<N, V> operator/(double c, const TapeScalar<N, V>& a) {
+  const V q = c / a.v, inv = 1.0 / a.v;
   return Apply(a, q, -q * inv, 2.0 * q * inv * inv);
 }
 
-#define NMPC_AD_TAPE_COMPARE(op)                                                         \
-  template <int N>                                                                       \
-  inline bool operator op(const TapeScalar<N>& a, const TapeScalar<N>& b) {              \
-    return a.v op b.v;                                                                   \
-  }                                                                                      \
-  template <int N>                                                                       \
-  inline bool operator op(const TapeScalar<N>& a, double b) {                            \
-    return a.v op b;                                                                     \
-  }                                                                                      \
-  template <int N>                                                                       \
-  inline bool operator op(double a, const TapeScalar<N>& b) {                            \
-    return a op b.v;                                                                     \
+#define NMPC_AD_TAPE_COMPARE(op)                                                       \
+  template <int N, typename V>                                                         \
+  inline bool operator op(const TapeScalar<N, V>& a, const TapeScalar<N, V>& b) {      \
+    return a.v op b.v;                                                                 \
+  }                                                                                    \
+  template <int N, typename V>                                                         \
+  inline bool operator op(const TapeScalar<N, V>& a, double b) {                       \
+    return a.v op b;                                                                   \
+  }                                                                                    \
+  template <int N, typename V>                                                         \
+  inline bool operator op(double a, const TapeScalar<N, V>& b) {                       \
+    return a op b.v;                                                                   \
   }
 NMPC_AD_TAPE_COMPARE(<)
 NMPC_AD_TAPE_COMPARE(>)
@@ -225,86 +269,100 @@ NMPC_AD_TAPE_COMPARE(==)
 NMPC_AD_TAPE_COMPARE(!=)
 #undef NMPC_AD_TAPE_COMPARE
 
-template <int N>
-inline TapeScalar<N> sin(const TapeScalar<N>& a) {
-  const double s = std::sin(a.v);
-  return Apply(a, s, std::cos(a.v), -s);
+template <int N, typename V>
+inline TapeScalar<N, V> sin(const TapeScalar<N, V>& a) {
+  using std::cos; using std::sin;
+  const V s = sin(a.v);
+  return Apply(a, s, cos(a.v), -s);
 }
-template <int N>
-inline TapeScalar<N> cos(const TapeScalar<N>& a) {
-  const double c = std::cos(a.v);
-  return Apply(a, c, -std::sin(a.v), -c);
+template <int N, typename V>
+inline TapeScalar<N, V> cos(const TapeScalar<N, V>& a) {
+  using std::cos; using std::sin;
+  const V c = cos(a.v);
+  return Apply(a, c, -sin(a.v), -c);
 }
-template <int N>
-inline TapeScalar<N> tan(const TapeScalar<N>& a) {
-  const double t = std::tan(a.v), d1 = 1.0 + t * t;
+template <int N, typename V>
+inline TapeScalar<N, V> tan(const TapeScalar<N, V>& a) {
+  using std::tan;
+  const V t = tan(a.v), d1 = 1.0 + t * t;
   return Apply(a, t, d1, 2.0 * t * d1);
 }
-template <int N>
-inline TapeScalar<N> asin(const TapeScalar<N>& a) {
-  const double q = 1.0 / (1.0 - a.v * a.v), d1 = std::sqrt(q);
-  return Apply(a, std::asin(a.v), d1, a.v * q * d1);
+template <int N, typename V>
+inline TapeScalar<N, V> asin(const TapeScalar<N, V>& a) {
+  using std::asin; using std::sqrt;
+  const V q = 1.0 / (1.0 - a.v * a.v), d1 = sqrt(q);
+  return Apply(a, asin(a.v), d1, a.v * q * d1);
 }
-template <int N>
-inline TapeScalar<N> acos(const TapeScalar<N>& a) {
-  const double q = 1.0 / (1.0 - a.v * a.v), d1 = std::sqrt(q);
-  return Apply(a, std::acos(a.v), -d1, -a.v * q * d1);
+template <int N, typename V>
+inline TapeScalar<N, V> acos(const TapeScalar<N, V>& a) {
+  using std::acos; using std::sqrt;
+  const V q = 1.0 / (1.0 - a.v * a.v), d1 = sqrt(q);
+  return Apply(a, acos(a.v), -d1, -a.v * q * d1);
 }
-template <int N>
-inline TapeScalar<N> atan(const TapeScalar<N>& a) {
-  const double d1 = 1.0 / (1.0 + a.v * a.v);
-  return Apply(a, std::atan(a.v), d1, -2.0 * a.v * d1 * d1);
+template <int N, typename V>
+inline TapeScalar<N, V> atan(const TapeScalar<N, V>& a) {
+  using std::atan;
+  const V d1 = 1.0 / (1.0 + a.v * a.v);
+  return Apply(a, atan(a.v), d1, -2.0 * a.v * d1 * d1);
 }
-template <int N>
-inline TapeScalar<N> sinh(const TapeScalar<N>& a) {
-  const double s = std::sinh(a.v);
-  return Apply(a, s, std::cosh(a.v), s);
+template <int N, typename V>
+inline TapeScalar<N, V> sinh(const TapeScalar<N, V>& a) {
+  using std::cosh; using std::sinh;
+  const V s = sinh(a.v);
+  return Apply(a, s, cosh(a.v), s);
 }
-template <int N>
-inline TapeScalar<N> cosh(const TapeScalar<N>& a) {
-  const double c = std::cosh(a.v);
-  return Apply(a, c, std::sinh(a.v), c);
+template <int N, typename V>
+inline TapeScalar<N, V> cosh(const TapeScalar<N, V>& a) {
+  using std::cosh; using std::sinh;
+  const V c = cosh(a.v);
+  return Apply(a, c, sinh(a.v), c);
 }
-template <int N>
-inline TapeScalar<N> tanh(const TapeScalar<N>& a) {
-  const double t = std::tanh(a.v), d1 = 1.0 - t * t;
+template <int N, typename V>
+inline TapeScalar<N, V> tanh(const TapeScalar<N, V>& a) {
+  using std::tanh;
+  const V t = tanh(a.v), d1 = 1.0 - t * t;
   return Apply(a, t, d1, -2.0 * t * d1);
 }
-template <int N>
-inline TapeScalar<N> exp(const TapeScalar<N>& a) {
-  const double e = std::exp(a.v);
+template <int N, typename V>
+inline TapeScalar<N, V> exp(const TapeScalar<N, V>& a) {
+  using std::exp;
+  const V e = exp(a.v);
   return Apply(a, e, e, e);
 }
-template <int N>
-inline TapeScalar<N> log(const TapeScalar<N>& a) {
-  const double inv = 1.0 / a.v;
-  return Apply(a, std::log(a.v), inv, -inv * inv);
+template <int N, typename V>
+inline TapeScalar<N, V> log(const TapeScalar<N, V>& a) {
+  using std::log;
+  const V inv = 1.0 / a.v;
+  return Apply(a, log(a.v), inv, -inv * inv);
 }
-template <int N>
-inline TapeScalar<N> sqrt(const TapeScalar<N>& a) {
-  const double s = std::sqrt(a.v), d1 = 0.5 / s;
+template <int N, typename V>
+inline TapeScalar<N, V> sqrt(const TapeScalar<N, V>& a) {
+  using std::sqrt;
+  const V s = sqrt(a.v), d1 = 0.5 / s;
   return Apply(a, s, d1, -0.5 * d1 / a.v);
 }
-template <int N>
-inline TapeScalar<N> abs(const TapeScalar<N>& a) {
+template <int N, typename V>
+inline TapeScalar<N, V> abs(const TapeScalar<N, V>& a) {
   return a.v < 0.0 ? -a : a;
 }
-template <int N>
-inline TapeScalar<N> pow(const TapeScalar<N>& a, double p) {
-  if (p == 0.0) return TapeScalar<N>(1.0);
+template <int N, typename V>
+inline TapeScalar<N, V> pow(const TapeScalar<N, V>& a, double p) {
+  using std::pow;
+  if (p == 0.0) return TapeScalar<N, V>(1.0);
   if (p == 1.0) return a;
   if (p == 2.0) return a * a;
-  const double y = std::pow(a.v, p - 2.0);
-  return Apply(a, std::pow(a.v, p), p * y * a.v, p * (p - 1.0) * y);
+  const V y = pow(a.v, p - 2.0);
+  return Apply(a, pow(a.v, p), p * y * a.v, p * (p - 1.0) * y);
 }
-template <int N>
-inline TapeScalar<N> pow(const TapeScalar<N>& a, const TapeScalar<N>& b) {
+template <int N, typename V>
+inline TapeScalar<N, V> pow(const TapeScalar<N, V>& a, const TapeScalar<N, V>& b) {
   return exp(b * log(a));
 }
-template <int N>
-inline TapeScalar<N> atan2(const TapeScalar<N>& y, const TapeScalar<N>& x) {
-  TapeScalar<N> r = atan(y / x);  // same derivatives; the value from atan2
-  r.v = std::atan2(y.v, x.v);
+template <int N, typename V>
+inline TapeScalar<N, V> atan2(const TapeScalar<N, V>& y, const TapeScalar<N, V>& x) {
+  using std::atan2;
+  TapeScalar<N, V> r = atan(y / x);  // same derivatives; the value from atan2
+  r.v = atan2(y.v, x.v);
   return r;
 }
 
@@ -312,11 +370,11 @@ inline TapeScalar<N> atan2(const TapeScalar<N>& y, const TapeScalar<N>& x) {
 }  // namespace nmpc
 
 namespace Eigen {
-template <int N>
-struct NumTraits<nmpc::ad::TapeScalar<N>> : NumTraits<double> {
-  using Real = nmpc::ad::TapeScalar<N>;
-  using NonInteger = nmpc::ad::TapeScalar<N>;
-  using Nested = nmpc::ad::TapeScalar<N>;
+template <int N, typename V>
+struct NumTraits<nmpc::ad::TapeScalar<N, V>> : NumTraits<double> {
+  using Real = nmpc::ad::TapeScalar<N, V>;
+  using NonInteger = nmpc::ad::TapeScalar<N, V>;
+  using Nested = nmpc::ad::TapeScalar<N, V>;
   using Literal = double;
   enum { IsComplex = 0, RequireInitialization = 1, ReadCost = 1, AddCost = 4, MulCost = 8 };
 };

@@ -29,7 +29,7 @@ class Rk4StepArithmetic final : public Rk4Step::Impl {
   // Row-major: K = fx Sy is formed from rows of Sy (fx is sparse).
   using MatXV = Eigen::Matrix<double, NX, NV, Eigen::RowMajor>;
   // Row-major so that a row (length nv) is contiguous for the rank updates.
-  using RowsV = Eigen::Matrix<double, Eigen::Dynamic, NV, Eigen::RowMajor, NV, NV>;
+  using RowsXV = Eigen::Matrix<double, Eigen::Dynamic, NV, Eigen::RowMajor, NX, NV>;
   using MatVV = Eigen::Matrix<double, NV, NV, Eigen::RowMajor>;
 
  public:
@@ -40,7 +40,8 @@ class Rk4StepArithmetic final : public Rk4Step::Impl {
         nv_(nx_ + nu_),
         nh_(num_substeps),
         h_(dt / num_substeps),
-        nonlinear_(NonlinearVariables(plant)) {
+        nonlinear_(NonlinearVariables(plant)),
+        structure_(dynamic_cast<const PlantHessianStructure*>(&plant)) {
     for (const std::vector<int>& row : JacobianStructure(plant)) {
       std::vector<int> xs, us;
       for (int j : row) (j < nx_ ? xs : us).push_back(j < nx_ ? j : j - nx_);
@@ -66,18 +67,25 @@ class Rk4StepArithmetic final : public Rk4Step::Impl {
     x_next_.setZero(nx_);
     du_.setZero(nu_);
     dy_.setZero(nx_);
-    dmu_.setZero(nx_);
     df_.setZero(nx_);
     dfx_.setZero(nx_, nx_);
     dfu_.setZero(nx_, nu_);
-    dW_.setZero(nv_, nv_);
     for (VecX& k : ek_) k.setZero(nx_);
     es_.setZero(nx_);
     const int m = static_cast<int>(nonlinear_.size());
-    Js_.setZero(m, nv_);
-    T_.setZero(m, nv_);
-    Ws_.setZero(m, m);
+    mx_ = 0;
+    while (mx_ < m && nonlinear_[mx_] < nx_) ++mx_;  // nonlinear_ is sorted: states first
+    Jx_.setZero(mx_, nv_);
+    T_.setZero(mx_, nv_);
+    Wxx_.setZero(mx_, mx_);
     H_.setZero(nv_, nv_);
+    const int num_stages = 4 * nh_;
+    stage_y_.setZero(nx_, num_stages);
+    stage_mu_.setZero(nx_, num_stages);
+    stage_t_.assign(num_stages, 0.0);
+    stage_W_.setZero(m, num_stages * m);
+    dmu_.setZero(nx_);
+    dW_.setZero(nv_, nv_);
   }
 
   bool fixed_size() const override { return NX != Eigen::Dynamic; }
@@ -159,34 +167,58 @@ class Rk4StepArithmetic final : public Rk4Step::Impl {
     }
     H_.setZero();
     const int m = static_cast<int>(nonlinear_.size());
-    for (Stage& st : stages_) {
-      if (m == 0) break;
-      dy_ = st.y;
-      dmu_ = st.mu;
-      plant_.WeightedHessianOnly(dy_, u_, st.t, dmu_, &dW_);
-      // J_j(S,:): state rows from Sy, control rows are unit rows.
-      for (int a = 0; a < m; ++a) {
-        const int ia = nonlinear_[a];
-        if (ia < nx_) {
-          Js_.row(a) = st.Sy.row(ia);
-        } else {
-          Js_.row(a).setZero();
-          Js_(a, ia) = 1.0;
-        }
-        for (int b = 0; b < m; ++b) Ws_(a, b) = dW_(ia, nonlinear_[b]);
+    const int num_stages = static_cast<int>(stages_.size());
+    if (m > 0) {
+      // Every stage's W_j(S,S), m x m side by side: all at once where the
+      // plant knows its structure (AutoDiffPlant tapes several together),
+      // else one full Hessian per stage (then S is every variable).
+      for (int j = 0; j < num_stages; ++j) {
+        stage_y_.col(j) = stages_[j].y;
+        stage_mu_.col(j) = stages_[j].mu;
+        stage_t_[j] = stages_[j].t;
       }
-      // H += Js' (Ws Js), as row updates of length nv (contiguous rows).
-      T_.setZero();
-      for (int a = 0; a < m; ++a)
-        for (int b = 0; b < m; ++b) {
-          const double w = Ws_(a, b);
-          if (w != 0.0) T_.row(a) += w * Js_.row(b);
+      if (structure_) {
+        structure_->NonlinearWeightedHessians(stage_y_, u_, stage_t_.data(), stage_mu_, &stage_W_);
+      } else {
+        for (int j = 0; j < num_stages; ++j) {
+          dy_ = stages_[j].y;
+          dmu_ = stages_[j].mu;
+          plant_.WeightedHessianOnly(dy_, u_, stages_[j].t, dmu_, &dW_);
+          stage_W_.middleCols(j * m, m) = dW_;
         }
-      for (int a = 0; a < m; ++a)
+      }
+    }
+    for (int j = 0; j < num_stages; ++j) {
+      if (m == 0) break;
+      const Stage& st = stages_[j];
+      // W_j over S: entry (a, b) for the nonlinear variables a, b.
+      const auto Ws = stage_W_.middleCols(j * m, m);
+      // With S = Sx u Su (its states and controls) and E_u selecting Su's
+      // columns, J_j(S,:) = [Sy(Sx,:); E_u] and
+      //   J' W J = Jx' (Wxx Jx + Wxu E_u) + E_u' (Wxu' Jx) + E_u' Wuu E_u.
+      // Row updates of length nv (contiguous rows), skipping exact zeros.
+      for (int a = 0; a < mx_; ++a) Jx_.row(a) = st.Sy.row(nonlinear_[a]);
+      for (int a = 0; a < mx_; ++a) {
+        T_.row(a).setZero();
+        for (int b = 0; b < mx_; ++b) {
+          const double w = Ws(a, b);
+          if (w != 0.0) T_.row(a) += w * Jx_.row(b);
+        }
+        for (int b = mx_; b < m; ++b) T_(a, nonlinear_[b]) += Ws(a, b);
+      }
+      for (int a = 0; a < mx_; ++a)
         for (int p = 0; p < nv_; ++p) {
-          const double j = Js_(a, p);
+          const double j = Jx_(a, p);
           if (j != 0.0) H_.row(p) += j * T_.row(a);
         }
+      for (int a = mx_; a < m; ++a) {
+        const int row = nonlinear_[a];
+        for (int c = 0; c < mx_; ++c) {
+          const double w = Ws(c, a);
+          if (w != 0.0) H_.row(row) += w * Jx_.row(c);
+        }
+        for (int b = mx_; b < m; ++b) H_(row, nonlinear_[b]) += Ws(a, b);
+      }
     }
     *hessian = H_;
   }
@@ -234,6 +266,7 @@ class Rk4StepArithmetic final : public Rk4Step::Impl {
   int nx_, nu_, nv_, nh_;
   double h_;
   std::vector<int> nonlinear_;  // S, indices into v = [x; u]
+  const PlantHessianStructure* structure_;  // null: S is every variable
   std::vector<std::vector<int>> fx_structure_, fu_structure_;  // per row: nonzero columns
   bool have_point_ = false;     // Linearize's point (x_point_, u_, t0_point_) is valid
   double t0_point_ = 0.0;
@@ -241,12 +274,16 @@ class Rk4StepArithmetic final : public Rk4Step::Impl {
   std::vector<Stage> stages_;  // 4 per substep
   VecX s_, a_, g_, x_next_, es_, ek_[4];
   MatXV S_;
-  RowsV Js_, T_;
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, NV, NV> Ws_;
+  int mx_ = 0;  // the states among the nonlinear variables (the first mx_ of them)
+  RowsXV Jx_, T_;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, NX, NX> Wxx_;
   MatVV H_;
   // The plant's dynamic-size interface.
   Eigen::VectorXd du_, dy_, dmu_, df_;  // du_: Evaluate's control
   Eigen::MatrixXd dfx_, dfu_, dW_;
+  // The stages' points, adjoints and times, and their W_j side by side.
+  Eigen::MatrixXd stage_y_, stage_mu_, stage_W_;
+  std::vector<double> stage_t_;
 };
 
 std::unique_ptr<Rk4Step::Impl> MakeArithmetic(const Plant& plant, double dt, int nh,
