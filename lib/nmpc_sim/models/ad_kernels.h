@@ -14,6 +14,10 @@
 //    per nonlinear tape node over the nonlinear variables in that node's
 //    support, give Hess_v(mu' f). Every entry outside S x S is structurally
 //    zero. WeightedHessianOnly skips f and J and keeps the tangents m wide.
+//  * NonlinearWeightedHessians: WeightedHessianOnly over S for several
+//    points sharing u (an RK4 interval's stages), with Rhs recorded once on
+//    ad::Lanes values (lanes.h) for up to 8 points: the tape's bookkeeping
+//    is shared and the per-lane arithmetic runs in vector instructions.
 //  * WeightedHessianForward: the same by second-order forward mode,
 //    ad::HessianScalar<nv, m> (Hessian part over S only, active prefixes);
 //    m is a template argument chosen from a table of nv + 1 instantiations.
@@ -23,7 +27,8 @@
 // f and J, 46k before the support-limited updates; valgrind instruction
 // counts, as wall times on this shared machine vary by 30 %), forward
 // 4.5-6.5 us, the former nested Eigen::AutoDiffScalar<AutoDiffScalar>
-// forward-over-forward 45 us.
+// forward-over-forward 45 us. The lane kernel: about 16k instructions per
+// point on 8 lanes (the DS closed loop's 4480 stage Hessians: 179M -> 71M).
 
 #include <algorithm>
 #include <array>
@@ -270,7 +275,8 @@ class AdKernels {
     if (ad::lanes_diverged) return false;
     const int size = tape.size();
     if (static_cast<int>(adjoint.size()) < size) adjoint.resize(size);
-    std::memset(static_cast<void*>(adjoint.data()), 0, sizeof(V) * size);  // V: double or doubles
+    if (size > 0)  // V is double or an array of doubles
+      std::memset(static_cast<void*>(adjoint.data()), 0, sizeof(V) * static_cast<std::size_t>(size));
     for (int i = 0; i < kNx; ++i) {
       if (jacobian) {
         f[i] = Lane(out_f(i).v, 0);

@@ -1,5 +1,5 @@
 #pragma once
-// TapeScalar<N>: records a model's Rhs as a list of elementary operations
+// TapeScalar<N, V>: records a model's Rhs as a list of elementary operations
 // (a "tape") while computing values and forward tangents over N inputs; the
 // Hessian of a weighted sum of the outputs then follows from one reverse
 // sweep of scalar adjoints:
@@ -19,9 +19,16 @@
 // on, a bit set) limits the update to the rows and columns in that support:
 // on the quadcopter 552 entries per evaluation instead of 3685.
 //
-// The tape is per thread (TapeScalar<N>::tape points at the active one) and
-// keeps its storage across calls; AdKernels sizes the constructing thread's
-// tape up front, so evaluations there never allocate.
+// Tangents are computed only over each node's support (the other entries
+// are set to zero), which is where they can be nonzero.
+//
+// The value type V is double, or ad::Lanes<L> (lanes.h) to record one
+// evaluation for L points at once: one node list, with values, partials and
+// tangents per lane.
+//
+// The tape is per thread (TapeScalar<N, V>::tape points at the active one)
+// and keeps its storage across calls; AdKernels sizes the constructing
+// thread's tapes up front, so evaluations there never allocate.
 
 #include <array>
 #include <cmath>
