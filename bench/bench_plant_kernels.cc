@@ -1,11 +1,15 @@
 // The plant AD kernels on the quadcopter (nv = 16) and the acrobot (nv = 5):
-// Dynamics, Linearize and WeightedHessian of AutoDiffPlant (ad_kernels.h),
+// Dynamics, Linearize, WeightedHessian and the lane kernel
+// NonlinearWeightedHessians of AutoDiffPlant (ad_kernels.h),
 // against the previous kernels on nested Eigen::AutoDiffScalar (kept here
 // only as the measured baseline: forward-over-forward over all nv inputs).
 //
 //   ./bench_plant_kernels [--benchmark_filter=...]
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include <benchmark/benchmark.h>
 #include <Eigen/Core>
@@ -105,6 +109,35 @@ void BM_WeightedHessianOnly(benchmark::State& state) {
   state.SetLabel("tangents over the nonlinear variables only; max |difference|: " +
                  Sci((hess - s.hess).cwiseAbs().maxCoeff()));
 }
+// The lane kernel: the stage Hessians of one RK4 interval (8 points sharing
+// u) at once; reported per point, beside WeightedHessianOnly's per call.
+template <typename Model>
+void BM_NonlinearWeightedHessians8(benchmark::State& state) {
+  Point<Model> s;
+  constexpr int kPoints = 8;
+  Eigen::MatrixXd X(s.kNx, kPoints), Mu(s.kNx, kPoints), W;
+  double t[kPoints] = {};
+  for (int l = 0; l < kPoints; ++l) {
+    X.col(l) = s.x * (1.0 + 0.05 * l);
+    Mu.col(l) = s.mu * (1.0 - 0.03 * l);
+  }
+  for (auto _ : state) {
+    s.plant.NonlinearWeightedHessians(X, s.u, t, Mu, &W);
+    benchmark::DoNotOptimize(W.data());
+  }
+  state.SetItemsProcessed(state.iterations() * kPoints);
+  double err = 0.0;
+  const std::vector<int>& S = s.plant.nonlinear_variables();
+  const int m = static_cast<int>(S.size());
+  for (int l = 0; l < kPoints; ++l) {
+    Eigen::MatrixXd hess;
+    s.plant.WeightedHessianOnly(X.col(l), s.u, 0.0, Mu.col(l), &hess);
+    for (int a = 0; a < m; ++a)
+      for (int b = 0; b < m; ++b) err = std::max(err, std::abs(W(a, l * m + b) - hess(S[a], S[b])));
+  }
+  state.SetLabel("8 points per call (items/s = points/s); max |difference| to WeightedHessianOnly: " +
+                 Sci(err));
+}
 template <typename Model>
 void BM_WeightedHessianForward(benchmark::State& state) {
   Point<Model> s;
@@ -138,11 +171,13 @@ BENCHMARK_TEMPLATE(BM_Dynamics, nmpc::QuadcopterModel);
 BENCHMARK_TEMPLATE(BM_Linearize, nmpc::QuadcopterModel);
 BENCHMARK_TEMPLATE(BM_WeightedHessian, nmpc::QuadcopterModel);
 BENCHMARK_TEMPLATE(BM_WeightedHessianOnly, nmpc::QuadcopterModel);
+BENCHMARK_TEMPLATE(BM_NonlinearWeightedHessians8, nmpc::QuadcopterModel);
 BENCHMARK_TEMPLATE(BM_WeightedHessianForward, nmpc::QuadcopterModel);
 BENCHMARK_TEMPLATE(BM_WeightedHessianNestedEigen, nmpc::QuadcopterModel);
 BENCHMARK_TEMPLATE(BM_Linearize, nmpc::AcrobotModel);
 BENCHMARK_TEMPLATE(BM_WeightedHessian, nmpc::AcrobotModel);
 BENCHMARK_TEMPLATE(BM_WeightedHessianOnly, nmpc::AcrobotModel);
+BENCHMARK_TEMPLATE(BM_NonlinearWeightedHessians8, nmpc::AcrobotModel);
 BENCHMARK_TEMPLATE(BM_WeightedHessianForward, nmpc::AcrobotModel);
 BENCHMARK_TEMPLATE(BM_WeightedHessianNestedEigen, nmpc::AcrobotModel);
 
