@@ -135,8 +135,8 @@ void BM_NonlinearWeightedHessians8(benchmark::State& state) {
     for (int a = 0; a < m; ++a)
       for (int b = 0; b < m; ++b) err = std::max(err, std::abs(W(a, l * m + b) - hess(S[a], S[b])));
   }
-  state.SetLabel("8 points per call (items/s = points/s); max |difference| to WeightedHessianOnly: " +
-                 Sci(err));
+  state.SetLabel("8 points per call (items/s = points/s); max |difference| to "
+                 "WeightedHessianOnly: " + Sci(err));
 }
 template <typename Model>
 void BM_WeightedHessianForward(benchmark::State& state) {

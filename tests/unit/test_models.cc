@@ -199,8 +199,8 @@ struct BranchingModel {
   static std::vector<nmpc::ParameterInfo> Describe(const Parameters&) { return {}; }
   static bool Assign(const std::string&, double, Parameters*) { return false; }
   template <typename T>
-  static void Rhs(const Parameters&, const Eigen::Matrix<T, 2, 1>& x, const Eigen::Matrix<T, 1, 1>& u,
-                  double, Eigen::Matrix<T, 2, 1>* xdot) {
+  static void Rhs(const Parameters&, const Eigen::Matrix<T, 2, 1>& x,
+                  const Eigen::Matrix<T, 1, 1>& u, double, Eigen::Matrix<T, 2, 1>* xdot) {
     using std::sin;
     if (x(0) > 0.0) (*xdot)(0) = x(0) * x(1) * u(0);
     else (*xdot)(0) = sin(x(1)) - x(0) * x(0);
@@ -218,8 +218,8 @@ struct TimeVaryingModel {
   static std::vector<nmpc::ParameterInfo> Describe(const Parameters&) { return {}; }
   static bool Assign(const std::string&, double, Parameters*) { return false; }
   template <typename T>
-  static void Rhs(const Parameters&, const Eigen::Matrix<T, 2, 1>& x, const Eigen::Matrix<T, 1, 1>& u,
-                  double t, Eigen::Matrix<T, 2, 1>* xdot) {
+  static void Rhs(const Parameters&, const Eigen::Matrix<T, 2, 1>& x,
+                  const Eigen::Matrix<T, 1, 1>& u, double t, Eigen::Matrix<T, 2, 1>* xdot) {
     using std::cos;
     (*xdot)(0) = x(0) * x(1) * (1.0 + t);
     (*xdot)(1) = cos(x(0) * t) * u(0);

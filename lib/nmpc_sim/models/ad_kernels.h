@@ -166,8 +166,11 @@ class AdKernels {
   /// for column l of X and Mu, in the order of nonlinear_variables(). The
   /// points are taped kLanes (the last few kFewLanes) at a time on
   /// ad::Lanes values, so that one recording's bookkeeping serves several
-  /// points and the arithmetic runs in vector instructions; each lane does exactly WeightedHessianOnly's
-  /// arithmetic. Lanes are used where the model is time-invariant
+  /// points and the arithmetic runs in vector instructions; each lane does
+  /// WeightedHessianOnly's operations (a lane whose adjoint is zero where
+  /// another's is not adds zeros the scalar kernel skips; the shipped
+  /// plants' results are bit-identical, tests/unit/test_models.cc). Lanes
+  /// are used where the model is time-invariant
   /// (Model::kTimeInvariant) or the points share t; where a comparison in
   /// Rhs answers differently between lanes (ad::lanes_diverged) those
   /// points are evaluated one at a time.
@@ -276,12 +279,14 @@ class AdKernels {
     const int size = tape.size();
     if (static_cast<int>(adjoint.size()) < size) adjoint.resize(size);
     if (size > 0)  // V is double or an array of doubles
-      std::memset(static_cast<void*>(adjoint.data()), 0, sizeof(V) * static_cast<std::size_t>(size));
+      std::memset(static_cast<void*>(adjoint.data()), 0,
+                  sizeof(V) * static_cast<std::size_t>(size));
     for (int i = 0; i < kNx; ++i) {
       if (jacobian) {
         f[i] = Lane(out_f(i).v, 0);
         for (int j = 0; j < kNv; ++j)
-          jacobian[j * kNx + i] = out_f(i).i < 0 ? 0.0 : Lane(tape.tangent(out_f(i).i)[position_[j]], 0);
+          jacobian[j * kNx + i] =
+              out_f(i).i < 0 ? 0.0 : Lane(tape.tangent(out_f(i).i)[position_[j]], 0);
       }
       if (out_f(i).i >= 0) adjoint[out_f(i).i] += Gather<V, L>(mus, i);
     }

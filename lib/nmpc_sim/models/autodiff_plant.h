@@ -83,7 +83,6 @@ class AutoDiffPlant final : public Plant, public PlantHessianStructure {
     kernels_.WeightedHessianOnly(parameters_, x, u, t, mu, hessian);
   }
 
-
   /// The variables of v = [x; u] that f is nonlinear in (the only nonzero
   /// rows/columns of WeightedHessian).
   const std::vector<int>& nonlinear_variables() const override {

@@ -63,7 +63,6 @@ class Plant {
     Eigen::MatrixXd jacobian;
     WeightedHessian(x, u, t, mu, &f, &jacobian, hessian);
   }
-
 };
 
 }  // namespace nmpc

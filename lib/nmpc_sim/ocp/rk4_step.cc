@@ -77,7 +77,6 @@ class Rk4StepArithmetic final : public Rk4Step::Impl {
     while (mx_ < m && nonlinear_[mx_] < nx_) ++mx_;  // nonlinear_ is sorted: states first
     Jx_.setZero(mx_, nv_);
     T_.setZero(mx_, nv_);
-    Wxx_.setZero(mx_, mx_);
     H_.setZero(nv_, nv_);
     const int num_stages = 4 * nh_;
     stage_y_.setZero(nx_, num_stages);
@@ -275,8 +274,7 @@ class Rk4StepArithmetic final : public Rk4Step::Impl {
   VecX s_, a_, g_, x_next_, es_, ek_[4];
   MatXV S_;
   int mx_ = 0;  // the states among the nonlinear variables (the first mx_ of them)
-  RowsXV Jx_, T_;
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, NX, NX> Wxx_;
+  RowsXV Jx_, T_;  // Sy's rows for the nonlinear states; Wxx Jx + Wxu E_u
   MatVV H_;
   // The plant's dynamic-size interface.
   Eigen::VectorXd du_, dy_, dmu_, df_;  // du_: Evaluate's control

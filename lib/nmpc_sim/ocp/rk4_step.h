@@ -9,7 +9,8 @@
 //   s <- s + h/6 (k1 + 2 k2 + 2 k3 + k4),   t_i = t0 + i h.
 //
 // Derivatives come only from the plant's AD kernels (Plant::Linearize and
-// Plant::WeightedHessian); nothing is nested over the whole step.
+// the weighted Hessians of f at the stages); nothing is nested over the
+// whole step.
 //  * Jacobian: every stage input y_j = (s_j, u) is an affine function of the
 //    previous stage outputs, so dy_j/d(x,u) is propagated forward from the
 //    stage Jacobians  dk_j/d(x,u) = [fx_j fu_j] dy_j/d(x,u).
@@ -22,7 +23,11 @@
 //
 // Only the rows/columns S of W_j for the variables the plant is nonlinear in
 // (NonlinearVariables, hessian_structure.h) can be nonzero, so the products
-// use J_j restricted to those rows: sum_j J_j(S,:)' W_j(S,S) J_j(S,:).
+// use J_j restricted to those rows: sum_j J_j(S,:)' W_j(S,S) J_j(S,:). The
+// stages' W_j(S,S) are asked for all at once
+// (PlantHessianStructure::NonlinearWeightedHessians: AutoDiffPlant tapes the
+// stages together on lanes), from plants that do not know their structure
+// one Plant::WeightedHessianOnly per stage.
 //
 // The arithmetic runs on fixed-size Eigen matrices for the shipped plants'
 // sizes (nx, nu) = (12, 4), (6, 2), (4, 1), (2, 1), and on dynamic-size ones
