@@ -7,10 +7,15 @@
 
 #include <catch2/catch.hpp>
 
+#include "nmpc_sim/models/acrobot.h"
 #include "nmpc_sim/models/autodiff_plant.h"
 #include "nmpc_sim/models/hessian_structure.h"
 #include "nmpc_sim/models/lanes.h"
+#include "nmpc_sim/models/pendulum.h"
+#include "nmpc_sim/models/planar_quadrotor.h"
 #include "nmpc_sim/models/plant_factory.h"
+#include "nmpc_sim/models/quadcopter.h"
+#include "nmpc_sim/ocp/rk4_step.h"
 
 using nmpc::MakePlant;
 using nmpc::Plant;
@@ -227,10 +232,14 @@ struct TimeVaryingModel {
 };
 
 // NonlinearWeightedHessians at `count` points against WeightedHessianOnly
-// point by point, restricted to the nonlinear variables.
-void CheckBatchedHessians(const Plant& plant, int count, std::mt19937* rng, bool distinct_times) {
-  const auto& structure = dynamic_cast<const nmpc::PlantHessianStructure&>(plant);
-  const std::vector<int>& S = structure.nonlinear_variables();
+// point by point, restricted to the nonlinear variables; returns how many
+// points were evaluated one at a time (AdKernels::LaneCounts).
+// x0_sign > 0 / < 0 fixes the sign of x(0) for every point; 0 alternates it
+// (+, -, +, ...) so that a branch on x(0) splits every block of lanes.
+template <typename Model>
+long CheckBatchedHessians(const nmpc::AutoDiffPlant<Model>& plant, int count, std::mt19937* rng,
+                          bool distinct_times, int x0_sign = 1) {
+  const std::vector<int>& S = plant.nonlinear_variables();
   const int nx = plant.num_states(), nu = plant.num_controls(), m = static_cast<int>(S.size());
   std::uniform_real_distribution<double> uniform(-1.0, 1.0);
   Eigen::MatrixXd X(nx, count), Mu(nx, count), W;
@@ -239,9 +248,13 @@ void CheckBatchedHessians(const Plant& plant, int count, std::mt19937* rng, bool
   for (int i = 0; i < nu; ++i) u(i) = 2.0 + uniform(*rng);
   for (int l = 0; l < count; ++l) {
     for (int i = 0; i < nx; ++i) X(i, l) = uniform(*rng), Mu(i, l) = uniform(*rng);
+    const double sign = x0_sign != 0 ? x0_sign : (l % 2 == 0 ? 1.0 : -1.0);
+    X(0, l) = sign * (0.1 + std::abs(X(0, l)));
     t[l] = distinct_times ? 0.1 * l : 0.3;
   }
-  structure.NonlinearWeightedHessians(X, u, t.data(), Mu, &W);
+  const auto before = nmpc::AdKernels<Model>::ThreadLaneCounts();
+  plant.NonlinearWeightedHessians(X, u, t.data(), Mu, &W);
+  const auto after = nmpc::AdKernels<Model>::ThreadLaneCounts();
   REQUIRE(W.rows() == m);
   REQUIRE(W.cols() == count * m);
   for (int l = 0; l < count; ++l) {
@@ -251,37 +264,87 @@ void CheckBatchedHessians(const Plant& plant, int count, std::mt19937* rng, bool
     for (int a = 0; a < m; ++a)
       for (int b = 0; b < m; ++b) expected(a, b) = full(S[a], S[b]);
     INFO("point " << l << " of " << count);
-    // Each lane does the scalar kernel's arithmetic.
+    // Each lane does the scalar kernel's operations.
     CHECK(MaxAbs(W.middleCols(l * m, m) - expected) <= 1e-15 * std::max(1.0, MaxAbs(expected)));
   }
+  return after.scalar_points - before.scalar_points;
 }
+
+// Blocks of 8 lanes while more than 4 points are left, then one block of 4
+// lanes, and a single last point alone.
+long ExpectedScalarPoints(int count) { return count % 8 == 1 ? 1 : 0; }
+
+template <typename Model>
+void CheckShippedModelLanes(std::mt19937* rng) {
+  const nmpc::AutoDiffPlant<Model> plant;
+  INFO(Model::TypeName());
+  for (int count : {1, 2, 3, 4, 5, 8, 9, 12, 16, 17}) {
+    INFO("count " << count);
+    const long before = nmpc::AdKernels<Model>::ThreadLaneCounts().lane_blocks;
+    CHECK(CheckBatchedHessians(plant, count, rng, true) == ExpectedScalarPoints(count));
+    if (count > 1) CHECK(nmpc::AdKernels<Model>::ThreadLaneCounts().lane_blocks > before);
+  }
+}
+
+// A Plant that forwards to an AutoDiffPlant but does not say its structure
+// (so Rk4Step takes one full Hessian per stage).
+class OpaquePlant final : public Plant {
+ public:
+  explicit OpaquePlant(const Plant& inner) : inner_(inner) {}
+  const std::string& type_name() const override { return inner_.type_name(); }
+  int num_states() const override { return inner_.num_states(); }
+  int num_controls() const override { return inner_.num_controls(); }
+  const std::vector<std::string>& state_names() const override { return inner_.state_names(); }
+  const std::vector<std::string>& control_names() const override {
+    return inner_.control_names();
+  }
+  std::vector<nmpc::ParameterInfo> parameters() const override { return inner_.parameters(); }
+  void Dynamics(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t,
+                Eigen::VectorXd* xdot) const override {
+    inner_.Dynamics(x, u, t, xdot);
+  }
+  void Linearize(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t, Eigen::VectorXd* f,
+                 Eigen::MatrixXd* fx, Eigen::MatrixXd* fu) const override {
+    inner_.Linearize(x, u, t, f, fx, fu);
+  }
+  void WeightedHessian(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t,
+                       const Eigen::VectorXd& mu, Eigen::VectorXd* f, Eigen::MatrixXd* jacobian,
+                       Eigen::MatrixXd* hessian) const override {
+    inner_.WeightedHessian(x, u, t, mu, f, jacobian, hessian);
+  }
+
+ private:
+  const Plant& inner_;
+};
 
 }  // namespace
 
 TEST_CASE("lane-batched stage Hessians equal the point-by-point kernel", "[models]") {
   std::mt19937 rng(11);
-  for (const std::string type : {"quadcopter", "acrobot", "pendulum", "planar_quadrotor"}) {
-    INFO(type);
-    auto plant = MakePlant(type);
-    // 1 (scalar), 2..4 (the few-lanes block), 8 and more (full blocks + rest).
-    for (int count : {1, 2, 3, 4, 5, 8, 9, 12, 16}) CheckBatchedHessians(*plant, count, &rng, true);
-  }
+  // 1 (scalar), 2..4 (the few-lanes block), 8 and more (full blocks + rest).
+  CheckShippedModelLanes<nmpc::QuadcopterModel>(&rng);
+  CheckShippedModelLanes<nmpc::AcrobotModel>(&rng);
+  CheckShippedModelLanes<nmpc::PendulumModel>(&rng);
+  CheckShippedModelLanes<nmpc::PlanarQuadrotorModel>(&rng);
 }
 
 TEST_CASE("lane-batched Hessians fall back where lanes branch apart or t differs", "[models]") {
   std::mt19937 rng(5);
   const nmpc::AutoDiffPlant<BranchingModel> branching;
-  // Points on both sides of x(0) = 0: the lanes disagree and the block is
-  // evaluated point by point (the flag is what triggers it).
-  for (int count : {2, 4, 8, 9}) CheckBatchedHessians(branching, count, &rng, false);
+  for (int count : {2, 4, 8, 9}) {
+    INFO("count " << count);
+    // x(0) of alternating sign: every block's lanes disagree at the branch
+    // and all its points are redone one at a time.
+    CHECK(CheckBatchedHessians(branching, count, &rng, false, 0) == count);
+    // One side of the branch for all: lanes.
+    CHECK(CheckBatchedHessians(branching, count, &rng, false, -1) == ExpectedScalarPoints(count));
+    CHECK(CheckBatchedHessians(branching, count, &rng, false, 1) == ExpectedScalarPoints(count));
+  }
   {
     nmpc::ad::lanes_diverged = false;
-    const nmpc::ad::Lanes<2> a = [] {
-      nmpc::ad::Lanes<2> v;
-      v[0] = -1.0;
-      v[1] = 1.0;
-      return v;
-    }();
+    nmpc::ad::Lanes<2> a;
+    a[0] = -1.0;
+    a[1] = 1.0;
     CHECK_FALSE(a > 0.0);  // lane 0's answer
     CHECK(nmpc::ad::lanes_diverged);
     nmpc::ad::lanes_diverged = false;
@@ -290,7 +353,28 @@ TEST_CASE("lane-batched Hessians fall back where lanes branch apart or t differs
   }
   const nmpc::AutoDiffPlant<TimeVaryingModel> time_varying;
   for (int count : {2, 4, 8, 9}) {
-    CheckBatchedHessians(time_varying, count, &rng, true);   // per point
-    CheckBatchedHessians(time_varying, count, &rng, false);  // shared t: lanes
+    INFO("count " << count);
+    CHECK(CheckBatchedHessians(time_varying, count, &rng, true) == count);  // t differs
+    CHECK(CheckBatchedHessians(time_varying, count, &rng, false) == ExpectedScalarPoints(count));
   }
+}
+
+TEST_CASE("RK4 step Hessian is the same from a plant that does not say its structure",
+          "[models]") {
+  auto plant = MakePlant("quadcopter");
+  const OpaquePlant opaque(*plant);
+  REQUIRE(nmpc::NonlinearVariables(opaque).size() == 16);  // every variable
+  nmpc::Rk4Step direct(*plant, 0.1, 2), forwarded(opaque, 0.1, 2);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> uniform(-0.5, 0.5);
+  Eigen::VectorXd x(12), u(4), lambda(12), x_next;
+  for (int i = 0; i < 12; ++i) x(i) = uniform(rng), lambda(i) = uniform(rng);
+  for (int i = 0; i < 4; ++i) u(i) = 5.0 + uniform(rng);
+  Eigen::MatrixXd A, B, H_direct, H_forwarded;
+  direct.Linearize(x, u, 0.0, &x_next, &A, &B);
+  direct.WeightedHessian(lambda, &H_direct);
+  forwarded.Linearize(x, u, 0.0, &x_next, &A, &B);
+  forwarded.WeightedHessian(lambda, &H_forwarded);
+  REQUIRE(MaxAbs(H_direct) > 0.0);
+  CHECK(MaxAbs(H_forwarded - H_direct) <= 1e-13 * MaxAbs(H_direct));
 }

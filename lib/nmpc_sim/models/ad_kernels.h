@@ -32,6 +32,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -88,7 +89,8 @@ class AdKernels {
       if (!(nl >> i & 1)) order_[p++] = i;
     for (int q = 0; q < kNv; ++q) position_[order_[q]] = q;
     // Size this thread's tapes (twice the length of one recording) so that
-    // the Hessian kernels do not allocate.
+    // the Hessian kernels do not allocate here; another thread's tapes grow
+    // on its first calls and keep their storage.
     Eigen::VectorXd x = Eigen::VectorXd::Constant(kNx, 0.3), u = Eigen::VectorXd::Constant(kNu, 0.3),
                     mu = Eigen::VectorXd::Ones(kNx), f;
     Eigen::MatrixXd jacobian, hessian;
@@ -155,6 +157,17 @@ class AdKernels {
     TapedHessian<double, 1>(params, xs, u.data(), t, mus, out, nullptr, nullptr, false);
   }
 
+  /// How this thread's NonlinearWeightedHessians calls were evaluated
+  /// (cumulative; for tests and benchmarks).
+  struct LaneCounts {
+    long lane_blocks = 0;    ///< blocks of points taped together on lanes
+    long scalar_points = 0;  ///< points evaluated one at a time
+  };
+  static LaneCounts& ThreadLaneCounts() {
+    thread_local LaneCounts counts;
+    return counts;
+  }
+
   /// Points per lane recording (NonlinearWeightedHessians).
   static constexpr int kLanes = 8;
   /// Lanes for the last few points (an RK4 substep's 4 stages).
@@ -168,15 +181,18 @@ class AdKernels {
   /// ad::Lanes values, so that one recording's bookkeeping serves several
   /// points and the arithmetic runs in vector instructions; each lane does
   /// WeightedHessianOnly's operations (a lane whose adjoint is zero where
-  /// another's is not adds zeros the scalar kernel skips; the shipped
-  /// plants' results are bit-identical, tests/unit/test_models.cc). Lanes
-  /// are used where the model is time-invariant
-  /// (Model::kTimeInvariant) or the points share t; where a comparison in
-  /// Rhs answers differently between lanes (ad::lanes_diverged) those
-  /// points are evaluated one at a time.
+  /// another's is not adds zeros the scalar kernel skips; a point whose
+  /// result is not finite is redone one at a time), so the results agree
+  /// to rounding (on this build the shipped plants' are bit-identical,
+  /// tests/unit/test_models.cc). Lanes are used where the model is
+  /// time-invariant (Model::kTimeInvariant) or the points share t; where a
+  /// comparison in Rhs answers differently between lanes
+  /// (ad::lanes_diverged) those points are evaluated one at a time.
   void NonlinearWeightedHessians(const Parameters& params, const Eigen::MatrixXd& X,
                                  const Eigen::VectorXd& u, const double* t,
                                  const Eigen::MatrixXd& Mu, Eigen::MatrixXd* hessians) const {
+    eigen_assert(X.rows() == kNx && Mu.rows() == kNx && Mu.cols() == X.cols() &&
+                 u.size() == kNu && (t != nullptr || X.cols() == 0));
     const int count = static_cast<int>(X.cols());
     const int m = static_cast<int>(nonlinear_.size());
     hessians->resize(m, count * m);  // every entry is written
@@ -221,12 +237,29 @@ class AdKernels {
       out[l] = l < c ? hessians->data() + static_cast<std::size_t>(k) * m * m : nullptr;
       same_time = same_time && t[k] == t[first];
     }
+    LaneCounts& counts = ThreadLaneCounts();
     if constexpr (L > 1) {
       if ((kTimeInvariant || same_time) &&
           TapedHessian<ad::Lanes<L>, L>(params, xs, u.data(), t[first], mus, out, nullptr,
-                                        nullptr, true))
+                                        nullptr, true)) {
+        ++counts.lane_blocks;
+        // A lane whose adjoint is zero where another's is not adds 0 * d;
+        // with an infinite partial (sqrt at 0) that is NaN where the scalar
+        // kernel skips the node: such points are redone one at a time.
+        for (int l = 0; l < c; ++l) {
+          const double* h = out[l];
+          bool finite = true;
+          for (int e = 0; e < m * m; ++e) finite = finite && std::isfinite(h[e]);
+          if (!finite) {
+            ++counts.scalar_points;
+            TapedHessian<double, 1>(params, xs + l, u.data(), t[first + l], mus + l, out + l,
+                                    nullptr, nullptr, true);
+          }
+        }
         return c;
+      }
     }
+    counts.scalar_points += c;
     for (int l = 0; l < c; ++l)
       TapedHessian<double, 1>(params, xs + l, u.data(), t[first + l], mus + l, out + l, nullptr,
                               nullptr, true);

@@ -9,8 +9,8 @@
 // when another lane answers differently, raises the calling thread's
 // divergence flag. A model whose control flow depends on its values then
 // takes a different path in some lane; the kernel sees the flag and
-// evaluates those points one at a time instead (lanes never give a wrong
-// result silently).
+// evaluates those points one at a time instead, so a lane never silently
+// follows another lane's branch.
 
 #include <cmath>
 

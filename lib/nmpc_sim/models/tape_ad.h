@@ -127,11 +127,12 @@ class HessianTape {
   }
 
  private:
-  // A new node's index; the slots are reused from earlier recordings (they
-  // are grown here, before any reference into them is taken).
+  // The tangent entries outside a node's support are zero.
   void Zero(Tangent* t) const {
     for (int i = 0; i < width_; ++i) (*t)[i] = 0.0;
   }
+  // A new node's index; the slots are reused from earlier recordings (they
+  // are grown here, before any reference into them is taken).
   int Grow() {
     if (size_ == static_cast<int>(nodes_.size())) {
       nodes_.emplace_back();
