@@ -193,16 +193,20 @@ namespace {
 
 // Test-only models for the lane kernel: one whose Rhs branches on its values
 // (lanes can disagree) and one that reads t (no kTimeInvariant).
-struct BranchingModel {
+// What both share: two states, one control, no parameters.
+struct TwoStateTestModel {
   static constexpr int kNumStates = 2;
   static constexpr int kNumControls = 1;
-  static constexpr bool kTimeInvariant = true;
   struct Parameters {};
-  static const char* TypeName() { return "branching"; }
   static std::vector<std::string> StateNames() { return {"a", "b"}; }
   static std::vector<std::string> ControlNames() { return {"u"}; }
   static std::vector<nmpc::ParameterInfo> Describe(const Parameters&) { return {}; }
   static bool Assign(const std::string&, double, Parameters*) { return false; }
+};
+
+struct BranchingModel : TwoStateTestModel {
+  static constexpr bool kTimeInvariant = true;
+  static const char* TypeName() { return "branching"; }
   template <typename T>
   static void Rhs(const Parameters&, const Eigen::Matrix<T, 2, 1>& x,
                   const Eigen::Matrix<T, 1, 1>& u, double, Eigen::Matrix<T, 2, 1>* xdot) {
@@ -213,15 +217,8 @@ struct BranchingModel {
   }
 };
 
-struct TimeVaryingModel {
-  static constexpr int kNumStates = 2;
-  static constexpr int kNumControls = 1;
-  struct Parameters {};
+struct TimeVaryingModel : TwoStateTestModel {
   static const char* TypeName() { return "time_varying"; }
-  static std::vector<std::string> StateNames() { return {"a", "b"}; }
-  static std::vector<std::string> ControlNames() { return {"u"}; }
-  static std::vector<nmpc::ParameterInfo> Describe(const Parameters&) { return {}; }
-  static bool Assign(const std::string&, double, Parameters*) { return false; }
   template <typename T>
   static void Rhs(const Parameters&, const Eigen::Matrix<T, 2, 1>& x,
                   const Eigen::Matrix<T, 1, 1>& u, double t, Eigen::Matrix<T, 2, 1>* xdot) {
