@@ -18,6 +18,7 @@
 #include "nmpc_sim/models/acrobot.h"
 #include "nmpc_sim/models/autodiff_plant.h"
 #include "nmpc_sim/models/quadcopter.h"
+#include "nmpc_sim/ocp/rk4_step.h"
 
 namespace {
 
@@ -86,6 +87,36 @@ void BM_Linearize(benchmark::State& state) {
     s.plant.Linearize(s.x, s.u, 0.0, &s.f, &s.fx, &s.fu);
     benchmark::DoNotOptimize(s.fx.data());
   }
+}
+// The previous Jacobian kernel: dense forward mode over all nv inputs
+// (HessianScalar<nv, 0>, natural input order).
+template <typename Model>
+void DenseForwardJacobian(const typename Model::Parameters& p, const Eigen::VectorXd& x,
+                          const Eigen::VectorXd& u, Eigen::MatrixXd* jacobian) {
+  constexpr int kNx = Model::kNumStates, kNu = Model::kNumControls, kNv = kNx + kNu;
+  using S = nmpc::ad::HessianScalar<kNv, 0>;
+  Eigen::Matrix<S, kNx, 1> xa;
+  Eigen::Matrix<S, kNu, 1> ua;
+  for (int i = 0; i < kNx; ++i) xa(i) = S::Variable(x(i), i);
+  for (int j = 0; j < kNu; ++j) ua(j) = S::Variable(u(j), kNx + j);
+  Eigen::Matrix<S, kNx, 1> out;
+  Model::Rhs(p, xa, ua, 0.0, &out);
+  jacobian->resize(kNx, kNv);
+  for (int i = 0; i < kNx; ++i)
+    for (int j = 0; j < kNv; ++j) (*jacobian)(i, j) = out(i).g[j];
+}
+template <typename Model>
+void BM_LinearizeDenseForward(benchmark::State& state) {
+  Point<Model> s;
+  Eigen::MatrixXd jac;
+  for (auto _ : state) {
+    DenseForwardJacobian<Model>(s.plant.model_parameters(), s.x, s.u, &jac);
+    benchmark::DoNotOptimize(jac.data());
+  }
+  s.plant.Linearize(s.x, s.u, 0.0, &s.f, &s.fx, &s.fu);
+  Eigen::MatrixXd j(s.kNx, s.kNx + s.kNu);
+  j << s.fx, s.fu;
+  state.SetLabel("max |difference| to Linearize: " + Sci((jac - j).cwiseAbs().maxCoeff()));
 }
 template <typename Model>
 void BM_WeightedHessian(benchmark::State& state) {
@@ -165,16 +196,50 @@ void BM_WeightedHessianNestedEigen(benchmark::State& state) {
   state.SetLabel("max |difference| to AutoDiffPlant: " + Sci(err));
 }
 
+// One RK4 interval (dt = 0.1, nh = 2: 8 stages) as the transcriptions use
+// it: its Jacobians (Linearize, alternating between two points so that the
+// remembered point is never reused), then the Hessian of lambda' Phi there.
+template <typename Model>
+void BM_Rk4Linearize(benchmark::State& state) {
+  Point<Model> s;
+  nmpc::Rk4Step step(s.plant, 0.1, 2);
+  Eigen::VectorXd x_other = s.x.array() + 1e-6, x_next;
+  Eigen::MatrixXd A, B;
+  long i = 0;
+  for (auto _ : state) {
+    step.Linearize((i++ & 1) ? x_other : s.x, s.u, 0.0, &x_next, &A, &B);
+    benchmark::DoNotOptimize(A.data());
+  }
+  state.SetLabel("8 stages per call");
+}
+template <typename Model>
+void BM_Rk4WeightedHessian(benchmark::State& state) {
+  Point<Model> s;
+  nmpc::Rk4Step step(s.plant, 0.1, 2);
+  Eigen::VectorXd x_next;
+  Eigen::MatrixXd A, B, H;
+  step.Linearize(s.x, s.u, 0.0, &x_next, &A, &B);
+  for (auto _ : state) {
+    step.WeightedHessian(s.mu, &H);
+    benchmark::DoNotOptimize(H.data());
+  }
+  state.SetLabel("8 stages per call");
+}
+
 }  // namespace
 
+BENCHMARK_TEMPLATE(BM_Rk4Linearize, nmpc::QuadcopterModel);
+BENCHMARK_TEMPLATE(BM_Rk4WeightedHessian, nmpc::QuadcopterModel);
 BENCHMARK_TEMPLATE(BM_Dynamics, nmpc::QuadcopterModel);
 BENCHMARK_TEMPLATE(BM_Linearize, nmpc::QuadcopterModel);
+BENCHMARK_TEMPLATE(BM_LinearizeDenseForward, nmpc::QuadcopterModel);
 BENCHMARK_TEMPLATE(BM_WeightedHessian, nmpc::QuadcopterModel);
 BENCHMARK_TEMPLATE(BM_WeightedHessianOnly, nmpc::QuadcopterModel);
 BENCHMARK_TEMPLATE(BM_NonlinearWeightedHessians8, nmpc::QuadcopterModel);
 BENCHMARK_TEMPLATE(BM_WeightedHessianForward, nmpc::QuadcopterModel);
 BENCHMARK_TEMPLATE(BM_WeightedHessianNestedEigen, nmpc::QuadcopterModel);
 BENCHMARK_TEMPLATE(BM_Linearize, nmpc::AcrobotModel);
+BENCHMARK_TEMPLATE(BM_LinearizeDenseForward, nmpc::AcrobotModel);
 BENCHMARK_TEMPLATE(BM_WeightedHessian, nmpc::AcrobotModel);
 BENCHMARK_TEMPLATE(BM_WeightedHessianOnly, nmpc::AcrobotModel);
 BENCHMARK_TEMPLATE(BM_NonlinearWeightedHessians8, nmpc::AcrobotModel);

@@ -115,8 +115,8 @@ class AdKernels {
     using S = ad::HessianScalar<kNv, 0>;
     Eigen::Matrix<S, kNx, 1> xa;
     Eigen::Matrix<S, kNu, 1> ua;
-    for (int i = 0; i < kNx; ++i) xa(i) = S::Variable(x(i), i);
-    for (int j = 0; j < kNu; ++j) ua(j) = S::Variable(u(j), kNx + j);
+    for (int i = 0; i < kNx; ++i) xa(i).SetVariable(x(i), i);
+    for (int j = 0; j < kNu; ++j) ua(j).SetVariable(u(j), kNx + j);
     Eigen::Matrix<S, kNx, 1> out;
     Model::Rhs(params, xa, ua, t, &out);
     f->resize(kNx);

@@ -191,6 +191,14 @@ struct HessianScalar {
     s.n = index + 1;
     return s;
   }
+  /// Makes this independent variable number `index`, in place.
+  void SetVariable(double value, int index) {
+    v = value;
+    g.fill(0.0);
+    h.fill(0.0);
+    g[index] = 1.0;
+    n = index + 1;
+  }
   /// Zeroes the entries past the active prefix (restores the invariant).
   void Finish() {
     if constexpr (M > 0)
