@@ -13,6 +13,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "nmpc_sim/models/autodiff_plant.h"
 #include "nmpc_sim/models/plant_factory.h"
 #include "nmpc_sim/ocp/direct_shooting.h"
 #include "nmpc_sim/ocp/direct_transcription.h"
@@ -51,6 +52,29 @@ using nmpc::Transcription;
 namespace {
 
 double MaxAbs(const Eigen::MatrixXd& m) { return m.size() ? m.cwiseAbs().maxCoeff() : 0.0; }
+
+// A unicycle with a speed-dependent turn rate: 3 states, 2 controls, a size
+// no transcription has fixed-size arithmetic for (their dynamic-size paths).
+struct UnicycleTestModel {
+  static constexpr int kNumStates = 3;
+  static constexpr int kNumControls = 2;
+  static constexpr bool kTimeInvariant = true;
+  struct Parameters {};
+  static const char* TypeName() { return "unicycle_test"; }
+  static std::vector<std::string> StateNames() { return {"px", "py", "heading"}; }
+  static std::vector<std::string> ControlNames() { return {"speed", "turn"}; }
+  static std::vector<nmpc::ParameterInfo> Describe(const Parameters&) { return {}; }
+  static bool Assign(const std::string&, double, Parameters*) { return false; }
+  template <typename T>
+  static void Rhs(const Parameters&, const Eigen::Matrix<T, 3, 1>& x,
+                  const Eigen::Matrix<T, 2, 1>& u, double, Eigen::Matrix<T, 3, 1>* xdot) {
+    using std::cos;
+    using std::sin;
+    (*xdot)(0) = u(0) * cos(x(2));
+    (*xdot)(1) = u(0) * sin(x(2));
+    (*xdot)(2) = u(1) * (1.0 + 0.2 * u(0) * u(0)) - 0.1 * x(0) * x(1);
+  }
+};
 
 // The spec's pendulum test problem (section 7.1 / 10).
 OptimalControlProblem PendulumProblem(const Plant& plant) {
@@ -450,17 +474,20 @@ TEST_CASE("transcription derivatives match finite differences", "[ocp]") {
   const std::vector<std::string> methods = {"direct_transcription", "direct_shooting",
                                             "hermite_simpson"};
   struct PlantCase {
-    std::string type;
+    std::shared_ptr<const Plant> plant;
     Eigen::VectorXd x_center, u_center;
     double spread;
   };
   std::vector<PlantCase> plants = {
-      {"pendulum", Eigen::Vector2d(0.5, -0.3), Eigen::VectorXd::Constant(1, 0.5), 0.8},
-      {"quadcopter", Eigen::VectorXd::Zero(12), Eigen::VectorXd::Constant(4, 4.905), 0.3},
+      {MakePlant("pendulum"), Eigen::Vector2d(0.5, -0.3), Eigen::VectorXd::Constant(1, 0.5), 0.8},
+      {MakePlant("quadcopter"), Eigen::VectorXd::Zero(12), Eigen::VectorXd::Constant(4, 4.905),
+       0.3},
+      {std::make_shared<nmpc::AutoDiffPlant<UnicycleTestModel>>(), Eigen::Vector3d(0.3, -0.2, 0.4),
+       Eigen::Vector2d(1.0, 0.5), 0.6},
   };
   unsigned seed = 11;
   for (const PlantCase& pc : plants) {
-    auto plant = MakePlant(pc.type);
+    const Plant* plant = pc.plant.get();
     for (const std::string& method : methods) {
       for (int variant = 0; variant < 4; ++variant) {
         OptimalControlProblem p = RandomWeights(*plant, seed);
@@ -475,7 +502,7 @@ TEST_CASE("transcription derivatives match finite differences", "[ocp]") {
         if (variant == 1 && method == "direct_transcription") p.terminal_state_constraint = true;
         auto tr = MakeTranscription(method, p);
         for (int trial = 0; trial < 2; ++trial) {
-          INFO(pc.type << " " << method << " variant " << variant << " trial " << trial);
+          INFO(plant->type_name() << " " << method << " variant " << variant << " trial " << trial);
           RandomCase rc = Randomize(tr.get(), pc.x_center, pc.u_center, pc.spread, ++seed);
           CheckDerivatives(tr.get(), rc.z, rc.sigma, rc.lambda);
         }

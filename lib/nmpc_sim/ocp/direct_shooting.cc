@@ -4,6 +4,85 @@
 
 namespace nmpc {
 
+// The backward recursion of the header comment: from the intervals' A_k,
+// B_k, H_k and the terminal 2 sigma QN, the dense Hessian over the controls.
+class DirectShooting::HessianRecursion {
+ public:
+  virtual ~HessianRecursion() = default;
+  /// H (N nu x N nu): every entry written.
+  virtual void Compute(const std::vector<IntervalWork>& work, const Eigen::MatrixXd& terminal,
+                       Eigen::MatrixXd* H) = 0;
+};
+
+// NX, NU: compile-time sizes, or Eigen::Dynamic for both.
+template <int NX, int NU>
+class DirectShooting::HessianRecursionArithmetic final : public DirectShooting::HessianRecursion {
+  static constexpr int NV = (NX == Eigen::Dynamic || NU == Eigen::Dynamic) ? Eigen::Dynamic : NX + NU;
+  using MatXX = Eigen::Matrix<double, NX, NX>;
+  using MatXU = Eigen::Matrix<double, NX, NU>;
+  using MatXV = Eigen::Matrix<double, NX, NV>;
+  using MatVV = Eigen::Matrix<double, NV, NV>;
+
+ public:
+  HessianRecursionArithmetic(int N, int nx, int nu) : N_(N), nx_(nx), nu_(nu) {
+    G_.setZero(nx, nx);
+    F_.setZero(nx, nx + nu);
+    P_.setZero(nx, nx + nu);
+    K_.setZero(nx + nu, nx + nu);
+    Z_.assign(N, MatXU::Zero(nx, nu));
+  }
+
+  void Compute(const std::vector<IntervalWork>& work, const Eigen::MatrixXd& terminal,
+               Eigen::MatrixXd* H) override {
+    const int nx = nx_, nu = nu_;
+    G_ = terminal;
+    for (int k = N_ - 1; k >= 0; --k) {
+      const IntervalWork& w = work[k];
+      F_.leftCols(nx) = w.A;
+      F_.rightCols(nu) = w.B;
+      P_.noalias() = G_.lazyProduct(F_);
+      K_ = w.H_step;
+      K_.noalias() += F_.transpose().lazyProduct(P_);
+      // The diagonal block, and the blocks with the later controls j > k:
+      // B_k' Z_j, where Z_j = (A_{k+1}' ... A_{j-1}') Y_j.
+      H->block(k * nu, k * nu, nu, nu) = K_.bottomRightCorner(nu, nu);
+      for (int j = k + 1; j < N_; ++j) {
+        auto block = H->block(j * nu, k * nu, nu, nu);
+        block.noalias() = Z_[j].transpose().lazyProduct(w.B);
+        H->block(k * nu, j * nu, nu, nu) = block.transpose();
+      }
+      if (k == 0) break;
+      for (int j = k + 1; j < N_; ++j) {
+        tmp_.noalias() = w.A.transpose().lazyProduct(Z_[j]);
+        Z_[j] = tmp_;
+      }
+      Z_[k] = K_.topRightCorner(nx, nu);
+      // G_k = Kxx, kept exactly symmetric (its lower triangle mirrored).
+      G_ = K_.topLeftCorner(nx, nx);
+      G_.template triangularView<Eigen::StrictlyUpper>() = G_.transpose();
+    }
+  }
+
+ private:
+  int N_, nx_, nu_;
+  MatXX G_;
+  MatXV F_, P_;
+  MatVV K_;
+  MatXU tmp_;
+  std::vector<MatXU> Z_;
+};
+
+std::unique_ptr<DirectShooting::HessianRecursion> DirectShooting::MakeRecursion(int N, int nx,
+                                                                                 int nu) {
+  if (nx == 12 && nu == 4) return std::make_unique<HessianRecursionArithmetic<12, 4>>(N, nx, nu);
+  if (nx == 6 && nu == 2) return std::make_unique<HessianRecursionArithmetic<6, 2>>(N, nx, nu);
+  if (nx == 4 && nu == 1) return std::make_unique<HessianRecursionArithmetic<4, 1>>(N, nx, nu);
+  if (nx == 2 && nu == 1) return std::make_unique<HessianRecursionArithmetic<2, 1>>(N, nx, nu);
+  return std::make_unique<HessianRecursionArithmetic<Eigen::Dynamic, Eigen::Dynamic>>(N, nx, nu);
+}
+
+DirectShooting::~DirectShooting() = default;
+
 DirectShooting::DirectShooting(const OptimalControlProblem& problem)
     : Transcription(problem, problem.N, 0) {
   if (problem.terminal_state_constraint || problem.terminal_control_constraint)
@@ -16,7 +95,6 @@ DirectShooting::DirectShooting(const OptimalControlProblem& problem)
 
   xs_.assign(N_ + 1, Eigen::VectorXd::Zero(nx_));
   p_.assign(N_ + 1, Eigen::VectorXd::Zero(nx_));
-  Dx_.assign(N_ + 1, Eigen::MatrixXd::Zero(nx_, n));
   work_.resize(N_);
   for (int k = 0; k < N_; ++k) {
     IntervalWork& w = work_[k];
@@ -25,14 +103,13 @@ DirectShooting::DirectShooting(const OptimalControlProblem& problem)
     w.A.setZero(nx_, nx_);
     w.B.setZero(nx_, nu_);
     w.H_step.setZero(nv, nv);
-    w.T.setZero(nx_, k * nu_);
-    w.C.setZero((k + 1) * nu_, (k + 1) * nu_);
   }
+  recursion_ = MakeRecursion(N_, nx_, nu_);
   e_.setZero(nx_);
   rollout_z_.setZero(n);
   rollout_x0_.setZero(nx_);
   H_.setZero(n, n);
-  Tq_.setZero(nx_, n);
+  terminal_.setZero(nx_, nx_);
 }
 
 void DirectShooting::Rollout(const ConstVectorRef& z) {
@@ -94,8 +171,8 @@ void DirectShooting::Gradient(const ConstVectorRef& z, VectorRef gradient) {
 void DirectShooting::Constraints(const ConstVectorRef&, VectorRef) {}
 void DirectShooting::JacobianValues(const ConstVectorRef&, VectorRef) {}
 
-// C_k = M_k' (Hess(p_{k+1}' Phi_k) + 2 w blockdiag(Q [k > 0], R)) M_k over
-// the first (k + 1) nu controls (the k = 0 state term is constant: Dx_0 = 0).
+// H_k = Hess(p_{k+1}' Phi_k) + 2 w blockdiag(Q [k > 0], R) (the k = 0 state
+// term is constant: Dx_0 = 0).
 void DirectShooting::IntervalHessian(int k, double sigma_f) {
   IntervalWork& w = work_[k];
   if (p_[k + 1].isZero(0.0))
@@ -104,13 +181,6 @@ void DirectShooting::IntervalHessian(int k, double sigma_f) {
     steps_[k]->WeightedHessian(p_[k + 1], &w.H_step);
   if (k > 0) w.H_step.topLeftCorner(nx_, nx_) += (2.0 * sigma_f * StateStageWeight(k)) * Q_;
   w.H_step.bottomRightCorner(nu_, nu_) += (2.0 * sigma_f * ControlStageWeight()) * R_;
-  const int c = k * nu_;
-  const auto D = Dx_[k].leftCols(c);
-  w.T.noalias() = w.H_step.topLeftCorner(nx_, nx_) * D;
-  w.C.topLeftCorner(c, c).noalias() = D.transpose() * w.T;
-  w.C.bottomLeftCorner(nu_, c).noalias() = w.H_step.bottomLeftCorner(nu_, nx_) * D;
-  w.C.topRightCorner(c, nu_) = w.C.bottomLeftCorner(nu_, c).transpose();
-  w.C.bottomRightCorner(nu_, nu_) = w.H_step.bottomRightCorner(nu_, nu_);
 }
 
 void DirectShooting::HessianValues(const ConstVectorRef& z, double sigma_f, const ConstVectorRef&,
@@ -118,24 +188,9 @@ void DirectShooting::HessianValues(const ConstVectorRef& z, double sigma_f, cons
   Rollout(z);
   Linearize();  // usually done already, by the gradient at this iterate
   Adjoint(sigma_f);
-  // Forward sensitivities: Dx_k only has nonzero columns for u_0..u_{k-1}.
-  for (int k = 0; k < N_; ++k) {
-    const int c = k * nu_;
-    if (c > 0) Dx_[k + 1].leftCols(c).noalias() = work_[k].A * Dx_[k].leftCols(c);
-    Dx_[k + 1].middleCols(c, nu_) = work_[k].B;
-  }
   workers_->ForEach(N_, [this, sigma_f](int k) { IntervalHessian(k, sigma_f); });
-  H_.setZero();
-  for (int k = 0; k < N_; ++k) {
-    const int c = (k + 1) * nu_;
-    H_.topLeftCorner(c, c) += work_[k].C;
-  }
-  {
-    const int c = N_ * nu_;
-    auto Tq = Tq_.leftCols(c);
-    Tq.noalias() = QN_ * Dx_[N_].leftCols(c);
-    H_.topLeftCorner(c, c).noalias() += (2.0 * sigma_f) * Dx_[N_].leftCols(c).transpose() * Tq;
-  }
+  terminal_ = (2.0 * sigma_f) * QN_;
+  recursion_->Compute(work_, terminal_, &H_);
   values.setZero();
   hessian_.Add(hess_block_, H_, 1.0, values.data());
 }

@@ -11,21 +11,28 @@
 // Derivatives (exact; dense n x n Hessian):
 //   gradient by the adjoint recursion  p_N = 2 QN e_N,
 //     p_k = 2 w Q e_k + A_k' p_{k+1},  dJ/du_k = 2 w R (u_k-ur_k) + B_k' p_{k+1};
-//   Hessian = sum_{k<N} M_k' (Hess_{x,u}(p_{k+1}' Phi_k) + blockdiag(2 w Q [k > 0], 2 w R)) M_k
-//           + Dx_N' (2 QN) Dx_N
-//   (the cost's Gauss-Newton part and the second-order adjoint part in one
-//   product per interval), with forward sensitivities Dx_0 = 0,
-//   Dx_{k+1} = A_k Dx_k + B_k E_k, M_k = [Dx_k; E_k], E_k selecting u_k, and
-//   Hess(p' Phi) from Rk4Step::WeightedHessian.
+//   Hessian = sum_{k<N} M_k' H_k M_k + Dx_N' (2 QN) Dx_N,
+//     H_k = Hess_{x,u}(p_{k+1}' Phi_k) + blockdiag(2 w Q [k > 0], 2 w R),
+//   with the forward sensitivities Dx_{k+1} = [A_k B_k] M_k, M_k = [Dx_k; E_k]
+//   (E_k selects u_k) and Hess(p' Phi) from Rk4Step::WeightedHessian (the
+//   cost's Gauss-Newton part and the second-order adjoint part together).
+//   The sum is evaluated backwards, without forming Dx (the second-order
+//   adjoint recursion; cf. the backward pass of differential dynamic
+//   programming, Mayne 1966, here without any term dropped):
+//     G_N = 2 QN,  K_k = H_k + [A_k B_k]' G_{k+1} [A_k B_k] = [Kxx Kxu; Kux Kuu],
+//     G_k = Kxx (the Hessian of the cost-to-go in x_k with the later
+//     controls held), Y_k = Kxu;
+//     d2J/du_k^2 = Kuu_k,  d2J/du_i du_j = B_i' (A_{i+1}' ... A_{j-1}') Y_j  (i < j),
+//   since the sum's terms from k on equal Dx_k' G_k Dx_k plus the blocks
+//   above for the controls from k on (induction on k; Dx_0 = 0).
 // No terminal constraints (they are rejected).
 //
 // Evaluation: the states x_k are always rolled out by Rk4Step::Evaluate (the
 // objective's rollout); given them, the intervals' linearisations (A_k, B_k)
-// and their Hessian products are independent and run on the
-// transcription's IntervalWorkers. With M_k = [D_k 0; 0 I] over the first
-// c_k = k nu controls and u_k (D_k = Dx_k's nonzero columns), interval k
-// contributes  [D_k' Hxx D_k, D_k' Hxu; Hux D_k, Huu]  to the top-left
-// (c_k + nu)^2 block; the contributions are summed in interval order.
+// and their H_k are independent and run on the transcription's
+// IntervalWorkers; the backward recursion then runs on fixed-size matrices
+// for the shipped plants' sizes (as Rk4Step does), on dynamic-size ones
+// otherwise.
 
 #include <memory>
 #include <vector>
@@ -38,6 +45,7 @@ namespace nmpc {
 class DirectShooting final : public Transcription {
  public:
   explicit DirectShooting(const OptimalControlProblem& problem);
+  ~DirectShooting() override;
 
   const char* method_name() const override { return "direct_shooting"; }
   double Objective(const ConstVectorRef& z) override;
@@ -57,23 +65,26 @@ class DirectShooting final : public Transcription {
   struct IntervalWork {
     Eigen::VectorXd u, x_next;
     Eigen::MatrixXd A, B;
-    Eigen::MatrixXd H_step;  // Hess_{x,u} of interval k's Lagrangian terms
-    Eigen::MatrixXd T;       // Hxx D_k (nx x c_k)
-    Eigen::MatrixXd C;       // the contribution, (c_k + nu)^2
+    Eigen::MatrixXd H_step;  // H_k: Hess_{x,u} of interval k's Lagrangian terms
   };
+  // The backward recursion (direct_shooting.cc), per plant size.
+  class HessianRecursion;
+  template <int NX, int NU>
+  class HessianRecursionArithmetic;
+  static std::unique_ptr<HessianRecursion> MakeRecursion(int N, int nx, int nu);
   void Rollout(const ConstVectorRef& z);    // xs_ and work_[k].u (remembers z, t0, x0)
   void Linearize();                         // work_[k].A, .B at the rolled-out xs_ (once per rollout)
   double Cost(const ConstVectorRef& z);
   void Adjoint(double scale);               // p_ from xs_ and the A_k
-  void IntervalHessian(int k, double sigma_f);  // work_[k].C
+  void IntervalHessian(int k, double sigma_f);  // work_[k].H_step
 
   std::vector<std::unique_ptr<Rk4Step>> steps_;
   int hess_block_ = -1;
   std::vector<Eigen::VectorXd> xs_, p_;
-  std::vector<Eigen::MatrixXd> Dx_;
   std::vector<IntervalWork> work_;  // per interval
+  std::unique_ptr<HessianRecursion> recursion_;
   Eigen::VectorXd e_;
-  Eigen::MatrixXd H_, Tq_;
+  Eigen::MatrixXd H_, terminal_;  // terminal_: 2 sigma_f QN
   // The point of the last rollout (Ipopt evaluates f, the gradient and the
   // Hessian at the same iterate).
   bool have_rollout_ = false;
