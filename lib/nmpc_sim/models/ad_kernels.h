@@ -248,8 +248,8 @@ class AdKernels {
         // kernel skips the node: such points are redone one at a time.
         for (int l = 0; l < c; ++l) {
           const double* h = out[l];
-          bool finite = true;
-          for (int e = 0; e < m * m; ++e) finite = finite && std::isfinite(h[e]);
+          bool finite = true;  // (& rather than &&: no branch per entry)
+          for (int e = 0; e < m * m; ++e) finite &= std::isfinite(h[e]);
           if (!finite) {
             ++counts.scalar_points;
             TapedHessian<double, 1>(params, xs + l, u.data(), t[first + l], mus + l, out + l,
@@ -336,7 +336,9 @@ class AdKernels {
       const auto& node = tape.node(n);
       if (node.a >= 0) adjoint[node.a] += node.da * abar;
       if (node.b >= 0) adjoint[node.b] += node.db * abar;
-      if (ad::AllZero(node.daa) && ad::AllZero(node.dab) && ad::AllZero(node.dbb)) continue;
+      if (!node.curved ||
+          (ad::AllZero(node.daa) && ad::AllZero(node.dab) && ad::AllZero(node.dbb)))
+        continue;
       int c = 0;
       for (std::uint64_t bits = node.support & nonlinear_mask; bits != 0; bits &= bits - 1)
         support[c++] = __builtin_ctzll(bits);  // ascending

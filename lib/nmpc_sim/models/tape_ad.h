@@ -52,7 +52,8 @@ class HessianTape {
   struct Node {
     int a = -1, b = -1;                  // argument nodes (-1: none)
     V da = 0, db = 0;                    // first partials
-    V daa = 0, dab = 0, dbb = 0;         // second partials
+    V daa = 0, dab = 0, dbb = 0;         // second partials (set only if `curved`)
+    bool curved = false;                 // has second partials (a linear node has none)
     std::uint64_t support = 0;           // inputs the node depends on (bit i: input i)
   };
   using Tangent = std::array<V, N>;
@@ -82,18 +83,28 @@ class HessianTape {
     if (position < width_) t[position] = 1.0;
     Node& node = nodes_[n];
     node.a = node.b = -1;
-    node.da = node.db = node.daa = node.dab = node.dbb = 0.0;
+    node.da = node.db = 0.0;
+    node.curved = false;
     node.support = std::uint64_t{1} << position;
     return n;
   }
   int Unary(int a, const V& da, const V& daa) {
+    const int n = LinearUnary(a, da);
+    Node& node = nodes_[n];
+    node.daa = daa;
+    node.dab = node.dbb = 0.0;
+    node.curved = true;
+    return n;
+  }
+  /// An affine function of one node (no second partials).
+  int LinearUnary(int a, const V& da) {
     const int n = Grow();
     Node& node = nodes_[n];
     node.a = a;
     node.b = -1;
     node.da = da;
-    node.daa = daa;
-    node.db = node.dab = node.dbb = 0.0;
+    node.db = 0.0;
+    node.curved = false;
     node.support = nodes_[a].support;
     Tangent& t = tangents_[n];
     const Tangent& ta = tangents_[a];
@@ -105,15 +116,23 @@ class HessianTape {
     return n;
   }
   int Binary(int a, int b, const V& da, const V& db, const V& daa, const V& dab, const V& dbb) {
+    const int n = LinearBinary(a, b, da, db);
+    Node& node = nodes_[n];
+    node.daa = daa;
+    node.dab = dab;
+    node.dbb = dbb;
+    node.curved = true;
+    return n;
+  }
+  /// An affine function of two nodes (no second partials).
+  int LinearBinary(int a, int b, const V& da, const V& db) {
     const int n = Grow();
     Node& node = nodes_[n];
     node.a = a;
     node.b = b;
     node.da = da;
     node.db = db;
-    node.daa = daa;
-    node.dab = dab;
-    node.dbb = dbb;
+    node.curved = false;
     node.support = nodes_[a].support | nodes_[b].support;
     Tangent& t = tangents_[n];
     const Tangent& ta = tangents_[a];
@@ -194,24 +213,42 @@ inline TapeScalar<N, V> Apply(const TapeScalar<N, V>& a, const TapeScalar<N, V>&
   return TapeScalar<N, V>(value, t.Binary(a.i, b.i, da, db, daa, dab, dbb));
 }
 
+// An affine function of one argument (slope d1), or of two (slopes da, db).
+template <int N, typename V>
+inline TapeScalar<N, V> ApplyLinear(const TapeScalar<N, V>& a, const NonDeduced<V>& value,
+                                    const NonDeduced<V>& d1) {
+  if (a.i < 0) return TapeScalar<N, V>(value);
+  return TapeScalar<N, V>(value, TapeScalar<N, V>::tape->LinearUnary(a.i, d1));
+}
+template <int N, typename V>
+inline TapeScalar<N, V> ApplyLinear(const TapeScalar<N, V>& a, const TapeScalar<N, V>& b,
+                                    const NonDeduced<V>& value, const NonDeduced<V>& da,
+                                    const NonDeduced<V>& db) {
+  if (a.i < 0 && b.i < 0) return TapeScalar<N, V>(value);
+  HessianTape<N, V>& t = *TapeScalar<N, V>::tape;
+  if (b.i < 0) return TapeScalar<N, V>(value, t.LinearUnary(a.i, da));
+  if (a.i < 0) return TapeScalar<N, V>(value, t.LinearUnary(b.i, db));
+  return TapeScalar<N, V>(value, t.LinearBinary(a.i, b.i, da, db));
+}
+
 template <int N, typename V>
 inline TapeScalar<N, V> operator+(const TapeScalar<N, V>& a) {
   return a;
 }
 template <int N, typename V>
 inline TapeScalar<N, V> operator-(const TapeScalar<N, V>& a) {
-  return Apply(a, -a.v, -1.0, 0.0);
+  return ApplyLinear(a, -a.v, -1.0);
 }
 template <int N, typename V>
 inline TapeScalar<N, V> operator+(const TapeScalar<N, V>& a, const TapeScalar<N, V>& b) {
   if (b.i < 0) return TapeScalar<N, V>(a.v + b.v, a.i);  // same derivatives as a
   if (a.i < 0) return TapeScalar<N, V>(a.v + b.v, b.i);
-  return Apply(a, b, a.v + b.v, 1.0, 1.0, 0.0, 0.0, 0.0);
+  return ApplyLinear(a, b, a.v + b.v, 1.0, 1.0);
 }
 template <int N, typename V>
 inline TapeScalar<N, V> operator-(const TapeScalar<N, V>& a, const TapeScalar<N, V>& b) {
   if (b.i < 0) return TapeScalar<N, V>(a.v - b.v, a.i);
-  return Apply(a, b, a.v - b.v, 1.0, -1.0, 0.0, 0.0, 0.0);
+  return ApplyLinear(a, b, a.v - b.v, 1.0, -1.0);
 }
 template <int N, typename V>
 inline TapeScalar<N, V> operator*(const TapeScalar<N, V>& a, const TapeScalar<N, V>& b) {
@@ -236,19 +273,19 @@ inline TapeScalar<N, V> operator-(const TapeScalar<N, V>& a, double c) {
 }
 template <int N, typename V>
 inline TapeScalar<N, V> operator-(double c, const TapeScalar<N, V>& a) {
-  return Apply(a, c - a.v, -1.0, 0.0);
+  return ApplyLinear(a, c - a.v, -1.0);
 }
 template <int N, typename V>
 inline TapeScalar<N, V> operator*(const TapeScalar<N, V>& a, double c) {
-  return Apply(a, a.v * c, c, 0.0);
+  return ApplyLinear(a, a.v * c, c);
 }
 template <int N, typename V>
 inline TapeScalar<N, V> operator*(double c, const TapeScalar<N, V>& a) {
-  return Apply(a, c * a.v, c, 0.0);
+  return ApplyLinear(a, c * a.v, c);
 }
 template <int N, typename V>
 inline TapeScalar<N, V> operator/(const TapeScalar<N, V>& a, double c) {
-  return Apply(a, a.v / c, 1.0 / c, 0.0);
+  return ApplyLinear(a, a.v / c, 1.0 / c);
 }
 template <int N, typename V>
 inline TapeScalar<N, V> operator/(double c, const TapeScalar<N, V>& a) {

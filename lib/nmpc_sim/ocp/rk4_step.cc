@@ -247,10 +247,17 @@ class Rk4StepArithmetic final : public Rk4Step::Impl {
     st->k = df_;
     st->fx = dfx_;
     st->fu = dfu_;
-    // K = fx Sy + [0 fu] over the structural nonzeros of fx and fu.
-    st->K.setZero();
+    // K = fx Sy + [0 fu] over the structural nonzeros of fx and fu (each
+    // row assigned from its first term, so that nothing is zeroed first).
     for (int i = 0; i < nx_; ++i) {
-      for (int j : fx_structure_[i]) st->K.row(i) += st->fx(i, j) * st->Sy.row(j);
+      const std::vector<int>& cols = fx_structure_[i];
+      if (cols.empty()) {
+        st->K.row(i).setZero();
+      } else {
+        st->K.row(i) = st->fx(i, cols[0]) * st->Sy.row(cols[0]);
+        for (std::size_t q = 1; q < cols.size(); ++q)
+          st->K.row(i) += st->fx(i, cols[q]) * st->Sy.row(cols[q]);
+      }
       for (int j : fu_structure_[i]) st->K(i, nx_ + j) += st->fu(i, j);
     }
   }
