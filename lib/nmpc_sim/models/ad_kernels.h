@@ -336,13 +336,27 @@ class AdKernels {
       const auto& node = tape.node(n);
       if (node.a >= 0) adjoint[node.a] += node.da * abar;
       if (node.b >= 0) adjoint[node.b] += node.db * abar;
-      if (!node.curved ||
-          (ad::AllZero(node.daa) && ad::AllZero(node.dab) && ad::AllZero(node.dbb)))
+      using Node = typename ad::HessianTape<kNv, V>::Node;
+      if (node.kind == Node::kLinear ||
+          (node.kind == Node::kCurved && ad::AllZero(node.daa) && ad::AllZero(node.dab) &&
+           ad::AllZero(node.dbb)))
         continue;
       int c = 0;
       for (std::uint64_t bits = node.support & nonlinear_mask; bits != 0; bits &= bits - 1)
         support[c++] = __builtin_ctzll(bits);  // ascending
       const auto& ta = tape.tangent(node.a);
+      if (node.kind == Node::kProduct) {  // abar (ta tb' + tb ta')
+        const auto& tb = tape.tangent(node.b);
+        for (int i = 0; i < c; ++i) {
+          const int p = support[i];
+          const V ap = abar * tb[p], bp = abar * ta[p];
+          for (int j = 0; j <= i; ++j) {
+            const int q = support[j];
+            w[p * m + q] += ap * ta[q] + bp * tb[q];
+          }
+        }
+        continue;
+      }
       if (node.b < 0) {
         const V cc = abar * node.daa;
         for (int i = 0; i < c; ++i) {

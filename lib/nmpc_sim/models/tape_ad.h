@@ -52,8 +52,10 @@ class HessianTape {
   struct Node {
     int a = -1, b = -1;                  // argument nodes (-1: none)
     V da = 0, db = 0;                    // first partials
-    V daa = 0, dab = 0, dbb = 0;         // second partials (set only if `curved`)
-    bool curved = false;                 // has second partials (a linear node has none)
+    V daa = 0, dab = 0, dbb = 0;         // second partials (set only for kCurved)
+    /// kLinear: affine (no second partials); kProduct: a * b (daa = dbb = 0,
+    /// dab = 1, not stored); kCurved: second partials daa, dab, dbb.
+    enum Kind : std::uint8_t { kLinear, kProduct, kCurved } kind = kLinear;
     std::uint64_t support = 0;           // inputs the node depends on (bit i: input i)
   };
   using Tangent = std::array<V, N>;
@@ -84,7 +86,7 @@ class HessianTape {
     Node& node = nodes_[n];
     node.a = node.b = -1;
     node.da = node.db = 0.0;
-    node.curved = false;
+    node.kind = Node::kLinear;
     node.support = std::uint64_t{1} << position;
     return n;
   }
@@ -93,7 +95,7 @@ class HessianTape {
     Node& node = nodes_[n];
     node.daa = daa;
     node.dab = node.dbb = 0.0;
-    node.curved = true;
+    node.kind = Node::kCurved;
     return n;
   }
   /// An affine function of one node (no second partials).
@@ -104,7 +106,7 @@ class HessianTape {
     node.b = -1;
     node.da = da;
     node.db = 0.0;
-    node.curved = false;
+    node.kind = Node::kLinear;
     node.support = nodes_[a].support;
     Tangent& t = tangents_[n];
     const Tangent& ta = tangents_[a];
@@ -121,7 +123,13 @@ class HessianTape {
     node.daa = daa;
     node.dab = dab;
     node.dbb = dbb;
-    node.curved = true;
+    node.kind = Node::kCurved;
+    return n;
+  }
+  /// The product of two nodes: partials b, a; second partials 0, 1, 0.
+  int Product(int a, int b, const V& va, const V& vb) {
+    const int n = LinearBinary(a, b, vb, va);
+    nodes_[n].kind = Node::kProduct;
     return n;
   }
   /// An affine function of two nodes (no second partials).
@@ -132,7 +140,7 @@ class HessianTape {
     node.b = b;
     node.da = da;
     node.db = db;
-    node.curved = false;
+    node.kind = Node::kLinear;
     node.support = nodes_[a].support | nodes_[b].support;
     Tangent& t = tangents_[n];
     const Tangent& ta = tangents_[a];
@@ -252,7 +260,8 @@ inline TapeScalar<N, V> operator-(const TapeScalar<N, V>& a, const TapeScalar<N,
 }
 template <int N, typename V>
 inline TapeScalar<N, V> operator*(const TapeScalar<N, V>& a, const TapeScalar<N, V>& b) {
-  return Apply(a, b, a.v * b.v, b.v, a.v, 0.0, 1.0, 0.0);
+  if (a.i < 0 || b.i < 0) return ApplyLinear(a, b, a.v * b.v, b.v, a.v);  // by a constant
+  return TapeScalar<N, V>(a.v * b.v, TapeScalar<N, V>::tape->Product(a.i, b.i, a.v, b.v));
 }
 template <int N, typename V>
 inline TapeScalar<N, V> operator/(const TapeScalar<N, V>& a, const TapeScalar<N, V>& b) {
