@@ -26,6 +26,8 @@ class Rk4StepArithmetic final : public Rk4Step::Impl {
   using VecX = Eigen::Matrix<double, NX, 1>;
   using MatXX = Eigen::Matrix<double, NX, NX>;
   using MatXU = Eigen::Matrix<double, NX, NU>;
+  // fu row by row (a row is added to K's control columns in one go).
+  using RowsXU = Eigen::Matrix<double, NX, NU, NU == 1 ? Eigen::ColMajor : Eigen::RowMajor>;
   // Row-major: K = fx Sy is formed from rows of Sy (fx is sparse).
   using MatXV = Eigen::Matrix<double, NX, NV, Eigen::RowMajor>;
   // Row-major so that a row (length nv) is contiguous for the rank updates.
@@ -43,10 +45,10 @@ class Rk4StepArithmetic final : public Rk4Step::Impl {
         nonlinear_(NonlinearVariables(plant)),
         structure_(dynamic_cast<const PlantHessianStructure*>(&plant)) {
     for (const std::vector<int>& row : JacobianStructure(plant)) {
-      std::vector<int> xs, us;
-      for (int j : row) (j < nx_ ? xs : us).push_back(j < nx_ ? j : j - nx_);
+      std::vector<int> xs;
+      for (int j : row)
+        if (j < nx_) xs.push_back(j);
       fx_structure_.push_back(xs);
-      fu_structure_.push_back(us);
     }
     stages_.resize(4 * nh_);
     for (Stage& st : stages_) {
@@ -229,7 +231,7 @@ class Rk4StepArithmetic final : public Rk4Step::Impl {
     MatXV Sy;  // dy/d(x, u)
     VecX k;    // stage output f(y, u, t)
     MatXX fx;
-    MatXU fu;
+    RowsXU fu;
     MatXV K;   // dk/d(x, u)
     VecX mu;   // adjoint of k
   };
@@ -247,8 +249,9 @@ class Rk4StepArithmetic final : public Rk4Step::Impl {
     st->k = df_;
     st->fx = dfx_;
     st->fu = dfu_;
-    // K = fx Sy + [0 fu] over the structural nonzeros of fx and fu (each
-    // row assigned from its first term, so that nothing is zeroed first).
+    // K = fx Sy + [0 fu] over the structural nonzeros of fx (each row
+    // assigned from its first term, so that nothing is zeroed first), fu's
+    // row added whole (its structural zeros add exact zeros).
     for (int i = 0; i < nx_; ++i) {
       const std::vector<int>& cols = fx_structure_[i];
       if (cols.empty()) {
@@ -258,7 +261,7 @@ class Rk4StepArithmetic final : public Rk4Step::Impl {
         for (std::size_t q = 1; q < cols.size(); ++q)
           st->K.row(i) += st->fx(i, cols[q]) * st->Sy.row(cols[q]);
       }
-      for (int j : fu_structure_[i]) st->K(i, nx_ + j) += st->fu(i, j);
+      st->K.row(i).tail(nu_) += st->fu.row(i);
     }
   }
 
@@ -273,7 +276,7 @@ class Rk4StepArithmetic final : public Rk4Step::Impl {
   double h_;
   std::vector<int> nonlinear_;  // S, indices into v = [x; u]
   const PlantHessianStructure* structure_;  // null: S is every variable
-  std::vector<std::vector<int>> fx_structure_, fu_structure_;  // per row: nonzero columns
+  std::vector<std::vector<int>> fx_structure_;  // per row: fx's nonzero columns
   bool have_point_ = false;     // Linearize's point (x_point_, u_, t0_point_) is valid
   double t0_point_ = 0.0;
   Eigen::VectorXd x_point_, u_;
