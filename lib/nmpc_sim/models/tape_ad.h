@@ -49,14 +49,16 @@ namespace ad {
 template <int N, typename V = double>
 class HessianTape {
  public:
+  // The fields every node uses come first (with lanes, an affine or product
+  // node then touches only the leading cache lines).
   struct Node {
     int a = -1, b = -1;                  // argument nodes (-1: none)
-    V da = 0, db = 0;                    // first partials
-    V daa = 0, dab = 0, dbb = 0;         // second partials (set only for kCurved)
+    std::uint64_t support = 0;           // inputs the node depends on (bit i: input i)
     /// kLinear: affine (no second partials); kProduct: a * b (daa = dbb = 0,
     /// dab = 1, not stored); kCurved: second partials daa, dab, dbb.
     enum Kind : std::uint8_t { kLinear, kProduct, kCurved } kind = kLinear;
-    std::uint64_t support = 0;           // inputs the node depends on (bit i: input i)
+    V da = 0, db = 0;                    // first partials
+    V daa = 0, dab = 0, dbb = 0;         // second partials (set only for kCurved)
   };
   using Tangent = std::array<V, N>;
 
