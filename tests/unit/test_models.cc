@@ -15,6 +15,7 @@
 #include "nmpc_sim/models/planar_quadrotor.h"
 #include "nmpc_sim/models/plant_factory.h"
 #include "nmpc_sim/models/quadcopter.h"
+#include "nmpc_sim/models/tape_ad.h"
 #include "nmpc_sim/ocp/rk4_step.h"
 
 using nmpc::MakePlant;
@@ -315,6 +316,33 @@ class OpaquePlant final : public Plant {
 };
 
 }  // namespace
+
+TEST_CASE("a reused tape slot reads zero outside its new node's support", "[models]") {
+  // Slots keep their tangents between recordings and zero only the entries
+  // their previous node wrote that the new one does not (tape_ad.h).
+  nmpc::ad::HessianTape<4> tape;
+  for (int width : {4, 2, 4}) {
+    INFO("width " << width);
+    tape.Clear();
+    const int x0 = tape.Leaf(0), x1 = tape.Leaf(1), x2 = tape.Leaf(2);
+    tape.LinearBinary(x0, x1, 2.0, 3.0);  // slot 3: support {0, 1}
+    tape.Clear(width);
+    const int y2 = tape.Leaf(2), y3 = tape.Leaf(3);  // slots 0, 1 now inputs 2, 3
+    (void)x2;
+    const int n = tape.LinearBinary(y2, y3, 5.0, 7.0);  // slot 2 reused: support {2, 3}
+    const int m = tape.Product(y2, n, 1.5, 2.5);         // slot 3 reused: support {2, 3}
+    for (int slot : {y2, y3, n, m}) {
+      const auto& t = tape.tangent(slot);
+      for (int i = 0; i < width; ++i)
+        if (!(tape.node(slot).support >> i & 1)) CHECK(t[i] == 0.0);
+    }
+    if (width == 4) {
+      CHECK(tape.tangent(n)[2] == 5.0);
+      CHECK(tape.tangent(n)[3] == 7.0);
+      CHECK(tape.tangent(y2)[2] == 1.0);
+    }
+  }
+}
 
 TEST_CASE("lane-batched stage Hessians equal the point-by-point kernel", "[models]") {
   std::mt19937 rng(11);

@@ -19,8 +19,9 @@
 // on, a bit set) limits the update to the rows and columns in that support:
 // on the quadcopter 552 entries per evaluation instead of 3685.
 //
-// Tangents are computed only over each node's support (the other entries
-// are set to zero), which is where they can be nonzero.
+// Tangents are computed only over each node's support, which is where they
+// can be nonzero; the other entries read zero (a reused slot clears only
+// the entries its previous node wrote and the new one does not).
 //
 // The value type V is double, or ad::Lanes<L> (lanes.h) to record one
 // evaluation for L points at once: one node list, with values, partials and
@@ -48,6 +49,8 @@ namespace ad {
 // and tangents per lane).
 template <int N, typename V = double>
 class HessianTape {
+  static_assert(N >= 1 && N <= 64, "HessianTape: 1 to 64 inputs (bit sets)");
+
  public:
   // The fields every node uses come first (with lanes, an affine or product
   // node then touches only the leading cache lines).
@@ -63,7 +66,7 @@ class HessianTape {
   using Tangent = std::array<V, N>;
 
   /// Clears the tape; tangents are kept for the first `width` inputs only
-  /// (the rest are left undefined), N by default. The storage is kept: a
+  /// (the rest are not maintained and must not be read), N by default. The storage is kept: a
   /// recording no longer than an earlier one does not allocate.
   void Clear(int width = N) {
     size_ = 0;
@@ -74,6 +77,7 @@ class HessianTape {
   void Reserve(int n) {
     nodes_.reserve(n);
     tangents_.reserve(n);
+    written_.reserve(n);
   }
   int size() const { return size_; }
   const Node& node(int i) const { return nodes_[i]; }
@@ -83,7 +87,8 @@ class HessianTape {
   int Leaf(int position) {
     const int n = Grow();
     Tangent& t = tangents_[n];
-    Zero(&t);
+    const std::uint64_t bit = std::uint64_t{1} << position;
+    Prepare(n, bit & width_mask_);
     if (position < width_) t[position] = 1.0;
     Node& node = nodes_[n];
     node.a = node.b = -1;
@@ -112,7 +117,7 @@ class HessianTape {
     node.support = nodes_[a].support;
     Tangent& t = tangents_[n];
     const Tangent& ta = tangents_[a];
-    Zero(&t);
+    Prepare(n, node.support & width_mask_);
     for (std::uint64_t bits = node.support & width_mask_; bits != 0; bits &= bits - 1) {
       const int i = __builtin_ctzll(bits);
       t[i] = da * ta[i];
@@ -147,7 +152,7 @@ class HessianTape {
     Tangent& t = tangents_[n];
     const Tangent& ta = tangents_[a];
     const Tangent& tb = tangents_[b];
-    Zero(&t);
+    Prepare(n, node.support & width_mask_);
     for (std::uint64_t bits = node.support & width_mask_; bits != 0; bits &= bits - 1) {
       const int i = __builtin_ctzll(bits);
       t[i] = da * ta[i] + db * tb[i];
@@ -156,16 +161,27 @@ class HessianTape {
   }
 
  private:
-  // The tangent entries outside a node's support are zero.
-  void Zero(Tangent* t) const {
-    for (int i = 0; i < width_; ++i) (*t)[i] = 0.0;
+  // The tangent entries outside a node's support are zero. A slot keeps its
+  // tangent between recordings, with the set of entries its last node wrote
+  // (written_); before node n writes the entries `will_write`, only the
+  // others of those are zeroed. A model's Rhs records the same operations
+  // at every call, so a reused slot usually has nothing to zero (with lanes
+  // an entry is L doubles, and the full-width clearing was most of the
+  // recording's memory traffic).
+  void Prepare(int n, std::uint64_t will_write) {
+    Tangent& t = tangents_[n];
+    for (std::uint64_t bits = written_[n] & ~will_write; bits != 0; bits &= bits - 1)
+      t[__builtin_ctzll(bits)] = 0.0;
+    written_[n] = will_write;
   }
   // A new node's index; the slots are reused from earlier recordings (they
-  // are grown here, before any reference into them is taken).
+  // are grown here, zeroed, before any reference into them is taken).
   int Grow() {
     if (size_ == static_cast<int>(nodes_.size())) {
       nodes_.emplace_back();
       tangents_.emplace_back();
+      for (V& entry : tangents_.back()) entry = 0.0;
+      written_.push_back(0);
     }
     return size_++;
   }
@@ -174,6 +190,7 @@ class HessianTape {
   int size_ = 0;
   std::vector<Node> nodes_;
   std::vector<Tangent> tangents_;
+  std::vector<std::uint64_t> written_;  // per slot: the tangent entries that may be nonzero
 };
 
 template <int N, typename V = double>
