@@ -40,6 +40,7 @@
 #include <Eigen/Core>
 
 #include "nmpc_sim/models/lanes.h"
+#include "nmpc_sim/models/sin_cos.h"
 
 namespace nmpc {
 namespace ad {
@@ -344,15 +345,15 @@ NMPC_AD_TAPE_COMPARE(!=)
 
 template <int N, typename V>
 inline TapeScalar<N, V> sin(const TapeScalar<N, V>& a) {
-  using std::cos; using std::sin;
-  const V s = sin(a.v);
-  return Apply(a, s, cos(a.v), -s);
+  V s, c;
+  SinCos(a.v, &s, &c);
+  return Apply(a, s, c, -s);
 }
 template <int N, typename V>
 inline TapeScalar<N, V> cos(const TapeScalar<N, V>& a) {
-  using std::cos; using std::sin;
-  const V c = cos(a.v);
-  return Apply(a, c, -sin(a.v), -c);
+  V s, c;
+  SinCos(a.v, &s, &c);
+  return Apply(a, c, -s, -c);
 }
 template <int N, typename V>
 inline TapeScalar<N, V> tan(const TapeScalar<N, V>& a) {
