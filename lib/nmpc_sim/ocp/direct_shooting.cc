@@ -26,6 +26,9 @@ class DirectShooting::HessianRecursionArithmetic final : public DirectShooting::
  public:
   HessianRecursionArithmetic(int N, int nx, int nu) : N_(N), nx_(nx), nu_(nu) {
     G_.setZero(nx, nx);
+    A_.setZero(nx, nx);
+    B_.setZero(nx, nu);
+    tmp_.setZero(nx, nu);
     F_.setZero(nx, nx + nu);
     P_.setZero(nx, nx + nu);
     K_.setZero(nx + nu, nx + nu);
@@ -38,8 +41,10 @@ class DirectShooting::HessianRecursionArithmetic final : public DirectShooting::
     G_ = terminal;
     for (int k = N_ - 1; k >= 0; --k) {
       const IntervalWork& w = work[k];
-      F_.leftCols(nx) = w.A;
-      F_.rightCols(nu) = w.B;
+      A_ = w.A;  // fixed-size copies: the products below then unroll
+      B_ = w.B;
+      F_.leftCols(nx) = A_;
+      F_.rightCols(nu) = B_;
       P_.noalias() = G_.lazyProduct(F_);
       K_ = w.H_step;
       K_.noalias() += F_.transpose().lazyProduct(P_);
@@ -48,12 +53,12 @@ class DirectShooting::HessianRecursionArithmetic final : public DirectShooting::
       H->block(k * nu, k * nu, nu, nu) = K_.bottomRightCorner(nu, nu);
       for (int j = k + 1; j < N_; ++j) {
         auto block = H->block(j * nu, k * nu, nu, nu);
-        block.noalias() = Z_[j].transpose().lazyProduct(w.B);
+        block.noalias() = Z_[j].transpose().lazyProduct(B_);
         H->block(k * nu, j * nu, nu, nu) = block.transpose();
       }
       if (k == 0) break;
       for (int j = k + 1; j < N_; ++j) {
-        tmp_.noalias() = w.A.transpose().lazyProduct(Z_[j]);
+        tmp_.noalias() = A_.transpose().lazyProduct(Z_[j]);
         Z_[j] = tmp_;
       }
       Z_[k] = K_.topRightCorner(nx, nu);
@@ -65,10 +70,10 @@ class DirectShooting::HessianRecursionArithmetic final : public DirectShooting::
 
  private:
   int N_, nx_, nu_;
-  MatXX G_;
+  MatXX G_, A_;
   MatXV F_, P_;
   MatVV K_;
-  MatXU tmp_;
+  MatXU B_, tmp_;
   std::vector<MatXU> Z_;
 };
 
