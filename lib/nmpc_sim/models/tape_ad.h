@@ -67,8 +67,9 @@ class HessianTape {
   using Tangent = std::array<V, N>;
 
   /// Clears the tape; tangents are kept for the first `width` inputs only
-  /// (the rest are not maintained and must not be read), N by default. The storage is kept: a
-  /// recording no longer than an earlier one does not allocate.
+  /// (the rest are not maintained and must not be read), N by default. The
+  /// storage is kept: a recording no longer than an earlier one does not
+  /// allocate.
   void Clear(int width = N) {
     size_ = 0;
     width_ = width;
