@@ -482,6 +482,9 @@ TEST_CASE("transcription derivatives match finite differences", "[ocp]") {
       {MakePlant("pendulum"), Eigen::Vector2d(0.5, -0.3), Eigen::VectorXd::Constant(1, 0.5), 0.8},
       {MakePlant("quadcopter"), Eigen::VectorXd::Zero(12), Eigen::VectorXd::Constant(4, 4.905),
        0.3},
+      {MakePlant("acrobot"), Eigen::Vector4d(0.3, -0.2, 0.1, 0.4), Eigen::VectorXd::Constant(1, 0.5),
+       0.5},
+      {MakePlant("planar_quadrotor"), Eigen::VectorXd::Zero(6), Eigen::Vector2d(4.905, 4.905), 0.3},
       {std::make_shared<nmpc::AutoDiffPlant<UnicycleTestModel>>(), Eigen::Vector3d(0.3, -0.2, 0.4),
        Eigen::Vector2d(1.0, 0.5), 0.6},
   };

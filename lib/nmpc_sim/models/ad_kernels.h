@@ -27,8 +27,9 @@
 // f and J, 46k before the support-limited updates; valgrind instruction
 // counts, as wall times on this shared machine vary by 30 %), forward
 // 4.5-6.5 us, the former nested Eigen::AutoDiffScalar<AutoDiffScalar>
-// forward-over-forward 45 us. The lane kernel: about 16k instructions per
-// point on 8 lanes (the DS closed loop's 4480 stage Hessians: 179M -> 71M).
+// forward-over-forward 45 us. The lane kernel: about 13k instructions per
+// point on 8 lanes (the DS closed loop's 4480 stage Hessians: 179M -> 71M
+// when it came, 60M after the tape's node kinds and slot reuse).
 
 #include <algorithm>
 #include <array>

@@ -6,8 +6,9 @@
 // derivative), and a model usually takes sin and cos of the same angle one
 // after the other (cos(phi), sin(phi)); the second call then costs a
 // comparison. The argument is compared bit for bit, so the results are
-// exactly those of std::sin and std::cos of it (the remembered ones were
-// computed from the same bits). Lanes are computed lane by lane. (The
+// those of std::sin and std::cos of it (the remembered ones were computed
+// from the same bits; the compiler may fuse the pair into sincos, which in
+// glibc returns the same bits). Lanes are computed lane by lane. (The
 // forward-mode HessianScalar does not use it: there the compiler already
 // fuses each function's two calls, and the lookup cost more than the second
 // call saved.)
@@ -37,9 +38,9 @@ inline void Compute(const Lanes<L>& x, Lanes<L>* s, Lanes<L>* c) {
 /// *s = sin(x), *c = cos(x), for V = double or Lanes<L>.
 template <typename V>
 inline void SinCos(const V& x, V* s, V* c) {
-  struct Last {
+  struct Last {  // thread storage starts zeroed: valid is false
     V x, s, c;
-    bool valid = false;
+    bool valid;
   };
   thread_local Last last;
   if (!last.valid || std::memcmp(&last.x, &x, sizeof(V)) != 0) {

@@ -62,7 +62,7 @@ class HessianTape {
     /// dab = 1, not stored); kCurved: second partials daa, dab, dbb.
     enum Kind : std::uint8_t { kLinear, kProduct, kCurved } kind = kLinear;
     V da = 0, db = 0;                    // first partials
-    V daa = 0, dab = 0, dbb = 0;         // second partials (set only for kCurved)
+    V daa = 0, dab = 0, dbb = 0;         // second partials: written (and read) only for kCurved
   };
   using Tangent = std::array<V, N>;
 
@@ -287,6 +287,7 @@ inline TapeScalar<N, V> operator*(const TapeScalar<N, V>& a, const TapeScalar<N,
 template <int N, typename V>
 inline TapeScalar<N, V> operator/(const TapeScalar<N, V>& a, const TapeScalar<N, V>& b) {
   const V q = a.v / b.v, inv = 1.0 / b.v;
+  if (b.i < 0) return ApplyLinear(a, q, inv);  // by a constant
   return Apply(a, b, q, inv, -q * inv, 0.0, -inv * inv, 2.0 * q * inv * inv);
 }
 template <int N, typename V>

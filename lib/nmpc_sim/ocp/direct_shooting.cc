@@ -45,20 +45,20 @@ class DirectShooting::HessianRecursionArithmetic final : public DirectShooting::
       B_ = w.B;
       F_.leftCols(nx) = A_;
       F_.rightCols(nu) = B_;
-      P_.noalias() = G_.lazyProduct(F_);
+      P_.noalias() = Product(G_, F_);
       K_ = w.H_step;
-      K_.noalias() += F_.transpose().lazyProduct(P_);
+      K_.noalias() += Product(F_.transpose(), P_);
       // The diagonal block, and the blocks with the later controls j > k:
       // B_k' Z_j, where Z_j = (A_{k+1}' ... A_{j-1}') Y_j.
       H->block(k * nu, k * nu, nu, nu) = K_.bottomRightCorner(nu, nu);
       for (int j = k + 1; j < N_; ++j) {
         auto block = H->block(j * nu, k * nu, nu, nu);
-        block.noalias() = Z_[j].transpose().lazyProduct(B_);
+        block.noalias() = Product(Z_[j].transpose(), B_);
         H->block(k * nu, j * nu, nu, nu) = block.transpose();
       }
       if (k == 0) break;
       for (int j = k + 1; j < N_; ++j) {
-        tmp_.noalias() = A_.transpose().lazyProduct(Z_[j]);
+        tmp_.noalias() = Product(A_.transpose(), Z_[j]);
         Z_[j] = tmp_;
       }
       Z_[k] = K_.topRightCorner(nx, nu);
@@ -69,6 +69,16 @@ class DirectShooting::HessianRecursionArithmetic final : public DirectShooting::
   }
 
  private:
+  // Coefficient-based (unrolled) products for the fixed sizes, blocked ones
+  // for dynamic sizes (a larger plant).
+  template <typename L, typename R>
+  static auto Product(const L& l, const R& r) {
+    if constexpr (NX == Eigen::Dynamic)
+      return l * r;
+    else
+      return l.lazyProduct(r);
+  }
+
   int N_, nx_, nu_;
   MatXX G_, A_;
   MatXV F_, P_;

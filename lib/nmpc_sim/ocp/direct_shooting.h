@@ -23,8 +23,12 @@
 //     G_k = Kxx (the Hessian of the cost-to-go in x_k with the later
 //     controls held), Y_k = Kxu;
 //     d2J/du_k^2 = Kuu_k,  d2J/du_i du_j = B_i' (A_{i+1}' ... A_{j-1}') Y_j  (i < j),
-//   since the sum's terms from k on equal Dx_k' G_k Dx_k plus the blocks
-//   above for the controls from k on (induction on k; Dx_0 = 0).
+//   since the sum's terms from k on equal Dx_k' G_k Dx_k plus, for every
+//   j >= k, Kuu_j on (u_j, u_j) and the cross terms Dx_j' Y_j E_j + E_j' Y_j' Dx_j,
+//   which expand (Dx_j = A_{j-1} Dx_{j-1} + B_{j-1} E_{j-1}) into the blocks
+//   above with i < j (induction on k; Dx_0 = 0). Ipopt's objective factor
+//   sigma scales everything: p, the cost terms of H_k and G_N = 2 sigma QN.
+//   Only the lower triangle is passed on (both are written).
 // No terminal constraints (they are rejected).
 //
 // Evaluation: the states x_k are always rolled out by Rk4Step::Evaluate (the
