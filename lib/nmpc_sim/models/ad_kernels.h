@@ -436,8 +436,8 @@ class AdKernels {
     using S = ad::HessianScalar<kNv, M>;
     Eigen::Matrix<S, kNx, 1> xa;
     Eigen::Matrix<S, kNu, 1> ua;
-    for (int i = 0; i < kNx; ++i) xa(i) = S::Variable(x(i), position_[i]);
-    for (int j = 0; j < kNu; ++j) ua(j) = S::Variable(u(j), position_[kNx + j]);
+    for (int i = 0; i < kNx; ++i) xa(i).SetVariable(x(i), position_[i]);
+    for (int j = 0; j < kNu; ++j) ua(j).SetVariable(u(j), position_[kNx + j]);
     Eigen::Matrix<S, kNx, 1> out;
     Model::Rhs(params, xa, ua, t, &out);
     f->resize(kNx);

@@ -186,12 +186,13 @@ struct HessianScalar {
   static constexpr int Index(int i, int j) { return i * (i + 1) / 2 + j; }  // j <= i
   /// Independent variable number `index` (0 <= index < N) with value `value`.
   static HessianScalar Variable(double value, int index) {
-    HessianScalar s(value);
-    s.g[index] = 1.0;
-    s.n = index + 1;
+    HessianScalar s{Uninitialized()};
+    s.SetVariable(value, index);
     return s;
   }
-  /// Makes this independent variable number `index`, in place.
+  /// Makes this independent variable number `index`, in place (seed an
+  /// Eigen vector's entries this way rather than by assigning Variable: a
+  /// seeded temporary copied in stalls on store forwarding).
   void SetVariable(double value, int index) {
     v = value;
     g.fill(0.0);

@@ -96,7 +96,7 @@ class HessianTape {
     node.a = node.b = -1;
     node.da = node.db = 0.0;
     node.kind = Node::kLinear;
-    node.support = std::uint64_t{1} << position;
+    node.support = bit;
     return n;
   }
   int Unary(int a, const V& da, const V& daa) {

@@ -10,8 +10,9 @@ class DirectShooting::HessianRecursion {
  public:
   virtual ~HessianRecursion() = default;
   /// H (N nu x N nu): every entry written.
-  virtual void Compute(const std::vector<IntervalWork>& work, const Eigen::MatrixXd& terminal,
-                       Eigen::MatrixXd* H) = 0;
+  /// terminal_weight = 2 sigma: G_N = terminal_weight QN.
+  virtual void Compute(const std::vector<IntervalWork>& work, const Eigen::MatrixXd& QN,
+                       double terminal_weight, Eigen::MatrixXd* H) = 0;
 };
 
 // NX, NU: compile-time sizes, or Eigen::Dynamic for both.
@@ -35,10 +36,10 @@ class DirectShooting::HessianRecursionArithmetic final : public DirectShooting::
     Z_.assign(N, MatXU::Zero(nx, nu));
   }
 
-  void Compute(const std::vector<IntervalWork>& work, const Eigen::MatrixXd& terminal,
-               Eigen::MatrixXd* H) override {
+  void Compute(const std::vector<IntervalWork>& work, const Eigen::MatrixXd& QN,
+               double terminal_weight, Eigen::MatrixXd* H) override {
     const int nx = nx_, nu = nu_;
-    G_ = terminal;
+    G_ = terminal_weight * QN;
     for (int k = N_ - 1; k >= 0; --k) {
       const IntervalWork& w = work[k];
       A_ = w.A;  // fixed-size copies: the products below then unroll
@@ -124,7 +125,6 @@ DirectShooting::DirectShooting(const OptimalControlProblem& problem)
   rollout_z_.setZero(n);
   rollout_x0_.setZero(nx_);
   H_.setZero(n, n);
-  terminal_.setZero(nx_, nx_);
 }
 
 void DirectShooting::Rollout(const ConstVectorRef& z) {
@@ -204,8 +204,7 @@ void DirectShooting::HessianValues(const ConstVectorRef& z, double sigma_f, cons
   Linearize();  // usually done already, by the gradient at this iterate
   Adjoint(sigma_f);
   workers_->ForEach(N_, [this, sigma_f](int k) { IntervalHessian(k, sigma_f); });
-  terminal_ = (2.0 * sigma_f) * QN_;
-  recursion_->Compute(work_, terminal_, &H_);
+  recursion_->Compute(work_, QN_, 2.0 * sigma_f, &H_);
   values.setZero();
   hessian_.Add(hess_block_, H_, 1.0, values.data());
 }

@@ -88,7 +88,7 @@ class DirectShooting final : public Transcription {
   std::vector<IntervalWork> work_;  // per interval
   std::unique_ptr<HessianRecursion> recursion_;
   Eigen::VectorXd e_;
-  Eigen::MatrixXd H_, terminal_;  // terminal_: 2 sigma_f QN
+  Eigen::MatrixXd H_;
   // The point of the last rollout (Ipopt evaluates f, the gradient and the
   // Hessian at the same iterate).
   bool have_rollout_ = false;
