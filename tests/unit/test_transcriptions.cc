@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <mutex>
 #include <new>
 #include <random>
 #include <set>
@@ -677,12 +678,40 @@ TEST_CASE("evaluation callbacks do not allocate with worker threads", "[ocp][thr
       tr->JacobianValues(rc.z, jv);
       tr->HessianValues(rc.z, 1.0, rc.lambda, hv);
     };
-    evaluate();  // the worker's per-thread AD tape grows to size once
-    rc.z *= 1.01;
-    const long before = g_allocations.load();
-    evaluate();
-    const long after = g_allocations.load();
-    INFO(method << " allocations: " << (after - before));
-    CHECK(after == before);
+    // The worker sized its AD tapes when it started (Plant::PrepareThread),
+    // so even the first evaluation does not allocate (nor grow a tape while
+    // the calling thread waits).
+    for (int round = 0; round < 2; ++round) {
+      const long before = g_allocations.load();
+      evaluate();
+      const long after = g_allocations.load();
+      INFO(method << " round " << round << " allocations: " << (after - before));
+      CHECK(after == before);
+      rc.z *= 1.01;
+    }
+  }
+}
+
+TEST_CASE("interval workers run thread_init once on each worker before construction returns",
+          "[ocp][threads]") {
+  for (int threads : {1, 2, 4}) {
+    std::mutex mutex;
+    std::set<std::thread::id> initialised;
+    int calls = 0;
+    nmpc::IntervalWorkers workers(threads, [&] {
+      std::lock_guard<std::mutex> lock(mutex);
+      initialised.insert(std::this_thread::get_id());
+      ++calls;
+    });
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      CHECK(calls == threads - 1);
+      CHECK(static_cast<int>(initialised.size()) == threads - 1);
+      CHECK(initialised.count(std::this_thread::get_id()) == 0);
+    }
+    std::vector<std::thread::id> owner(8);
+    workers.ForEach(8, [&](int i) { owner[i] = std::this_thread::get_id(); });
+    for (const std::thread::id& id : owner)
+      CHECK((id == std::this_thread::get_id() || initialised.count(id) == 1));
   }
 }

@@ -89,9 +89,15 @@ class AdKernels {
     for (int i = 0; i < kNv; ++i)
       if (!(nl >> i & 1)) order_[p++] = i;
     for (int q = 0; q < kNv; ++q) position_[order_[q]] = q;
-    // Size this thread's tapes (twice the length of one recording) so that
-    // the Hessian kernels do not allocate here; another thread's tapes grow
-    // on its first calls and keep their storage.
+    PrepareThread(params);
+  }
+
+  /// Sizes the calling thread's tapes (twice the length of one recording,
+  /// the lane tapes included) so that its Hessian kernels do not allocate:
+  /// one evaluation of each kernel at a fixed point, then a reserve. The
+  /// constructor does this for the constructing thread; a thread that skips
+  /// it grows its tapes on its first calls (and keeps their storage).
+  void PrepareThread(const Parameters& params) const {
     Eigen::VectorXd x = Eigen::VectorXd::Constant(kNx, 0.3), u = Eigen::VectorXd::Constant(kNu, 0.3),
                     mu = Eigen::VectorXd::Ones(kNx), f;
     Eigen::MatrixXd jacobian, hessian;

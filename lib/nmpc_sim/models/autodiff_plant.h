@@ -82,6 +82,7 @@ class AutoDiffPlant final : public Plant, public PlantHessianStructure {
                            const Eigen::VectorXd& mu, Eigen::MatrixXd* hessian) const override {
     kernels_.WeightedHessianOnly(parameters_, x, u, t, mu, hessian);
   }
+  void PrepareThread() const override { kernels_.PrepareThread(parameters_); }
 
   /// The variables of v = [x; u] that f is nonlinear in (the only nonzero
   /// rows/columns of WeightedHessian).

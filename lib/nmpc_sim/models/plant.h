@@ -63,6 +63,13 @@ class Plant {
     Eigen::MatrixXd jacobian;
     WeightedHessian(x, u, t, mu, &f, &jacobian, hessian);
   }
+
+  /// Sizes the calling thread's evaluation workspace (AutoDiffPlant: its AD
+  /// tapes, which are per thread) so that this thread's later derivative
+  /// calls neither allocate nor first touch fresh memory. The constructing
+  /// thread is prepared already; IntervalWorkers' threads call this when
+  /// they start. Results never depend on it. The default does nothing.
+  virtual void PrepareThread() const {}
 };
 
 }  // namespace nmpc

@@ -32,13 +32,20 @@ inline void CpuRelax() {
 
 }  // namespace
 
-IntervalWorkers::IntervalWorkers(int num_threads) {
+IntervalWorkers::IntervalWorkers(int num_threads, const std::function<void()>& thread_init) {
   if (num_threads < 1 || num_threads > kMaxThreads)
     throw std::invalid_argument("IntervalWorkers: num_threads must be in 1.." +
                                 std::to_string(kMaxThreads) + ", got " +
                                 std::to_string(num_threads));
   workers_.reserve(num_threads - 1);
-  for (int t = 1; t < num_threads; ++t) workers_.emplace_back([this, t] { WorkerLoop(t); });
+  std::atomic<int> ready{0};
+  for (int t = 1; t < num_threads; ++t)
+    workers_.emplace_back([this, t, &thread_init, &ready] {
+      if (thread_init) thread_init();
+      ready.fetch_add(1);  // thread_init and ready are not used after this
+      WorkerLoop(t);
+    });
+  while (ready.load() != num_threads - 1) std::this_thread::yield();
 }
 
 IntervalWorkers::~IntervalWorkers() {

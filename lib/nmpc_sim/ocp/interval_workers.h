@@ -30,6 +30,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <mutex>
 #include <thread>
 #include <type_traits>
@@ -43,7 +44,13 @@ class IntervalWorkers {
   static constexpr int kMaxThreads = 64;
 
   /// num_threads in [1, kMaxThreads]; std::invalid_argument otherwise.
-  explicit IntervalWorkers(int num_threads = 1);
+  /// thread_init, if given, runs once on each worker as it starts, and the
+  /// constructor returns when every worker has run it: for per-thread
+  /// workspace such as AD tapes (Plant::PrepareThread), which a worker's
+  /// first ForEach would otherwise grow while the caller waits for it. It
+  /// must not throw.
+  explicit IntervalWorkers(int num_threads = 1,
+                           const std::function<void()>& thread_init = nullptr);
   ~IntervalWorkers();
   IntervalWorkers(const IntervalWorkers&) = delete;
   IntervalWorkers& operator=(const IntervalWorkers&) = delete;

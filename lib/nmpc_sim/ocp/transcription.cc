@@ -29,7 +29,11 @@ const OptimalControlProblem& Validated(const OptimalControlProblem& problem) {
 
 void Transcription::SetNumThreads(int num_threads) {
   if (num_threads == workers_->num_threads()) return;
-  workers_ = std::make_unique<IntervalWorkers>(num_threads);
+  // The workers' AD tapes are sized before the first solve (a worker's first
+  // Hessian otherwise grows them, 1.3-2.1 ms on the quadcopter, while the
+  // calling thread waits for it).
+  const Plant& plant = plant_;
+  workers_ = std::make_unique<IntervalWorkers>(num_threads, [&plant] { plant.PrepareThread(); });
 }
 
 Transcription::Transcription(const OptimalControlProblem& problem, int num_control_knots,
