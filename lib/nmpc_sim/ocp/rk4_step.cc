@@ -70,10 +70,12 @@ class Rk4StepArithmetic final : public Rk4Step::Impl {
     du_.setZero(nu_);
     dy_.setZero(nx_);
     df_.setZero(nx_);
+    ey_.setZero(nx_);
+    ef_.setZero(nx_);
     dfx_.setZero(nx_, nx_);
     dfu_.setZero(nx_, nu_);
-    for (VecX& k : ek_) k.setZero(nx_);
-    es_.setZero(nx_);
+    for (VecX& k : ev_.k) k.setZero(nx_);
+    ev_.s.setZero(nx_);
     const int m = static_cast<int>(nonlinear_.size());
     mx_ = 0;
     while (mx_ < m && nonlinear_[mx_] < nx_) ++mx_;  // nonlinear_ is sorted: states first
@@ -95,16 +97,16 @@ class Rk4StepArithmetic final : public Rk4Step::Impl {
                 Eigen::VectorXd* x_next) override {
     // Uses its own scratch so that a recorded Linearize point stays valid.
     du_ = u;  // du_ is Evaluate's only (Linearize and WeightedHessian use u_)
-    es_ = x;
+    ev_.s = x;
     for (int i = 0; i < nh_; ++i) {
       const double ti = t0 + i * h_;
-      Dynamics(es_, ti, &ek_[0]);
-      Dynamics(es_ + 0.5 * h_ * ek_[0], ti + 0.5 * h_, &ek_[1]);
-      Dynamics(es_ + 0.5 * h_ * ek_[1], ti + 0.5 * h_, &ek_[2]);
-      Dynamics(es_ + h_ * ek_[2], ti + h_, &ek_[3]);
-      es_ += (h_ / 6.0) * (ek_[0] + 2.0 * ek_[1] + 2.0 * ek_[2] + ek_[3]);
+      Dynamics(ev_.s, ti, &ev_.k[0]);
+      Dynamics(ev_.s + 0.5 * h_ * ev_.k[0], ti + 0.5 * h_, &ev_.k[1]);
+      Dynamics(ev_.s + 0.5 * h_ * ev_.k[1], ti + 0.5 * h_, &ev_.k[2]);
+      Dynamics(ev_.s + h_ * ev_.k[2], ti + h_, &ev_.k[3]);
+      ev_.s += (h_ / 6.0) * (ev_.k[0] + 2.0 * ev_.k[1] + 2.0 * ev_.k[2] + ev_.k[3]);
     }
-    *x_next = es_;
+    *x_next = ev_.s;
   }
 
   void Linearize(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t0,
@@ -238,9 +240,9 @@ class Rk4StepArithmetic final : public Rk4Step::Impl {
 
   template <typename Derived>
   void Dynamics(const Eigen::MatrixBase<Derived>& y, double t, VecX* k) {
-    dy_ = y;
-    plant_.Dynamics(dy_, du_, t, &df_);
-    *k = df_;
+    ey_ = y;
+    plant_.Dynamics(ey_, du_, t, &ef_);
+    *k = ef_;
   }
 
   void StageDerivatives(Stage* st) {
@@ -281,13 +283,23 @@ class Rk4StepArithmetic final : public Rk4Step::Impl {
   double t0_point_ = 0.0;
   Eigen::VectorXd x_point_, u_;
   std::vector<Stage> stages_;  // 4 per substep
-  VecX s_, a_, g_, x_next_, es_, ek_[4];
+  VecX s_, a_, g_, x_next_;
+  // Evaluate's state and stage outputs, on cache lines of their own (see
+  // du_ below).
+  struct alignas(64) EvaluateScratch {
+    VecX s, k[4];
+  } ev_;
   MatXV S_;
   int mx_ = 0;  // the states among the nonlinear variables (the first mx_ of them)
   RowsXV Jx_, T_;  // Sy's rows for the nonlinear states; Wxx Jx + Wxu E_u
   MatVV H_;
   // The plant's dynamic-size interface.
-  Eigen::VectorXd du_, dy_, dmu_, df_;  // du_: Evaluate's control
+  // Evaluate's own (du_, ey_, ef_): with worker threads the rollout runs on
+  // the calling thread and the linearisation of the same interval may run on
+  // a worker, so the two share no scratch (no cache lines moving between
+  // cores at every stage).
+  Eigen::VectorXd du_, ey_, ef_;
+  Eigen::VectorXd dy_, dmu_, df_;
   Eigen::MatrixXd dfx_, dfu_, dW_;
   // The stages' points, adjoints and times, and their W_j side by side.
   Eigen::MatrixXd stage_y_, stage_mu_, stage_W_;
