@@ -2,6 +2,7 @@
 // derivatives against central differences of the NLP's own functions on the
 // pendulum and the quadcopter.
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -587,35 +588,64 @@ TEST_CASE("evaluation callbacks do not allocate", "[ocp]") {
   }
 }
 
-TEST_CASE("interval workers run every index once, on a partition fixed by the thread count",
+TEST_CASE("interval workers run every index once, and the caller takes a late worker's share",
           "[ocp][threads]") {
   for (int threads : {1, 2, 3, 5}) {
     nmpc::IntervalWorkers workers(threads);
     CHECK(workers.num_threads() == threads);
     for (int count : {0, 1, 2, 7, 10, 64}) {
       for (int repeat = 0; repeat < 50; ++repeat) {  // many hand-offs, sleeping and spinning
-        std::vector<int> hits(count, 0);
+        std::vector<std::atomic<int>> hits(count);
         std::vector<std::thread::id> owner(count);
         workers.ForEach(count, [&](int i) {
-          ++hits[i];
+          hits[i].fetch_add(1);
           owner[i] = std::this_thread::get_id();
         });
         INFO("threads " << threads << " count " << count);
-        for (int i = 0; i < count; ++i) REQUIRE(hits[i] == 1);
-        // Contiguous blocks: the owner changes at most threads - 1 times.
-        int changes = 0;
-        for (int i = 1; i < count; ++i) changes += owner[i] != owner[i - 1];
-        CHECK(changes <= threads - 1);
-        if (count >= threads) CHECK(owner[0] == std::this_thread::get_id());  // block 0 is the caller's
+        for (int i = 0; i < count; ++i) REQUIRE(hits[i].load() == 1);
+        if (threads == 1)
+          for (int i = 0; i < count; ++i) CHECK(owner[i] == std::this_thread::get_id());
       }
+    }
+  }
+  // The caller never waits for a worker's unstarted indices: while the
+  // worker is held up in the one index it claimed, the caller runs all the
+  // others (with fixed blocks it would wait for the worker's whole block,
+  // and each of the worker's indices would be held up in turn).
+  {
+    nmpc::IntervalWorkers two(2);
+    const std::thread::id caller = std::this_thread::get_id();
+    for (int repeat = 0; repeat < 5; ++repeat) {
+      const int count = 10;
+      std::atomic<int> on_caller{0}, on_worker{0};
+      two.ForEach(count, [&](int) {
+        if (std::this_thread::get_id() == caller) {
+          ++on_caller;
+          return;
+        }
+        ++on_worker;
+        const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+        while (on_caller.load() < count - 1 && std::chrono::steady_clock::now() < until)
+          std::this_thread::yield();
+      });
+      CHECK(on_worker.load() <= 1);
+      CHECK(on_caller.load() + on_worker.load() == count);
     }
   }
   CHECK_THROWS_AS(nmpc::IntervalWorkers(0), std::invalid_argument);
   CHECK_THROWS_AS(nmpc::IntervalWorkers(nmpc::IntervalWorkers::kMaxThreads + 1),
                   std::invalid_argument);
-  nmpc::IntervalWorkers two(2);  // an exception on the calling thread's block propagates
-  CHECK_THROWS_AS(two.ForEach(4, [](int i) { if (i == 0) throw std::runtime_error("x"); }),
+  // An exception on the calling thread propagates once every index has run
+  // (a worker's would terminate the program, so only the caller throws).
+  nmpc::IntervalWorkers two(2);
+  const std::thread::id caller = std::this_thread::get_id();
+  std::atomic<int> ran{0};
+  CHECK_THROWS_AS(two.ForEach(4, [&](int) {
+                    ++ran;
+                    if (std::this_thread::get_id() == caller) throw std::runtime_error("x");
+                  }),
                   std::runtime_error);
+  CHECK(ran.load() == 4);
   int after = 0;
   two.ForEach(4, [&](int i) { if (i < 2) ++after; });  // and the workers stay usable
   CHECK(after == 2);

@@ -57,11 +57,51 @@ IntervalWorkers::~IntervalWorkers() {
   for (std::thread& w : workers_) w.join();
 }
 
-void IntervalWorkers::RunBlock(int thread_index) {
-  const long long count = count_, threads = num_threads();
-  const int begin = static_cast<int>(thread_index * count / threads);
-  const int end = static_cast<int>((thread_index + 1) * count / threads);
-  for (int i = begin; i < end; ++i) call_(body_, i);
+namespace {
+
+// A block word's fields.
+constexpr std::uint64_t BlockWord(std::uint32_t generation, int front, int end) {
+  return (std::uint64_t{generation} << 32) | (std::uint64_t(front) << 16) | std::uint64_t(end);
+}
+constexpr std::uint32_t WordGeneration(std::uint64_t word) {
+  return static_cast<std::uint32_t>(word >> 32);
+}
+constexpr int WordFront(std::uint64_t word) { return static_cast<int>((word >> 16) & 0xffff); }
+constexpr int WordEnd(std::uint64_t word) { return static_cast<int>(word & 0xffff); }
+
+}  // namespace
+
+int IntervalWorkers::RunJob(int thread_index, std::uint32_t generation,
+                            std::exception_ptr* failure) {
+  const int threads = num_threads();
+  int ran = 0;
+  for (int s = 0; s < threads; ++s) {
+    const bool own = s == 0;  // own block from the front, the others from the back
+    std::atomic<std::uint64_t>& word = blocks_[(thread_index + s) % threads].word;
+    std::uint64_t w = word.load(std::memory_order_acquire);
+    for (;;) {
+      if (WordGeneration(w) != generation || WordFront(w) >= WordEnd(w)) break;
+      const std::uint64_t claimed = own ? w + (std::uint64_t{1} << 16) : w - 1;
+      // Success claims one index of this job; body_, call_ and offset_ stay
+      // valid until it is reported finished. Failure reloads w.
+      if (!word.compare_exchange_weak(w, claimed, std::memory_order_acquire,
+                                      std::memory_order_acquire))
+        continue;
+      const int index = own ? WordFront(w) : WordEnd(w) - 1;
+      ++ran;
+      if (failure) {
+        try {
+          call_(body_, offset_ + index);
+        } catch (...) {
+          if (!*failure) *failure = std::current_exception();
+        }
+      } else {
+        call_(body_, offset_ + index);
+      }
+      w = word.load(std::memory_order_acquire);
+    }
+  }
+  return ran;
 }
 
 void IntervalWorkers::WorkerLoop(int thread_index) {
@@ -89,32 +129,34 @@ void IntervalWorkers::WorkerLoop(int thread_index) {
       generation = generation_.load();
     }
     seen = generation;
-    RunBlock(thread_index);
-    unfinished_.fetch_sub(1, std::memory_order_release);
+    const int ran = RunJob(thread_index, static_cast<std::uint32_t>(generation), nullptr);
+    if (ran > 0) finished_.fetch_add(ran, std::memory_order_release);
   }
 }
 
-void IntervalWorkers::Dispatch(int count, void* body, Call call) {
-  count_ = count;
+void IntervalWorkers::Dispatch(int offset, int count, void* body, Call call) {
+  offset_ = offset;
   body_ = body;
   call_ = call;
-  unfinished_.store(static_cast<int>(workers_.size()), std::memory_order_relaxed);
-  generation_.fetch_add(1);  // publishes count_, body_, call_ and unfinished_
+  finished_.store(0, std::memory_order_relaxed);
+  const int threads = num_threads();
+  const auto generation = static_cast<std::uint32_t>(generation_.load(std::memory_order_relaxed) + 1);
+  for (int t = 0; t < threads; ++t) {
+    const int begin = static_cast<int>(static_cast<long long>(t) * count / threads);
+    const int end = static_cast<int>(static_cast<long long>(t + 1) * count / threads);
+    blocks_[t].word.store(BlockWord(generation, begin, end), std::memory_order_relaxed);
+  }
+  generation_.fetch_add(1);  // publishes the blocks, body_, call_ and offset_
   if (sleeping_.load() > 0) {
     std::lock_guard<std::mutex> lock(mutex_);
     wake_.notify_all();
   }
   std::exception_ptr failure;
-  try {
-    RunBlock(0);
-  } catch (...) {
-    failure = std::current_exception();  // rethrown once the workers are done with body
-  }
-  for (int spins = 0; unfinished_.load(std::memory_order_acquire) != 0; ++spins) {
+  const int ran = RunJob(0, generation, &failure);
+  for (int spins = 0; finished_.load(std::memory_order_acquire) + ran != count; ++spins) {
     if (spins < 4096) CpuRelax();
     else std::this_thread::yield();
   }
-  body_ = nullptr;
   if (failure) std::rethrow_exception(failure);
 }
 

@@ -8,28 +8,42 @@
 // workers started once in the constructor and kept for the object's life
 // (a transcription is built once per controller, so a solve never starts a
 // thread). ForEach(count, body) calls body(i) once for every i in
-// [0, count): thread t takes the contiguous block [t count / T, (t+1) count
-// / T), and ForEach returns when every block is done. The partition is a
-// function of (count, T) only and the body of each index runs on one thread,
-// so a body that writes only its own index's outputs gives bit-for-bit the
-// same results for any thread count.
+// [0, count) and returns when every call is done. Thread t owns the
+// contiguous block [t count / T, (t+1) count / T) and runs it from the
+// front; a thread that has finished its own block takes the not yet
+// started indices of the other blocks from their backs. So an index
+// normally stays on the same thread from call to call (and its workspace in
+// that core's cache), and the caller never waits for a worker that starts
+// late or is descheduled, only for the indices already running. (On this
+// machine the threads' speeds differ for seconds at a time, and with fixed
+// blocks the caller of the DS closed loop waited up to 5 ms per run.) Each
+// index runs on exactly one thread, so a body whose outputs depend only on
+// its index (and that writes only its own index's outputs) gives
+// bit-for-bit the same results for any thread count and any interleaving.
 //
-// Hand-off: an idle worker polls an atomic generation counter for up to 1 ms
-// (the calls come one to three per Ipopt iteration, 0.1-1 ms apart; see
-// interval_workers.cc for the measurement) and then sleeps on a condition
-// variable; the calling thread spins on a counter of unfinished blocks. So
-// during a solve a worker keeps its core busy. With num_threads() == 1 there
-// are no workers and ForEach is a plain loop.
+// Hand-off: each block is one atomic word (the job's generation, the next
+// index from the front, the end from the back); an index is claimed by a
+// compare-and-swap on it, which fails for a stale job, so a worker that sees
+// a job late never runs an index of the next one. An idle worker polls the
+// generation for up to 1 ms (the calls come one to three per Ipopt
+// iteration, 0.1-1 ms apart; see interval_workers.cc for the measurement)
+// and then sleeps on a condition variable; the calling thread spins on a
+// count of finished indices. So during a solve a worker keeps its core
+// busy. With num_threads() == 1 there are no workers and ForEach is a plain
+// loop.
 //
 // ForEach does not allocate (the body is passed by reference, not wrapped in
 // a std::function). An exception thrown by the body on the calling thread
-// is rethrown once the workers are done; one thrown on a worker terminates
-// the program (as from any std::thread). The transcriptions' bodies do not
+// is rethrown once every index is done (the others still run); one thrown
+// on a worker terminates the program (as from any std::thread). The transcriptions' bodies do not
 // throw.
 
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
+#include <exception>
 #include <functional>
 #include <mutex>
 #include <thread>
@@ -65,25 +79,40 @@ class IntervalWorkers {
       return;
     }
     using B = std::remove_reference_t<Body>;
-    Dispatch(count, const_cast<void*>(static_cast<const void*>(&body)),
-             [](void* b, int i) { (*static_cast<B*>(b))(i); });
+    for (int offset = 0; offset < count; offset += kMaxJobCount)
+      Dispatch(offset, std::min(count - offset, kMaxJobCount),
+               const_cast<void*>(static_cast<const void*>(&body)),
+               [](void* b, int i) { (*static_cast<B*>(b))(i); });
   }
 
  private:
   using Call = void (*)(void* body, int index);
-  void Dispatch(int count, void* body, Call call);
+  // A job has at most kMaxJobCount indices (ForEach splits longer loops).
+  static constexpr int kMaxJobCount = 0xffff;
+  void Dispatch(int offset, int count, void* body, Call call);
   void WorkerLoop(int thread_index);
-  void RunBlock(int thread_index);
+  // Runs thread t's share of the job `generation`: its own block from the
+  // front, then the others' remaining indices from their backs. Returns the
+  // number of indices run; a throwing body is counted and its exception
+  // kept in *failure (null: it propagates).
+  int RunJob(int thread_index, std::uint32_t generation, std::exception_ptr* failure);
 
   std::vector<std::thread> workers_;
   std::mutex mutex_;
   std::condition_variable wake_;
-  std::atomic<std::uint64_t> generation_{0};  // one increment per ForEach
-  std::atomic<int> unfinished_{0};             // worker blocks still running
+  std::atomic<std::uint64_t> generation_{0};  // one increment per job
+  std::atomic<int> finished_{0};               // indices of the current job done
   std::atomic<int> sleeping_{0};               // workers waiting on wake_
   bool stop_ = false;                          // guarded by mutex_
-  // The current job (written before generation_ is published).
-  int count_ = 0;
+  // Per thread: its block's word, generation (bits 32-63), next index from
+  // the front (16-31), end (0-15); a cache line each.
+  struct alignas(64) Block {
+    std::atomic<std::uint64_t> word{0};
+  };
+  std::array<Block, kMaxThreads> blocks_;
+  // The current job (written before generation_ is published; read by a
+  // thread only while it holds a claimed index of the job).
+  int offset_ = 0;
   void* body_ = nullptr;
   Call call_ = nullptr;
 };
