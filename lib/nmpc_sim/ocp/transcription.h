@@ -78,7 +78,8 @@ class Transcription {
   /// Hermite-Simpson, whose intervals share knots, evaluates on the calling
   /// thread); 1 (the default) evaluates on the calling thread only. Every
   /// result is bit-for-bit the same for any count (interval_workers.h).
-  /// Starts the worker threads: call it once, after construction. Throws
+  /// Starts the worker threads (each sizes its plant workspace first,
+  /// Plant::PrepareThread): call it once, after construction. Throws
   /// std::invalid_argument outside 1..IntervalWorkers::kMaxThreads.
   void SetNumThreads(int num_threads);
   int num_threads() const { return workers_->num_threads(); }
