@@ -632,6 +632,16 @@ TEST_CASE("interval workers run every index once, and the caller takes a late wo
       CHECK(on_caller.load() + on_worker.load() == count);
     }
   }
+  {
+    // A loop longer than one job (a block word holds 16-bit indices).
+    nmpc::IntervalWorkers two(2);
+    const int count = 3 * 0xffff + 17;
+    std::vector<std::atomic<int>> hits(count);
+    two.ForEach(count, [&](int i) { hits[i].fetch_add(1); });
+    int wrong = 0;
+    for (int i = 0; i < count; ++i) wrong += hits[i].load() != 1;
+    CHECK(wrong == 0);
+  }
   CHECK_THROWS_AS(nmpc::IntervalWorkers(0), std::invalid_argument);
   CHECK_THROWS_AS(nmpc::IntervalWorkers(nmpc::IntervalWorkers::kMaxThreads + 1),
                   std::invalid_argument);

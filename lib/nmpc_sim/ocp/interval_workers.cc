@@ -30,6 +30,16 @@ inline void CpuRelax() {
 #endif
 }
 
+// A block word's fields.
+constexpr std::uint64_t BlockWord(std::uint32_t generation, int front, int end) {
+  return (std::uint64_t{generation} << 32) | (std::uint64_t(front) << 16) | std::uint64_t(end);
+}
+constexpr std::uint32_t WordGeneration(std::uint64_t word) {
+  return static_cast<std::uint32_t>(word >> 32);
+}
+constexpr int WordFront(std::uint64_t word) { return static_cast<int>((word >> 16) & 0xffff); }
+constexpr int WordEnd(std::uint64_t word) { return static_cast<int>(word & 0xffff); }
+
 }  // namespace
 
 IntervalWorkers::IntervalWorkers(int num_threads, const std::function<void()>& thread_init) {
@@ -56,20 +66,6 @@ IntervalWorkers::~IntervalWorkers() {
   wake_.notify_all();
   for (std::thread& w : workers_) w.join();
 }
-
-namespace {
-
-// A block word's fields.
-constexpr std::uint64_t BlockWord(std::uint32_t generation, int front, int end) {
-  return (std::uint64_t{generation} << 32) | (std::uint64_t(front) << 16) | std::uint64_t(end);
-}
-constexpr std::uint32_t WordGeneration(std::uint64_t word) {
-  return static_cast<std::uint32_t>(word >> 32);
-}
-constexpr int WordFront(std::uint64_t word) { return static_cast<int>((word >> 16) & 0xffff); }
-constexpr int WordEnd(std::uint64_t word) { return static_cast<int>(word & 0xffff); }
-
-}  // namespace
 
 int IntervalWorkers::RunJob(int thread_index, std::uint32_t generation,
                             std::exception_ptr* failure) {

@@ -35,8 +35,8 @@
 // ForEach does not allocate (the body is passed by reference, not wrapped in
 // a std::function). An exception thrown by the body on the calling thread
 // is rethrown once every index is done (the others still run); one thrown
-// on a worker terminates the program (as from any std::thread). The transcriptions' bodies do not
-// throw.
+// on a worker terminates the program (as from any std::thread). The
+// transcriptions' bodies do not throw.
 
 #include <algorithm>
 #include <array>
