@@ -647,18 +647,27 @@ TEST_CASE("interval workers run every index once, and the caller takes a late wo
                   std::invalid_argument);
   // An exception on the calling thread propagates once every index has run
   // (a worker's would terminate the program, so only the caller throws).
+  // A worker holds its first index until the caller has run one, so that
+  // it cannot take all of them (it may take the caller's from the back).
   nmpc::IntervalWorkers two(2);
   const std::thread::id caller = std::this_thread::get_id();
   std::atomic<int> ran{0};
+  std::atomic<bool> caller_ran{false};
   CHECK_THROWS_AS(two.ForEach(4, [&](int) {
                     ++ran;
-                    if (std::this_thread::get_id() == caller) throw std::runtime_error("x");
+                    if (std::this_thread::get_id() == caller) {
+                      caller_ran = true;
+                      throw std::runtime_error("x");
+                    }
+                    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+                    while (!caller_ran.load() && std::chrono::steady_clock::now() < until)
+                      std::this_thread::yield();
                   }),
                   std::runtime_error);
   CHECK(ran.load() == 4);
-  int after = 0;
+  std::atomic<int> after{0};  // indices may run on either thread
   two.ForEach(4, [&](int i) { if (i < 2) ++after; });  // and the workers stay usable
-  CHECK(after == 2);
+  CHECK(after.load() == 2);
 }
 
 TEST_CASE("transcription values are bit-for-bit the same for any thread count",
