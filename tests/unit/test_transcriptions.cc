@@ -259,6 +259,14 @@ OptimalControlProblem RandomWeights(const Plant& plant, unsigned seed) {
   return p;
 }
 
+// Yields until done() holds or a second has passed (a worker holding its
+// index in the hand-off tests; the bound keeps a failing test from hanging).
+template <typename Done>
+void YieldUntil(Done done) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+  while (!done() && std::chrono::steady_clock::now() < until) std::this_thread::yield();
+}
+
 }  // namespace
 
 TEST_CASE("problem validation reports bad sizes", "[ocp]") {
@@ -624,9 +632,7 @@ TEST_CASE("interval workers run every index once, and the caller takes a late wo
           return;
         }
         ++on_worker;
-        const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(1);
-        while (on_caller.load() < count - 1 && std::chrono::steady_clock::now() < until)
-          std::this_thread::yield();
+        YieldUntil([&] { return on_caller.load() >= count - 1; });
       });
       CHECK(on_worker.load() <= 1);
       CHECK(on_caller.load() + on_worker.load() == count);
@@ -659,9 +665,7 @@ TEST_CASE("interval workers run every index once, and the caller takes a late wo
                       caller_ran = true;
                       throw std::runtime_error("x");
                     }
-                    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(1);
-                    while (!caller_ran.load() && std::chrono::steady_clock::now() < until)
-                      std::this_thread::yield();
+                    YieldUntil([&] { return caller_ran.load(); });
                   }),
                   std::runtime_error);
   CHECK(ran.load() == 4);

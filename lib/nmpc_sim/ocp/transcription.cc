@@ -32,8 +32,7 @@ void Transcription::SetNumThreads(int num_threads) {
   // The workers' AD tapes are sized before the first solve (a worker's first
   // Hessian otherwise grows them, 1.3-2.1 ms on the quadcopter, while the
   // calling thread waits for it).
-  const Plant& plant = plant_;
-  workers_ = std::make_unique<IntervalWorkers>(num_threads, [&plant] { plant.PrepareThread(); });
+  workers_ = std::make_unique<IntervalWorkers>(num_threads, [this] { plant_.PrepareThread(); });
 }
 
 Transcription::Transcription(const OptimalControlProblem& problem, int num_control_knots,
