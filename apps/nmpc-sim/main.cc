@@ -1,5 +1,7 @@
 // nmpc-sim: the command line. Parses arguments, loads a scenario, calls the
-// library, reports. Exit codes: 0 success, 1 a run that failed, 2 bad input.
+// library, reports. Exit codes: 0 success, 1 a run that failed, 2 bad input,
+// 3 a run that completed but degraded (a solve failed, a fallback was
+// applied, or the plant left its state bounds; 0 with --allow-degraded).
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -26,6 +28,7 @@ namespace {
 constexpr int kExitOk = 0;
 constexpr int kExitRunFailed = 1;
 constexpr int kExitBadInput = 2;
+constexpr int kExitDegraded = 3;
 
 std::string DefaultOutputDir(const std::string& scenario_path) {
   return (std::filesystem::path("results") / std::filesystem::path(scenario_path).stem()).string();
@@ -123,7 +126,7 @@ int main(int argc, char** argv) {
 
   std::string scenario_path, output_dir;
   std::vector<std::string> sets;
-  bool force = false, quiet = false;
+  bool force = false, quiet = false, allow_degraded = false;
 
   auto add_common = [&](CLI::App* cmd, bool writes) {
     cmd->add_option("scenario", scenario_path, "scenario YAML file")->required();
@@ -132,6 +135,9 @@ int main(int argc, char** argv) {
       cmd->add_option("-o,--output", output_dir, "results directory (default results/<scenario stem>)");
       cmd->add_flag("--force", force, "replace an existing non-empty results directory");
       cmd->add_flag("-q,--quiet", quiet, "print nothing but errors");
+      cmd->add_flag("--allow-degraded", allow_degraded,
+                    "exit 0 (not 3) for a run that completed but degraded (failed solves, "
+                    "fallbacks, state bounds left)");
     }
   };
   CLI::App* run = app.add_subcommand("run", "simulate a closed loop and write its results");
@@ -221,7 +227,12 @@ int main(int argc, char** argv) {
           *run ? nmpc::RunScenario(scenario, options) : nmpc::RunTrajopt(scenario, options);
       if (tty) std::fprintf(stderr, "\r\033[K");
       if (!quiet) std::cout << report.brief << "\n  results: " << report.output_dir << "\n";
-      return report.ok ? kExitOk : kExitRunFailed;
+      switch (report.status) {
+        case nmpc::RunStatus::kOk: return kExitOk;
+        case nmpc::RunStatus::kDegraded: return allow_degraded ? kExitOk : kExitDegraded;
+        case nmpc::RunStatus::kFailed: return kExitRunFailed;
+      }
+      return kExitRunFailed;
     } catch (const std::exception& e) {
       if (tty) std::fprintf(stderr, "\n");
       std::cerr << "error: " << e.what() << "\n";

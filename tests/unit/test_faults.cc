@@ -284,14 +284,19 @@ TEST_CASE("faults: the wall-time budget stops a slow run between rows", "[faults
 
 // ------------------------------------------------------------------ binary
 
-TEST_CASE("faults: Ipopt time-out on every solve is recorded, counted and recovered (exit 0)", "[faults][nmpc]") {
+TEST_CASE("faults: Ipopt time-out on every solve is recorded, counted and reported degraded (exit 3)", "[faults][nmpc]") {
   const fs::path out = FreshDir("cpu_time");
   const Outcome o = Run("run " + Scenario("quad_lemniscate_hs") + " -o " + out.string() +
                         " --set controller.ipopt.max_cpu_time=1e-9");
   INFO(o.output);
-  REQUIRE(o.exit_code == 0);
+  REQUIRE(o.exit_code == 3);
   const json s = CheckCompleteRun(out);
-  CHECK(s["status"] == "ok");
+  CHECK(s["status"] == "degraded");
+  CHECK(s["degradation"]["failed_solves"] == 26);
+  CHECK(s["degradation"]["first_failed_solve_t"] == 0.0);
+  CHECK(s["degradation"]["fallbacks"] == 26);
+  CHECK_THAT(o.output, Catch::Contains("DEGRADED"));
+  CHECK_THAT(o.output, Catch::Contains("26 of 26 solves failed (first at t = 0 s)"));
   CHECK(s["t_reached"] == 2.5);
   CHECK(s["solves"]["count"] == 26);
   CHECK(s["solves"]["failures"] == 26);
@@ -301,20 +306,49 @@ TEST_CASE("faults: Ipopt time-out on every solve is recorded, counted and recove
   CHECK_THAT(o.output, Catch::Contains("26 failed"));
 }
 
-TEST_CASE("faults: max_iter 1 in a closed loop: every failure recorded, the run completes (exit 0)", "[faults][nmpc]") {
+TEST_CASE("faults: max_iter 1 in a closed loop: every failure recorded, the run completes degraded (exit 3)", "[faults][nmpc]") {
   for (const char* method : {"quad_lemniscate_hs", "quad_lemniscate_dt", "pendulum_nmpc_ds"}) {
     INFO(method);
     const fs::path out = FreshDir(std::string("max_iter_") + method);
     const Outcome o = Run("run " + Scenario(method) + " -o " + out.string() + " --set controller.ipopt.max_iter=1");
     INFO(o.output);
-    REQUIRE(o.exit_code == 0);
+    REQUIRE(o.exit_code == 3);
     const json s = CheckCompleteRun(out);
-    CHECK(s["status"] == "ok");
+    CHECK(s["status"] == "degraded");
+    CHECK(s["degradation"]["failed_solves"] == s["solves"]["failures"]);
     CHECK(s["t_reached"] == s["t_end"]);
     CHECK(s["solves"]["failures"].get<int>() >= 1);
     CHECK(s["solves"]["failures"] == s["solves"]["fallbacks"]);
     CHECK_THAT(ReadText(out / "solves.csv"), Catch::Contains("Maximum_Iterations_Exceeded"));
   }
+}
+
+TEST_CASE("faults: --allow-degraded exits 0 on a degraded run but still reports it", "[faults][nmpc]") {
+  const fs::path out = FreshDir("allow_degraded");
+  const Outcome o = Run("run " + Scenario("pendulum_nmpc_ds") + " -o " + out.string() +
+                        " --set controller.ipopt.max_iter=1 --allow-degraded");
+  INFO(o.output);
+  REQUIRE(o.exit_code == 0);
+  const json s = CheckCompleteRun(out);
+  CHECK(s["status"] == "degraded");
+  CHECK_THAT(o.output, Catch::Contains("DEGRADED"));
+}
+
+TEST_CASE("faults: a plant that leaves the scenario's state bounds makes the run degraded", "[faults][nmpc]") {
+  // The pendulum NMPC bounds the angle; a free swing from 3 rad under u = 0 is
+  // not possible with NMPC, so tighten the bounds below the initial state's
+  // swing instead: the run starts inside and the closed loop leaves them.
+  const fs::path out = FreshDir("bounds_left");
+  const Outcome o = Run("run " + Scenario("pendulum_nmpc_dt") + " -o " + out.string() +
+                        " --set 'plant.x0=[0, 6]' --set 'controller.x_lower=[-0.5, -20]'" +
+                        " --set 'controller.x_upper=[0.5, 20]'");
+  INFO(o.output);
+  REQUIRE(o.exit_code == 3);
+  const json s = CheckCompleteRun(out);
+  CHECK(s["status"] == "degraded");
+  CHECK(s["degradation"]["state_bound_violation_rows"].get<int>() > 0);
+  CHECK(s["degradation"]["first_violated_state"].is_string());
+  CHECK_THAT(o.output, Catch::Contains("state bounds left"));
 }
 
 TEST_CASE("faults: the run's wall-time budget ends an NMPC run with exit 1 and complete files", "[faults][nmpc]") {
@@ -371,18 +405,20 @@ TEST_CASE("faults: flatness thrust -> 0 (a hover reference with g = 0) ends the 
 }
 
 TEST_CASE("faults: the acrobot with a singular mass matrix ends the run (exit 1)", "[faults]") {
-  // m2 = 0, I1 = 0: det M = I1 I2 + m2 l1^2 I2 - (m2 l1 lc2 cos q2)^2 = 0 everywhere.
+  // Positive but physically inconsistent inertias (I2 < m2 lc2^2):
+  // det M = I2 (I1 + m2 l1^2) - (m2 l1 lc2 cos q2)^2 = 0.0101 - cos^2 q2 with
+  // I1 = I2 = 0.01, m2 = l1 = lc2 = 1, zero at q2 = acos(sqrt(0.0101)).
   const fs::path out = FreshDir("acrobot_singular");
   const fs::path scenario = WriteScenario("acrobot_singular", "name: acrobot_singular\n"
-                                                              "plant: {type: acrobot, params: {m2: 0, I1: 0}, x0: [0.1, 0.1, 0, 0]}\n"
+                                                              "plant: {type: acrobot, params: {I1: 0.01, I2: 0.01, lc2: 1}, x0: [0.1, 1.4701276241320298, 0, 0]}\n"
                                                               "controller: {type: constant, u: 0}\n"
                                                               "simulation: {t_end: 2}\n");
   const json s = CheckFailedRun(Run("run " + scenario.string() + " -o " + out.string()), out, "mass matrix");
   CHECK(s["failure_time"] == 0.0);
-  // I1 = I2 = m1 = 0: det M = -(l1 lc2 m2 cos q2)^2 vanishes at q2 = pi/2 mid-run.
+  // The same plant from q2 = pi/2 (det M = 0.0101 > 0) swings into the singular set mid-run.
   const fs::path out2 = FreshDir("acrobot_singular_mid");
   const fs::path scenario2 = WriteScenario("acrobot_singular_mid", "name: acrobot_singular_mid\n"
-                                                                   "plant: {type: acrobot, params: {m1: 0, I1: 0, I2: 0}, x0: [0.1, 0, 0, 0]}\n"
+                                                                   "plant: {type: acrobot, params: {I1: 0.01, I2: 0.01, lc2: 1}, x0: [0.1, 1.5707963267948966, 0, 0]}\n"
                                                                    "controller: {type: constant, u: 0}\n"
                                                                    "simulation: {t_end: 2}\n");
   const json s2 = CheckFailedRun(Run("run " + scenario2.string() + " -o " + out2.string()), out2, "");
@@ -453,7 +489,7 @@ TEST_CASE("output safety: a failed run writes its files atomically too", "[fault
   const fs::path parent = FreshDir("failed_atomic");
   const fs::path out = parent / "out";
   const fs::path scenario = WriteScenario("failed_atomic", "name: failed_atomic\n"
-                                                           "plant: {type: acrobot, params: {m2: 0, I1: 0}, x0: [0.1, 0.1, 0, 0]}\n"
+                                                           "plant: {type: acrobot, params: {I1: 0.01, I2: 0.01, lc2: 1}, x0: [0.1, 1.4701276241320298, 0, 0]}\n"
                                                            "controller: {type: constant, u: 0}\n"
                                                            "simulation: {t_end: 2}\n");
   CheckFailedRun(Run("run " + scenario.string() + " -o " + out.string()), out, "mass matrix");

@@ -112,9 +112,20 @@ TEST_CASE("acrobot right-hand side matches the spec", "[models]") {
   CHECK(MaxAbs(xdot - Vec({0.5, -0.4, -8.844795475089, 15.415314233261})) < 1e-10);
   CheckDerivatives(*notebook, x, u);
 
-  auto class_defaults = MakePlant("acrobot", {{"m1", 2.4367}, {"m2", 0.6178}, {"l1", 0.2563},
-                                              {"lc1", 1.6738}, {"lc2", 1.5651}, {"I1", -4.7443},
-                                              {"I2", -1.0068}, {"g", 9.81}});
+  // The spec's "class defaults" have negative inertias, which the factory
+  // (rightly) rejects; the equations are checked on the model directly.
+  nmpc::AcrobotModel::Parameters spec_class;
+  spec_class.m1 = 2.4367;
+  spec_class.m2 = 0.6178;
+  spec_class.l1 = 0.2563;
+  spec_class.lc1 = 1.6738;
+  spec_class.lc2 = 1.5651;
+  spec_class.I1 = -4.7443;
+  spec_class.I2 = -1.0068;
+  spec_class.g = 9.81;
+  auto class_defaults = std::make_shared<nmpc::AutoDiffPlant<nmpc::AcrobotModel>>(spec_class);
+  CHECK_THROWS_WITH(MakePlant("acrobot", {{"I1", -4.7443}}),
+                    Catch::Contains("parameter I1 (inertia of link 1 about the shoulder) must be > 0"));
   class_defaults->Dynamics(x, u, 0.0, &xdot);
   CHECK(MaxAbs(xdot - Vec({0.5, -0.4, 2.856264057369, -2.232116392021})) < 1e-10);
 

@@ -1,5 +1,6 @@
 // NmpcController::Compute on the pendulum with a constant (zero) reference:
 // closed loop by a fine RK4 plant, warm starts, recorded failures.
+#include <limits>
 #include <cmath>
 
 #include <catch2/catch.hpp>
@@ -48,6 +49,17 @@ OptimalControlProblem PendulumProblem(const nmpc::Plant& plant) {
   return p;
 }
 
+// The same problem as `method` can state it: direct shooting has no state
+// variables and so no state bounds (its constructor rejects finite ones).
+OptimalControlProblem PendulumProblemFor(const nmpc::Plant& plant, TranscriptionMethod method) {
+  OptimalControlProblem p = PendulumProblem(plant);
+  if (method == TranscriptionMethod::kDirectShooting) {
+    p.x_lower.setConstant(-std::numeric_limits<double>::infinity());
+    p.x_upper.setConstant(std::numeric_limits<double>::infinity());
+  }
+  return p;
+}
+
 std::shared_ptr<const nmpc::Reference> ZeroReference() {
   return std::make_shared<FixedReference>(Eigen::Vector2d::Zero(), Eigen::VectorXd::Zero(1), true,
                                           true);
@@ -89,7 +101,7 @@ TEST_CASE("NMPC stabilizes the pendulum with every transcription", "[nmpc]") {
     NmpcControllerOptions options;
     options.method = method;
     options.record_plans = true;
-    NmpcController controller(PendulumProblem(*plant), ZeroReference(), options);
+    NmpcController controller(PendulumProblemFor(*plant, method), ZeroReference(), options);
     CHECK(controller.type_name() == "nmpc");
     CHECK(controller.sample_period() == 0.1);
     const LoopResult r = RunLoop(&controller, *plant, 80);
@@ -137,9 +149,9 @@ TEST_CASE("NMPC warm start reduces Ipopt iterations", "[nmpc]") {
     NmpcControllerOptions options;
     options.method = method;
     options.warm_start = NmpcControllerOptions::WarmStart::kNone;
-    NmpcController cold(PendulumProblem(*plant), ZeroReference(), options);
+    NmpcController cold(PendulumProblemFor(*plant, method), ZeroReference(), options);
     options.warm_start = NmpcControllerOptions::WarmStart::kShift;
-    NmpcController warm(PendulumProblem(*plant), ZeroReference(), options);
+    NmpcController warm(PendulumProblemFor(*plant, method), ZeroReference(), options);
     const LoopResult rc = RunLoop(&cold, *plant, 20);
     const LoopResult rw = RunLoop(&warm, *plant, 20);
     const auto& c = *cold.solve_records();

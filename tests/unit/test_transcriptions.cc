@@ -1,6 +1,7 @@
 // Transcriptions: the spec's pendulum values (section 10), and exact sparse
 // derivatives against central differences of the NLP's own functions on the
 // pendulum and the quadcopter.
+#include <limits>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -92,6 +93,14 @@ OptimalControlProblem PendulumProblem(const Plant& plant) {
   p.x_upper = Eigen::Vector2d(M_PI / 2, 5);
   p.u_lower = Eigen::VectorXd::Constant(1, -10);
   p.u_upper = Eigen::VectorXd::Constant(1, 10);
+  return p;
+}
+
+// Direct shooting has no state variables, so the spec states its pendulum
+// problem without state bounds.
+OptimalControlProblem WithoutStateBounds(OptimalControlProblem p) {
+  p.x_lower.setConstant(-std::numeric_limits<double>::infinity());
+  p.x_upper.setConstant(std::numeric_limits<double>::infinity());
   return p;
 }
 
@@ -287,6 +296,11 @@ TEST_CASE("problem validation reports bad sizes", "[ocp]") {
   p = PendulumProblem(*plant);
   p.terminal_state_constraint = true;
   CHECK_THROWS_AS(MakeTranscription("direct_shooting", p), std::invalid_argument);
+  // The library's constructors enforce the validator's capability rules:
+  // direct shooting has no state variables to bound, so finite bounds throw.
+  CHECK_THROWS_WITH(MakeTranscription("direct_shooting", PendulumProblem(*plant)),
+                    Catch::Contains("state bounds"));
+  CHECK_NOTHROW(MakeTranscription("direct_shooting", WithoutStateBounds(PendulumProblem(*plant))));
   CHECK_THROWS_AS(MakeTranscription("nope", p), std::invalid_argument);
 }
 
@@ -294,7 +308,7 @@ TEST_CASE("pendulum problem sizes match spec 3.6", "[ocp]") {
   auto plant = MakePlant("pendulum");
   const OptimalControlProblem p = PendulumProblem(*plant);
   auto dt = MakeTranscription("direct_transcription", p);
-  auto ds = MakeTranscription("direct_shooting", p);
+  auto ds = MakeTranscription("direct_shooting", WithoutStateBounds(p));
   auto hs = MakeTranscription("hermite_simpson", p);
   CHECK(dt->num_variables() == 17);
   CHECK(dt->num_constraints() == 12);
@@ -367,7 +381,7 @@ TEST_CASE("direct transcription with x_0 fixed by bounds drops the x_0 rows", "[
 
 TEST_CASE("direct shooting matches the spec's pendulum values", "[ocp]") {
   auto plant = MakePlant("pendulum");
-  nmpc::DirectShooting tr(PendulumProblem(*plant));
+  nmpc::DirectShooting tr(WithoutStateBounds(PendulumProblem(*plant)));
   SetZeroReference(&tr);
   Eigen::MatrixXd X, U;
   Eigen::VectorXd z = Eigen::VectorXd::Zero(5);

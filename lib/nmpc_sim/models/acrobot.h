@@ -46,14 +46,14 @@ struct AcrobotModel {
   static std::vector<std::string> StateNames() { return {"q1", "q2", "dq1", "dq2"}; }
   static std::vector<std::string> ControlNames() { return {"tau"}; }
   static std::vector<ParameterInfo> Describe(const Parameters& p) {
-    return {{"m1", p.m1, "kg", "mass of link 1"},
-            {"m2", p.m2, "kg", "mass of link 2"},
-            {"l1", p.l1, "m", "length of link 1"},
-            {"lc1", p.lc1, "m", "shoulder to centre of mass of link 1"},
-            {"lc2", p.lc2, "m", "elbow to centre of mass of link 2"},
-            {"I1", p.I1, "kg m^2", "inertia of link 1 about the shoulder"},
-            {"I2", p.I2, "kg m^2", "inertia of link 2 about the elbow"},
-            {"g", p.g, "m/s^2", "gravitational acceleration"}};
+    return {PositiveRange({"m1", p.m1, "kg", "mass of link 1"}),
+            PositiveRange({"m2", p.m2, "kg", "mass of link 2"}),
+            PositiveRange({"l1", p.l1, "m", "length of link 1"}),
+            NonNegativeRange({"lc1", p.lc1, "m", "shoulder to centre of mass of link 1"}),
+            NonNegativeRange({"lc2", p.lc2, "m", "elbow to centre of mass of link 2"}),
+            PositiveRange({"I1", p.I1, "kg m^2", "inertia of link 1 about the shoulder"}),
+            PositiveRange({"I2", p.I2, "kg m^2", "inertia of link 2 about the elbow"}),
+            NonNegativeRange({"g", p.g, "m/s^2", "gravitational acceleration"})};
   }
   static bool Assign(const std::string& name, double v, Parameters* p) {
     if (name == "m1") p->m1 = v; else if (name == "m2") p->m2 = v;

@@ -29,10 +29,10 @@ struct PendulumModel {
   static std::vector<std::string> StateNames() { return {"theta", "omega"}; }
   static std::vector<std::string> ControlNames() { return {"tau"}; }
   static std::vector<ParameterInfo> Describe(const Parameters& p) {
-    return {{"m", p.m, "kg", "bob mass"},
-            {"g", p.g, "m/s^2", "gravitational acceleration"},
-            {"L", p.L, "m", "rod length"},
-            {"b", p.b, "N m s", "viscous damping"}};
+    return {PositiveRange({"m", p.m, "kg", "bob mass"}),
+            NonNegativeRange({"g", p.g, "m/s^2", "gravitational acceleration"}),
+            PositiveRange({"L", p.L, "m", "rod length"}),
+            NonNegativeRange({"b", p.b, "N m s", "viscous damping"})};
   }
   static bool Assign(const std::string& name, double v, Parameters* p) {
     if (name == "m") p->m = v; else if (name == "g") p->g = v;

@@ -31,10 +31,10 @@ struct PlanarQuadrotorModel {
   }
   static std::vector<std::string> ControlNames() { return {"u1", "u2"}; }
   static std::vector<ParameterInfo> Describe(const Parameters& p) {
-    return {{"m", p.m, "kg", "mass"},
-            {"I_B", p.I_B, "kg m^2", "moment of inertia"},
-            {"r", p.r, "m", "rotor arm"},
-            {"g", p.g, "m/s^2", "gravitational acceleration"}};
+    return {PositiveRange({"m", p.m, "kg", "mass"}),
+            PositiveRange({"I_B", p.I_B, "kg m^2", "moment of inertia"}),
+            PositiveRange({"r", p.r, "m", "rotor arm"}),
+            NonNegativeRange({"g", p.g, "m/s^2", "gravitational acceleration"})};
   }
   static bool Assign(const std::string& name, double v, Parameters* p) {
     if (name == "m") p->m = v; else if (name == "I_B") p->I_B = v;

@@ -7,6 +7,8 @@
 // autodiff_plant.h) and get their Jacobians and Hessians from automatic
 // differentiation; no plant carries hand-derived derivatives.
 
+#include <cmath>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -14,13 +16,46 @@
 
 namespace nmpc {
 
-/// A named, documented plant parameter (used by scenario parsing and docs).
+/// The largest magnitude a compiled plant's physical parameter may take
+/// (beyond it the dynamics overflow long before they mean anything).
+inline constexpr double kParameterMagnitudeLimit = 1e6;
+
+/// A named, documented plant parameter (used by scenario parsing and docs),
+/// with the range it must lie in: finite, in [lower, upper] (or (lower,
+/// upper] when lower_exclusive: a mass, length or inertia is > 0).
 struct ParameterInfo {
   std::string name;
   double value = 0.0;
   std::string unit;
   std::string description;
+  double lower = -kParameterMagnitudeLimit;
+  bool lower_exclusive = false;
+  double upper = kParameterMagnitudeLimit;
+
+  bool Admits(double v) const {
+    return std::isfinite(v) && (lower_exclusive ? v > lower : v >= lower) && v <= upper;
+  }
+  /// E.g. "> 0 and <= 1e+06".
+  std::string RangeText() const {
+    const auto num = [](double x) {
+      std::ostringstream os;
+      os << x;
+      return os.str();
+    };
+    return (lower_exclusive ? "> " : ">= ") + num(lower) + " and <= " + num(upper);
+  }
 };
+
+/// Range shorthands for Describe() tables.
+inline ParameterInfo PositiveRange(ParameterInfo p) {
+  p.lower = 0.0;
+  p.lower_exclusive = true;
+  return p;
+}
+inline ParameterInfo NonNegativeRange(ParameterInfo p) {
+  p.lower = 0.0;
+  return p;
+}
 
 class Plant {
  public:

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include <fmt/format.h>
+
 #include "nmpc_sim/models/acrobot.h"
 #include "nmpc_sim/models/autodiff_plant.h"
 #include "nmpc_sim/models/pendulum.h"
@@ -19,6 +21,11 @@ std::unique_ptr<Plant> Build(const std::map<std::string, double>& overrides) {
       throw std::invalid_argument("unknown parameter '" + name + "' for plant '" +
                                   Model::TypeName() + "'");
   }
+  for (const ParameterInfo& info : Model::Describe(p))
+    if (!info.Admits(info.value))
+      throw std::invalid_argument(fmt::format("plant '{}': parameter {} ({}) must be {}, found {}",
+                                              Model::TypeName(), info.name, info.description,
+                                              info.RangeText(), info.value));
   return std::make_unique<AutoDiffPlant<Model>>(p);
 }
 

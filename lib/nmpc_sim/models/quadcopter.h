@@ -46,14 +46,14 @@ struct QuadcopterModel {
   }
   static std::vector<std::string> ControlNames() { return {"u1", "u2", "u3", "u4"}; }
   static std::vector<ParameterInfo> Describe(const Parameters& p) {
-    return {{"Ixx", p.Ixx, "kg m^2", "moment of inertia about body x"},
-            {"Iyy", p.Iyy, "kg m^2", "moment of inertia about body y"},
-            {"Izz", p.Izz, "kg m^2", "moment of inertia about body z"},
-            {"k", p.k, "N s^2", "thrust per squared rotor speed"},
-            {"b", p.b, "N m s^2", "yaw torque per squared rotor speed"},
-            {"l", p.l, "m", "arm length"},
-            {"m", p.m, "kg", "mass"},
-            {"g", p.g, "m/s^2", "gravitational acceleration"}};
+    return {PositiveRange({"Ixx", p.Ixx, "kg m^2", "moment of inertia about body x"}),
+            PositiveRange({"Iyy", p.Iyy, "kg m^2", "moment of inertia about body y"}),
+            PositiveRange({"Izz", p.Izz, "kg m^2", "moment of inertia about body z"}),
+            PositiveRange({"k", p.k, "N s^2", "thrust per squared rotor speed"}),
+            NonNegativeRange({"b", p.b, "N m s^2", "yaw torque per squared rotor speed"}),
+            PositiveRange({"l", p.l, "m", "arm length"}),
+            PositiveRange({"m", p.m, "kg", "mass"}),
+            NonNegativeRange({"g", p.g, "m/s^2", "gravitational acceleration"})};
   }
   static bool Assign(const std::string& name, double v, Parameters* p) {
     if (name == "Ixx") p->Ixx = v; else if (name == "Iyy") p->Iyy = v;

@@ -1,5 +1,7 @@
 #include "nmpc_sim/ocp/direct_shooting.h"
 
+#include "nmpc_sim/ocp/transcription_capabilities.h"
+
 #include <stdexcept>
 
 namespace nmpc {
@@ -101,8 +103,7 @@ DirectShooting::~DirectShooting() = default;
 
 DirectShooting::DirectShooting(const OptimalControlProblem& problem)
     : Transcription(problem, problem.N, 0) {
-  if (problem.terminal_state_constraint || problem.terminal_control_constraint)
-    throw std::invalid_argument("direct_shooting has no constraints; terminal constraints must be off");
+  RequireSupported(TranscriptionMethod::kDirectShooting, problem);
   const int n = num_variables(), nv = nx_ + nu_;
   for (int k = 0; k < N_; ++k) steps_.push_back(std::make_unique<Rk4Step>(plant_, dt_, problem.nh));
   const std::vector<int> all = IndexRange(0, n);

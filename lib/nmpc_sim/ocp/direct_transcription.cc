@@ -1,15 +1,14 @@
 #include "nmpc_sim/ocp/direct_transcription.h"
 
+#include "nmpc_sim/ocp/transcription_capabilities.h"
+
 #include <stdexcept>
 
 namespace nmpc {
 
 DirectTranscription::DirectTranscription(const OptimalControlProblem& problem)
     : Transcription(problem, problem.N, problem.N + 1) {
-  if (problem.terminal_control_constraint)
-    throw std::invalid_argument(
-        "direct_transcription has no terminal control u_N; terminal_control_constraint must be "
-        "false");
+  RequireSupported(TranscriptionMethod::kDirectTranscription, problem);
   for (int k = 0; k < N_; ++k) steps_.push_back(std::make_unique<Rk4Step>(plant_, dt_, problem.nh));
   const Eigen::Array<bool, -1, -1> diag = NonzeroMask(Eigen::MatrixXd::Identity(nx_, nx_));
   x0_by_bounds_ = problem.initial_state == OptimalControlProblem::InitialState::kBounds;

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -85,7 +86,22 @@ RunReport RunScenario(const Scenario& scenario, const RunOptions& options) {
       {"type", controller ? controller->type_name() : scenario.controller->type}};
   if (scenario.controller && scenario.controller->type == "nmpc")
     summary["controller"]["method"] = scenario.controller->nmpc.method;
-  summary["status"] = result.ok ? "ok" : "failed";
+  // What degraded the run: failed solves, fallbacks, the plant outside the
+  // NMPC's state bounds (its declared safe region).
+  Degradation degradation;
+  if (controller) CountSolveDegradation(controller->solve_records(), &degradation);
+  if (scenario.controller && scenario.controller->type == "nmpc") {
+    const NmpcSpec& n = scenario.controller->nmpc;
+    const int nx = plant->num_states();
+    const double inf = std::numeric_limits<double>::infinity();
+    CountBoundViolations(plant->state_names(),
+                         n.x_lower.is_set ? n.x_lower.Resolve(nx, -inf) : Eigen::VectorXd(),
+                         n.x_upper.is_set ? n.x_upper.Resolve(nx, inf) : Eigen::VectorXd(), result,
+                         &degradation);
+  }
+  const RunStatus status = ClassifyRun(result.ok, degradation);
+  summary["status"] = RunStatusName(status);
+  summary["degradation"] = degradation.ToJson();
   if (!result.ok) {
     summary["message"] = result.message;
     summary["failure_time"] = result.failure_time;
@@ -120,16 +136,21 @@ RunReport RunScenario(const Scenario& scenario, const RunOptions& options) {
 
   RunReport report;
   report.ok = result.ok;
+  report.status = status;
   report.message = result.message;
   report.output_dir = out.target();
   std::string brief = fmt::format("{}: {} in {:.3f} s wall, {} samples", scenario.name,
-                                  result.ok ? "ok" : "FAILED", wall_s, result.num_samples);
+                                  status == RunStatus::kOk         ? "ok"
+                                  : status == RunStatus::kDegraded ? "DEGRADED"
+                                                                   : "FAILED",
+                                  wall_s, result.num_samples);
   if (!solves_json.is_null())
     brief += fmt::format(", {} solves ({} failed, median {:.2f} ms, {:.1f} iterations mean)",
                          solves_json["count"].get<int>(), solves_json["failures"].get<int>(),
                          1e3 * solves_json["solve_wall_s"]["median"].get<double>(),
                          solves_json["iterations"]["mean"].get<double>());
   if (rmse.count("position")) brief += fmt::format(", position RMSE {:.3g} m", rmse["position"]);
+  if (degradation.any()) brief += " — " + degradation.Brief();
   if (!result.ok) brief += fmt::format(" — {}", result.message);
   report.brief = brief;
   return report;

@@ -6,6 +6,7 @@
 #include <functional>
 #include <string>
 
+#include "nmpc_sim/runner/run_status.h"
 #include "nmpc_sim/scenario/scenario.h"
 
 namespace nmpc {
@@ -35,6 +36,9 @@ struct RunOptions {
 
 struct RunReport {
   bool ok = false;          ///< the simulation reached t_end without a fault
+  /// ok, degraded (completed, but a solve failed, a fallback was applied or
+  /// the plant left its state bounds) or failed (= !ok).
+  RunStatus status = RunStatus::kFailed;
   std::string message;      ///< what failed, if anything
   std::string brief;        ///< one line for the terminal
   std::string output_dir;

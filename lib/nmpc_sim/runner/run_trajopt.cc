@@ -229,6 +229,7 @@ RunReport RunTrajopt(const Scenario& scenario, const RunOptions& options) {
 
   RunReport report;
   report.ok = solve.success && replays_ok;
+  report.status = report.ok ? RunStatus::kOk : RunStatus::kFailed;
   report.output_dir = out.target();
   report.message = solve.success ? "" : solve.status;
   report.brief = fmt::format("{}: {} ({} iterations, {:.1f} ms){}", scenario.name, solve.status,

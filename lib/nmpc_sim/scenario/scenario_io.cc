@@ -161,6 +161,18 @@ class Reader {
     return {type};
   }
 
+  /// A key the current choice does not use: an error if written.
+  void NotApplicable(const char* key, const std::string& why) {
+    Frame& f = frames_.back();
+    f.visited.push_back(key);
+    if (!f.valid) return;
+    const YAML::Node n = Get(f, key);
+    if (!n) return;
+    const std::string path = Join(f.path, key);
+    Mark(path, n);
+    Error(n, path, "not used here: " + why + "; remove it");
+  }
+
   template <class F>
   void Section(const char* key, const char* /*doc*/, F&& body) {
     Frame& f = frames_.back();
@@ -486,6 +498,7 @@ class Writer {
   std::vector<std::string> Variants(const std::string& type) {
     return type.empty() ? std::vector<std::string>{} : std::vector<std::string>{type};
   }
+  void NotApplicable(const char*, const std::string&) {}
   template <class F>
   void Section(const char* key, const char*, F&& body) {
     YAML::Node child(YAML::NodeType::Map);
@@ -620,6 +633,7 @@ class Documenter {
   VariantRange Variants(const std::string&) {
     return VariantRange(this, last_choices_, last_choice_path_);
   }
+  void NotApplicable(const char*, const std::string&) {}
 
   template <class F>
   void Section(const char* key, const char* doc, F&& body) {

@@ -10,6 +10,9 @@
 //   a->OptionalSection(key, doc, &std::optional<T>, [&](T*) { ... })
 //   a->Variants(type_value)  -> the type names whose fields to visit
 
+#include <string>
+
+#include "nmpc_sim/ocp/transcription_capabilities.h"
 #include "nmpc_sim/scenario/scenario.h"
 
 namespace nmpc {
@@ -23,6 +26,19 @@ void SerializeIpopt(A* a, IpoptSpec* s) {
   a->Field("max_cpu_time", &s->max_cpu_time, "CPU-time limit per solve [s]");
   a->Field("linear_solver", &s->linear_solver, "Ipopt linear solver (mumps in Debian's build)");
   a->Field("options", &s->options, "any other Ipopt option by name: {name: value}");
+}
+
+/// Visits `key` through `field` when the method supports it (or while
+/// documenting, or when the method is unknown: its error is reported
+/// already and the keys are still read); otherwise the key must be absent.
+template <class A, class F>
+void IfSupported(A* a, const std::string& method, bool TranscriptionCapabilities::*capability,
+                 const char* key, const char* why, F&& field) {
+  const TranscriptionCapabilities* c = CapabilitiesOf(method);
+  if (a->documenting() || c == nullptr || c->*capability)
+    field();
+  else
+    a->NotApplicable(key, method + " " + why);
 }
 
 template <class A>
@@ -122,27 +138,45 @@ void Serialize(A* a, Scenario* s) {
                   "transcription", true);
         a->Field("N", &n.N, "horizon intervals");
         a->Field("dt", &n.dt, "horizon step and sample period [s]");
-        a->Field("nh", &n.nh, "RK4 substeps per interval (direct_transcription, direct_shooting)");
+        IfSupported(a, n.method, &TranscriptionCapabilities::rk4_substeps, "nh",
+                    "has no RK4 substeps", [&] {
+          a->Field("nh", &n.nh, "RK4 substeps per interval (direct_transcription, direct_shooting)");
+        });
         SerializeBoundsAndWeights(a, &n.Q, &n.QN, &n.R, &n.x_lower, &n.x_upper, &n.u_lower,
                                   &n.u_upper);
-        a->Field("terminal_state_constraint", &n.terminal_state_constraint,
-                 "impose x_N = x_ref,N (hermite_simpson, direct_transcription)");
-        a->Field("terminal_control_constraint", &n.terminal_control_constraint,
-                 "impose u_N = u_ref,N (hermite_simpson)");
+        IfSupported(a, n.method, &TranscriptionCapabilities::terminal_state_constraint,
+                    "terminal_state_constraint", "has no terminal state constraint", [&] {
+          a->Field("terminal_state_constraint", &n.terminal_state_constraint,
+                   "impose x_N = x_ref,N (hermite_simpson, direct_transcription)");
+        });
+        IfSupported(a, n.method, &TranscriptionCapabilities::terminal_control_constraint,
+                    "terminal_control_constraint", "has no control at the last knot", [&] {
+          a->Field("terminal_control_constraint", &n.terminal_control_constraint,
+                   "impose u_N = u_ref,N (hermite_simpson)");
+        });
         a->Section("cost", "cost convention", [&] {
           a->Field("dt_weighted", &n.dt_weighted,
                    "false: the reference's plain sum; true: quadrature weighted by dt");
         });
-        a->Choice("control_hold", &n.control_hold, {"linear", "zero_order"},
-                  "hermite_simpson control between knots");
-        a->Choice("initial_state", &n.initial_state, {"constraint", "bounds"},
-                  "direct_transcription: x_0 = measured state by equality rows or by bounds");
+        IfSupported(a, n.method, &TranscriptionCapabilities::control_hold_option, "control_hold",
+                    "holds each control over its interval (control_hold is hermite_simpson's)", [&] {
+          a->Choice("control_hold", &n.control_hold, {"linear", "zero_order"},
+                    "hermite_simpson control between knots");
+        });
+        IfSupported(a, n.method, &TranscriptionCapabilities::initial_state_option, "initial_state",
+                    "has no initial_state option (direct_transcription's)", [&] {
+          a->Choice("initial_state", &n.initial_state, {"constraint", "bounds"},
+                    "direct_transcription: x_0 = measured state by equality rows or by bounds");
+        });
         a->Choice("warm_start", &n.warm_start, {"shift", "none"},
                   "shift: previous solution shifted one sample; none: cold start from zeros");
-        a->Field("threads", &n.threads,
-                 "threads sharing the intervals' derivative work (direct_transcription, "
-                 "direct_shooting; hermite_simpson uses one); results are identical for any "
-                 "count");
+        IfSupported(a, n.method, &TranscriptionCapabilities::threads, "threads",
+                    "evaluates on one thread (threads is direct_transcription's and "
+                    "direct_shooting's)", [&] {
+          a->Field("threads", &n.threads,
+                   "threads sharing the intervals' derivative work (direct_transcription, "
+                   "direct_shooting); results are identical for any count");
+        });
         a->Section("ipopt", "Ipopt options", [&] { SerializeIpopt(a, &n.ipopt); });
       } else if (v == "lqr") {
         LqrSpec& l = c->lqr;
@@ -163,19 +197,31 @@ void Serialize(A* a, Scenario* s) {
               "transcription");
     a->Field("N", &t->N, "intervals");
     a->Field("tf", &t->tf, "duration of the plan [s]", true);
-    a->Field("nh", &t->nh, "RK4 substeps per interval (direct_transcription)");
+    IfSupported(a, t->method, &TranscriptionCapabilities::rk4_substeps, "nh",
+                "has no RK4 substeps", [&] {
+      a->Field("nh", &t->nh, "RK4 substeps per interval (direct_transcription, direct_shooting)");
+    });
     SerializeBoundsAndWeights(a, &t->Q, &t->QN, &t->R, &t->x_lower, &t->x_upper, &t->u_lower,
                               &t->u_upper);
     a->Field("x_goal", &t->x_goal, "reference state at the last knot (default 0)");
     a->Field("u_goal", &t->u_goal, "reference control at the last knot (default 0)");
-    a->Field("terminal_state_constraint", &t->terminal_state_constraint, "impose x_N = x_goal");
-    a->Field("terminal_control_constraint", &t->terminal_control_constraint,
-             "impose u_N = u_goal (hermite_simpson)");
+    IfSupported(a, t->method, &TranscriptionCapabilities::terminal_state_constraint,
+                "terminal_state_constraint", "has no terminal state constraint (use QN)", [&] {
+      a->Field("terminal_state_constraint", &t->terminal_state_constraint, "impose x_N = x_goal");
+    });
+    IfSupported(a, t->method, &TranscriptionCapabilities::terminal_control_constraint,
+                "terminal_control_constraint", "has no control at the last knot", [&] {
+      a->Field("terminal_control_constraint", &t->terminal_control_constraint,
+               "impose u_N = u_goal (hermite_simpson)");
+    });
     a->Section("cost", "cost convention", [&] {
       a->Field("dt_weighted", &t->dt_weighted, "false: plain sum; true: weighted by dt");
     });
-    a->Choice("control_hold", &t->control_hold, {"linear", "zero_order"},
-              "hermite_simpson control between knots");
+    IfSupported(a, t->method, &TranscriptionCapabilities::control_hold_option, "control_hold",
+                "holds each control over its interval (control_hold is hermite_simpson's)", [&] {
+      a->Choice("control_hold", &t->control_hold, {"linear", "zero_order"},
+                "hermite_simpson control between knots");
+    });
     a->Section("state_guess", "initial guess of the states", [&] { SerializeGuess(a, &t->state_guess); });
     a->Section("control_guess", "initial guess of the controls",
                [&] { SerializeGuess(a, &t->control_guess); });

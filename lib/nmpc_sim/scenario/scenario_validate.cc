@@ -8,6 +8,7 @@
 
 #include "nmpc_sim/models/plant_factory.h"
 #include "nmpc_sim/ocp/interval_workers.h"
+#include "nmpc_sim/ocp/transcription_capabilities.h"
 #include "nmpc_sim/references/table_reference.h"
 #include "nmpc_sim/solvers/ipopt_options.h"
 
@@ -150,6 +151,13 @@ class Checker {
                                                     name, s_.plant.type, DidYouMean(name, names), list));
         }
       }
+      for (const auto& info : DefaultPlantParameters(s_.plant.type)) {
+        const auto it = s_.plant.params.find(info.name);
+        if (it == s_.plant.params.end() || info.Admits(it->second)) continue;
+        Error("plant.params." + info.name,
+              fmt::format("expected {} ({}, {}) {}, found {}", info.name, info.description,
+                          info.unit, info.RangeText(), it->second));
+      }
       auto plant = MakePlantOrNull();
       if (plant) {
         nx_ = plant->num_states();
@@ -281,16 +289,7 @@ class Checker {
       Weight("controller.R", n.R, nu_, true, false);
       Bounds("controller.x_lower", n.x_lower, "controller.x_upper", n.x_upper, nx_, "state");
       Bounds("controller.u_lower", n.u_lower, "controller.u_upper", n.u_upper, nu_, "control");
-      if (n.method == "direct_shooting" && (n.x_lower.is_set || n.x_upper.is_set))
-        Error("controller.x_lower", "direct_shooting has no state variables, so no state bounds");
-      if (n.method == "direct_shooting" && n.terminal_state_constraint)
-        Error("controller.terminal_state_constraint", "not available for direct_shooting");
-      if (n.method != "hermite_simpson" && n.terminal_control_constraint)
-        Error("controller.terminal_control_constraint", "only hermite_simpson has a control at the last knot");
-      if (n.method != "hermite_simpson" && n.control_hold != "linear")
-        Error("controller.control_hold", "only hermite_simpson has a control_hold option");
-      if (n.method != "direct_transcription" && n.initial_state != "constraint")
-        Error("controller.initial_state", "only direct_transcription has an initial_state option");
+      StateBoundsSupported("controller", n.method, n.x_lower, n.x_upper);
       PositiveInt("controller.threads", n.threads, IntervalWorkers::kMaxThreads);
       Ipopt("controller.ipopt", n.ipopt);
       if (n.dt > 0 && (s_.simulation.t_end - s_.simulation.t0) / n.dt > ScenarioLimits::kMaxRows)
@@ -311,6 +310,16 @@ class Checker {
         Error("controller.type", "finite_horizon_lqr tracks the reference as its nominal: it needs a "
                                  "reference with state and control parts");
     }
+  }
+
+  void StateBoundsSupported(const std::string& path, const std::string& method,
+                            const VectorSpec& lower, const VectorSpec& upper) {
+    const TranscriptionCapabilities* c = CapabilitiesOf(method);
+    if (c == nullptr || c->state_bounds) return;
+    if (lower.is_set)
+      Error(path + ".x_lower", method + " has no state variables, so no state bounds");
+    if (upper.is_set)
+      Error(path + ".x_upper", method + " has no state variables, so no state bounds");
   }
 
   void CheckFhLqr(const std::string& path, const FiniteHorizonLqrSpec& l) {
@@ -358,12 +367,7 @@ class Checker {
     Bounds("trajopt.u_lower", t.u_lower, "trajopt.u_upper", t.u_upper, nu_, "control");
     FiniteVector("trajopt.x_goal", t.x_goal, nx_, "state");
     FiniteVector("trajopt.u_goal", t.u_goal, nu_, "control");
-    if (t.method != "hermite_simpson" && t.terminal_control_constraint)
-      Error("trajopt.terminal_control_constraint", "only hermite_simpson has a control at the last knot");
-    if (t.method == "direct_shooting" && t.terminal_state_constraint)
-      Error("trajopt.terminal_state_constraint", "not available for direct_shooting (use QN)");
-    if (t.method == "direct_shooting" && (t.x_lower.is_set || t.x_upper.is_set))
-      Error("trajopt.x_lower", "direct_shooting has no state variables, so no state bounds");
+    StateBoundsSupported("trajopt", t.method, t.x_lower, t.x_upper);
     CheckGuess("trajopt.state_guess", t.state_guess, nx_, "state");
     CheckGuess("trajopt.control_guess", t.control_guess, nu_, "control");
     if (t.state_guess.type == "line" && !t.x_goal.is_set)

@@ -1,4 +1,4 @@
-# expect: controller.initial_state: only direct_transcription has an initial_state option
+# expect: controller.initial_state: not used here: hermite_simpson has no initial_state option (direct_transcription's); remove it
 name: bad
 plant: {type: pendulum, x0: [1, 0]}
 controller:

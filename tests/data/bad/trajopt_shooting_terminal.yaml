@@ -1,4 +1,4 @@
-# expect: trajopt.terminal_state_constraint: not available for direct_shooting (use QN)
+# expect: trajopt.terminal_state_constraint: not used here: direct_shooting has no terminal state constraint (use QN); remove it
 name: bad
 plant: {type: pendulum, x0: [0, 0]}
 trajopt:
