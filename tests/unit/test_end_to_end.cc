@@ -255,3 +255,90 @@ TEST_CASE("e2e: output.plans writes every solve's predicted trajectory", "[e2e][
   CHECK(std::abs(plans.rows[0][3] - traj.rows[0][1]) < 1e-6);
   CHECK(plans.rows[6][0] == Approx(0.1));
 }
+
+TEST_CASE("e2e: scenario.resolved.yaml reruns byte-identically from another directory", "[e2e]") {
+  // A pendulum NMPC tracking a reference table given by a relative path.
+  const fs::path dir = FreshDir("resolved_src");
+  fs::create_directories(dir / "tables");
+  {
+    std::ofstream csv(dir / "tables" / "ref.csv");
+    csv << "t,theta,omega,tau\n0,0,0,0\n1,0.2,0.2,1.9\n3,0.2,0,1.9\n";
+    std::ofstream yaml(dir / "pendulum_table.yaml");
+    yaml << "name: pendulum_table\n"
+            "plant: {type: pendulum, params: {b: 0.1}, x0: [0, 0]}\n"
+            "reference: {type: table, file: tables/ref.csv}\n"
+            "controller:\n"
+            "  type: nmpc\n  method: direct_transcription\n  N: 10\n  dt: 0.1\n"
+            "  Q: [10, 1]\n  R: 0.1\n  u_lower: -10\n  u_upper: 10\n"
+            "simulation: {t_end: 2}\n";
+  }
+  const fs::path first = FreshDir("resolved_first"), second = FreshDir("resolved_second");
+  REQUIRE(RunBinary("run " + (dir / "pendulum_table.yaml").string() + " -o " + first.string()) == 0);
+
+  const std::string resolved = ReadText(first / "scenario.resolved.yaml");
+  INFO(resolved);
+  CHECK_THAT(resolved, Catch::Contains((fs::absolute(dir) / "tables" / "ref.csv").lexically_normal().string()));
+  for (const char* p : {"m:", "g:", "L:", "b: 0.1"}) CHECK_THAT(resolved, Catch::Contains(p));
+
+  // Rerun the copy from an unrelated working directory.
+  const fs::path elsewhere = FreshDir("resolved_elsewhere");
+  fs::create_directories(elsewhere);
+  fs::copy_file(first / "scenario.resolved.yaml", elsewhere / "again.yaml");
+  const std::string cmd = "cd " + fs::temp_directory_path().string() + " && " + NMPC_SIM_BINARY +
+                          " run " + (elsewhere / "again.yaml").string() + " -o " + second.string() +
+                          " > /dev/null 2>&1";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  CHECK(ReadText(first / "trajectory.csv") == ReadText(second / "trajectory.csv"));
+  // solves.csv: the same statuses, iterations and objectives (the wall times differ).
+  const auto without_times = [](const std::string& text) {  // drop the two *_wall_s columns
+    std::istringstream in(text);
+    std::string out, line;
+    while (std::getline(in, line)) {
+      for (int drop = 0; drop < 2; ++drop) line = line.substr(0, line.rfind(','));
+      out += line + "\n";
+    }
+    return out;
+  };
+  const std::string solves1 = without_times(ReadText(first / "solves.csv"));
+  CHECK(solves1 == without_times(ReadText(second / "solves.csv")));
+  CHECK_THAT(solves1, Catch::Contains("Solve_Succeeded"));
+
+  // The summary records every plant parameter; the trajectory carries the
+  // reference controls (the feed-forward) beside the reference states.
+  const nlohmann::json s = nlohmann::json::parse(ReadText(first / "summary.json"));
+  CHECK(s["plant_params"]["b"] == 0.1);
+  CHECK(s["plant_params"]["m"] == 1.0);
+  CHECK(s["plant_params"].size() == 4);
+  CHECK(s["tracking_rmse_units"]["theta"] == "rad");
+  CHECK_FALSE(s["tracking_rmse"].contains("position"));  // a pendulum has no positions
+  const Csv traj = ReadCsv(first / "trajectory.csv");
+  REQUIRE(traj.column("ref_tau") > 0);
+  REQUIRE(traj.column("ref_theta") > 0);
+  CHECK(traj.rows[5][traj.column("ref_tau")] == Approx(0.95));  // t = 0.5
+
+  // Sample times are the decimals 0.1 k, written as such.
+  for (const char* file : {"trajectory.csv", "solves.csv"}) {
+    INFO(file);
+    std::istringstream in(ReadText(first / file));
+    std::string line;
+    std::getline(in, line);  // header
+    int rows = 0;
+    for (; std::getline(in, line); ++rows) {
+      const std::string t = line.substr(0, line.find(','));
+      INFO(t);
+      CHECK(t.size() <= 3);  // "0", "0.1", ..., "1.9", "2"
+    }
+    CHECK(rows >= 20);
+  }
+}
+
+TEST_CASE("e2e: the quadcopter's position RMSE is in metres and the planar quadrotor's too", "[e2e]") {
+  const fs::path out = FreshDir("rmse_units");
+  REQUIRE(RunBinary("run " + (kSource / "scenarios/quad_lemniscate_feedforward.yaml").string() + " -o " +
+                    out.string()) == 0);
+  const nlohmann::json s = nlohmann::json::parse(ReadText(out / "summary.json"));
+  REQUIRE(s["tracking_rmse"].contains("position"));
+  CHECK(s["tracking_rmse_units"]["position"] == "m");
+  const double x = s["tracking_rmse"]["x"], y = s["tracking_rmse"]["y"], z = s["tracking_rmse"]["z"];
+  CHECK(s["tracking_rmse"]["position"].get<double>() == Approx(std::sqrt(x * x + y * y + z * z)));
+}

@@ -185,6 +185,11 @@ class BlowUpPlant final : public nmpc::Plant {
     static const std::vector<std::string> n = {"u"};
     return n;
   }
+  const std::vector<std::string>& state_units() const override {
+    static const std::vector<std::string> n = {"1"};
+    return n;
+  }
+  const std::vector<std::string>& control_units() const override { return state_units(); }
   std::vector<nmpc::ParameterInfo> parameters() const override { return {}; }
   void Dynamics(const Eigen::VectorXd& x, const Eigen::VectorXd&, double, Eigen::VectorXd* xdot) const override {
     *xdot = x.array().square().matrix();

@@ -1,6 +1,7 @@
 // Plants: right-hand sides against the spec's values (section 10), and the
 // AutoDiff Jacobians and weighted Hessians against central differences.
 #include <cmath>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -156,6 +157,28 @@ TEST_CASE("pendulum and planar quadrotor dynamics and derivatives", "[models]") 
   CheckDerivatives(*pq, Vec({0.1, 0.2, 0.7, -0.3, 0.4, 0.5}), Vec({3.0, 6.0}));
 }
 
+TEST_CASE("every plant names its states and controls with one unit each, and ranges its parameters", "[models]") {
+  for (const std::string& type : nmpc::PlantTypeNames()) {
+    INFO(type);
+    auto plant = MakePlant(type);
+    CHECK(plant->state_names().size() == static_cast<size_t>(plant->num_states()));
+    CHECK(plant->state_units().size() == static_cast<size_t>(plant->num_states()));
+    CHECK(plant->control_names().size() == static_cast<size_t>(plant->num_controls()));
+    CHECK(plant->control_units().size() == static_cast<size_t>(plant->num_controls()));
+    for (const auto& u : plant->state_units()) CHECK_FALSE(u.empty());
+    for (const auto& u : plant->control_units()) CHECK_FALSE(u.empty());
+    for (const nmpc::ParameterInfo& p : plant->parameters()) {
+      INFO(p.name);
+      CHECK(p.Admits(p.value));  // the defaults are inside their own ranges
+      CHECK_FALSE(p.Admits(std::numeric_limits<double>::quiet_NaN()));
+      CHECK_FALSE(p.Admits(std::numeric_limits<double>::infinity()));
+      CHECK_FALSE(p.Admits(1e308));
+      CHECK_FALSE(p.Admits(-1.0));  // no parameter of a shipped plant may be negative
+      CHECK_THROWS_AS(MakePlant(type, {{p.name, -1.0}}), std::invalid_argument);
+    }
+  }
+}
+
 TEST_CASE("unknown plants and parameters are rejected", "[models]") {
   CHECK_THROWS_AS(MakePlant("hovercraft"), std::invalid_argument);
   CHECK_THROWS_AS(MakePlant("pendulum", {{"mass", 1.0}}), std::invalid_argument);
@@ -212,6 +235,8 @@ struct TwoStateTestModel {
   struct Parameters {};
   static std::vector<std::string> StateNames() { return {"a", "b"}; }
   static std::vector<std::string> ControlNames() { return {"u"}; }
+  static std::vector<std::string> StateUnits() { return {"1", "1"}; }
+  static std::vector<std::string> ControlUnits() { return {"1"}; }
   static std::vector<nmpc::ParameterInfo> Describe(const Parameters&) { return {}; }
   static bool Assign(const std::string&, double, Parameters*) { return false; }
 };
@@ -307,6 +332,8 @@ class OpaquePlant final : public Plant {
   const std::vector<std::string>& control_names() const override {
     return inner_.control_names();
   }
+  const std::vector<std::string>& state_units() const override { return inner_.state_units(); }
+  const std::vector<std::string>& control_units() const override { return inner_.control_units(); }
   std::vector<nmpc::ParameterInfo> parameters() const override { return inner_.parameters(); }
   void Dynamics(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t,
                 Eigen::VectorXd* xdot) const override {

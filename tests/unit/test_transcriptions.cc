@@ -66,6 +66,8 @@ struct UnicycleTestModel {
   static const char* TypeName() { return "unicycle_test"; }
   static std::vector<std::string> StateNames() { return {"px", "py", "heading"}; }
   static std::vector<std::string> ControlNames() { return {"speed", "turn"}; }
+  static std::vector<std::string> StateUnits() { return {"m", "m", "rad"}; }
+  static std::vector<std::string> ControlUnits() { return {"m/s", "rad/s"}; }
   static std::vector<nmpc::ParameterInfo> Describe(const Parameters&) { return {}; }
   static bool Assign(const std::string&, double, Parameters*) { return false; }
   template <typename T>

@@ -1,4 +1,5 @@
 #include "nmpc_sim/controllers/nmpc_controller.h"
+#include "nmpc_sim/simulation/time_grid.h"
 
 #include <cmath>
 #include <limits>
@@ -185,7 +186,8 @@ void NmpcController::Compute(double t, const Eigen::VectorXd& x, Eigen::VectorXd
     PlanRecord plan;
     plan.t_solve = t;
     plan.times.resize(N + 1);
-    for (int k = 0; k <= N; ++k) plan.times(k) = t + k * dt;
+    const TimeGrid at(t, dt);
+    for (int k = 0; k <= N; ++k) plan.times(k) = at(k);
     Eigen::MatrixXd X, U;
     tr.Extract(z.allFinite() ? z : z0, &X, &U);
     plan.states = X;

@@ -16,13 +16,16 @@ std::string FormatNumber(double v) {
 std::string TrajectoryCsv(const Plant& plant, const Reference* reference,
                           const SimulationResult& result) {
   const bool with_ref = reference != nullptr && reference->has_state();
+  const bool with_ref_u = reference != nullptr && reference->has_control();
   std::string out = "t";
   for (const auto& n : plant.state_names()) out += "," + n;
   for (const auto& n : plant.control_names()) out += "," + n;
   if (with_ref)
     for (const auto& n : plant.state_names()) out += ",ref_" + n;
+  if (with_ref_u)
+    for (const auto& n : plant.control_names()) out += ",ref_" + n;
   out += "\n";
-  Eigen::VectorXd xr;
+  Eigen::VectorXd xr, ur;
   for (size_t i = 0; i < result.times.size(); ++i) {
     out += FormatNumber(result.times[i]);
     for (Eigen::Index j = 0; j < result.states[i].size(); ++j) out += "," + FormatNumber(result.states[i](j));
@@ -37,6 +40,15 @@ std::string TrajectoryCsv(const Plant& plant, const Reference* reference,
       }
       if (xr.size() != plant.num_states()) xr.setConstant(plant.num_states(), NAN);
       for (Eigen::Index j = 0; j < xr.size(); ++j) out += "," + FormatNumber(xr(j));
+    }
+    if (with_ref_u) {
+      try {
+        reference->Control(result.times[i], &ur);
+      } catch (const std::exception&) {
+        ur.setConstant(plant.num_controls(), NAN);
+      }
+      if (ur.size() != plant.num_controls()) ur.setConstant(plant.num_controls(), NAN);
+      for (Eigen::Index j = 0; j < ur.size(); ++j) out += "," + FormatNumber(ur(j));
     }
     out += "\n";
   }

@@ -16,8 +16,9 @@ namespace nmpc {
 /// Shortest round-trip decimal; "nan", "inf", "-inf" for non-finite values.
 std::string FormatNumber(double v);
 
-/// Header t, states, controls, ref_<state> (if the reference has states);
-/// one row per simulation row.
+/// Header t, states, controls, ref_<state> (if the reference has states),
+/// ref_<control> (if it has controls: the feed-forward); one row per
+/// simulation row. A reference that cannot be evaluated at a row gives nan.
 std::string TrajectoryCsv(const Plant& plant, const Reference* reference,
                           const SimulationResult& result);
 

@@ -45,6 +45,8 @@ struct AcrobotModel {
   static const char* TypeName() { return "acrobot"; }
   static std::vector<std::string> StateNames() { return {"q1", "q2", "dq1", "dq2"}; }
   static std::vector<std::string> ControlNames() { return {"tau"}; }
+  static std::vector<std::string> StateUnits() { return {"rad", "rad", "rad/s", "rad/s"}; }
+  static std::vector<std::string> ControlUnits() { return {"N m"}; }  // at the elbow
   static std::vector<ParameterInfo> Describe(const Parameters& p) {
     return {PositiveRange({"m1", p.m1, "kg", "mass of link 1"}),
             PositiveRange({"m2", p.m2, "kg", "mass of link 2"}),

@@ -7,6 +7,7 @@
 //   using Parameters = ...;                     // plain struct with defaults
 //   static const char* TypeName();
 //   static std::vector<std::string> StateNames(), ControlNames();
+//   static std::vector<std::string> StateUnits(), ControlUnits();  // same orders
 //   static std::vector<ParameterInfo> Describe(const Parameters&);
 //   static void Assign(const std::string& name, double value, Parameters*);
 //   static constexpr bool kTimeInvariant = true;  // optional: Rhs ignores t
@@ -46,6 +47,8 @@ class AutoDiffPlant final : public Plant, public PlantHessianStructure {
         type_name_(Model::TypeName()),
         state_names_(Model::StateNames()),
         control_names_(Model::ControlNames()),
+        state_units_(Model::StateUnits()),
+        control_units_(Model::ControlUnits()),
         kernels_(parameters_) {}
 
   const Parameters& model_parameters() const { return parameters_; }
@@ -54,6 +57,8 @@ class AutoDiffPlant final : public Plant, public PlantHessianStructure {
   int num_controls() const override { return kNu; }
   const std::vector<std::string>& state_names() const override { return state_names_; }
   const std::vector<std::string>& control_names() const override { return control_names_; }
+  const std::vector<std::string>& state_units() const override { return state_units_; }
+  const std::vector<std::string>& control_units() const override { return control_units_; }
   std::vector<ParameterInfo> parameters() const override { return Model::Describe(parameters_); }
 
   void Dynamics(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t,
@@ -103,6 +108,8 @@ class AutoDiffPlant final : public Plant, public PlantHessianStructure {
   std::string type_name_;
   std::vector<std::string> state_names_;
   std::vector<std::string> control_names_;
+  std::vector<std::string> state_units_;
+  std::vector<std::string> control_units_;
   AdKernels<Model> kernels_;
 };
 

@@ -28,6 +28,8 @@ struct PendulumModel {
   static const char* TypeName() { return "pendulum"; }
   static std::vector<std::string> StateNames() { return {"theta", "omega"}; }
   static std::vector<std::string> ControlNames() { return {"tau"}; }
+  static std::vector<std::string> StateUnits() { return {"rad", "rad/s"}; }
+  static std::vector<std::string> ControlUnits() { return {"N m"}; }
   static std::vector<ParameterInfo> Describe(const Parameters& p) {
     return {PositiveRange({"m", p.m, "kg", "bob mass"}),
             NonNegativeRange({"g", p.g, "m/s^2", "gravitational acceleration"}),

@@ -30,6 +30,8 @@ struct PlanarQuadrotorModel {
     return {"x", "y", "theta", "dx", "dy", "dtheta"};
   }
   static std::vector<std::string> ControlNames() { return {"u1", "u2"}; }
+  static std::vector<std::string> StateUnits() { return {"m", "m", "rad", "m/s", "m/s", "rad/s"}; }
+  static std::vector<std::string> ControlUnits() { return {"N", "N"}; }  // rotor thrusts
   static std::vector<ParameterInfo> Describe(const Parameters& p) {
     return {PositiveRange({"m", p.m, "kg", "mass"}),
             PositiveRange({"I_B", p.I_B, "kg m^2", "moment of inertia"}),

@@ -68,6 +68,9 @@ class Plant {
   int num_variables() const { return num_states() + num_controls(); }
   virtual const std::vector<std::string>& state_names() const = 0;
   virtual const std::vector<std::string>& control_names() const = 0;
+  /// Units of the states and controls, in the order of the names ("m", "rad/s", ...).
+  virtual const std::vector<std::string>& state_units() const = 0;
+  virtual const std::vector<std::string>& control_units() const = 0;
   /// Parameters with the values this instance uses, in declaration order.
   virtual std::vector<ParameterInfo> parameters() const = 0;
 

@@ -45,6 +45,11 @@ struct QuadcopterModel {
             "dx", "dy", "dz", "dphi", "dtheta", "dpsi"};
   }
   static std::vector<std::string> ControlNames() { return {"u1", "u2", "u3", "u4"}; }
+  static std::vector<std::string> StateUnits() {
+    return {"m", "m", "m", "rad", "rad", "rad", "m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s"};
+  }
+  /// u_i is the squared rotor speed omega_i^2.
+  static std::vector<std::string> ControlUnits() { return {"rad^2/s^2", "rad^2/s^2", "rad^2/s^2", "rad^2/s^2"}; }
   static std::vector<ParameterInfo> Describe(const Parameters& p) {
     return {PositiveRange({"Ixx", p.Ixx, "kg m^2", "moment of inertia about body x"}),
             PositiveRange({"Iyy", p.Iyy, "kg m^2", "moment of inertia about body y"}),

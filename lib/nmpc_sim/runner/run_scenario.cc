@@ -11,6 +11,7 @@
 #include "nmpc_sim/io/result_writers.h"
 #include "nmpc_sim/runner/run_summary.h"
 #include "nmpc_sim/runner/scenario_objects.h"
+#include "nmpc_sim/scenario/scenario_resolve.h"
 #include "nmpc_sim/scenario/scenario_io.h"
 #include "nmpc_sim/simulation/simulator.h"
 
@@ -82,6 +83,7 @@ RunReport RunScenario(const Scenario& scenario, const RunOptions& options) {
   summary["scenario"] = scenario.name;
   summary["scenario_file"] = scenario.source_file;
   summary["plant"] = plant->type_name();
+  summary["plant_params"] = PlantParametersJson(*plant);
   summary["controller"] = {
       {"type", controller ? controller->type_name() : scenario.controller->type}};
   if (scenario.controller && scenario.controller->type == "nmpc")
@@ -128,10 +130,17 @@ RunReport RunScenario(const Scenario& scenario, const RunOptions& options) {
   std::map<std::string, double> rmse;
   if (reference) {
     rmse = TrackingRmse(*plant, *reference, result);
-    if (!rmse.empty()) summary["tracking_rmse"] = rmse;
+    if (!rmse.empty()) {
+      summary["tracking_rmse"] = rmse;
+      nlohmann::ordered_json units = nlohmann::ordered_json::object();
+      for (size_t i = 0; i < plant->state_names().size(); ++i)
+        units[plant->state_names()[i]] = plant->state_units()[i];
+      if (rmse.count("position")) units["position"] = "m";
+      summary["tracking_rmse_units"] = units;
+    }
   }
   out.WriteFile("summary.json", summary.dump(2) + "\n");
-  out.WriteFile("scenario.resolved.yaml", WriteScenarioYaml(scenario));
+  out.WriteFile("scenario.resolved.yaml", WriteScenarioYaml(ResolvedForRerun(scenario)));
   out.Commit();
 
   RunReport report;
@@ -149,7 +158,16 @@ RunReport RunScenario(const Scenario& scenario, const RunOptions& options) {
                          solves_json["count"].get<int>(), solves_json["failures"].get<int>(),
                          1e3 * solves_json["solve_wall_s"]["median"].get<double>(),
                          solves_json["iterations"]["mean"].get<double>());
-  if (rmse.count("position")) brief += fmt::format(", position RMSE {:.3g} m", rmse["position"]);
+  if (rmse.count("position")) {
+    brief += fmt::format(", position RMSE {:.3g} m", rmse["position"]);
+  } else if (!rmse.empty() && plant->num_states() <= 4) {
+    // No positions: each state's RMSE in its own unit (small plants only).
+    std::string parts;
+    for (int i = 0; i < plant->num_states(); ++i)
+      parts += fmt::format("{}{} {:.3g} {}", i ? ", " : "", plant->state_names()[i],
+                           rmse[plant->state_names()[i]], plant->state_units()[i]);
+    brief += ", tracking RMSE " + parts;
+  }
   if (degradation.any()) brief += " — " + degradation.Brief();
   if (!result.ok) brief += fmt::format(" — {}", result.message);
   report.brief = brief;

@@ -68,12 +68,19 @@ std::map<std::string, double> TrackingRmse(const Plant& plant, const Reference& 
   if (count == 0) return out;
   const auto& names = plant.state_names();
   for (int i = 0; i < nx; ++i) out[names[i]] = std::sqrt(sum(i) / count);
-  const auto has = [&](const char* n) { return std::find(names.begin(), names.end(), n) != names.end(); };
-  if (has("x") && has("y") && has("z")) {
-    const auto idx = [&](const char* n) { return std::find(names.begin(), names.end(), n) - names.begin(); };
-    out["position"] = std::sqrt((sum(idx("x")) + sum(idx("y")) + sum(idx("z"))) / count);
-  }
+  const auto& units = plant.state_units();
+  double position = 0.0;
+  bool has_position = false;
+  for (int i = 0; i < nx && i < static_cast<int>(units.size()); ++i)
+    if (units[i] == "m") position += sum(i), has_position = true;
+  if (has_position) out["position"] = std::sqrt(position / count);
   return out;
+}
+
+nlohmann::ordered_json PlantParametersJson(const Plant& plant) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (const ParameterInfo& p : plant.parameters()) j[p.name] = p.value;
+  return j;
 }
 
 nlohmann::ordered_json NamedVector(const std::vector<std::string>& names, const Eigen::VectorXd& v) {

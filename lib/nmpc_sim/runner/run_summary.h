@@ -21,11 +21,15 @@ double Quantile(std::vector<double> values, double q);
 ///  eval_wall_s {total}}
 nlohmann::ordered_json SolveStatistics(const std::vector<SolveRecord>& solves);
 
-/// RMSE per state name against the reference state at the rows flagged as
-/// samples (all rows if none are); also "position" (x, y, z together) for
-/// plants that have them.
+/// RMSE per state name (each in its state's unit) against the reference
+/// state at the rows flagged as samples (all rows if none are); also
+/// "position" [m], the RMS of the Euclidean distance over the states whose
+/// unit is m, for plants that have positions — never an RMS over mixed units.
 std::map<std::string, double> TrackingRmse(const Plant& plant, const Reference& reference,
                                            const SimulationResult& result);
+
+/// {name: value} of every parameter the plant uses (defaults and overrides).
+nlohmann::ordered_json PlantParametersJson(const Plant& plant);
 
 /// {name: value} of a state vector.
 nlohmann::ordered_json NamedVector(const std::vector<std::string>& names, const Eigen::VectorXd& v);

@@ -1,4 +1,5 @@
 #include "nmpc_sim/simulation/simulator.h"
+#include "nmpc_sim/simulation/time_grid.h"
 
 #include <algorithm>
 #include <chrono>
@@ -39,7 +40,8 @@ std::vector<double> RowTimes(double t0, double t_end, double sample_dt, double o
   auto grid = [&](double dt, bool sample) {
     if (!(dt > 0)) return;
     const long count = static_cast<long>(std::floor((t_end - t0) / dt + 1e-9));
-    for (long k = 0; k <= count; ++k) rows.push_back({t0 + static_cast<double>(k) * dt, sample});
+    const TimeGrid at(t0, dt);
+    for (long k = 0; k <= count; ++k) rows.push_back({at(k), sample});
   };
   grid(sample_dt, true);
   grid(output_dt, false);
