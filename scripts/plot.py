@@ -276,37 +276,78 @@ def parse_yaml(text):
 
 
 # --------------------------------------------------------------------------
-# Results
+# Names and labels. The results say which columns exist; states and controls
+# are told apart from the files alone (see split_columns). The one table
+# below only adds words and units for the plants this script knows; any other
+# plant is labelled by its column names (and by summary.json "units" when the
+# results carry such a map).
 
-PLANTS = {
-    "quadcopter": (["x", "y", "z", "phi", "theta", "psi",
-                    "dx", "dy", "dz", "dphi", "dtheta", "dpsi"],
-                   ["u1", "u2", "u3", "u4"]),
-    "planar_quadrotor": (["x", "y", "theta", "dx", "dy", "dtheta"], ["u1", "u2"]),
-    "pendulum": (["theta", "omega"], ["tau"]),
-    "acrobot": (["q1", "q2", "dq1", "dq2"], ["tau"]),
-}
-
-STATE_WORDS = {
-    "quadcopter": {"x": "position x", "y": "position y", "z": "altitude z",
-                   "phi": "roll", "theta": "pitch", "psi": "yaw"},
-    "planar_quadrotor": {"x": "horizontal position", "y": "height", "theta": "attitude"},
-    "pendulum": {"theta": "angle from hanging", "omega": "angular rate"},
-    "acrobot": {"q1": "shoulder angle (0 = hanging)", "q2": "elbow angle (relative)"},
-}
-
-# (label, unit, description) of the controls of each plant.
-CONTROL_INFO = {
-    "quadcopter": ("$u_{%s}=\\omega_{%s}^2$", "rad$^2$/s$^2$", "squared rotor speed"),
-    "planar_quadrotor": ("$u_{%s}$", "N", "rotor thrust"),
-    "pendulum": ("$\\tau$", "N m", "torque at the pivot"),
-    "acrobot": ("$\\tau$", "N m", "elbow torque"),
+LABELS = {
+    "quadcopter": {"x": ("position x", "m"), "y": ("position y", "m"), "z": ("altitude z", "m"),
+                   "phi": ("roll", "rad"), "theta": ("pitch", "rad"), "psi": ("yaw", "rad"),
+                   "u#": ("squared rotor speed", "rad$^2$/s$^2$")},
+    "planar_quadrotor": {"x": ("horizontal position", "m"), "y": ("height", "m"),
+                         "theta": ("attitude", "rad"), "u#": ("rotor thrust", "N")},
+    "pendulum": {"theta": ("angle from hanging", "rad"), "omega": ("angular rate", "rad/s"),
+                 "tau": ("torque at the pivot", "N m")},
+    "acrobot": {"q1": ("shoulder angle (0 = hanging)", "rad"),
+                "q2": ("elbow angle (relative)", "rad"), "tau": ("elbow torque", "N m")},
 }
 
 _GREEK = {"phi": r"\phi", "theta": r"\theta", "psi": r"\psi", "omega": r"\omega",
-          "alpha": r"\alpha", "beta": r"\beta"}
-_ANGLES = {"phi", "theta", "psi", "q1", "q2", "alpha", "beta"}
-_POSITIONS = {"x", "y", "z"}
+          "alpha": r"\alpha", "beta": r"\beta", "gamma": r"\gamma", "delta": r"\delta",
+          "tau": r"\tau", "eta": r"\eta", "lambda": r"\lambda", "mu": r"\mu", "rho": r"\rho",
+          "sigma": r"\sigma", "xi": r"\xi", "zeta": r"\zeta", "kappa": r"\kappa"}
+_PREFIXES = ("ref_", "meas_", "est_")
+
+
+class Names:
+    """Words, units and TeX labels of one results directory's columns."""
+
+    def __init__(self, plant, states, units=None):
+        self.table = LABELS.get(plant, {})
+        self.states = list(states)
+        self.units = units if isinstance(units, dict) else {}
+
+    def _rate_of(self, name):
+        """The state whose time derivative `name` is by its spelling (dx of x)."""
+        if len(name) > 1 and name[0] == "d" and name[1:] in self.states:
+            return name[1:]
+        return None
+
+    def _entry(self, name):
+        if name in self.table:
+            return self.table[name]
+        if re.fullmatch(r"u\d+", name) and "u#" in self.table:
+            return self.table["u#"]
+        return None
+
+    def unit(self, name):
+        u = self.units.get(name)
+        if isinstance(u, str):
+            return u
+        e = self._entry(name)
+        if e:
+            return e[1]
+        base = self._rate_of(name)
+        if base is not None:
+            b = self.unit(base)
+            return b + "/s" if b else ""
+        return ""
+
+    def words(self, name):
+        e = self._entry(name)
+        return e[0] if e else ""
+
+    def tex(self, name):
+        base = self._rate_of(name)
+        if base is not None:
+            return r"\dot{%s}" % _tex_base(base)
+        return _tex_base(name)
+
+    def label(self, name):
+        unit = self.unit(name)
+        return "$%s$" % self.tex(name) + (" [%s]" % unit if unit else "")
 
 
 def _tex_base(name):
@@ -315,44 +356,64 @@ def _tex_base(name):
     m = re.fullmatch(r"([A-Za-z]+?)_?(\d+)", name)
     if m:
         return "%s_{%s}" % (_GREEK.get(m.group(1), m.group(1)), m.group(2))
-    return name.replace("_", r"\_")
+    m = re.fullmatch(r"([A-Za-z]+)_([A-Za-z0-9]+)", name)
+    if m:
+        return r"%s_{\mathrm{%s}}" % (_GREEK.get(m.group(1), m.group(1)), m.group(2))
+    return r"\mathrm{%s}" % name.replace("_", r"\_")
 
 
-def _is_rate(name):
-    return len(name) > 1 and name[0] == "d" and (name[1:] in _ANGLES or name[1:] in _POSITIONS)
-
-
-def state_unit(name):
-    if name in _POSITIONS:
-        return "m"
-    if name in _ANGLES:
-        return "rad"
-    if _is_rate(name):
-        return "m/s" if name[1:] in _POSITIONS else "rad/s"
-    if name == "omega":
-        return "rad/s"
-    return ""
-
-
-def state_tex(name):
-    if _is_rate(name):
-        return r"\dot{%s}" % _tex_base(name[1:])
-    return _tex_base(name)
-
-
-def state_label(name):
-    unit = state_unit(name)
-    return "$%s$" % state_tex(name) + (" [%s]" % unit if unit else "")
-
-
-def control_label(plant, name):
-    info = CONTROL_INFO.get(plant)
-    if not info:
-        return "$%s$" % _tex_base(name), ""
-    fmt, unit, descr = info
-    digits = re.sub(r"\D", "", name) or name
-    label = fmt % ((digits,) * fmt.count("%s")) if "%s" in fmt else fmt
-    return "%s [%s]" % (label, unit), descr
+def split_columns(header, skip, summary, scenario):
+    """(states, controls) of a trajectory-like CSV header: the columns are
+    `skip` (t, or t_solve,k,t), the states, the controls, then prefixed
+    columns (ref_<state>, ref_<control>, meas_<state>, est_<state>). The
+    number of states comes, in this order, from summary.json's final_state
+    (names), the meas_/est_ columns (states only), the ref_ columns when they
+    cover only a leading part of the names, plant.x0 of the resolved
+    scenario, and the length of a control bound; failing all of these every
+    column is taken as a state (with a warning)."""
+    names = [h for h in header if h not in skip and not h.startswith(_PREFIXES)]
+    final = summary.get("final_state")
+    if not isinstance(final, dict):
+        final = None
+        for r in (summary.get("replays") or {}).values():
+            if isinstance(r, dict) and isinstance(r.get("final_state"), dict):
+                final = r["final_state"]
+                break
+    if final:
+        s = [n for n in final if n in names]
+        if s:
+            return s, [n for n in names if n not in s]
+    present = set(header)
+    nx = None
+    for p in ("meas_", "est_"):
+        idx = [i for i, n in enumerate(names) if p + n in present]
+        if idx:
+            nx = max(nx or 0, idx[-1] + 1)
+    if nx is None:
+        refd = [p + n in present for n in names for p in ("ref_",)]
+        if any(refd) and not all(refd):
+            k = refd.index(False)
+            if not any(refd[k:]):
+                nx = k
+    plant = scenario.get("plant") if isinstance(scenario.get("plant"), dict) else {}
+    if nx is None and isinstance(plant.get("x0"), list):
+        nx = len(plant["x0"])
+    if nx is None:
+        for sec in ("controller", "trajopt"):
+            c = scenario.get(sec)
+            for key in ("u_lower", "u_upper"):
+                v = c.get(key) if isinstance(c, dict) else None
+                if isinstance(v, list) and 0 < len(v) < len(names):
+                    nx = len(names) - len(v)
+                    break
+            if nx is not None:
+                break
+    if nx is None:
+        sys.stderr.write("plot.py: warning: cannot tell states from controls in %s; "
+                         "plotting every column as a state\n" % ",".join(header))
+        nx = len(names)
+    nx = max(0, min(nx, len(names)))
+    return names[:nx], names[nx:]
 
 
 class Table:
@@ -366,9 +427,14 @@ class Table:
                 rows = [r for r in csv.reader(f) if r]
         except OSError as e:
             raise ResultsError("%s: cannot read: %s" % (path, e.strerror))
+        except (csv.Error, UnicodeDecodeError) as e:
+            raise ResultsError("%s: not a CSV file: %s" % (path, e))
         if not rows:
             raise ResultsError("%s: empty file (no header)" % path)
         self.header = [h.strip() for h in rows[0]]
+        dup = sorted({h for h in self.header if self.header.count(h) > 1})
+        if dup:
+            raise ResultsError("%s: duplicated column %s" % (path, ", ".join(dup)))
         self.text = rows[1:]
         for k, r in enumerate(self.text):
             if len(r) != len(self.header):
@@ -404,7 +470,8 @@ def _read_json(path):
         return {}
     try:
         with open(path) as f:
-            return json.load(f)
+            doc = json.load(f)
+        return doc if isinstance(doc, dict) else {}
     except (OSError, ValueError) as e:
         sys.stderr.write("plot.py: warning: %s: %s (ignored)\n" % (path, e))
         return {}
@@ -433,49 +500,42 @@ class Results:
             self.kinds.append("run")
         if has("plan.csv") or has("open_loop.csv") or has("stabilized.csv"):
             self.kinds.append("trajopt")
+        if has("sweep.csv"):
+            self.kinds.append("sweep")
         if not self.kinds:
             present = sorted(os.listdir(d))
             raise ResultsError(
                 "%s: not an nmpc-sim results directory: no trajectory.csv (written by "
-                "`nmpc-sim run`) and no plan.csv/open_loop.csv/stabilized.csv (written by "
-                "`nmpc-sim trajopt`); found %s" % (d, ", ".join(present[:8]) or "nothing"))
+                "`nmpc-sim run`), no plan.csv/open_loop.csv/stabilized.csv (written by "
+                "`nmpc-sim trajopt`) and no sweep.csv (written by `nmpc-sim sweep`); found %s"
+                % (d, ", ".join(present[:8]) or "nothing"))
         self.summary = _read_json(os.path.join(d, "summary.json"))
         self.scenario = _read_scenario(os.path.join(d, "scenario.resolved.yaml"))
         plant = self.scenario.get("plant") if isinstance(self.scenario.get("plant"), dict) else {}
         self.plant = str(self.summary.get("plant") or plant.get("type") or "")
         self.params = plant.get("params") if isinstance(plant.get("params"), dict) else {}
+        if not self.params and isinstance(self.summary.get("params"), dict):
+            self.params = self.summary["params"]
         self.name = str(self.summary.get("scenario") or self.scenario.get("name")
                         or os.path.basename(os.path.normpath(d)))
         self.tables = {}
-        for f in ("trajectory", "solves", "plan", "open_loop", "stabilized"):
+        for f in ("trajectory", "solves", "plans", "plan", "open_loop", "stabilized", "sweep"):
             if has(f + ".csv"):
                 self.tables[f] = Table(os.path.join(d, f + ".csv"))
-        for k in ("trajectory", "plan"):
+        for k in ("trajectory", "plan", "sweep"):
             if k in self.tables and len(self.tables[k]) == 0:
                 raise ResultsError("%s: %s.csv has no rows" % (d, k))
-        first = next(self.tables[k] for k in ("trajectory", "plan", "stabilized", "open_loop")
-                     if k in self.tables)
-        if not first.has("t"):
-            raise ResultsError("%s: no column t" % first.path)
-        self.states, self.controls = self._names(first)
-
-    def _names(self, table):
-        cols = [h for h in table.header if h != "t" and not h.startswith("ref_")]
-        if self.plant in PLANTS:
-            s, u = PLANTS[self.plant]
-            if all(table.has(n) for n in s + u):
-                return s, u
-        final = self.summary.get("final_state")
-        if not final:
-            for r in (self.summary.get("replays") or {}).values():
-                if isinstance(r, dict) and r.get("final_state"):
-                    final = r["final_state"]
-                    break
-        if final:
-            s = [n for n in final if table.has(n)]
-        else:
-            s = [h[4:] for h in table.header if h.startswith("ref_") and table.has(h[4:])]
-        return s, [c for c in cols if c not in s]
+        self.states, self.controls = [], []
+        first = next((self.tables[k] for k in ("trajectory", "plan", "stabilized", "open_loop")
+                      if k in self.tables), None)
+        if first is not None:
+            if not first.has("t"):
+                raise ResultsError("%s: no column t" % first.path)
+            self.states, self.controls = split_columns(first.header, ("t",), self.summary,
+                                                       self.scenario)
+            if not self.states:
+                raise ResultsError("%s: no state columns besides t" % first.path)
+        self.names = Names(self.plant, self.states, self.summary.get("units"))
 
     def section(self, key):
         v = self.scenario.get(key)
@@ -491,7 +551,8 @@ class Results:
                 desc += " (%s)" % extra
             parts.append(desc)
         else:
-            parts.append("trajopt (%s)" % self.section("trajopt").get("method", "?"))
+            parts.append("trajopt (%s)" % (self.section("trajopt").get("method")
+                                           or self.summary.get("method") or "?"))
         if self.summary.get("status"):
             parts.append("status %s" % self.summary["status"])
         return "%s  \u2014  %s" % (self.name, ", ".join(parts))
@@ -513,7 +574,8 @@ def _bounds(section, key, n):
 
 
 # --------------------------------------------------------------------------
-# Figures
+# Figures. Legends sit outside the axes (right of them, or below the figure),
+# so they never cover data.
 
 def _save(fig, path):
     import matplotlib.pyplot as plt
@@ -524,21 +586,74 @@ def _save(fig, path):
     return path
 
 
-def _grid(n, plant):
-    """(nrows, ncols, position of panel k): two columns, the first half of the
-    states (positions/angles) left and the second half (rates) right."""
-    if n >= 4 and n % 2 == 0:
-        rows = n // 2
+def _grid(names):
+    """(nrows, ncols, position of panel k). Two columns, values left and their
+    rates right, when the second half of the names are the first half's rates
+    by spelling (x ... dx ...); two columns filled down when there are more
+    than five panels; one column otherwise."""
+    n = len(names)
+    half = n // 2
+    if n >= 4 and n % 2 == 0 and all(names[half + k] == "d" + names[k] for k in range(half)):
+        return half, 2, lambda k: (k % half, k // half)
+    if n > 5:
+        rows = (n + 1) // 2
         return rows, 2, lambda k: (k % rows, k // rows)
     return n, 1, lambda k: (k, 0)
 
 
-def _axes_grid(n, plant, width=6.0, height=1.9, sharex=True):
+def _axes_grid(names, width=6.0, height=1.9, legend_room=2.2):
     import matplotlib.pyplot as plt
-    rows, cols, where = _grid(n, plant)
-    fig, axs = plt.subplots(rows, cols, figsize=(max(width * cols + 1.0, 8.0), max(height * rows + 1.3, 4.2)),
-                            sharex=sharex, squeeze=False, layout="constrained")
-    return fig, [axs[where(k)] for k in range(n)], axs
+    rows, cols, where = _grid(names)
+    fig, axs = plt.subplots(rows, cols, sharex=True, squeeze=False, layout="constrained",
+                            figsize=(max(width * cols + 1.0 + legend_room, 8.0),
+                                     max(height * rows + 1.3, 4.2)))
+    used = {where(k) for k in range(len(names))}
+    for r in range(rows):
+        for c in range(cols):
+            if (r, c) not in used:
+                axs[r, c].set_visible(False)
+    return fig, [axs[where(k)] for k in range(len(names))], axs, where
+
+
+def _bottom_axes(axs, where, n):
+    """The lowest used axes of every column (they carry the x label)."""
+    low = {}
+    for k in range(n):
+        r, c = where(k)
+        low[c] = max(low.get(c, -1), r)
+    return [axs[r, c] for c, r in low.items()]
+
+
+def _legend_right(ax, handles=None, labels=None, fontsize=8):
+    """A legend outside ax, right of it (constrained layout makes room)."""
+    if handles is None:
+        handles, labels = ax.get_legend_handles_labels()
+    if not handles:
+        return None
+    return ax.legend(handles, labels, fontsize=fontsize, loc="upper left",
+                     bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, framealpha=0.9)
+
+
+def _collect_legend(axes):
+    """Unique (handle, label) pairs over several axes, in order of appearance."""
+    seen, hs, ls = set(), [], []
+    for ax in axes:
+        for h, l in zip(*ax.get_legend_handles_labels()):
+            if l not in seen and not l.startswith("_"):
+                seen.add(l)
+                hs.append(h)
+                ls.append(l)
+    return hs, ls
+
+
+def _top_right(axes, where):
+    """The axes in the top row of the rightmost column."""
+    best = None
+    for k, ax in enumerate(axes):
+        r, c = where(k)
+        if best is None or (c, -r) > (best[0], -best[1]):
+            best = (c, r, ax)
+    return best[2]
 
 
 def _marker(n):
@@ -555,8 +670,7 @@ def plot_run_states(res):
     tr = res.tables["trajectory"]
     t = tr.col("t")
     n = len(res.states)
-    fig, axes, grid = _axes_grid(n, res.plant, height=1.75 if n >= 12 else 2.1)
-    words = STATE_WORDS.get(res.plant, {})
+    fig, axes, grid, where = _axes_grid(res.states, height=1.75 if n >= 12 else 2.1)
     lo = _bounds(res.section("controller"), "x_lower", n)
     hi = _bounds(res.section("controller"), "x_upper", n)
     rmse = res.summary.get("tracking_rmse") or {}
@@ -565,20 +679,26 @@ def plot_run_states(res):
         ax.plot(t, tr.col(name), color="tab:blue", lw=1.6, marker=m, ms=3, label="simulated")
         if tr.has("ref_" + name):
             ax.plot(t, tr.col("ref_" + name), color="tab:orange", lw=1.4, ls="--", label="reference")
-        for b, lab in ((lo[k], "state bound"), (hi[k], None)):
+        if tr.has("meas_" + name):
+            ax.plot(t, tr.col("meas_" + name), ls="none", marker=".", ms=4, color="0.45",
+                    alpha=0.8, label="measured")
+        if tr.has("est_" + name):
+            ax.plot(t, tr.col("est_" + name), color="tab:purple", lw=1.2, label="estimated")
+        for b, lab in ((lo[k], "state bound"), (hi[k], "state bound")):
             if b is not None:
                 ax.axhline(b, color="0.35", ls=":", lw=1.2, label=lab)
-        ax.set_ylabel(state_label(name))
-        if name in words:
-            ax.set_title(words[name], fontsize=9, loc="left", color="0.3")
-        if name in rmse and isinstance(rmse[name], (int, float)):
-            unit = state_unit(name)
+        ax.set_ylabel(res.names.label(name))
+        words = res.names.words(name)
+        if words:
+            ax.set_title(words, fontsize=9, loc="left", color="0.3")
+        if isinstance(rmse.get(name), (int, float)):
+            unit = res.names.unit(name)
             ax.set_title("tracking RMSE %.2g %s" % (rmse[name], unit), fontsize=8, loc="right",
                          color="0.3")
         ax.grid(True, alpha=0.3)
-    for ax in grid[-1, :]:
+    for ax in _bottom_axes(grid, where, n):
         ax.set_xlabel("t [s]")
-    axes[0].legend(fontsize=8, loc="best")
+    _legend_right(_top_right(axes, where), *_collect_legend(axes))
     fig.suptitle("%s\nstates against the reference" % res.title(), fontsize=11)
     return _save(fig, os.path.join(res.dir, "states.png"))
 
@@ -591,26 +711,32 @@ def plot_run_controls(res):
     if n == 0:
         return None
     rows, cols = (2, 2) if n == 4 else (n, 1)
-    fig, axs = plt.subplots(rows, cols, figsize=(11 if cols == 2 else 9, max(2.4 * rows + 1.2, 4.0)),
+    fig, axs = plt.subplots(rows, cols, figsize=(13 if cols == 2 else 11, max(2.4 * rows + 1.2, 4.0)),
                             sharex=True, squeeze=False, layout="constrained")
     axes = [axs[k // cols, k % cols] for k in range(n)]
     c = res.section("controller")
     lo, hi = _bounds(c, "u_lower", n), _bounds(c, "u_upper", n)
     step = "steps-post" if _sampled(res) else "default"
     for k, (name, ax) in enumerate(zip(res.controls, axes)):
-        label, descr = control_label(res.plant, name)
         ax.plot(t, tr.col(name), color="tab:red", alpha=0.75, lw=1.8, drawstyle=step,
                 label="applied" + (" (zero-order hold)" if step != "default" else ""))
+        if tr.has("ref_" + name):
+            ax.plot(t, tr.col("ref_" + name), color="k", lw=1.2, ls="--", drawstyle=step,
+                    label="reference (feed-forward)")
         if lo[k] is not None:
-            ax.axhline(lo[k], color="k", ls="--", lw=1.1, label="lower bound %g" % lo[k])
+            ax.axhline(lo[k], color="0.3", ls=":", lw=1.1, label="lower bound %g" % lo[k])
         if hi[k] is not None:
-            ax.axhline(hi[k], color="k", ls="-.", lw=1.1, label="upper bound %g" % hi[k])
-        ax.set_ylabel(label)
-        if descr:
-            ax.set_title("%s %s" % (descr, name) if n > 1 else descr, fontsize=9, loc="left", color="0.3")
+            ax.axhline(hi[k], color="0.3", ls="-.", lw=1.1, label="upper bound %g" % hi[k])
+        ax.set_ylabel(res.names.label(name))
+        words = res.names.words(name)
+        if words:
+            ax.set_title("%s %s" % (words, name) if n > 1 else words, fontsize=9, loc="left",
+                         color="0.3")
         ax.grid(True, alpha=0.3)
-        if k == 0 or lo[k] is not None or hi[k] is not None:
-            ax.legend(fontsize=8, loc="best")
+        if cols == 1 or k % cols == cols - 1:
+            # the right column (or the only one) carries the legends of its row
+            row = [axes[j] for j in range(n) if j // cols == k // cols]
+            _legend_right(ax, *_collect_legend(row))
     for ax in axs[-1, :]:
         ax.set_xlabel("t [s]")
     fig.suptitle("%s\ncontrols" % res.title(), fontsize=11)
@@ -622,30 +748,65 @@ def plot_run_path(res):
     tr = res.tables["trajectory"]
     if not (tr.has("x") and tr.has("y") and "x" in res.states and "y" in res.states):
         return None
-    fig, ax = plt.subplots(figsize=(8, 6.5), layout="constrained")
+    three_d = "z" in res.states and res.plant == "quadcopter"
+    fig = plt.figure(figsize=(14 if three_d else 10, 6.5), layout="constrained")
+    ax = fig.add_subplot(1, 2 if three_d else 1, 1)
     x, y = tr.col("x"), tr.col("y")
-    if tr.has("ref_x") and tr.has("ref_y"):
+    ref = tr.has("ref_x") and tr.has("ref_y")
+    if ref:
         rx, ry = tr.col("ref_x"), tr.col("ref_y")
         if len(rx) > 1 and max(abs(rx[-1] - rx[0]), abs(ry[-1] - ry[0]), rx.ptp(), ry.ptp()) > 0:
-            ax.plot(rx, ry, color="tab:orange", ls="--", lw=1.6, label="reference")
+            ax.plot(rx, ry, color="tab:orange", ls="--", lw=1.4, label="reference", zorder=3)
         else:
             ax.plot(rx[:1], ry[:1], color="tab:orange", marker="*", ms=14, ls="none",
                     label="reference (%g, %g)" % (rx[0], ry[0]))
     ax.plot(x, y, color="tab:blue", lw=1.8, marker=_marker(len(x)), ms=3, label="simulated")
+    if tr.has("est_x") and tr.has("est_y"):
+        ax.plot(tr.col("est_x"), tr.col("est_y"), color="tab:purple", lw=1.1, label="estimated")
     ax.plot(x[:1], y[:1], "o", color="tab:green", ms=8, label="start t = %g s" % tr.col("t")[0])
     ax.plot(x[-1:], y[-1:], "s", color="tab:red", ms=8, label="end t = %g s" % tr.col("t")[-1])
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]" if res.plant != "planar_quadrotor" else "y (height) [m]")
+    ax.set_xlabel(res.names.label("x"))
+    ax.set_ylabel(res.names.label("y") if res.plant != "planar_quadrotor" else "y (height) [m]")
     ax.set_aspect("equal", adjustable="datalim")
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=9, loc="best")
+    ax.set_title("top view" if three_d else "", fontsize=9, loc="left", color="0.3")
+    if three_d:
+        a3 = fig.add_subplot(1, 2, 2, projection="3d")
+        z = tr.col("z")
+        if ref and tr.has("ref_z"):
+            a3.plot(tr.col("ref_x"), tr.col("ref_y"), tr.col("ref_z"), color="tab:orange", ls="--",
+                    lw=1.4, zorder=3)
+        a3.plot(x, y, z, color="tab:blue", lw=1.8)
+        a3.plot(x[:1], y[:1], z[:1], "o", color="tab:green", ms=7)
+        a3.plot(x[-1:], y[-1:], z[-1:], "s", color="tab:red", ms=7)
+        a3.set_xlabel("x [m]")
+        a3.set_ylabel("y [m]")
+        a3.set_zlabel("z [m]")
+        a3.set_title("3-D path", fontsize=9, loc="left", color="0.3")
+        zs = [z] + ([tr.col("ref_z")] if tr.has("ref_z") else [])
+        import numpy as np
+        zz = np.concatenate(zs)
+        zz = zz[np.isfinite(zz)]
+        if zz.size and zz.ptp() < 0.5:  # a flat path: show z to +-0.5 m, not to noise
+            mid = 0.5 * (zz.min() + zz.max())
+            a3.set_zlim(mid - 0.5, mid + 0.5)
+    _legend_right(ax, fontsize=9)
     pos = (res.summary.get("tracking_rmse") or {}).get("position")
-    sub = "x-y path" + ("; position RMSE %.3g m" % pos if isinstance(pos, (int, float)) else "")
+    sub = "path" + ("; position RMSE %.3g m" % pos if isinstance(pos, (int, float)) else "")
     fig.suptitle("%s\n%s" % (res.title(), sub), fontsize=11)
     return _save(fig, os.path.join(res.dir, "path.png"))
 
 
 _OK_STATUS = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+FAILED_COLOR = "tab:red"
+
+
+def _log_worthy(values, decades=1.5):
+    """True when the positive finite values span more than `decades`."""
+    import numpy as np
+    v = np.asarray(values, dtype=float)
+    v = v[np.isfinite(v) & (v > 0)]
+    return v.size >= 2 and math.log10(v.max() / v.min()) > decades
 
 
 def plot_run_solves(res):
@@ -660,10 +821,17 @@ def plot_run_solves(res):
     it = sv.col("iterations") if sv.has("iterations") else np.full(len(t), np.nan)
     status = sv.strings("status") if sv.has("status") else [""] * len(t)
     bad = np.array([s not in _OK_STATUS for s in status])
+    good = ~bad
     width = 0.8 * (np.median(np.diff(t)) if len(t) > 1 else 0.1)
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(10, 6.5), sharex=True, layout="constrained")
-    a1.bar(t, wall, width=width, color=np.where(bad, "tab:red", "tab:blue"), alpha=0.8,
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(12, 6.5), sharex=True, layout="constrained")
+    log = _log_worthy(wall)
+    if log:
+        a1.set_yscale("log")
+    a1.bar(t[good], wall[good], width=width, color="tab:blue", alpha=0.8,
            label="solve wall time")
+    if bad.any():
+        a1.bar(t[bad], wall[bad], width=width, color=FAILED_COLOR, alpha=0.8,
+               label="failed solve (%d)" % int(bad.sum()))
     if ev is not None:
         a1.bar(t, ev, width=width * 0.5, color="tab:green", alpha=0.9,
                label="of which derivative evaluation")
@@ -673,31 +841,121 @@ def plot_run_solves(res):
     dt = res.section("controller").get("dt")
     if isinstance(dt, (int, float)) and dt > 0 and np.isfinite(wall).any():
         if dt * 1e3 <= 3 * np.nanmax(wall):
-            a1.axhline(dt * 1e3, color="tab:red", ls=":", lw=1.4,
+            a1.axhline(dt * 1e3, color="k", ls=":", lw=1.4,
                        label="sample period %g ms (real-time limit)" % (dt * 1e3))
         else:
-            a1.text(0.01, 0.95, "every solve well inside the %g ms sample period" % (dt * 1e3),
-                    transform=a1.transAxes, fontsize=8, va="top", color="0.3")
-    a1.set_ylabel("solve time [ms]")
-    a1.set_ylim(bottom=0)
+            a1.set_title("every solve well inside the %g ms sample period" % (dt * 1e3),
+                         fontsize=8, loc="left", color="0.3")
+    a1.set_ylabel("solve time [ms]" + (" (log)" if log else ""))
+    if log:
+        pos = wall[np.isfinite(wall) & (wall > 0)]
+        if ev is not None:
+            pos = np.concatenate([pos, ev[np.isfinite(ev) & (ev > 0)]])
+        a1.set_ylim(bottom=10 ** math.floor(math.log10(pos.min())))
+    else:
+        a1.set_ylim(bottom=0)
     a1.grid(True, axis="y", alpha=0.3)
-    a1.legend(fontsize=8, loc="upper right")
-    a2.bar(t, it, width=width, color=np.where(bad, "tab:red", "tab:purple"), alpha=0.8,
-           label="Ipopt iterations")
+    _legend_right(a1)
+    a2.bar(t[good], it[good], width=width, color="tab:purple", alpha=0.8, label="Ipopt iterations")
     if bad.any():
-        a2.bar([], [], color="tab:red", label="failed solve (%d)" % int(bad.sum()))
+        a2.bar(t[bad], it[bad], width=width, color=FAILED_COLOR, alpha=0.8,
+               label="failed solve (%d)" % int(bad.sum()))
+        a2.plot(t[bad], np.zeros(int(bad.sum())), ls="none", marker="x", color=FAILED_COLOR,
+                ms=6, clip_on=False, zorder=3)
     a2.set_ylabel("iterations")
     a2.set_xlabel("t [s] (controller sample)")
     a2.set_ylim(bottom=0)
     a2.yaxis.get_major_locator().set_params(integer=True)
     a2.grid(True, axis="y", alpha=0.3)
-    a2.legend(fontsize=8, loc="upper right")
+    _legend_right(a2)
     st = (res.summary.get("solves") or {})
     sub = "%d solves, %d failed" % (len(t), int(bad.sum()))
+    if isinstance(st.get("fallbacks"), int) and st["fallbacks"]:
+        sub += " (%d fallbacks applied)" % st["fallbacks"]
     if isinstance((st.get("iterations") or {}).get("mean"), (int, float)):
         sub += ", mean %.2f iterations" % st["iterations"]["mean"]
     fig.suptitle("%s\nNLP solves per sample: %s" % (res.title(), sub), fontsize=11)
     return _save(fig, os.path.join(res.dir, "solves.png"))
+
+
+def plot_run_plans(res):
+    """Every solve's predicted state trajectory (plans.csv) from its solve time,
+    over the realised trajectory; failed solves' plans in the failed colour."""
+    import matplotlib.pyplot as plt
+    import numpy as np
+    from matplotlib.collections import LineCollection
+    pl = res.tables.get("plans")
+    if pl is None or len(pl) == 0:
+        return None
+    if not (pl.has("t_solve") and pl.has("t")):
+        raise ResultsError("%s: expected columns t_solve and t" % pl.path)
+    tr = res.tables["trajectory"]
+    states = [s for s in res.states if pl.has(s)]
+    if not states:
+        return None
+    ts = pl.col("t_solve")
+    starts = np.flatnonzero(np.r_[True, ts[1:] != ts[:-1]])
+    groups = [(int(a), int(b)) for a, b in zip(starts, np.r_[starts[1:], len(ts)])]
+    failed_at = []
+    sv = res.tables.get("solves")
+    if sv is not None and sv.has("status") and len(sv):
+        st, stt = sv.col("t"), sv.strings("status")
+        failed_at = [st[k] for k in range(len(st)) if stt[k] not in _OK_STATUS]
+    def failed(t0):
+        return any(abs(t0 - f) <= 1e-9 * max(1.0, abs(t0)) for f in failed_at)
+    cmap = plt.get_cmap("viridis")
+    t_lo, t_hi = float(ts.min()), float(ts.max())
+    span = max(t_hi - t_lo, 1e-12)
+    n = len(states)
+    fig, axes, grid, where = _axes_grid(states, height=1.75 if n >= 12 else 2.1)
+    thin = 0.8 if len(groups) <= 100 else 0.5
+    n_failed = sum(1 for a, _ in groups if failed(ts[a]))
+    for name, ax in zip(states, axes):
+        segs, colors = [], []
+        fsegs = []
+        for a, b in groups:
+            seg = np.column_stack([pl.col("t")[a:b], pl.col(name)[a:b]])
+            seg = seg[np.all(np.isfinite(seg), axis=1)]
+            if len(seg) < 2:
+                continue
+            if failed(ts[a]):
+                fsegs.append(seg)
+            else:
+                segs.append(seg)
+                colors.append(cmap((ts[a] - t_lo) / span))
+        ax.plot(tr.col("t"), tr.col(name), color="0.15", lw=2.2, alpha=0.6, label="realised",
+                zorder=1)
+        if tr.has("ref_" + name):
+            ax.plot(tr.col("t"), tr.col("ref_" + name), color="tab:orange", lw=1.2, ls="--",
+                    label="reference", zorder=1)
+        if segs:
+            ax.add_collection(LineCollection(segs, colors=colors, linewidths=thin, zorder=2))
+        if fsegs:
+            ax.add_collection(LineCollection(fsegs, colors=FAILED_COLOR, linewidths=thin,
+                                             linestyles="--", zorder=3))
+        x0 = np.array([[pl.col("t")[a], pl.col(name)[a]] for a, _ in groups])
+        ax.plot(x0[:, 0], x0[:, 1], ls="none", marker="o", ms=2.2, color="k", zorder=4,
+                label="solve start (state at $t_{solve}$)")
+        ax.autoscale_view()
+        ax.set_ylabel(res.names.label(name))
+        ax.grid(True, alpha=0.3)
+    for ax in _bottom_axes(grid, where, n):
+        ax.set_xlabel("t [s]")
+    hs, ls = _collect_legend(axes)
+    from matplotlib.lines import Line2D
+    hs.append(Line2D([], [], color=cmap(0.5), lw=1.2))
+    ls.append("predicted horizon\n(colour: solve time)")
+    if n_failed:
+        hs.append(Line2D([], [], color=FAILED_COLOR, lw=1.2, ls="--"))
+        ls.append("failed solve's plan (%d)" % n_failed)
+    top = _top_right(axes, where)
+    _legend_right(top, hs, ls)
+    sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(t_lo, t_hi))
+    fig.colorbar(sm, ax=list(grid.ravel()), location="bottom", shrink=0.4, aspect=50, pad=0.01,
+                 label="solve time $t_{solve}$ [s] (colour of a predicted horizon)")
+    fig.suptitle("%s\npredicted horizons of %d solves over the realised trajectory"
+                 % (res.title(), len(groups)), fontsize=11)
+    return _save(fig, os.path.join(res.dir, "plans.png"))
 
 
 def _replay_info(res, key):
@@ -712,9 +970,9 @@ def plot_trajopt_states(res):
     replay = st if st is not None else ol
     tro = res.section("trajopt")
     n = len(res.states)
-    fig, axes, grid = _axes_grid(n, res.plant, height=2.6)
+    fig, axes, grid, where = _axes_grid(res.states, height=2.6, legend_room=0)
     goal = _bounds(tro, "x_goal", n)
-    tf = tro.get("tf")
+    tf = tro.get("tf", res.summary.get("tf"))
     handles = {}
     for k, (name, ax) in enumerate(zip(res.states, axes)):
         keep = []  # the values the axes are fitted to
@@ -756,21 +1014,23 @@ def plot_trajopt_states(res):
                     y = ol.col(name)
                     out = np.nonzero((y < lo - pad) | (y > hi + pad) | ~np.isfinite(y))[0]
                     if out.size:
-                        ax.text(0.01, 0.04, "open loop leaves the axes at t = %.2f s (reaches %.3g)"
-                                % (ol.col("t")[out[0]], y[np.nanargmax(np.abs(y))]),
-                                transform=ax.transAxes, fontsize=8, color="tab:red",
-                                bbox=dict(fc="white", ec="none", alpha=0.8))
-        ax.set_ylabel(state_label(name))
-        words = STATE_WORDS.get(res.plant, {})
-        if name in words:
-            ax.set_title(words[name], fontsize=9, loc="left", color="0.3")
+                        ax.set_title("open loop leaves the axes at t = %.2f s (reaches %.3g)"
+                                     % (ol.col("t")[out[0]], y[np.nanargmax(np.abs(y))]),
+                                     fontsize=8, color="tab:red", loc="right")
+        ax.set_ylabel(res.names.label(name))
+        words = res.names.words(name)
+        if words:
+            ax.set_title(words, fontsize=9, loc="left", color="0.3")
         ax.grid(True, alpha=0.3)
-    for ax in grid[-1, :]:
+    for ax in _bottom_axes(grid, where, n):
         ax.set_xlabel("t [s]")
     order = [handles[k] for k in ("knots", "plan", "ol", "st", "goal", "tf") if k in handles]
+    rows = (len(order) + 2) // 3
+    height = fig.get_size_inches()[1]
+    room = min(0.3, (0.22 * rows + 0.15) / height)
     fig.legend(order, [h.get_label() for h in order], loc="lower center", ncol=3, fontsize=8,
                bbox_to_anchor=(0.5, 0.0))
-    fig.get_layout_engine().set(rect=(0, 0.07, 1, 0.93))
+    fig.get_layout_engine().set(rect=(0, room, 1, 1 - room))
     s = (res.summary.get("solve") or {})
     sub = "planned vs open-loop vs stabilized"
     if s:
@@ -787,13 +1047,13 @@ def plot_trajopt_controls(res):
     n = len(res.controls)
     if n == 0:
         return None
-    fig, axs = plt.subplots(n, 1, figsize=(10, 3.6 * n + 1.2), sharex=True, squeeze=False,
+    fig, axs = plt.subplots(n, 1, figsize=(12, 3.6 * n + 1.2), sharex=True, squeeze=False,
                             layout="constrained")
     lo, hi = _bounds(tro, "u_lower", n), _bounds(tro, "u_upper", n)
     hold = "steps-post" if tro.get("control_hold") == "zero_order" else "default"
+    tf = tro.get("tf", res.summary.get("tf"))
     for k, name in enumerate(res.controls):
         ax = axs[k, 0]
-        label, descr = control_label(res.plant, name)
         if plan is not None and plan.has(name):
             ax.plot(plan.col("t"), plan.col(name), color="k", lw=1.0, drawstyle=hold, marker="o",
                     ms=3.5, mfc="white", label="plan (knots, %s hold)"
@@ -805,22 +1065,159 @@ def plot_trajopt_controls(res):
             ax.plot(st.col("t"), st.col(name), color="tab:blue", lw=1.6,
                     label="stabilized: plan + LQR feedback")
         if lo[k] is not None:
-            ax.axhline(lo[k], color="k", ls="--", lw=1, alpha=0.7, label="lower bound %g" % lo[k])
+            ax.axhline(lo[k], color="0.3", ls=":", lw=1, alpha=0.7, label="lower bound %g" % lo[k])
         if hi[k] is not None:
-            ax.axhline(hi[k], color="k", ls="-.", lw=1, alpha=0.7, label="upper bound %g" % hi[k])
-        tf = tro.get("tf")
+            ax.axhline(hi[k], color="0.3", ls="-.", lw=1, alpha=0.7, label="upper bound %g" % hi[k])
         if isinstance(tf, (int, float)):
             ax.axvline(tf, color="0.5", ls=":", lw=1, label="$t_f$ = %g s" % tf)
-        ax.set_ylabel(label)
-        if descr:
-            ax.set_title(descr, fontsize=9, loc="left", color="0.3")
+        ax.set_ylabel(res.names.label(name))
+        words = res.names.words(name)
+        if words:
+            ax.set_title(words, fontsize=9, loc="left", color="0.3")
         ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=8, loc="best", ncol=2)
+        _legend_right(ax)
     axs[-1, 0].set_xlabel("t [s]")
     fig.suptitle("%s\nplanned vs applied controls" % res.title(), fontsize=11)
     return _save(fig, os.path.join(res.dir, "trajopt_controls.png"))
 
 
+# --------------------------------------------------------------------------
+# Sweeps: sweep.csv holds one row per point: point, the swept keys, status,
+# exit_code, samples, solves, failures, solve_median_s, ..., tracking_rmse...
+
+STATUS_COLORS = {"ok": "tab:green", "degraded": "tab:orange", "failed": FAILED_COLOR}
+OTHER_STATUS_COLOR = "0.5"
+
+
+def _swept_keys(res, table):
+    meta = _read_json(os.path.join(res.dir, "sweep.json"))
+    keys = [g.get("path") for g in (meta.get("grids") or []) if isinstance(g, dict)]
+    keys = [k for k in keys if isinstance(k, str) and table.has(k)]
+    if keys:
+        return keys
+    if not table.has("status"):
+        raise ResultsError("%s: no status column (and no sweep.json naming the swept keys)"
+                           % table.path)
+    start = 1 if table.header[0] == "point" else 0
+    keys = table.header[start:table.index["status"]]
+    if not keys:
+        raise ResultsError("%s: no swept-key columns before status" % table.path)
+    return keys
+
+
+def _axis_values(strings):
+    """(x positions, tick labels or None): numbers as they are, anything else
+    (vectors, names) as categories in order of first appearance."""
+    import numpy as np
+    nums = [_to_float(s) for s in strings]
+    if all(math.isfinite(v) for v in nums):
+        return np.array(nums), None
+    cats = []
+    for s in strings:
+        if s not in cats:
+            cats.append(s)
+    return np.array([float(cats.index(s)) for s in strings]), cats
+
+
+def plot_sweep(res):
+    import matplotlib.pyplot as plt
+    import numpy as np
+    from matplotlib.lines import Line2D
+    sw = res.tables["sweep"]
+    keys = _swept_keys(res, sw)
+    status = sw.strings("status") if sw.has("status") else ["?"] * len(sw)
+    colors = [STATUS_COLORS.get(s, OTHER_STATUS_COLOR) for s in status]
+    rmse_cols = [h for h in sw.header if h.startswith("tracking_rmse")]
+    metrics = []
+    if rmse_cols:
+        metrics.append(("tracking RMSE", rmse_cols, 1.0))
+    if sw.has("solve_median_s"):
+        metrics.append(("median solve time [ms]", ["solve_median_s"], 1e3))
+    if sw.has("failures"):
+        metrics.append(("failed solves", ["failures"], 1.0))
+    if not metrics:
+        raise ResultsError("%s: none of tracking_rmse, solve_median_s, failures" % sw.path)
+    fig, axs = plt.subplots(len(keys), len(metrics), squeeze=False, layout="constrained",
+                            figsize=(4.6 * len(metrics) + 2.6, 3.3 * len(keys) + 1.2))
+    markers = ["o", "s", "^", "D", "v", "P", "X"]
+    for r, key in enumerate(keys):
+        x, cats = _axis_values(sw.strings(key))
+        others = [k for k in keys if k != key]
+        group = [tuple(sw.strings(k)[i] for k in others) for i in range(len(sw))]
+        gids = sorted(set(group), key=group.index)
+        for c, (title, cols, scale) in enumerate(metrics):
+            ax = axs[r, c]
+            allv = []
+            for j, colname in enumerate(cols):
+                y = sw.col(colname) * scale
+                allv.append(y)
+                mk = markers[j % len(markers)]
+                for gi, g in enumerate(gids):
+                    idx = np.array([i for i in range(len(sw)) if group[i] == g])
+                    idx = idx[np.argsort(x[idx], kind="stable")]
+                    ok = idx[np.isfinite(y[idx])]
+                    lab = None
+                    if len(cols) > 1 and gi == 0:
+                        lab = colname
+                    if len(ok) > 1:
+                        ax.plot(x[ok], y[ok], color="0.6", lw=0.9, zorder=1,
+                                ls=["-", "--", ":", "-."][gi % 4])
+                    ax.scatter(x[ok], y[ok], c=[colors[i] for i in ok], marker=mk, s=36,
+                               edgecolors="k", linewidths=0.5, zorder=3, label=lab)
+                    miss = [i for i in idx if not np.isfinite(y[i])]
+                    if miss:  # no value (a point that failed or is missing): at the bottom
+                        ax.scatter(x[miss], [0.0] * len(miss), c=[colors[i] for i in miss],
+                                   marker="x", s=40, zorder=3,
+                                   transform=ax.get_xaxis_transform(), clip_on=False)
+            vals = np.concatenate(allv)
+            if "solve" in title and _log_worthy(vals):
+                ax.set_yscale("log")
+                ax.set_ylabel(title + " (log)")
+            else:
+                ax.set_ylabel(title)
+                fin = vals[np.isfinite(vals)]
+                if fin.size and fin.min() >= 0:
+                    top = fin.max() * 1.1
+                    if "failed" in title:
+                        top = max(top, 1.0)
+                    top = top if top > 0 else 1.0
+                    ax.set_ylim(-0.05 * top, top)
+            if "failed" in title:
+                ax.yaxis.get_major_locator().set_params(integer=True)
+            if cats is not None:
+                ax.set_xticks(range(len(cats)))
+                ax.set_xticklabels(cats, rotation=30 if max(len(s) for s in cats) > 6 else 0,
+                                   ha="right" if max(len(s) for s in cats) > 6 else "center",
+                                   fontsize=8)
+                ax.set_xlim(-0.5, len(cats) - 0.5)
+            ax.set_xlabel(key)
+            ax.grid(True, alpha=0.3)
+            if len(cols) > 1:
+                ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(0.0, -0.22),
+                          framealpha=0.9, ncol=2)
+        # one legend per row, right of it: the status colours (first row) and
+        # what the lines join (the values of the other swept keys)
+        hs, ls = [], []
+        if r == 0:
+            seen = [s for s in ["ok", "degraded", "failed"] if s in status]
+            seen += sorted(set(s for s in status if s not in STATUS_COLORS))
+            for s in seen:
+                hs.append(Line2D([], [], ls="none", marker="o", mfc=STATUS_COLORS.get(
+                    s, OTHER_STATUS_COLOR), mec="k", mew=0.5, ms=7))
+                ls.append("%s (%d)" % (s, status.count(s)))
+        if others and len(gids) > 1:
+            for gi, g in enumerate(gids):
+                hs.append(Line2D([], [], color="0.6", ls=["-", "--", ":", "-."][gi % 4]))
+                ls.append(", ".join("%s=%s" % kv for kv in zip(others, g)))
+        _legend_right(axs[r, -1], hs, ls)
+    name = os.path.basename(os.path.normpath(res.dir))
+    meta = _read_json(os.path.join(res.dir, "sweep.json"))
+    if isinstance(meta.get("scenario"), str):
+        name = "%s (%s)" % (name, os.path.basename(meta["scenario"]))
+    fig.suptitle("sweep %s: %d points over %s\npoints coloured by run status; a cross on the x "
+                 "axis: a point without that value"
+                 % (name, len(sw), ", ".join(keys)), fontsize=11)
+    return _save(fig, os.path.join(res.dir, "sweep.png"))
 # --------------------------------------------------------------------------
 # Animations: one self-contained HTML file, data as JSON, drawn by the script
 # below into the inline <svg>; no external resources of any kind.
@@ -852,13 +1249,16 @@ def _param(res, key, default):
     return float(v) if isinstance(v, (int, float)) else default
 
 
+# The states each drawing below reads (by name); a plant not listed here, or
+# results without these columns, get no animation.
+ANIMATED = {"quadcopter": ("x", "y", "z", "phi", "theta", "psi"), "acrobot": ("q1", "q2"),
+            "pendulum": ("theta", "omega"), "planar_quadrotor": ("x", "y", "theta")}
+
+
 def animation_data(res):
-    import numpy as np
-    if res.plant not in PLANTS:
+    if res.plant not in ANIMATED or not all(s in res.states for s in ANIMATED[res.plant]):
         return None
-    states, controls = PLANTS[res.plant]
-    if not all(s in res.states for s in states):
-        return None
+    states, controls = res.states, res.controls
     tracks = []
     if "run" in res.kinds:
         tracks.append(_track(res.tables["trajectory"], "simulation", states, controls))
@@ -1287,8 +1687,11 @@ def write_animation(res):
 def plot_dir(d):
     res = Results(d)
     written = []
+    if "sweep" in res.kinds:
+        written.append(plot_sweep(res))
     if "run" in res.kinds:
-        for f in (plot_run_states, plot_run_controls, plot_run_path, plot_run_solves):
+        for f in (plot_run_states, plot_run_controls, plot_run_path, plot_run_solves,
+                  plot_run_plans):
             written.append(f(res))
     if "trajopt" in res.kinds:
         for f in (plot_trajopt_states, plot_trajopt_controls):
@@ -1311,7 +1714,7 @@ def main(argv):
             sys.stderr.write("plot.py: error: %s\n" % e)
             failures += 1
             continue
-        print("%s (%s, %s): %s" % (d, "+".join(res.kinds), res.plant or "?",
+        print("%s (%s, %s): %s" % (d, "+".join(res.kinds), res.plant or "-",
                                     ", ".join(os.path.basename(w) for w in written)))
     return 2 if failures else 0
 
