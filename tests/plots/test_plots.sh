@@ -202,4 +202,31 @@ if command -v node >/dev/null 2>&1; then
 else
   echo "test_plots: node not installed: the animation scripts were checked structurally only"
 fi
+# Results plot.py has never seen (a made-up plant, old and bare formats, a
+# sweep): plotted from the column names alone, each figure checked for
+# legends over data and bar colours without a legend entry.
+"$python" "$here/fake_results.py" "$out/fake" || exit 1
+"$python" "$here/check_figures.py" "$out/fake/report.json" "$out/fake/generic" \
+  "$out/fake/generic_bare" "$out/fake/generic_old" "$out/fake/sweep_fake" || exit 1
+"$python" - "$out/fake/report.json" <<'PY' || exit 1
+import json, sys
+r = json.load(open(sys.argv[1]))
+need = ["generic/states.png", "generic/controls.png", "generic/solves.png", "generic/plans.png",
+        "generic_bare/states.png", "generic_old/states.png", "sweep_fake/sweep.png"]
+errors = ["%s: not written" % n for n in need if n not in r]
+if "generic/solves.png" in r:
+    if r["generic/solves.png"]["panels"][0]["yscale"] != "log":
+        errors.append("solve times spanning three decades are not on a log axis")
+if "generic/controls.png" in r:
+    if not any("reference" in l for l in r["generic/controls.png"]["panels"][0]["lines"]):
+        errors.append("the ref_<control> feed-forward is not drawn")
+if errors:
+    print("test_plots: FAIL:\n  " + "\n  ".join(errors), file=sys.stderr)
+    sys.exit(1)
+PY
+if "$python" "$root/scripts/plot.py" "$out/fake/not_results" 2>/dev/null; then
+  echo "test_plots: FAIL: a directory that is not results was plotted" >&2
+  exit 1
+fi
+echo "test_plots: made-up plant, bare and old formats, sweep: figures valid"
 echo "test_plots: PASS"
