@@ -104,10 +104,10 @@ class Reader {
   void Begin(const YAML::Node& root) {
     if (!root.IsMap()) {
       Error(root, "", fmt::format("expected a map of scenario keys, found {}", Describe(root)));
-      frames_.push_back({root, "", {}, false, false, true, YAML::Node()});
+      frames_.push_back({root, "", {}, false, true, YAML::Node()});
       return;
     }
-    frames_.push_back({root, "", {}, true, false, true, YAML::Node()});
+    frames_.push_back({root, "", {}, true, true, YAML::Node()});
   }
   void End() {
     CheckUnknown(frames_.back());
@@ -118,7 +118,7 @@ class Reader {
   void Field(const char* key, T* value, const char* /*doc*/, bool required = false) {
     Frame& f = frames_.back();
     f.visited.push_back(key);
-    if (!f.valid) return;
+    if (!f.valid || f.names_only) return;
     const std::string path = Join(f.path, key);
     const YAML::Node n = Get(f, key);
     if (!n || n.IsNull()) {
@@ -136,10 +136,15 @@ class Reader {
   void Choice(const char* key, std::string* value, const std::vector<std::string>& choices,
               const char* doc, bool required = false) {
     Frame& f = frames_.back();
+    if (f.names_only) {
+      f.visited.push_back(key);
+      return;
+    }
     const size_t before = issues_->size();
     Field(key, value, doc, required);
     if (issues_->size() != before || !f.valid) {
-      f.suppress_unknown = true;
+      // The keys of every variant are then known keys (see Variants).
+      f.failed_choices = choices;
       value->clear();
       return;
     }
@@ -152,20 +157,55 @@ class Reader {
             fmt::format("expected one of {}, found '{}'{}", list, *value,
                         DidYouMean(*value, choices)));
       value->clear();
-      f.suppress_unknown = true;
+      f.failed_choices = choices;
     }
   }
 
-  std::vector<std::string> Variants(const std::string& type) {
-    if (type.empty()) return {};
-    return {type};
+  /// The variants whose keys to read: the chosen one. When the choice itself
+  /// was wrong (misspelt, missing), every variant's keys are visited by name
+  /// only — not read, no errors — so that a key no variant knows is still
+  /// reported as unknown beside the wrong choice.
+  class VariantRange {
+   public:
+    VariantRange(Reader* r, std::vector<std::string> names, bool names_only)
+        : r_(r), names_(std::move(names)), names_only_(names_only) {}
+    class Iterator {
+     public:
+      Iterator(VariantRange* range, size_t i) : range_(range), i_(i) {}
+      const std::string& operator*() const {
+        if (range_->names_only_) range_->r_->frames_.back().names_only = true;
+        return range_->names_[i_];
+      }
+      Iterator& operator++() {
+        if (range_->names_only_) range_->r_->frames_.back().names_only = false;
+        ++i_;
+        return *this;
+      }
+      bool operator!=(const Iterator& o) const { return i_ != o.i_; }
+
+     private:
+      VariantRange* range_;
+      size_t i_;
+    };
+    Iterator begin() { return Iterator(this, 0); }
+    Iterator end() { return Iterator(this, names_.size()); }
+
+   private:
+    Reader* r_;
+    std::vector<std::string> names_;
+    bool names_only_;
+  };
+  VariantRange Variants(const std::string& type) {
+    if (!type.empty()) return VariantRange(this, {type}, false);
+    Frame& f = frames_.back();
+    return VariantRange(this, f.names_only ? std::vector<std::string>() : f.failed_choices, true);
   }
 
   /// A key the current choice does not use: an error if written.
   void NotApplicable(const char* key, const std::string& why) {
     Frame& f = frames_.back();
     f.visited.push_back(key);
-    if (!f.valid) return;
+    if (!f.valid || f.names_only) return;
     const YAML::Node n = Get(f, key);
     if (!n) return;
     const std::string path = Join(f.path, key);
@@ -177,9 +217,10 @@ class Reader {
   void Section(const char* key, const char* /*doc*/, F&& body) {
     Frame& f = frames_.back();
     f.visited.push_back(key);
+    if (f.names_only) return;
     const std::string path = Join(f.path, key);
     YAML::Node n = f.valid ? Get(f, key) : YAML::Node();
-    Frame child{YAML::Node(YAML::NodeType::Map), path, {}, f.valid, false, true, YAML::Node()};
+    Frame child{YAML::Node(YAML::NodeType::Map), path, {}, f.valid, true, YAML::Node()};
     if (f.valid && n && !n.IsNull()) {
       Mark(path, n);
       if (!n.IsMap()) {
@@ -201,7 +242,7 @@ class Reader {
   template <class T, class F>
   void OptionalSection(const char* key, const char* doc, std::optional<T>* value, F&& body) {
     Frame& f = frames_.back();
-    if (!f.valid) {
+    if (!f.valid || f.names_only) {
       f.visited.push_back(key);
       return;
     }
@@ -220,9 +261,10 @@ class Reader {
     std::string path;
     std::vector<std::string> visited;
     bool valid = true;
-    bool suppress_unknown = false;
     bool node_present = true;
     YAML::Node missing_mark;
+    std::vector<std::string> failed_choices;  ///< of a wrong choice: visit every variant's keys
+    bool names_only = false;                  ///< inside such a visit: record keys, read nothing
   };
 
   static std::string Join(const std::string& a, const std::string& b) {
@@ -256,7 +298,7 @@ class Reader {
   }
 
   void CheckUnknown(const Frame& f) {
-    if (!f.valid || !f.node_present || !f.node.IsMap() || f.suppress_unknown) return;
+    if (!f.valid || !f.node_present || !f.node.IsMap()) return;
     for (const auto& kv : f.node) {
       const std::string key = kv.first.Scalar();
       if (std::find(f.visited.begin(), f.visited.end(), key) != f.visited.end()) continue;
@@ -823,12 +865,27 @@ std::string ScenarioKeysMarkdown() {
                        escape(k.default_value), escape(k.doc));
   }
   out +=
+      "\nPlant states and controls, in the order of every per-state or per-control "
+      "vector (`x0`, bounds, weights, table columns by name):\n\n| plant | states [unit] | "
+      "controls [unit] |\n|---|---|---|\n";
+  for (const auto& type : PlantTypeNames()) {
+    const auto plant = MakePlant(type);
+    const auto list = [](const std::vector<std::string>& names, const std::vector<std::string>& units) {
+      std::string text;
+      for (size_t i = 0; i < names.size(); ++i)
+        text += fmt::format("{}`{}` [{}]", i ? ", " : "", names[i], units[i]);
+      return text;
+    };
+    out += fmt::format("| {} | {} | {} |\n", type, list(plant->state_names(), plant->state_units()),
+                       list(plant->control_names(), plant->control_units()));
+  }
+  out +=
       "\nPlant parameters (`plant.params`):\n\n| plant | parameter | "
-      "default | unit | meaning |\n|---|---|---|---|---|\n";
+      "default | unit | range | meaning |\n|---|---|---|---|---|---|\n";
   for (const auto& type : PlantTypeNames())
     for (const auto& p : DefaultPlantParameters(type))
-      out += fmt::format("| {} | `{}` | {} | {} | {} |\n", type, p.name, p.value, p.unit,
-                         p.description);
+      out += fmt::format("| {} | `{}` | {} | {} | {} | {} |\n", type, p.name, p.value, p.unit,
+                         p.RangeText(), p.description);
   return out;
 }
 
