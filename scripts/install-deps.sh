@@ -30,6 +30,11 @@ if [ "${#missing[@]}" -eq 0 ]; then
   echo "install-deps: all ${#packages[@]} packages already installed"
   exit 0
 fi
+if [ -n "$SUDO" ] && ! command -v sudo >/dev/null 2>&1; then
+  echo "install-deps: missing packages: ${missing[*]}" >&2
+  echo "install-deps: not root and no sudo here: run 'bash scripts/setup.sh' as root (e.g. in the container's root shell)" >&2
+  exit 1
+fi
 echo "install-deps: installing ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq

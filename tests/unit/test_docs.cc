@@ -7,6 +7,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "nmpc_sim/models/plant_factory.h"
 #include "nmpc_sim/scenario/scenario_io.h"
 
 namespace {
@@ -46,4 +47,37 @@ TEST_CASE("every example in docs/scenarios.md validates", "[docs]") {
     pos = stop + 3;
   }
   CHECK(examples >= 3);
+}
+
+TEST_CASE("the README names every shipped scenario and plant, and points at nothing outside the repository", "[docs]") {
+  namespace fs = std::filesystem;
+  const fs::path root(NMPC_SIM_SOURCE_DIR);
+  std::ifstream in(root / "README.md");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string readme = ss.str();
+  CHECK(readme.find("../") == std::string::npos);
+  CHECK(readme.find("| 3 |") != std::string::npos);  // the exit-code table lists "degraded"
+  for (const char* command : {"bash scripts/setup.sh", "bash scripts/test.sh"})
+    CHECK(readme.find(command) != std::string::npos);
+  for (const auto& entry : fs::directory_iterator(root / "scenarios")) {
+    if (entry.path().extension() != ".yaml") continue;
+    const std::string stem = entry.path().stem().string();
+    INFO(stem);
+    // Listed by name, or inside a {a,b,c} group of its family.
+    bool listed = readme.find(stem + ".yaml") != std::string::npos;
+    for (size_t cut = stem.rfind('_'); !listed && cut != std::string::npos;
+         cut = cut ? stem.rfind('_', cut - 1) : std::string::npos) {
+      const std::string family = stem.substr(0, cut + 1) + "{";
+      for (size_t at = readme.find(family); at != std::string::npos && !listed;
+           at = readme.find(family, at + 1)) {
+        const std::string group = readme.substr(at, readme.find('}', at) - at);
+        listed = group.find(stem.substr(cut + 1)) != std::string::npos;
+      }
+      if (cut == 0) break;
+    }
+    CHECK(listed);
+  }
+  for (const std::string& plant : nmpc::PlantTypeNames())
+    CHECK(readme.find("| `" + plant + "` |") != std::string::npos);
 }
