@@ -25,31 +25,26 @@ std::string TrajectoryCsv(const Plant& plant, const Reference* reference,
   if (with_ref_u)
     for (const auto& n : plant.control_names()) out += ",ref_" + n;
   out += "\n";
-  Eigen::VectorXd xr, ur;
+  // A reference that cannot be evaluated at a row (it may be what ended the
+  // run) gives nan columns, never a lost file.
+  Eigen::VectorXd r;
+  const auto append_reference = [&](void (Reference::*eval)(double, Eigen::VectorXd*) const, int n,
+                                    double t) {
+    try {
+      (reference->*eval)(t, &r);
+    } catch (const std::exception&) {
+      r.resize(0);
+    }
+    if (r.size() != n) r.setConstant(n, NAN);
+    for (Eigen::Index j = 0; j < n; ++j) out += "," + FormatNumber(r(j));
+  };
   for (size_t i = 0; i < result.times.size(); ++i) {
-    out += FormatNumber(result.times[i]);
+    const double t = result.times[i];
+    out += FormatNumber(t);
     for (Eigen::Index j = 0; j < result.states[i].size(); ++j) out += "," + FormatNumber(result.states[i](j));
     for (Eigen::Index j = 0; j < result.controls[i].size(); ++j) out += "," + FormatNumber(result.controls[i](j));
-    if (with_ref) {
-      // A reference that is singular at this time (it may be what ended the
-      // run) gives nan columns, never a lost file.
-      try {
-        reference->State(result.times[i], &xr);
-      } catch (const std::exception&) {
-        xr.setConstant(plant.num_states(), NAN);
-      }
-      if (xr.size() != plant.num_states()) xr.setConstant(plant.num_states(), NAN);
-      for (Eigen::Index j = 0; j < xr.size(); ++j) out += "," + FormatNumber(xr(j));
-    }
-    if (with_ref_u) {
-      try {
-        reference->Control(result.times[i], &ur);
-      } catch (const std::exception&) {
-        ur.setConstant(plant.num_controls(), NAN);
-      }
-      if (ur.size() != plant.num_controls()) ur.setConstant(plant.num_controls(), NAN);
-      for (Eigen::Index j = 0; j < ur.size(); ++j) out += "," + FormatNumber(ur(j));
-    }
+    if (with_ref) append_reference(&Reference::State, plant.num_states(), t);
+    if (with_ref_u) append_reference(&Reference::Control, plant.num_controls(), t);
     out += "\n";
   }
   return out;

@@ -1,6 +1,6 @@
 #pragma once
-// AutoDiffPlant<Model>: a Plant whose derivatives come from Eigen's AutoDiff
-// module applied to the model's one templated right-hand side.
+// AutoDiffPlant<Model>: a Plant whose exact derivatives come from automatic
+// differentiation (ad_kernels.h) of the model's one templated right-hand side.
 //
 // A Model provides
 //   static constexpr int kNumStates, kNumControls;
