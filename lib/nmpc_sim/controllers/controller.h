@@ -7,6 +7,16 @@
 // (sample_period() == 0): Compute is called at every evaluation of the plant's
 // right-hand side, so it must be a pure function of (t, x) (feedthrough).
 //
+// A continuous controller whose law jumps in t (one tracking a nominal with
+// a zero-order-hold control) names those times in break_times(): the
+// simulator ends its integration steps there and restarts, and reads the law
+// on a step ending at a break at the largest double below it (its left
+// limit), so no stage of a step sees the next interval's control.
+//
+// Controllers that clip their law to control bounds (the LQR controllers)
+// return the bounds from control_bounds() and the law before the clip from
+// ComputeUnclipped, which the runner uses to count saturated samples.
+//
 // Controllers that solve optimisation problems record one SolveRecord per
 // solve; a failed solve is recorded and a fallback control returned, never
 // thrown (a thrown exception means a fault that ends the run).
@@ -15,6 +25,8 @@
 #include <vector>
 
 #include <Eigen/Core>
+
+#include "nmpc_sim/controllers/control_bounds.h"
 
 namespace nmpc {
 
@@ -56,6 +68,17 @@ class Controller {
   /// The control to apply at (t, x). Throws only on a fault that must end
   /// the run (for example a non-finite state).
   virtual void Compute(double t, const Eigen::VectorXd& x, Eigen::VectorXd* u) = 0;
+
+  /// Ascending times inside which a continuous controller's law is smooth in
+  /// t and across which it may jump (see above); empty by default.
+  virtual std::vector<double> break_times() const { return {}; }
+
+  /// The bounds the law is clipped to; null when it is not clipped.
+  virtual const ControlBounds* control_bounds() const { return nullptr; }
+  /// The law at (t, x) before the clip (Compute for unclipped controllers).
+  virtual void ComputeUnclipped(double t, const Eigen::VectorXd& x, Eigen::VectorXd* u) {
+    Compute(t, x, u);
+  }
 
   /// Solves recorded since Reset(); null for controllers that do not solve.
   virtual const std::vector<SolveRecord>* solve_records() const { return nullptr; }

@@ -89,6 +89,8 @@ FiniteHorizonLqrController::FiniteHorizonLqrController(std::shared_ptr<const Pla
         "FiniteHorizonLqrController: Qf must be {} x {}, got {} x {}", nx_, nx_,
         problem_.Qf.rows(), problem_.Qf.cols()));
   if (!problem_.N) problem_.N = FiniteHorizonLqrProblem::Constant(Eigen::MatrixXd::Zero(nx_, nu_));
+  if (!problem_.u_bounds.IsValid(nu_, &error))
+    throw std::invalid_argument("FiniteHorizonLqrController: " + error);
   Solve();
 }
 
@@ -275,7 +277,19 @@ std::vector<double> FiniteHorizonLqrController::solution_times() const {
   return times;
 }
 
+std::vector<double> FiniteHorizonLqrController::break_times() const {
+  if (problem_.nominal->control() != NominalControl::kZeroOrder) return {};
+  const Eigen::VectorXd& knots = problem_.nominal->times();
+  return std::vector<double>(knots.data(), knots.data() + knots.size());
+}
+
 void FiniteHorizonLqrController::Compute(double t, const Eigen::VectorXd& x, Eigen::VectorXd* u) {
+  ComputeUnclipped(t, x, u);
+  problem_.u_bounds.Clip(u);
+}
+
+void FiniteHorizonLqrController::ComputeUnclipped(double t, const Eigen::VectorXd& x,
+                                                  Eigen::VectorXd* u) {
   if (x.size() != nx_)
     throw std::runtime_error(fmt::format("finite_horizon_lqr: state has size {}, expected {}",
                                          x.size(), nx_));

@@ -35,7 +35,12 @@
 // The control (a continuous, feedthrough law) is
 //   u(t, x) = u0(t) - R^-1 (N' + B'S)(x - x0(t)) - R^-1 (r_u + B's),
 // with S, s at clip(t, t0, tf) and x0, u0, xd, ud, B, R, N at the unclipped t
-// (spec section 4).
+// (spec section 4), then clipped to the control bounds, if any
+// (control_bounds.h): the applied control is min(max(u, u_lower), u_upper).
+// The Riccati solution ignores the bounds (it is the unconstrained LQR); the
+// runner counts the samples at which the clip was active.
+// With a zero-order-hold nominal control, u0 (hence the law) jumps at the
+// nominal's knots; they are the law's break_times().
 
 #include <functional>
 #include <memory>
@@ -67,6 +72,8 @@ struct FiniteHorizonLqrProblem {
   TimeVaryingMatrix R;  ///< nu x nu, positive definite, required
   TimeVaryingMatrix N;  ///< nx x nu cross weight; empty function means 0
   Eigen::MatrixXd Qf;   ///< nx x nx terminal weight
+  /// Bounds the control is clipped to (empty: none).
+  ControlBounds u_bounds;
 
   /// A TimeVaryingMatrix that always returns M.
   static TimeVaryingMatrix Constant(const Eigen::MatrixXd& M);
@@ -107,7 +114,14 @@ class FiniteHorizonLqrController final : public Controller {
   const std::string& type_name() const override;
   int num_controls() const override { return nu_; }
   double sample_period() const override { return 0.0; }
+  /// The clipped law.
   void Compute(double t, const Eigen::VectorXd& x, Eigen::VectorXd* u) override;
+  void ComputeUnclipped(double t, const Eigen::VectorXd& x, Eigen::VectorXd* u) override;
+  const ControlBounds* control_bounds() const override {
+    return problem_.u_bounds.empty() ? nullptr : &problem_.u_bounds;
+  }
+  /// The nominal's knots when its control is held (zero-order); else none.
+  std::vector<double> break_times() const override;
 
   /// The cost-to-go terms S and s at clip(t, t0, tf) (S symmetrized), from
   /// the dense interpolant.

@@ -36,6 +36,8 @@ LqrController::LqrController(const Plant& plant, const Eigen::VectorXd& x_equili
         nx, nu, x_equilibrium_.size(), u_equilibrium_.size()));
   if (!x_equilibrium_.allFinite() || !u_equilibrium_.allFinite())
     throw std::invalid_argument("LqrController: the equilibrium must be finite");
+  if (!options_.u_bounds.IsValid(nu, &error))
+    throw std::invalid_argument("LqrController: " + error);
   type_name_ = is_discrete() ? "discrete_lqr" : "lqr";
   Eigen::VectorXd f;
   plant.Linearize(x_equilibrium_, u_equilibrium_, options_.linearization_time, &f, &A_, &B_);
@@ -54,7 +56,13 @@ LqrController::LqrController(const Plant& plant, const Eigen::VectorXd& x_equili
   }
 }
 
-void LqrController::Compute(double /*t*/, const Eigen::VectorXd& x, Eigen::VectorXd* u) {
+void LqrController::Compute(double t, const Eigen::VectorXd& x, Eigen::VectorXd* u) {
+  ComputeUnclipped(t, x, u);
+  options_.u_bounds.Clip(u);
+}
+
+void LqrController::ComputeUnclipped(double /*t*/, const Eigen::VectorXd& x,
+                                     Eigen::VectorXd* u) {
   if (x.size() != x_equilibrium_.size())
     throw std::runtime_error(fmt::format("{}: state has size {}, expected {}", type_name_,
                                          x.size(), x_equilibrium_.size()));

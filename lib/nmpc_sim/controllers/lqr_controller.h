@@ -13,7 +13,9 @@
 //     K = (R + Bd'S Bd)^-1 (Bd'S Ad + N'), minimizing sum (dx'Q dx + du'R du +
 //     2 dx'N du); sampled every dt with zero-order hold (python-control's
 //     dlqr on ss(A, B).sample(dt), as in the spec's section 7.2);
-// and in both cases  u = u_eq - K (x - x_eq),  dx = x - x_eq, du = u - u_eq.
+// and in both cases  u = u_eq - K (x - x_eq),  dx = x - x_eq, du = u - u_eq,
+// then clipped to the control bounds, if any (control_bounds.h): the applied
+// control is min(max(u, u_lower), u_upper); the gain ignores the bounds.
 // Sources: Underactuated Robotics (Tedrake), ch. 8 (LQR); Anderson & Moore,
 // Optimal Control: Linear Quadratic Methods (1990); the solvers are described
 // in nmpc_sim/lqr/riccati.h.
@@ -41,6 +43,8 @@ struct LqrControllerOptions {
   double equilibrium_tolerance = 1e-6;
   /// Options of the CARE / DARE solver.
   RiccatiOptions riccati;
+  /// Bounds the control is clipped to (empty: none).
+  ControlBounds u_bounds;
 
   bool IsValid(std::string* error) const;
 };
@@ -60,9 +64,13 @@ class LqrController final : public Controller {
   const std::string& type_name() const override { return type_name_; }
   int num_controls() const override { return static_cast<int>(u_equilibrium_.size()); }
   double sample_period() const override { return options_.sample_period; }
-  /// u = u_eq - K (x - x_eq); throws std::runtime_error for a non-finite or
-  /// wrongly sized x.
+  /// u = clip(u_eq - K (x - x_eq)); throws std::runtime_error for a
+  /// non-finite or wrongly sized x.
   void Compute(double t, const Eigen::VectorXd& x, Eigen::VectorXd* u) override;
+  void ComputeUnclipped(double t, const Eigen::VectorXd& x, Eigen::VectorXd* u) override;
+  const ControlBounds* control_bounds() const override {
+    return options_.u_bounds.empty() ? nullptr : &options_.u_bounds;
+  }
 
   bool is_discrete() const { return options_.sample_period > 0.0; }
   /// The gain K (nu x nx) and the Riccati solution S (nx x nx).

@@ -19,15 +19,23 @@ NominalInterpolation ParseNominalInterpolation(const std::string& name) {
       fmt::format("unknown nominal interpolation '{}' (expected 'linear' or 'cubic')", name));
 }
 
+const char* NominalControlName(NominalControl control) {
+  return control == NominalControl::kZeroOrder ? "zero_order" : "linear";
+}
+
 NominalTrajectory::NominalTrajectory(const Eigen::VectorXd& times, const Eigen::MatrixXd& states,
                                      const Eigen::MatrixXd& controls,
                                      NominalInterpolation interpolation,
-                                     const Eigen::MatrixXd& state_derivatives)
+                                     const Eigen::MatrixXd& state_derivatives,
+                                     NominalControl control,
+                                     const Eigen::MatrixXd& left_state_derivatives)
     : times_(times),
       states_(states),
       controls_(controls),
       state_derivatives_(state_derivatives),
-      interpolation_(interpolation) {
+      left_state_derivatives_(left_state_derivatives),
+      interpolation_(interpolation),
+      control_(control) {
   const Eigen::Index K = times_.size();
   if (K == 0) throw std::invalid_argument("NominalTrajectory: at least one knot is needed");
   if (!times_.allFinite()) throw std::invalid_argument("NominalTrajectory: non-finite knot time");
@@ -55,12 +63,23 @@ NominalTrajectory::NominalTrajectory(const Eigen::VectorXd& times, const Eigen::
     if (!state_derivatives_.allFinite())
       throw std::invalid_argument("NominalTrajectory: non-finite state derivative");
   }
+  if (left_state_derivatives_.size() == 0) {
+    left_state_derivatives_ = state_derivatives_;
+  } else if (left_state_derivatives_.rows() != state_derivatives_.rows() ||
+             left_state_derivatives_.cols() != state_derivatives_.cols() ||
+             !left_state_derivatives_.allFinite()) {
+    throw std::invalid_argument(fmt::format(
+        "NominalTrajectory: the left knot derivatives must be finite and {} x {}, got {} x {}",
+        state_derivatives_.rows(), state_derivatives_.cols(), left_state_derivatives_.rows(),
+        left_state_derivatives_.cols()));
+  }
 }
 
 NominalTrajectory NominalTrajectory::FromCollocation(const Plant& plant,
                                                      const Eigen::VectorXd& times,
                                                      const Eigen::MatrixXd& states,
-                                                     const Eigen::MatrixXd& controls) {
+                                                     const Eigen::MatrixXd& controls,
+                                                     NominalControl control) {
   const Eigen::Index K = times.size();
   if (states.rows() != K || states.cols() != plant.num_states() || controls.rows() != K ||
       controls.cols() != plant.num_controls())
@@ -74,7 +93,15 @@ NominalTrajectory NominalTrajectory::FromCollocation(const Plant& plant,
     plant.Dynamics(states.row(k).transpose(), controls.row(k).transpose(), times(k), &f);
     derivatives.row(k) = f.transpose();
   }
-  return NominalTrajectory(times, states, controls, NominalInterpolation::kCubic, derivatives);
+  Eigen::MatrixXd left = derivatives;
+  if (control == NominalControl::kZeroOrder) {
+    for (Eigen::Index k = 1; k < K; ++k) {
+      plant.Dynamics(states.row(k).transpose(), controls.row(k - 1).transpose(), times(k), &f);
+      left.row(k) = f.transpose();
+    }
+  }
+  return NominalTrajectory(times, states, controls, NominalInterpolation::kCubic, derivatives,
+                           control, left);
 }
 
 bool NominalTrajectory::Locate(double t, bool left_limit, int* k, double* s) const {
@@ -112,7 +139,13 @@ void NominalTrajectory::Evaluate(double t, Eigen::VectorXd* x, Eigen::VectorXd* 
     return;
   }
   const double h = times_(k + 1) - times_(k);
-  if (u) *u = ((1.0 - s) * controls_.row(k) + s * controls_.row(k + 1)).transpose();
+  if (u) {
+    if (control_ == NominalControl::kLinear)
+      *u = ((1.0 - s) * controls_.row(k) + s * controls_.row(k + 1)).transpose();
+    else  // held; at t_N itself the last knot's control
+      *u = controls_.row(!left_limit && k + 2 == num_knots() && t >= times_(k + 1) ? k + 1 : k)
+               .transpose();
+  }
   if (interpolation_ == NominalInterpolation::kLinear) {
     if (x) *x = ((1.0 - s) * states_.row(k) + s * states_.row(k + 1)).transpose();
     if (xdot) *xdot = ((states_.row(k + 1) - states_.row(k)) / h).transpose();
@@ -123,7 +156,7 @@ void NominalTrajectory::Evaluate(double t, Eigen::VectorXd* x, Eigen::VectorXd* 
     const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s;
     const double h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
     *x = (h00 * states_.row(k) + (h * h10) * state_derivatives_.row(k) +
-          h01 * states_.row(k + 1) + (h * h11) * state_derivatives_.row(k + 1))
+          h01 * states_.row(k + 1) + (h * h11) * left_state_derivatives_.row(k + 1))
              .transpose();
   }
   if (xdot) {
@@ -131,7 +164,7 @@ void NominalTrajectory::Evaluate(double t, Eigen::VectorXd* x, Eigen::VectorXd* 
     const double d00 = 6 * s2 - 6 * s, d10 = 3 * s2 - 4 * s + 1;
     const double d01 = -6 * s2 + 6 * s, d11 = 3 * s2 - 2 * s;
     *xdot = ((d00 / h) * states_.row(k) + d10 * state_derivatives_.row(k) +
-             (d01 / h) * states_.row(k + 1) + d11 * state_derivatives_.row(k + 1))
+             (d01 / h) * states_.row(k + 1) + d11 * left_state_derivatives_.row(k + 1))
                 .transpose();
   }
 }

@@ -14,8 +14,19 @@
 //            implies (Betts, Practical Methods for Optimal Control, 2nd ed.,
 //            2010, sec. 4.6.6; Kelly, SIAM Review 59, 2017, sec. 4.4); its
 //            value at the midpoint is (x_k + x_{k+1})/2 + h (f_k - f_{k+1})/8.
-//            Controls are always piecewise linear (Hermite-Simpson's
-//            u_c = (u_k + u_{k+1}) / 2).
+//            With one-sided knot derivatives (a zero-order-hold plan, below)
+//            segment k uses f_k from the right and f_{k+1} from the left.
+// Controls (the plan's own control parameterisation):
+//   linear:     u(t) = (1 - s) u_k + s u_{k+1} (Hermite-Simpson's default,
+//               u_c = (u_k + u_{k+1}) / 2);
+//   zero_order: u(t) = u_k on [t_k, t_{k+1}) and u_N at t_N (right-continuous;
+//               the left limit at t_k is u_{k-1}), as direct transcription,
+//               direct shooting and Hermite-Simpson with control_hold:
+//               zero_order hold the control over each interval. The true
+//               trajectory's derivative then jumps at the knots: from the
+//               left it is f(x_k, u_{k-1}, t_k), from the right
+//               f(x_k, u_k, t_k), and the cubic interpolant uses both
+//               (FromCollocation computes them).
 // Outside the knots the trajectory is held: for t > t_N, x = x_N, u = u_N and
 // xdot = 0; for t < t_0, x = x_0, u = u_0 and xdot = 0 (as the acrobot
 // notebook's nominal, spec section 6). A single knot gives a constant
@@ -35,30 +46,44 @@ namespace nmpc {
 
 enum class NominalInterpolation {
   kLinear,  ///< piecewise linear states and controls
-  kCubic,   ///< cubic Hermite states (needs knot derivatives), linear controls
+  kCubic,   ///< cubic Hermite states (needs knot derivatives)
+};
+
+/// How the controls vary between knots.
+enum class NominalControl {
+  kLinear,     ///< piecewise linear
+  kZeroOrder,  ///< u_k held over [t_k, t_{k+1})
 };
 
 /// "linear" / "cubic" and back; ParseNominalInterpolation throws
 /// std::invalid_argument for another name.
 const char* NominalInterpolationName(NominalInterpolation interpolation);
 NominalInterpolation ParseNominalInterpolation(const std::string& name);
+/// "linear" / "zero_order".
+const char* NominalControlName(NominalControl control);
 
 class NominalTrajectory final : public Reference {
  public:
   /// times: N+1 strictly increasing finite knot times (N >= 0); states:
   /// (N+1) x nx; controls: (N+1) x nu (nu may be 0); state_derivatives:
-  /// (N+1) x nx knot derivatives, required for kCubic and ignored (may be
-  /// empty) for kLinear. Throws std::invalid_argument on bad input.
+  /// (N+1) x nx knot derivatives from the right, required for kCubic and
+  /// ignored (may be empty) for kLinear; left_state_derivatives: the same
+  /// from the left (row 0 unused), empty meaning equal to the right ones.
+  /// Throws std::invalid_argument on bad input.
   NominalTrajectory(const Eigen::VectorXd& times, const Eigen::MatrixXd& states,
                     const Eigen::MatrixXd& controls,
                     NominalInterpolation interpolation = NominalInterpolation::kLinear,
-                    const Eigen::MatrixXd& state_derivatives = Eigen::MatrixXd());
+                    const Eigen::MatrixXd& state_derivatives = Eigen::MatrixXd(),
+                    NominalControl control = NominalControl::kLinear,
+                    const Eigen::MatrixXd& left_state_derivatives = Eigen::MatrixXd());
 
-  /// A cubic-Hermite trajectory whose knot derivatives are the plant's
-  /// f(x_k, u_k, t_k), e.g. for a Hermite-Simpson solution.
+  /// A cubic-Hermite trajectory whose knot derivatives are the plant's:
+  /// f(x_k, u_k, t_k) (and, for a zero-order control, f(x_k, u_{k-1}, t_k)
+  /// from the left), e.g. for a collocation or RK4 solution.
   static NominalTrajectory FromCollocation(const Plant& plant, const Eigen::VectorXd& times,
                                            const Eigen::MatrixXd& states,
-                                           const Eigen::MatrixXd& controls);
+                                           const Eigen::MatrixXd& controls,
+                                           NominalControl control = NominalControl::kLinear);
 
   int num_states() const override { return static_cast<int>(states_.cols()); }
   int num_controls() const override { return static_cast<int>(controls_.cols()); }
@@ -79,11 +104,14 @@ class NominalTrajectory final : public Reference {
   double start_time() const { return times_(0); }
   double end_time() const { return times_(times_.size() - 1); }
   NominalInterpolation interpolation() const { return interpolation_; }
+  NominalControl control() const { return control_; }
   const Eigen::VectorXd& times() const { return times_; }
   const Eigen::MatrixXd& states() const { return states_; }
   const Eigen::MatrixXd& controls() const { return controls_; }
-  /// Knot derivatives (empty for a linear trajectory built without them).
+  /// Knot derivatives from the right (empty for a linear trajectory built
+  /// without them) and from the left.
   const Eigen::MatrixXd& state_derivatives() const { return state_derivatives_; }
+  const Eigen::MatrixXd& left_state_derivatives() const { return left_state_derivatives_; }
 
  private:
   // Segment k and local coordinate s in [0, 1] for t in [t_0, t_N]; returns
@@ -92,8 +120,9 @@ class NominalTrajectory final : public Reference {
   bool Locate(double t, bool left_limit, int* k, double* s) const;
 
   Eigen::VectorXd times_;
-  Eigen::MatrixXd states_, controls_, state_derivatives_;
+  Eigen::MatrixXd states_, controls_, state_derivatives_, left_state_derivatives_;
   NominalInterpolation interpolation_;
+  NominalControl control_;
 };
 
 }  // namespace nmpc

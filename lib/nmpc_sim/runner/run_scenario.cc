@@ -9,6 +9,7 @@
 
 #include "nmpc_sim/io/atomic_output.h"
 #include "nmpc_sim/io/result_writers.h"
+#include "nmpc_sim/runner/control_saturation.h"
 #include "nmpc_sim/runner/run_summary.h"
 #include "nmpc_sim/runner/scenario_objects.h"
 #include "nmpc_sim/scenario/scenario_resolve.h"
@@ -104,6 +105,12 @@ RunReport RunScenario(const Scenario& scenario, const RunOptions& options) {
   const RunStatus status = ClassifyRun(result.ok, degradation);
   summary["status"] = RunStatusName(status);
   summary["degradation"] = degradation.ToJson();
+  // A clipped law (the LQR controllers' u_lower / u_upper): how often the
+  // clip was active (recorded; not itself a degradation).
+  Saturation saturation;
+  const bool has_saturation =
+      controller && CountSaturation(*controller, plant->control_names(), result, &saturation);
+  if (has_saturation) summary["saturation"] = saturation.ToJson();
   if (!result.ok) {
     summary["message"] = result.message;
     summary["failure_time"] = result.failure_time;
@@ -168,6 +175,7 @@ RunReport RunScenario(const Scenario& scenario, const RunOptions& options) {
                            rmse[plant->state_names()[i]], plant->state_units()[i]);
     brief += ", tracking RMSE " + parts;
   }
+  if (has_saturation) brief += ", " + saturation.Brief();
   if (degradation.any()) brief += " — " + degradation.Brief();
   if (!result.ok) brief += fmt::format(" — {}", result.message);
   report.brief = brief;

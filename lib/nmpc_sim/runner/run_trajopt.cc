@@ -1,6 +1,8 @@
 #include "nmpc_sim/runner/run_trajopt.h"
 
+#include <algorithm>
 #include <chrono>
+#include <limits>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -9,6 +11,7 @@
 #include "nmpc_sim/controllers/open_loop_controller.h"
 #include "nmpc_sim/io/atomic_output.h"
 #include "nmpc_sim/io/result_writers.h"
+#include "nmpc_sim/runner/control_saturation.h"
 #include "nmpc_sim/ocp/make_transcription.h"
 #include "nmpc_sim/references/nominal_trajectory.h"
 #include "nmpc_sim/references/table_reference.h"
@@ -83,6 +86,39 @@ std::string PlanCsv(const Plant& plant, const Eigen::VectorXd& times, const Eige
   return out;
 }
 
+// |x(tf) - x_goal| per state, and the distance of the position (x, y[, z])
+// from the goal's in metres for plants that have positions.
+void GoalError(const Plant& plant, const Eigen::VectorXd& x, const Eigen::VectorXd& goal, Json* j) {
+  const auto& names = plant.state_names();
+  const Eigen::VectorXd e = (x - goal).cwiseAbs();
+  (*j)["goal_error"] = NamedVector(names, e);
+  const auto index = [&](const char* n) {
+    const auto it = std::find(names.begin(), names.end(), n);
+    return it == names.end() ? -1 : static_cast<int>(it - names.begin());
+  };
+  if (index("x") >= 0 && index("y") >= 0) {
+    double sq = e(index("x")) * e(index("x")) + e(index("y")) * e(index("y"));
+    if (index("z") >= 0) sq += e(index("z")) * e(index("z"));
+    (*j)["goal_position_error_m"] = std::sqrt(sq);
+  }
+}
+
+// "ends 0.0012 m from the goal position", or, without positions, the state
+// farthest from its goal: "ends with theta1 0.52 from its goal".
+std::string GoalBrief(const Plant& plant, const Json& replay) {
+  if (replay.contains("goal_position_error_m"))
+    return fmt::format("ends {:.3g} m from the goal position",
+                       replay["goal_position_error_m"].get<double>());
+  if (!replay.contains("goal_error")) return "ends nowhere (no rows)";
+  std::string worst;
+  double value = -1.0;
+  for (const std::string& name : plant.state_names()) {
+    const double v = replay["goal_error"][name].get<double>();
+    if (v > value) value = v, worst = name;
+  }
+  return fmt::format("ends with {} {:.3g} from its goal", worst, value);
+}
+
 Json ReplaySummary(const Plant& plant, const SimulationResult& r, const Reference& plan,
                    const Eigen::VectorXd& goal) {
   Json j;
@@ -102,7 +138,7 @@ Json ReplaySummary(const Plant& plant, const SimulationResult& r, const Referenc
   }
   if (!r.states.empty()) {
     j["final_state"] = NamedVector(plant.state_names(), r.states.back());
-    j["terminal_error"] = (r.states.back() - goal).cwiseAbs().maxCoeff();
+    GoalError(plant, r.states.back(), goal, &j);
   }
   j["max_deviation_from_plan"] = worst;
   j["max_deviation_time"] = worst_t;
@@ -192,12 +228,34 @@ RunReport RunTrajopt(const Scenario& scenario, const RunOptions& options) {
   sim.atol = scenario.simulation.atol;
   sim.output_dt = scenario.output.dt > 0 ? scenario.output.dt : 0.01;
   if (scenario.simulation.max_step > 0) sim.max_step = scenario.simulation.max_step;
+  // The plan's own control parameterisation: direct transcription and direct
+  // shooting hold u_k over [t_k, t_k+1) (their RK4 intervals), and so does
+  // Hermite-Simpson with control_hold: zero_order; Hermite-Simpson's default
+  // interpolates linearly. The replays and the LQR's nominal use it.
+  const NominalControl control =
+      spec.method != "hermite_simpson" || spec.control_hold == "zero_order"
+          ? NominalControl::kZeroOrder
+          : NominalControl::kLinear;
+  summary["control_parameterisation"] = NominalControlName(control);
   const NominalInterpolation interpolation =
       ParseNominalInterpolation(scenario.replay.lqr.nominal_interpolation);
   std::shared_ptr<const NominalTrajectory> plan =
       interpolation == NominalInterpolation::kCubic
-          ? std::make_shared<NominalTrajectory>(NominalTrajectory::FromCollocation(*plant, knot_times, X, U))
-          : std::make_shared<NominalTrajectory>(knot_times, X, U, interpolation);
+          ? std::make_shared<NominalTrajectory>(
+                NominalTrajectory::FromCollocation(*plant, knot_times, X, U, control))
+          : std::make_shared<NominalTrajectory>(knot_times, X, U, interpolation, Eigen::MatrixXd(),
+                                                control);
+  // The state bounds are the plan's safe region: the replay that executes the
+  // plan (the stabilized one; the open loop when there is no stabilized
+  // replay) degrades the run when it leaves them. The open loop of an
+  // unstable plan drifts by design and is only reported.
+  const double inf = std::numeric_limits<double>::infinity();
+  const Eigen::VectorXd x_lower =
+      spec.x_lower.is_set ? spec.x_lower.Resolve(nx, -inf) : Eigen::VectorXd();
+  const Eigen::VectorXd x_upper =
+      spec.x_upper.is_set ? spec.x_upper.Resolve(nx, inf) : Eigen::VectorXd();
+  Degradation degradation;
+  degradation.solves = 1;
   Json replays = Json::object();
   bool replays_ok = true;
   std::string brief_replays;
@@ -206,22 +264,39 @@ RunReport RunTrajopt(const Scenario& scenario, const RunOptions& options) {
     const SimulationResult r = Simulate(*plant, open_loop, x0, sim);
     out.WriteFile("open_loop.csv", TrajectoryCsv(*plant, plan.get(), r));
     replays["open_loop"] = ReplaySummary(*plant, r, *plan, x_goal);
-    brief_replays += fmt::format(", open loop ends {:.3g} from the goal",
-                                 replays["open_loop"].value("terminal_error", NAN));
+    Degradation open_loop_bounds;
+    CountBoundViolations(plant->state_names(), x_lower, x_upper, r, &open_loop_bounds);
+    if (x_lower.size() || x_upper.size())
+      replays["open_loop"]["state_bound_violation_rows"] = open_loop_bounds.bound_violation_rows;
+    if (!scenario.replay.stabilized)
+      CountBoundViolations(plant->state_names(), x_lower, x_upper, r, &degradation);
+    brief_replays += ", open loop " + GoalBrief(*plant, replays["open_loop"]);
   }
   if (scenario.replay.stabilized) {
-    auto lqr = MakeFiniteHorizonLqr(plant, plan, scenario.replay.lqr, t0, t_end);
+    auto lqr = MakeFiniteHorizonLqr(plant, plan, scenario.replay.lqr, t0, t_end,
+                                    MakeControlBounds(spec.u_lower, spec.u_upper, nu));
     const SimulationResult r = Simulate(*plant, *lqr, x0, sim);
     replays_ok = replays_ok && r.ok;
     out.WriteFile("stabilized.csv", TrajectoryCsv(*plant, plan.get(), r));
     replays["stabilized"] = ReplaySummary(*plant, r, *plan, x_goal);
-    brief_replays += fmt::format(", stabilized ends {:.3g} from the goal (max deviation {:.3g})",
-                                 replays["stabilized"].value("terminal_error", NAN),
-                                 replays["stabilized"]["max_deviation_from_plan"].get<double>());
+    Saturation saturation;
+    const bool clipped = CountSaturation(*lqr, plant->control_names(), r, &saturation);
+    if (clipped) replays["stabilized"]["saturation"] = saturation.ToJson();
+    CountBoundViolations(plant->state_names(), x_lower, x_upper, r, &degradation);
+    brief_replays += fmt::format(", stabilized {} (max deviation from the plan {:.3g}{})",
+                                 GoalBrief(*plant, replays["stabilized"]),
+                                 replays["stabilized"]["max_deviation_from_plan"].get<double>(),
+                                 clipped ? "; " + saturation.Brief() : "");
   }
   summary["replays"] = replays;
-  summary["status"] = solve.success && replays_ok ? "ok" : "failed";
+  // failed: the plan failed or the stabilized replay did not reach its end;
+  // degraded: the executing replay left the state bounds; else ok.
+  // Saturation alone is recorded, not a degradation.
+  const RunStatus status = ClassifyRun(solve.success && replays_ok, degradation);
+  summary["status"] = RunStatusName(status);
+  summary["degradation"] = degradation.ToJson();
   if (!solve.success) summary["message"] = "trajectory optimisation failed: " + solve.status;
+  else if (!replays_ok) summary["message"] = "the stabilized replay failed: " + replays["stabilized"].value("message", "");
   summary["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   out.WriteFile("summary.json", summary.dump(2) + "\n");
   out.WriteFile("scenario.resolved.yaml", WriteScenarioYaml(scenario));
@@ -229,11 +304,16 @@ RunReport RunTrajopt(const Scenario& scenario, const RunOptions& options) {
 
   RunReport report;
   report.ok = solve.success && replays_ok;
-  report.status = report.ok ? RunStatus::kOk : RunStatus::kFailed;
+  report.status = status;
   report.output_dir = out.target();
-  report.message = solve.success ? "" : solve.status;
-  report.brief = fmt::format("{}: {} ({} iterations, {:.1f} ms){}", scenario.name, solve.status,
-                             solve.iterations, 1e3 * solve.solve_wall_s, brief_replays);
+  report.message = summary.value("message", "");
+  report.brief = fmt::format("{}: {}{} ({} iterations, {:.1f} ms){}", scenario.name,
+                             status == RunStatus::kOk         ? ""
+                             : status == RunStatus::kDegraded ? "DEGRADED, "
+                                                              : "FAILED, ",
+                             solve.status, solve.iterations, 1e3 * solve.solve_wall_s,
+                             brief_replays);
+  if (degradation.any()) report.brief += " — " + degradation.Brief();
   return report;
 }
 

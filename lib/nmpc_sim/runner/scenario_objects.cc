@@ -104,10 +104,18 @@ NominalTrajectory NominalFromReference(const Reference& reference, const Plant& 
   return NominalTrajectory(times, states, controls, interpolation);
 }
 
+ControlBounds MakeControlBounds(const VectorSpec& lower, const VectorSpec& upper, int nu) {
+  ControlBounds bounds;
+  if (!lower.is_set && !upper.is_set) return bounds;
+  bounds.lower = lower.is_set ? lower.Resolve(nu, 0.0) : Eigen::VectorXd::Constant(nu, -INFINITY);
+  bounds.upper = upper.is_set ? upper.Resolve(nu, 0.0) : Eigen::VectorXd::Constant(nu, INFINITY);
+  return bounds;
+}
+
 std::unique_ptr<Controller> MakeFiniteHorizonLqr(std::shared_ptr<const Plant> plant,
                                                  std::shared_ptr<const NominalTrajectory> nominal,
                                                  const FiniteHorizonLqrSpec& spec, double t0,
-                                                 double tf) {
+                                                 double tf, const ControlBounds& bounds) {
   const int nx = plant->num_states(), nu = plant->num_controls();
   FiniteHorizonLqrProblem problem;
   problem.t0 = t0;
@@ -116,6 +124,7 @@ std::unique_ptr<Controller> MakeFiniteHorizonLqr(std::shared_ptr<const Plant> pl
   problem.Q = FiniteHorizonLqrProblem::Constant(spec.Q.Resolve(nx));
   problem.R = FiniteHorizonLqrProblem::Constant(spec.R.Resolve(nu));
   problem.Qf = spec.Qf.is_set ? spec.Qf.Resolve(nx) : spec.Q.Resolve(nx);
+  problem.u_bounds = bounds;
   FiniteHorizonLqrOptions options;
   options.relative_tolerance = spec.rtol;
   options.absolute_tolerance = spec.atol;
@@ -151,6 +160,7 @@ std::unique_ptr<Controller> BuildController(const Scenario& scenario, const Plan
     LqrControllerOptions options;
     options.sample_period = l.mode == "discrete" ? l.dt : 0.0;
     options.linearization_time = scenario.simulation.t0;
+    options.u_bounds = MakeControlBounds(l.u_lower, l.u_upper, nu);
     return std::make_unique<LqrController>(plant, l.x_eq.Resolve(plant.num_states(), 0.0),
                                            l.u_eq.Resolve(nu, 0.0), l.Q.Resolve(plant.num_states()),
                                            l.R.Resolve(nu), Eigen::MatrixXd(), options);
@@ -162,7 +172,8 @@ std::unique_ptr<Controller> BuildController(const Scenario& scenario, const Plan
     const double tf = l.tf > l.t0 ? l.tf : scenario.simulation.t_end;
     auto nominal = std::make_shared<NominalTrajectory>(
         NominalFromReference(*reference, plant, t0, tf, ParseNominalInterpolation(l.nominal_interpolation)));
-    return MakeFiniteHorizonLqr(MakePlant(scenario.plant.type, scenario.plant.params), nominal, l, t0, tf);
+    return MakeFiniteHorizonLqr(MakePlant(scenario.plant.type, scenario.plant.params), nominal, l, t0,
+                                tf, MakeControlBounds(l.u_lower, l.u_upper, nu));
   }
   throw std::invalid_argument("controller type '" + c.type + "' is not available in this build");
 }

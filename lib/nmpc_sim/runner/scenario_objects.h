@@ -25,11 +25,16 @@ Eigen::VectorXd BuildInitialState(const Scenario& scenario, const Reference* ref
 NominalTrajectory NominalFromReference(const Reference& reference, const Plant& plant, double t0,
                                        double tf, NominalInterpolation interpolation);
 
-/// A finite-horizon LQR tracking `nominal` over [t0, tf] with the spec's weights.
+/// Control bounds from a scenario's u_lower / u_upper (unset: -inf / +inf);
+/// empty when neither is set.
+ControlBounds MakeControlBounds(const VectorSpec& lower, const VectorSpec& upper, int nu);
+
+/// A finite-horizon LQR tracking `nominal` over [t0, tf] with the spec's
+/// weights, its law clipped to `bounds`.
 std::unique_ptr<Controller> MakeFiniteHorizonLqr(std::shared_ptr<const Plant> plant,
                                                  std::shared_ptr<const NominalTrajectory> nominal,
                                                  const FiniteHorizonLqrSpec& spec, double t0,
-                                                 double tf);
+                                                 double tf, const ControlBounds& bounds);
 
 std::unique_ptr<Controller> BuildController(const Scenario& scenario, const Plant& plant,
                                             std::shared_ptr<const Reference> reference);

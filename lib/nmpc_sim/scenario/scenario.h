@@ -93,6 +93,7 @@ struct LqrSpec {
   double dt = 0.1;                           ///< s, discrete only
   VectorSpec x_eq, u_eq;                     ///< equilibrium (default 0)
   MatrixSpec Q, R;
+  VectorSpec u_lower, u_upper;               ///< the law is clipped to these (default none)
 };
 
 struct FiniteHorizonLqrSpec {
@@ -100,6 +101,9 @@ struct FiniteHorizonLqrSpec {
   double t0 = 0.0, tf = 0.0;                 ///< s; tf <= t0 means the simulation's t_end
   std::string nominal_interpolation = "cubic";  ///< linear | cubic
   double rtol = 1e-5, atol = 1e-5;           ///< Riccati integration
+  /// controller.type finite_horizon_lqr: the law is clipped to these
+  /// (default none); a trajopt replay uses trajopt.u_lower / u_upper.
+  VectorSpec u_lower, u_upper;
 };
 
 struct ControllerSpec {

@@ -53,8 +53,10 @@ void SerializeBoundsAndWeights(A* a, MatrixSpec* Q, MatrixSpec* QN, MatrixSpec* 
   a->Field("u_upper", uu, "control upper bounds: scalar or per control");
 }
 
+/// bounds: the u_lower / u_upper keys are read (the controller); a trajopt
+/// replay takes trajopt's bounds instead.
 template <class A>
-void SerializeFhLqr(A* a, FiniteHorizonLqrSpec* s) {
+void SerializeFhLqr(A* a, FiniteHorizonLqrSpec* s, bool bounds) {
   a->Field("Q", &s->Q, "state weight along the nominal", true);
   a->Field("R", &s->R, "control weight", true);
   a->Field("Qf", &s->Qf, "final state weight (default: Q)");
@@ -64,6 +66,15 @@ void SerializeFhLqr(A* a, FiniteHorizonLqrSpec* s) {
             "state interpolation of the nominal between knots");
   a->Field("rtol", &s->rtol, "relative tolerance of the Riccati integration");
   a->Field("atol", &s->atol, "absolute tolerance of the Riccati integration");
+  if (bounds) {
+    a->Field("u_lower", &s->u_lower,
+             "the control is clipped to these: scalar or per control (default none)");
+    a->Field("u_upper", &s->u_upper,
+             "the control is clipped to these: scalar or per control (default none)");
+  } else {
+    a->NotApplicable("u_lower", "the replay's LQR is clipped to trajopt.u_lower");
+    a->NotApplicable("u_upper", "the replay's LQR is clipped to trajopt.u_upper");
+  }
 }
 
 template <class A>
@@ -186,8 +197,12 @@ void Serialize(A* a, Scenario* s) {
         a->Field("u_eq", &l.u_eq, "equilibrium control (default 0)");
         a->Field("Q", &l.Q, "state weight", true);
         a->Field("R", &l.R, "control weight", true);
+        a->Field("u_lower", &l.u_lower,
+                 "the control is clipped to these: scalar or per control (default none)");
+        a->Field("u_upper", &l.u_upper,
+                 "the control is clipped to these: scalar or per control (default none)");
       } else if (v == "finite_horizon_lqr") {
-        SerializeFhLqr(a, &c->fh_lqr);
+        SerializeFhLqr(a, &c->fh_lqr, true);
       }
     }
   });
@@ -231,7 +246,9 @@ void Serialize(A* a, Scenario* s) {
     a->Field("open_loop", &s->replay.open_loop, "replay the planned controls open loop");
     a->Field("stabilized", &s->replay.stabilized, "replay under a finite-horizon LQR");
     a->Field("t_end", &s->replay.t_end, "end of the replays [s]; 0 = the plan's end");
-    a->Section("lqr", "the stabilizing finite-horizon LQR", [&] { SerializeFhLqr(a, &s->replay.lqr); });
+    a->Section("lqr", "the stabilizing finite-horizon LQR", [&] {
+      SerializeFhLqr(a, &s->replay.lqr, false);
+    });
   });
   a->Section("simulation", "closed-loop simulation", [&] {
     a->Field("t0", &s->simulation.t0, "start time [s]");

@@ -304,8 +304,11 @@ class Checker {
       FiniteVector("controller.x_eq", l.x_eq, nx_, "state");
       FiniteVector("controller.u_eq", l.u_eq, nu_, "control");
       if (l.mode == "discrete") Positive("controller.dt", l.dt);
+      Bounds("controller.u_lower", l.u_lower, "controller.u_upper", l.u_upper, nu_, "control");
     } else if (c.type == "finite_horizon_lqr") {
       CheckFhLqr("controller", c.fh_lqr);
+      Bounds("controller.u_lower", c.fh_lqr.u_lower, "controller.u_upper", c.fh_lqr.u_upper, nu_,
+             "control");
       if (!reference_has_state_ || !reference_has_control_)
         Error("controller.type", "finite_horizon_lqr tracks the reference as its nominal: it needs a "
                                  "reference with state and control parts");

@@ -81,12 +81,18 @@ class ClosedLoopRhs {
         x_(plant.num_states()), u_held_(Eigen::VectorXd::Zero(plant.num_controls())) {}
 
   void set_held_control(const Eigen::VectorXd& u) { u_held_ = u; }
+  /// The next break of a continuous controller's law (+inf: none): at
+  /// t >= segment_end the law is read at the largest double below it.
+  void set_segment_end(double t) {
+    segment_end_ = t;
+    below_end_ = std::nextafter(t, -std::numeric_limits<double>::infinity());
+  }
 
   void operator()(const State& s, State& dsdt, double t) {
     x_ = Eigen::Map<const Eigen::VectorXd>(s.data(), static_cast<Eigen::Index>(s.size()));
     const Eigen::VectorXd* u = &u_held_;
     if (continuous_) {
-      controller_.Compute(t, x_, &u_cont_);
+      controller_.Compute(t >= segment_end_ ? below_end_ : t, x_, &u_cont_);
       if (!AllFinite(u_cont_))
         throw std::runtime_error(fmt::format("non-finite control from the controller at t = {}", t));
       u = &u_cont_;
@@ -101,6 +107,8 @@ class ClosedLoopRhs {
   const Plant& plant_;
   Controller& controller_;
   bool continuous_;
+  double segment_end_ = std::numeric_limits<double>::infinity();
+  double below_end_ = std::numeric_limits<double>::infinity();
   Eigen::VectorXd x_, u_held_, u_cont_, xdot_;
 };
 
@@ -158,6 +166,17 @@ SimulationResult Simulate(const Plant& plant, Controller& controller, const Eige
   };
   double margin = 1.0;
 
+  // A continuous law's breaks inside (t0, t_end): steps end on them and the
+  // integrator restarts there (controller.h).
+  std::vector<double> breaks;
+  if (continuous)
+    for (double b : controller.break_times())
+      if (b > options.t0 && b < options.t_end && (breaks.empty() || b > breaks.back()))
+        breaks.push_back(b);
+  size_t next_break = 0;
+  const double kNoBreak = std::numeric_limits<double>::infinity();
+  rhs.set_segment_end(breaks.empty() ? kNoBreak : breaks[0]);
+
   try {
     if (!AllFinite(x0)) {
       fail(t, "non-finite initial state");
@@ -168,7 +187,9 @@ SimulationResult Simulate(const Plant& plant, Controller& controller, const Eige
       const double t_row = row_times[row];
       // Integrate from t to t_row with the held control (or the continuous law).
       while (t < t_row) {
-        const double remaining = t_row - t;
+        const double target =
+            next_break < breaks.size() ? std::min(t_row, breaks[next_break]) : t_row;
+        const double remaining = target - t;
         double step = std::min({h, options.max_step, remaining});
         const bool clipped = step >= remaining;
         if (clipped) step = remaining;
@@ -176,7 +197,13 @@ SimulationResult Simulate(const Plant& plant, Controller& controller, const Eige
         const odeint::controlled_step_result r = stepper.try_step(rhs, s, t, step);
         if (r == odeint::success) {
           ++result.num_steps;
-          if (clipped) t = t_row;  // land exactly, free of round-off
+          if (clipped) t = target;  // land exactly, free of round-off
+          if (next_break < breaks.size() && t >= breaks[next_break]) {
+            // On a break: restart with the next interval's law.
+            ++next_break;
+            rhs.set_segment_end(next_break < breaks.size() ? breaks[next_break] : kNoBreak);
+            stepper.reset();
+          }
           // Keep the suggested step unless this one was shortened to hit a row.
           if (!clipped || step > h) h = step;
         } else {

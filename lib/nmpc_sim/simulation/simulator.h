@@ -8,7 +8,11 @@
 // its output held until the next sample; the integrator restarts at every
 // sample (its first-stage derivative is refreshed), so the simulated system
 // is the ideal zero-order-hold system (spec decision 6). A continuous
-// controller is evaluated inside every right-hand-side evaluation.
+// controller is evaluated inside every right-hand-side evaluation; steps end
+// on its break_times() (where its law may jump, controller.h), the
+// integrator restarts there, and a step ending on a break reads the law at
+// the largest double below the break, so each step integrates one smooth
+// piece of the law.
 //
 // Rows are recorded at every controller sample and, if output_dt > 0, on the
 // uniform grid t0 + j output_dt; the first row is at t0 and the last at t_end.
