@@ -1,6 +1,10 @@
 # The acrobot notebook's swing-up: Hermite-Simpson trajectory optimisation
-# from hanging down to upright in 4 s (N = 21, |tau| <= 8), then replays of
-# the plan open loop and under a finite-horizon LQR to t = 6 s.
+# from hanging down to upright in 4 s (|tau| <= 8), then replays of the plan
+# open loop and under a finite-horizon LQR to t = 6 s. The notebook plans
+# with N = 21; the plan rides the torque bound, and the stabilizing LQR,
+# clipped to the same bound, cannot then make up the N = 21 plan's
+# interpolation error (it used up to |tau| = 9.2 unclipped): N = 41 and
+# R = 0.1 let it reach the goal within the bound.
 name: acrobot_swingup
 plant:
   type: acrobot
@@ -8,7 +12,7 @@ plant:
   x0: [0.0, 0.0, 0.0, 0.0]
 trajopt:
   method: hermite_simpson
-  N: 21
+  N: 41
   tf: 4.0
   Q: 0
   QN: 0
@@ -36,7 +40,7 @@ replay:
   lqr:
     Q: [10, 10, 1, 1]
     Qf: [10, 10, 1, 1]
-    R: 1
+    R: 0.1
     nominal_interpolation: cubic
 output:
   dt: 0.01

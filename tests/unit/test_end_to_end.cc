@@ -1,4 +1,6 @@
 // End to end: the nmpc-sim binary on shipped scenarios.
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -235,10 +237,24 @@ TEST_CASE("e2e: acrobot swing-up plan, open-loop and stabilized replays", "[e2e]
   CHECK(summary["solve"]["status"] == "Solve_Succeeded");
   CHECK(summary["solve"]["terminal_state_error"].get<double>() <= 1e-6);
   CHECK(summary["solve"]["terminal_control_error"].get<double>() <= 1e-6);
-  CHECK(summary["replays"]["open_loop"]["terminal_error"].get<double>() > 1.0);
-  CHECK(summary["replays"]["stabilized"]["terminal_error"].get<double>() < 1e-2);
+  // |x(tf) - x_goal| per state (the acrobot has no positions).
+  const auto worst = [&](const char* replay) {
+    double w = 0.0;
+    for (const auto& [name, value] : summary["replays"][replay]["goal_error"].items())
+      w = std::max(w, value.get<double>());
+    return w;
+  };
+  CHECK(summary["replays"]["open_loop"]["goal_error"].size() == 4);
+  CHECK_FALSE(summary["replays"]["open_loop"].contains("goal_position_error_m"));
+  CHECK(worst("open_loop") > 1.0);
+  CHECK(worst("stabilized") < 1e-2);
+  CHECK(summary["control_parameterisation"] == "linear");
+  CHECK(summary["status"] == "ok");
   const Csv plan = ReadCsv(out / "plan.csv");
-  CHECK(plan.rows.size() == 22);
+  CHECK(plan.rows.size() == 42);
+  // The stabilized replay stays within |tau| <= 8.
+  const Csv stabilized = ReadCsv(out / "stabilized.csv");
+  for (const auto& row : stabilized.rows) CHECK(std::abs(row[stabilized.column("tau")]) <= 8.0);
 }
 
 TEST_CASE("e2e: output.plans writes every solve's predicted trajectory", "[e2e][nmpc]") {
@@ -341,4 +357,113 @@ TEST_CASE("e2e: the quadcopter's position RMSE is in metres and the planar quadr
   CHECK(s["tracking_rmse_units"]["position"] == "m");
   const double x = s["tracking_rmse"]["x"], y = s["tracking_rmse"]["y"], z = s["tracking_rmse"]["z"];
   CHECK(s["tracking_rmse"]["position"].get<double>() == Approx(std::sqrt(x * x + y * y + z * z)));
+
+namespace {
+// The (x, y) of a CSV's last row.
+std::pair<double, double> LastPosition(const Csv& csv) {
+  const auto& row = csv.rows.back();
+  return {row[csv.column("x")], row[csv.column("y")]};
+}
+}  // namespace
+
+TEST_CASE("e2e: planar quadrotor trajopt replays what each method planned", "[e2e][trajopt]") {
+  // Direct transcription and direct shooting hold each control over its
+  // interval; Hermite-Simpson interpolates linearly (or holds with
+  // control_hold: zero_order). The open-loop replay integrates the continuous
+  // plant with the plan's own controls, so it ends where the plan does, up
+  // to the plan's discretisation error (RK4 with nh substeps, or collocation).
+  const fs::path scenario = kSource / "scenarios/planar_quadrotor_trajopt.yaml";
+  for (const std::string method :
+       {"hermite_simpson", "direct_transcription", "direct_shooting", "hs_zero_order"}) {
+    INFO(method);
+    const fs::path out = FreshDir("pq_trajopt_" + method);
+    const std::string set = method == "hs_zero_order"
+                                ? "--set trajopt.control_hold=zero_order"
+                                : "--set trajopt.method=" + method;
+    REQUIRE(RunBinary("trajopt " + scenario.string() + " " + set + " -o " + out.string()) == 0);
+    const auto summary = nlohmann::json::parse(ReadText(out / "summary.json"));
+    CHECK(summary["status"] == "ok");
+    CHECK(summary["control_parameterisation"] ==
+          (method == "hermite_simpson" ? "linear" : "zero_order"));
+    const Csv plan = ReadCsv(out / "plan.csv");
+    const Csv open_loop = ReadCsv(out / "open_loop.csv");
+    REQUIRE(plan.rows.back()[0] == 3.0);
+    REQUIRE(open_loop.rows.back()[0] == 3.0);
+    const auto [px, py] = LastPosition(plan);
+    const auto [ox, oy] = LastPosition(open_loop);
+    CHECK(std::hypot(ox - px, oy - py) < 1e-3);
+    CHECK(std::hypot(px - 2.0, py - 1.0) < 1e-2);  // the plan reaches the goal
+    // The position's distance from the goal, in metres, and the per-state errors.
+    CHECK(summary["replays"]["open_loop"]["goal_position_error_m"].get<double>() ==
+          Approx(std::hypot(ox - 2.0, oy - 1.0)).margin(1e-12));
+    CHECK(summary["replays"]["open_loop"]["goal_error"]["x"].get<double>() ==
+          Approx(std::abs(ox - 2.0)).margin(1e-12));
+    // The stabilized replay respects the control bounds [0, 10].
+    const Csv stabilized = ReadCsv(out / "stabilized.csv");
+    for (const auto& row : stabilized.rows)
+      for (const char* u : {"u1", "u2"}) {
+        CHECK(row[stabilized.column(u)] >= 0.0);
+        CHECK(row[stabilized.column(u)] <= 10.0);
+      }
+    CHECK(summary["replays"]["stabilized"]["saturation"]["samples"] == stabilized.rows.size());
+  }
+}
+
+TEST_CASE("e2e: trajopt status: failed plan, degraded replay, saturation recorded",
+          "[e2e][trajopt]") {
+  const std::string scenario = (kSource / "scenarios/planar_quadrotor_trajopt.yaml").string();
+  // A plan stopped by its iteration limit: failed, exit 1.
+  const fs::path failed = FreshDir("pq_trajopt_failed");
+  CHECK(RunBinary("trajopt " + scenario + " --set trajopt.ipopt.max_iter=2 -o " + failed.string()) ==
+        1);
+  CHECK(nlohmann::json::parse(ReadText(failed / "summary.json"))["status"] == "failed");
+  // A coarse plan riding a velocity bound dx <= 0.8: the plan succeeds, but
+  // between the knots the stabilized replay leaves the bound, and its LQR
+  // saturates on the way: degraded, exit 3 (0 with --allow-degraded).
+  const std::string degrade = " --set trajopt.N=10 --set 'trajopt.x_upper=[.inf,.inf,.inf,0.8,.inf,.inf]'";
+  const fs::path degraded = FreshDir("pq_trajopt_degraded");
+  CHECK(RunBinary("trajopt " + scenario + degrade + " -o " + degraded.string()) == 3);
+  const auto summary = nlohmann::json::parse(ReadText(degraded / "summary.json"));
+  CHECK(summary["solve"]["success"] == true);
+  CHECK(summary["status"] == "degraded");
+  CHECK(summary["degradation"]["state_bound_violation_rows"].get<int>() > 0);
+  CHECK(summary["degradation"]["first_violated_state"] == "dx");
+  const auto& saturation = summary["replays"]["stabilized"]["saturation"];
+  CHECK(saturation["saturated_samples"].get<int>() > 0);
+  CHECK(saturation["first_saturated_t"].is_number());
+  // The recorded controls are the clipped ones.
+  const Csv stabilized = ReadCsv(degraded / "stabilized.csv");
+  int at_bound = 0;
+  for (const auto& row : stabilized.rows)
+    for (const char* u : {"u1", "u2"}) {
+      CHECK(row[stabilized.column(u)] >= 0.0);
+      CHECK(row[stabilized.column(u)] <= 10.0);
+      at_bound += row[stabilized.column(u)] == 0.0 || row[stabilized.column(u)] == 10.0;
+    }
+  CHECK(at_bound >= saturation["saturated_samples"].get<int>());
+  const fs::path allowed = FreshDir("pq_trajopt_allowed");
+  CHECK(RunBinary("trajopt " + scenario + degrade + " --allow-degraded -o " + allowed.string()) == 0);
+}
+
+TEST_CASE("e2e: an LQR with u_lower / u_upper saturates and records it", "[e2e][lqr]") {
+  const fs::path out = FreshDir("lqr_saturated");
+  REQUIRE(RunBinary("run " + (kSource / "scenarios/planar_quadrotor_lqr_continuous.yaml").string() +
+                    " --set controller.u_lower=0 --set controller.u_upper=6 -o " + out.string()) ==
+          0);
+  const auto summary = nlohmann::json::parse(ReadText(out / "summary.json"));
+  const auto& saturation = summary["saturation"];
+  CHECK(saturation["saturated_samples"].get<int>() > 0);
+  CHECK(saturation["first_saturated_t"] == 0.0);
+  const Csv trajectory = ReadCsv(out / "trajectory.csv");
+  CHECK(saturation["samples"] == trajectory.rows.size());
+  for (const auto& row : trajectory.rows)
+    for (const char* u : {"u1", "u2"}) {
+      CHECK(row[trajectory.column(u)] >= 0.0);
+      CHECK(row[trajectory.column(u)] <= 6.0);
+    }
+  // An unclipped LQR records no saturation.
+  const fs::path plain = FreshDir("lqr_plain");
+  REQUIRE(RunBinary("run " + (kSource / "scenarios/planar_quadrotor_lqr_continuous.yaml").string() +
+                    " -o " + plain.string()) == 0);
+  CHECK_FALSE(nlohmann::json::parse(ReadText(plain / "summary.json")).contains("saturation"));
 }

@@ -33,6 +33,7 @@ using nmpc::FiniteHorizonLqrController;
 using nmpc::FiniteHorizonLqrOptions;
 using nmpc::FiniteHorizonLqrProblem;
 using nmpc::LqrController;
+using nmpc::NominalControl;
 using nmpc::LqrControllerOptions;
 using nmpc::MakePlant;
 using nmpc::NominalInterpolation;
@@ -715,4 +716,102 @@ TEST_CASE("the project simulator agrees on the LQR closed loops", "[lqr]") {
     CHECK(MaxAbs(result.states.back()) < 1e-4);
     CHECK(MaxAbs(result.states.back() - local) < 1e-6);
   }
+}
+
+TEST_CASE("nominal trajectory: a zero-order-hold control is held over each interval", "[lqr]") {
+  const VectorXd times = Vec({0.0, 0.5, 1.0});
+  MatrixXd states(3, 1), controls(3, 1);
+  states << 0.0, 1.0, 4.0;
+  controls << 2.0, -1.0, 7.0;
+  NominalTrajectory held(times, states, controls, NominalInterpolation::kLinear, MatrixXd(),
+                         NominalControl::kZeroOrder);
+  CHECK(held.control() == NominalControl::kZeroOrder);
+  VectorXd x, xdot, u;
+  for (double t : {0.0, 0.2, 0.4999}) {
+    held.Control(t, &u);
+    CHECK(u(0) == 2.0);
+  }
+  held.Control(0.5, &u);  // right-continuous
+  CHECK(u(0) == -1.0);
+  held.Evaluate(0.5, &x, &xdot, &u, /*left_limit=*/true);
+  CHECK(u(0) == 2.0);
+  held.Control(std::nextafter(1.0, 0.0), &u);
+  CHECK(u(0) == -1.0);
+  held.Control(1.0, &u);  // t_N: the last knot's control, and held after
+  CHECK(u(0) == 7.0);
+  held.Control(2.0, &u);
+  CHECK(u(0) == 7.0);
+  held.State(0.25, &x);  // states interpolate as before
+  CHECK(x(0) == 0.5);
+
+  // Cubic: each interval uses f(x_k, u_k) at its start and f(x_k+1, u_k) at
+  // its end (the derivative jumps at the knots, as the held plant's does).
+  auto pendulum = MakePlant("pendulum");
+  MatrixXd px(3, 2), pu(3, 1);
+  px << 0.1, 0.2, 0.3, -0.1, 0.2, 0.0;
+  pu << 0.5, -0.5, 1.5;
+  const NominalTrajectory cubic = NominalTrajectory::FromCollocation(
+      *pendulum, Vec({0.0, 0.1, 0.2}), px, pu, NominalControl::kZeroOrder);
+  VectorXd f_left, f_right;
+  pendulum->Dynamics(px.row(1).transpose(), pu.row(0).transpose(), 0.1, &f_left);
+  pendulum->Dynamics(px.row(1).transpose(), pu.row(1).transpose(), 0.1, &f_right);
+  REQUIRE(MaxAbs(f_left - f_right) > 0.1);
+  cubic.Evaluate(0.1, nullptr, &xdot, &u, /*left_limit=*/true);
+  CHECK(MaxAbs(xdot - f_left) < 1e-14);
+  CHECK(u(0) == 0.5);
+  cubic.Evaluate(0.1, nullptr, &xdot, &u);
+  CHECK(MaxAbs(xdot - f_right) < 1e-14);
+  CHECK(u(0) == -0.5);
+  CHECK_THROWS_AS(NominalTrajectory(times, states, controls, NominalInterpolation::kCubic,
+                                    MatrixXd::Zero(3, 1), NominalControl::kZeroOrder,
+                                    MatrixXd::Zero(2, 1)),
+                  std::invalid_argument);
+}
+
+TEST_CASE("LQR controllers clip their law to u_lower / u_upper", "[lqr]") {
+  std::shared_ptr<const Plant> plant = MakePlant("planar_quadrotor");
+  LqrControllerOptions options;
+  options.u_bounds.lower = Vec({0.0, 0.0});
+  options.u_bounds.upper = Vec({6.0, 6.0});
+  LqrController lqr(*plant, VectorXd::Zero(6), QuadrotorUeq(), QuadrotorQ(), QuadrotorR(),
+                    MatrixXd(), options);
+  REQUIRE(lqr.control_bounds() != nullptr);
+  VectorXd raw, u;
+  lqr.ComputeUnclipped(0.0, QuadrotorX0(), &raw);
+  lqr.Compute(0.0, QuadrotorX0(), &u);
+  REQUIRE((raw.array() < 0.0 || raw.array() > 6.0).any());
+  for (int i = 0; i < 2; ++i) CHECK(u(i) == std::min(std::max(raw(i), 0.0), 6.0));
+  // Inside the bounds the law is unchanged.
+  lqr.Compute(0.0, VectorXd::Zero(6), &u);
+  CHECK(MaxAbs(u - QuadrotorUeq()) < 1e-12);
+  // Bounds that admit nothing, or of the wrong size, are refused.
+  options.u_bounds.lower = Vec({7.0, 0.0});
+  CHECK_THROWS_AS(LqrController(*plant, VectorXd::Zero(6), QuadrotorUeq(), QuadrotorQ(),
+                                QuadrotorR(), MatrixXd(), options),
+                  std::invalid_argument);
+  options.u_bounds.lower = Vec({0.0});
+  CHECK_THROWS_AS(LqrController(*plant, VectorXd::Zero(6), QuadrotorUeq(), QuadrotorQ(),
+                                QuadrotorR(), MatrixXd(), options),
+                  std::invalid_argument);
+
+  // The finite-horizon LQR: clipped, and its breaks are a held nominal's knots.
+  FiniteHorizonLqrProblem problem;
+  problem.t0 = 0.0;
+  problem.tf = 2.0;
+  MatrixXd controls(3, 2);
+  controls << QuadrotorUeq().transpose(), QuadrotorUeq().transpose(), QuadrotorUeq().transpose();
+  problem.nominal = std::make_shared<NominalTrajectory>(
+      Vec({0.0, 1.0, 2.0}), MatrixXd::Zero(3, 6), controls, NominalInterpolation::kLinear,
+      MatrixXd(), NominalControl::kZeroOrder);
+  problem.Q = FiniteHorizonLqrProblem::Constant(QuadrotorQ());
+  problem.R = FiniteHorizonLqrProblem::Constant(QuadrotorR());
+  problem.Qf = QuadrotorQ();
+  problem.u_bounds.lower = Vec({0.0, 0.0});
+  problem.u_bounds.upper = Vec({6.0, 6.0});
+  FiniteHorizonLqrController fh(plant, problem);
+  CHECK(fh.break_times() == std::vector<double>({0.0, 1.0, 2.0}));
+  fh.ComputeUnclipped(0.5, QuadrotorX0(), &raw);
+  fh.Compute(0.5, QuadrotorX0(), &u);
+  REQUIRE((raw.array() < 0.0 || raw.array() > 6.0).any());
+  for (int i = 0; i < 2; ++i) CHECK(u(i) == std::min(std::max(raw(i), 0.0), 6.0));
 }

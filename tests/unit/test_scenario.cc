@@ -125,3 +125,25 @@ TEST_CASE("issues about --set keys point at the command line", "[scenario]") {
     CHECK_THAT(e.issues()[0].ToString(), Catch::Contains("(from --set controller.N=-1)"));
   }
 }
+
+TEST_CASE("LQR control bounds: scalar or per control, lower <= upper; not in replay.lqr",
+          "[scenario]") {
+  const std::string lqr = (kSource / "scenarios/planar_quadrotor_lqr_continuous.yaml").string();
+  Scenario s = LoadScenario(lqr, {ParseOverride("controller.u_lower=0"),
+                                  ParseOverride("controller.u_upper=[6, 7]")});
+  CHECK(s.controller->lqr.u_lower.Resolve(2, 0.0) == Eigen::Vector2d(0.0, 0.0));
+  CHECK(s.controller->lqr.u_upper.Resolve(2, 0.0) == Eigen::Vector2d(6.0, 7.0));
+  CHECK_THROWS_WITH(LoadScenario(lqr, {ParseOverride("controller.u_lower=8"),
+                                       ParseOverride("controller.u_upper=6")}),
+                    Catch::Contains("controller.u_lower: lower bound 8 is above the upper bound 6"));
+  CHECK_THROWS_WITH(LoadScenario(lqr, {ParseOverride("controller.u_upper=[1, 2, 3]")}),
+                    Catch::Contains("controller.u_upper: expected a scalar or 2 numbers"));
+  const std::string fh = (kSource / "scenarios/planar_quadrotor_lqr_finite_horizon.yaml").string();
+  CHECK_THROWS_WITH(LoadScenario(fh, {ParseOverride("controller.u_lower=[0, 9]"),
+                                      ParseOverride("controller.u_upper=[8, 8]")}),
+                    Catch::Contains("lower bound 9 is above the upper bound 8 (component 1)"));
+  CHECK(LoadScenario(fh, {ParseOverride("controller.u_upper=8")}).controller->fh_lqr.u_upper.is_set);
+  const std::string trajopt = (kSource / "scenarios/planar_quadrotor_trajopt.yaml").string();
+  CHECK_THROWS_WITH(LoadScenario(trajopt, {ParseOverride("replay.lqr.u_upper=8")}),
+                    Catch::Contains("the replay's LQR is clipped to trajopt.u_upper"));
+}

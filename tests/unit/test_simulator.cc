@@ -148,3 +148,74 @@ TEST_CASE("faults end the run with a message and keep the rows", "[simulator]") 
   CHECK(!r.times.empty());
   for (const auto& x : r.states) CHECK(x.allFinite());
 }
+
+namespace {
+
+// Equal thrusts on the level planar quadrotor: y'' = 2 c / m - g, exactly,
+// with c jumping from c1 to c2 at t_jump (a break of the law).
+class StepThrust final : public Controller {
+ public:
+  StepThrust(double t_jump, double c1, double c2) : t_jump_(t_jump), c1_(c1), c2_(c2) {}
+  const std::string& type_name() const override {
+    static const std::string n = "step_thrust";
+    return n;
+  }
+  int num_controls() const override { return 2; }
+  double sample_period() const override { return 0.0; }
+  void Compute(double t, const Eigen::VectorXd&, Eigen::VectorXd* u) override {
+    *u = Eigen::VectorXd::Constant(2, t < t_jump_ ? c1_ : c2_);
+  }
+  std::vector<double> break_times() const override { return {t_jump_}; }
+
+ private:
+  double t_jump_, c1_, c2_;
+};
+
+}  // namespace
+
+TEST_CASE("a continuous law's break times end the steps: a jump is integrated exactly",
+          "[simulator]") {
+  auto plant = MakePlant("planar_quadrotor");  // m = 1, g = 9.81
+  const double t_jump = 0.137, a1 = 2 * 6.0 - 9.81, a2 = 2 * 3.0 - 9.81;
+  StepThrust controller(t_jump, 6.0, 3.0);
+  SimulatorOptions options;
+  options.t_end = 0.5;
+  options.output_dt = 0.1;  // no row at the jump
+  const SimulationResult r = Simulate(*plant, controller, Eigen::VectorXd::Zero(6), options);
+  REQUIRE(r.ok);
+  const double yb = 0.5 * a1 * t_jump * t_jump, vb = a1 * t_jump, s = 0.5 - t_jump;
+  // The pieces are quadratics, which the Runge-Kutta steps integrate exactly
+  // unless a step straddles the jump.
+  CHECK(std::abs(r.states.back()(1) - (yb + vb * s + 0.5 * a2 * s * s)) < 1e-12);
+  CHECK(std::abs(r.states.back()(4) - (vb + a2 * s)) < 1e-12);
+  CHECK(r.controls.back()(0) == 3.0);
+}
+
+TEST_CASE("open loop on a zero-order-hold nominal holds each knot's control", "[simulator]") {
+  auto plant = MakePlant("planar_quadrotor");
+  const Eigen::VectorXd times = (Eigen::VectorXd(4) << 0.0, 0.1, 0.2, 0.3).finished();
+  Eigen::MatrixXd states = Eigen::MatrixXd::Zero(4, 6), controls(4, 2);
+  controls << 6, 6, 3, 3, 5, 5, 5, 5;
+  auto nominal = std::make_shared<NominalTrajectory>(times, states, controls,
+                                                     NominalInterpolation::kLinear,
+                                                     Eigen::MatrixXd(), NominalControl::kZeroOrder);
+  OpenLoopController open_loop(nominal);
+  CHECK(open_loop.break_times().size() == 4);
+  SimulatorOptions options;
+  options.t_end = 0.3;
+  options.output_dt = 0.07;
+  const SimulationResult r = Simulate(*plant, open_loop, Eigen::VectorXd::Zero(6), options);
+  REQUIRE(r.ok);
+  // y'' = 2 u - g on each interval, u held.
+  double y = 0, v = 0;
+  for (int k = 0; k < 3; ++k) {
+    const double a = 2 * controls(k, 0) - 9.81;
+    y += v * 0.1 + 0.5 * a * 0.01;
+    v += a * 0.1;
+  }
+  CHECK(std::abs(r.states.back()(1) - y) < 1e-12);
+  CHECK(std::abs(r.states.back()(4) - v) < 1e-12);
+  // A linear-control nominal has no breaks.
+  OpenLoopController linear(std::make_shared<NominalTrajectory>(times, states, controls));
+  CHECK(linear.break_times().empty());
+}

@@ -244,7 +244,8 @@ void Serialize(A* a, Scenario* s) {
   });
   if (a->documenting() || s->trajopt) a->Section("replay", "replays of a trajopt plan", [&] {
     a->Field("open_loop", &s->replay.open_loop, "replay the planned controls open loop");
-    a->Field("stabilized", &s->replay.stabilized, "replay under a finite-horizon LQR");
+    a->Field("stabilized", &s->replay.stabilized,
+             "replay under a finite-horizon LQR, clipped to trajopt.u_lower / u_upper");
     a->Field("t_end", &s->replay.t_end, "end of the replays [s]; 0 = the plan's end");
     a->Section("lqr", "the stabilizing finite-horizon LQR", [&] {
       SerializeFhLqr(a, &s->replay.lqr, false);
