@@ -448,7 +448,7 @@ TEST_CASE("e2e: trajopt status: failed plan, degraded replay, saturation recorde
 TEST_CASE("e2e: an LQR with u_lower / u_upper saturates and records it", "[e2e][lqr]") {
   const fs::path out = FreshDir("lqr_saturated");
   REQUIRE(RunBinary("run " + (kSource / "scenarios/planar_quadrotor_lqr_continuous.yaml").string() +
-                    " --set controller.u_lower=0 --set controller.u_upper=6 -o " + out.string()) ==
+                    " --set controller.u_lower=-10 --set controller.u_upper=10 -o " + out.string()) ==
           0);
   const auto summary = nlohmann::json::parse(ReadText(out / "summary.json"));
   const auto& saturation = summary["saturation"];
@@ -458,9 +458,12 @@ TEST_CASE("e2e: an LQR with u_lower / u_upper saturates and records it", "[e2e][
   CHECK(saturation["samples"] == trajectory.rows.size());
   for (const auto& row : trajectory.rows)
     for (const char* u : {"u1", "u2"}) {
-      CHECK(row[trajectory.column(u)] >= 0.0);
-      CHECK(row[trajectory.column(u)] <= 6.0);
+      CHECK(row[trajectory.column(u)] >= -10.0);
+      CHECK(row[trajectory.column(u)] <= 10.0);
     }
+  // The unclipped law asks for u1 = -21.2 at t = 0; clipped, it still returns to hover.
+  CHECK(saturation["max_excess"]["u1"].get<double>() > 10.0);
+  for (const auto& [name, value] : summary["final_state"].items()) CHECK(std::abs(value.get<double>()) < 1e-3);
   // An unclipped LQR records no saturation.
   const fs::path plain = FreshDir("lqr_plain");
   REQUIRE(RunBinary("run " + (kSource / "scenarios/planar_quadrotor_lqr_continuous.yaml").string() +
