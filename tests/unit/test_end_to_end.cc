@@ -470,3 +470,26 @@ TEST_CASE("e2e: an LQR with u_lower / u_upper saturates and records it", "[e2e][
                     " -o " + plain.string()) == 0);
   CHECK_FALSE(nlohmann::json::parse(ReadText(plain / "summary.json")).contains("saturation"));
 }
+
+TEST_CASE("e2e: a direct-transcription plan and its open-loop replay differ by RK4's error only",
+          "[e2e][trajopt]") {
+  // The replay holds each planned control and integrates the continuous
+  // plant tightly; the plan integrates the same held controls with nh RK4
+  // substeps. Their gap at t_f is then RK4's global error, O((dt / nh)^4):
+  // doubling nh divides it by about 16.
+  const std::string scenario = (kSource / "scenarios/planar_quadrotor_trajopt.yaml").string();
+  std::vector<double> gap;
+  for (int nh : {1, 2, 4}) {
+    const fs::path out = FreshDir("pq_trajopt_nh" + std::to_string(nh));
+    REQUIRE(RunBinary("trajopt " + scenario + " --set trajopt.method=direct_transcription" +
+                      " --set trajopt.nh=" + std::to_string(nh) + " -o " + out.string()) == 0);
+    const auto [px, py] = LastPosition(ReadCsv(out / "plan.csv"));
+    const auto [ox, oy] = LastPosition(ReadCsv(out / "open_loop.csv"));
+    gap.push_back(std::hypot(ox - px, oy - py));
+  }
+  INFO(gap[0] << " " << gap[1] << " " << gap[2]);
+  CHECK(gap[0] / gap[1] > 10.0);
+  CHECK(gap[0] / gap[1] < 25.0);
+  CHECK(gap[1] / gap[2] > 10.0);
+  CHECK(gap[1] / gap[2] < 25.0);
+}
