@@ -357,6 +357,7 @@ TEST_CASE("e2e: the quadcopter's position RMSE is in metres and the planar quadr
   CHECK(s["tracking_rmse_units"]["position"] == "m");
   const double x = s["tracking_rmse"]["x"], y = s["tracking_rmse"]["y"], z = s["tracking_rmse"]["z"];
   CHECK(s["tracking_rmse"]["position"].get<double>() == Approx(std::sqrt(x * x + y * y + z * z)));
+}
 
 namespace {
 // The (x, y) of a CSV's last row.
