@@ -245,6 +245,7 @@ TEST_CASE("e2e: acrobot swing-up plan, open-loop and stabilized replays", "[e2e]
     return w;
   };
   CHECK(summary["replays"]["open_loop"]["goal_error"].size() == 4);
+  CHECK(summary["replays"]["open_loop"]["goal_error_units"]["q1"] == "rad");
   CHECK_FALSE(summary["replays"]["open_loop"].contains("goal_position_error_m"));
   CHECK(worst("open_loop") > 1.0);
   CHECK(worst("stabilized") < 1e-2);

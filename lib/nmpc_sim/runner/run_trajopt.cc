@@ -92,6 +92,10 @@ void GoalError(const Plant& plant, const Eigen::VectorXd& x, const Eigen::Vector
   const auto& names = plant.state_names();
   const Eigen::VectorXd e = (x - goal).cwiseAbs();
   (*j)["goal_error"] = NamedVector(names, e);
+  Json units = Json::object();
+  for (size_t i = 0; i < names.size() && i < plant.state_units().size(); ++i)
+    units[names[i]] = plant.state_units()[i];
+  (*j)["goal_error_units"] = units;
   const auto index = [&](const char* n) {
     const auto it = std::find(names.begin(), names.end(), n);
     return it == names.end() ? -1 : static_cast<int>(it - names.begin());
@@ -104,19 +108,35 @@ void GoalError(const Plant& plant, const Eigen::VectorXd& x, const Eigen::Vector
 }
 
 // "ends 0.0012 m from the goal position", or, without positions, the state
-// farthest from its goal: "ends with theta1 0.52 from its goal".
+// farthest from its goal: "ends with q1 0.52 rad from its goal".
 std::string GoalBrief(const Plant& plant, const Json& replay) {
   if (replay.contains("goal_position_error_m"))
     return fmt::format("ends {:.3g} m from the goal position",
                        replay["goal_position_error_m"].get<double>());
   if (!replay.contains("goal_error")) return "ends nowhere (no rows)";
-  std::string worst;
+  std::string worst, unit;
   double value = -1.0;
-  for (const std::string& name : plant.state_names()) {
+  for (size_t i = 0; i < plant.state_names().size(); ++i) {
+    const std::string& name = plant.state_names()[i];
     const double v = replay["goal_error"][name].get<double>();
-    if (v > value) value = v, worst = name;
+    if (v > value)
+      value = v, worst = name, unit = i < plant.state_units().size() ? plant.state_units()[i] : "";
   }
-  return fmt::format("ends with {} {:.3g} from its goal", worst, value);
+  return fmt::format("ends with {} {:.3g}{}{} from its goal", worst, value, unit.empty() ? "" : " ",
+                     unit);
+}
+
+// "dq2 0.505 rad/s": the state farthest from the plan, in its unit.
+std::string DeviationBrief(const Plant& plant, const Json& replay) {
+  std::string worst, unit;
+  double value = -1.0;
+  for (size_t i = 0; i < plant.state_names().size(); ++i) {
+    const double v = replay["max_deviation_per_state"][plant.state_names()[i]].get<double>();
+    if (v > value)
+      value = v, worst = plant.state_names()[i],
+      unit = i < plant.state_units().size() ? plant.state_units()[i] : "";
+  }
+  return fmt::format("{} {:.3g}{}{}", worst, value, unit.empty() ? "" : " ", unit);
 }
 
 Json ReplaySummary(const Plant& plant, const SimulationResult& r, const Reference& plan,
@@ -125,15 +145,19 @@ Json ReplaySummary(const Plant& plant, const SimulationResult& r, const Referenc
   j["status"] = r.ok ? "ok" : "failed";
   if (!r.ok) j["message"] = r.message;
   j["t_end"] = r.times.empty() ? 0.0 : r.times.back();
+  // The largest |x - x_plan| of any state (in that state's unit, named).
   double worst = 0.0, worst_t = 0.0;
+  Eigen::Index worst_state = 0;
   Eigen::VectorXd xp, per_state = Eigen::VectorXd::Zero(plant.num_states());
   for (size_t i = 0; i < r.times.size(); ++i) {
     plan.State(r.times[i], &xp);
     per_state = per_state.cwiseMax((r.states[i] - xp).cwiseAbs());
-    const double d = (r.states[i] - xp).cwiseAbs().maxCoeff();
+    Eigen::Index which = 0;
+    const double d = (r.states[i] - xp).cwiseAbs().maxCoeff(&which);
     if (d > worst) {
       worst = d;
       worst_t = r.times[i];
+      worst_state = which;
     }
   }
   if (!r.states.empty()) {
@@ -142,6 +166,7 @@ Json ReplaySummary(const Plant& plant, const SimulationResult& r, const Referenc
   }
   j["max_deviation_from_plan"] = worst;
   j["max_deviation_time"] = worst_t;
+  j["max_deviation_state"] = plant.state_names()[worst_state];
   j["max_deviation_per_state"] = NamedVector(plant.state_names(), per_state);
   j["wall_s"] = r.wall_s;
   return j;
@@ -283,9 +308,9 @@ RunReport RunTrajopt(const Scenario& scenario, const RunOptions& options) {
     const bool clipped = CountSaturation(*lqr, plant->control_names(), r, &saturation);
     if (clipped) replays["stabilized"]["saturation"] = saturation.ToJson();
     CountBoundViolations(plant->state_names(), x_lower, x_upper, r, &degradation);
-    brief_replays += fmt::format(", stabilized {} (max deviation from the plan {:.3g}{})",
+    brief_replays += fmt::format(", stabilized {} (largest deviation from the plan: {}{})",
                                  GoalBrief(*plant, replays["stabilized"]),
-                                 replays["stabilized"]["max_deviation_from_plan"].get<double>(),
+                                 DeviationBrief(*plant, replays["stabilized"]),
                                  clipped ? "; " + saturation.Brief() : "");
   }
   summary["replays"] = replays;
