@@ -958,6 +958,16 @@ def plot_run_plans(res):
     return _save(fig, os.path.join(res.dir, "plans.png"))
 
 
+def _goal_error_text(info, name, fmt):
+    """", ends E unit from goal" for one state of a replay's summary (goal_error
+    per state with goal_error_units), or "" when the summary has none."""
+    e = (info.get("goal_error") or {}).get(name)
+    if not isinstance(e, (int, float)):
+        return ""
+    unit = (info.get("goal_error_units") or {}).get(name, "")
+    return (", ends " + fmt + "%s from goal") % (e, " " + unit if unit else "")
+
+
 def _replay_info(res, key):
     r = (res.summary.get("replays") or {}).get(key) or {}
     return r if isinstance(r, dict) else {}
@@ -987,16 +997,15 @@ def plot_trajopt_states(res):
             handles.setdefault("knots", h)
             keep.append(plan.col(name))
         if st is not None and st.has(name):
-            e = _replay_info(res, "stabilized").get("terminal_error")
+            e = _goal_error_text(_replay_info(res, "stabilized"), name, "%.2g")
             h, = ax.plot(st.col("t"), st.col(name), color="tab:blue", lw=1.8,
-                         label="stabilized (finite-horizon LQR)"
-                         + (", ends %.2g from goal" % e if isinstance(e, (int, float)) else ""))
+                         label="stabilized (finite-horizon LQR)" + e)
             handles.setdefault("st", h)
             keep.append(st.col(name))
         if ol is not None and ol.has(name):
-            e = _replay_info(res, "open_loop").get("terminal_error")
+            e = _goal_error_text(_replay_info(res, "open_loop"), name, "%.3g")
             h, = ax.plot(ol.col("t"), ol.col(name), color="tab:red", lw=1.4, ls="--",
-                         label="open loop" + (", ends %.3g from goal" % e if isinstance(e, (int, float)) else ""))
+                         label="open loop" + e)
             handles.setdefault("ol", h)
         if goal[k] is not None:
             h = ax.axhline(goal[k], color="tab:green", ls=":", lw=1.3, label="goal")
