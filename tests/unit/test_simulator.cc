@@ -1,6 +1,8 @@
 // The closed-loop simulator: row times, accuracy against an independent
 // tight integration, the zero-order hold, and fault reporting.
 #include <cmath>
+#include <limits>
+#include <string>
 
 #include <boost/numeric/odeint.hpp>
 #include <catch2/catch.hpp>
@@ -10,6 +12,7 @@
 #include "nmpc_sim/models/plant_factory.h"
 #include "nmpc_sim/references/flatness_reference.h"
 #include "nmpc_sim/simulation/simulator.h"
+#include "nmpc_sim/simulation/time_grid.h"
 
 using namespace nmpc;
 
@@ -218,4 +221,29 @@ TEST_CASE("open loop on a zero-order-hold nominal holds each knot's control", "[
   // A linear-control nominal has no breaks.
   OpenLoopController linear(std::make_shared<NominalTrajectory>(times, states, controls));
   CHECK(linear.break_times().empty());
+}
+
+TEST_CASE("time grids are exact decimals where t0 and dt are", "[simulator]") {
+  using nmpc::TimeGrid;
+  CHECK(nmpc::DecimalPlaces(0.1) == 1);
+  CHECK(nmpc::DecimalPlaces(0.05) == 2);
+  CHECK(nmpc::DecimalPlaces(3.0) == 0);
+  CHECK(nmpc::DecimalPlaces(-2.5) == 1);
+  CHECK(nmpc::DecimalPlaces(1.0 / 3.0) == -1);
+  CHECK(nmpc::DecimalPlaces(std::numeric_limits<double>::infinity()) == -1);
+  CHECK(nmpc::DecimalPlaces(1e300) == -1);
+  const TimeGrid g(0.0, 0.1);
+  REQUIRE(g.decimal());
+  CHECK(3 * 0.1 != 0.3);  // what the naive grid gets wrong
+  CHECK(g(3) == 0.3);
+  CHECK(g(7) == 0.7);
+  for (long k = 0; k <= 1000; ++k) CHECK(g(k) == std::stod(std::to_string(k / 10) + "." + std::to_string(k % 10)));
+  const TimeGrid shifted(0.3, 0.05);
+  CHECK(shifted(1) == 0.35);
+  CHECK(shifted(4) == 0.5);
+  const TimeGrid odd(0.0, 4.0 / 41.0);  // not a short decimal: the floating-point grid
+  CHECK_FALSE(odd.decimal());
+  CHECK(odd(5) == 5 * (4.0 / 41.0));
+  const TimeGrid huge(0.0, 0.1);
+  CHECK(huge(1L << 60) == static_cast<double>(1L << 60) * 0.1);  // past 2^53: the fallback
 }

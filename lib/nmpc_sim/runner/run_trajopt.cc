@@ -19,8 +19,10 @@
 #include "nmpc_sim/runner/scenario_objects.h"
 #include "nmpc_sim/runner/solver_options.h"
 #include "nmpc_sim/scenario/scenario_io.h"
+#include "nmpc_sim/scenario/scenario_resolve.h"
 #include "nmpc_sim/scenario/scenario_validate.h"
 #include "nmpc_sim/simulation/simulator.h"
+#include "nmpc_sim/simulation/time_grid.h"
 #include "nmpc_sim/solvers/ipopt_solver.h"
 
 namespace nmpc {
@@ -206,7 +208,8 @@ RunReport RunTrajopt(const Scenario& scenario, const RunOptions& options) {
   transcription->SetProblemData(t0, x0, X_ref, U_ref);
 
   Eigen::VectorXd knot_times(spec.N + 1);
-  for (int k = 0; k <= spec.N; ++k) knot_times(k) = t0 + k * problem.dt;
+  const TimeGrid knot_at(t0, problem.dt);
+  for (int k = 0; k <= spec.N; ++k) knot_times(k) = knot_at(k);
   const Eigen::MatrixXd X_guess =
       GuessRows(scenario, spec.state_guess, knot_times, nx, x0, x_goal, plant->state_names());
   Eigen::MatrixXd U_guess = GuessRows(scenario, spec.control_guess, knot_times, nu,
@@ -226,6 +229,7 @@ RunReport RunTrajopt(const Scenario& scenario, const RunOptions& options) {
   summary["scenario"] = scenario.name;
   summary["scenario_file"] = scenario.source_file;
   summary["plant"] = plant->type_name();
+  summary["plant_params"] = PlantParametersJson(*plant);
   summary["method"] = spec.method;
   summary["N"] = spec.N;
   summary["tf"] = spec.tf;
@@ -324,7 +328,7 @@ RunReport RunTrajopt(const Scenario& scenario, const RunOptions& options) {
   else if (!replays_ok) summary["message"] = "the stabilized replay failed: " + replays["stabilized"].value("message", "");
   summary["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   out.WriteFile("summary.json", summary.dump(2) + "\n");
-  out.WriteFile("scenario.resolved.yaml", WriteScenarioYaml(scenario));
+  out.WriteFile("scenario.resolved.yaml", WriteScenarioYaml(ResolvedForRerun(scenario)));
   out.Commit();
 
   RunReport report;
