@@ -53,18 +53,29 @@ std::string SelfExecutable(const char* argv0) {
 }
 
 int RunSweepCommand(const std::string& scenario_path, const std::vector<std::string>& grid_texts,
-                    const std::vector<std::string>& sets, int jobs, std::string output_dir,
-                    bool force, bool quiet, const std::string& emit_jobs,
+                    const std::vector<std::string>& sets, int jobs, bool jobs_given,
+                    std::string output_dir, bool force, bool quiet, const std::string& emit_jobs,
                     const std::string& collect_dir) {
   namespace fs = std::filesystem;
   try {
     if (!collect_dir.empty()) {
-      const int rows = nmpc::CollectSweep(collect_dir);
-      if (!quiet) std::cout << fmt::format("{}: {} points gathered into sweep.csv\n", collect_dir, rows);
-      return kExitOk;
+      if (!scenario_path.empty() || !grid_texts.empty() || !sets.empty() || !emit_jobs.empty()) {
+        std::cerr << "error: --collect DIR takes no scenario, --grid, --set or --emit-jobs\n";
+        return kExitBadInput;
+      }
+      const nmpc::SweepTally tally = nmpc::CollectSweep(collect_dir);
+      if (!quiet)
+        std::cout << fmt::format("{}: {} gathered into sweep.csv\n", collect_dir,
+                                 nmpc::SweepTallyText(tally));
+      return nmpc::SweepExitCode(tally);
     }
     if (scenario_path.empty()) {
       std::cerr << "error: sweep needs a scenario file (or --collect DIR)\n";
+      return kExitBadInput;
+    }
+    if (jobs_given && jobs <= 0) {
+      std::cerr << fmt::format("error: -j {}: the number of points run at once must be 1 or more\n",
+                               jobs);
       return kExitBadInput;
     }
     std::vector<nmpc::SweepGrid> grids;
@@ -73,40 +84,30 @@ int RunSweepCommand(const std::string& scenario_path, const std::vector<std::str
       output_dir = (fs::path("results") / (fs::path(scenario_path).stem().string() + "_sweep")).string();
     const nmpc::SweepPlan plan =
         nmpc::MakeSweepPlan(scenario_path, output_dir, grids, ParseOverrides(sets));
-    std::error_code ec;
-    if (fs::exists(output_dir, ec) && !fs::is_empty(output_dir, ec)) {
-      if (!force) {
-        std::cerr << "error: sweep directory '" << output_dir
-                  << "' exists and is not empty (use --force to replace it)\n";
-        return kExitBadInput;
-      }
-      fs::remove_all(output_dir);
-    }
     const std::string self = SelfExecutable("nmpc-sim");
     if (!emit_jobs.empty()) {
-      nmpc::WriteSweepPlanFile(plan);
-      std::ofstream out(emit_jobs);
-      for (const auto& p : plan.points) out << nmpc::ShellJoin(nmpc::PointCommand(self, plan, p)) << "\n";
-      if (!out) throw std::runtime_error("cannot write " + emit_jobs);
+      nmpc::EmitSweepJobs(self, plan, force, emit_jobs);
       if (!quiet)
         std::cout << fmt::format("{} commands written to {}; afterwards: nmpc-sim sweep --collect {}\n",
                                  plan.points.size(), emit_jobs, output_dir);
       return kExitOk;
     }
-    if (jobs <= 0) jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    if (!jobs_given) jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    jobs = std::min<int>(jobs, static_cast<int>(plan.points.size()));
     const bool tty = isatty(fileno(stderr)) && !quiet;
     const auto start = std::chrono::steady_clock::now();
-    const int failed = nmpc::RunSweep(self, plan, jobs, [&](const nmpc::SweepProgress& p) {
+    const nmpc::SweepTally tally = nmpc::RunSweep(self, plan, jobs, force, [&](const nmpc::SweepProgress& p) {
       if (!tty) return;
       const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       const double eta = p.done ? el / p.done * (p.total - p.done) : 0.0;
-      std::fprintf(stderr, "\r  %d / %d points, %d failed, ETA %.0f s   ", p.done, p.total, p.failed, eta);
+      std::fprintf(stderr, "\r  %d / %d points, %d ok, %d degraded, %d failed, ETA %.0f s   ", p.done,
+                   p.total, p.ok, p.degraded, p.failed, eta);
     });
     if (tty) std::fprintf(stderr, "\r\033[K");
     if (!quiet)
-      std::cout << fmt::format("sweep: {} points, {} failed, {} jobs\n  results: {}/sweep.csv\n",
-                               plan.points.size(), failed, jobs, output_dir);
-    return failed == 0 ? kExitOk : kExitRunFailed;
+      std::cout << fmt::format("sweep: {}, {} jobs\n  results: {}/sweep.csv\n",
+                               nmpc::SweepTallyText(tally), jobs, output_dir);
+    return nmpc::SweepExitCode(tally);
   } catch (const nmpc::ScenarioError& e) {
     PrintIssues(e);
     return kExitBadInput;
@@ -152,15 +153,31 @@ int main(int argc, char** argv) {
   CLI::App* keys = app.add_subcommand("keys", "print every scenario key (type, default, meaning) as a Markdown table");
   CLI::App* sweep = app.add_subcommand(
       "sweep", "run the cartesian product of --grid values, in parallel, and gather sweep.csv");
+  sweep->footer(
+      "GRID VALUES (KEY=VALUES; KEY as for --set, and may index a list: plant.x0[0]):\n"
+      "  a,b,c              values separated by ','\n"
+      "  a;b;c              separated by ';' whenever a ';' appears (values may be lists: "
+      "[1,0];[0.5,0])\n"
+      "  [a, b, c]          a YAML flow list, one value per element\n"
+      "  start:step:stop    a range, stop included when reached, exact decimals "
+      "(0.1:0.1:0.5)\n"
+      "  @FILE              a YAML file holding a list, one value per element\n"
+      "--force replaces only a sweep directory nmpc-sim wrote (its sweep.json), never the\n"
+      "working or home directory or one holding them; the new sweep replaces it when complete.\n"
+      "Each point runs as `nmpc-sim run` (without --allow-degraded); sweep.csv has its status\n"
+      "(ok, degraded, failed, or missing without a summary) and exit code.\n"
+      "EXIT CODES: 0 every point ok, 3 some degraded and none failed, 1 a point failed or is\n"
+      "missing, 2 bad input (nothing is written). --collect exits the same way.");
   std::vector<std::string> grids;
   int jobs = 0;
   std::string emit_jobs, collect_dir;
   sweep->add_option("scenario", scenario_path, "scenario YAML file");
-  sweep->add_option("--grid", grids, "key.path=v1,v2,... (repeat for a cartesian product)");
+  sweep->add_option("--grid", grids, "KEY=VALUES (see below; repeat for a cartesian product)");
   sweep->add_option("--set", sets, "override a scenario key for every point: key.path=value");
-  sweep->add_option("-j,--jobs", jobs, "points run at once (default: all cores)");
+  CLI::Option* jobs_option =
+      sweep->add_option("-j,--jobs", jobs, "points run at once, 1 or more (default: all cores)");
   sweep->add_option("-o,--output", output_dir, "sweep directory (default results/<stem>_sweep)");
-  sweep->add_flag("--force", force, "replace an existing non-empty sweep directory");
+  sweep->add_flag("--force", force, "replace a previous sweep directory (see below)");
   sweep->add_flag("-q,--quiet", quiet, "print nothing but errors");
   sweep->add_option("--emit-jobs", emit_jobs,
                     "write one command line per point to this file instead of running "
@@ -177,8 +194,9 @@ int main(int argc, char** argv) {
     std::cout << nmpc::ScenarioKeysMarkdown();
     return kExitOk;
   }
-  if (*sweep) return RunSweepCommand(scenario_path, grids, sets, jobs, output_dir, force, quiet,
-                                     emit_jobs, collect_dir);
+  if (*sweep)
+    return RunSweepCommand(scenario_path, grids, sets, jobs, jobs_option->count() > 0, output_dir,
+                           force, quiet, emit_jobs, collect_dir);
 
   nmpc::Scenario scenario;
   try {

@@ -1,20 +1,82 @@
 #include "nmpc_sim/io/atomic_output.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
+
 namespace nmpc {
 namespace fs = std::filesystem;
 
-AtomicOutputDirectory::AtomicOutputDirectory(std::string target, bool force)
-    : target_(std::move(target)), force_(force) {
+namespace {
+
+// True if `a` is `b` or one of its ancestors (both canonical).
+bool IsSameOrAncestor(const fs::path& a, const fs::path& b) {
+  if (a.empty() || b.empty()) return false;
+  return std::mismatch(a.begin(), a.end(), b.begin(), b.end()).first == a.end();
+}
+
+}  // namespace
+
+OutputMarker ResultsMarker() { return {"summary.json", {"nmpc_sim_version", "status"}, "results folder"}; }
+
+OutputMarker SweepMarker() { return {"sweep.json", {"scenario", "grids", "points"}, "sweep directory"}; }
+
+std::string MarkerProblem(const std::string& dir, const OutputMarker& marker) {
+  const fs::path file = fs::path(dir) / marker.file;
+  std::error_code ec;
+  if (!fs::is_regular_file(fs::symlink_status(file, ec)))
+    return "no " + marker.file;
+  std::ifstream in(file, std::ios::binary);
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (!j.is_object()) return marker.file + " is not one nmpc-sim wrote (not a JSON object)";
+  for (const auto& key : marker.keys)
+    if (!j.contains(key))
+      return marker.file + " is not one nmpc-sim wrote (it has no '" + key + "')";
+  return {};
+}
+
+void CheckReplaceable(const std::string& dir, const OutputMarker& marker) {
+  std::error_code ec;
+  const std::string quoted = "'" + dir + "'";
+  if (fs::is_symlink(fs::symlink_status(dir, ec)))
+    throw std::runtime_error(quoted + " is a symbolic link; --force replaces only a " +
+                             marker.kind + " itself: remove the link yourself or choose another -o");
+  const fs::path target = fs::canonical(dir, ec);
+  if (ec) throw std::runtime_error("cannot resolve " + quoted + ": " + ec.message());
+  if (target == target.root_path())
+    throw std::runtime_error(quoted + " is the root directory; --force will not replace it");
+  const fs::path cwd = fs::canonical(fs::current_path(ec), ec);
+  if (!ec && IsSameOrAncestor(target, cwd))
+    throw std::runtime_error(quoted + (target == cwd ? " is" : " contains") +
+                             " the working directory; --force will not replace it");
+  if (const char* home = std::getenv("HOME"); home && *home) {
+    const fs::path h = fs::canonical(home, ec);
+    if (!ec && IsSameOrAncestor(target, h))
+      throw std::runtime_error(quoted + (target == h ? " is" : " contains") +
+                               " the home directory; --force will not replace it");
+  }
+  const std::string problem = MarkerProblem(target.string(), marker);
+  if (!problem.empty())
+    throw std::runtime_error(quoted + " is not a previous " + marker.kind + " (" + problem +
+                             "); --force replaces only a " + marker.kind +
+                             " that nmpc-sim wrote: remove it yourself or choose another -o");
+}
+
+AtomicOutputDirectory::AtomicOutputDirectory(std::string target, bool force, OutputMarker marker)
+    : target_(std::move(target)), force_(force), marker_(std::move(marker)) {
   if (target_.empty() || target_ == "-")
     throw std::runtime_error("output directory '" + target_ +
                              "' is not allowed: results are files in a directory (give -o DIR)");
+  if (std::any_of(target_.begin(), target_.end(),
+                  [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; }))
+    throw std::runtime_error("output directory is not allowed: its name holds a control character "
+                             "(a newline?)");
   fs::path t = fs::path(target_).lexically_normal();
   if (t.filename().empty()) t = t.parent_path();
   // The target must name a folder of its own: never ".", "..", or "/",
@@ -24,37 +86,29 @@ AtomicOutputDirectory::AtomicOutputDirectory(std::string target, bool force)
     throw std::runtime_error("output directory '" + target_ +
                              "' is not allowed: name a results folder (e.g. -o results/run1)");
   std::error_code ec;
-  if (fs::exists(t, ec)) {
+  if (fs::exists(fs::symlink_status(t, ec))) {
     if (!fs::is_directory(t, ec))
       throw std::runtime_error("output path '" + t.string() + "' exists and is not a directory");
     if (!fs::is_empty(t, ec)) {
       if (!force_)
         throw std::runtime_error("output directory '" + t.string() +
                                  "' exists and is not empty (use --force to replace it)");
-      // --force replaces the folder as a whole: only a previous results
-      // folder, and never one that holds the working directory.
-      const fs::path abs_t = fs::weakly_canonical(t, ec);
-      const fs::path cwd = fs::current_path(ec);
-      const auto [mismatch, unused] =
-          std::mismatch(abs_t.begin(), abs_t.end(), cwd.begin(), cwd.end());
-      (void)unused;
-      if (!abs_t.empty() && mismatch == abs_t.end())
-        throw std::runtime_error("output directory '" + t.string() +
-                                 "' contains the working directory; --force will not replace it");
-      if (!fs::exists(t / "summary.json", ec))
-        throw std::runtime_error("output directory '" + t.string() +
-                                 "' is not a previous results folder (no summary.json); --force "
-                                 "replaces only results folders: remove it yourself or choose "
-                                 "another -o");
+      CheckReplaceable(t.string(), marker_);
     }
   }
   const fs::path parent = t.has_parent_path() ? t.parent_path() : fs::path(".");
   fs::create_directories(parent, ec);
   if (ec) throw std::runtime_error("cannot create '" + parent.string() + "': " + ec.message());
-  staging_ = (parent / ("." + t.filename().string() + ".staging-" + std::to_string(::getpid()))).string();
-  fs::remove_all(staging_, ec);
-  fs::create_directory(staging_, ec);
-  if (ec) throw std::runtime_error("cannot create '" + staging_ + "': " + ec.message());
+  // A fresh name: never delete something that happens to be there already.
+  const std::string base = (parent / ("." + t.filename().string() + ".staging-" +
+                                      std::to_string(::getpid()))).string();
+  for (int n = 0; staging_.empty(); ++n) {
+    const std::string candidate = n == 0 ? base : base + "-" + std::to_string(n);
+    if (fs::create_directory(candidate, ec)) staging_ = candidate;
+    else if (ec || n > 100)
+      throw std::runtime_error("cannot create '" + candidate + "': " +
+                               (ec ? ec.message() : std::string("it exists")));
+  }
   target_ = t.string();
 }
 
@@ -77,10 +131,16 @@ void AtomicOutputDirectory::WriteFile(const std::string& name, const std::string
 
 void AtomicOutputDirectory::Commit() {
   std::error_code ec;
-  if (fs::exists(target_, ec)) {
+  if (fs::exists(fs::symlink_status(target_, ec))) {
+    // It may have appeared or filled since the constructor checked it.
+    if (fs::is_directory(target_, ec) && !fs::is_empty(target_, ec)) {
+      if (!force_)
+        throw std::runtime_error("output directory '" + target_ +
+                                 "' appeared meanwhile and is not empty (use --force to replace it)");
+      CheckReplaceable(target_, marker_);
+    }
     // Replace as a whole: move the old folder aside, move the new one in.
     const std::string old = staging_ + ".old";
-    fs::remove_all(old, ec);
     fs::rename(target_, old, ec);
     if (ec) throw std::runtime_error("cannot replace '" + target_ + "': " + ec.message());
     fs::rename(staging_, target_, ec);

@@ -1,10 +1,13 @@
 #include "nmpc_sim/runner/sweep.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -15,7 +18,9 @@
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
 
+#include "nmpc_sim/io/atomic_output.h"
 #include "nmpc_sim/io/result_writers.h"
 
 extern char** environ;
@@ -24,26 +29,136 @@ namespace nmpc {
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 
-SweepGrid ParseSweepGrid(const std::string& text) {
-  const auto eq = text.find('=');
-  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
-    throw std::invalid_argument("--grid expects key.path=v1,v2,..., found '" + text + "'");
-  SweepGrid g;
-  g.path = text.substr(0, eq);
-  std::stringstream ss(text.substr(eq + 1));
-  for (std::string v; std::getline(ss, v, ',');) {
-    if (v.empty()) throw std::invalid_argument("--grid " + g.path + ": empty value in '" + text + "'");
-    g.values.push_back(v);
-  }
-  return g;
-}
-
 namespace {
 
-std::string Sanitize(const std::string& s) {
-  std::string out;
-  for (char c : s) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-') ? c : '_';
+constexpr std::size_t kMaxGridFileBytes = 1 << 20;
+
+// A node as one-line YAML text that reads back as the same value.
+std::string FlowText(const YAML::Node& node) {
+  if (node.IsScalar() && node.Tag() == "?") return node.Scalar();  // plain scalar
+  YAML::Emitter e;
+  e << YAML::Flow << node;
+  return e.c_str();
+}
+
+void CheckYamlValue(const std::string& value, const std::string& argument) {
+  if (value.find_first_not_of(" \t") == std::string::npos)
+    throw std::invalid_argument("--grid " + argument + ": empty value");
+  try {
+    const YAML::Node n = YAML::Load(value);
+    if (!n.IsDefined() || n.IsNull())
+      throw std::invalid_argument("--grid " + argument + ": value '" + value +
+                                  "' is null (give a value)");
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument("--grid " + argument + ": value '" + value +
+                                "' is not valid YAML (" + e.msg + ")");
+  }
+}
+
+std::vector<std::string> Split(const std::string& text, char sep) {
+  std::vector<std::string> out;
+  std::string::size_type begin = 0;
+  for (;;) {
+    const auto end = text.find(sep, begin);
+    out.push_back(text.substr(begin, end == std::string::npos ? std::string::npos : end - begin));
+    if (end == std::string::npos) return out;
+    begin = end + 1;
+  }
+}
+
+std::string Trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t");
+  if (b == std::string::npos) return {};
+  return s.substr(b, s.find_last_not_of(" \t") - b + 1);
+}
+
+std::vector<std::string> ValuesOfSequence(const YAML::Node& seq, const std::string& where,
+                                          const std::string& argument) {
+  std::vector<std::string> out;
+  for (const auto& element : seq) {
+    if (element.IsNull())
+      throw std::invalid_argument(fmt::format("--grid {}: {}:{}:{}: null value in the list",
+                                              argument, where, element.Mark().line + 1,
+                                              element.Mark().column + 1));
+    out.push_back(FlowText(element));
+  }
+  if (out.empty()) throw std::invalid_argument("--grid " + argument + ": " + where + ": empty list");
   return out;
+}
+
+// A decimal literal: value = mantissa * 10^-scale, exactly.
+struct Decimal {
+  long long mantissa = 0;
+  int scale = 0;
+  bool integer = true;  // written without '.' or an exponent
+};
+
+std::optional<Decimal> ParseDecimal(const std::string& text) {
+  std::size_t i = 0;
+  bool negative = false;
+  if (i < text.size() && (text[i] == '+' || text[i] == '-')) negative = text[i++] == '-';
+  std::string digits;
+  int scale = 0;
+  bool integer = true, any = false;
+  for (; i < text.size() && std::isdigit(static_cast<unsigned char>(text[i])); ++i) digits += text[i], any = true;
+  if (i < text.size() && text[i] == '.') {
+    integer = false;
+    for (++i; i < text.size() && std::isdigit(static_cast<unsigned char>(text[i])); ++i)
+      digits += text[i], ++scale, any = true;
+  }
+  if (!any) return std::nullopt;
+  if (i < text.size() && (text[i] == 'e' || text[i] == 'E')) {
+    integer = false;
+    ++i;
+    bool neg_exp = false;
+    if (i < text.size() && (text[i] == '+' || text[i] == '-')) neg_exp = text[i++] == '-';
+    std::string exp;
+    for (; i < text.size() && std::isdigit(static_cast<unsigned char>(text[i])); ++i) exp += text[i];
+    if (exp.empty() || exp.size() > 3) return std::nullopt;
+    scale += neg_exp ? std::stoi(exp) : -std::stoi(exp);
+  }
+  if (i != text.size()) return std::nullopt;
+  digits.erase(0, std::min(digits.find_first_not_of('0'), digits.size()));
+  if (digits.size() > 17 || scale > 17 || scale < -17)
+    throw std::invalid_argument("'" + text + "' has too many digits for an exact range");
+  Decimal d{digits.empty() ? 0 : std::stoll(digits), scale, integer};
+  for (; d.scale < 0; ++d.scale) {
+    if (std::abs(d.mantissa) > std::numeric_limits<long long>::max() / 10)
+      throw std::invalid_argument("'" + text + "' is too large for an exact range");
+    d.mantissa *= 10;
+  }
+  if (negative) d.mantissa = -d.mantissa;
+  return d;
+}
+
+// Rescales to `scale` (>= d.scale); throws on overflow.
+long long Rescale(const Decimal& d, int scale, const std::string& what) {
+  __int128 m = d.mantissa;
+  for (int s = d.scale; s < scale; ++s) m *= 10;
+  if (m > std::numeric_limits<long long>::max() / 4 || m < -std::numeric_limits<long long>::max() / 4)
+    throw std::invalid_argument(what + ": too many digits for an exact range");
+  return static_cast<long long>(m);
+}
+
+std::string DecimalText(long long m, int scale, bool integer) {
+  const bool negative = m < 0;
+  std::string digits = std::to_string(negative ? -m : m);  // |m| < max/4 (Rescale)
+  if (scale > 0) {
+    if (static_cast<int>(digits.size()) <= scale) digits.insert(0, scale + 1 - digits.size(), '0');
+    digits.insert(digits.size() - scale, ".");
+    while (digits.back() == '0' && digits[digits.size() - 2] != '.') digits.pop_back();
+  } else if (!integer) {
+    digits += ".0";
+  }
+  return (negative ? "-" : "") + digits;
+}
+
+// One CSV field (RFC 4180): quoted when it holds a comma, a quote or a line break.
+std::string CsvField(const std::string& s) {
+  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
 }
 
 std::string LastKey(const std::string& path) {
@@ -51,16 +166,186 @@ std::string LastKey(const std::string& path) {
   return dot == std::string::npos ? path : path.substr(dot + 1);
 }
 
+// A label part: safe in a file name, and short.
+std::string Sanitize(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    const bool keep = std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-';
+    if (keep || out.empty() || out.back() != '_') out += keep ? c : '_';
+  }
+  if (out.size() > 24) out = out.substr(0, 24);
+  return out;
+}
+
+// Two key paths touch the same value: equal, or one is inside the other.
+bool Overlap(const std::string& a, const std::string& b) {
+  const auto inside = [](const std::string& outer, const std::string& inner) {
+    return inner.size() > outer.size() && inner.compare(0, outer.size(), outer) == 0 &&
+           (inner[outer.size()] == '.' || inner[outer.size()] == '[');
+  };
+  return a == b || inside(a, b) || inside(b, a);
+}
+
+std::string Absolute(const std::string& path) { return fs::absolute(path).lexically_normal().string(); }
+
+Json PlanJson(const SweepPlan& plan) {
+  Json j;
+  j["nmpc_sim_version"] = NMPC_SIM_VERSION;
+  j["scenario"] = Absolute(plan.scenario_path);
+  j["grids"] = Json::array();
+  for (const auto& g : plan.grids)
+    j["grids"].push_back({{"path", g.path}, {"argument", g.argument}, {"values", g.values}});
+  j["set"] = Json::array();
+  for (const auto& o : plan.base_overrides) j["set"].push_back(o.path + "=" + o.value);
+  j["points"] = Json::array();
+  for (const auto& p : plan.points) j["points"].push_back({{"label", p.label}, {"values", p.values}});
+  return j;
+}
+
+// "ok", "degraded" or "failed" from an exit code.
+std::string ClassOfExitCode(int code) { return code == 0 ? "ok" : code == 3 ? "degraded" : "failed"; }
+
+int Rank(const std::string& cls) { return cls == "ok" ? 0 : cls == "degraded" ? 1 : 2; }
+
+void Count(SweepTally* tally, const std::string& cls) {
+  if (cls == "ok") ++tally->ok;
+  else if (cls == "degraded") ++tally->degraded;
+  else ++tally->failed;
+}
+
+void WriteExitCode(const fs::path& logs, const std::string& label, int code) {
+  const fs::path tmp = logs / ("." + label + ".exit_code.tmp");
+  std::ofstream(tmp) << code << "\n";
+  std::error_code ec;
+  fs::rename(tmp, logs / (label + ".exit_code"), ec);
+}
+
+std::optional<int> ReadExitCode(const fs::path& logs, const std::string& label) {
+  std::ifstream in(logs / (label + ".exit_code"));
+  int code = 0;
+  if (in >> code) return code;
+  return std::nullopt;
+}
+
+// True if `path` holds nothing but lines of the form PointJobLine writes.
+bool LooksLikeJobsFile(const fs::path& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(fs::symlink_status(path, ec)) || fs::file_size(path, ec) > (64u << 20))
+    return false;
+  std::ifstream in(path, std::ios::binary);
+  int lines = 0;
+  for (std::string line; std::getline(in, line); ++lines)
+    if (line.rfind("sh -c '", 0) != 0 || line.find(" run ") == std::string::npos) return false;
+  return lines > 0;
+}
+
 }  // namespace
+
+std::vector<std::string> ExpandRange(const std::string& start, const std::string& step,
+                                     const std::string& stop, const std::string& what,
+                                     std::size_t max_points) {
+  const auto a = ParseDecimal(start), h = ParseDecimal(step), b = ParseDecimal(stop);
+  if (!a || !h || !b)
+    throw std::invalid_argument(what + ": a range is start:step:stop, three numbers");
+  const int scale = std::max({a->scale, h->scale, b->scale});
+  const bool integer = a->integer && h->integer && b->integer;
+  const long long m0 = Rescale(*a, scale, what), dm = Rescale(*h, scale, what),
+                  m1 = Rescale(*b, scale, what);
+  if (dm == 0) throw std::invalid_argument(what + ": the step of a range must not be 0");
+  if ((m1 - m0 > 0 && dm < 0) || (m1 - m0 < 0 && dm > 0))
+    throw std::invalid_argument(what + ": the step " + step + " points away from the stop " + stop);
+  const unsigned long long count = static_cast<unsigned long long>((m1 - m0) / dm) + 1;
+  if (count > max_points)
+    throw std::invalid_argument(
+        fmt::format("{}: the range has {} values, more than the limit of {}", what, count, max_points));
+  std::vector<std::string> out;
+  for (unsigned long long k = 0; k < count; ++k)
+    out.push_back(DecimalText(m0 + static_cast<long long>(k) * dm, scale, integer));
+  return out;
+}
+
+SweepGrid ParseSweepGrid(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
+    throw std::invalid_argument("--grid expects key.path=VALUES (v1,v2,... or start:step:stop or "
+                                "@file.yaml), found '" + text + "'");
+  SweepGrid g;
+  g.argument = text;
+  // The key path follows --set's rules.
+  g.path = ParseOverride(text.substr(0, eq) + "=0").path;
+  const std::string values = text.substr(eq + 1);
+  if (values.front() == '@') {
+    const std::string file = values.substr(1);
+    std::error_code ec;
+    if (!fs::is_regular_file(file, ec))
+      throw std::invalid_argument("--grid " + text + ": '" + file + "' is not a readable file");
+    if (fs::file_size(file, ec) > kMaxGridFileBytes)
+      throw std::invalid_argument(fmt::format("--grid {}: '{}' is larger than {} bytes", text, file,
+                                              kMaxGridFileBytes));
+    YAML::Node root;
+    try {
+      root = YAML::LoadFile(file);
+    } catch (const YAML::Exception& e) {
+      throw std::invalid_argument(fmt::format("--grid {}: {}:{}:{}: {}", text, file, e.mark.line + 1,
+                                              e.mark.column + 1, e.msg));
+    }
+    if (!root.IsSequence())
+      throw std::invalid_argument("--grid " + text + ": " + file +
+                                  " must hold a YAML list of values (- 5, - 10, ...)");
+    g.values = ValuesOfSequence(root, file, text);
+  } else if (values.find(';') != std::string::npos) {
+    for (const auto& v : Split(values, ';')) {
+      CheckYamlValue(v, text);
+      g.values.push_back(Trim(v));
+    }
+  } else if (values.front() == '[') {
+    YAML::Node seq;
+    try {
+      seq = YAML::Load(values);
+    } catch (const YAML::Exception& e) {
+      throw std::invalid_argument("--grid " + text + ": '" + values + "' is not a YAML list (" +
+                                  e.msg + "); separate list values with ';'");
+    }
+    if (!seq.IsSequence())
+      throw std::invalid_argument("--grid " + text + ": '" + values + "' is not a YAML list");
+    g.values = ValuesOfSequence(seq, "the list", text);
+  } else if (const auto parts = Split(values, ':');
+             parts.size() == 3 && ParseDecimal(parts[0]) && ParseDecimal(parts[2])) {
+    g.values = ExpandRange(parts[0], parts[1], parts[2], "--grid " + text);
+  } else {
+    if (values.find_first_of("[{") != std::string::npos)
+      throw std::invalid_argument("--grid " + text +
+                                  ": values that are lists or maps are separated by ';' "
+                                  "(e.g. plant.x0=[1,0];[0.5,0]), not ','");
+    for (const auto& v : Split(values, ',')) {
+      CheckYamlValue(v, text);
+      g.values.push_back(Trim(v));
+    }
+  }
+  return g;
+}
 
 SweepPlan MakeSweepPlan(const std::string& scenario_path, const std::string& output_dir,
                         const std::vector<SweepGrid>& grids,
                         const std::vector<ScenarioOverride>& base_overrides) {
   if (grids.empty()) throw std::invalid_argument("a sweep needs at least one --grid");
+  for (size_t a = 0; a < grids.size(); ++a) {
+    for (size_t b = a + 1; b < grids.size(); ++b)
+      if (Overlap(grids[a].path, grids[b].path))
+        throw std::invalid_argument("--grid " + grids[a].argument + " and --grid " +
+                                    grids[b].argument + " sweep the same key");
+    for (const auto& o : base_overrides)
+      if (Overlap(grids[a].path, o.path))
+        throw std::invalid_argument("--grid " + grids[a].argument + " and --set " + o.path + "=" +
+                                    o.value + " set the same key");
+  }
   SweepPlan plan{scenario_path, output_dir, grids, base_overrides, {}};
   size_t total = 1;
-  for (const auto& g : grids) total *= g.values.size();
-  if (total > 100000) throw std::invalid_argument(fmt::format("{} sweep points exceed the limit of 100000", total));
+  for (const auto& g : grids) {
+    total *= g.values.size();
+    if (total > 100000)
+      throw std::invalid_argument("the grids make more than 100000 sweep points");
+  }
   std::vector<size_t> index(grids.size(), 0);
   for (size_t p = 0; p < total; ++p) {
     SweepPoint point;
@@ -77,7 +362,14 @@ SweepPlan MakeSweepPlan(const std::string& scenario_path, const std::string& out
       LoadScenario(scenario_path, point.overrides);
     } catch (const ScenarioError& e) {
       std::vector<ScenarioIssue> issues = e.issues();
-      for (auto& i : issues) i.message += " [sweep point " + point.label + "]";
+      for (auto& i : issues) {
+        for (const auto& g : grids) {  // the value came from --grid, not --set
+          const std::string from = "(from --set " + g.path + "=";
+          if (const auto at = i.message.find(from); at != std::string::npos)
+            i.message.replace(at, from.size(), "(from --grid " + g.path + "=");
+        }
+        i.message += " [sweep point " + point.label + "]";
+      }
       throw ScenarioError(issues);
     }
     plan.points.push_back(point);
@@ -90,14 +382,25 @@ SweepPlan MakeSweepPlan(const std::string& scenario_path, const std::string& out
 }
 
 std::vector<std::string> PointCommand(const std::string& executable, const SweepPlan& plan,
-                                      const SweepPoint& point) {
-  std::vector<std::string> argv = {executable, "run", plan.scenario_path, "-q", "-o",
-                                   (fs::path(plan.output_dir) / point.label).string()};
+                                      const SweepPoint& point, const std::string& root) {
+  // --force: a rerun of an emitted job replaces that point's own results.
+  std::vector<std::string> argv = {Absolute(executable), "run", Absolute(plan.scenario_path),
+                                   "-q", "--force", "-o", Absolute((fs::path(root) / point.label).string())};
   for (const auto& o : point.overrides) {
     argv.push_back("--set");
     argv.push_back(o.path + "=" + o.value);
   }
   return argv;
+}
+
+std::string PointJobLine(const std::string& executable, const SweepPlan& plan,
+                         const SweepPoint& point) {
+  const fs::path logs = fs::path(Absolute(plan.output_dir)) / "logs";
+  const std::string script =
+      ShellJoin(PointCommand(executable, plan, point, plan.output_dir)) + " >" +
+      ShellJoin({(logs / (point.label + ".log")).string()}) + " 2>&1; rc=$?; echo $rc >" +
+      ShellJoin({(logs / (point.label + ".exit_code")).string()}) + "; exit $rc";
+  return ShellJoin({"sh", "-c", script});
 }
 
 std::string ShellJoin(const std::vector<std::string>& argv) {
@@ -119,32 +422,32 @@ std::string ShellJoin(const std::vector<std::string>& argv) {
   return out;
 }
 
-void WriteSweepPlanFile(const SweepPlan& plan) {
-  Json j;
-  j["scenario"] = plan.scenario_path;
-  j["grids"] = Json::array();
-  for (const auto& g : plan.grids) j["grids"].push_back({{"path", g.path}, {"values", g.values}});
-  j["points"] = Json::array();
-  for (const auto& p : plan.points) j["points"].push_back({{"label", p.label}, {"values", p.values}});
-  fs::create_directories(plan.output_dir);
-  const fs::path tmp = fs::path(plan.output_dir) / ".sweep.json.tmp";
-  std::ofstream(tmp) << j.dump(2) << "\n";
-  fs::rename(tmp, fs::path(plan.output_dir) / "sweep.json");
+int SweepExitCode(const SweepTally& tally) {
+  if (tally.failed > 0) return 1;
+  return tally.degraded > 0 ? 3 : 0;
 }
 
-int RunSweep(const std::string& executable, const SweepPlan& plan, int jobs,
-             const std::function<void(const SweepProgress&)>& progress) {
-  WriteSweepPlanFile(plan);
-  const fs::path logs = fs::path(plan.output_dir) / "logs";
-  fs::create_directories(logs);
+std::string SweepTallyText(const SweepTally& t) {
+  std::string out = fmt::format("{} point{}: {} ok, {} degraded, {} failed", t.points,
+                                t.points == 1 ? "" : "s", t.ok, t.degraded, t.failed);
+  if (t.missing) out += fmt::format(" ({} missing)", t.missing);
+  return out;
+}
+
+SweepTally RunSweep(const std::string& executable, const SweepPlan& plan, int jobs, bool force,
+                    const std::function<void(const SweepProgress&)>& progress) {
+  AtomicOutputDirectory out(plan.output_dir, force, SweepMarker());
+  out.WriteFile("sweep.json", PlanJson(plan).dump(2) + "\n");
+  const fs::path logs = fs::path(out.staging()) / "logs";
+  fs::create_directory(logs);
   std::map<pid_t, size_t> running;
   size_t next = 0;
-  SweepProgress state{0, static_cast<int>(plan.points.size()), 0};
-  std::vector<int> exit_codes(plan.points.size(), -1);
+  SweepProgress state;
+  state.total = static_cast<int>(plan.points.size());
   while (next < plan.points.size() || !running.empty()) {
     while (next < plan.points.size() && static_cast<int>(running.size()) < std::max(1, jobs)) {
       const SweepPoint& point = plan.points[next];
-      const std::vector<std::string> argv_s = PointCommand(executable, plan, point);
+      const std::vector<std::string> argv_s = PointCommand(executable, plan, point, out.staging());
       std::vector<char*> argv;
       for (const auto& a : argv_s) argv.push_back(const_cast<char*>(a.c_str()));
       argv.push_back(nullptr);
@@ -154,9 +457,12 @@ int RunSweep(const std::string& executable, const SweepPlan& plan, int jobs,
       posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       posix_spawn_file_actions_adddup2(&actions, 1, 2);
       pid_t pid = 0;
-      const int rc = posix_spawn(&pid, executable.c_str(), &actions, nullptr, argv.data(), environ);
+      const int rc = posix_spawn(&pid, argv_s[0].c_str(), &actions, nullptr, argv.data(), environ);
       posix_spawn_file_actions_destroy(&actions);
-      if (rc != 0) throw std::runtime_error(fmt::format("cannot start '{}': {}", executable, std::strerror(rc)));
+      if (rc != 0) {
+        for (const auto& [child, unused] : running) waitpid(child, nullptr, 0);
+        throw std::runtime_error(fmt::format("cannot start '{}': {}", executable, std::strerror(rc)));
+      }
       running[pid] = next++;
     }
     int status = 0;
@@ -164,75 +470,167 @@ int RunSweep(const std::string& executable, const SweepPlan& plan, int jobs,
     if (pid < 0) break;
     auto it = running.find(pid);
     if (it == running.end()) continue;
-    exit_codes[it->second] = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    if (exit_codes[it->second] != 0) ++state.failed;
+    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    WriteExitCode(logs, plan.points[it->second].label, code);
+    const std::string cls = ClassOfExitCode(code);
+    ++(cls == "ok" ? state.ok : cls == "degraded" ? state.degraded : state.failed);
     ++state.done;
     running.erase(it);
     if (progress) progress(state);
   }
-  // Record exit codes beside the plan for the collector.
-  Json codes = Json::object();
-  for (size_t i = 0; i < plan.points.size(); ++i) codes[plan.points[i].label] = exit_codes[i];
-  std::ofstream(fs::path(plan.output_dir) / "logs" / "exit_codes.json") << codes.dump(2) << "\n";
-  CollectSweep(plan.output_dir);
-  return state.failed;
+  const SweepTally tally = CollectSweep(out.staging());
+  out.Commit();
+  return tally;
 }
 
-int CollectSweep(const std::string& output_dir) {
+void EmitSweepJobs(const std::string& executable, const SweepPlan& plan, bool force,
+                   const std::string& jobs_file) {
+  std::error_code ec;
+  const fs::path jobs = fs::absolute(jobs_file).lexically_normal();
+  if (jobs_file.empty() || jobs.filename().empty() || jobs.filename() == "." || jobs.filename() == "..")
+    throw std::invalid_argument("--emit-jobs '" + jobs_file + "': name a file");
+  if (fs::exists(fs::symlink_status(jobs, ec))) {
+    if (!force)
+      throw std::runtime_error("--emit-jobs: '" + jobs_file +
+                               "' exists (use --force to replace a jobs file nmpc-sim wrote)");
+    if (!LooksLikeJobsFile(jobs))
+      throw std::runtime_error("--emit-jobs: '" + jobs_file +
+                               "' is not a jobs file nmpc-sim wrote; --force replaces only those: "
+                               "remove it yourself or choose another name");
+  }
+  const fs::path dir = fs::weakly_canonical(fs::absolute(plan.output_dir), ec);
+  const fs::path jobs_parent = fs::weakly_canonical(jobs.parent_path(), ec);
+  const bool inside = jobs_parent == dir;
+  if (!inside && std::mismatch(dir.begin(), dir.end(), jobs_parent.begin(), jobs_parent.end()).first == dir.end())
+    throw std::invalid_argument("--emit-jobs '" + jobs_file +
+                                "': put the jobs file in the sweep directory itself or outside it");
+  const std::string name = jobs.filename().string();
+  if (inside && (name == "sweep.json" || name == "sweep.csv" || name == "logs" ||
+                 std::any_of(plan.points.begin(), plan.points.end(),
+                             [&](const SweepPoint& p) { return p.label == name; })))
+    throw std::invalid_argument("--emit-jobs '" + jobs_file + "': that name is the sweep's own");
+  std::string lines;
+  for (const auto& p : plan.points) lines += PointJobLine(executable, plan, p) + "\n";
+
+  AtomicOutputDirectory out(plan.output_dir, force, SweepMarker());
+  out.WriteFile("sweep.json", PlanJson(plan).dump(2) + "\n");
+  fs::create_directory(fs::path(out.staging()) / "logs", ec);
+  if (ec) throw std::runtime_error("cannot create the logs folder: " + ec.message());
+  if (inside) {
+    out.WriteFile(name, lines);
+    out.Commit();
+    return;
+  }
+  const fs::path tmp = jobs.parent_path() / ("." + name + ".tmp-" + std::to_string(::getpid()));
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    f << lines;
+    f.close();
+    if (!f) {
+      fs::remove(tmp, ec);
+      throw std::runtime_error("cannot write '" + tmp.string() + "'");
+    }
+  }
+  try {
+    out.Commit();
+  } catch (...) {
+    fs::remove(tmp, ec);
+    throw;
+  }
+  fs::rename(tmp, jobs, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw std::runtime_error("cannot write '" + jobs_file + "': " + ec.message());
+  }
+}
+
+SweepTally CollectSweep(const std::string& output_dir) {
   const fs::path dir(output_dir);
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw std::runtime_error("'" + output_dir + "' is not a sweep directory (no such directory)");
+  if (const std::string problem = MarkerProblem(output_dir, SweepMarker()); !problem.empty())
+    throw std::runtime_error("'" + output_dir + "' is not a sweep directory (" + problem +
+                             "): give the -o DIR of a sweep");
   std::ifstream plan_in(dir / "sweep.json");
-  if (!plan_in) throw std::runtime_error(output_dir + ": no sweep.json (not a sweep directory)");
-  const Json plan = Json::parse(plan_in);
-  Json codes = Json::object();
-  if (std::ifstream codes_in(dir / "logs" / "exit_codes.json"); codes_in) codes = Json::parse(codes_in);
+  const Json plan = Json::parse(plan_in, nullptr, false);
+  auto damaged = [&](const std::string& why) {
+    return std::runtime_error("'" + (dir / "sweep.json").string() + "' is damaged: " + why);
+  };
+  if (!plan["grids"].is_array() || !plan["points"].is_array()) throw damaged("no grids or points list");
   std::string csv = "point";
-  for (const auto& g : plan["grids"]) csv += "," + g["path"].get<std::string>();
+  for (const auto& g : plan["grids"]) {
+    if (!g.is_object() || !g.contains("path") || !g["path"].is_string()) throw damaged("a grid has no path");
+    csv += "," + CsvField(g["path"].get<std::string>());
+  }
   csv += ",status,exit_code,samples,solves,failures,solve_median_s,solve_p95_s,iterations_mean,"
          "tracking_rmse,wall_s\n";
-  int rows = 0;
+  SweepTally tally;
   for (const auto& p : plan["points"]) {
+    if (!p.is_object() || !p.contains("label") || !p["label"].is_string() || !p.contains("values") ||
+        !p["values"].is_array() || p["values"].size() != plan["grids"].size())
+      throw damaged("a point has no label or the wrong number of values");
     const std::string label = p["label"];
-    csv += label;
-    for (const auto& v : p["values"]) csv += "," + v.get<std::string>();
+    if (label.empty() || label.find('/') != std::string::npos || label == "." || label == "..")
+      throw damaged("a point label is not a plain name");
+    csv += CsvField(label);
+    for (const auto& v : p["values"]) csv += "," + CsvField(v.is_string() ? v.get<std::string>() : v.dump());
+    ++tally.points;
+    const std::optional<int> code = ReadExitCode(dir / "logs", label);
+    const std::string code_text = code ? std::to_string(*code) : "";
     std::ifstream in(dir / label / "summary.json");
-    const std::string code = codes.contains(label) ? std::to_string(codes[label].get<int>()) : "";
-    if (!in) {
-      csv += ",missing," + code + ",,,,,,,,\n";
-      ++rows;
+    const Json s = in ? Json::parse(in, nullptr, false) : Json();
+    if (!s.is_object()) {
+      csv += ",missing," + code_text + ",,,,,,,,\n";
+      ++tally.missing;
+      ++tally.failed;
       continue;
     }
-    const Json s = Json::parse(in);
-    auto num = [](const Json& j) { return j.is_number() ? FormatNumber(j.get<double>()) : std::string(); };
-    csv += "," + s.value("status", std::string("unknown")) + "," + code + "," + num(s["samples"]);
-    if (s.contains("solves")) {
-      const Json& so = s["solves"];
-      csv += "," + num(so["count"]) + "," + num(so["failures"]) + "," + num(so["solve_wall_s"]["median"]) +
-             "," + num(so["solve_wall_s"]["p95"]) + "," + num(so["iterations"]["mean"]);
-    } else {
-      csv += ",,,,,";
-    }
+    const std::string status =
+        s.contains("status") && s["status"].is_string() ? s["status"].get<std::string>() : "unknown";
+    std::string cls = status == "ok" || status == "degraded" ? status : "failed";
+    if (code && Rank(ClassOfExitCode(*code)) > Rank(cls)) cls = ClassOfExitCode(*code);
+    Count(&tally, cls);
+    auto at = [](const Json& j, std::initializer_list<const char*> keys) {
+      const Json* node = &j;
+      for (const char* k : keys) {
+        if (!node->is_object() || !node->contains(k)) return std::string();
+        node = &(*node)[k];
+      }
+      return node->is_number() ? FormatNumber(node->get<double>()) : std::string();
+    };
+    csv += "," + CsvField(status) + "," + code_text + "," + at(s, {"samples"});
+    csv += "," + at(s, {"solves", "count"}) + "," + at(s, {"solves", "failures"}) + "," +
+           at(s, {"solves", "solve_wall_s", "median"}) + "," + at(s, {"solves", "solve_wall_s", "p95"}) +
+           "," + at(s, {"solves", "iterations", "mean"});
     std::string rmse;
-    if (s.contains("tracking_rmse")) {
+    if (s.contains("tracking_rmse") && s["tracking_rmse"].is_object()) {
       const Json& r = s["tracking_rmse"];
       if (r.contains("position")) {
-        rmse = num(r["position"]);
+        rmse = at(r, {"position"});
       } else {
         double sum = 0.0;
         int n = 0;
         for (const auto& [k, v] : r.items()) {
+          if (!v.is_number()) continue;
           sum += v.get<double>() * v.get<double>();
           ++n;
         }
         if (n) rmse = FormatNumber(std::sqrt(sum / n));
       }
     }
-    csv += "," + rmse + "," + num(s["wall_s"]) + "\n";
-    ++rows;
+    csv += "," + rmse + "," + at(s, {"wall_s"}) + "\n";
   }
   const fs::path tmp = dir / ".sweep.csv.tmp";
-  std::ofstream(tmp, std::ios::binary) << csv;
-  fs::rename(tmp, dir / "sweep.csv");
-  return rows;
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    f << csv;
+    f.close();
+    if (!f) throw std::runtime_error("cannot write '" + tmp.string() + "'");
+  }
+  fs::rename(tmp, dir / "sweep.csv", ec);
+  if (ec) throw std::runtime_error("cannot write '" + (dir / "sweep.csv").string() + "': " + ec.message());
+  return tally;
 }
 
 }  // namespace nmpc

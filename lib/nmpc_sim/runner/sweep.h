@@ -6,6 +6,34 @@
 // per point, and DIR/sweep.csv gathering one row per point from the points'
 // summary.json. The same plan can be written as one command line per point
 // for GNU parallel or a Slurm job array, and gathered afterwards.
+//
+// A sweep directory is written atomically (see io/atomic_output.h): the
+// points run inside a staging folder beside DIR, which replaces DIR only when
+// the sweep is complete, and `--force` replaces only a sweep directory
+// nmpc-sim wrote (its sweep.json), never the working or home directory or a
+// folder holding them.
+//
+// Grid syntax, KEY=VALUES. KEY is a scenario key path as for --set, and may
+// index into a list the scenario holds (plant.x0[0], controller.Q[2]).
+// VALUES is, in this order of precedence:
+//   @FILE            a YAML file holding a list; each element is one value;
+//   a;b;c            values separated by ';' whenever VALUES contains a ';'
+//                    (so values may be lists or maps: [1,0];[0.5,0]);
+//   [a, b, c]        a YAML flow list: each element is one value
+//                    ([[1,0],[0.5,0]] for vector values);
+//   start:step:stop  a range, stop included when reached; integers if all
+//                    three are integers, else exact decimals (0.1:0.1:0.5 is
+//                    0.1, 0.2, 0.3, 0.4, 0.5, never 0.30000000000000004);
+//                    step 0, a step pointing away from stop, or more than
+//                    10000 values are errors;
+//   a,b,c            values separated by ','.
+// Every value is YAML. Lists or maps must use ';', a flow list or a file: a
+// ','-separated VALUES holding '[' or '{' is an error.
+//
+// Status of a point: the `status` of its summary.json (ok, degraded,
+// failed), "missing" without one; its class is the worse of that status and
+// its exit code (0 ok, 3 degraded, anything else failed); a missing point
+// is failed. A sweep is ok only if every point is.
 
 #include <functional>
 #include <string>
@@ -15,17 +43,26 @@
 
 namespace nmpc {
 
-/// One swept key and its values (as YAML scalars), e.g. controller.N = 5,10,20.
+/// One swept key and its values (as YAML text), e.g. controller.N = 5,10,20.
 struct SweepGrid {
   std::string path;
   std::vector<std::string> values;
+  std::string argument;  ///< the --grid argument as given, for messages
 };
 
-/// Parses "key.path=v1,v2,..."; throws std::invalid_argument.
+/// Parses one --grid argument (syntax above); throws std::invalid_argument
+/// naming the argument (and FILE:line:column for @FILE).
 SweepGrid ParseSweepGrid(const std::string& text);
 
+/// The values of a range start:step:stop as exact decimal text; throws
+/// std::invalid_argument (step 0, wrong sign, > max_points values, digits
+/// beyond exact int64 arithmetic). `what` names the range in messages.
+std::vector<std::string> ExpandRange(const std::string& start, const std::string& step,
+                                     const std::string& stop, const std::string& what,
+                                     std::size_t max_points = 10000);
+
 struct SweepPoint {
-  std::string label;                         ///< directory name, e.g. p003_N=20
+  std::string label;                         ///< directory name, e.g. p003_N-20
   std::vector<std::string> values;           ///< one per grid, in grid order
   std::vector<ScenarioOverride> overrides;   ///< base --set plus the grid values
 };
@@ -38,34 +75,61 @@ struct SweepPlan {
   std::vector<SweepPoint> points;
 };
 
-/// The cartesian product (last grid varies fastest). Validates every point's
-/// scenario up front; throws ScenarioError naming the point on the first
-/// invalid one (with all its issues).
+/// The cartesian product (last grid varies fastest). Rejects a key given in
+/// two grids, or in a grid and a --set (also a list and one of its elements).
+/// Validates every point's scenario up front; throws ScenarioError naming the
+/// point on the first invalid one (with all its issues, "from --grid ...").
 SweepPlan MakeSweepPlan(const std::string& scenario_path, const std::string& output_dir,
                         const std::vector<SweepGrid>& grids,
                         const std::vector<ScenarioOverride>& base_overrides);
 
-/// The command line that runs one point (for --emit-jobs and for execution).
+/// The command line that runs one point into `root`/<label> (absolute paths:
+/// it works from any directory).
 std::vector<std::string> PointCommand(const std::string& executable, const SweepPlan& plan,
-                                      const SweepPoint& point);
+                                      const SweepPoint& point, const std::string& root);
+
+/// The --emit-jobs line of one point: PointCommand into plan.output_dir, its
+/// output into DIR/logs/<label>.log and its exit code into
+/// DIR/logs/<label>.exit_code, run by `sh -c` (whatever the user's shell);
+/// the line's own exit code is the point's.
+std::string PointJobLine(const std::string& executable, const SweepPlan& plan,
+                         const SweepPoint& point);
 
 /// Shell-quoted one-line form of a command.
 std::string ShellJoin(const std::vector<std::string>& argv);
 
-/// Writes DIR/sweep.json (the plan) so that --collect can name the columns.
-void WriteSweepPlanFile(const SweepPlan& plan);
+/// Points by class (see the header comment). `missing` are also `failed`.
+struct SweepTally {
+  int points = 0, ok = 0, degraded = 0, failed = 0, missing = 0;
+};
+/// 0 if every point is ok, 3 if some are degraded and none failed, else 1.
+int SweepExitCode(const SweepTally& tally);
+/// "4 points: 3 ok, 1 degraded, 0 failed" (and "(k missing)").
+std::string SweepTallyText(const SweepTally& tally);
 
 struct SweepProgress {
-  int done = 0, total = 0, failed = 0;
+  int done = 0, total = 0, ok = 0, degraded = 0, failed = 0;  ///< by exit code
 };
 
-/// Runs every point with at most `jobs` processes at once, then collects.
-/// Returns the number of points whose run did not succeed.
-int RunSweep(const std::string& executable, const SweepPlan& plan, int jobs,
-             const std::function<void(const SweepProgress&)>& progress = nullptr);
+/// Runs every point with at most `jobs` processes at once into a staging
+/// folder, collects, and moves it into plan.output_dir (replacing an existing
+/// sweep directory only if `force`). Throws std::runtime_error if the output
+/// directory is refused (before anything runs).
+SweepTally RunSweep(const std::string& executable, const SweepPlan& plan, int jobs, bool force,
+                    const std::function<void(const SweepProgress&)>& progress = nullptr);
 
-/// Gathers DIR/<point>/summary.json into DIR/sweep.csv (using DIR/sweep.json);
-/// returns the number of rows; throws std::runtime_error without sweep.json.
-int CollectSweep(const std::string& output_dir);
+/// Writes plan.output_dir (sweep.json and logs/, atomically, same rule as
+/// RunSweep) and `jobs_file`, one PointJobLine per point. An existing
+/// jobs_file is replaced only with `force` and only if it is a jobs file
+/// nmpc-sim wrote; it may lie in the sweep directory itself or outside it.
+/// Throws std::runtime_error before writing anything when refused.
+void EmitSweepJobs(const std::string& executable, const SweepPlan& plan, bool force,
+                   const std::string& jobs_file);
+
+/// Gathers DIR/<point>/summary.json (and DIR/logs/<point>.exit_code) into
+/// DIR/sweep.csv, one row per point of DIR/sweep.json, "missing" for a point
+/// without a summary; throws std::runtime_error when DIR is not a sweep
+/// directory nmpc-sim wrote.
+SweepTally CollectSweep(const std::string& output_dir);
 
 }  // namespace nmpc
