@@ -54,8 +54,8 @@ std::string SelfExecutable(const char* argv0) {
 
 int RunSweepCommand(const std::string& scenario_path, const std::vector<std::string>& grid_texts,
                     const std::vector<std::string>& sets, int jobs, bool jobs_given,
-                    std::string output_dir, bool force, bool quiet, const std::string& emit_jobs,
-                    const std::string& collect_dir) {
+                    std::string output_dir, bool force, bool quiet, bool allow_degraded,
+                    const std::string& emit_jobs, const std::string& collect_dir) {
   namespace fs = std::filesystem;
   try {
     if (!collect_dir.empty()) {
@@ -67,7 +67,7 @@ int RunSweepCommand(const std::string& scenario_path, const std::vector<std::str
       if (!quiet)
         std::cout << fmt::format("{}: {} gathered into sweep.csv\n", collect_dir,
                                  nmpc::SweepTallyText(tally));
-      return nmpc::SweepExitCode(tally);
+      return nmpc::SweepExitCode(tally, allow_degraded);
     }
     if (scenario_path.empty()) {
       std::cerr << "error: sweep needs a scenario file (or --collect DIR)\n";
@@ -107,7 +107,7 @@ int RunSweepCommand(const std::string& scenario_path, const std::vector<std::str
     if (!quiet)
       std::cout << fmt::format("sweep: {}, {} jobs\n  results: {}/sweep.csv\n",
                                nmpc::SweepTallyText(tally), jobs, output_dir);
-    return nmpc::SweepExitCode(tally);
+    return nmpc::SweepExitCode(tally, allow_degraded);
   } catch (const nmpc::ScenarioError& e) {
     PrintIssues(e);
     return kExitBadInput;
@@ -166,8 +166,9 @@ int main(int argc, char** argv) {
       "working or home directory or one holding them; the new sweep replaces it when complete.\n"
       "Each point runs as `nmpc-sim run` (without --allow-degraded); sweep.csv has its status\n"
       "(ok, degraded, failed, or missing without a summary) and exit code.\n"
-      "EXIT CODES: 0 every point ok, 3 some degraded and none failed, 1 a point failed or is\n"
-      "missing, 2 bad input (nothing is written). --collect exits the same way.");
+      "EXIT CODES: 0 every point ok, 3 some degraded and none failed (0 with --allow-degraded),\n"
+      "1 a point failed or is missing, 2 bad input (nothing is written). --collect exits the\n"
+      "same way.");
   std::vector<std::string> grids;
   int jobs = 0;
   std::string emit_jobs, collect_dir;
@@ -179,6 +180,8 @@ int main(int argc, char** argv) {
   sweep->add_option("-o,--output", output_dir, "sweep directory (default results/<stem>_sweep)");
   sweep->add_flag("--force", force, "replace a previous sweep directory (see below)");
   sweep->add_flag("-q,--quiet", quiet, "print nothing but errors");
+  sweep->add_flag("--allow-degraded", allow_degraded,
+                  "exit 0 (not 3) when some points are degraded and none failed");
   sweep->add_option("--emit-jobs", emit_jobs,
                     "write one command line per point to this file instead of running "
                     "(for GNU parallel or a Slurm array); gather with --collect");
@@ -196,7 +199,7 @@ int main(int argc, char** argv) {
   }
   if (*sweep)
     return RunSweepCommand(scenario_path, grids, sets, jobs, jobs_option->count() > 0, output_dir,
-                           force, quiet, emit_jobs, collect_dir);
+                           force, quiet, allow_degraded, emit_jobs, collect_dir);
 
   nmpc::Scenario scenario;
   try {

@@ -134,6 +134,9 @@ TEST_CASE("sweep grid: ranges are start:step:stop, inclusive, in exact decimals"
 
 TEST_CASE("sweep grid: malformed values are errors naming the argument", "[sweep]") {
   CHECK_THROWS_WITH(nmpc::ParseSweepGrid("plant.x0=[1,0],[0.5,0]"), Catch::Contains("separated by ';'"));
+  CHECK_THROWS_WITH(nmpc::ParseSweepGrid("plant.x0=[1,0] ,[0.5,0]"), Catch::Contains("separated by ';'"));
+  CHECK_THROWS_WITH(nmpc::ParseSweepGrid("plant.x0=['a]',0],[0.5,0]"), Catch::Contains("separated by ';'"));
+  CHECK(nmpc::ParseSweepGrid("plant.x0=['a]', 'b'] ").values == Values{"'a]'", "'b'"});
   CHECK_THROWS_WITH(nmpc::ParseSweepGrid("controller.N=5,,10"), Catch::Contains("empty value"));
   CHECK_THROWS_WITH(nmpc::ParseSweepGrid("controller.N=5;"), Catch::Contains("empty value"));
   CHECK_THROWS_WITH(nmpc::ParseSweepGrid("controller.N=[]"), Catch::Contains("empty list"));
@@ -311,7 +314,11 @@ TEST_CASE("sweep: a rejected command exits 2 and leaves nothing behind", "[sweep
   const std::string base = "sweep " + kAcrobot + " -q ";
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"-o out --grid simulation.t_end=1,-1", "[sweep point p001_t_end--1]"},
-      {"-o out --grid simulation.t_end=-1 --grid output.dt=0.1", "(from --grid simulation.t_end=-1)"},
+      {"-o out --grid simulation.t_end=1,-1", "(from --grid simulation.t_end=1,-1, value -1)"},
+      {"-o out --grid simulation.t_end=-1 --grid output.dt=0.1",
+       "(from --grid simulation.t_end=-1, value -1)"},
+      {"-o out --grid 'simulation..t_end=1'", "--grid simulation..t_end=1: malformed key path"},
+      {"-o out --grid 'plant.x0=[1,0],[0.5,0]'", "--grid plant.x0=[1,0],[0.5,0]: values that are lists"},
       {"-o out --grid simulation.t_end=1 -j 0", "-j 0"},
       {"-o out --grid simulation.t_end=1 -j -3", "-j -3"},
       {"-o out --grid simulation.t_end=1 --grid simulation.t_end=2", "sweep the same key"},

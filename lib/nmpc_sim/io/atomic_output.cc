@@ -87,6 +87,10 @@ AtomicOutputDirectory::AtomicOutputDirectory(std::string target, bool force, Out
                              "' is not allowed: name a results folder (e.g. -o results/run1)");
   std::error_code ec;
   if (fs::exists(fs::symlink_status(t, ec))) {
+    // Replacing a link would move the link itself aside and delete it.
+    if (fs::is_symlink(fs::symlink_status(t, ec)))
+      throw std::runtime_error("output directory '" + t.string() +
+                               "' is a symbolic link; name the folder itself or choose another -o");
     if (!fs::is_directory(t, ec))
       throw std::runtime_error("output path '" + t.string() + "' exists and is not a directory");
     if (!fs::is_empty(t, ec)) {
@@ -133,7 +137,11 @@ void AtomicOutputDirectory::Commit() {
   std::error_code ec;
   if (fs::exists(fs::symlink_status(target_, ec))) {
     // It may have appeared or filled since the constructor checked it.
-    if (fs::is_directory(target_, ec) && !fs::is_empty(target_, ec)) {
+    const fs::file_status st = fs::symlink_status(target_, ec);
+    if (!fs::is_directory(st))
+      throw std::runtime_error("output path '" + target_ +
+                               "' appeared meanwhile and is not a directory; nothing replaced");
+    if (!fs::is_empty(target_, ec)) {
       if (!force_)
         throw std::runtime_error("output directory '" + target_ +
                                  "' appeared meanwhile and is not empty (use --force to replace it)");

@@ -36,6 +36,11 @@ constexpr std::size_t kMaxGridFileBytes = 1 << 20;
 // A node as one-line YAML text that reads back as the same value.
 std::string FlowText(const YAML::Node& node) {
   if (node.IsScalar() && node.Tag() == "?") return node.Scalar();  // plain scalar
+  if (node.IsScalar() && node.Tag() == "!") {  // a quoted scalar stays a string ('yes', '5')
+    std::string out = "'";
+    for (char c : node.Scalar()) out += c == '\'' ? std::string("''") : std::string(1, c);
+    return out + "'";
+  }
   YAML::Emitter e;
   e << YAML::Flow << node;
   return e.c_str();
@@ -53,6 +58,27 @@ void CheckYamlValue(const std::string& value, const std::string& argument) {
     throw std::invalid_argument("--grid " + argument + ": value '" + value +
                                 "' is not valid YAML (" + e.msg + ")");
   }
+}
+
+// The length of the leading flow collection of `text` ([...] or {...}, with
+// quoted strings skipped), or npos if it is not closed.
+std::string::size_type FlowEnd(const std::string& text) {
+  int depth = 0;
+  for (std::string::size_type i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\'' || c == '"') {
+      for (++i; i < text.size(); ++i) {
+        if (c == '"' && text[i] == '\\') ++i;
+        else if (text[i] == c && !(c == '\'' && i + 1 < text.size() && text[i + 1] == '\'')) break;
+        else if (text[i] == c) ++i;  // '' inside a single-quoted string
+      }
+    } else if (c == '[' || c == '{') {
+      ++depth;
+    } else if (c == ']' || c == '}') {
+      if (--depth == 0) return i + 1;
+    }
+  }
+  return std::string::npos;
 }
 
 std::vector<std::string> Split(const std::string& text, char sep) {
@@ -227,6 +253,28 @@ std::optional<int> ReadExitCode(const fs::path& logs, const std::string& label) 
   return std::nullopt;
 }
 
+// Writes dir/name through a temporary file and a rename.
+void WriteFileAtomically(const fs::path& dir, const std::string& name, const std::string& text) {
+  const fs::path tmp = dir / ("." + name + ".tmp-" + std::to_string(::getpid()));
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    f << text;
+    f.close();
+    if (!f) {
+      std::error_code ignored;
+      fs::remove(tmp, ignored);
+      throw std::runtime_error("cannot write '" + (dir / name).string() + "'");
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, dir / name, ec);
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw std::runtime_error("cannot write '" + (dir / name).string() + "': " + ec.message());
+  }
+}
+
 // True if `path` holds nothing but lines of the form PointJobLine writes.
 bool LooksLikeJobsFile(const fs::path& path) {
   std::error_code ec;
@@ -272,7 +320,11 @@ SweepGrid ParseSweepGrid(const std::string& text) {
   SweepGrid g;
   g.argument = text;
   // The key path follows --set's rules.
-  g.path = ParseOverride(text.substr(0, eq) + "=0").path;
+  try {
+    g.path = ParseOverride(text.substr(0, eq) + "=0").path;
+  } catch (const std::invalid_argument&) {
+    throw std::invalid_argument("--grid " + text + ": malformed key path '" + text.substr(0, eq) + "'");
+  }
   const std::string values = text.substr(eq + 1);
   if (values.front() == '@') {
     const std::string file = values.substr(1);
@@ -299,6 +351,12 @@ SweepGrid ParseSweepGrid(const std::string& text) {
       g.values.push_back(Trim(v));
     }
   } else if (values.front() == '[') {
+    if (const auto end = FlowEnd(values);
+        end != std::string::npos && Trim(values.substr(end)).size() > 0)
+      throw std::invalid_argument("--grid " + text +
+                                  ": values that are lists or maps are separated by ';' "
+                                  "(e.g. plant.x0=[1,0];[0.5,0]) or given as one list of lists "
+                                  "([[1,0],[0.5,0]]), not ','");
     YAML::Node seq;
     try {
       seq = YAML::Load(values);
@@ -363,10 +421,11 @@ SweepPlan MakeSweepPlan(const std::string& scenario_path, const std::string& out
     } catch (const ScenarioError& e) {
       std::vector<ScenarioIssue> issues = e.issues();
       for (auto& i : issues) {
-        for (const auto& g : grids) {  // the value came from --grid, not --set
-          const std::string from = "(from --set " + g.path + "=";
+        for (size_t g = 0; g < grids.size(); ++g) {  // the value came from --grid, not --set
+          const std::string from = "(from --set " + grids[g].path + "=" + point.values[g] + ")";
           if (const auto at = i.message.find(from); at != std::string::npos)
-            i.message.replace(at, from.size(), "(from --grid " + g.path + "=");
+            i.message.replace(at, from.size(),
+                              "(from --grid " + grids[g].argument + ", value " + point.values[g] + ")");
         }
         i.message += " [sweep point " + point.label + "]";
       }
@@ -422,9 +481,9 @@ std::string ShellJoin(const std::vector<std::string>& argv) {
   return out;
 }
 
-int SweepExitCode(const SweepTally& tally) {
+int SweepExitCode(const SweepTally& tally, bool allow_degraded) {
   if (tally.failed > 0) return 1;
-  return tally.degraded > 0 ? 3 : 0;
+  return tally.degraded > 0 && !allow_degraded ? 3 : 0;
 }
 
 std::string SweepTallyText(const SweepTally& t) {
@@ -552,84 +611,117 @@ SweepTally CollectSweep(const std::string& output_dir) {
   if (const std::string problem = MarkerProblem(output_dir, SweepMarker()); !problem.empty())
     throw std::runtime_error("'" + output_dir + "' is not a sweep directory (" + problem +
                              "): give the -o DIR of a sweep");
-  std::ifstream plan_in(dir / "sweep.json");
-  const Json plan = Json::parse(plan_in, nullptr, false);
+  Json plan;
+  {
+    std::ifstream plan_in(dir / "sweep.json", std::ios::binary);
+    plan = Json::parse(plan_in, nullptr, false);
+  }
   auto damaged = [&](const std::string& why) {
     return std::runtime_error("'" + (dir / "sweep.json").string() + "' is damaged: " + why);
   };
   if (!plan["grids"].is_array() || !plan["points"].is_array()) throw damaged("no grids or points list");
-  std::string csv = "point";
-  for (const auto& g : plan["grids"]) {
+  for (const auto& g : plan["grids"])
     if (!g.is_object() || !g.contains("path") || !g["path"].is_string()) throw damaged("a grid has no path");
-    csv += "," + CsvField(g["path"].get<std::string>());
-  }
-  csv += ",status,exit_code,samples,solves,failures,solve_median_s,solve_p95_s,iterations_mean,"
-         "tracking_rmse,wall_s\n";
+
+  // Pass 1: every point's summary, exit code and class; the state names.
+  struct Row {
+    std::string label;
+    std::vector<std::string> values;
+    std::optional<int> code;
+    Json summary;  // null when missing
+    std::string cls;
+  };
+  std::vector<Row> rows;
+  std::vector<std::string> states;
+  auto add_state = [&](const std::string& name) {
+    if (std::find(states.begin(), states.end(), name) == states.end()) states.push_back(name);
+  };
   SweepTally tally;
   for (const auto& p : plan["points"]) {
     if (!p.is_object() || !p.contains("label") || !p["label"].is_string() || !p.contains("values") ||
         !p["values"].is_array() || p["values"].size() != plan["grids"].size())
       throw damaged("a point has no label or the wrong number of values");
-    const std::string label = p["label"];
-    if (label.empty() || label.find('/') != std::string::npos || label == "." || label == "..")
+    Row row;
+    row.label = p["label"];
+    if (row.label.empty() || row.label.find('/') != std::string::npos || row.label == "." ||
+        row.label == "..")
       throw damaged("a point label is not a plain name");
-    csv += CsvField(label);
-    for (const auto& v : p["values"]) csv += "," + CsvField(v.is_string() ? v.get<std::string>() : v.dump());
+    for (const auto& v : p["values"]) row.values.push_back(v.is_string() ? v.get<std::string>() : v.dump());
     ++tally.points;
-    const std::optional<int> code = ReadExitCode(dir / "logs", label);
-    const std::string code_text = code ? std::to_string(*code) : "";
-    std::ifstream in(dir / label / "summary.json");
-    const Json s = in ? Json::parse(in, nullptr, false) : Json();
-    if (!s.is_object()) {
-      csv += ",missing," + code_text + ",,,,,,,,\n";
+    row.code = ReadExitCode(dir / "logs", row.label);
+    {
+      std::ifstream in(dir / row.label / "summary.json", std::ios::binary);
+      if (in) row.summary = Json::parse(in, nullptr, false);
+    }
+    if (!row.summary.is_object()) {
+      row.summary = Json();
+      row.cls = "missing";
       ++tally.missing;
       ++tally.failed;
-      continue;
+    } else {
+      const Json& st = row.summary["status"];
+      const std::string status = st.is_string() ? st.get<std::string>() : "";
+      row.cls = status == "ok" || status == "degraded" ? status : "failed";
+      if (row.code && Rank(ClassOfExitCode(*row.code)) > Rank(row.cls)) row.cls = ClassOfExitCode(*row.code);
+      Count(&tally, row.cls);
+      if (row.summary["final_state"].is_object())
+        for (const auto& [k, v] : row.summary["final_state"].items()) add_state(k);
+      if (row.summary["tracking_rmse"].is_object())
+        for (const auto& [k, v] : row.summary["tracking_rmse"].items())
+          if (k != "position" && v.is_number()) add_state(k);
     }
-    const std::string status =
-        s.contains("status") && s["status"].is_string() ? s["status"].get<std::string>() : "unknown";
-    std::string cls = status == "ok" || status == "degraded" ? status : "failed";
-    if (code && Rank(ClassOfExitCode(*code)) > Rank(cls)) cls = ClassOfExitCode(*code);
-    Count(&tally, cls);
-    auto at = [](const Json& j, std::initializer_list<const char*> keys) {
-      const Json* node = &j;
-      for (const char* k : keys) {
-        if (!node->is_object() || !node->contains(k)) return std::string();
-        node = &(*node)[k];
-      }
-      return node->is_number() ? FormatNumber(node->get<double>()) : std::string();
-    };
-    csv += "," + CsvField(status) + "," + code_text + "," + at(s, {"samples"});
-    csv += "," + at(s, {"solves", "count"}) + "," + at(s, {"solves", "failures"}) + "," +
-           at(s, {"solves", "solve_wall_s", "median"}) + "," + at(s, {"solves", "solve_wall_s", "p95"}) +
-           "," + at(s, {"solves", "iterations", "mean"});
-    std::string rmse;
-    if (s.contains("tracking_rmse") && s["tracking_rmse"].is_object()) {
-      const Json& r = s["tracking_rmse"];
-      if (r.contains("position")) {
-        rmse = at(r, {"position"});
-      } else {
-        double sum = 0.0;
-        int n = 0;
-        for (const auto& [k, v] : r.items()) {
-          if (!v.is_number()) continue;
-          sum += v.get<double>() * v.get<double>();
-          ++n;
-        }
-        if (n) rmse = FormatNumber(std::sqrt(sum / n));
-      }
+    rows.push_back(std::move(row));
+  }
+
+  // Pass 2: the table.
+  auto at = [](const Json& j, std::initializer_list<const char*> keys) {
+    const Json* node = &j;
+    for (const char* k : keys) {
+      if (!node->is_object() || !node->contains(k)) return std::string();
+      node = &(*node)[k];
     }
-    csv += "," + rmse + "," + at(s, {"wall_s"}) + "\n";
+    return node->is_number() ? FormatNumber(node->get<double>()) : std::string();
+  };
+  std::string csv = "point";
+  for (const auto& g : plan["grids"]) csv += "," + CsvField(g["path"].get<std::string>());
+  csv += ",status,exit_code,samples,t_reached,solves,failed_solves,first_failed_solve_t,fallbacks,"
+         "first_fallback_t,state_bound_violation_rows,first_state_bound_violation_t,solve_median_s,"
+         "solve_p95_s,iterations_mean,position_rmse_m";
+  for (const auto& name : states) csv += "," + CsvField("rmse_" + name);
+  csv += ",wall_s\n";
+  for (const Row& r : rows) {
+    const Json& s = r.summary;
+    csv += CsvField(r.label);
+    for (const auto& v : r.values) csv += "," + CsvField(v);
+    csv += "," + r.cls + "," + (r.code ? std::to_string(*r.code) : std::string());
+    csv += "," + at(s, {"samples"}) + "," + at(s, {"t_reached"}) + "," + at(s, {"solves", "count"});
+    // The degradation counts; a controller without solves has none to fail.
+    std::string failed = at(s, {"degradation", "failed_solves"});
+    if (failed.empty()) failed = at(s, {"solves", "failures"});
+    csv += "," + failed + "," + at(s, {"degradation", "first_failed_solve_t"}) + "," +
+           at(s, {"degradation", "fallbacks"}) + "," + at(s, {"degradation", "first_fallback_t"}) +
+           "," + at(s, {"degradation", "state_bound_violation_rows"}) + "," +
+           at(s, {"degradation", "first_state_bound_violation_t"});
+    csv += "," + at(s, {"solves", "solve_wall_s", "median"}) + "," +
+           at(s, {"solves", "solve_wall_s", "p95"}) + "," + at(s, {"solves", "iterations", "mean"});
+    // Position RMSE in metres only where the plant has a position (the run
+    // writes tracking_rmse.position then); never a mean over mixed units.
+    const bool position_is_state = std::find(states.begin(), states.end(), "position") != states.end();
+    csv += "," + (position_is_state ? std::string() : at(s, {"tracking_rmse", "position"}));
+    for (const auto& name : states) csv += "," + at(s, {"tracking_rmse", name.c_str()});
+    csv += "," + at(s, {"wall_s"}) + "\n";
   }
-  const fs::path tmp = dir / ".sweep.csv.tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f << csv;
-    f.close();
-    if (!f) throw std::runtime_error("cannot write '" + tmp.string() + "'");
+  WriteFileAtomically(dir, "sweep.csv", csv);
+
+  // sweep.json: the plan, with each point's status and the counts.
+  for (size_t i = 0; i < rows.size(); ++i) {
+    plan["points"][i]["status"] = rows[i].cls;
+    plan["points"][i]["exit_code"] = rows[i].code ? Json(*rows[i].code) : Json();
   }
-  fs::rename(tmp, dir / "sweep.csv", ec);
-  if (ec) throw std::runtime_error("cannot write '" + (dir / "sweep.csv").string() + "': " + ec.message());
+  plan["status"] = tally.failed > 0 ? "failed" : tally.degraded > 0 ? "degraded" : "ok";
+  plan["counts"] = {{"points", tally.points}, {"ok", tally.ok},       {"degraded", tally.degraded},
+                    {"failed", tally.failed}, {"missing", tally.missing}};
+  WriteFileAtomically(dir, "sweep.json", plan.dump(2) + "\n");
   return tally;
 }
 

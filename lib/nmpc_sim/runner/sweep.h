@@ -102,8 +102,9 @@ std::string ShellJoin(const std::vector<std::string>& argv);
 struct SweepTally {
   int points = 0, ok = 0, degraded = 0, failed = 0, missing = 0;
 };
-/// 0 if every point is ok, 3 if some are degraded and none failed, else 1.
-int SweepExitCode(const SweepTally& tally);
+/// 0 if every point is ok, 3 if some are degraded and none failed (0 with
+/// `allow_degraded`), else 1.
+int SweepExitCode(const SweepTally& tally, bool allow_degraded = false);
 /// "4 points: 3 ok, 1 degraded, 0 failed" (and "(k missing)").
 std::string SweepTallyText(const SweepTally& tally);
 
@@ -128,8 +129,19 @@ void EmitSweepJobs(const std::string& executable, const SweepPlan& plan, bool fo
 
 /// Gathers DIR/<point>/summary.json (and DIR/logs/<point>.exit_code) into
 /// DIR/sweep.csv, one row per point of DIR/sweep.json, "missing" for a point
-/// without a summary; throws std::runtime_error when DIR is not a sweep
-/// directory nmpc-sim wrote.
+/// without a summary, and adds each point's status and exit code and the
+/// counts to DIR/sweep.json; throws std::runtime_error when DIR is not a
+/// sweep directory nmpc-sim wrote.
+///
+/// sweep.csv columns: point, one per grid (its key path), status
+/// (ok|degraded|failed|missing), exit_code (empty if unknown), samples,
+/// t_reached, solves, failed_solves, first_failed_solve_t, fallbacks,
+/// first_fallback_t, state_bound_violation_rows,
+/// first_state_bound_violation_t (times in s, empty if never), solve_median_s,
+/// solve_p95_s, iterations_mean, position_rmse_m (x, y, z against the
+/// reference, empty when the plant has no position or there is no
+/// reference), rmse_<state> for every state (in the state's own unit), wall_s.
+/// A value a point's summary does not have is empty.
 SweepTally CollectSweep(const std::string& output_dir);
 
 }  // namespace nmpc
