@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
 #include "nmpc_sim/io/atomic_output.h"
 #include "nmpc_sim/runner/sweep.h"
@@ -268,6 +269,14 @@ TEST_CASE("sweep --force: never '.', '..', '/', the home directory or one holdin
     CHECK_THAT(o.output, Catch::Contains("is the home directory"));
     CHECK(Snapshot(root) == before);
   }
+  // A folder holding the home directory, from elsewhere.
+  {
+    const Outcome o = Sim(sweep + "'" + home + "/..'", elsewhere, home);
+    INFO(o.output);
+    CHECK(o.exit_code == 2);
+    CHECK_THAT(o.output, Catch::Contains("contains the home directory"));
+    CHECK(Snapshot(root) == before);
+  }
   // The run's --force follows the same rule (one implementation).
   WriteText(work / "summary.json", "{\"nmpc_sim_version\": \"0\", \"status\": \"ok\"}\n");
   const Outcome run = Sim("run " + kAcrobot + " -q --force -o '" + work.string() + "'", elsewhere, work.string());
@@ -475,4 +484,112 @@ TEST_CASE("output marker: MarkerProblem checks the file's content, not only its 
   WriteText(dir / "sweep.json", kOurSweepJson);
   CHECK(nmpc::MarkerProblem(dir.string(), nmpc::SweepMarker()).empty());
   CHECK(nmpc::MarkerProblem(dir.string(), nmpc::ResultsMarker()) == "no summary.json");
+}
+
+TEST_CASE("sweep.csv: position RMSE in metres only with a position, one rmse_ column per state",
+          "[sweep]") {
+  const fs::path dir = FreshDir("csv_columns");
+  WriteText(dir / "sweep.json",
+            "{\"scenario\": \"s.yaml\", \"grids\": [{\"path\": \"k\"}], \"points\": ["
+            "{\"label\": \"quad\", \"values\": [\"1\"]}, {\"label\": \"pend\", \"values\": [\"2\"]}]}\n");
+  WriteText(dir / "quad" / "summary.json",
+            R"({"status": "degraded", "samples": 26, "t_reached": 2.5,
+                "degradation": {"failed_solves": 2, "first_failed_solve_t": 0.1, "fallbacks": 1,
+                                "first_fallback_t": 0.2, "state_bound_violation_rows": 4,
+                                "first_state_bound_violation_t": 0.3},
+                "solves": {"count": 26, "failures": 2},
+                "final_state": {"x": 0, "y": 0, "z": 1},
+                "tracking_rmse": {"x": 0.3, "y": 0.4, "z": 1.2, "position": 1.3}})");
+  WriteText(dir / "logs" / "quad.exit_code", "3\n");
+  WriteText(dir / "pend" / "summary.json",
+            R"({"status": "ok", "samples": 3,
+                "degradation": {"failed_solves": 0, "first_failed_solve_t": null, "fallbacks": 0,
+                                "first_fallback_t": null, "state_bound_violation_rows": 0,
+                                "first_state_bound_violation_t": null},
+                "final_state": {"theta": 0.1, "omega": 0},
+                "tracking_rmse": {"theta": 0.5, "omega": 2.0}})");
+  const nmpc::SweepTally t = nmpc::CollectSweep(dir.string());
+  CHECK(nmpc::SweepExitCode(t) == 3);
+  CHECK(nmpc::SweepExitCode(t, /*allow_degraded=*/true) == 0);
+  const std::string header = ReadText(dir / "sweep.csv").substr(0, ReadText(dir / "sweep.csv").find('\n'));
+  CHECK(header ==
+        "point,k,status,exit_code,samples,t_reached,solves,failed_solves,first_failed_solve_t,fallbacks,"
+        "first_fallback_t,state_bound_violation_rows,first_state_bound_violation_t,solve_median_s,"
+        "solve_p95_s,iterations_mean,position_rmse_m,rmse_x,rmse_y,rmse_z,rmse_theta,rmse_omega,wall_s");
+  const auto rows = ReadCsv(dir / "sweep.csv");
+  REQUIRE(rows.size() == 2);
+  const auto& quad = rows[0];
+  CHECK(quad.at("status") == "degraded");
+  CHECK(quad.at("position_rmse_m") == "1.3");
+  CHECK(quad.at("rmse_z") == "1.2");
+  CHECK(quad.at("rmse_theta").empty());
+  CHECK(quad.at("failed_solves") == "2");
+  CHECK(quad.at("first_failed_solve_t") == "0.1");
+  CHECK(quad.at("fallbacks") == "1");
+  CHECK(quad.at("first_fallback_t") == "0.2");
+  CHECK(quad.at("state_bound_violation_rows") == "4");
+  CHECK(quad.at("first_state_bound_violation_t") == "0.3");
+  const auto& pend = rows[1];
+  CHECK(pend.at("position_rmse_m").empty());  // no position: never a mean over theta and omega
+  CHECK(pend.at("rmse_theta") == "0.5");
+  CHECK(pend.at("rmse_omega") == "2");
+  CHECK(pend.at("failed_solves") == "0");
+  CHECK(pend.at("first_failed_solve_t").empty());
+  // sweep.json: each point's status and exit code, and the counts.
+  std::ifstream in(dir / "sweep.json");
+  const auto j = nlohmann::json::parse(in);
+  CHECK(j["status"] == "degraded");
+  CHECK(j["counts"] == nlohmann::json{{"points", 2}, {"ok", 1}, {"degraded", 1}, {"failed", 0}, {"missing", 0}});
+  CHECK(j["points"][0]["status"] == "degraded");
+  CHECK(j["points"][0]["exit_code"] == 3);
+  CHECK(j["points"][1]["status"] == "ok");
+  CHECK(j["points"][1]["exit_code"].is_null());
+  CHECK(j["scenario"] == "s.yaml");  // the plan is kept
+  CHECK(Entries(dir) == std::vector<std::string>{"logs", "pend", "quad", "sweep.csv", "sweep.json"});
+}
+
+TEST_CASE("sweep: a degraded point makes the sweep exit 3, 0 with --allow-degraded", "[sweep][e2e]") {
+  const fs::path root = FreshDir("degraded");
+  const std::string pendulum = (kSource / "scenarios/pendulum_nmpc_dt.yaml").string();
+  // One Ipopt iteration cannot converge: every solve fails and falls back.
+  const std::string sweep = "sweep " + pendulum + " --grid controller.ipopt.max_iter=1,100 -j 1 -o sw";
+  Outcome o = Sim(sweep, root);
+  INFO(o.output);
+  CHECK(o.exit_code == 3);
+  CHECK_THAT(o.output, Catch::Contains("2 points: 1 ok, 1 degraded, 0 failed"));
+  const auto rows = ReadCsv(root / "sw" / "sweep.csv");
+  REQUIRE(rows.size() == 2);
+  CHECK(rows[0].at("status") == "degraded");
+  CHECK(rows[0].at("exit_code") == "3");
+  CHECK(rows[0].at("failed_solves") == rows[0].at("solves"));
+  CHECK(std::stoi(rows[0].at("fallbacks")) > 0);
+  CHECK(rows[1].at("status") == "ok");
+  CHECK(rows[1].at("failed_solves") == "0");
+  for (const auto& r : rows) {
+    CHECK(r.at("position_rmse_m").empty());  // a pendulum has no position
+    CHECK(!r.at("rmse_theta").empty());
+    CHECK(!r.at("rmse_omega").empty());
+  }
+  CHECK(Sim(sweep + " --force --allow-degraded -q", root).exit_code == 0);
+  CHECK(Sim("sweep --collect sw -q", root).exit_code == 3);
+  CHECK(Sim("sweep --collect sw -q --allow-degraded", root).exit_code == 0);
+  // A failed point is not excused by --allow-degraded.
+  fs::remove_all(root / "sw" / "p001_max_iter-100");
+  CHECK(Sim("sweep --collect sw -q --allow-degraded", root).exit_code == 1);
+}
+
+TEST_CASE("run -o LINK: a symbolic link is never replaced, even to an empty folder", "[sweep]") {
+  const fs::path root = FreshDir("run_link");
+  fs::create_directories(root / "mine");
+  fs::create_symlink(root / "mine", root / "link");
+  for (const std::string& flags : {"", " --force"}) {
+    INFO(flags);
+    const Outcome o = Sim("run " + kAcrobot + " -q --set simulation.t_end=0.1 -o link" + flags, root);
+    INFO(o.output);
+    CHECK(o.exit_code == 2);
+    CHECK_THAT(o.output, Catch::Contains("is a symbolic link"));
+    CHECK(fs::is_symlink(root / "link"));
+    CHECK(Entries(root / "mine").empty());
+    CHECK(Entries(root) == std::vector<std::string>{"link", "mine"});
+  }
 }
