@@ -593,3 +593,24 @@ TEST_CASE("run -o LINK: a symbolic link is never replaced, even to an empty fold
     CHECK(Entries(root) == std::vector<std::string>{"link", "mine"});
   }
 }
+
+TEST_CASE("run --force: a summary.json nmpc-sim did not write is no licence", "[sweep]") {
+  const fs::path root = FreshDir("run_foreign_summary");
+  WriteText(root / "mine" / "summary.json", "{\"my\": \"own summary\"}\n");
+  WriteText(root / "mine" / "notes.txt", "keep\n");
+  const auto before = Snapshot(root / "mine");
+  const Outcome o = Sim("run " + kAcrobot + " -q --set simulation.t_end=0.1 --force -o mine", root);
+  INFO(o.output);
+  CHECK(o.exit_code == 2);
+  CHECK_THAT(o.output, Catch::Contains("summary.json is not one nmpc-sim wrote (it has no 'nmpc_sim_version')"));
+  CHECK(Snapshot(root / "mine") == before);
+  CHECK(Entries(root) == std::vector<std::string>{"mine"});
+  // One nmpc-sim wrote is replaced as a whole.
+  fs::remove_all(root / "mine");
+  REQUIRE(Sim("run " + kAcrobot + " -q --set simulation.t_end=0.1 -o mine", root).exit_code == 0);
+  WriteText(root / "mine" / "stale.txt", "old\n");
+  CHECK(Sim("run " + kAcrobot + " -q --set simulation.t_end=0.1 --force -o mine", root).exit_code == 0);
+  CHECK(!fs::exists(root / "mine" / "stale.txt"));
+  CHECK(fs::exists(root / "mine" / "summary.json"));
+  CHECK(Entries(root) == std::vector<std::string>{"mine"});
+}
