@@ -111,6 +111,9 @@ int RunSweepCommand(const std::string& scenario_path, const std::vector<std::str
   } catch (const nmpc::ScenarioError& e) {
     PrintIssues(e);
     return kExitBadInput;
+  } catch (const nmpc::SweepNotPlaced& e) {  // the points ran: not bad input
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitRunFailed;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitBadInput;

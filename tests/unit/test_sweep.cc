@@ -131,6 +131,10 @@ TEST_CASE("sweep grid: ranges are start:step:stop, inclusive, in exact decimals"
   CHECK_THROWS_WITH(nmpc::ParseSweepGrid("a.b=0:1:10000"), Catch::Contains("10001 values"));
   CHECK(nmpc::ParseSweepGrid("a.b=1:1:10000").values.size() == 10000);
   CHECK_THROWS_WITH(nmpc::ParseSweepGrid("a.b=0:x:1"), Catch::Contains("three numbers"));
+  CHECK_THROWS_WITH(nmpc::ParseSweepGrid("a.b=1e100:1:2e100"),
+                    Catch::StartsWith("--grid a.b=1e100:1:2e100: ") && Catch::Contains("too many digits"));
+  CHECK_THROWS_WITH(nmpc::ParseSweepGrid("a.b=0:1e-30:1"),
+                    Catch::StartsWith("--grid a.b=0:1e-30:1: ") && Catch::Contains("too many digits"));
 }
 
 TEST_CASE("sweep grid: malformed values are errors naming the argument", "[sweep]") {
@@ -613,4 +617,37 @@ TEST_CASE("run --force: a summary.json nmpc-sim did not write is no licence", "[
   CHECK(!fs::exists(root / "mine" / "stale.txt"));
   CHECK(fs::exists(root / "mine" / "summary.json"));
   CHECK(Entries(root) == std::vector<std::string>{"mine"});
+}
+
+TEST_CASE("sweep: a folder that appears at -o while the points run is not replaced; the results are kept",
+          "[sweep]") {
+  const fs::path root = FreshDir("appeared");
+  const fs::path out = root / "out";
+  // A stand-in for nmpc-sim run: writes its summary into -o (argument 6 of
+  // run SCENARIO -q --force -o DIR) and, meanwhile, someone creates the
+  // sweep's target folder.
+  const fs::path fake = root / "fake-nmpc-sim";
+  WriteText(fake, "#!/bin/sh\nmkdir -p \"$6\" && echo '{\"status\": \"ok\"}' > \"$6/summary.json\"\n"
+                  "mkdir -p '" + out.string() + "' && echo mine > '" + out.string() + "/user.txt'\n");
+  fs::permissions(fake, fs::perms::owner_all);
+  const nmpc::SweepPlan plan = nmpc::MakeSweepPlan(kAcrobot, out.string(),
+                                                   {nmpc::ParseSweepGrid("simulation.t_end=0.1,0.2")}, {});
+  std::string message;
+  try {
+    nmpc::RunSweep(fake.string(), plan, 1, /*force=*/false);
+  } catch (const nmpc::SweepNotPlaced& e) {
+    message = e.what();
+  }
+  CHECK_THAT(message, Catch::Contains("appeared meanwhile"));
+  CHECK_THAT(message, Catch::Contains("the sweep's results are kept in"));
+  CHECK(Entries(out) == std::vector<std::string>{"user.txt"});
+  CHECK(ReadText(out / "user.txt") == "mine\n");
+  // The staging folder holds the complete sweep.
+  std::vector<fs::path> staging;
+  for (const auto& e : fs::directory_iterator(root))
+    if (e.path().filename().string().rfind(".out.staging-", 0) == 0) staging.push_back(e.path());
+  REQUIRE(staging.size() == 1);
+  CHECK(fs::exists(staging[0] / "sweep.csv"));
+  CHECK(fs::exists(staging[0] / "p001_t_end-0.2" / "summary.json"));
+  fs::remove_all(staging[0]);
 }

@@ -51,6 +51,9 @@ class AtomicOutputDirectory {
   /// Moves the staging folder into place (checking the target again: a
   /// folder that appeared meanwhile is replaced only under the same rule).
   void Commit();
+  /// Leaves the staging folder in place (the destructor will not remove it):
+  /// for results too costly to lose when Commit fails.
+  void Keep() { committed_ = true; }
   const std::string& target() const { return target_; }
   /// The staging folder, for writers that need sub-folders (a sweep's points).
   const std::string& staging() const { return staging_; }

@@ -312,7 +312,9 @@ std::vector<std::string> ExpandRange(const std::string& start, const std::string
   return out;
 }
 
-SweepGrid ParseSweepGrid(const std::string& text) {
+namespace {
+
+SweepGrid ParseSweepGridUnchecked(const std::string& text) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
     throw std::invalid_argument("--grid expects key.path=VALUES (v1,v2,... or start:step:stop or "
@@ -381,6 +383,18 @@ SweepGrid ParseSweepGrid(const std::string& text) {
     }
   }
   return g;
+}
+
+}  // namespace
+
+SweepGrid ParseSweepGrid(const std::string& text) {
+  try {
+    return ParseSweepGridUnchecked(text);
+  } catch (const std::invalid_argument& e) {
+    // Every message names the argument it came from.
+    if (std::string(e.what()).rfind("--grid", 0) == 0) throw;
+    throw std::invalid_argument("--grid " + text + ": " + e.what());
+  }
 }
 
 SweepPlan MakeSweepPlan(const std::string& scenario_path, const std::string& output_dir,
@@ -537,9 +551,16 @@ SweepTally RunSweep(const std::string& executable, const SweepPlan& plan, int jo
     running.erase(it);
     if (progress) progress(state);
   }
-  const SweepTally tally = CollectSweep(out.staging());
-  out.Commit();
-  return tally;
+  // The points have run: whatever goes wrong now, their results are kept.
+  try {
+    const SweepTally tally = CollectSweep(out.staging());
+    out.Commit();
+    return tally;
+  } catch (const std::exception& e) {
+    out.Keep();
+    throw SweepNotPlaced(std::string(e.what()) + "; the sweep's results are kept in '" +
+                         out.staging() + "'");
+  }
 }
 
 void EmitSweepJobs(const std::string& executable, const SweepPlan& plan, bool force,

@@ -36,6 +36,7 @@
 // is failed. A sweep is ok only if every point is.
 
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -112,10 +113,16 @@ struct SweepProgress {
   int done = 0, total = 0, ok = 0, degraded = 0, failed = 0;  ///< by exit code
 };
 
+/// Thrown when the points have run but the sweep cannot be collected or
+/// moved into place; the message names the staging folder, which is kept.
+struct SweepNotPlaced : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 /// Runs every point with at most `jobs` processes at once into a staging
 /// folder, collects, and moves it into plan.output_dir (replacing an existing
 /// sweep directory only if `force`). Throws std::runtime_error if the output
-/// directory is refused (before anything runs).
+/// directory is refused (before anything runs), SweepNotPlaced after.
 SweepTally RunSweep(const std::string& executable, const SweepPlan& plan, int jobs, bool force,
                     const std::function<void(const SweepProgress&)>& progress = nullptr);
 
