@@ -59,8 +59,9 @@ int RunSweepCommand(const std::string& scenario_path, const std::vector<std::str
   namespace fs = std::filesystem;
   try {
     if (!collect_dir.empty()) {
-      if (!scenario_path.empty() || !grid_texts.empty() || !sets.empty() || !emit_jobs.empty()) {
-        std::cerr << "error: --collect DIR takes no scenario, --grid, --set or --emit-jobs\n";
+      if (!scenario_path.empty() || !grid_texts.empty() || !sets.empty() || !emit_jobs.empty() ||
+          !output_dir.empty()) {
+        std::cerr << "error: --collect DIR takes no scenario, --grid, --set, -o or --emit-jobs\n";
         return kExitBadInput;
       }
       const nmpc::SweepTally tally = nmpc::CollectSweep(collect_dir);

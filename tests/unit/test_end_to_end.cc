@@ -131,7 +131,7 @@ TEST_CASE("e2e: bad scenarios exit 2 and create nothing", "[e2e]") {
   CHECK(RunBinary("--version") == 0);
 }
 
-TEST_CASE("e2e: an existing results directory needs --force; runs are byte-identical", "[e2e]") {
+TEST_CASE("e2e: an existing results directory needs --force, and runs are byte-identical", "[e2e]") {
   const fs::path out = FreshDir("force");
   const std::string scenario = (kSource / "scenarios/quad_lemniscate_feedforward.yaml").string();
   REQUIRE(RunBinary("run " + scenario + " -o " + out.string()) == 0);

@@ -99,7 +99,7 @@ const std::string kOurSweepJson =
 
 // ------------------------------------------------------------------ grid syntax
 
-TEST_CASE("sweep grid: ',' lists, ';' lists of vectors, flow lists and @files", "[sweep]") {
+TEST_CASE("sweep grid: comma lists, semicolon lists of vectors, flow lists and @files", "[sweep]") {
   CHECK(nmpc::ParseSweepGrid("controller.N=5,10,20").values == Values{"5", "10", "20"});
   const nmpc::SweepGrid x0 = nmpc::ParseSweepGrid("plant.x0=[1,0];[0.5, 0]");
   CHECK(x0.path == "plant.x0");
@@ -208,7 +208,7 @@ TEST_CASE("overrides: plant.x0[i] sets one element, with located errors", "[swee
 
 // -------------------------------------------------------------- output safety
 
-TEST_CASE("sweep --force: never a folder nmpc-sim did not write; it is left untouched", "[sweep]") {
+TEST_CASE("sweep --force: never a folder nmpc-sim did not write, and it is left untouched", "[sweep]") {
   const fs::path root = FreshDir("force_foreign");
   const fs::path dir = root / "mine";
   WriteText(dir / "thesis.tex", "\\section{Results}\n");
@@ -430,6 +430,9 @@ TEST_CASE("sweep --collect: a directory that is not a sweep is exit 2, clearly",
   o = Sim("sweep --collect nowhere", root);
   CHECK(o.exit_code == 2);
   CHECK_THAT(o.output, Catch::Contains("'nowhere' is not a sweep directory"));
+  o = Sim("sweep --collect d -o elsewhere", root);
+  CHECK(o.exit_code == 2);
+  CHECK_THAT(o.output, Catch::Contains("--collect DIR takes no scenario, --grid, --set, -o"));
   WriteText(root / "d" / "sweep.json", "[1, 2]\n");
   o = Sim("sweep --collect d", root);
   CHECK(o.exit_code == 2);
@@ -619,7 +622,7 @@ TEST_CASE("run --force: a summary.json nmpc-sim did not write is no licence", "[
   CHECK(Entries(root) == std::vector<std::string>{"mine"});
 }
 
-TEST_CASE("sweep: a folder that appears at -o while the points run is not replaced; the results are kept",
+TEST_CASE("sweep: a folder that appears at -o while the points run is not replaced, and the results are kept",
           "[sweep]") {
   const fs::path root = FreshDir("appeared");
   const fs::path out = root / "out";
