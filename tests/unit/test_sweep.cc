@@ -336,7 +336,7 @@ TEST_CASE("sweep: a rejected command exits 2 and leaves nothing behind", "[sweep
       {"-o out --grid simulation.t_end=1 -j -3", "-j -3"},
       {"-o out --grid simulation.t_end=1 --grid simulation.t_end=2", "sweep the same key"},
       {"-o out --grid simulation.t_end=1 --set output.dt=", "empty value"},
-      {"-o out --grid 'plant.x0[9]=1'", "index [9] is out of range"},
+      {"-o out --grid 'plant.x0[9]=1'", "plant.x0[9]: index [9] is out of range"},
       {"-o out --grid simulation.t_end=0:0:1", "must not be 0"},
       {"--grid simulation.t_end=1 -o \"$(printf 'a\\nb')\"", "control character"},
   };

@@ -437,9 +437,11 @@ SweepPlan MakeSweepPlan(const std::string& scenario_path, const std::string& out
       for (auto& i : issues) {
         for (size_t g = 0; g < grids.size(); ++g) {  // the value came from --grid, not --set
           const std::string from = "(from --set " + grids[g].path + "=" + point.values[g] + ")";
-          if (const auto at = i.message.find(from); at != std::string::npos)
+          if (const auto at = i.message.find(from); at != std::string::npos) {
             i.message.replace(at, from.size(),
                               "(from --grid " + grids[g].argument + ", value " + point.values[g] + ")");
+            if (i.message.rfind("--set: ", 0) == 0) i.message.erase(0, 7);
+          }
         }
         i.message += " [sweep point " + point.label + "]";
       }
