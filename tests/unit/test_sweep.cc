@@ -654,3 +654,24 @@ TEST_CASE("sweep: a folder that appears at -o while the points run is not replac
   CHECK(fs::exists(staging[0] / "p001_t_end-0.2" / "summary.json"));
   fs::remove_all(staging[0]);
 }
+
+TEST_CASE("sweep --force never replaces a sweep directory holding its own scenario or values file",
+          "[sweep][e2e]") {
+  const fs::path root = FreshDir("inputs_inside");
+  const std::string grid = " --set simulation.t_end=0.1 --grid 'plant.x0[0]=0.1' -q -o out";
+  REQUIRE(Sim("sweep " + kAcrobot + grid, root).exit_code == 0);
+  fs::copy_file(kAcrobot, root / "out" / "acro.yaml");
+  WriteText(root / "out" / "values.yaml", "- 0.1\n- 0.2\n");
+  const auto before = Snapshot(root / "out");
+  for (const std::string& args :
+       {"sweep out/acro.yaml" + grid + " --force", "sweep out/acro.yaml" + grid + " --force --emit-jobs j.txt",
+        "sweep " + kAcrobot + " --grid plant.x0[1]=@out/values.yaml -q -o out --force"}) {
+    INFO(args);
+    const Outcome o = Sim(args, root);
+    INFO(o.output);
+    CHECK(o.exit_code == 2);
+    CHECK_THAT(o.output, Catch::Contains("lies inside the sweep directory 'out'"));
+    CHECK(Snapshot(root / "out") == before);
+    CHECK(Entries(root) == std::vector<std::string>{"out"});
+  }
+}

@@ -275,6 +275,24 @@ void WriteFileAtomically(const fs::path& dir, const std::string& name, const std
   }
 }
 
+// Replacing the sweep directory must not delete what the sweep reads: the
+// scenario and the @FILE of a grid must lie outside it.
+void CheckInputsOutside(const SweepPlan& plan) {
+  std::error_code ec;
+  const fs::path dir = fs::weakly_canonical(fs::absolute(plan.output_dir), ec);
+  if (ec || !fs::exists(dir, ec)) return;
+  auto check = [&](const std::string& file, const std::string& what) {
+    const fs::path f = fs::weakly_canonical(fs::absolute(file), ec);
+    if (!ec && std::mismatch(dir.begin(), dir.end(), f.begin(), f.end()).first == dir.end())
+      throw std::invalid_argument(what + " '" + file + "' lies inside the sweep directory '" +
+                                  plan.output_dir + "', which the sweep replaces: move it out first");
+  };
+  check(plan.scenario_path, "the scenario");
+  for (const auto& g : plan.grids)
+    if (const auto eq = g.argument.find('='); eq != std::string::npos && g.argument[eq + 1] == '@')
+      check(g.argument.substr(eq + 2), "the values file of --grid " + g.argument + ",");
+}
+
 // True if `path` holds nothing but lines of the form PointJobLine writes.
 bool LooksLikeJobsFile(const fs::path& path) {
   std::error_code ec;
@@ -511,7 +529,8 @@ std::string SweepTallyText(const SweepTally& t) {
 
 SweepTally RunSweep(const std::string& executable, const SweepPlan& plan, int jobs, bool force,
                     const std::function<void(const SweepProgress&)>& progress) {
-  AtomicOutputDirectory out(plan.output_dir, force, SweepMarker());
+  AtomicOutputDirectory out(plan.output_dir, force, SweepMarker());  // refuses first
+  CheckInputsOutside(plan);
   out.WriteFile("sweep.json", PlanJson(plan).dump(2) + "\n");
   const fs::path logs = fs::path(out.staging()) / "logs";
   fs::create_directory(logs);
@@ -595,6 +614,7 @@ void EmitSweepJobs(const std::string& executable, const SweepPlan& plan, bool fo
   for (const auto& p : plan.points) lines += PointJobLine(executable, plan, p) + "\n";
 
   AtomicOutputDirectory out(plan.output_dir, force, SweepMarker());
+  CheckInputsOutside(plan);
   out.WriteFile("sweep.json", PlanJson(plan).dump(2) + "\n");
   fs::create_directory(fs::path(out.staging()) / "logs", ec);
   if (ec) throw std::runtime_error("cannot create the logs folder: " + ec.message());

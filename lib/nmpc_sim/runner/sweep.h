@@ -11,7 +11,7 @@
 // points run inside a staging folder beside DIR, which replaces DIR only when
 // the sweep is complete, and `--force` replaces only a sweep directory
 // nmpc-sim wrote (its sweep.json), never the working or home directory or a
-// folder holding them.
+// folder holding them, nor one holding the sweep's scenario or @FILE.
 //
 // Grid syntax, KEY=VALUES. KEY is a scenario key path as for --set, and may
 // index into a list the scenario holds (plant.x0[0], controller.Q[2]).
