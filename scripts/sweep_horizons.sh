@@ -14,7 +14,7 @@ rows = list(csv.DictReader(open(sys.argv[1])))
 assert [r["controller.N"] for r in rows] == ["5", "10", "20", "40"], rows
 for r in rows:
     assert r["status"] == "ok" and r["exit_code"] == "0", r
-    assert r["solves"] == "26" and r["failed_solves"] == "0" and r["fallbacks"] == "0", r
+    assert r["solves"] == "26" and r["failures"] == "0" and r["fallbacks"] == "0", r
     assert 0 < float(r["position_rmse_m"]) < 0.1, r
 print("| N | position RMSE [m] | median solve [ms] | iterations |")
 print("|---|---|---|---|")

@@ -514,13 +514,14 @@ TEST_CASE("sweep.csv: position RMSE in metres only with a position, one rmse_ co
                                 "first_fallback_t": null, "state_bound_violation_rows": 0,
                                 "first_state_bound_violation_t": null},
                 "final_state": {"theta": 0.1, "omega": 0},
-                "tracking_rmse": {"theta": 0.5, "omega": 2.0}})");
+                "tracking_rmse": {"theta": 0.5, "omega": 2.0},
+                "tracking_rmse_units": {"theta": "rad", "omega": "rad/s"}})");
   const nmpc::SweepTally t = nmpc::CollectSweep(dir.string());
   CHECK(nmpc::SweepExitCode(t) == 3);
   CHECK(nmpc::SweepExitCode(t, /*allow_degraded=*/true) == 0);
   const std::string header = ReadText(dir / "sweep.csv").substr(0, ReadText(dir / "sweep.csv").find('\n'));
   CHECK(header ==
-        "point,k,status,exit_code,samples,t_reached,solves,failed_solves,first_failed_solve_t,fallbacks,"
+        "point,k,status,exit_code,samples,t_reached,solves,failures,first_failed_solve_t,fallbacks,"
         "first_fallback_t,state_bound_violation_rows,first_state_bound_violation_t,solve_median_s,"
         "solve_p95_s,iterations_mean,position_rmse_m,rmse_x,rmse_y,rmse_z,rmse_theta,rmse_omega,wall_s");
   const auto rows = ReadCsv(dir / "sweep.csv");
@@ -530,7 +531,7 @@ TEST_CASE("sweep.csv: position RMSE in metres only with a position, one rmse_ co
   CHECK(quad.at("position_rmse_m") == "1.3");
   CHECK(quad.at("rmse_z") == "1.2");
   CHECK(quad.at("rmse_theta").empty());
-  CHECK(quad.at("failed_solves") == "2");
+  CHECK(quad.at("failures") == "2");
   CHECK(quad.at("first_failed_solve_t") == "0.1");
   CHECK(quad.at("fallbacks") == "1");
   CHECK(quad.at("first_fallback_t") == "0.2");
@@ -540,7 +541,7 @@ TEST_CASE("sweep.csv: position RMSE in metres only with a position, one rmse_ co
   CHECK(pend.at("position_rmse_m").empty());  // no position: never a mean over theta and omega
   CHECK(pend.at("rmse_theta") == "0.5");
   CHECK(pend.at("rmse_omega") == "2");
-  CHECK(pend.at("failed_solves") == "0");
+  CHECK(pend.at("failures") == "0");
   CHECK(pend.at("first_failed_solve_t").empty());
   // sweep.json: each point's status and exit code, and the counts.
   std::ifstream in(dir / "sweep.json");
@@ -551,6 +552,7 @@ TEST_CASE("sweep.csv: position RMSE in metres only with a position, one rmse_ co
   CHECK(j["points"][0]["exit_code"] == 3);
   CHECK(j["points"][1]["status"] == "ok");
   CHECK(j["points"][1]["exit_code"].is_null());
+  CHECK(j["rmse_units"] == nlohmann::json{{"rmse_theta", "rad"}, {"rmse_omega", "rad/s"}});
   CHECK(j["scenario"] == "s.yaml");  // the plan is kept
   CHECK(Entries(dir) == std::vector<std::string>{"logs", "pend", "quad", "sweep.csv", "sweep.json"});
 }
@@ -568,10 +570,10 @@ TEST_CASE("sweep: a degraded point makes the sweep exit 3, 0 with --allow-degrad
   REQUIRE(rows.size() == 2);
   CHECK(rows[0].at("status") == "degraded");
   CHECK(rows[0].at("exit_code") == "3");
-  CHECK(rows[0].at("failed_solves") == rows[0].at("solves"));
+  CHECK(rows[0].at("failures") == rows[0].at("solves"));
   CHECK(std::stoi(rows[0].at("fallbacks")) > 0);
   CHECK(rows[1].at("status") == "ok");
-  CHECK(rows[1].at("failed_solves") == "0");
+  CHECK(rows[1].at("failures") == "0");
   for (const auto& r : rows) {
     CHECK(r.at("position_rmse_m").empty());  // a pendulum has no position
     CHECK(!r.at("rmse_theta").empty());

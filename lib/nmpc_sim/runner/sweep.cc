@@ -676,6 +676,7 @@ SweepTally CollectSweep(const std::string& output_dir) {
   };
   std::vector<Row> rows;
   std::vector<std::string> states;
+  Json units = Json::object();  // tracking_rmse_units of the points
   auto add_state = [&](const std::string& name) {
     if (std::find(states.begin(), states.end(), name) == states.end()) states.push_back(name);
   };
@@ -709,6 +710,9 @@ SweepTally CollectSweep(const std::string& output_dir) {
       Count(&tally, row.cls);
       if (row.summary["final_state"].is_object())
         for (const auto& [k, v] : row.summary["final_state"].items()) add_state(k);
+      if (row.summary["tracking_rmse_units"].is_object())
+        for (const auto& [k, v] : row.summary["tracking_rmse_units"].items())
+          if (v.is_string() && !units.contains(k)) units[k] = v;
       if (row.summary["tracking_rmse"].is_object())
         for (const auto& [k, v] : row.summary["tracking_rmse"].items())
           if (k != "position" && v.is_number()) add_state(k);
@@ -727,7 +731,7 @@ SweepTally CollectSweep(const std::string& output_dir) {
   };
   std::string csv = "point";
   for (const auto& g : plan["grids"]) csv += "," + CsvField(g["path"].get<std::string>());
-  csv += ",status,exit_code,samples,t_reached,solves,failed_solves,first_failed_solve_t,fallbacks,"
+  csv += ",status,exit_code,samples,t_reached,solves,failures,first_failed_solve_t,fallbacks,"
          "first_fallback_t,state_bound_violation_rows,first_state_bound_violation_t,solve_median_s,"
          "solve_p95_s,iterations_mean,position_rmse_m";
   for (const auto& name : states) csv += "," + CsvField("rmse_" + name);
@@ -761,6 +765,11 @@ SweepTally CollectSweep(const std::string& output_dir) {
     plan["points"][i]["status"] = rows[i].cls;
     plan["points"][i]["exit_code"] = rows[i].code ? Json(*rows[i].code) : Json();
   }
+  Json rmse_units = Json::object();
+  if (units.contains("position")) rmse_units["position_rmse_m"] = units["position"];
+  for (const auto& name : states)
+    if (units.contains(name)) rmse_units["rmse_" + name] = units[name];
+  plan["rmse_units"] = rmse_units;
   plan["status"] = tally.failed > 0 ? "failed" : tally.degraded > 0 ? "degraded" : "ok";
   plan["counts"] = {{"points", tally.points}, {"ok", tally.ok},       {"degraded", tally.degraded},
                     {"failed", tally.failed}, {"missing", tally.missing}};

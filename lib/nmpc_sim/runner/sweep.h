@@ -142,13 +142,15 @@ void EmitSweepJobs(const std::string& executable, const SweepPlan& plan, bool fo
 ///
 /// sweep.csv columns: point, one per grid (its key path), status
 /// (ok|degraded|failed|missing), exit_code (empty if unknown), samples,
-/// t_reached, solves, failed_solves, first_failed_solve_t, fallbacks,
+/// t_reached, solves, failures (failed solves), first_failed_solve_t, fallbacks,
 /// first_fallback_t, state_bound_violation_rows,
 /// first_state_bound_violation_t (times in s, empty if never), solve_median_s,
-/// solve_p95_s, iterations_mean, position_rmse_m (x, y, z against the
-/// reference, empty when the plant has no position or there is no
-/// reference), rmse_<state> for every state (in the state's own unit), wall_s.
-/// A value a point's summary does not have is empty.
+/// solve_p95_s, iterations_mean, position_rmse_m (summary.json's
+/// tracking_rmse.position: the states in metres against the reference; empty
+/// when the plant has no position or there is no reference), rmse_<state>
+/// for every state (in the state's own unit, listed in sweep.json's
+/// "rmse_units" where the points' summaries name it), wall_s. A value a
+/// point's summary does not have is empty.
 SweepTally CollectSweep(const std::string& output_dir);
 
 }  // namespace nmpc
