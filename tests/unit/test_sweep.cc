@@ -7,6 +7,9 @@
 #include <map>
 #include <sstream>
 
+#include <pwd.h>
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
@@ -280,6 +283,16 @@ TEST_CASE("sweep --force: never '.', '..', '/', the home directory or one holdin
     CHECK(o.exit_code == 2);
     CHECK_THAT(o.output, Catch::Contains("contains the home directory"));
     CHECK(Snapshot(root) == before);
+  }
+  // Without $HOME, the account's home directory (from the password database).
+  if (const passwd* pw = getpwuid(getuid()); pw && pw->pw_dir && fs::is_directory(pw->pw_dir)) {
+    const std::string cmd = "cd '" + elsewhere.string() + "' && env -u HOME " + NMPC_SIM_BINARY +
+                            " sweep " + kAcrobot + " --grid simulation.t_end=0.1 -q --force -o '" +
+                            pw->pw_dir + "' > '" + (root / "../nmpc_sim_sweep_nohome.txt").string() +
+                            "' 2>&1";
+    const int status = std::system(cmd.c_str());
+    CHECK(WEXITSTATUS(status) == 2);
+    CHECK_THAT(ReadText(root / "../nmpc_sim_sweep_nohome.txt"), Catch::Contains("home directory"));
   }
   // The run's --force follows the same rule (one implementation).
   WriteText(work / "summary.json", "{\"nmpc_sim_version\": \"0\", \"status\": \"ok\"}\n");

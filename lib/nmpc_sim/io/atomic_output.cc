@@ -6,6 +6,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include <pwd.h>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
@@ -32,6 +33,8 @@ std::string MarkerProblem(const std::string& dir, const OutputMarker& marker) {
   std::error_code ec;
   if (!fs::is_regular_file(fs::symlink_status(file, ec)))
     return "no " + marker.file;
+  if (fs::file_size(file, ec) > (256u << 20))  // nmpc-sim's are far smaller
+    return marker.file + " is not one nmpc-sim wrote (larger than 256 MiB)";
   std::ifstream in(file, std::ios::binary);
   const nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
   if (!j.is_object()) return marker.file + " is not one nmpc-sim wrote (not a JSON object)";
@@ -55,7 +58,12 @@ void CheckReplaceable(const std::string& dir, const OutputMarker& marker) {
   if (!ec && IsSameOrAncestor(target, cwd))
     throw std::runtime_error(quoted + (target == cwd ? " is" : " contains") +
                              " the working directory; --force will not replace it");
-  if (const char* home = std::getenv("HOME"); home && *home) {
+  const char* home = std::getenv("HOME");
+  if (!home || !*home) {  // no $HOME: the account's home directory
+    const passwd* pw = ::getpwuid(::getuid());
+    home = pw ? pw->pw_dir : nullptr;
+  }
+  if (home && *home) {
     const fs::path h = fs::canonical(home, ec);
     if (!ec && IsSameOrAncestor(target, h))
       throw std::runtime_error(quoted + (target == h ? " is" : " contains") +
