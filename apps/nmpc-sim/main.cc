@@ -11,6 +11,9 @@
 #include <string>
 #include <vector>
 
+#include <csignal>
+
+#include <signal.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -50,6 +53,22 @@ std::string SelfExecutable(const char* argv0) {
   std::error_code ec;
   const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
   return ec ? std::string(argv0) : self.string();
+}
+
+// The signal that asked a sweep to stop (0: none). The application's own
+// state: the library only asks through RunSweep's stop_requested.
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+extern "C" void OnStopSignal(int signal) { g_stop_signal = signal; }
+
+// SIGINT and SIGTERM stop the sweep (without SA_RESTART, so its wait returns).
+void CatchStopSignals() {
+  struct sigaction action {};
+  action.sa_handler = OnStopSignal;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = 0;
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
 }
 
 int RunSweepCommand(const std::string& scenario_path, const std::vector<std::string>& grid_texts,
@@ -97,13 +116,25 @@ int RunSweepCommand(const std::string& scenario_path, const std::vector<std::str
     jobs = std::min<int>(jobs, static_cast<int>(plan.points.size()));
     const bool tty = isatty(fileno(stderr)) && !quiet;
     const auto start = std::chrono::steady_clock::now();
-    const nmpc::SweepTally tally = nmpc::RunSweep(self, plan, jobs, force, [&](const nmpc::SweepProgress& p) {
-      if (!tty) return;
-      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      const double eta = p.done ? el / p.done * (p.total - p.done) : 0.0;
-      std::fprintf(stderr, "\r  %d / %d points, %d ok, %d degraded, %d failed, ETA %.0f s   ", p.done,
-                   p.total, p.ok, p.degraded, p.failed, eta);
-    });
+    CatchStopSignals();
+    nmpc::SweepTally tally;
+    try {
+      tally = nmpc::RunSweep(
+          self, plan, jobs, force,
+          [&](const nmpc::SweepProgress& p) {
+            if (!tty) return;
+            const double el =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            const double eta = p.done ? el / p.done * (p.total - p.done) : 0.0;
+            std::fprintf(stderr, "\r  %d / %d points, %d ok, %d degraded, %d failed, ETA %.0f s   ",
+                         p.done, p.total, p.ok, p.degraded, p.failed, eta);
+          },
+          [] { return g_stop_signal != 0; });
+    } catch (const nmpc::SweepInterrupted& e) {
+      if (tty) std::fprintf(stderr, "\r\033[K");
+      std::cerr << "sweep: " << e.what() << "\n";
+      return 128 + g_stop_signal;
+    }
     if (tty) std::fprintf(stderr, "\r\033[K");
     if (!quiet)
       std::cout << fmt::format("sweep: {}, {} jobs\n  results: {}/sweep.csv\n",

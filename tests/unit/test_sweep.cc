@@ -1,12 +1,14 @@
 // Sweeps: the --grid syntax, element paths of overrides, the --force rule
 // for sweep directories, --emit-jobs from any directory, --collect of
 // missing points, and the sweep's status per point and exit code.
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
 
+#include <signal.h>
 #include <pwd.h>
 #include <unistd.h>
 
@@ -689,4 +691,40 @@ TEST_CASE("sweep --force never replaces a sweep directory holding its own scenar
     CHECK(Snapshot(root / "out") == before);
     CHECK(Entries(root) == std::vector<std::string>{"out"});
   }
+}
+
+namespace {
+volatile std::sig_atomic_t g_test_stop = 0;
+extern "C" void OnTestStop(int) { g_test_stop = 1; }
+}  // namespace
+
+TEST_CASE("sweep: interrupted, it ends its points and leaves the previous sweep as it was",
+          "[sweep]") {
+  const fs::path root = FreshDir("interrupted");
+  const fs::path out = root / "out";
+  WriteText(out / "sweep.json", kOurSweepJson);
+  WriteText(out / "old.txt", "previous sweep\n");
+  const auto before = Snapshot(out);
+  // A point that never ends by itself and keeps asking its parent to stop
+  // (SIGUSR1, caught below without SA_RESTART, as the application does).
+  const fs::path fake = root / "fake-nmpc-sim";
+  WriteText(fake, "#!/bin/sh\nmkdir -p \"$6\"\nwhile :; do kill -USR1 $PPID; sleep 0.1; done\n");
+  fs::permissions(fake, fs::perms::owner_all);
+  struct sigaction action {}, previous {};
+  action.sa_handler = OnTestStop;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGUSR1, &action, &previous);
+  g_test_stop = 0;
+  const nmpc::SweepPlan plan = nmpc::MakeSweepPlan(kAcrobot, out.string(),
+                                                   {nmpc::ParseSweepGrid("simulation.t_end=0.1,0.2,0.3")}, {});
+  std::string message;
+  try {
+    nmpc::RunSweep(fake.string(), plan, 2, /*force=*/true, nullptr, [] { return g_test_stop != 0; });
+  } catch (const nmpc::SweepInterrupted& e) {
+    message = e.what();
+  }
+  sigaction(SIGUSR1, &previous, nullptr);
+  CHECK_THAT(message, Catch::Contains("interrupted after 0 of 3 points"));
+  CHECK(Snapshot(out) == before);
+  CHECK(Entries(root) == std::vector<std::string>{"fake-nmpc-sim", "out"});  // no staging folder
 }

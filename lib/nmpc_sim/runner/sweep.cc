@@ -11,6 +11,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <cerrno>
+#include <csignal>
+
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -528,7 +531,8 @@ std::string SweepTallyText(const SweepTally& t) {
 }
 
 SweepTally RunSweep(const std::string& executable, const SweepPlan& plan, int jobs, bool force,
-                    const std::function<void(const SweepProgress&)>& progress) {
+                    const std::function<void(const SweepProgress&)>& progress,
+                    const std::function<bool()>& stop_requested) {
   AtomicOutputDirectory out(plan.output_dir, force, SweepMarker());  // refuses first
   CheckInputsOutside(plan);
   out.WriteFile("sweep.json", PlanJson(plan).dump(2) + "\n");
@@ -538,7 +542,17 @@ SweepTally RunSweep(const std::string& executable, const SweepPlan& plan, int jo
   size_t next = 0;
   SweepProgress state;
   state.total = static_cast<int>(plan.points.size());
+  // Interrupted: end the running points, and leave nothing behind (the
+  // staging folder goes with `out`; the target is as it was).
+  auto stop_if_requested = [&] {
+    if (!stop_requested || !stop_requested()) return;
+    for (const auto& [child, unused] : running) kill(child, SIGTERM);
+    for (const auto& [child, unused] : running) waitpid(child, nullptr, 0);
+    throw SweepInterrupted(fmt::format("interrupted after {} of {} points; '{}' is as it was",
+                                       state.done, state.total, plan.output_dir));
+  };
   while (next < plan.points.size() || !running.empty()) {
+    stop_if_requested();
     while (next < plan.points.size() && static_cast<int>(running.size()) < std::max(1, jobs)) {
       const SweepPoint& point = plan.points[next];
       const std::vector<std::string> argv_s = PointCommand(executable, plan, point, out.staging());
@@ -561,7 +575,10 @@ SweepTally RunSweep(const std::string& executable, const SweepPlan& plan, int jo
     }
     int status = 0;
     const pid_t pid = waitpid(-1, &status, 0);
-    if (pid < 0) break;
+    if (pid < 0) {
+      if (errno == EINTR) continue;  // a signal: stop_if_requested decides
+      break;
+    }
     auto it = running.find(pid);
     if (it == running.end()) continue;
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);

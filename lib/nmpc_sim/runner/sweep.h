@@ -119,12 +119,21 @@ struct SweepNotPlaced : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Thrown when `stop_requested` said so: the running points were ended
+/// (SIGTERM) and the staging folder removed; plan.output_dir is as it was.
+struct SweepInterrupted : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 /// Runs every point with at most `jobs` processes at once into a staging
 /// folder, collects, and moves it into plan.output_dir (replacing an existing
 /// sweep directory only if `force`). Throws std::runtime_error if the output
 /// directory is refused (before anything runs), SweepNotPlaced after.
+/// `stop_requested` is asked before each start and after each wait (a wait
+/// a caught signal interrupts ends early); the caller owns any signal handling.
 SweepTally RunSweep(const std::string& executable, const SweepPlan& plan, int jobs, bool force,
-                    const std::function<void(const SweepProgress&)>& progress = nullptr);
+                    const std::function<void(const SweepProgress&)>& progress = nullptr,
+                    const std::function<bool()>& stop_requested = nullptr);
 
 /// Writes plan.output_dir (sweep.json and logs/, atomically, same rule as
 /// RunSweep) and `jobs_file`, one PointJobLine per point. An existing
