@@ -27,7 +27,9 @@ const fs::path kSource = NMPC_SIM_SOURCE_DIR;
 const std::string kAcrobot = (kSource / "scenarios/acrobot_free_swing.yaml").string();
 
 fs::path FreshDir(const std::string& name) {
-  fs::path p = fs::temp_directory_path() / ("nmpc_sim_sweep_" + name);
+  // Per process: test cases may run at once (ctest -j, other checkouts).
+  fs::path p = fs::temp_directory_path() /
+               ("nmpc_sim_sweep_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(p);
   fs::create_directories(p);
   return fs::canonical(p);
@@ -67,7 +69,8 @@ struct Outcome {
 
 // Runs nmpc-sim with `args` in `cwd` (HOME set to `home` if given).
 Outcome Sim(const std::string& args, const fs::path& cwd, const std::string& home = "") {
-  const fs::path log = fs::temp_directory_path() / "nmpc_sim_sweep_test_output.txt";
+  const fs::path log =
+      fs::temp_directory_path() / ("nmpc_sim_sweep_output_" + std::to_string(::getpid()) + ".txt");
   const std::string cmd = "cd '" + cwd.string() + "' && " + (home.empty() ? "" : "HOME='" + home + "' ") +
                           NMPC_SIM_BINARY + " " + args + " > '" + log.string() + "' 2>&1";
   const int status = std::system(cmd.c_str());
@@ -290,11 +293,11 @@ TEST_CASE("sweep --force: never '.', '..', '/', the home directory or one holdin
   if (const passwd* pw = getpwuid(getuid()); pw && pw->pw_dir && fs::is_directory(pw->pw_dir)) {
     const std::string cmd = "cd '" + elsewhere.string() + "' && env -u HOME " + NMPC_SIM_BINARY +
                             " sweep " + kAcrobot + " --grid simulation.t_end=0.1 -q --force -o '" +
-                            pw->pw_dir + "' > '" + (root / "../nmpc_sim_sweep_nohome.txt").string() +
+                            pw->pw_dir + "' > '" + (elsewhere / "nohome.txt").string() +
                             "' 2>&1";
     const int status = std::system(cmd.c_str());
     CHECK(WEXITSTATUS(status) == 2);
-    CHECK_THAT(ReadText(root / "../nmpc_sim_sweep_nohome.txt"), Catch::Contains("home directory"));
+    CHECK_THAT(ReadText(elsewhere / "nohome.txt"), Catch::Contains("home directory"));
   }
   // The run's --force follows the same rule (one implementation).
   WriteText(work / "summary.json", "{\"nmpc_sim_version\": \"0\", \"status\": \"ok\"}\n");
@@ -706,9 +709,11 @@ TEST_CASE("sweep: interrupted, it ends its points and leaves the previous sweep 
   WriteText(out / "old.txt", "previous sweep\n");
   const auto before = Snapshot(out);
   // A point that never ends by itself and keeps asking its parent to stop
-  // (SIGUSR1, caught below without SA_RESTART, as the application does).
+  // (SIGUSR1, caught below without SA_RESTART, as the application does). It
+  // writes nothing itself: an external command of it (mkdir) would outlive
+  // the SIGTERM that ends the shell and could write after the clean-up.
   const fs::path fake = root / "fake-nmpc-sim";
-  WriteText(fake, "#!/bin/sh\nmkdir -p \"$6\"\nwhile :; do kill -USR1 $PPID; sleep 0.1; done\n");
+  WriteText(fake, "#!/bin/sh\nwhile :; do kill -USR1 $PPID; sleep 0.1; done\n");
   fs::permissions(fake, fs::perms::owner_all);
   struct sigaction action {}, previous {};
   action.sa_handler = OnTestStop;

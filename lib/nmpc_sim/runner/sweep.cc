@@ -256,6 +256,12 @@ std::optional<int> ReadExitCode(const fs::path& logs, const std::string& label) 
   return std::nullopt;
 }
 
+// Waits until `child` has ended, through signals that interrupt the wait.
+void WaitFor(pid_t child) {
+  while (waitpid(child, nullptr, 0) < 0 && errno == EINTR) {
+  }
+}
+
 // Writes dir/name through a temporary file and a rename.
 void WriteFileAtomically(const fs::path& dir, const std::string& name, const std::string& text) {
   const fs::path tmp = dir / ("." + name + ".tmp-" + std::to_string(::getpid()));
@@ -547,7 +553,7 @@ SweepTally RunSweep(const std::string& executable, const SweepPlan& plan, int jo
   auto stop_if_requested = [&] {
     if (!stop_requested || !stop_requested()) return;
     for (const auto& [child, unused] : running) kill(child, SIGTERM);
-    for (const auto& [child, unused] : running) waitpid(child, nullptr, 0);
+    for (const auto& [child, unused] : running) WaitFor(child);
     throw SweepInterrupted(fmt::format("interrupted after {} of {} points; '{}' is as it was",
                                        state.done, state.total, plan.output_dir));
   };
@@ -568,7 +574,7 @@ SweepTally RunSweep(const std::string& executable, const SweepPlan& plan, int jo
       const int rc = posix_spawn(&pid, argv_s[0].c_str(), &actions, nullptr, argv.data(), environ);
       posix_spawn_file_actions_destroy(&actions);
       if (rc != 0) {
-        for (const auto& [child, unused] : running) waitpid(child, nullptr, 0);
+        for (const auto& [child, unused] : running) WaitFor(child);
         throw std::runtime_error(fmt::format("cannot start '{}': {}", executable, std::strerror(rc)));
       }
       running[pid] = next++;
