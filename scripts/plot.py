@@ -1092,7 +1092,8 @@ def plot_trajopt_controls(res):
 
 # --------------------------------------------------------------------------
 # Sweeps: sweep.csv holds one row per point: point, the swept keys, status,
-# exit_code, samples, solves, failures, solve_median_s, ..., tracking_rmse...
+# exit_code, samples, solves, failures, solve_median_s, ..., position_rmse_m
+# (empty without positions), rmse_<state>... (units in sweep.json's rmse_units)
 
 STATUS_COLORS = {"ok": "tab:green", "degraded": "tab:orange", "failed": FAILED_COLOR}
 OTHER_STATUS_COLOR = "0.5"
@@ -1136,16 +1137,33 @@ def plot_sweep(res):
     keys = _swept_keys(res, sw)
     status = sw.strings("status") if sw.has("status") else ["?"] * len(sw)
     colors = [STATUS_COLORS.get(s, OTHER_STATUS_COLOR) for s in status]
-    rmse_cols = [h for h in sw.header if h.startswith("tracking_rmse")]
     metrics = []
-    if rmse_cols:
-        metrics.append(("tracking RMSE", rmse_cols, 1.0))
+    import numpy as np  # noqa: F811
+    def has_values(col):
+        return sw.has(col) and bool(np.isfinite(sw.col(col)).any())
+    units = _read_json(os.path.join(res.dir, "sweep.json")).get("rmse_units") or {}
+    if has_values("position_rmse_m"):
+        # One figure in one unit: the RMS distance to the reference [m].
+        metrics.append(("position RMSE [m]", ["position_rmse_m"], 1.0))
+    else:
+        # No positions: each state's RMSE in its own panel and unit (never
+        # mixed units on one axis), for the first four states.
+        state_cols = [h for h in sw.header if h.startswith("rmse_") and has_values(h)]
+        for col in state_cols[:4]:
+            unit = units.get(col)
+            metrics.append(("RMSE of %s%s" % (col[len("rmse_"):], " [%s]" % unit if unit else ""),
+                            [col], 1.0))
+        if not state_cols:  # sweeps written before the per-state columns
+            old = [h for h in sw.header if h.startswith("tracking_rmse")]
+            if old:
+                metrics.append(("tracking RMSE", old, 1.0))
     if sw.has("solve_median_s"):
         metrics.append(("median solve time [ms]", ["solve_median_s"], 1e3))
     if sw.has("failures"):
         metrics.append(("failed solves", ["failures"], 1.0))
     if not metrics:
-        raise ResultsError("%s: none of tracking_rmse, solve_median_s, failures" % sw.path)
+        raise ResultsError("%s: none of position_rmse_m, rmse_<state>, solve_median_s, failures"
+                           % sw.path)
     fig, axs = plt.subplots(len(keys), len(metrics), squeeze=False, layout="constrained",
                             figsize=(4.6 * len(metrics) + 2.6, 3.3 * len(keys) + 1.2))
     markers = ["o", "s", "^", "D", "v", "P", "X"]

@@ -122,13 +122,18 @@ def main(out):
             med = "" if status == "failed" else repr(1e-4 * n ** 1.6)
             rmse = "" if status == "failed" else repr(0.1 + 0.02 * n + (0.5 if x0 == "[3.1,0]" else 0))
             code = {"ok": "0", "degraded": "3", "failed": "1"}[status]
+            rmse2 = "" if status == "failed" else repr(0.3 + 0.01 * n)
             rows.append(["p%03d" % k, str(n), '"%s"' % x0, status, code, "40", "40", str(fails), med,
-                         med, "3.5", rmse, "0.5"])
+                         med, "3.5", "", rmse, rmse2, rmse, "0.5"])
             k += 1
     write_csv(os.path.join(s, "sweep.csv"),
               ["point", "controller.N", "plant.x0", "status", "exit_code", "samples", "solves",
-               "failures", "solve_median_s", "solve_p95_s", "iterations_mean", "tracking_rmse",
-               "wall_s"], rows)
+               "failures", "solve_median_s", "solve_p95_s", "iterations_mean", "position_rmse_m",
+               "rmse_c_a", "rmse_level", "rmse_v", "wall_s"], rows)
+    with open(os.path.join(s, "sweep.json"), "w") as f:
+        json.dump({"grids": [{"path": "controller.N"}, {"path": "plant.x0"}],
+                   "rmse_units": {"position_rmse_m": "m", "rmse_c_a": "mol/l",
+                                  "rmse_level": "m^3", "rmse_v": "m/s"}}, f)
 
     n = os.path.join(out, "not_results")
     os.makedirs(n, exist_ok=True)

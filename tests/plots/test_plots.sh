@@ -220,6 +220,10 @@ if "generic/solves.png" in r:
 if "generic/controls.png" in r:
     if not any("reference" in l for l in r["generic/controls.png"]["panels"][0]["lines"]):
         errors.append("the ref_<control> feed-forward is not drawn")
+if "sweep_fake/sweep.png" in r:
+    labels = [p["ylabel"] for p in r["sweep_fake/sweep.png"]["panels"]]
+    if "RMSE of c_a [mol/l]" not in labels or any(l == "tracking RMSE" for l in labels):
+        errors.append("sweep.png: RMSE panels %s are not one per state with its unit" % labels)
 if errors:
     print("test_plots: FAIL:\n  " + "\n  ".join(errors), file=sys.stderr)
     sys.exit(1)

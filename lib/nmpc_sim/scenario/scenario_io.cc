@@ -104,10 +104,10 @@ class Reader {
   void Begin(const YAML::Node& root) {
     if (!root.IsMap()) {
       Error(root, "", fmt::format("expected a map of scenario keys, found {}", Describe(root)));
-      frames_.push_back({root, "", {}, false, true, YAML::Node()});
+      frames_.push_back({root, "", {}, false, true, YAML::Node(), {}, false});
       return;
     }
-    frames_.push_back({root, "", {}, true, true, YAML::Node()});
+    frames_.push_back({root, "", {}, true, true, YAML::Node(), {}, false});
   }
   void End() {
     CheckUnknown(frames_.back());
@@ -220,7 +220,7 @@ class Reader {
     if (f.names_only) return;
     const std::string path = Join(f.path, key);
     YAML::Node n = f.valid ? Get(f, key) : YAML::Node();
-    Frame child{YAML::Node(YAML::NodeType::Map), path, {}, f.valid, true, YAML::Node()};
+    Frame child{YAML::Node(YAML::NodeType::Map), path, {}, f.valid, true, YAML::Node(), {}, false};
     if (f.valid && n && !n.IsNull()) {
       Mark(path, n);
       if (!n.IsMap()) {
