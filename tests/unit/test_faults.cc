@@ -38,9 +38,11 @@ struct Outcome {
   std::string output;  // stdout + stderr
 };
 
-Outcome Run(const std::string& args) {
+// `prefix` goes before the binary (e.g. "timeout 60 ").
+Outcome Run(const std::string& args, const std::string& prefix = "") {
   const fs::path log = fs::temp_directory_path() / ("nmpc_sim_faults_log_" + std::to_string(::getpid()));
-  const std::string cmd = std::string(NMPC_SIM_BINARY) + " " + args + " > " + log.string() + " 2>&1";
+  const std::string cmd =
+      prefix + std::string(NMPC_SIM_BINARY) + " " + args + " > " + log.string() + " 2>&1";
   const int status = std::system(cmd.c_str());
   Outcome o;
   o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -531,4 +533,69 @@ TEST_CASE("faults: run progress counts solves and failures and ends with ETA 0",
     CHECK(seen[i].solves >= seen[i - 1].solves);
   }
   fs::remove_all(out);
+}
+
+TEST_CASE("faults: non-finite dynamics never reach the linear solver: the run ends, recorded", "[faults][nmpc][nonfinite]") {
+  // Each of these once drove MUMPS into an endless loop or a segfault. Every
+  // Ipopt evaluation callback now reports a non-finite value to Ipopt, so the
+  // solves fail (recorded) and the run ends with complete files; `timeout`
+  // turns a hang into exit 124 and a crash shows as a signal (-1 or > 128).
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"quad_lemniscate_hs", "controller.dt=100"},
+      {"quad_lemniscate_dt", "controller.dt=100"},
+      {"quad_lemniscate_ds", "controller.dt=100"},
+      {"quad_lemniscate_dt", "plant.params.m=1e-300"},
+      {"pendulum_nmpc_dt", "plant.params.L=1e-300"},
+  };
+  for (const auto& [scenario, set] : cases) {
+    INFO(scenario << " --set " << set);
+    const fs::path out = FreshDir("nonfinite_" + scenario);
+    const Outcome o = Run("run " + Scenario(scenario) + " -o " + out.string() + " --set " + set +
+                          " --set simulation.t_end=0.5", "timeout 60 ");
+    INFO(o.output);
+    CHECK(o.exit_code != 124);
+    // 0 or 1 (or a "completed, degraded" code), never 2 (input) or a signal.
+    REQUIRE(o.exit_code >= 0);
+    REQUIRE(o.exit_code != 2);
+    REQUIRE(o.exit_code < 100);
+    const json s = CheckCompleteRun(out);
+    CHECK(s["solves"]["count"].get<int>() >= 1);
+    CHECK(s["solves"]["failures"].get<int>() >= 1);
+  }
+}
+
+TEST_CASE("faults: max_cpu_time is per solve: 0.05 s fails at most the cold first solve", "[faults][nmpc][limits]") {
+  // Ipopt's own max_cpu_time counts from the first solve of the reused
+  // application, so after the cold first solve every later one failed.
+  const fs::path out = FreshDir("cpu_time_per_solve");
+  const Outcome o = Run("run " + Scenario("quad_lemniscate_dt") + " -o " + out.string() +
+                        " --set controller.ipopt.max_cpu_time=0.05");
+  INFO(o.output);
+  const json s = CheckCompleteRun(out);
+  CHECK(s["solves"]["count"] == 26);
+  CHECK(s["solves"]["failures"].get<int>() <= 1);
+}
+
+TEST_CASE("faults: controller.max_solve_time stops each solve and on_failure use_iterate applies feasible iterates", "[faults][nmpc][limits][on_failure]") {
+  const fs::path out = FreshDir("max_solve_time");
+  const Outcome o = Run("run " + Scenario("quad_lemniscate_hs") + " -o " + out.string() +
+                        " --set controller.max_solve_time=1e-9");
+  INFO(o.output);
+  const json s = CheckCompleteRun(out);
+  CHECK(s["solves"]["failures"] == 26);
+  CHECK(s["solves"]["iterates_used"] == 0);
+  const std::string solves = ReadText(out / "solves.csv");
+  CHECK_THAT(solves, Catch::Contains("Maximum_WallTime_Exceeded"));
+  CHECK_THAT(solves, Catch::StartsWith(
+      "t,status,iterations,objective,constraint_violation,solve_wall_s,eval_wall_s,used_iterate\n"));
+  // max_iter 2 on direct shooting (no constraint rows, iterates inside the
+  // bounds): every iterate is feasible and applied.
+  const fs::path out2 = FreshDir("use_iterate");
+  const Outcome o2 = Run("run " + Scenario("quad_lemniscate_ds") + " -o " + out2.string() +
+                         " --set controller.ipopt.max_iter=2 --set controller.on_failure=use_iterate");
+  INFO(o2.output);
+  const json s2 = CheckCompleteRun(out2);
+  CHECK(s2["solves"]["failures"].get<int>() >= 1);
+  CHECK(s2["solves"]["iterates_used"] == s2["solves"]["failures"]);
+  CHECK(s2["solves"]["fallbacks"] == 0);
 }

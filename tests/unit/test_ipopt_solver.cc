@@ -1,6 +1,11 @@
 // IpoptSolver: the reference's pendulum NMPC problems (spec 7.1) solve with
 // Solve_Succeeded, options are checked by Ipopt's registry, the banner never
-// prints, and warm starts reuse the application.
+// prints, and warm starts reuse the application. Time limits are per solve,
+// non-finite evaluations stop the solve, unloadable linear solvers are
+// refused, and the library leaves Ipopt's clock alone.
+#include <sys/resource.h>
+#include <time.h>
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -13,6 +18,12 @@
 #include "nmpc_sim/models/plant_factory.h"
 #include "nmpc_sim/ocp/make_transcription.h"
 #include "nmpc_sim/solvers/ipopt_solver.h"
+#include "nmpc_sim/solvers/linear_solver_probe.h"
+
+// libipopt's clock (IpUtils.hpp; Number is double).
+namespace Ipopt {
+double CpuTime();
+}
 
 using nmpc::IpoptSolver;
 using nmpc::MakePlant;
@@ -59,6 +70,26 @@ std::string CaptureStdout(F body) {
   ss << in.rdbuf();
   std::remove(path);
   return ss.str();
+}
+
+double ProcessCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+double UserCpuSeconds() {
+  rusage r{};
+  getrusage(RUSAGE_SELF, &r);
+  return r.ru_utime.tv_sec + 1e-6 * r.ru_utime.tv_usec;
+}
+
+// Spends `seconds` of this process's CPU time.
+void BurnCpu(double seconds) {
+  const double until = ProcessCpuSeconds() + seconds;
+  volatile double sink = 0.0;
+  while (ProcessCpuSeconds() < until)
+    for (int i = 0; i < 10000; ++i) sink = sink + std::sqrt(static_cast<double>(i));
 }
 
 }  // namespace
@@ -182,4 +213,111 @@ TEST_CASE("Ipopt failure is reported, not thrown", "[ipopt]") {
   CHECK(s.iterations == 1);
   CHECK(solver.solution().allFinite());
   CHECK(s.BriefReport().find("Maximum_Iterations_Exceeded") != std::string::npos);
+}
+
+TEST_CASE("Ipopt max_cpu_time limits each solve, not the application's total", "[ipopt][limits]") {
+  // Ipopt 3.11 measures its own max_cpu_time from the application's first
+  // solve: after 0.3 s of CPU spent between two solves, a limit of 0.2 s
+  // would stop the second (quick) solve at once. Per solve, it does not.
+  auto plant = MakePlant("pendulum");
+  for (const bool via_options_map : {false, true}) {
+    INFO("via options map: " << via_options_map);
+    auto tr = MakeTranscription("direct_transcription", PendulumProblem(*plant, true));
+    IpoptSolver::Options o;
+    if (via_options_map) o.options["max_cpu_time"] = 0.2;
+    else o.max_cpu_time = 0.2;
+    IpoptSolver solver(tr.get(), o);
+    tr->SetProblemData(0.0, Eigen::Vector2d(1, 0), Eigen::MatrixXd::Zero(6, 2),
+                       Eigen::MatrixXd::Zero(5, 1));
+    const Eigen::VectorXd zeros = Eigen::VectorXd::Zero(tr->num_variables());
+    const IpoptSolver::Summary first = solver.Solve(zeros);
+    INFO(first.BriefReport());
+    REQUIRE(first.success);
+    BurnCpu(0.3);
+    const IpoptSolver::Summary second = solver.Solve(zeros);
+    INFO(second.BriefReport());
+    CHECK(second.status == "Solve_Succeeded");
+    CHECK(second.iterations == first.iterations);
+  }
+}
+
+TEST_CASE("Ipopt time limits stop a solve with their own status and keep the iterate", "[ipopt][limits]") {
+  auto plant = MakePlant("pendulum");
+  auto tr = MakeTranscription("direct_transcription", PendulumProblem(*plant, true));
+  tr->SetProblemData(0.0, Eigen::Vector2d(1, 0), Eigen::MatrixXd::Zero(6, 2),
+                     Eigen::MatrixXd::Zero(5, 1));
+  const Eigen::VectorXd zeros = Eigen::VectorXd::Zero(tr->num_variables());
+  SECTION("CPU") {
+    IpoptSolver::Options o;
+    o.max_cpu_time = 1e-9;
+    IpoptSolver solver(tr.get(), o);
+    for (int k = 0; k < 2; ++k) {
+      const IpoptSolver::Summary s = solver.Solve(zeros);
+      CHECK(s.status == "Maximum_CpuTime_Exceeded");
+      CHECK_FALSE(s.success);
+      CHECK(s.has_iterate);
+      CHECK(solver.solution().allFinite());
+    }
+  }
+  SECTION("wall") {
+    IpoptSolver::Options o;
+    o.max_wall_time = 1e-9;
+    IpoptSolver solver(tr.get(), o);
+    const IpoptSolver::Summary s = solver.Solve(zeros);
+    CHECK(s.status == "Maximum_WallTime_Exceeded");
+    CHECK_FALSE(s.success);
+    CHECK(s.has_iterate);
+    CHECK(s.iterations == 0);
+  }
+  SECTION("a negative or non-finite wall limit is refused") {
+    IpoptSolver::Options o;
+    std::string error;
+    o.max_wall_time = -1.0;
+    CHECK_FALSE(o.IsValid(&error));
+    o.max_wall_time = INFINITY;
+    CHECK_FALSE(o.IsValid(&error));
+  }
+}
+
+TEST_CASE("Ipopt: a non-finite evaluation stops the solve instead of reaching the linear solver",
+          "[ipopt][nonfinite]") {
+  // A pendulum of length 1e-300: g / L and 1 / (m L^2) overflow, so the
+  // dynamics (constraints), their Jacobian and Hessian are +-inf or NaN.
+  for (const std::string method : {"direct_transcription", "direct_shooting", "hermite_simpson"}) {
+    INFO(method);
+    auto plant = MakePlant("pendulum", {{"L", 1e-300}});
+    auto tr = MakeTranscription(method, PendulumProblem(*plant, method != "direct_shooting"));
+    IpoptSolver solver(tr.get(), IpoptSolver::Options());
+    tr->SetProblemData(0.0, Eigen::Vector2d(1, 0), Eigen::MatrixXd::Zero(6, 2),
+                       Eigen::MatrixXd::Zero(tr->num_control_reference_rows(), 1));
+    const IpoptSolver::Summary s = solver.Solve(Eigen::VectorXd::Zero(tr->num_variables()));
+    INFO(s.BriefReport());
+    CHECK_FALSE(s.success);
+  }
+}
+
+TEST_CASE("Ipopt linear solvers that cannot be loaded are refused", "[ipopt][linear_solver]") {
+  std::string error;
+  CHECK(nmpc::LinearSolverLoads("mumps", &error));
+  REQUIRE_FALSE(nmpc::LinearSolverLoads("ma27", &error));
+  CHECK_THAT(error, Catch::Contains("cannot load linear solver 'ma27'"));
+  CHECK_THAT(error, Catch::Contains("expected mumps"));
+  IpoptSolver::Options o;
+  o.linear_solver = "ma27";
+  CHECK_FALSE(o.IsValid(&error));
+  o.linear_solver = "mumps";
+  o.options["linear_solver"] = std::string("ma57");
+  CHECK_FALSE(o.IsValid(&error));
+  CHECK_THAT(error, Catch::Contains("'ma57'"));
+}
+
+TEST_CASE("the library leaves Ipopt's clock alone", "[ipopt][clock]") {
+  // libipopt's CpuTime is the process's user CPU time (getrusage); the
+  // nmpc-sim executable replaces it with the monotonic clock
+  // (apps/nmpc-sim/ipopt_clock.cc), a program linking the library does not.
+  const double before = UserCpuSeconds();
+  const double ipopt = Ipopt::CpuTime();
+  const double after = UserCpuSeconds();
+  CHECK(ipopt >= before - 0.02);
+  CHECK(ipopt <= after + 0.02);
 }

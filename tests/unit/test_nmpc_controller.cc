@@ -231,3 +231,99 @@ TEST_CASE("NMPC works without reference parts", "[nmpc]") {
                                               true, true);
   CHECK_THROWS_AS(NmpcController(PendulumProblem(*plant), bad, options), std::invalid_argument);
 }
+
+TEST_CASE("NMPC after a failed solve starts the next from the shifted plan, not cold", "[nmpc][on_failure]") {
+  auto plant = MakePlant("pendulum");
+  NmpcControllerOptions options;
+  options.record_plans = true;
+  NmpcController controller(PendulumProblem(*plant), ZeroReference(), options);
+  // Extract is not const (direct shooting simulates into work buffers).
+  auto& tr = const_cast<nmpc::Transcription&>(controller.transcription());
+  Eigen::VectorXd u;
+  controller.Compute(0.0, Eigen::Vector2d(1, 0), &u);
+  REQUIRE(controller.solve_records()->back().success);
+  const Eigen::MatrixXd plan_states = controller.plan_records()->front().states;
+  // x_0 = 3 violates |theta| <= pi/2: infeasible, the fallback is applied.
+  controller.Compute(0.1, Eigen::Vector2d(3.0, 0), &u);
+  REQUIRE(controller.solve_records()->back().fallback_used);
+  controller.Compute(0.2, Eigen::Vector2d(0.8, 0), &u);
+  Eigen::MatrixXd X, U;
+  tr.Extract(controller.last_initial_guess(), &X, &U);
+  // The plan of t = 0 advanced two samples: its knots 3..N-1 are the guess's
+  // knots 1..N-3 (knot 0 is the measured state, the last from the reference).
+  const int N = tr.horizon();
+  CHECK(X(0, 0) == 0.8);
+  for (int k = 1; k + 2 < N; ++k) {
+    INFO("knot " << k);
+    CHECK((X.row(k) - plan_states.row(k + 2)).norm() == 0.0);
+  }
+  CHECK(X.block(1, 0, N - 2, 2).norm() > 0.1);  // not zeros
+}
+
+TEST_CASE("NMPC on_failure use_iterate applies a feasible iterate and warm-starts from it", "[nmpc][on_failure]") {
+  auto plant = MakePlant("pendulum");
+  // Direct shooting has no constraint rows; with max_iter 1 every solve
+  // stops at Maximum_Iterations_Exceeded with an iterate inside the bounds.
+  OptimalControlProblem p = PendulumProblem(*plant);
+  p.x_lower.resize(0);
+  p.x_upper.resize(0);
+  for (const bool use_iterate : {false, true}) {
+    INFO("use_iterate " << use_iterate);
+    NmpcControllerOptions options;
+    options.method = TranscriptionMethod::kDirectShooting;
+    options.record_plans = true;
+    options.ipopt.max_iter = 1;
+    if (use_iterate) options.on_failure = NmpcControllerOptions::OnFailure::kUseIterate;
+    NmpcController controller(p, ZeroReference(), options);
+    // Extract is not const (direct shooting simulates into work buffers).
+  auto& tr = const_cast<nmpc::Transcription&>(controller.transcription());
+    Eigen::VectorXd u0, u1;
+    controller.Compute(0.0, Eigen::Vector2d(1, 0), &u0);
+    const nmpc::SolveRecord first = controller.solve_records()->back();
+    CHECK(first.status == "Maximum_Iterations_Exceeded");
+    CHECK_FALSE(first.success);
+    CHECK(first.used_iterate == use_iterate);
+    CHECK(first.fallback_used == !use_iterate);
+    const Eigen::MatrixXd plan_controls = controller.plan_records()->back().controls;
+    if (use_iterate) {
+      CHECK(u0(0) == plan_controls(0, 0));  // the iterate's first control
+      CHECK(u0(0) != 0.0);
+    } else {
+      CHECK(u0(0) == 0.0);  // no plan: u_ref
+    }
+    controller.Compute(0.1, Eigen::Vector2d(0.95, 0), &u1);
+    if (use_iterate) {
+      // Warm start from the iterate shifted one sample.
+      Eigen::MatrixXd X, U;
+      tr.Extract(controller.last_initial_guess(), &X, &U);
+      for (int k = 0; k + 2 < U.rows(); ++k) CHECK(U(k, 0) == plan_controls(k + 1, 0));
+    }
+  }
+}
+
+TEST_CASE("NMPC on_failure use_iterate falls back when the iterate is infeasible", "[nmpc][on_failure]") {
+  auto plant = MakePlant("pendulum");
+  // max_iter 0: the iterate is the starting point (x repeated, defects of a
+  // moving pendulum), not feasible to 1e-6; a tolerance of 1e9 accepts it.
+  for (const double tolerance : {1e-6, 1e9}) {
+    INFO("tolerance " << tolerance);
+    NmpcControllerOptions options;
+    options.ipopt.max_iter = 0;
+    options.on_failure = NmpcControllerOptions::OnFailure::kUseIterate;
+    options.iterate_tolerance = tolerance;
+    NmpcController controller(PendulumProblem(*plant), ZeroReference(), options);
+    Eigen::VectorXd u;
+    controller.Compute(0.0, Eigen::Vector2d(1, 0), &u);
+    const nmpc::SolveRecord s = controller.solve_records()->back();
+    INFO(s.status << " violation " << s.constraint_violation);
+    CHECK_FALSE(s.success);
+    CHECK(s.constraint_violation > 1e-3);
+    CHECK(s.used_iterate == (tolerance > 1));
+    CHECK(s.fallback_used == (tolerance < 1));
+  }
+  NmpcControllerOptions bad;
+  bad.iterate_tolerance = 0.0;
+  std::string error;
+  CHECK_FALSE(bad.IsValid(&error));
+  CHECK_THAT(error, Catch::Contains("iterate_tolerance"));
+}

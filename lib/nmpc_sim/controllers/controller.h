@@ -36,6 +36,7 @@ struct SolveRecord {
   std::string status;                ///< solver status, e.g. "Solve_Succeeded"
   bool success = false;              ///< Solve_Succeeded or Solved_To_Acceptable_Level
   bool fallback_used = false;        ///< the applied control came from the fallback
+  bool used_iterate = false;         ///< a failed solve's feasible iterate was applied
   int iterations = 0;
   double objective = 0.0;
   double constraint_violation = 0.0;

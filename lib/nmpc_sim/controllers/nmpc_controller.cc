@@ -22,6 +22,10 @@ bool NmpcControllerOptions::IsValid(std::string* error) const {
                            num_threads);
     return false;
   }
+  if (!(iterate_tolerance > 0.0) || !std::isfinite(iterate_tolerance)) {
+    if (error) *error = fmt::format("iterate_tolerance must be positive, got {}", iterate_tolerance);
+    return false;
+  }
   std::string message;
   if (!ipopt.IsValid(&message)) {
     if (error) *error = "ipopt: " + message;
@@ -37,6 +41,17 @@ const char* WarmStartName(NmpcControllerOptions::WarmStart warm_start) {
 bool ParseWarmStart(const std::string& name, NmpcControllerOptions::WarmStart* warm_start) {
   if (name == "shift") *warm_start = NmpcControllerOptions::WarmStart::kShift;
   else if (name == "none") *warm_start = NmpcControllerOptions::WarmStart::kNone;
+  else return false;
+  return true;
+}
+
+const char* OnFailureName(NmpcControllerOptions::OnFailure on_failure) {
+  return on_failure == NmpcControllerOptions::OnFailure::kFallback ? "fallback" : "use_iterate";
+}
+
+bool ParseOnFailure(const std::string& name, NmpcControllerOptions::OnFailure* on_failure) {
+  if (name == "fallback") *on_failure = NmpcControllerOptions::OnFailure::kFallback;
+  else if (name == "use_iterate") *on_failure = NmpcControllerOptions::OnFailure::kUseIterate;
   else return false;
   return true;
 }
@@ -68,6 +83,7 @@ NmpcController::NmpcController(const OptimalControlProblem& problem,
 void NmpcController::Reset() {
   have_plan_ = false;
   plan_z_.resize(0);
+  last_guess_.resize(0);
   solve_records_.clear();
   plan_records_.clear();
   last_summary_ = IpoptSolver::Summary();
@@ -148,9 +164,20 @@ void NmpcController::Compute(double t, const Eigen::VectorXd& x, Eigen::VectorXd
     ColdGuess(x, &z0);
   }
 
+  last_guess_ = z0;
   last_summary_ = solver_->Solve(z0, use_multipliers ? &warm : nullptr);
   const Eigen::VectorXd& z = solver_->solution();
   const bool usable = last_summary_.success && z.allFinite();
+  // A failed solve's iterate, if asked for and primal feasible (NaN
+  // violations compare false).
+  const IpoptSolver::Multipliers& mult = solver_->multipliers();
+  const bool iterate_usable =
+      !usable && options_.on_failure == NmpcControllerOptions::OnFailure::kUseIterate &&
+      last_summary_.has_iterate && z.allFinite() &&
+      last_summary_.constraint_violation <= options_.iterate_tolerance &&
+      last_summary_.bound_violation <= options_.iterate_tolerance &&
+      mult.bound_lower.allFinite() && mult.bound_upper.allFinite() &&
+      mult.constraints.allFinite();
 
   SolveRecord record;
   record.t = t;
@@ -162,10 +189,11 @@ void NmpcController::Compute(double t, const Eigen::VectorXd& x, Eigen::VectorXd
   record.solve_wall_s = last_summary_.solve_wall_s;
   record.eval_wall_s = last_summary_.eval_wall_s;
 
-  if (usable) {
+  if (usable || iterate_usable) {
     plan_z_ = z;
-    plan_multipliers_ = solver_->multipliers();
+    plan_multipliers_ = mult;
     have_plan_ = true;
+    record.used_iterate = iterate_usable;
     *u = tr.FirstControl(plan_z_);
   } else {
     record.fallback_used = true;

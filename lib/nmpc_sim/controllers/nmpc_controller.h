@@ -24,12 +24,24 @@
 //                       guess needs fewer Ipopt iterations than zeros.
 //
 // Failures: a solve whose status is not Solve_Succeeded or
-// Solved_To_Acceptable_Level is recorded (SolveRecord::success = false,
-// fallback_used = true) and never thrown: the controller applies the next
-// control of the previous successful plan (advanced by one sample per
-// failure; the plan's last control is repeated), or, without such a plan,
-// u_ref(t) clamped into the control bounds. A non-finite or wrongly sized
-// state throws std::runtime_error (a fault that must end the run).
+// Solved_To_Acceptable_Level (an iteration or time limit, an evaluation
+// that was not finite, ...) is recorded (SolveRecord::success = false) and
+// never thrown. Then:
+//   on_failure = use_iterate, and Ipopt's last iterate z is finite and
+//     primal feasible to iterate_tolerance (max violation of the constraint
+//     rows c_L <= c(z) <= c_U and of the bounds z_L <= z <= z_U, both
+//     absolute, unscaled): z becomes the plan and is applied
+//     (used_iterate = true), as the Optimization.UseSuboptimalSolution
+//     property of MATLAB's nlmpc (Model Predictive Control Toolbox) does.
+//     Its multipliers warm-start the next solve.
+//   otherwise (on_failure = fallback, the default): the controller applies
+//     the next control of the previous plan (advanced by one sample per
+//     failure; the plan's last control is repeated), or, without such a
+//     plan, u_ref(t) clamped into the control bounds (fallback_used = true).
+// Either way the next solve starts from the plan (shifted, as above) and its
+// multipliers: a failure never makes the next solve cold. A non-finite or
+// wrongly sized state throws std::runtime_error (a fault that must end the
+// run).
 
 #include <memory>
 #include <string>
@@ -50,6 +62,10 @@ struct NmpcControllerOptions {
     kShift,  ///< shifted previous primal-dual solution (default)
     kNone,   ///< zeros at every sample (the reference)
   };
+  enum class OnFailure {
+    kFallback,    ///< apply the previous plan's next control (default)
+    kUseIterate,  ///< apply Ipopt's last iterate if primal feasible, else fall back
+  };
   /// Transcription of the horizon problem.
   TranscriptionMethod method = TranscriptionMethod::kDirectTranscription;
   WarmStart warm_start = WarmStart::kShift;
@@ -57,7 +73,12 @@ struct NmpcControllerOptions {
   bool record_plans = false;
   /// Seconds between samples; 0 means the problem's dt.
   double sample_period = 0.0;
+  OnFailure on_failure = OnFailure::kFallback;
+  /// use_iterate: the largest constraint-row and bound violation (absolute)
+  /// at which a failed solve's iterate is still applied.
+  double iterate_tolerance = 1e-6;
   /// Ipopt options (defaults: the reference's tol 1e-7, adaptive mu, silent).
+  /// The per-solve real-time budget is ipopt.max_wall_time.
   IpoptSolver::Options ipopt;
   /// Threads sharing the horizon intervals' derivative work
   /// (Transcription::SetNumThreads; direct transcription and direct
@@ -70,6 +91,9 @@ struct NmpcControllerOptions {
 /// "shift" / "none".
 const char* WarmStartName(NmpcControllerOptions::WarmStart warm_start);
 bool ParseWarmStart(const std::string& name, NmpcControllerOptions::WarmStart* warm_start);
+/// "fallback" / "use_iterate".
+const char* OnFailureName(NmpcControllerOptions::OnFailure on_failure);
+bool ParseOnFailure(const std::string& name, NmpcControllerOptions::OnFailure* on_failure);
 
 class NmpcController final : public Controller {
  public:
@@ -96,6 +120,9 @@ class NmpcController final : public Controller {
   const Transcription& transcription() const { return *transcription_; }
   /// The summary of the most recent solve.
   const IpoptSolver::Summary& last_summary() const { return last_summary_; }
+  /// The starting point of the most recent solve (before Ipopt projects it
+  /// into the bounds).
+  const Eigen::VectorXd& last_initial_guess() const { return last_guess_; }
 
  private:
   void ColdGuess(const Eigen::VectorXd& x, Eigen::VectorXd* z) const;
@@ -115,6 +142,7 @@ class NmpcController final : public Controller {
   IpoptSolver::Multipliers plan_multipliers_;
   Eigen::MatrixXd X_ref_, U_ref_;
   IpoptSolver::Summary last_summary_;
+  Eigen::VectorXd last_guess_;
   std::vector<SolveRecord> solve_records_;
   std::vector<PlanRecord> plan_records_;
 };

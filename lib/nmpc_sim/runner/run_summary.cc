@@ -17,13 +17,14 @@ double Quantile(std::vector<double> values, double q) {
 
 nlohmann::ordered_json SolveStatistics(const std::vector<SolveRecord>& solves) {
   std::vector<double> wall, iterations;
-  int failures = 0, fallbacks = 0;
+  int failures = 0, fallbacks = 0, iterates_used = 0;
   double total = 0.0, eval_total = 0.0;
   for (const auto& s : solves) {
     wall.push_back(s.solve_wall_s);
     iterations.push_back(s.iterations);
     failures += s.success ? 0 : 1;
     fallbacks += s.fallback_used ? 1 : 0;
+    iterates_used += s.used_iterate ? 1 : 0;
     total += s.solve_wall_s;
     eval_total += s.eval_wall_s;
   }
@@ -31,6 +32,7 @@ nlohmann::ordered_json SolveStatistics(const std::vector<SolveRecord>& solves) {
   j["count"] = solves.size();
   j["failures"] = failures;
   j["fallbacks"] = fallbacks;
+  j["iterates_used"] = iterates_used;
   double mean_it = 0.0, max_it = 0.0;
   for (double it : iterations) {
     mean_it += it;

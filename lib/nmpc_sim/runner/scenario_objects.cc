@@ -152,6 +152,9 @@ std::unique_ptr<Controller> BuildController(const Scenario& scenario, const Plan
     options.record_plans = scenario.output.plans;
     options.sample_period = n.dt;
     options.ipopt = MakeIpoptOptions(n.ipopt);
+    options.ipopt.max_wall_time = n.max_solve_time;
+    ParseOnFailure(n.on_failure, &options.on_failure);
+    options.iterate_tolerance = n.iterate_tolerance;
     options.num_threads = n.threads;
     return std::make_unique<NmpcController>(problem, reference, options);
   }

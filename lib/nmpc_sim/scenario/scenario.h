@@ -85,6 +85,9 @@ struct NmpcSpec {
   std::string initial_state = "constraint";  ///< direct_transcription: constraint | bounds
   std::string warm_start = "shift";          ///< shift | none
   int threads = 1;                           ///< derivative threads (DT, DS; HS uses one)
+  double max_solve_time = 0.0;               ///< s of wall time per solve, 0 = none
+  std::string on_failure = "fallback";       ///< fallback | use_iterate
+  double iterate_tolerance = 1e-6;           ///< use_iterate: max constraint/bound violation
   IpoptSpec ipopt;
 };
 

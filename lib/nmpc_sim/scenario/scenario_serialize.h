@@ -23,7 +23,9 @@ void SerializeIpopt(A* a, IpoptSpec* s) {
   a->Field("mu_strategy", &s->mu_strategy, "Ipopt barrier strategy (monotone | adaptive)");
   a->Field("print_level", &s->print_level, "Ipopt verbosity, 0-12");
   a->Field("max_iter", &s->max_iter, "iteration limit per solve");
-  a->Field("max_cpu_time", &s->max_cpu_time, "CPU-time limit per solve [s]");
+  a->Field("max_cpu_time", &s->max_cpu_time,
+           "limit on the process CPU time (user + system, all threads) of each solve, checked "
+           "once per Ipopt iteration; 1e6 or more = none [s]");
   a->Field("linear_solver", &s->linear_solver, "Ipopt linear solver (mumps in Debian's build)");
   a->Field("options", &s->options, "any other Ipopt option by name: {name: value}");
 }
@@ -188,6 +190,16 @@ void Serialize(A* a, Scenario* s) {
                    "threads sharing the intervals' derivative work (direct_transcription, "
                    "direct_shooting); results are identical for any count");
         });
+        a->Field("max_solve_time", &n.max_solve_time,
+                 "wall-clock limit of each solve, checked once per Ipopt iteration "
+                 "(status Maximum_WallTime_Exceeded); 0 = none [s]");
+        a->Choice("on_failure", &n.on_failure, {"fallback", "use_iterate"},
+                  "after a failed solve: fallback applies the previous plan's next control; "
+                  "use_iterate applies Ipopt's last iterate if it is primal feasible to "
+                  "iterate_tolerance, else falls back");
+        a->Field("iterate_tolerance", &n.iterate_tolerance,
+                 "use_iterate: largest constraint and bound violation (absolute) of an "
+                 "applied iterate");
         a->Section("ipopt", "Ipopt options", [&] { SerializeIpopt(a, &n.ipopt); });
       } else if (v == "lqr") {
         LqrSpec& l = c->lqr;

@@ -11,6 +11,7 @@
 #include "nmpc_sim/ocp/transcription_capabilities.h"
 #include "nmpc_sim/references/table_reference.h"
 #include "nmpc_sim/solvers/ipopt_options.h"
+#include "nmpc_sim/solvers/linear_solver_probe.h"
 
 namespace nmpc {
 
@@ -126,10 +127,15 @@ class Checker {
                                                 o.mu_strategy, DidYouMean(o.mu_strategy, {"adaptive", "monotone"})));
     // Everything else Ipopt checks itself, through its option registry.
     std::string message;
-    if (!CheckIpoptOption("linear_solver", o.linear_solver, &message))
+    if (!CheckIpoptOption("linear_solver", o.linear_solver, &message) ||
+        !LinearSolverLoads(o.linear_solver, &message))
       Error(path + ".linear_solver", message);
     for (const auto& [name, text] : o.options) {
-      if (CheckIpoptOption(name, IpoptOptionValueFromText(text), &message)) continue;
+      if (CheckIpoptOption(name, IpoptOptionValueFromText(text), &message)) {
+        if (name == "linear_solver" && !LinearSolverLoads(text, &message))
+          Error(path + ".options." + name, message);
+        continue;
+      }
       if (message.rfind("unknown Ipopt option", 0) == 0) message += DidYouMean(name, IpoptOptionNames());
       Error(path + ".options." + name, message);
     }
@@ -291,6 +297,12 @@ class Checker {
       Bounds("controller.u_lower", n.u_lower, "controller.u_upper", n.u_upper, nu_, "control");
       StateBoundsSupported("controller", n.method, n.x_lower, n.x_upper);
       PositiveInt("controller.threads", n.threads, IntervalWorkers::kMaxThreads);
+      if (!(n.max_solve_time >= 0) || !std::isfinite(n.max_solve_time))
+        Error("controller.max_solve_time",
+              fmt::format("expected a finite number >= 0 (0 = none), found {}", n.max_solve_time));
+      if (!(n.iterate_tolerance > 0) || !std::isfinite(n.iterate_tolerance))
+        Error("controller.iterate_tolerance",
+              fmt::format("expected a finite number > 0, found {}", n.iterate_tolerance));
       Ipopt("controller.ipopt", n.ipopt);
       if (n.dt > 0 && (s_.simulation.t_end - s_.simulation.t0) / n.dt > ScenarioLimits::kMaxRows)
         Error("controller.dt", "more than 1e7 controller samples");

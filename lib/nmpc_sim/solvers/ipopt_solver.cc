@@ -1,5 +1,7 @@
 #include "nmpc_sim/solvers/ipopt_solver.h"
 
+#include <time.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -10,24 +12,7 @@
 #include <IpTNLP.hpp>
 #include <fmt/format.h>
 
-// Ipopt's clock. Ipopt 3.11 times every task it runs (TimedTask::Start/End,
-// always on: 3.11 has no option to switch its timing statistics off) and
-// reads the CPU clock through Ipopt::CpuTime() and Ipopt::SysTime(), each a
-// getrusage system call: about 870 calls per warm NMPC solve here, 10-25 % of
-// a whole closed-loop run on this (virtualised) machine. These definitions
-// take precedence over libipopt's own (ELF symbol interposition: the
-// library calls them through its PLT) and read the monotonic clock instead,
-// which costs no system call (vDSO). Consequences: Ipopt's timing statistics
-// and its max_cpu_time limit count elapsed (wall) time rather than process
-// CPU time, and SysTime reports 0. With a libipopt linked -Bsymbolic the
-// library's own definitions would be used and nothing changes.
-namespace Ipopt {
-Number CpuTime() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-Number SysTime() { return 0.0; }
-}  // namespace Ipopt
+#include "nmpc_sim/solvers/linear_solver_probe.h"
 
 namespace nmpc {
 namespace {
@@ -37,6 +22,28 @@ using Ipopt::Number;
 using Clock = std::chrono::steady_clock;
 
 constexpr double kIpoptInfinity = 1e20;
+// max_cpu_time at or above this means no limit (Ipopt's own convention).
+constexpr double kNoCpuLimit = 1e6;
+
+// CPU time of the whole process (user + system, every thread), s.
+double ProcessCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// The per-solve CPU limit: the field, or options["max_cpu_time"] if set
+// (which Ipopt would otherwise apply cumulatively).
+double CpuLimit(const IpoptSolver::Options& o) {
+  const auto it = o.options.find("max_cpu_time");
+  if (it == o.options.end()) return o.max_cpu_time;
+  if (const auto* d = std::get_if<double>(&it->second)) return *d;
+  if (const auto* i = std::get_if<int>(&it->second)) return *i;
+  const std::string& text = std::get<std::string>(it->second);
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  return end != text.c_str() && *end == '\0' ? v : NAN;
+}
 
 const char* StatusName(Ipopt::ApplicationReturnStatus s) {
   switch (s) {
@@ -78,7 +85,6 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> MakeApplication(const IpoptSolver::Opti
       {"tol", o.tol},
       {"mu_strategy", o.mu_strategy},
       {"max_iter", o.max_iter},
-      {"max_cpu_time", o.max_cpu_time},
       {"linear_solver", o.linear_solver},
       {"warm_start_bound_push", o.warm_start_push},
       {"warm_start_mult_bound_push", o.warm_start_push},
@@ -86,8 +92,12 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> MakeApplication(const IpoptSolver::Opti
   };
   for (const auto& [name, value] : fields)
     if (!SetIpoptOption(GetRawPtr(app), name, value, error)) return nullptr;
-  for (const auto& [name, value] : o.options)
+  for (const auto& [name, value] : o.options) {
     if (!SetIpoptOption(GetRawPtr(app), name, value, error)) return nullptr;
+    // Checked by Ipopt's registry above, applied per solve by us instead.
+    if (name == "max_cpu_time" && !SetIpoptOption(GetRawPtr(app), name, 1e6, error))
+      return nullptr;
+  }
   return app;
 }
 
@@ -99,12 +109,19 @@ bool IpoptSolver::Options::IsValid(std::string* error) const {
   else if (max_iter < 0) message = fmt::format("max_iter must be >= 0, got {}", max_iter);
   else if (!(max_cpu_time > 0.0))
     message = fmt::format("max_cpu_time must be positive, got {}", max_cpu_time);
+  else if (!(max_wall_time >= 0.0) || !std::isfinite(max_wall_time))
+    message = fmt::format("max_wall_time must be >= 0 (0 = none), got {}", max_wall_time);
   else if (print_level < 0 || print_level > 12)
     message = fmt::format("print_level must be in 0..12, got {}", print_level);
   else if (!(warm_start_push > 0.0))
     message = fmt::format("warm_start_push must be positive, got {}", warm_start_push);
   else if (!Ipopt::IsValid(MakeApplication(*this, &message)) && message.empty())
     message = "Ipopt rejected the options";
+  if (message.empty()) {
+    const auto it = options.find("linear_solver");
+    const auto* named = it == options.end() ? &linear_solver : std::get_if<std::string>(&it->second);
+    if (named) LinearSolverLoads(*named, &message);
+  }
   if (message.empty()) return true;
   if (error) *error = message;
   return false;
@@ -140,8 +157,13 @@ class TranscriptionTnlp final : public Ipopt::TNLP {
   const Multipliers* warm_ = nullptr;
   Eigen::VectorXd z_;
   Multipliers result_;
-  double objective_ = 0.0, violation_ = 0.0, eval_s_ = 0.0;
+  double objective_ = 0.0, violation_ = 0.0, bound_violation_ = 0.0, eval_s_ = 0.0;
   bool finalized_ = false;
+  // Per-solve limits (set by IpoptSolver::Solve) and which one stopped it.
+  enum class Stop { kNone, kCpu, kWall };
+  double cpu_limit_ = kNoCpuLimit, wall_limit_ = 0.0, cpu_start_ = 0.0;
+  Clock::time_point wall_start_;
+  Stop stopped_by_ = Stop::kNone;
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override {
@@ -194,7 +216,7 @@ class TranscriptionTnlp final : public Ipopt::TNLP {
     Eigen::Map<Eigen::VectorXd> g(grad_f, n);
     tr_->Gradient(Eigen::Map<const Eigen::VectorXd>(x, n), g);
     eval_s_ += Seconds(t);
-    return true;
+    return g.allFinite();
   }
 
   bool eval_g(Index n, const Number* x, bool, Index m, Number* g) override {
@@ -203,7 +225,7 @@ class TranscriptionTnlp final : public Ipopt::TNLP {
     Eigen::Map<Eigen::VectorXd> c(g, m);
     tr_->Constraints(Eigen::Map<const Eigen::VectorXd>(x, n), c);
     eval_s_ += Seconds(t);
-    return true;
+    return c.allFinite();
   }
 
   bool eval_jac_g(Index n, const Number* x, bool, Index, Index nele_jac, Index* iRow, Index* jCol,
@@ -220,7 +242,7 @@ class TranscriptionTnlp final : public Ipopt::TNLP {
     Eigen::Map<Eigen::VectorXd> v(values, nele_jac);
     tr_->JacobianValues(Eigen::Map<const Eigen::VectorXd>(x, n), v);
     eval_s_ += Seconds(t);
-    return true;
+    return v.allFinite();
   }
 
   bool eval_h(Index n, const Number* x, bool, Number obj_factor, Index m, const Number* lambda,
@@ -238,7 +260,7 @@ class TranscriptionTnlp final : public Ipopt::TNLP {
     Eigen::Map<const Eigen::VectorXd> lam(m > 0 ? lambda : &kNoMultipliers, m);
     tr_->HessianValues(Eigen::Map<const Eigen::VectorXd>(x, n), obj_factor, lam, v);
     eval_s_ += Seconds(t);
-    return true;
+    return v.allFinite();
   }
 
   void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* z_L,
@@ -254,8 +276,31 @@ class TranscriptionTnlp final : public Ipopt::TNLP {
     for (Index i = 0; i < m && g; ++i) {
       const double below = c_lower_(i) - g[i], above = g[i] - c_upper_(i);
       violation_ = std::max(violation_, std::max(below, above));
+      if (std::isnan(g[i])) violation_ = NAN;
+    }
+    if (!g && m > 0) violation_ = NAN;
+    bound_violation_ = 0.0;
+    for (Index i = 0; i < n; ++i) {
+      const double below = z_lower_(i) - x[i], above = x[i] - z_upper_(i);
+      bound_violation_ = std::max(bound_violation_, std::max(below, above));
+      if (std::isnan(x[i])) bound_violation_ = NAN;
     }
     finalized_ = true;
+  }
+
+  // Once per iteration (also in the restoration phase): the per-solve limits.
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index, Number, Number, Number, Number, Number,
+                             Number, Number, Number, Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
+    if (cpu_limit_ < kNoCpuLimit && ProcessCpuSeconds() - cpu_start_ > cpu_limit_) {
+      stopped_by_ = Stop::kCpu;
+      return false;
+    }
+    if (wall_limit_ > 0.0 && Seconds(wall_start_) > wall_limit_) {
+      stopped_by_ = Stop::kWall;
+      return false;
+    }
+    return true;
   }
 
  private:
@@ -275,6 +320,7 @@ class IpoptSolver::Impl {
   Ipopt::SmartPtr<TranscriptionTnlp> tnlp;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
   bool optimized_once = false;
+  double cpu_limit = kNoCpuLimit;
 };
 
 IpoptSolver::IpoptSolver(Transcription* transcription, const Options& options)
@@ -284,6 +330,7 @@ IpoptSolver::IpoptSolver(Transcription* transcription, const Options& options)
   if (!options_.IsValid(&error)) throw std::invalid_argument("invalid Ipopt options: " + error);
   impl_ = std::make_unique<Impl>();
   impl_->tnlp = new TranscriptionTnlp(transcription);
+  impl_->cpu_limit = CpuLimit(options_);
   impl_->app = MakeApplication(options_, &error);
   if (!Ipopt::IsValid(impl_->app)) throw std::invalid_argument("invalid Ipopt options: " + error);
 }
@@ -304,10 +351,15 @@ IpoptSolver::Summary IpoptSolver::Solve(const Eigen::VectorXd& z0, const Multipl
   impl.warm_ = warm;
   impl.eval_s_ = 0.0;
   impl.finalized_ = false;
+  impl.cpu_limit_ = impl_->cpu_limit;
+  impl.wall_limit_ = options_.max_wall_time;
+  impl.stopped_by_ = TranscriptionTnlp::Stop::kNone;
   Ipopt::IpoptApplication& app = *impl_->app;
   app.Options()->SetStringValue("warm_start_init_point", warm ? "yes" : "no");
   const Ipopt::SmartPtr<Ipopt::TNLP> tnlp = Ipopt::GetRawPtr(impl_->tnlp);
   const auto start = Clock::now();
+  impl.wall_start_ = start;
+  if (impl.cpu_limit_ < kNoCpuLimit) impl.cpu_start_ = ProcessCpuSeconds();
   Ipopt::ApplicationReturnStatus status = Ipopt::Internal_Error;
   bool done = false;
   if (impl_->optimized_once) {
@@ -325,17 +377,24 @@ IpoptSolver::Summary IpoptSolver::Solve(const Eigen::VectorXd& z0, const Multipl
   summary.solve_wall_s = std::chrono::duration<double>(Clock::now() - start).count();
   summary.eval_wall_s = impl.eval_s_;
   summary.status = StatusName(status);
+  if (status == Ipopt::User_Requested_Stop && impl.stopped_by_ == TranscriptionTnlp::Stop::kCpu)
+    summary.status = "Maximum_CpuTime_Exceeded";
+  if (status == Ipopt::User_Requested_Stop && impl.stopped_by_ == TranscriptionTnlp::Stop::kWall)
+    summary.status = "Maximum_WallTime_Exceeded";
   summary.success = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
   summary.warm_started = warm != nullptr;
   Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app.Statistics();
   if (Ipopt::IsValid(stats)) summary.iterations = stats->IterationCount();
+  summary.has_iterate = impl.finalized_;
   if (impl.finalized_) {
     summary.objective = impl.objective_;
     summary.constraint_violation = impl.violation_;
+    summary.bound_violation = impl.bound_violation_;
   } else {
     impl.z_ = z0;
     summary.objective = NAN;
     summary.constraint_violation = NAN;
+    summary.bound_violation = NAN;
   }
   impl.warm_ = nullptr;
   return summary;

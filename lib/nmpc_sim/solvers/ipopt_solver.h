@@ -9,6 +9,24 @@
 // caller re-targets the transcription (SetProblemData) and passes a new
 // starting point; with multipliers the solve uses warm_start_init_point=yes.
 //
+// Time limits are per solve and measured here, not by Ipopt: Ipopt 3.11
+// (Debian 12's coinor-libipopt) compares its max_cpu_time with the CPU time
+// since the first solve of the application (IpoptData records its start once,
+// and ReOptimizeTNLP keeps it), so with a reused application the limit would
+// accumulate over a closed loop. Instead, the TNLP's intermediate callback,
+// which Ipopt calls once per iteration (Waechter & Biegler 2006, sec. 3.1;
+// TNLP::intermediate_callback), compares this solve's process CPU time
+// (clock_gettime(CLOCK_PROCESS_CPUTIME_ID): user + system, all threads) and
+// elapsed time (std::chrono::steady_clock) with the limits and stops the solve
+// (status Maximum_CpuTime_Exceeded or Maximum_WallTime_Exceeded). Ipopt's own
+// max_cpu_time stays at its default (off). A limit is checked between
+// iterations, so one long iteration can overrun it.
+//
+// Every evaluation callback checks that its outputs are finite and reports a
+// non-finite value to Ipopt as an evaluation error (returns false) instead of
+// passing it on to the linear solver: Ipopt then cuts the step back, or stops
+// (Invalid_Number_Detected or another failure status).
+//
 // The Ipopt header is kept out of this file (pimpl); Ipopt is a private
 // dependency of the library.
 
@@ -36,8 +54,13 @@ class IpoptSolver {
     int print_level = 0;
     /// Ipopt "max_iter" per solve.
     int max_iter = 3000;
-    /// Ipopt "max_cpu_time" per solve, s.
+    /// CPU-time limit of each solve, s: the process CPU time (user +
+    /// system, all threads) spent since this solve began, measured by this
+    /// class (see above), not Ipopt's "max_cpu_time". 1e6 (the default) or
+    /// more: no limit. Also read from `options["max_cpu_time"]` if set there.
     double max_cpu_time = 1e6;
+    /// Wall-clock (elapsed, steady clock) limit of each solve, s; 0 = none.
+    double max_wall_time = 0.0;
     /// Ipopt "linear_solver" ("mumps" is the one in Debian's build).
     std::string linear_solver = "mumps";
     /// Warm starts (solves given multipliers) also set these Ipopt options,
@@ -66,7 +89,9 @@ class IpoptSolver {
     bool success = false;               ///< Solve_Succeeded or Solved_To_Acceptable_Level
     int iterations = 0;
     double objective = 0.0;
-    double constraint_violation = 0.0;  ///< max |c_i(z*)| (all rows are equalities)
+    double constraint_violation = 0.0;  ///< max violation of c_L <= c(z) <= c_U at the iterate
+    double bound_violation = 0.0;       ///< max violation of z_L <= z <= z_U at the iterate
+    bool has_iterate = false;           ///< Ipopt returned an iterate (solution() is it)
     double solve_wall_s = 0.0;          ///< whole Optimize/ReOptimize call
     double eval_wall_s = 0.0;           ///< inside our f/grad/g/jac/h callbacks
     bool warm_started = false;          ///< multipliers were supplied
@@ -85,8 +110,9 @@ class IpoptSolver {
   /// Never throws for solver failures: they are reported in the summary.
   Summary Solve(const Eigen::VectorXd& z0, const Multipliers* warm = nullptr);
 
-  /// The last solve's final iterate and multipliers (valid after any solve
-  /// that reached finalize_solution).
+  /// The last solve's final iterate and multipliers (Ipopt's last iterate
+  /// when Summary::has_iterate, also after a failure; else z0 and the
+  /// previous multipliers).
   const Eigen::VectorXd& solution() const;
   const Multipliers& multipliers() const;
 
