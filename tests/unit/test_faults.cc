@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -37,6 +38,13 @@ struct Outcome {
   int exit_code = -1;
   std::string output;  // stdout + stderr
 };
+
+// Occurrences of `what` in `text`.
+int CountOf(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
 
 // `prefix` goes before the binary (e.g. "timeout 60 ").
 Outcome Run(const std::string& args, const std::string& prefix = "") {
@@ -587,7 +595,15 @@ TEST_CASE("faults: controller.max_solve_time stops each solve and on_failure use
   const std::string solves = ReadText(out / "solves.csv");
   CHECK_THAT(solves, Catch::Contains("Maximum_WallTime_Exceeded"));
   CHECK_THAT(solves, Catch::StartsWith(
-      "t,status,iterations,objective,constraint_violation,solve_wall_s,eval_wall_s,used_iterate\n"));
+      "t,status,iterations,objective,constraint_violation,solve_wall_s,eval_wall_s,used_iterate,"
+      "start\n"));
+  // Each solve after the first starts from the previous one's iterate (all
+  // were stopped by the limit before their first iteration), never cold.
+  CHECK(std::count(solves.begin(), solves.end(), '\n') == 27);
+  CHECK(CountOf(solves, ",cold\n") == 1);
+  CHECK(CountOf(solves, ",iterate\n") == 25);
+  CHECK(s["degradation"]["failed_solves"] == 26);
+  CHECK(s["degradation"]["fallbacks"] == 26);
   // max_iter 2 on direct shooting (no constraint rows, iterates inside the
   // bounds): every iterate is feasible and applied.
   const fs::path out2 = FreshDir("use_iterate");
@@ -598,4 +614,16 @@ TEST_CASE("faults: controller.max_solve_time stops each solve and on_failure use
   CHECK(s2["solves"]["failures"].get<int>() >= 1);
   CHECK(s2["solves"]["iterates_used"] == s2["solves"]["failures"]);
   CHECK(s2["solves"]["fallbacks"] == 0);
+  // Still degraded (exit 3): an applied iterate is a failed solve.
+  CHECK(o2.exit_code == 3);
+  CHECK(s2["status"] == "degraded");
+  CHECK(s2["degradation"]["failed_solves"] == s2["solves"]["failures"]);
+  CHECK(s2["degradation"]["iterates_used"] == s2["solves"]["failures"]);
+  CHECK(s2["degradation"]["fallbacks"] == 0);
+  CHECK_THAT(o2.output, Catch::Contains("with their last iterate applied"));
+  // Every solve after the first starts from the previous plan (the applied
+  // iterate), never cold.
+  const std::string solves2 = ReadText(out2 / "solves.csv");
+  CHECK(CountOf(solves2, ",cold\n") == 1);
+  CHECK(CountOf(solves2, ",plan\n") == 25);
 }

@@ -246,7 +246,10 @@ TEST_CASE("NMPC after a failed solve starts the next from the shifted plan, not 
   // x_0 = 3 violates |theta| <= pi/2: infeasible, the fallback is applied.
   controller.Compute(0.1, Eigen::Vector2d(3.0, 0), &u);
   REQUIRE(controller.solve_records()->back().fallback_used);
+  CHECK(controller.solve_records()->back().start == "plan");
   controller.Compute(0.2, Eigen::Vector2d(0.8, 0), &u);
+  // An infeasible problem's iterate is not a start: the plan is.
+  CHECK(controller.solve_records()->back().start == "plan");
   Eigen::MatrixXd X, U;
   tr.Extract(controller.last_initial_guess(), &X, &U);
   // The plan of t = 0 advanced two samples: its knots 3..N-1 are the guess's
@@ -326,4 +329,46 @@ TEST_CASE("NMPC on_failure use_iterate falls back when the iterate is infeasible
   std::string error;
   CHECK_FALSE(bad.IsValid(&error));
   CHECK_THAT(error, Catch::Contains("iterate_tolerance"));
+}
+
+TEST_CASE("NMPC after a solve stopped by a limit starts the next from its iterate", "[nmpc][on_failure]") {
+  // max_iter 1, on_failure fallback: the first solve starts cold, stops at
+  // the limit with an infeasible iterate (not applied); the second starts
+  // from that iterate shifted one sample, with its multipliers.
+  auto plant = MakePlant("pendulum");
+  NmpcControllerOptions options;
+  options.record_plans = true;
+  options.ipopt.max_iter = 1;
+  NmpcController controller(PendulumProblem(*plant), ZeroReference(), options);
+  auto& tr = const_cast<nmpc::Transcription&>(controller.transcription());
+  Eigen::VectorXd u;
+  controller.Compute(0.0, Eigen::Vector2d(1, 0), &u);
+  const nmpc::SolveRecord first = controller.solve_records()->back();
+  REQUIRE(first.status == "Maximum_Iterations_Exceeded");
+  CHECK(first.fallback_used);
+  CHECK(first.start == "cold");
+  Eigen::MatrixXd cold_X, cold_U;
+  tr.Extract(controller.last_initial_guess(), &cold_X, &cold_U);
+  // plans.csv records the iterate the solve ended with.
+  const Eigen::MatrixXd iterate_states = controller.plan_records()->back().states;
+  controller.Compute(0.1, Eigen::Vector2d(0.9, 0), &u);
+  const nmpc::SolveRecord second = controller.solve_records()->back();
+  CHECK(second.start == "iterate");
+  CHECK(controller.last_summary().warm_started);
+  Eigen::MatrixXd X, U;
+  tr.Extract(controller.last_initial_guess(), &X, &U);
+  const int N = tr.horizon();
+  CHECK(X(0, 0) == 0.9);
+  for (int k = 1; k + 1 < N; ++k) {
+    INFO("knot " << k);
+    CHECK((X.row(k) - iterate_states.row(k + 1)).norm() == 0.0);
+  }
+  // ... which is not the cold guess (x repeated).
+  CHECK((X.block(1, 0, N - 2, 2) - cold_X.block(1, 0, N - 2, 2)).norm() > 1e-3);
+  // warm_start: none starts every solve from zeros, and says so.
+  options.warm_start = NmpcControllerOptions::WarmStart::kNone;
+  NmpcController zeros(PendulumProblem(*plant), ZeroReference(), options);
+  zeros.Compute(0.0, Eigen::Vector2d(1, 0), &u);
+  zeros.Compute(0.1, Eigen::Vector2d(0.9, 0), &u);
+  CHECK(zeros.solve_records()->back().start == "zeros");
 }

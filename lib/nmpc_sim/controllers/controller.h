@@ -37,6 +37,11 @@ struct SolveRecord {
   bool success = false;              ///< Solve_Succeeded or Solved_To_Acceptable_Level
   bool fallback_used = false;        ///< the applied control came from the fallback
   bool used_iterate = false;         ///< a failed solve's feasible iterate was applied
+  /// What the solve started from: "cold" (the cold guess, no multipliers),
+  /// "zeros" (warm_start: none), "plan" (the last applied plan, shifted),
+  /// "iterate" (a limit-stopped solve's last iterate, shifted); empty for
+  /// controllers without warm starts.
+  std::string start;
   int iterations = 0;
   double objective = 0.0;
   double constraint_violation = 0.0;

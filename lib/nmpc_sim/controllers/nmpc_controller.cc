@@ -83,6 +83,8 @@ NmpcController::NmpcController(const OptimalControlProblem& problem,
 void NmpcController::Reset() {
   have_plan_ = false;
   plan_z_.resize(0);
+  have_iterate_start_ = false;
+  iterate_z_.resize(0);
   last_guess_.resize(0);
   solve_records_.clear();
   plan_records_.clear();
@@ -140,10 +142,16 @@ void NmpcController::Compute(double t, const Eigen::VectorXd& x, Eigen::VectorXd
   Eigen::VectorXd z0;
   IpoptSolver::Multipliers warm;
   bool use_multipliers = false;
+  std::string start;
   if (options_.warm_start == NmpcControllerOptions::WarmStart::kNone) {
     z0.setZero(tr.num_variables());
-  } else if (have_plan_) {
-    z0 = tr.Shift(plan_z_);
+    start = "zeros";
+  } else if (have_iterate_start_ || have_plan_) {
+    const bool from_iterate = have_iterate_start_;
+    const Eigen::VectorXd& from = from_iterate ? iterate_z_ : plan_z_;
+    const IpoptSolver::Multipliers& from_mult = from_iterate ? iterate_multipliers_ : plan_multipliers_;
+    start = from_iterate ? "iterate" : "plan";
+    z0 = tr.Shift(from);
     if (tr.num_state_knots() > 0) z0.segment(tr.state_offset(0), nx) = x;
     // The knot the shift appends (a copy of the old last one) is a poor guess
     // for a moving reference: its defect is about |xdot| dt. With a state
@@ -156,12 +164,13 @@ void NmpcController::Compute(double t, const Eigen::VectorXd& x, Eigen::VectorXd
       z0.segment(tr.control_offset(last), nu) = Clamp(tr.MakeGuess(
           Eigen::MatrixXd::Zero(tr.num_state_knots(), nx), U_ref_)).segment(tr.control_offset(last), nu);
     }
-    warm.bound_lower = tr.Shift(plan_multipliers_.bound_lower);
-    warm.bound_upper = tr.Shift(plan_multipliers_.bound_upper);
-    warm.constraints = tr.ShiftConstraintMultipliers(plan_multipliers_.constraints);
+    warm.bound_lower = tr.Shift(from_mult.bound_lower);
+    warm.bound_upper = tr.Shift(from_mult.bound_upper);
+    warm.constraints = tr.ShiftConstraintMultipliers(from_mult.constraints);
     use_multipliers = true;
   } else {
     ColdGuess(x, &z0);
+    start = "cold";
   }
 
   last_guess_ = z0;
@@ -171,13 +180,17 @@ void NmpcController::Compute(double t, const Eigen::VectorXd& x, Eigen::VectorXd
   // A failed solve's iterate, if asked for and primal feasible (NaN
   // violations compare false).
   const IpoptSolver::Multipliers& mult = solver_->multipliers();
+  const bool iterate_finite = last_summary_.has_iterate && z.allFinite() &&
+                              mult.bound_lower.allFinite() && mult.bound_upper.allFinite() &&
+                              mult.constraints.allFinite();
   const bool iterate_usable =
       !usable && options_.on_failure == NmpcControllerOptions::OnFailure::kUseIterate &&
-      last_summary_.has_iterate && z.allFinite() &&
-      last_summary_.constraint_violation <= options_.iterate_tolerance &&
-      last_summary_.bound_violation <= options_.iterate_tolerance &&
-      mult.bound_lower.allFinite() && mult.bound_upper.allFinite() &&
-      mult.constraints.allFinite();
+      iterate_finite && last_summary_.constraint_violation <= options_.iterate_tolerance &&
+      last_summary_.bound_violation <= options_.iterate_tolerance;
+  // A solve stopped by a limit left an iterate that improves on its start.
+  const bool stopped_by_limit = last_summary_.status == "Maximum_Iterations_Exceeded" ||
+                                last_summary_.status == "Maximum_CpuTime_Exceeded" ||
+                                last_summary_.status == "Maximum_WallTime_Exceeded";
 
   SolveRecord record;
   record.t = t;
@@ -188,7 +201,9 @@ void NmpcController::Compute(double t, const Eigen::VectorXd& x, Eigen::VectorXd
   record.constraint_violation = last_summary_.constraint_violation;
   record.solve_wall_s = last_summary_.solve_wall_s;
   record.eval_wall_s = last_summary_.eval_wall_s;
+  record.start = start;
 
+  have_iterate_start_ = false;
   if (usable || iterate_usable) {
     plan_z_ = z;
     plan_multipliers_ = mult;
@@ -197,6 +212,11 @@ void NmpcController::Compute(double t, const Eigen::VectorXd& x, Eigen::VectorXd
     *u = tr.FirstControl(plan_z_);
   } else {
     record.fallback_used = true;
+    if (stopped_by_limit && iterate_finite) {
+      iterate_z_ = z;
+      iterate_multipliers_ = mult;
+      have_iterate_start_ = true;
+    }
     if (have_plan_) {
       ShiftPlan();  // the plan now starts at this sample
       *u = tr.FirstControl(plan_z_);

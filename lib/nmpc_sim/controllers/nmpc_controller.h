@@ -38,10 +38,20 @@
 //     the next control of the previous plan (advanced by one sample per
 //     failure; the plan's last control is repeated), or, without such a
 //     plan, u_ref(t) clamped into the control bounds (fallback_used = true).
-// Either way the next solve starts from the plan (shifted, as above) and its
-// multipliers: a failure never makes the next solve cold. A non-finite or
-// wrongly sized state throws std::runtime_error (a fault that must end the
-// run).
+// The next solve (warm_start: shift) starts from the best point available,
+// shifted one sample, with its multipliers (SolveRecord::start):
+//   "iterate": the last iterate of a solve stopped by a limit
+//     (Maximum_Iterations_Exceeded, Maximum_CpuTime_Exceeded,
+//     Maximum_WallTime_Exceeded) when it and its multipliers are finite,
+//     applied or not: it is the previous start improved by the iterations
+//     the limit allowed;
+//   "plan": otherwise the last applied plan (a success or an applied
+//     iterate; after fallbacks, advanced as above);
+//   "cold": only when there is neither (the first solve, or every solve so
+//     far failed without a usable iterate).
+// A failure thus never makes the next solve cold while a plan exists. A
+// non-finite or wrongly sized state throws std::runtime_error (a fault that
+// must end the run).
 
 #include <memory>
 #include <string>
@@ -140,6 +150,11 @@ class NmpcController final : public Controller {
   bool have_plan_ = false;
   Eigen::VectorXd plan_z_;
   IpoptSolver::Multipliers plan_multipliers_;
+  // The point the next solve shifts from, when it is not the plan: a
+  // limit-stopped solve's iterate.
+  bool have_iterate_start_ = false;
+  Eigen::VectorXd iterate_z_;
+  IpoptSolver::Multipliers iterate_multipliers_;
   Eigen::MatrixXd X_ref_, U_ref_;
   IpoptSolver::Summary last_summary_;
   Eigen::VectorXd last_guess_;

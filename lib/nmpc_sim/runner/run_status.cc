@@ -32,6 +32,8 @@ nlohmann::ordered_json Degradation::ToJson() const {
   j["first_failed_solve_t"] = TimeOrNull(first_failed_solve_t);
   j["fallbacks"] = fallbacks;
   j["first_fallback_t"] = TimeOrNull(first_fallback_t);
+  j["iterates_used"] = iterates_used;
+  j["first_iterate_used_t"] = TimeOrNull(first_iterate_used_t);
   j["state_bound_violation_rows"] = bound_violation_rows;
   j["first_state_bound_violation_t"] = TimeOrNull(first_bound_violation_t);
   if (bound_violation_rows > 0) {
@@ -48,6 +50,10 @@ std::string Degradation::Brief() const {
   if (failed_solves > 0)
     parts.push_back(fmt::format("{} of {} solves failed (first at t = {} s)", failed_solves, solves,
                                 FormatNumber(first_failed_solve_t)));
+  if (iterates_used > 0)
+    parts.push_back(fmt::format("{} of them with {} last iterate applied (first at t = {} s)",
+                                iterates_used, iterates_used == 1 ? "its" : "their",
+                                FormatNumber(first_iterate_used_t)));
   if (fallbacks > 0)
     parts.push_back(fmt::format("{} fallback{} applied (first at t = {} s)", fallbacks,
                                 fallbacks == 1 ? "" : "s", FormatNumber(first_fallback_t)));
@@ -66,6 +72,9 @@ void CountSolveDegradation(const std::vector<SolveRecord>* solves, Degradation* 
   for (const SolveRecord& s : *solves) {
     if (!s.success) {
       if (d->failed_solves++ == 0) d->first_failed_solve_t = s.t;
+    }
+    if (s.used_iterate) {
+      if (d->iterates_used++ == 0) d->first_iterate_used_t = s.t;
     }
     if (s.fallback_used) {
       if (d->fallbacks++ == 0) d->first_fallback_t = s.t;

@@ -41,6 +41,10 @@ struct Degradation {
   double first_failed_solve_t = kNever; ///< s
   int fallbacks = 0;                    ///< samples whose control came from the fallback
   double first_fallback_t = kNever;     ///< s
+  /// Failed solves whose feasible last iterate was applied (on_failure:
+  /// use_iterate); each is also one of failed_solves, none is a fallback.
+  int iterates_used = 0;
+  double first_iterate_used_t = kNever;  ///< s
 
   /// Rows of the trajectory with a state outside the state bounds, the first
   /// such row's time and state, and the largest excess per state name.
@@ -54,11 +58,13 @@ struct Degradation {
   nlohmann::ordered_json ToJson() const;
   /// One clause for the terminal, e.g. "25 of 26 solves failed (first at
   /// t = 0.1 s), 25 fallbacks, state bounds left at 40 rows (first: z at
-  /// t = 0.4 s)"; empty when !any().
+  /// t = 0.4 s)", with "k iterates applied" when a failed solve's iterate
+  /// was used; empty when !any().
   std::string Brief() const;
 };
 
-/// Counts the failed solves and fallbacks of `solves` (may be null).
+/// Counts the failed solves, applied iterates and fallbacks of `solves`
+/// (may be null).
 void CountSolveDegradation(const std::vector<SolveRecord>* solves, Degradation* d);
 
 /// Checks every recorded row of `result` against the bounds (empty vectors:

@@ -127,18 +127,27 @@ class Checker {
                                                 o.mu_strategy, DidYouMean(o.mu_strategy, {"adaptive", "monotone"})));
     // Everything else Ipopt checks itself, through its option registry.
     std::string message;
-    if (!CheckIpoptOption("linear_solver", o.linear_solver, &message) ||
-        !LinearSolverLoads(o.linear_solver, &message))
+    bool registry_ok = true;  // the linear solver's name passed the registry
+    if (!CheckIpoptOption("linear_solver", o.linear_solver, &message)) {
       Error(path + ".linear_solver", message);
+      registry_ok = false;
+    }
     for (const auto& [name, text] : o.options) {
-      if (CheckIpoptOption(name, IpoptOptionValueFromText(text), &message)) {
-        if (name == "linear_solver" && !LinearSolverLoads(text, &message))
-          Error(path + ".options." + name, message);
-        continue;
-      }
+      if (CheckIpoptOption(name, IpoptOptionValueFromText(text), &message)) continue;
+      if (name == "linear_solver" || name == "hsllib") registry_ok = false;
       if (message.rfind("unknown Ipopt option", 0) == 0) message += DidYouMean(name, IpoptOptionNames());
       Error(path + ".options." + name, message);
     }
+    // The registry names every solver Ipopt knows; whether this build can
+    // load the one the solves will use (options.linear_solver overrides the
+    // key) only a probe tells.
+    const auto named = o.options.find("linear_solver");
+    const auto hsllib = o.options.find("hsllib");
+    const bool in_options = named != o.options.end();
+    if (registry_ok &&
+        !LinearSolverLoads(in_options ? named->second : o.linear_solver,
+                           hsllib == o.options.end() ? "" : hsllib->second, &message))
+      Error(path + (in_options ? ".options.linear_solver" : ".linear_solver"), message);
   }
 
   void Run() {

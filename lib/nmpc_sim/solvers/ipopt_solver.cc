@@ -118,9 +118,13 @@ bool IpoptSolver::Options::IsValid(std::string* error) const {
   else if (!Ipopt::IsValid(MakeApplication(*this, &message)) && message.empty())
     message = "Ipopt rejected the options";
   if (message.empty()) {
+    // The registry accepts every solver Ipopt knows by name; the probe tells
+    // whether this build can load the one the solves will use.
     const auto it = options.find("linear_solver");
     const auto* named = it == options.end() ? &linear_solver : std::get_if<std::string>(&it->second);
-    if (named) LinearSolverLoads(*named, &message);
+    const auto lib = options.find("hsllib");
+    const std::string* hsllib = lib == options.end() ? nullptr : std::get_if<std::string>(&lib->second);
+    if (named) LinearSolverLoads(*named, hsllib ? *hsllib : std::string(), &message);
   }
   if (message.empty()) return true;
   if (error) *error = message;

@@ -1,8 +1,6 @@
 #include "nmpc_sim/solvers/linear_solver_probe.h"
 
-#include <map>
-#include <mutex>
-
+#include <HSLLoader.h>
 #include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
 #include <fmt/format.h>
@@ -76,12 +74,41 @@ class ProbeTnlp final : public Ipopt::TNLP {
                          Ipopt::IpoptCalculatedQuantities*) override {}
 };
 
-// Ipopt's status for the probe with `name` (silent: no journal).
-Ipopt::ApplicationReturnStatus Probe(const std::string& name) {
+bool IsHsl(const std::string& name) {
+  return name == "ma27" || name == "ma57" || name == "ma77" || name == "ma86" || name == "ma97";
+}
+
+// Whether the HSL library provides `name`, loading it first as Ipopt would
+// (LSL_loadHSL with Ipopt's default name libhsl.so, or `hsllib`). Ipopt 3.11
+// checks this itself only for some of the HSL solvers: with ma97 and no HSL
+// library its stub prints a message and ends the process (exit 1), so the
+// trial solve must not run before this check.
+bool HslProvides(const std::string& name, const std::string& hsllib, std::string* why) {
+  if (!LSL_isHSLLoaded()) {
+    char message[512] = {0};
+    if (LSL_loadHSL(hsllib.empty() ? nullptr : hsllib.c_str(), message, sizeof message) != 0) {
+      *why = message;
+      return false;
+    }
+  }
+  const bool available = name == "ma27"   ? LSL_isMA27available()
+                         : name == "ma57" ? LSL_isMA57available()
+                         : name == "ma77" ? LSL_isMA77available()
+                         : name == "ma86" ? LSL_isMA86available()
+                                          : LSL_isMA97available();
+  if (!available) *why = fmt::format("the HSL library {} has no {}", LSL_HSLLibraryName(), name);
+  return available;
+}
+
+// Ipopt's status for the probe problem solved with `name` (silent: no
+// journal).
+Ipopt::ApplicationReturnStatus TrialSolve(const std::string& name, const std::string& hsllib) {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication(false);
   app->Options()->SetIntegerValue("print_level", 0);
   if (app->Initialize("") != Ipopt::Solve_Succeeded) return Ipopt::Internal_Error;
   if (!app->Options()->SetStringValue("linear_solver", name)) return Ipopt::Invalid_Option;
+  if (!hsllib.empty() && !app->Options()->SetStringValue("hsllib", hsllib))
+    return Ipopt::Invalid_Option;
   try {
     return app->OptimizeTNLP(new ProbeTnlp());
   } catch (...) {
@@ -89,31 +116,28 @@ Ipopt::ApplicationReturnStatus Probe(const std::string& name) {
   }
 }
 
-std::mutex cache_mutex;
-std::map<std::string, Ipopt::ApplicationReturnStatus>& Cache() {
-  static std::map<std::string, Ipopt::ApplicationReturnStatus> cache;
-  return cache;
-}
-
-bool LoadsLocked(const std::string& name) {
-  auto& cache = Cache();
-  auto it = cache.find(name);
-  if (it == cache.end()) it = cache.emplace(name, Probe(name)).first;
-  return it->second == Ipopt::Solve_Succeeded;
+bool Loads(const std::string& name, const std::string& hsllib, std::string* why) {
+  if (IsHsl(name) && !HslProvides(name, hsllib, why)) return false;
+  const Ipopt::ApplicationReturnStatus status = TrialSolve(name, hsllib);
+  if (status == Ipopt::Solve_Succeeded) return true;
+  *why = fmt::format("a trial solve with it ends with Ipopt status {}", static_cast<int>(status));
+  return false;
 }
 
 }  // namespace
 
-bool LinearSolverLoads(const std::string& name, std::string* error) {
-  std::lock_guard<std::mutex> lock(cache_mutex);
-  if (LoadsLocked(name)) return true;
+bool LinearSolverLoads(const std::string& name, const std::string& hsllib, std::string* error) {
+  std::string why;
+  if (Loads(name, hsllib, &why)) return true;
   if (error) {
-    std::string usable;
+    std::string usable, ignored;
     for (const char* known : {"mumps", "ma27", "ma57", "ma77", "ma86", "ma97", "pardiso", "wsmp"})
-      if (known != name && LoadsLocked(known)) usable += (usable.empty() ? "" : " | ") + std::string(known);
-    *error = fmt::format("Ipopt cannot load linear solver '{}' in this build (a trial solve "
-                         "with it fails); expected {}",
-                         name, usable.empty() ? "a linear solver Ipopt can load" : usable);
+      if (known != name && Loads(known, hsllib, &ignored))
+        usable += (usable.empty() ? "" : " | ") + std::string(known);
+    while (!why.empty() && (why.back() == '\n' || why.back() == ' ' || why.back() == '.'))
+      why.pop_back();
+    *error = fmt::format("Ipopt cannot load linear solver '{}' in this build ({}); expected {}",
+                         name, why, usable.empty() ? "a linear solver Ipopt can load" : usable);
   }
   return false;
 }

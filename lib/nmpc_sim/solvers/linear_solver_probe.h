@@ -6,18 +6,23 @@
 // this build can load it: Debian's coinor-libipopt is built with MUMPS and
 // loads the HSL solvers at run time from a separate library (libhsl.so, not
 // shipped), so `linear_solver: ma27` passes the registry and then every solve
-// stops with Invalid_Option. The probe solves a two-variable equality-
-// constrained quadratic program (min z0^2 + z1^2 s.t. z0 + z1 = 1) with the
-// solver and reports whether Ipopt built and ran it. The answer is cached per
-// name for the life of the process.
+// stops with Invalid_Option (or, for ma97, Ipopt 3.11 ends the process).
+// The probe first asks Ipopt's HSL loader (HSLLoader.h: LSL_loadHSL, then
+// LSL_isMA..available) for an HSL solver, then solves a two-variable
+// equality-constrained quadratic program (min z0^2 + z1^2 s.t. z0 + z1 = 1)
+// with the solver and reports whether Ipopt built and ran it. Loading the
+// HSL library is what Ipopt's first solve with it would do; the library
+// stays loaded, as it would then. Nothing is cached: each call probes
+// (about a millisecond for mumps).
 
 #include <string>
 
 namespace nmpc {
 
-/// True if Ipopt solves the probe problem with linear solver `name`; else
-/// false and a message ("Ipopt cannot load linear solver 'ma27' (...)"; the
-/// solvers that do load among the known ones). Thread-safe.
-bool LinearSolverLoads(const std::string& name, std::string* error);
+/// True if Ipopt solves the probe problem with linear solver `name` (HSL
+/// solvers from `hsllib`, Ipopt's option of that name; empty: Ipopt's
+/// default libhsl.so); else false and a message ("Ipopt cannot load linear
+/// solver 'ma27' in this build (why); expected " the ones that do load).
+bool LinearSolverLoads(const std::string& name, const std::string& hsllib, std::string* error);
 
 }  // namespace nmpc
