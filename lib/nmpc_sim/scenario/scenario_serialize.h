@@ -24,9 +24,11 @@ void SerializeIpopt(A* a, IpoptSpec* s) {
   a->Field("print_level", &s->print_level, "Ipopt verbosity, 0-12");
   a->Field("max_iter", &s->max_iter, "iteration limit per solve");
   a->Field("max_cpu_time", &s->max_cpu_time,
-           "limit on the process CPU time (user + system, all threads) of each solve, checked "
-           "once per Ipopt iteration; 1e6 or more = none [s]");
-  a->Field("linear_solver", &s->linear_solver, "Ipopt linear solver (mumps in Debian's build)");
+           "limit on the process CPU time (user + system, summed over threads) of each "
+           "solve, measured from the solve's start and checked once per Ipopt iteration "
+           "(status Maximum_CpuTime_Exceeded); 1e6 or more = none [s]");
+  a->Field("linear_solver", &s->linear_solver,
+           "Ipopt linear solver; checked to load in this build (Debian's: mumps only)");
   a->Field("options", &s->options, "any other Ipopt option by name: {name: value}");
 }
 
@@ -196,10 +198,11 @@ void Serialize(A* a, Scenario* s) {
         a->Choice("on_failure", &n.on_failure, {"fallback", "use_iterate"},
                   "after a failed solve: fallback applies the previous plan's next control; "
                   "use_iterate applies Ipopt's last iterate if it is primal feasible to "
-                  "iterate_tolerance, else falls back");
+                  "iterate_tolerance, else falls back (either way the solve counts as "
+                  "failed)");
         a->Field("iterate_tolerance", &n.iterate_tolerance,
-                 "use_iterate: largest constraint and bound violation (absolute) of an "
-                 "applied iterate");
+                 "use_iterate: largest violation of a constraint row or variable bound "
+                 "(absolute, unscaled) of an applied iterate");
         a->Section("ipopt", "Ipopt options", [&] { SerializeIpopt(a, &n.ipopt); });
       } else if (v == "lqr") {
         LqrSpec& l = c->lqr;
