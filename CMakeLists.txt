@@ -12,6 +12,8 @@ option(NMPC_SIM_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(NMPC_SIM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(NMPC_SIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(NMPC_SIM_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+option(NMPC_SIM_APP_IPOPT_CLOCK
+       "nmpc-sim replaces Ipopt's getrusage clock by the monotonic clock (apps/nmpc-sim/ipopt_clock.cc)" ON)
 
 if(NMPC_SIM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
