@@ -298,17 +298,17 @@ TEST_CASE("Ipopt: a non-finite evaluation stops the solve instead of reaching th
 
 TEST_CASE("Ipopt linear solvers that cannot be loaded are refused", "[ipopt][linear_solver]") {
   std::string error;
-  CHECK(nmpc::LinearSolverLoads("mumps", "", &error));
+  CHECK(nmpc::LinearSolverLoads("mumps", &error));
   // Debian's build has no HSL library (libhsl.so). ma97 is the one whose
   // trial solve would end the process (Ipopt 3.11's stub calls exit).
   for (const std::string name : {"ma27", "ma57", "ma77", "ma86", "ma97", "pardiso", "wsmp"}) {
     INFO(name);
-    REQUIRE_FALSE(nmpc::LinearSolverLoads(name, "", &error));
+    REQUIRE_FALSE(nmpc::LinearSolverLoads(name, &error));
     CHECK_THAT(error, Catch::Contains("cannot load linear solver '" + name + "'"));
     CHECK_THAT(error, Catch::EndsWith("expected mumps"));
+    // Why: the HSL library is missing, or this Ipopt was built without it.
+    CHECK_THAT(error, Catch::Contains(name[0] == 'm' ? "libhsl.so" : "Invalid_Option"));
   }
-  REQUIRE_FALSE(nmpc::LinearSolverLoads("ma27", "/nonexistent/libcoinhsl.so", &error));
-  CHECK_THAT(error, Catch::Contains("/nonexistent/libcoinhsl.so"));
   IpoptSolver::Options o;
   o.linear_solver = "ma27";
   CHECK_FALSE(o.IsValid(&error));

@@ -134,7 +134,7 @@ class Checker {
     }
     for (const auto& [name, text] : o.options) {
       if (CheckIpoptOption(name, IpoptOptionValueFromText(text), &message)) continue;
-      if (name == "linear_solver" || name == "hsllib") registry_ok = false;
+      if (name == "linear_solver") registry_ok = false;
       if (message.rfind("unknown Ipopt option", 0) == 0) message += DidYouMean(name, IpoptOptionNames());
       Error(path + ".options." + name, message);
     }
@@ -142,11 +142,8 @@ class Checker {
     // load the one the solves will use (options.linear_solver overrides the
     // key) only a probe tells.
     const auto named = o.options.find("linear_solver");
-    const auto hsllib = o.options.find("hsllib");
     const bool in_options = named != o.options.end();
-    if (registry_ok &&
-        !LinearSolverLoads(in_options ? named->second : o.linear_solver,
-                           hsllib == o.options.end() ? "" : hsllib->second, &message))
+    if (registry_ok && !LinearSolverLoads(in_options ? named->second : o.linear_solver, &message))
       Error(path + (in_options ? ".options.linear_solver" : ".linear_solver"), message);
   }
 

@@ -122,9 +122,7 @@ bool IpoptSolver::Options::IsValid(std::string* error) const {
     // whether this build can load the one the solves will use.
     const auto it = options.find("linear_solver");
     const auto* named = it == options.end() ? &linear_solver : std::get_if<std::string>(&it->second);
-    const auto lib = options.find("hsllib");
-    const std::string* hsllib = lib == options.end() ? nullptr : std::get_if<std::string>(&lib->second);
-    if (named) LinearSolverLoads(*named, hsllib ? *hsllib : std::string(), &message);
+    if (named) LinearSolverLoads(*named, &message);
   }
   if (message.empty()) return true;
   if (error) *error = message;

@@ -79,14 +79,15 @@ bool IsHsl(const std::string& name) {
 }
 
 // Whether the HSL library provides `name`, loading it first as Ipopt would
-// (LSL_loadHSL with Ipopt's default name libhsl.so, or `hsllib`). Ipopt 3.11
+// (LSL_loadHSL with Ipopt 3.11's fixed name libhsl.so, found through the
+// dynamic loader's search path). Ipopt 3.11
 // checks this itself only for some of the HSL solvers: with ma97 and no HSL
 // library its stub prints a message and ends the process (exit 1), so the
 // trial solve must not run before this check.
-bool HslProvides(const std::string& name, const std::string& hsllib, std::string* why) {
+bool HslProvides(const std::string& name, std::string* why) {
   if (!LSL_isHSLLoaded()) {
     char message[512] = {0};
-    if (LSL_loadHSL(hsllib.empty() ? nullptr : hsllib.c_str(), message, sizeof message) != 0) {
+    if (LSL_loadHSL(nullptr, message, sizeof message) != 0) {
       *why = message;
       return false;
     }
@@ -102,13 +103,11 @@ bool HslProvides(const std::string& name, const std::string& hsllib, std::string
 
 // Ipopt's status for the probe problem solved with `name` (silent: no
 // journal).
-Ipopt::ApplicationReturnStatus TrialSolve(const std::string& name, const std::string& hsllib) {
+Ipopt::ApplicationReturnStatus TrialSolve(const std::string& name) {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication(false);
   app->Options()->SetIntegerValue("print_level", 0);
   if (app->Initialize("") != Ipopt::Solve_Succeeded) return Ipopt::Internal_Error;
   if (!app->Options()->SetStringValue("linear_solver", name)) return Ipopt::Invalid_Option;
-  if (!hsllib.empty() && !app->Options()->SetStringValue("hsllib", hsllib))
-    return Ipopt::Invalid_Option;
   try {
     return app->OptimizeTNLP(new ProbeTnlp());
   } catch (...) {
@@ -116,23 +115,25 @@ Ipopt::ApplicationReturnStatus TrialSolve(const std::string& name, const std::st
   }
 }
 
-bool Loads(const std::string& name, const std::string& hsllib, std::string* why) {
-  if (IsHsl(name) && !HslProvides(name, hsllib, why)) return false;
-  const Ipopt::ApplicationReturnStatus status = TrialSolve(name, hsllib);
+bool Loads(const std::string& name, std::string* why) {
+  if (IsHsl(name) && !HslProvides(name, why)) return false;
+  const Ipopt::ApplicationReturnStatus status = TrialSolve(name);
   if (status == Ipopt::Solve_Succeeded) return true;
-  *why = fmt::format("a trial solve with it ends with Ipopt status {}", static_cast<int>(status));
+  *why = status == Ipopt::Invalid_Option
+             ? std::string("a trial solve with it ends with Invalid_Option")
+             : fmt::format("a trial solve with it ends with Ipopt status {}", static_cast<int>(status));
   return false;
 }
 
 }  // namespace
 
-bool LinearSolverLoads(const std::string& name, const std::string& hsllib, std::string* error) {
+bool LinearSolverLoads(const std::string& name, std::string* error) {
   std::string why;
-  if (Loads(name, hsllib, &why)) return true;
+  if (Loads(name, &why)) return true;
   if (error) {
     std::string usable, ignored;
     for (const char* known : {"mumps", "ma27", "ma57", "ma77", "ma86", "ma97", "pardiso", "wsmp"})
-      if (known != name && Loads(known, hsllib, &ignored))
+      if (known != name && Loads(known, &ignored))
         usable += (usable.empty() ? "" : " | ") + std::string(known);
     while (!why.empty() && (why.back() == '\n' || why.back() == ' ' || why.back() == '.'))
       why.pop_back();

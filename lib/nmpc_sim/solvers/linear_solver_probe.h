@@ -13,16 +13,15 @@
 // with the solver and reports whether Ipopt built and ran it. Loading the
 // HSL library is what Ipopt's first solve with it would do; the library
 // stays loaded, as it would then. Nothing is cached: each call probes
-// (about a millisecond for mumps).
+// (about 2 ms for mumps).
 
 #include <string>
 
 namespace nmpc {
 
-/// True if Ipopt solves the probe problem with linear solver `name` (HSL
-/// solvers from `hsllib`, Ipopt's option of that name; empty: Ipopt's
-/// default libhsl.so); else false and a message ("Ipopt cannot load linear
-/// solver 'ma27' in this build (why); expected " the ones that do load).
-bool LinearSolverLoads(const std::string& name, const std::string& hsllib, std::string* error);
+/// True if Ipopt solves the probe problem with linear solver `name`; else
+/// false and a message ("Ipopt cannot load linear solver 'ma27' in this
+/// build (why); expected " and the known solvers that do load).
+bool LinearSolverLoads(const std::string& name, std::string* error);
 
 }  // namespace nmpc
