@@ -4,8 +4,9 @@
 // Ipopt 3.11 (Debian 12's coinor-libipopt) times every task it runs
 // (TimedTask::Start/End, always on: 3.11 has no option to switch its timing
 // statistics off) and reads the CPU clock through Ipopt::CpuTime() and
-// Ipopt::SysTime(), each a getrusage system call: about 870 calls per warm
-// NMPC solve of the shipped quadcopter. The definitions below take precedence
+// Ipopt::SysTime(), each a getrusage system call: about 860 calls per solve
+// of the shipped quadcopter (22,359 in the 26 solves of
+// scenarios/quad_lemniscate_dt.yaml, counted with strace -c). The definitions below take precedence
 // over libipopt's own (ELF symbol interposition: the executable exports them,
 // and libipopt calls them through its PLT) and read the monotonic clock
 // instead, which costs no system call (vDSO).
@@ -15,7 +16,8 @@
 // SysTime reports 0. The per-solve limits max_cpu_time and max_solve_time do
 // not depend on it: IpoptSolver measures them with its own clocks. With a
 // libipopt linked -Bsymbolic the library's own definitions would be used and
-// nothing changes.
+// nothing changes. Configure with -DNMPC_SIM_APP_IPOPT_CLOCK=OFF to leave
+// this file out (bench/ipopt_clock_ab.py compares the two).
 
 #include <chrono>
 

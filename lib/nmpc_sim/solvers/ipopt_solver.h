@@ -13,14 +13,17 @@
 // (Debian 12's coinor-libipopt) compares its max_cpu_time with the CPU time
 // since the first solve of the application (IpoptData records its start once,
 // and ReOptimizeTNLP keeps it), so with a reused application the limit would
-// accumulate over a closed loop. Instead, the TNLP's intermediate callback,
-// which Ipopt calls once per iteration (Waechter & Biegler 2006, sec. 3.1;
-// TNLP::intermediate_callback), compares this solve's process CPU time
-// (clock_gettime(CLOCK_PROCESS_CPUTIME_ID): user + system, all threads) and
-// elapsed time (std::chrono::steady_clock) with the limits and stops the solve
-// (status Maximum_CpuTime_Exceeded or Maximum_WallTime_Exceeded). Ipopt's own
-// max_cpu_time stays at its default (off). A limit is checked between
-// iterations, so one long iteration can overrun it.
+// accumulate over a closed loop. Instead, the TNLP's intermediate callback
+// (TNLP::intermediate_callback, which Ipopt calls once per iteration, also in
+// its restoration phase) compares the process CPU time spent since this
+// solve began (clock_gettime(CLOCK_PROCESS_CPUTIME_ID): user + system, summed
+// over all threads) and the elapsed time (std::chrono::steady_clock) with the
+// limits and stops the solve (status Maximum_CpuTime_Exceeded or
+// Maximum_WallTime_Exceeded; the iterate is kept). Ipopt's own max_cpu_time
+// stays at its default, 1e6 s. A limit is checked between iterations, so one
+// long iteration (or the set-up before the first) can overrun it. Neither
+// measurement uses Ipopt's clock (Ipopt::CpuTime), so they mean the same
+// whether or not a program replaces it (as nmpc-sim does).
 //
 // Every evaluation callback checks that its outputs are finite and reports a
 // non-finite value to Ipopt as an evaluation error (returns false) instead of
