@@ -1,0 +1,12 @@
+# expect: controller.iterate_tolerance: expected a finite number > 0, found 0
+name: bad
+plant: {type: pendulum, x0: [1, 0]}
+controller:
+  type: nmpc
+  method: direct_transcription
+  N: 5
+  dt: 0.1
+  Q: 1
+  R: 0.1
+  iterate_tolerance: 0
+simulation: {t_end: 0.2}
