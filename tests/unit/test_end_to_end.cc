@@ -307,15 +307,21 @@ TEST_CASE("e2e: scenario.resolved.yaml reruns byte-identically from another dire
   REQUIRE(std::system(cmd.c_str()) == 0);
   CHECK(ReadText(first / "trajectory.csv") == ReadText(second / "trajectory.csv"));
   // solves.csv: the same statuses, iterations and objectives (the wall times differ).
-  const auto without_times = [](const std::string& text) {  // drop the two *_wall_s columns
+  const auto without_times = [](const std::string& text) {  // drop the *_wall_s columns
     std::istringstream in(text);
     std::string out, line;
     while (std::getline(in, line)) {
-      for (int drop = 0; drop < 2; ++drop) line = line.substr(0, line.rfind(','));
-      out += line + "\n";
+      std::istringstream fields(line);
+      std::string field;
+      for (int column = 0; std::getline(fields, field, ','); ++column)
+        if (column != 5 && column != 6) out += field + ",";  // solve_wall_s, eval_wall_s
+      out += "\n";
     }
     return out;
   };
+  CHECK_THAT(ReadText(first / "solves.csv"),
+             Catch::StartsWith("t,status,iterations,objective,constraint_violation,solve_wall_s,"
+                               "eval_wall_s,"));
   const std::string solves1 = without_times(ReadText(first / "solves.csv"));
   CHECK(solves1 == without_times(ReadText(second / "solves.csv")));
   CHECK_THAT(solves1, Catch::Contains("Solve_Succeeded"));
