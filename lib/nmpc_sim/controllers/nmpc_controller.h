@@ -24,12 +24,34 @@
 //                       guess needs fewer Ipopt iterations than zeros.
 //
 // Failures: a solve whose status is not Solve_Succeeded or
-// Solved_To_Acceptable_Level is recorded (SolveRecord::success = false,
-// fallback_used = true) and never thrown: the controller applies the next
-// control of the previous successful plan (advanced by one sample per
-// failure; the plan's last control is repeated), or, without such a plan,
-// u_ref(t) clamped into the control bounds. A non-finite or wrongly sized
-// state throws std::runtime_error (a fault that must end the run).
+// Solved_To_Acceptable_Level (an iteration or time limit, an evaluation
+// that was not finite, ...) is recorded (SolveRecord::success = false) and
+// never thrown. Then:
+//   on_failure = use_iterate, and Ipopt's last iterate z is finite and
+//     primal feasible to iterate_tolerance (max violation of the constraint
+//     rows c_L <= c(z) <= c_U and of the bounds z_L <= z <= z_U, both
+//     absolute, unscaled): z becomes the plan and is applied
+//     (used_iterate = true), as the Optimization.UseSuboptimalSolution
+//     property of MATLAB's nlmpc (Model Predictive Control Toolbox) does.
+//     Its multipliers warm-start the next solve.
+//   otherwise (on_failure = fallback, the default): the controller applies
+//     the next control of the previous plan (advanced by one sample per
+//     failure; the plan's last control is repeated), or, without such a
+//     plan, u_ref(t) clamped into the control bounds (fallback_used = true).
+// The next solve (warm_start: shift) starts from the best point available,
+// shifted one sample, with its multipliers (SolveRecord::start):
+//   "iterate": the last iterate of a solve stopped by a limit
+//     (Maximum_Iterations_Exceeded, Maximum_CpuTime_Exceeded,
+//     Maximum_WallTime_Exceeded) when it and its multipliers are finite,
+//     applied or not: it is the previous start improved by the iterations
+//     the limit allowed;
+//   "plan": otherwise the last applied plan (a success or an applied
+//     iterate; after fallbacks, advanced as above);
+//   "cold": only when there is neither (the first solve, or every solve so
+//     far failed without a usable iterate).
+// A failure thus never makes the next solve cold while a plan exists. A
+// non-finite or wrongly sized state throws std::runtime_error (a fault that
+// must end the run).
 
 #include <memory>
 #include <string>
@@ -50,6 +72,10 @@ struct NmpcControllerOptions {
     kShift,  ///< shifted previous primal-dual solution (default)
     kNone,   ///< zeros at every sample (the reference)
   };
+  enum class OnFailure {
+    kFallback,    ///< apply the previous plan's next control (default)
+    kUseIterate,  ///< apply Ipopt's last iterate if primal feasible, else fall back
+  };
   /// Transcription of the horizon problem.
   TranscriptionMethod method = TranscriptionMethod::kDirectTranscription;
   WarmStart warm_start = WarmStart::kShift;
@@ -57,7 +83,12 @@ struct NmpcControllerOptions {
   bool record_plans = false;
   /// Seconds between samples; 0 means the problem's dt.
   double sample_period = 0.0;
+  OnFailure on_failure = OnFailure::kFallback;
+  /// use_iterate: the largest constraint-row and bound violation (absolute)
+  /// at which a failed solve's iterate is still applied.
+  double iterate_tolerance = 1e-6;
   /// Ipopt options (defaults: the reference's tol 1e-7, adaptive mu, silent).
+  /// The per-solve real-time budget is ipopt.max_wall_time.
   IpoptSolver::Options ipopt;
   /// Threads sharing the horizon intervals' derivative work
   /// (Transcription::SetNumThreads; direct transcription and direct
@@ -70,6 +101,9 @@ struct NmpcControllerOptions {
 /// "shift" / "none".
 const char* WarmStartName(NmpcControllerOptions::WarmStart warm_start);
 bool ParseWarmStart(const std::string& name, NmpcControllerOptions::WarmStart* warm_start);
+/// "fallback" / "use_iterate".
+const char* OnFailureName(NmpcControllerOptions::OnFailure on_failure);
+bool ParseOnFailure(const std::string& name, NmpcControllerOptions::OnFailure* on_failure);
 
 class NmpcController final : public Controller {
  public:
@@ -96,6 +130,9 @@ class NmpcController final : public Controller {
   const Transcription& transcription() const { return *transcription_; }
   /// The summary of the most recent solve.
   const IpoptSolver::Summary& last_summary() const { return last_summary_; }
+  /// The starting point of the most recent solve (before Ipopt projects it
+  /// into the bounds).
+  const Eigen::VectorXd& last_initial_guess() const { return last_guess_; }
 
  private:
   void ColdGuess(const Eigen::VectorXd& x, Eigen::VectorXd* z) const;
@@ -113,8 +150,14 @@ class NmpcController final : public Controller {
   bool have_plan_ = false;
   Eigen::VectorXd plan_z_;
   IpoptSolver::Multipliers plan_multipliers_;
+  // The point the next solve shifts from, when it is not the plan: a
+  // limit-stopped solve's iterate.
+  bool have_iterate_start_ = false;
+  Eigen::VectorXd iterate_z_;
+  IpoptSolver::Multipliers iterate_multipliers_;
   Eigen::MatrixXd X_ref_, U_ref_;
   IpoptSolver::Summary last_summary_;
+  Eigen::VectorXd last_guess_;
   std::vector<SolveRecord> solve_records_;
   std::vector<PlanRecord> plan_records_;
 };
