@@ -67,7 +67,7 @@ struct OptimalControlProblem {
   /// Interval length, s (dt > 0).
   double dt = 0.1;
   /// RK4 substeps per interval (direct transcription and direct shooting).
-  int nh = 1;
+  int nh = 2;  // the scenario default (the reference notebook's)
   /// Stage state weight (nx x nx), terminal state weight, control weight (nu x nu).
   Eigen::MatrixXd Q, QN, R;
   /// State and control bounds (size nx / nu, or empty for unbounded).
