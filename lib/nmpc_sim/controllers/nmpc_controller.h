@@ -100,10 +100,10 @@ struct NmpcControllerOptions {
 
 /// "shift" / "none".
 const char* WarmStartName(NmpcControllerOptions::WarmStart warm_start);
-bool ParseWarmStart(const std::string& name, NmpcControllerOptions::WarmStart* warm_start);
+[[nodiscard]] bool ParseWarmStart(const std::string& name, NmpcControllerOptions::WarmStart* warm_start);
 /// "fallback" / "use_iterate".
 const char* OnFailureName(NmpcControllerOptions::OnFailure on_failure);
-bool ParseOnFailure(const std::string& name, NmpcControllerOptions::OnFailure* on_failure);
+[[nodiscard]] bool ParseOnFailure(const std::string& name, NmpcControllerOptions::OnFailure* on_failure);
 
 class NmpcController final : public Controller {
  public:

@@ -16,7 +16,7 @@ const char* TranscriptionMethodName(TranscriptionMethod method);
 /// The accepted method names, in documentation order.
 const std::vector<std::string>& TranscriptionMethodNames();
 /// Returns false (and leaves *method alone) for an unknown name.
-bool ParseTranscriptionMethod(const std::string& name, TranscriptionMethod* method);
+[[nodiscard]] bool ParseTranscriptionMethod(const std::string& name, TranscriptionMethod* method);
 
 /// Throws std::invalid_argument for an invalid problem or an option the
 /// method does not support (e.g. terminal constraints with direct shooting).

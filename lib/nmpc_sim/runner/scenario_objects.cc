@@ -145,15 +145,16 @@ std::unique_ptr<Controller> BuildController(const Scenario& scenario, const Plan
   if (c.type == "nmpc") {
     const NmpcSpec& n = c.nmpc;
     OptimalControlProblem problem = MakeOptimalControlProblem(n, plant, n.dt);
-    ParseInitialState(n.initial_state, &problem.initial_state);
+    RequireParsed(ParseInitialState(n.initial_state, &problem.initial_state), "initial_state",
+                  n.initial_state);
     NmpcControllerOptions options;
-    ParseTranscriptionMethod(n.method, &options.method);
-    ParseWarmStart(n.warm_start, &options.warm_start);
+    RequireParsed(ParseTranscriptionMethod(n.method, &options.method), "method", n.method);
+    RequireParsed(ParseWarmStart(n.warm_start, &options.warm_start), "warm_start", n.warm_start);
     options.record_plans = scenario.output.plans;
     options.sample_period = n.dt;
     options.ipopt = MakeIpoptOptions(n.ipopt);
     options.ipopt.max_wall_time = n.max_solve_time;
-    ParseOnFailure(n.on_failure, &options.on_failure);
+    RequireParsed(ParseOnFailure(n.on_failure, &options.on_failure), "on_failure", n.on_failure);
     options.iterate_tolerance = n.iterate_tolerance;
     options.num_threads = n.threads;
     return std::make_unique<NmpcController>(problem, reference, options);

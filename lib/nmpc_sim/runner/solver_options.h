@@ -1,6 +1,7 @@
 #pragma once
 // Scenario Ipopt and OCP sections -> library option structs.
 
+#include <stdexcept>
 #include <limits>
 
 #include "nmpc_sim/ocp/optimal_control_problem.h"
@@ -8,6 +9,14 @@
 #include "nmpc_sim/solvers/ipopt_solver.h"
 
 namespace nmpc {
+
+/// A scenario that skipped validation can still hold a name no parser
+/// knows: that is the caller's error, reported, never ignored.
+inline void RequireParsed(bool parsed, const char* key, const std::string& value) {
+  if (!parsed)
+    throw std::invalid_argument(std::string("unknown ") + key + " '" + value +
+                                "' (the scenario was not validated)");
+}
 
 IpoptSolver::Options MakeIpoptOptions(const IpoptSpec& spec);
 
@@ -32,7 +41,8 @@ OptimalControlProblem MakeOptimalControlProblem(const Spec& spec, const Plant& p
   problem.terminal_state_constraint = spec.terminal_state_constraint;
   problem.terminal_control_constraint = spec.terminal_control_constraint;
   problem.dt_weighted = spec.dt_weighted;
-  ParseControlHold(spec.control_hold, &problem.control_hold);
+  RequireParsed(ParseControlHold(spec.control_hold, &problem.control_hold), "control_hold",
+                spec.control_hold);
   return problem;
 }
 
