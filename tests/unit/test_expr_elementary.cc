@@ -49,10 +49,10 @@ void CheckUnary(const FunctionInfo& f, double x) {
   CHECK(RelErr(r.dd, dd_values) < 1e-4);
 }
 
-void CheckBinary(const FunctionInfo& f, double a, double b) {
+void CheckBinary(const FunctionInfo& f, double a, double b, bool in_table = true) {
   INFO(f.name << " at (" << a << ", " << b << ")");
   const Binary r = f.binary(a, b);
-  CHECK(r.v == nmpc::expr::BinaryValue(f.function, a, b));
+  if (in_table) CHECK(r.v == nmpc::expr::BinaryValue(f.function, a, b));
   const double h = 1e-5;
   auto at = [&](double da, double db) { return f.binary(a + da, b + db); };
   CHECK(RelErr(r.da, (at(h, 0).v - at(-h, 0).v) / (2 * h)) < 1e-6);
@@ -101,7 +101,8 @@ TEST_CASE("every elementary function's derivatives match central differences", "
   for (const auto& [a, b] : BinaryPoints("")) {
     INFO("divide at (" << a << ", " << b << ")");
     const FunctionInfo divide{Function::kPow, "divide", 2, nullptr, nmpc::expr::DivideD, false};
-    CheckBinary(divide, a, b);
+    CHECK(nmpc::expr::DivideD(a, b).v == a / b);
+    CheckBinary(divide, a, b, false);
   }
   for (double c : {2.0, 3.0, -1.0, 0.5, 2.5, -1.7}) {
     for (double x : {0.3, 1.7, 4.0}) {

@@ -12,21 +12,22 @@ namespace nmpc {
 namespace expr {
 
 int EditDistance(std::string_view a, std::string_view b) {
+  // Optimal string alignment: insertions, deletions, substitutions and
+  // swaps of two adjacent characters ("dmap" -> "damp") cost 1 each.
   constexpr int kMax = 64;
   if (a.size() > kMax || b.size() > kMax) return 1 << 20;
-  int row[kMax + 1];
-  for (int j = 0; j <= static_cast<int>(b.size()); ++j) row[j] = j;
-  for (int i = 1; i <= static_cast<int>(a.size()); ++i) {
-    int diagonal = row[0];
-    row[0] = i;
-    for (int j = 1; j <= static_cast<int>(b.size()); ++j) {
-      const int up = row[j];
-      const int substitute = diagonal + (a[i - 1] == b[j - 1] ? 0 : 1);
-      row[j] = std::min({up + 1, row[j - 1] + 1, substitute});
-      diagonal = up;
+  const int n = static_cast<int>(a.size()), m = static_cast<int>(b.size());
+  int d[kMax + 1][kMax + 1];
+  for (int i = 0; i <= n; ++i) d[i][0] = i;
+  for (int j = 0; j <= m; ++j) d[0][j] = j;
+  for (int i = 1; i <= n; ++i)
+    for (int j = 1; j <= m; ++j) {
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1,
+                          d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
     }
-  }
-  return row[b.size()];
+  return d[n][m];
 }
 
 std::string ClosestName(const std::string& name, const std::vector<std::string>& candidates) {

@@ -107,7 +107,7 @@ Expression Parse(std::string_view text, const Scope& scope);
 /// characters on, and less than the name's length); empty otherwise.
 std::string ClosestName(const std::string& name, const std::vector<std::string>& candidates);
 
-/// Levenshtein distance, or a large number when either string is longer
+/// Edit distance (optimal string alignment: an adjacent swap counts 1), or a large number when either string is longer
 /// than 64 characters (bounded work).
 int EditDistance(std::string_view a, std::string_view b);
 

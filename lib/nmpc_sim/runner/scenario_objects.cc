@@ -15,12 +15,13 @@
 #include "nmpc_sim/references/constant_reference.h"
 #include "nmpc_sim/references/flatness_reference.h"
 #include "nmpc_sim/references/table_reference.h"
+#include "nmpc_sim/scenario/scenario_plant.h"
 #include "nmpc_sim/scenario/scenario_validate.h"
 
 namespace nmpc {
 
 std::unique_ptr<Plant> BuildPlant(const Scenario& scenario) {
-  return MakePlant(scenario.plant.type, scenario.plant.params);
+  return MakeScenarioPlant(scenario.plant);
 }
 
 std::shared_ptr<const Reference> BuildReference(const Scenario& scenario, const Plant& plant) {
@@ -176,8 +177,8 @@ std::unique_ptr<Controller> BuildController(const Scenario& scenario, const Plan
     const double tf = l.tf > l.t0 ? l.tf : scenario.simulation.t_end;
     auto nominal = std::make_shared<NominalTrajectory>(
         NominalFromReference(*reference, plant, t0, tf, ParseNominalInterpolation(l.nominal_interpolation)));
-    return MakeFiniteHorizonLqr(MakePlant(scenario.plant.type, scenario.plant.params), nominal, l, t0,
-                                tf, MakeControlBounds(l.u_lower, l.u_upper, nu));
+    return MakeFiniteHorizonLqr(BuildPlant(scenario), nominal, l, t0, tf,
+                                MakeControlBounds(l.u_lower, l.u_upper, nu));
   }
   throw std::invalid_argument("controller type '" + c.type + "' is not available in this build");
 }

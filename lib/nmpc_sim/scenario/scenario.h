@@ -37,10 +37,24 @@ struct InitialStateSpec {
   Eigen::VectorXd values;
 };
 
+/// One named expression of an equations plant (plant.define / plant.equations
+/// entry), in the order written, with where its text starts in the file.
+struct NamedExpression {
+  std::string name;
+  std::string text;
+  int line = 0, column = 0;                  ///< 1-based; 0 if unknown
+};
+
 struct PlantSpec {
   std::string type;                          ///< required
-  std::map<std::string, double> params;      ///< overrides of the plant's defaults
+  std::map<std::string, double> params;      ///< overrides of the plant's defaults (equations: the values)
   InitialStateSpec x0;                       ///< required
+  // type: equations (models/equations_plant.h)
+  std::vector<std::string> states;           ///< required
+  std::vector<std::string> controls;
+  std::vector<NamedExpression> define;       ///< intermediates, in order
+  std::vector<NamedExpression> equations;    ///< state: d/dt of it; required
+  std::map<std::string, std::string> units;  ///< state or control name: unit (default "1")
 };
 
 struct FlatTrajectorySpec {

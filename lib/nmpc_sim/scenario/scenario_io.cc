@@ -498,6 +498,45 @@ class Reader {
     }
   }
 
+  void Parse(const YAML::Node& n, const std::string& path, std::vector<std::string>* v) {
+    if (!n.IsSequence()) {
+      Error(n, path, fmt::format("expected a list of names, found {}", Describe(n)));
+      return;
+    }
+    v->clear();
+    for (size_t i = 0; i < n.size(); ++i) {
+      if (!n[i].IsScalar()) {
+        Error(n[i], fmt::format("{}[{}]", path, i),
+              fmt::format("expected a name, found {}", Describe(n[i])));
+        continue;
+      }
+      Mark(fmt::format("{}[{}]", path, i), n[i]);
+      v->push_back(n[i].Scalar());
+    }
+  }
+  // {name: expression} in the order written; a repeated name is kept (the
+  // consumer reports it) and every entry's text is marked.
+  void Parse(const YAML::Node& n, const std::string& path, std::vector<NamedExpression>* v) {
+    if (!n.IsMap()) {
+      Error(n, path, fmt::format("expected a map of name: expression, found {}", Describe(n)));
+      return;
+    }
+    v->clear();
+    for (const auto& kv : n) {
+      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "";
+      const std::string entry = path + "." + key;
+      if (!kv.second.IsScalar()) {
+        Error(kv.second ? kv.second : kv.first, entry,
+              fmt::format("expected an expression, found {}", Describe(kv.second)));
+        continue;
+      }
+      const YAML::Mark m = kv.second.Mark();
+      Mark(entry, kv.second);
+      v->push_back({key, kv.second.Scalar(), m.line >= 0 ? m.line + 1 : 0,
+                    m.column >= 0 ? m.column + 1 : 0});
+    }
+  }
+
   std::string file_;
   std::vector<ScenarioIssue>* issues_;
   ScenarioMarks* marks_;
@@ -615,6 +654,18 @@ class Writer {
     for (const auto& [k, v] : m) n[k] = v;
     return n;
   }
+  static YAML::Node Encode(const std::vector<std::string>& v) {
+    if (v.empty()) return YAML::Node();
+    YAML::Node n = FlowSeq();
+    for (const auto& name : v) n.push_back(name);
+    return n;
+  }
+  static YAML::Node Encode(const std::vector<NamedExpression>& v) {
+    if (v.empty()) return YAML::Node();
+    YAML::Node n(YAML::NodeType::Map);
+    for (const auto& e : v) n.force_insert(e.name, e.text);
+    return n;
+  }
   std::vector<YAML::Node> stack_;
 };
 
@@ -717,6 +768,10 @@ class Documenter {
   static std::string TypeName(const std::map<std::string, double>&) { return "map name: number"; }
   static std::string TypeName(const std::map<std::string, std::string>&) {
     return "map name: value";
+  }
+  static std::string TypeName(const std::vector<std::string>&) { return "list of names"; }
+  static std::string TypeName(const std::vector<NamedExpression>&) {
+    return "map name: expression";
   }
   static std::string Default(double v) { return Number(v); }
   static std::string Default(int v) { return std::to_string(v); }

@@ -102,10 +102,28 @@ void Serialize(A* a, Scenario* s) {
   a->Field("name", &s->name, "scenario name (used in reports)", true);
   a->Field("description", &s->description, "free text");
   a->Section("plant", "the simulated plant", [&] {
-    a->Choice("type", &s->plant.type, {"quadcopter", "acrobot", "pendulum", "planar_quadrotor"},
-              "plant model", true);
-    a->Field("params", &s->plant.params, "parameter overrides {name: value}; see docs for names");
+    a->Choice("type", &s->plant.type,
+              {"quadcopter", "acrobot", "pendulum", "planar_quadrotor", "equations"},
+              "plant model (equations: the right-hand side written in the scenario)", true);
+    a->Field("params", &s->plant.params,
+             "parameter overrides {name: value}; see docs for names (equations: the constants "
+             "the expressions use)");
     a->Field("x0", &s->plant.x0, "initial state: a vector, or 'reference' for x_ref(t0)", true);
+    for (const std::string& v : a->Variants(s->plant.type)) {
+      if (v != "equations") continue;
+      PlantSpec& p = s->plant;
+      a->Field("states", &p.states, "state names, in order", true);
+      a->Field("controls", &p.controls, "control names, in order");
+      a->Field("define", &p.define,
+               "intermediates {name: expression}, each may use the ones above it");
+      a->Field("equations", &p.equations,
+               "{state: expression} d/dt of every state, each exactly once; expressions use "
+               "states, controls, params, defines, t, pi, + - * / ^, comparisons, if(c, a, b) "
+               "and sin cos tan asin acos atan atan2 sinh cosh tanh exp log sqrt abs min max "
+               "pow hypot",
+               true);
+      a->Field("units", &p.units, "{state or control: unit} (default \"1\")");
+    }
   });
   a->Section("reference", "the reference trajectory (x_ref, u_ref)", [&] {
     ReferenceSpec& r = s->reference;

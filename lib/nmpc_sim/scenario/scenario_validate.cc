@@ -10,6 +10,7 @@
 #include "nmpc_sim/ocp/interval_workers.h"
 #include "nmpc_sim/ocp/transcription_capabilities.h"
 #include "nmpc_sim/references/table_reference.h"
+#include "nmpc_sim/scenario/scenario_plant.h"
 #include "nmpc_sim/solvers/ipopt_options.h"
 #include "nmpc_sim/solvers/linear_solver_probe.h"
 
@@ -177,6 +178,8 @@ class Checker {
         state_names_ = plant->state_names();
         control_names_ = plant->control_names();
       }
+    } else if (s_.plant.type == "equations") {
+      CheckEquations();
     }
     CheckSimulation();
     if (nx_ == 0) return;  // sizes cannot be checked without a plant
@@ -202,6 +205,20 @@ class Checker {
       return MakePlant(s_.plant.type, s_.plant.params);
     } catch (const std::exception&) {
       return nullptr;
+    }
+  }
+
+  // Type equations: compiling the expressions is the check (every error
+  // located at its entry, with the column inside the expression).
+  void CheckEquations() {
+    try {
+      const EquationsPlant plant(ToEquationsSpec(s_.plant));
+      nx_ = plant.num_states();
+      nu_ = plant.num_controls();
+      state_names_ = plant.state_names();
+      control_names_ = plant.control_names();
+    } catch (const EquationsError& e) {
+      Error(EquationsErrorPath(e), EquationsErrorMessage(e));
     }
   }
 

@@ -1,4 +1,4 @@
-# expect: expected one of quadcopter | acrobot | pendulum | planar_quadrotor, found 'pendulm' (did you mean 'pendulum'?)
+# expect: expected one of quadcopter | acrobot | pendulum | planar_quadrotor | equations, found 'pendulm' (did you mean 'pendulum'?)
 name: bad
 plant:
   type: pendulm

@@ -1,0 +1,375 @@
+// Equation plants (models/equations_plant.h): the shipped plants written as
+// equations agree with their compiled C++ models (values, Jacobians,
+// Hessians, structure); every function and operator's derivatives against
+// central differences inside a model; time detection; the located errors.
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <catch2/catch.hpp>
+
+#include "equation_models.h"
+#include "nmpc_sim/models/equations_plant.h"
+#include "nmpc_sim/models/hessian_structure.h"
+#include "nmpc_sim/models/plant_factory.h"
+
+using nmpc::EquationsError;
+using nmpc::EquationsPlant;
+using nmpc::EquationsSpec;
+using nmpc::Plant;
+
+namespace {
+
+double MaxAbs(const Eigen::MatrixXd& m) { return m.size() ? m.cwiseAbs().maxCoeff() : 0.0; }
+
+// The spec with the built-in plant's parameter values.
+EquationsSpec WithParameters(EquationsSpec spec, const Plant& plant) {
+  for (const nmpc::ParameterInfo& p : plant.parameters())
+    for (auto& [name, value] : spec.params)
+      if (name == p.name) value = p.value;
+  return spec;
+}
+
+// Jacobian and Hessian of mu' f against central differences (t fixed).
+void CheckAgainstDifferences(const Plant& plant, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                             double t, const Eigen::VectorXd& mu, double tolerance = 1e-6) {
+  const int nx = plant.num_states(), nu = plant.num_controls(), nv = nx + nu;
+  Eigen::VectorXd f;
+  Eigen::MatrixXd jac, hess;
+  plant.WeightedHessian(x, u, t, mu, &f, &jac, &hess);
+  auto value = [&](const Eigen::VectorXd& v) {
+    Eigen::VectorXd out;
+    plant.Dynamics(v.head(nx), v.tail(nu), t, &out);
+    return out;
+  };
+  auto gradient = [&](const Eigen::VectorXd& v) {
+    Eigen::VectorXd fv;
+    Eigen::MatrixXd a, b;
+    plant.Linearize(v.head(nx), v.tail(nu), t, &fv, &a, &b);
+    Eigen::MatrixXd j(nx, nv);
+    j << a, b;
+    return Eigen::VectorXd(j.transpose() * mu);
+  };
+  Eigen::VectorXd v(nv);
+  v << x, u;
+  Eigen::MatrixXd jac_fd(nx, nv), hess_fd(nv, nv);
+  for (int j = 0; j < nv; ++j) {
+    const double h = 1e-6 * std::max(1.0, std::abs(v(j)));
+    Eigen::VectorXd vp = v, vm = v;
+    vp(j) += h;
+    vm(j) -= h;
+    jac_fd.col(j) = (value(vp) - value(vm)) / (2 * h);
+    hess_fd.col(j) = (gradient(vp) - gradient(vm)) / (2 * h);
+  }
+  CHECK(MaxAbs(jac - jac_fd) / std::max(1.0, MaxAbs(jac)) < tolerance);
+  CHECK(MaxAbs(hess - hess_fd) / std::max(1.0, MaxAbs(hess)) < tolerance);
+  CHECK(MaxAbs(hess - hess.transpose()) == 0.0);
+}
+
+// Every derivative entry that is nonzero somewhere is structural, and the
+// Hessian vanishes outside the nonlinear variables.
+void CheckStructureCovers(const Plant& plant, const Eigen::MatrixXd& jac, const Eigen::MatrixXd& hess) {
+  const auto structure = nmpc::JacobianStructure(plant);
+  const auto nonlinear = nmpc::NonlinearVariables(plant);
+  for (int i = 0; i < jac.rows(); ++i)
+    for (int j = 0; j < jac.cols(); ++j)
+      if (jac(i, j) != 0.0)
+        CHECK(std::find(structure[i].begin(), structure[i].end(), j) != structure[i].end());
+  for (int p = 0; p < hess.rows(); ++p)
+    if (std::find(nonlinear.begin(), nonlinear.end(), p) == nonlinear.end())
+      CHECK(hess.row(p).isZero(0.0));
+}
+
+struct Builtin {
+  std::string type;
+  EquationsSpec spec;
+};
+
+std::vector<Builtin> Builtins() {
+  return {{"pendulum", equation_models::Pendulum()},
+          {"acrobot", equation_models::Acrobot()},
+          {"planar_quadrotor", equation_models::PlanarQuadrotor()},
+          {"quadcopter", equation_models::Quadcopter()}};
+}
+
+// A model that uses every function, operator and the conditional, and t.
+EquationsSpec KitchenSink() {
+  EquationsSpec s;
+  s.states = {"a", "b", "c"};
+  s.controls = {"u", "w"};
+  s.params = {{"k", 0.7}};
+  s.defines = {{"r", "hypot(a, b)"}, {"ang", "atan2(b, a)"}};
+  s.equations = {
+      {"a", "sin(a) * cos(b) + tan(0.3 * c) - asin(0.2 * u) + acos(0.1 * w) + atan(a * b) + "
+            "sinh(0.5 * c) * cosh(0.2 * a) + tanh(u * w)"},
+      {"b", "exp(0.1 * a * c) + log(1 + a^2) + sqrt(2 + b) + abs(c - 0.1) + min(a, u) * "
+            "max(b, w) + pow(1.5 + a^2, b) + r * ang - k * t * u"},
+      {"c", "if(a > b && !(c >= 1) || u == 7, a * c / (2 + b^2), -c^3 + w^-2) + 2^u + "
+            "(a - b) / (c + 5) + x2(c)"},
+  };
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("the shipped plants written as equations agree with their compiled models", "[expr]") {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  for (const Builtin& b : Builtins()) {
+    INFO(b.type);
+    auto builtin = nmpc::MakePlant(b.type);
+    const EquationsPlant eq(WithParameters(b.spec, *builtin));
+    const int nx = eq.num_states(), nu = eq.num_controls(), nv = nx + nu;
+    REQUIRE(nx == builtin->num_states());
+    REQUIRE(nu == builtin->num_controls());
+    CHECK(eq.state_names() == builtin->state_names());
+    CHECK(eq.control_names() == builtin->control_names());
+    CHECK(eq.time_invariant());
+    // The structure read off the expressions is the AD model's.
+    CHECK(nmpc::JacobianStructure(eq) == nmpc::JacobianStructure(*builtin));
+    CHECK(nmpc::NonlinearVariables(eq) == nmpc::NonlinearVariables(*builtin));
+    for (int trial = 0; trial < 5; ++trial) {
+      Eigen::VectorXd x(nx), u(nu), mu(nx);
+      for (int i = 0; i < nx; ++i) x(i) = uniform(rng), mu(i) = uniform(rng);
+      for (int i = 0; i < nu; ++i) u(i) = 2.0 + uniform(rng);
+      Eigen::VectorXd f1, f2;
+      Eigen::MatrixXd j1, j2, h1, h2, only;
+      builtin->WeightedHessian(x, u, 0.4, mu, &f1, &j1, &h1);
+      eq.WeightedHessian(x, u, 0.4, mu, &f2, &j2, &h2);
+      const double fs = std::max(1.0, MaxAbs(f1)), js = std::max(1.0, MaxAbs(j1)),
+                   hs = std::max(1.0, MaxAbs(h1));
+      CHECK(MaxAbs(f1 - f2) <= 1e-14 * fs);
+      CHECK(MaxAbs(j1 - j2) <= 1e-13 * js);
+      CHECK(MaxAbs(h1 - h2) <= 1e-13 * hs);
+      eq.WeightedHessianOnly(x, u, 0.4, mu, &only);
+      CHECK(MaxAbs(only - h2) == 0.0);
+      Eigen::VectorXd f3;
+      Eigen::MatrixXd fx, fu;
+      eq.Linearize(x, u, 0.4, &f3, &fx, &fu);
+      CHECK(MaxAbs(f3 - f2) == 0.0);
+      CHECK(MaxAbs(fx - j2.leftCols(nx)) == 0.0);
+      CHECK(MaxAbs(fu - j2.rightCols(nu)) == 0.0);
+      // The blocks over the nonlinear variables, at three points sharing u.
+      const std::vector<int>& S = eq.nonlinear_variables();
+      const int m = static_cast<int>(S.size());
+      Eigen::MatrixXd X(nx, 3), Mu(nx, 3), blocks;
+      const double times[3] = {0.0, 0.1, 0.2};
+      for (int l = 0; l < 3; ++l) X.col(l) = x * (1.0 + 0.1 * l), Mu.col(l) = mu * (1.0 - 0.2 * l);
+      eq.NonlinearWeightedHessians(X, u, times, Mu, &blocks);
+      REQUIRE(blocks.rows() == m);
+      REQUIRE(blocks.cols() == 3 * m);
+      for (int l = 0; l < 3; ++l) {
+        Eigen::MatrixXd full;
+        eq.WeightedHessianOnly(X.col(l), u, times[l], Mu.col(l), &full);
+        for (int p = 0; p < m; ++p)
+          for (int q = 0; q < m; ++q) CHECK(blocks(p, l * m + q) == full(S[p], S[q]));
+      }
+      (void)nv;
+    }
+  }
+}
+
+TEST_CASE("every function and operator is differentiated exactly inside a model", "[expr]") {
+  EquationsSpec spec = KitchenSink();
+  // x2 is not a function: the error is located.
+  try {
+    EquationsPlant bad(spec);
+    FAIL("x2(c) was accepted");
+  } catch (const EquationsError& e) {
+    CHECK(e.section() == "equations");
+    CHECK(e.key() == "c");
+    CHECK(e.column() > 0);
+    CHECK(std::string(e.what()).find("x2") != std::string::npos);
+  }
+  spec.equations[2].second.replace(spec.equations[2].second.find("x2(c)"), 5, "c^2");
+  const EquationsPlant plant(spec);
+  CHECK_FALSE(plant.time_invariant());
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> uniform(-0.9, 0.9);
+  Eigen::MatrixXd seen_j = Eigen::MatrixXd::Zero(3, 5), seen_h = Eigen::MatrixXd::Zero(5, 5);
+  for (int trial = 0; trial < 12; ++trial) {
+    Eigen::VectorXd x(3), u(2), mu(3);
+    for (int i = 0; i < 3; ++i) x(i) = uniform(rng), mu(i) = uniform(rng);
+    x(0) += 0.05;  // away from the origin of hypot / atan2
+    u << uniform(rng), 1.5 + uniform(rng);
+    const double t = 0.3 * trial;
+    INFO("trial " << trial);
+    CheckAgainstDifferences(plant, x, u, t, mu);
+    Eigen::VectorXd f;
+    Eigen::MatrixXd jac, hess;
+    plant.WeightedHessian(x, u, t, mu, &f, &jac, &hess);
+    CheckStructureCovers(plant, jac, hess);
+    seen_j += jac.cwiseAbs();
+    seen_h += hess.cwiseAbs();
+  }
+  // Everything enters every equation here, and nonlinearly.
+  CHECK((seen_j.array() != 0.0).count() == 15);
+  CHECK(plant.nonlinear_variables() == std::vector<int>{0, 1, 2, 3, 4});
+}
+
+TEST_CASE("equation plant structure comes from the expressions, both branches counted", "[expr]") {
+  EquationsSpec s;
+  s.states = {"p", "q"};
+  s.controls = {"u"};
+  // The condition only selects: p is not in the structure of p's equation.
+  s.equations = {{"p", "if(p > 0, q, 2 * u)"}, {"q", "abs(q) + min(u, 3) + max(p, q)"}};
+  const EquationsPlant plant(s);
+  CHECK(plant.jacobian_structure() == std::vector<std::vector<int>>{{1, 2}, {0, 1, 2}});
+  CHECK(plant.nonlinear_variables().empty());  // piecewise linear only
+  Eigen::VectorXd f;
+  Eigen::MatrixXd fx, fu, jac, hess;
+  // At p = 0 the condition p > 0 is false: the else branch's derivative.
+  plant.Linearize(Eigen::Vector2d(0.0, 1.0), Eigen::VectorXd::Constant(1, 5.0), 0.0, &f, &fx, &fu);
+  CHECK(f(0) == 10.0);
+  CHECK(fx(0, 1) == 0.0);
+  CHECK(fu(0, 0) == 2.0);
+  CHECK(f(1) == 1.0 + 3.0 + 1.0);
+  CHECK(fx(1, 1) == 2.0);  // abs at q = 1 and max(p, q) selecting q
+  CHECK(fu(1, 0) == 0.0);  // min(5, 3) selects the constant
+  plant.WeightedHessian(Eigen::Vector2d(0.3, -1.0), Eigen::VectorXd::Constant(1, 1.0),
+                        0.0, Eigen::Vector2d(1.0, 1.0), &f, &jac, &hess);
+  CHECK(hess.isZero(0.0));
+  CHECK(jac(0, 1) == 1.0);
+  CHECK(jac(1, 1) == -1.0);  // abs below 0
+  CHECK(jac(1, 2) == 1.0);   // min(1, 3) selects u
+}
+
+TEST_CASE("an equation plant reading t is detected as time-varying", "[expr]") {
+  EquationsSpec s = equation_models::VanDerPol();
+  CHECK(EquationsPlant(s).time_invariant());
+  s.equations[1].second = "damp*v - p + u*cos(t)";
+  const EquationsPlant varying(s);
+  CHECK_FALSE(varying.time_invariant());
+  Eigen::VectorXd f0, f1;
+  varying.Dynamics(Eigen::Vector2d(1.0, 2.0), Eigen::VectorXd::Constant(1, 1.0), 0.0, &f0);
+  varying.Dynamics(Eigen::Vector2d(1.0, 2.0), Eigen::VectorXd::Constant(1, 1.0), M_PI, &f1);
+  CHECK(f0(1) - f1(1) == Approx(2.0));
+  // No algebraic simplification: 0*t still reads t; a define nobody uses does not count.
+  s.equations[1].second = "damp*v - p + u + 0*t";
+  CHECK_FALSE(EquationsPlant(s).time_invariant());
+  s.equations[1].second = "damp*v - p + u";
+  s.defines.push_back({"unused", "sin(t)"});
+  CHECK(EquationsPlant(s).time_invariant());
+}
+
+TEST_CASE("the Van der Pol example of the issue", "[expr]") {
+  const EquationsPlant plant(equation_models::VanDerPol(1.5));
+  Eigen::VectorXd f;
+  plant.Dynamics(Eigen::Vector2d(2.0, 3.0), Eigen::VectorXd::Constant(1, 0.5), 0.0, &f);
+  CHECK(f(0) == 3.0);
+  CHECK(f(1) == 1.5 * (1 - 4.0) * 3.0 - 2.0 + 0.5);
+  CHECK(plant.state_units() == std::vector<std::string>{"1", "1"});
+  REQUIRE(plant.parameters().size() == 1);
+  CHECK(plant.parameters()[0].name == "mu");
+  CHECK(plant.parameters()[0].value == 1.5);
+  CHECK(plant.parameters()[0].Admits(-1e300));
+  CHECK_FALSE(plant.parameters()[0].Admits(INFINITY));
+  CheckAgainstDifferences(plant, Eigen::Vector2d(0.7, -0.4), Eigen::VectorXd::Constant(1, 0.2),
+                          0.0, Eigen::Vector2d(0.9, -1.3));
+  // -x^2 is -(x^2), and ^ is right-associative.
+  EquationsSpec s;
+  s.states = {"x"};
+  s.equations = {{"x", "-x^2 + 2^3^2"}};
+  EquationsPlant power(s);
+  power.Dynamics(Eigen::VectorXd::Constant(1, 3.0), Eigen::VectorXd(0), 0.0, &f);
+  CHECK(f(0) == -9.0 + 512.0);
+}
+
+namespace {
+// The error a spec gives (section, key, column, message), or fails.
+EquationsError ErrorOf(const EquationsSpec& spec) {
+  try {
+    EquationsPlant plant(spec);
+  } catch (const EquationsError& e) {
+    return e;
+  }
+  FAIL("the spec was accepted");
+  return EquationsError("", 0, "", 0, "");
+}
+bool Has(const EquationsError& e, const std::string& text) {
+  INFO(e.what());
+  return std::string(e.what()).find(text) != std::string::npos;
+}
+}  // namespace
+
+TEST_CASE("equation plant errors are located with expected and found", "[expr]") {
+  const EquationsSpec good = equation_models::VanDerPol();
+  {
+    EquationsSpec s = good;
+    s.equations[1].second = "dmap*v - p + u";
+    const EquationsError e = ErrorOf(s);
+    CHECK(e.section() == "equations");
+    CHECK(e.key() == "v");
+    CHECK(e.column() == 1);
+    CHECK(Has(e, "dmap"));
+    CHECK(Has(e, "did you mean 'damp'"));
+  }
+  {
+    EquationsSpec s = good;
+    s.equations.pop_back();
+    const EquationsError e = ErrorOf(s);
+    CHECK(e.key() == "v");
+    CHECK(Has(e, "has no equation"));
+  }
+  {
+    EquationsSpec s = good;
+    s.equations.push_back({"p", "2*v"});
+    const EquationsError e = ErrorOf(s);
+    CHECK(e.index() == 2);
+    CHECK(Has(e, "second equation for state 'p'"));
+  }
+  {
+    EquationsSpec s = good;
+    s.equations.push_back({"damp", "1"});
+    CHECK(Has(ErrorOf(s), "'damp' is not a state (it is a define)"));
+  }
+  {
+    EquationsSpec s = good;
+    s.defines = {{"a", "b + 1"}, {"b", "p"}};
+    const EquationsError e = ErrorOf(s);
+    CHECK(e.section() == "define");
+    CHECK(e.key() == "a");
+    CHECK(e.column() == 1);
+    CHECK(Has(e, "defined later"));
+  }
+  {
+    EquationsSpec s = good;
+    s.defines = {{"a", "2 * a"}};
+    CHECK(Has(ErrorOf(s), "uses itself"));
+  }
+  {
+    EquationsSpec s = good;
+    s.equations[0].second = "atan2(v)";
+    const EquationsError e = ErrorOf(s);
+    CHECK(e.key() == "p");
+    CHECK(Has(e, "'atan2' takes 2 arguments"));
+  }
+  {
+    EquationsSpec s = good;
+    s.equations[0].second = "v * (p + 1";
+    const EquationsError e = ErrorOf(s);
+    CHECK(e.column() == 11);
+    CHECK(Has(e, "expected ')'"));
+  }
+  {
+    EquationsSpec s = good;
+    s.equations[0].second = "if(p, v, 0)";
+    CHECK(Has(ErrorOf(s), "expected a condition"));
+  }
+  {
+    EquationsSpec s = good;
+    s.equations[0].second = "v + (p > 0)";
+    CHECK(ErrorOf(s).column() > 0);
+  }
+  {
+    EquationsSpec s = good;
+    s.params.push_back({"t", 1.0});
+    CHECK(Has(ErrorOf(s), "shadows the time t"));
+  }
+  {
+    EquationsSpec s = good;
+    s.controls.push_back("p");
+    CHECK(Has(ErrorOf(s), "shadows a state"));
+  }
+}
