@@ -8,7 +8,9 @@
 
 #include <catch2/catch.hpp>
 
+#include "equation_models.h"
 #include "nmpc_sim/models/acrobot.h"
+#include "nmpc_sim/models/equations_plant.h"
 #include "nmpc_sim/models/autodiff_plant.h"
 #include "nmpc_sim/models/hessian_structure.h"
 #include "nmpc_sim/models/lanes.h"
@@ -155,6 +157,20 @@ TEST_CASE("pendulum and planar quadrotor dynamics and derivatives", "[models]") 
   CHECK(B(4, 0) == 1.0);
   CHECK(B(5, 1) == -0.5);
   CheckDerivatives(*pq, Vec({0.1, 0.2, 0.7, -0.3, 0.4, 0.5}), Vec({3.0, 6.0}));
+}
+
+TEST_CASE("equation plants' derivatives match central differences", "[models][expr]") {
+  const nmpc::EquationsPlant vdp(equation_models::VanDerPol());
+  CheckDerivatives(vdp, Vec({0.7, -1.2}), Vec({0.4}));
+  const nmpc::EquationsPlant pendulum(equation_models::Pendulum(1.0, 9.81, 1.0, 0.3));
+  CheckDerivatives(pendulum, Vec({1.0, 0.5}), Vec({2.0}));
+  const nmpc::EquationsPlant acrobot(equation_models::Acrobot());
+  CheckDerivatives(acrobot, Vec({0.3, -0.2, 0.1, 0.4}), Vec({0.5}));
+  const nmpc::EquationsPlant pq(equation_models::PlanarQuadrotor());
+  CheckDerivatives(pq, Vec({0.1, 0.2, 0.7, -0.3, 0.4, 0.5}), Vec({3.0, 6.0}));
+  const nmpc::EquationsPlant quad(equation_models::Quadcopter());
+  CheckDerivatives(quad, Vec({0.1, -0.2, 0.3, 0.2, -0.3, 0.4, 0.5, -0.1, 0.2, 0.3, -0.2, 0.1}),
+                   Vec({4.0, 5.0, 6.0, 4.5}));
 }
 
 TEST_CASE("every plant names its states and controls with one unit each, and ranges its parameters", "[models]") {

@@ -16,7 +16,9 @@
 
 #include <catch2/catch.hpp>
 
+#include "equation_models.h"
 #include "nmpc_sim/models/autodiff_plant.h"
+#include "nmpc_sim/models/equations_plant.h"
 #include "nmpc_sim/models/plant_factory.h"
 #include "nmpc_sim/ocp/direct_shooting.h"
 #include "nmpc_sim/ocp/direct_transcription.h"
@@ -496,7 +498,17 @@ TEST_CASE("RK4 step: fixed-size and dynamic-size arithmetic agree", "[ocp]") {
   }
 }
 
+namespace {
+// Van der Pol with a time-varying gain on u and a time-varying stiffness.
+nmpc::EquationsSpec TimeVaryingEquations() {
+  nmpc::EquationsSpec s = equation_models::VanDerPol();
+  s.equations[1].second = "damp*v - p*(1 + 0.5*sin(3*t)) + u*cos(t)";
+  return s;
+}
+}  // namespace
+
 TEST_CASE("transcription derivatives match finite differences", "[ocp]") {
+  REQUIRE_FALSE(nmpc::EquationsPlant(TimeVaryingEquations()).time_invariant());
   const std::vector<std::string> methods = {"direct_transcription", "direct_shooting",
                                             "hermite_simpson"};
   struct PlantCase {
@@ -513,6 +525,14 @@ TEST_CASE("transcription derivatives match finite differences", "[ocp]") {
       {MakePlant("planar_quadrotor"), Eigen::VectorXd::Zero(6), Eigen::Vector2d(4.905, 4.905), 0.3},
       {std::make_shared<nmpc::AutoDiffPlant<UnicycleTestModel>>(), Eigen::Vector3d(0.3, -0.2, 0.4),
        Eigen::Vector2d(1.0, 0.5), 0.6},
+      // Plants written as equations: one of the shipped ones, the issue's
+      // Van der Pol, and one reading t (its stages differ in t).
+      {std::make_shared<nmpc::EquationsPlant>(equation_models::Quadcopter()),
+       Eigen::VectorXd::Zero(12), Eigen::VectorXd::Constant(4, 4.905), 0.3},
+      {std::make_shared<nmpc::EquationsPlant>(equation_models::VanDerPol()),
+       Eigen::Vector2d(0.5, -0.3), Eigen::VectorXd::Constant(1, 0.5), 0.8},
+      {std::make_shared<nmpc::EquationsPlant>(TimeVaryingEquations()), Eigen::Vector2d(0.5, -0.3),
+       Eigen::VectorXd::Constant(1, 0.5), 0.8},
   };
   unsigned seed = 11;
   for (const PlantCase& pc : plants) {
@@ -590,8 +610,11 @@ TEST_CASE("warm-start shift drops the first knot and repeats the last", "[ocp]")
 }
 
 TEST_CASE("evaluation callbacks do not allocate", "[ocp]") {
-  auto plant = MakePlant("quadcopter");
+  const std::shared_ptr<const Plant> plants[] = {
+      MakePlant("quadcopter"), std::make_shared<nmpc::EquationsPlant>(equation_models::Quadcopter())};
+  for (const auto& plant : plants)
   for (const std::string& method : nmpc::TranscriptionMethodNames()) {
+    INFO(plant->type_name());
     OptimalControlProblem p = RandomWeights(*plant, 3);
     p.N = 10;
     auto tr = MakeTranscription(method, p);
@@ -730,8 +753,11 @@ TEST_CASE("transcription values are bit-for-bit the same for any thread count",
 }
 
 TEST_CASE("evaluation callbacks do not allocate with worker threads", "[ocp][threads]") {
-  auto plant = MakePlant("quadcopter");
+  const std::shared_ptr<const Plant> plants[] = {
+      MakePlant("quadcopter"), std::make_shared<nmpc::EquationsPlant>(equation_models::Quadcopter())};
+  for (const auto& plant : plants)
   for (const std::string& method : {"direct_transcription", "direct_shooting"}) {
+    INFO(plant->type_name());
     OptimalControlProblem p = RandomWeights(*plant, 3);
     p.N = 10;
     auto tr = MakeTranscription(method, p);
