@@ -185,3 +185,52 @@ TEST_CASE("the equations acrobot's swing-up plans and replays as the built-in ac
   fs::remove_all(a);
   fs::remove_all(b);
 }
+
+TEST_CASE("the equations planar quadrotor runs the built-in one's LQR closed loop",
+          "[scenario][expr]") {
+  const nmpc::Scenario equations =
+      nmpc::LoadScenario((kSource / "scenarios/equations/planar_quadrotor.yaml").string());
+  const nmpc::Scenario builtin =
+      nmpc::LoadScenario((kSource / "scenarios/planar_quadrotor_lqr_continuous.yaml").string());
+  nmpc::Scenario same = builtin;
+  same.plant = equations.plant;
+  const fs::path a = FreshDir("builtin_pq"), b = FreshDir("equations_pq");
+  REQUIRE(nmpc::RunScenario(builtin, {a.string(), false, {}}).ok);
+  REQUIRE(nmpc::RunScenario(same, {b.string(), false, {}}).ok);
+  CheckSameCsv(a / "trajectory.csv", b / "trajectory.csv", 1e-9);
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST_CASE("the equations quadcopter runs the built-in quadcopter's NMPC closed loop",
+          "[scenario][expr]") {
+  nmpc::Scenario equations =
+      nmpc::LoadScenario((kSource / "scenarios/equations/quadcopter.yaml").string());
+  equations.output.plans = true;  // the horizon plans too
+  nmpc::Scenario builtin = equations;
+  builtin.plant = nmpc::PlantSpec();
+  builtin.plant.type = "quadcopter";
+  builtin.plant.x0 = equations.plant.x0;
+  const fs::path a = FreshDir("builtin_quad"), b = FreshDir("equations_quad");
+  const nmpc::RunReport ra = nmpc::RunScenario(builtin, {a.string(), false, {}});
+  const nmpc::RunReport rb = nmpc::RunScenario(equations, {b.string(), false, {}});
+  REQUIRE(ra.ok);
+  REQUIRE(rb.ok);
+  CHECK(ra.status == rb.status);
+  CheckSameCsv(a / "trajectory.csv", b / "trajectory.csv", 1e-9);
+  CheckSameCsv(a / "plans.csv", b / "plans.csv", 1e-9);
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST_CASE("every scenarios/equations file validates and is an equations plant", "[scenario][expr]") {
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(kSource / "scenarios/equations")) {
+    if (entry.path().extension() != ".yaml") continue;
+    INFO(entry.path().string());
+    const nmpc::Scenario s = nmpc::LoadScenario(entry.path().string());
+    CHECK(s.plant.type == "equations");
+    ++files;
+  }
+  CHECK(files >= 4);
+}
