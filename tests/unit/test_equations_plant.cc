@@ -373,3 +373,32 @@ TEST_CASE("equation plant errors are located with expected and found", "[expr]")
     CHECK(Has(ErrorOf(s), "shadows a state"));
   }
 }
+
+TEST_CASE("FindNonFinite names the first expression that is not finite at a point", "[expr]") {
+  EquationsSpec s;
+  s.states = {"p", "v"};
+  s.controls = {"u"};
+  s.defines = {{"root", "sqrt(p)"}};
+  s.equations = {{"v", "u"}, {"p", "root + v"}};
+  const EquationsPlant plant(s);
+  const Eigen::VectorXd u = Eigen::VectorXd::Constant(1, 0.0);
+  CHECK_FALSE(plant.FindNonFinite(Eigen::Vector2d(4.0, 1.0), u, 0.0).has_value());
+  const auto value = plant.FindNonFinite(Eigen::Vector2d(-1.0, 1.0), u, 0.0);
+  REQUIRE(value.has_value());
+  CHECK(value->section() == "define");
+  CHECK(value->key() == "root");
+  CHECK(Has(*value, "the value is NaN"));
+  // At p = 0 the value is finite, the derivative of sqrt is not.
+  const auto derivative = plant.FindNonFinite(Eigen::Vector2d(0.0, 1.0), u, 0.0);
+  REQUIRE(derivative.has_value());
+  CHECK(derivative->section() == "equations");
+  CHECK(derivative->key() == "p");
+  CHECK(derivative->index() == 1);
+  CHECK(Has(*derivative, "derivative with respect to 'p' is +Inf"));
+  Eigen::VectorXd f;
+  Eigen::MatrixXd fx, fu;
+  plant.Linearize(Eigen::Vector2d(0.0, 1.0), u, 0.0, &f, &fx, &fu);
+  CHECK(fx(0, 0) == INFINITY);  // p's equation: reported, not replaced
+  CHECK(fx(0, 1) == 1.0);       // the finite partial beside it stays exact
+  CHECK(fx.row(1).isZero(0.0)); // v's equation is unaffected
+}
