@@ -715,8 +715,11 @@ TEST_CASE("interval workers run every index once, and the caller takes a late wo
 
 TEST_CASE("transcription values are bit-for-bit the same for any thread count",
           "[ocp][threads]") {
-  auto plant = MakePlant("quadcopter");
+  const std::shared_ptr<const Plant> plants[] = {
+      MakePlant("quadcopter"), std::make_shared<nmpc::EquationsPlant>(equation_models::Quadcopter())};
+  for (const auto& plant : plants)
   for (const std::string& method : nmpc::TranscriptionMethodNames()) {
+    INFO(plant->type_name());
     OptimalControlProblem p = RandomWeights(*plant, 7);
     p.N = 7;  // uneven blocks
     std::vector<Eigen::VectorXd> reference;
