@@ -234,3 +234,14 @@ TEST_CASE("every scenarios/equations file validates and is an equations plant", 
   }
   CHECK(files >= 4);
 }
+
+TEST_CASE("a malformed equations map is one error, not one per state as well", "[scenario][expr]") {
+  try {
+    nmpc::LoadScenario((kSource / "tests/data/bad/equations_not_a_map.yaml").string());
+    FAIL("accepted");
+  } catch (const nmpc::ScenarioError& e) {
+    REQUIRE(e.issues().size() == 1);
+    CHECK(e.issues()[0].path == "plant.equations");
+    CHECK(e.issues()[0].line == 7);
+  }
+}

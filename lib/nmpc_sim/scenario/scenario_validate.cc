@@ -211,6 +211,11 @@ class Checker {
   // Type equations: compiling the expressions is the check (every error
   // located at its entry, with the column inside the expression).
   void CheckEquations() {
+    // A plant key that could not be read leaves the spec incomplete: its
+    // checks would only repeat the reader's error (e.g. every state
+    // "without an equation" after a malformed equations map).
+    for (std::size_t i = 0; i < parse_issues_; ++i)
+      if ((*issues_)[i].path.rfind("plant.", 0) == 0) return;
     try {
       const EquationsPlant plant(ToEquationsSpec(s_.plant));
       nx_ = plant.num_states();
