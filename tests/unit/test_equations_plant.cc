@@ -402,3 +402,40 @@ TEST_CASE("FindNonFinite names the first expression that is not finite at a poin
   CHECK(fx(0, 1) == 1.0);       // the finite partial beside it stays exact
   CHECK(fx.row(1).isZero(0.0)); // v's equation is unaffected
 }
+
+TEST_CASE("equation plants' per-thread storage never mixes programs", "[expr]") {
+  // Twelve live plants (more than a thread keeps storage for), used in turn.
+  std::vector<std::unique_ptr<EquationsPlant>> plants;
+  for (int k = 0; k < 12; ++k) {
+    EquationsSpec s;
+    s.states.resize(static_cast<std::size_t>(k + 1));
+    for (int i = 0; i <= k; ++i) {
+      s.states[static_cast<std::size_t>(i)] = "x" + std::to_string(i);
+      s.equations.push_back({"x" + std::to_string(i), std::to_string(k) + " * x" + std::to_string(i) + "^2"});
+    }
+    plants.push_back(std::make_unique<EquationsPlant>(s));
+  }
+  for (int round = 0; round < 2; ++round)
+    for (int k = 0; k < 12; ++k) {
+      const Eigen::VectorXd x = Eigen::VectorXd::Constant(k + 1, 2.0);
+      Eigen::VectorXd f, mu = Eigen::VectorXd::Ones(k + 1);
+      Eigen::MatrixXd jac, hess;
+      plants[static_cast<std::size_t>(k)]->WeightedHessian(x, Eigen::VectorXd(0), 0.0, mu, &f, &jac, &hess);
+      CHECK(f == Eigen::VectorXd::Constant(k + 1, 4.0 * k));
+      CHECK(hess == Eigen::MatrixXd(2.0 * k * Eigen::MatrixXd::Identity(k + 1, k + 1)));
+    }
+  // Destroyed and re-created with another size, possibly at the same address.
+  for (int k = 0; k < 20; ++k) {
+    EquationsSpec s;
+    s.states = {"a"};
+    if (k % 2) s.states.push_back("b");
+    for (const std::string& name : s.states) s.equations.push_back({name, "a * " + std::to_string(k)});
+    auto plant = std::make_unique<EquationsPlant>(s);
+    Eigen::VectorXd f;
+    Eigen::MatrixXd fx, fu;
+    plant->Linearize(Eigen::VectorXd::Constant(plant->num_states(), 1.0), Eigen::VectorXd(0), 0.0,
+                     &f, &fx, &fu);
+    CHECK(f == Eigen::VectorXd::Constant(plant->num_states(), k));
+    CHECK(fx.col(0) == Eigen::VectorXd::Constant(plant->num_states(), k));
+  }
+}

@@ -1,6 +1,6 @@
 #include "nmpc_sim/models/equations_plant.h"
 
-#include <atomic>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -36,11 +36,9 @@ std::string Join(const std::vector<std::string>& names) {
   return out;
 }
 
-std::atomic<std::uint64_t> next_program_id{1};
-
 }  // namespace
 
-EquationsPlant::EquationsPlant(EquationsSpec spec) : spec_(std::move(spec)), id_(next_program_id++) {
+EquationsPlant::EquationsPlant(EquationsSpec spec) : spec_(std::move(spec)) {
   // Every name: an identifier, not reserved, not taken.
   enum Kind { kState, kControl, kParam, kDefine };
   static const char* const kKindName[] = {"a state", "a control", "a parameter", "a define"};
@@ -195,10 +193,12 @@ std::vector<ParameterInfo> EquationsPlant::parameters() const {
   return out;
 }
 
-// The calling thread's storage for this program: a few programs per thread,
-// the least recently created dropped first.
+// The calling thread's storage for this program: up to 8 programs per
+// thread; a new one first drops the programs no plant holds any more, then
+// the least recently created (a thread that alternates between more than 8
+// live equation plants re-creates storage, i.e. allocates).
 struct EquationsPlant::ThreadState {
-  std::uint64_t id = 0;
+  std::weak_ptr<const expr::CompiledEquations> program;  // owner-compared: no reuse
   std::unique_ptr<expr::CompiledEquations::Workspace> workspace;
   Eigen::MatrixXd jacobian;
 };
@@ -207,10 +207,14 @@ EquationsPlant::ThreadState& EquationsPlant::Thread() const {
   constexpr std::size_t kCached = 8;
   thread_local std::vector<std::unique_ptr<ThreadState>> cache;
   for (auto& entry : cache)
-    if (entry->id == id_) return *entry;
+    if (!entry->program.owner_before(compiled_) && !compiled_.owner_before(entry->program))
+      return *entry;
+  cache.erase(std::remove_if(cache.begin(), cache.end(),
+                             [](const auto& entry) { return entry->program.expired(); }),
+              cache.end());
   if (cache.size() >= kCached) cache.erase(cache.begin());
   auto entry = std::make_unique<ThreadState>();
-  entry->id = id_;
+  entry->program = compiled_;
   entry->workspace = compiled_->NewWorkspace();
   entry->jacobian.resize(num_states(), num_variables());
   cache.push_back(std::move(entry));

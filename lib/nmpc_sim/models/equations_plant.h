@@ -16,7 +16,8 @@
 // detected from the expressions (time_invariant()), not declared.
 //
 // Evaluation storage is per thread (a small per-thread cache keyed by the
-// compiled program), so the const methods may be called from several
+// compiled program's ownership, never by an address that could be reused),
+// so the const methods may be called from several
 // threads at once and allocate only on a thread's first call.
 
 #include <memory>
@@ -129,7 +130,6 @@ class EquationsPlant final : public Plant, public PlantHessianStructure {
   std::vector<int> equation_roots_;          // per state, into all_code_
   std::vector<int> equation_entry_;          // per state, its index in spec_.equations
   std::shared_ptr<const expr::CompiledEquations> compiled_;
-  std::uint64_t id_;
 };
 
 }  // namespace nmpc
