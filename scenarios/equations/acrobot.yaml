@@ -1,4 +1,4 @@
-# The swing-up of scenarios/acrobot_swingup.yaml with the acrobot written
+# The swing-up of scenarios/acrobot_swingup.yaml (N = 41) with the acrobot written
 # as equations (the manipulator equations M(q) qdd + h = B tau solved by
 # Cramer's rule); a test finds the same plan and replays as the built-in plant.
 name: equations_acrobot_swingup
@@ -28,7 +28,7 @@ plant:
   x0: [0.0, 0.0, 0.0, 0.0]
 trajopt:
   method: hermite_simpson
-  N: 21
+  N: 41
   tf: 4.0
   Q: 0
   QN: 0
@@ -56,7 +56,7 @@ replay:
   lqr:
     Q: [10, 10, 1, 1]
     Qf: [10, 10, 1, 1]
-    R: 1
+    R: 0.1
     nominal_interpolation: cubic
 output:
   dt: 0.01
