@@ -439,3 +439,38 @@ TEST_CASE("equation plants' per-thread storage never mixes programs", "[expr]") 
     CHECK(fx.col(0) == Eigen::VectorXd::Constant(plant->num_states(), k));
   }
 }
+
+TEST_CASE("random token strings either compile or fail with a located EquationsError", "[expr]") {
+  // Tokens of the grammar and a few that are not; every outcome must be a
+  // plant or an EquationsError whose column lies inside the expression.
+  const std::vector<std::string> tokens = {
+      "p", "v", "u", "mu", "t", "pi", "damp", "1", "2.5", ".5", "1e3", "1e", "+", "-", "*", "/",
+      "^", "(", ")", ",", "<", "<=", ">", ">=", "==", "!=", "&&", "||", "!", "if", "sin", "atan2",
+      "pow", "min", "hypot", "sqrt", "q", "=", "&", "$", " "};
+  std::mt19937 rng(123);
+  int compiled = 0, rejected = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    std::string text;
+    const int length = 1 + static_cast<int>(rng() % 12);
+    for (int k = 0; k < length; ++k) text += tokens[rng() % tokens.size()] + (rng() % 2 ? " " : "");
+    EquationsSpec s = equation_models::VanDerPol();
+    s.equations[1].second = text;
+    INFO("'" << text << "'");
+    try {
+      const EquationsPlant plant(s);
+      Eigen::VectorXd f;
+      Eigen::MatrixXd jac, hess;
+      plant.WeightedHessian(Eigen::Vector2d(0.3, -0.2), Eigen::VectorXd::Constant(1, 0.1), 0.5,
+                            Eigen::Vector2d(1.0, 1.0), &f, &jac, &hess);
+      CHECK(MaxAbs(hess - hess.transpose()) == 0.0);
+      ++compiled;
+    } catch (const EquationsError& e) {
+      CHECK(e.key() == "v");
+      CHECK(e.column() >= 1);
+      CHECK(e.column() <= static_cast<int>(text.size()) + 1);
+      ++rejected;
+    }
+  }
+  CHECK(compiled > 50);  // the generator does reach valid expressions
+  CHECK(rejected > 50);
+}
