@@ -526,8 +526,13 @@ class Reader {
       const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "";
       const std::string entry = path + "." + key;
       if (!kv.second.IsScalar()) {
+        // In {a: f(x, y)} the comma ends the entry: the usual cause here.
+        const bool flow = n.Style() == YAML::EmitterStyle::Flow;
         Error(kv.second ? kv.second : kv.first, entry,
-              fmt::format("expected an expression, found {}", Describe(kv.second)));
+              fmt::format("expected an expression, found {}{}", Describe(kv.second),
+                          flow ? " (inside {...} a comma ends the entry: quote an expression "
+                                 "that contains one, or write the map one entry per line)"
+                               : ""));
         continue;
       }
       const YAML::Mark m = kv.second.Mark();
