@@ -245,3 +245,27 @@ TEST_CASE("a malformed equations map is one error, not one per state as well", "
     CHECK(e.issues()[0].line == 7);
   }
 }
+
+TEST_CASE("a run whose equations turn non-finite names the expression", "[scenario][expr]") {
+  // p falls through 0 at t = 0.1, where sqrt(p) stops being a number.
+  const char* text = R"(name: nan
+plant:
+  type: equations
+  states: [p]
+  define:
+    root: sqrt(p)
+  equations:
+    p: root - 1 - root
+  x0: [0.1]
+controller: {type: constant, u: 0}
+simulation: {t_end: 1}
+)";
+  const nmpc::Scenario s = nmpc::LoadScenarioFromString(text, "nan.yaml");
+  const fs::path out = FreshDir("nan");
+  const nmpc::RunReport r = nmpc::RunScenario(s, {out.string(), false, {}});
+  CHECK_FALSE(r.ok);
+  INFO(r.message);
+  CHECK(r.message.find("non-finite plant derivative") != std::string::npos);
+  CHECK(r.message.find("(plant.define.root: the value is NaN") != std::string::npos);
+  fs::remove_all(out);
+}

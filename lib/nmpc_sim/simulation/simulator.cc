@@ -9,6 +9,7 @@
 #include <boost/numeric/odeint.hpp>
 #include <fmt/format.h>
 
+#include "nmpc_sim/models/equations_plant.h"
 #include "nmpc_sim/models/plant_singularity.h"
 
 namespace nmpc {
@@ -98,8 +99,13 @@ class ClosedLoopRhs {
       u = &u_cont_;
     }
     plant_.Dynamics(x_, *u, t, &xdot_);
-    if (!AllFinite(xdot_))
-      throw std::runtime_error(fmt::format("non-finite plant derivative at t = {}", t));
+    if (!AllFinite(xdot_)) {
+      std::string where;  // an equations plant names the expression
+      if (const auto* equations = dynamic_cast<const EquationsPlant*>(&plant_))
+        if (const auto e = equations->FindNonFinite(x_, *u, t))
+          where = fmt::format(" (plant.{}.{}: {})", e->section(), e->key(), e->message());
+      throw std::runtime_error(fmt::format("non-finite plant derivative at t = {}{}", t, where));
+    }
     std::copy(xdot_.data(), xdot_.data() + xdot_.size(), dsdt.begin());
   }
 
