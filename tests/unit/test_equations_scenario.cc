@@ -269,3 +269,18 @@ simulation: {t_end: 1}
   CHECK(r.message.find("(plant.define.root: the value is NaN") != std::string::npos);
   fs::remove_all(out);
 }
+
+TEST_CASE("a malformed x0 does not hide the equations' own errors", "[scenario][expr]") {
+  std::string text = kVanDerPol;
+  text.replace(text.find("[1.0, 0.0]"), 10, "[1.0, zero]");
+  text.replace(text.find("damp*v - p + u"), 14, "damp*v - q + u");
+  try {
+    nmpc::LoadScenarioFromString(text, "vdp.yaml");
+    FAIL("accepted");
+  } catch (const nmpc::ScenarioError& e) {
+    REQUIRE(e.issues().size() == 2);
+    CHECK(e.issues()[0].path == "plant.x0[1]");
+    CHECK(e.issues()[1].path == "plant.equations.v");
+    CHECK(e.issues()[1].line == 11);
+  }
+}

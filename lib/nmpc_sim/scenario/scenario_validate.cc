@@ -215,7 +215,11 @@ class Checker {
     // checks would only repeat the reader's error (e.g. every state
     // "without an equation" after a malformed equations map).
     for (std::size_t i = 0; i < parse_issues_; ++i)
-      if ((*issues_)[i].path.rfind("plant.", 0) == 0) return;
+      for (const char* key : {"states", "controls", "params", "define", "equations", "units"}) {
+        const std::string path = std::string("plant.") + key;
+        const std::string& at = (*issues_)[i].path;
+        if (at == path || at.rfind(path + ".", 0) == 0 || at.rfind(path + "[", 0) == 0) return;
+      }
     try {
       const EquationsPlant plant(ToEquationsSpec(s_.plant));
       nx_ = plant.num_states();
