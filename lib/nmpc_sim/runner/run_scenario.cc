@@ -171,8 +171,9 @@ RunReport RunScenario(const Scenario& scenario, const RunOptions& options) {
     // No positions: each state's RMSE in its own unit (small plants only).
     std::string parts;
     for (int i = 0; i < plant->num_states(); ++i)
-      parts += fmt::format("{}{} {:.3g} {}", i ? ", " : "", plant->state_names()[i],
-                           rmse[plant->state_names()[i]], plant->state_units()[i]);
+      parts += fmt::format("{}{} {:.3g}{}", i ? ", " : "", plant->state_names()[i],
+                           rmse[plant->state_names()[i]],
+                           plant->state_units()[i] == "1" ? "" : " " + plant->state_units()[i]);
     brief += ", tracking RMSE " + parts;
   }
   if (has_saturation) brief += ", " + saturation.Brief();
