@@ -260,32 +260,18 @@ class Parser {
                            std::string(token_.text) + "'");
     return Add(n);
   }
-  int ParseSum() {
-    int left = ParseProduct();
-    while (Is("+") || Is("-")) {
+  int ParseSum() { return ParseChain("+", "-", &Parser::ParseProduct); }
+  int ParseProduct() { return ParseChain("*", "/", &Parser::ParseUnary); }
+  /// One left-associative precedence level: operand ((a | b) operand)*.
+  int ParseChain(const char* a, const char* b, int (Parser::*operand)()) {
+    int left = (this->*operand)();
+    while (Is(a) || Is(b)) {
       Node n;
       n.kind = Node::Kind::kBinary;
       n.column = token_.column;
       n.op[0] = token_.text[0];
       Next();
-      const int right = ParseProduct();
-      RequireNumber(left);
-      RequireNumber(right);
-      n.a = left;
-      n.b = right;
-      left = Add(n);
-    }
-    return left;
-  }
-  int ParseProduct() {
-    int left = ParseUnary();
-    while (Is("*") || Is("/")) {
-      Node n;
-      n.kind = Node::Kind::kBinary;
-      n.column = token_.column;
-      n.op[0] = token_.text[0];
-      Next();
-      const int right = ParseUnary();
+      const int right = (this->*operand)();
       RequireNumber(left);
       RequireNumber(right);
       n.a = left;
