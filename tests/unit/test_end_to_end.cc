@@ -501,3 +501,48 @@ TEST_CASE("e2e: a direct-transcription plan and its open-loop replay differ by R
   CHECK(gap[1] / gap[2] > 10.0);
   CHECK(gap[1] / gap[2] < 25.0);
 }
+
+TEST_CASE("e2e: controller.model: a mismatched model is what the controller believes, recorded beside the plant", "[e2e]") {
+  const std::string scenario = (kSource / "scenarios/quad_lemniscate_hs.yaml").string();
+  const fs::path nominal = FreshDir("model_nominal"), heavy = FreshDir("model_heavy");
+  REQUIRE(RunBinary("run " + scenario + " -o " + nominal.string()) == 0);
+  // The controller believes the quadcopter is 20 % heavier than it is.
+  const int code = RunBinary("run " + scenario + " -o " + heavy.string() +
+                             " --set 'controller.model={params: {m: 2.4}}'");
+  REQUIRE((code == 0 || code == 3));
+  const nlohmann::json a = nlohmann::json::parse(ReadText(nominal / "summary.json"));
+  const nlohmann::json b = nlohmann::json::parse(ReadText(heavy / "summary.json"));
+  CHECK_FALSE(a.contains("controller_model"));
+  CHECK(b["plant_params"]["m"] == 2.0);
+  CHECK(b["controller_model"]["type"] == "quadcopter");
+  CHECK(b["controller_model"]["params"]["m"] == 2.4);
+  CHECK(b["controller_model"]["params"]["g"] == 9.81);
+  // The flatness feed-forward is the model's (more thrust for the heavier
+  // belief), and the mismatch shows in the tracking.
+  const Csv ta = ReadCsv(nominal / "trajectory.csv"), tb = ReadCsv(heavy / "trajectory.csv");
+  const double ua = ta.rows[0][ta.column("ref_u1")], ub = tb.rows[0][tb.column("ref_u1")];
+  CHECK(ub > 1.1 * ua);  // thrust scales with m; the torque terms do not
+  CHECK(ub < 1.3 * ua);
+  CHECK(b["tracking_rmse"]["position"].get<double>() > 2 * a["tracking_rmse"]["position"].get<double>());
+  CHECK(b["tracking_rmse"]["position"].get<double>() < 1.0);
+  // The resolved scenario keeps the model and reruns to the same trajectory.
+  CHECK_THAT(ReadText(heavy / "scenario.resolved.yaml"), Catch::Contains("model:"));
+}
+
+TEST_CASE("e2e: controller.model of another type: the pendulum as equations controls the built-in pendulum", "[e2e]") {
+  const fs::path plain = FreshDir("model_equations_plain"), eq = FreshDir("model_equations_eq");
+  REQUIRE(RunBinary("run " + (kSource / "scenarios/pendulum_nmpc_dt.yaml").string() + " -o " + plain.string()) == 0);
+  REQUIRE(RunBinary("run " + (kSource / "scenarios/pendulum_nmpc_dt.yaml").string() + " -o " + eq.string() +
+                    " --set 'controller.model={type: equations, states: [theta, omega], controls: [tau], "
+                    "params: {m: 1, g: 9.81, L: 1, b: 0}, equations: {theta: omega, "
+                    "omega: \"-(g / L) * sin(theta) - b / (m * L * L) * omega + tau / (m * L * L)\"}}'") == 0);
+  const Csv a = ReadCsv(plain / "trajectory.csv"), b = ReadCsv(eq / "trajectory.csv");
+  REQUIRE(a.rows.size() == b.rows.size());
+  double worst = 0;
+  for (size_t i = 0; i < a.rows.size(); ++i)
+    for (size_t j = 0; j < a.rows[i].size(); ++j) worst = std::max(worst, std::abs(a.rows[i][j] - b.rows[i][j]));
+  CHECK(worst < 1e-9);
+  const nlohmann::json s = nlohmann::json::parse(ReadText(eq / "summary.json"));
+  CHECK(s["plant"] == "pendulum");
+  CHECK(s["controller_model"]["type"] == "equations");
+}

@@ -35,6 +35,9 @@ RunReport RunScenario(const Scenario& scenario, const RunOptions& options) {
   AtomicOutputDirectory out(options.output_dir, options.force);  // refuses before any work
 
   auto plant = BuildPlant(scenario);
+  // What the controller and the reference believe (controller.model; by
+  // default the plant itself).
+  const std::unique_ptr<Plant> model = BuildControllerModel(scenario);
   SimulatorOptions sim_options = MakeSimulatorOptions(scenario);
   // A validated scenario whose objects cannot be set up (the reference is
   // singular at t0 for x0: reference, a Riccati equation without a
@@ -44,9 +47,9 @@ RunReport RunScenario(const Scenario& scenario, const RunOptions& options) {
   SimulationResult result;
   Eigen::VectorXd x0;
   try {
-    reference = BuildReference(scenario, *plant);
+    reference = BuildReference(scenario, *model);
     x0 = BuildInitialState(scenario, reference.get());
-    controller = BuildController(scenario, *plant, reference);
+    controller = BuildController(scenario, *model, reference);
     if (controller->sample_period() <= 0 && sim_options.output_dt <= 0)
       sim_options.output_dt = 0.01;  // a continuous controller has no samples to record at
   } catch (const std::exception& e) {
@@ -85,6 +88,9 @@ RunReport RunScenario(const Scenario& scenario, const RunOptions& options) {
   summary["scenario_file"] = scenario.source_file;
   summary["plant"] = plant->type_name();
   summary["plant_params"] = PlantParametersJson(*plant);
+  if (scenario.controller && scenario.controller->model)
+    summary["controller_model"] = {{"type", model->type_name()},
+                                   {"params", PlantParametersJson(*model)}};
   summary["controller"] = {
       {"type", controller ? controller->type_name() : scenario.controller->type}};
   if (scenario.controller && scenario.controller->type == "nmpc")

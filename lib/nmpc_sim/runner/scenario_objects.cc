@@ -24,6 +24,10 @@ std::unique_ptr<Plant> BuildPlant(const Scenario& scenario) {
   return MakeScenarioPlant(scenario.plant);
 }
 
+std::unique_ptr<Plant> BuildControllerModel(const Scenario& scenario) {
+  return MakeScenarioPlant(ControllerModelSpec(scenario));
+}
+
 std::shared_ptr<const Reference> BuildReference(const Scenario& scenario, const Plant& plant) {
   const ReferenceSpec& r = scenario.reference;
   const int nx = plant.num_states(), nu = plant.num_controls();
@@ -177,7 +181,7 @@ std::unique_ptr<Controller> BuildController(const Scenario& scenario, const Plan
     const double tf = l.tf > l.t0 ? l.tf : scenario.simulation.t_end;
     auto nominal = std::make_shared<NominalTrajectory>(
         NominalFromReference(*reference, plant, t0, tf, ParseNominalInterpolation(l.nominal_interpolation)));
-    return MakeFiniteHorizonLqr(BuildPlant(scenario), nominal, l, t0, tf,
+    return MakeFiniteHorizonLqr(BuildControllerModel(scenario), nominal, l, t0, tf,
                                 MakeControlBounds(l.u_lower, l.u_upper, nu));
   }
   throw std::invalid_argument("controller type '" + c.type + "' is not available in this build");

@@ -15,6 +15,10 @@ namespace nmpc {
 
 std::unique_ptr<Plant> BuildPlant(const Scenario& scenario);
 
+/// The controller's internal model (controller.model; the plant's own
+/// section when absent): what the controller and the reference believe.
+std::unique_ptr<Plant> BuildControllerModel(const Scenario& scenario);
+
 /// Null when reference.type is none.
 std::shared_ptr<const Reference> BuildReference(const Scenario& scenario, const Plant& plant);
 
@@ -36,7 +40,8 @@ std::unique_ptr<Controller> MakeFiniteHorizonLqr(std::shared_ptr<const Plant> pl
                                                  const FiniteHorizonLqrSpec& spec, double t0,
                                                  double tf, const ControlBounds& bounds);
 
-std::unique_ptr<Controller> BuildController(const Scenario& scenario, const Plant& plant,
+/// `model` is the controller's internal model (BuildControllerModel).
+std::unique_ptr<Controller> BuildController(const Scenario& scenario, const Plant& model,
                                             std::shared_ptr<const Reference> reference);
 
 }  // namespace nmpc

@@ -130,6 +130,10 @@ struct ControllerSpec {
   NmpcSpec nmpc;
   LqrSpec lqr;
   FiniteHorizonLqrSpec fh_lqr;
+  /// The controller's internal model (nmpc, lqr, finite_horizon_lqr);
+  /// absent: the plant itself. Without a type, the plant's with these
+  /// parameter overrides; with a type, a plant of its own (x0 unused).
+  std::optional<PlantSpec> model;
 };
 
 struct SimulationSpec {

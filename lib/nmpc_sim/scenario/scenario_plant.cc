@@ -58,4 +58,13 @@ std::string EquationsErrorMessage(const EquationsError& error) {
   return error.message();
 }
 
+PlantSpec ControllerModelSpec(const Scenario& scenario) {
+  if (!scenario.controller || !scenario.controller->model) return scenario.plant;
+  const PlantSpec& model = *scenario.controller->model;
+  if (!model.type.empty()) return model;
+  PlantSpec spec = scenario.plant;
+  for (const auto& [name, value] : model.params) spec.params[name] = value;
+  return spec;
+}
+
 }  // namespace nmpc

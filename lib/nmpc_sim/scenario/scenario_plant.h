@@ -17,6 +17,12 @@ namespace nmpc {
 /// Throws std::invalid_argument (EquationsError for an equations plant).
 std::unique_ptr<Plant> MakeScenarioPlant(const PlantSpec& plant);
 
+/// The plant section of the controller's internal model: the plant's own
+/// when the controller has no `model`; the plant's with `model.params`
+/// overriding its parameters when the model names no type; the model as
+/// written (a plant of its own) when it does.
+PlantSpec ControllerModelSpec(const Scenario& scenario);
+
 /// The EquationsSpec of a plant section of type equations; throws
 /// EquationsError for a units entry that names neither a state nor a control.
 EquationsSpec ToEquationsSpec(const PlantSpec& plant);

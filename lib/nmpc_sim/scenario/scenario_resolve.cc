@@ -28,6 +28,9 @@ Scenario ResolvedForRerun(const Scenario& scenario) {
   }
   for (const ParameterInfo& p : DefaultPlantParameters(s.plant.type))
     s.plant.params.emplace(p.name, p.value);  // keeps the overrides
+  if (s.controller && s.controller->model && !s.controller->model->type.empty())
+    for (const ParameterInfo& p : DefaultPlantParameters(s.controller->model->type))
+      s.controller->model->params.emplace(p.name, p.value);
   return s;
 }
 

@@ -97,33 +97,43 @@ void SerializeGuess(A* a, GuessSpec* s) {
   }
 }
 
+/// A plant section's keys. The plant itself (`is_plant`) requires its type
+/// and x0; a controller's model has no x0 and may leave the type out (the
+/// plant's type, with `params` as overrides of the plant's).
+template <class A>
+void SerializePlantModel(A* a, PlantSpec* p, bool is_plant) {
+  a->Choice("type", &p->type,
+            {"quadcopter", "acrobot", "pendulum", "planar_quadrotor", "equations"},
+            is_plant ? "plant model (equations: the right-hand side written in the scenario)"
+                     : "model type (default: the plant's, with params as overrides)",
+            is_plant);
+  a->Field("params", &p->params,
+           "parameter overrides {name: value}; see docs for names (equations: the constants "
+           "the expressions use)");
+  if (is_plant)
+    a->Field("x0", &p->x0, "initial state: a vector, or 'reference' for x_ref(t0)", true);
+  for (const std::string& v : a->Variants(p->type)) {
+    if (v != "equations") continue;
+    a->Field("states", &p->states, "state names, in order", true);
+    a->Field("controls", &p->controls, "control names, in order");
+    a->Field("define", &p->define,
+             "intermediates {name: expression}, each may use the ones above it");
+    a->Field("equations", &p->equations,
+             "{state: expression} d/dt of every state, each exactly once; expressions use "
+             "states, controls, params, defines, t, pi, + - * / ^, comparisons, if(c, a, b) "
+             "and sin cos tan asin acos atan atan2 sinh cosh tanh exp log sqrt abs min max "
+             "pow hypot",
+             true);
+    a->Field("units", &p->units, "{state or control: unit} (default \"1\")");
+  }
+}
+
 template <class A>
 void Serialize(A* a, Scenario* s) {
   a->Field("name", &s->name, "scenario name (used in reports)", true);
   a->Field("description", &s->description, "free text");
   a->Section("plant", "the simulated plant", [&] {
-    a->Choice("type", &s->plant.type,
-              {"quadcopter", "acrobot", "pendulum", "planar_quadrotor", "equations"},
-              "plant model (equations: the right-hand side written in the scenario)", true);
-    a->Field("params", &s->plant.params,
-             "parameter overrides {name: value}; see docs for names (equations: the constants "
-             "the expressions use)");
-    a->Field("x0", &s->plant.x0, "initial state: a vector, or 'reference' for x_ref(t0)", true);
-    for (const std::string& v : a->Variants(s->plant.type)) {
-      if (v != "equations") continue;
-      PlantSpec& p = s->plant;
-      a->Field("states", &p.states, "state names, in order", true);
-      a->Field("controls", &p.controls, "control names, in order");
-      a->Field("define", &p.define,
-               "intermediates {name: expression}, each may use the ones above it");
-      a->Field("equations", &p.equations,
-               "{state: expression} d/dt of every state, each exactly once; expressions use "
-               "states, controls, params, defines, t, pi, + - * / ^, comparisons, if(c, a, b) "
-               "and sin cos tan asin acos atan atan2 sinh cosh tanh exp log sqrt abs min max "
-               "pow hypot",
-               true);
-      a->Field("units", &p.units, "{state or control: unit} (default \"1\")");
-    }
+    SerializePlantModel(a, &s->plant, true);
   });
   a->Section("reference", "the reference trajectory (x_ref, u_ref)", [&] {
     ReferenceSpec& r = s->reference;
@@ -237,6 +247,11 @@ void Serialize(A* a, Scenario* s) {
       } else if (v == "finite_horizon_lqr") {
         SerializeFhLqr(a, &c->fh_lqr, true);
       }
+      if (v == "nmpc" || v == "lqr" || v == "finite_horizon_lqr")
+        a->OptionalSection("model",
+                           "the controller's internal model when it differs from the plant "
+                           "(default: the plant)",
+                           &c->model, [&](PlantSpec* m) { SerializePlantModel(a, m, false); });
     }
   });
   a->OptionalSection("trajopt", "a trajectory optimisation (nmpc-sim trajopt)", &s->trajopt,

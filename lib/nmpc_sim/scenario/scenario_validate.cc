@@ -192,6 +192,7 @@ class Checker {
       Error("plant.x0", "x0: reference needs a reference with a state part (reference.type "
                         "flatness, table with state columns, or constant with state)");
     if (s_.controller) CheckController(*s_.controller);
+    if (s_.controller && s_.controller->model) CheckControllerModel();
     if (s_.trajopt) CheckTrajopt(*s_.trajopt);
     if (s_.controller && s_.trajopt)
       Error("trajopt", "a scenario has either a controller (run) or a trajopt section, not both");
@@ -200,6 +201,39 @@ class Checker {
   }
 
  private:
+  // controller.model: it must build, and have the plant's states and
+  // controls (same names, same order): the controller measures the plant's
+  // state and drives the plant's inputs.
+  void CheckControllerModel() {
+    const PlantSpec spec = ControllerModelSpec(s_);
+    std::unique_ptr<Plant> model;
+    try {
+      model = MakeScenarioPlant(spec);
+    } catch (const EquationsError& e) {
+      std::string path = EquationsErrorPath(e);
+      if (path.rfind("plant", 0) == 0) path = "controller.model" + path.substr(5);
+      Error(path, EquationsErrorMessage(e));
+      return;
+    } catch (const std::exception& e) {
+      std::string what = e.what();
+      Error(s_.controller->model->params.empty() ? "controller.model" : "controller.model.params",
+            what);
+      return;
+    }
+    const auto list = [](const std::vector<std::string>& names) {
+      std::string text;
+      for (const auto& n : names) text += (text.empty() ? "" : ", ") + n;
+      return "[" + text + "]";
+    };
+    if (!state_names_.empty() && model->state_names() != state_names_)
+      Error("controller.model", fmt::format("expected a model with the plant's states {}, found {}",
+                                            list(state_names_), list(model->state_names())));
+    if (!control_names_.empty() && model->control_names() != control_names_)
+      Error("controller.model",
+            fmt::format("expected a model with the plant's controls {}, found {}",
+                        list(control_names_), list(model->control_names())));
+  }
+
   std::unique_ptr<Plant> MakePlantOrNull() {
     try {
       return MakePlant(s_.plant.type, s_.plant.params);
