@@ -1,4 +1,5 @@
-# libFuzzer target for scenario parsing and validation (clang only; configure
+# libFuzzer target for scenario parsing, validation and the --set / --grid
+# overrides (clang only; configure
 # with -DNMPC_SIM_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++-14). Builds only the
 # sources the scenario reader needs, instrumented for coverage, with
 # AddressSanitizer and UndefinedBehaviorSanitizer; scripts/fuzz.sh runs it.
@@ -9,12 +10,18 @@ add_executable(fuzz_scenario
   fuzz_scenario.cc
   ${NMPC_SIM_LIB_DIR}/scenario/scenario_io.cc
   ${NMPC_SIM_LIB_DIR}/scenario/scenario_validate.cc
+  ${NMPC_SIM_LIB_DIR}/io/regular_file.cc
+  ${NMPC_SIM_LIB_DIR}/io/result_writers.cc
+  ${NMPC_SIM_LIB_DIR}/runner/sweep.cc
   ${NMPC_SIM_LIB_DIR}/models/plant_factory.cc
   ${NMPC_SIM_LIB_DIR}/references/table_reference.cc
   ${NMPC_SIM_LIB_DIR}/references/reference.cc
+  ${NMPC_SIM_LIB_DIR}/ocp/transcription_capabilities.cc
+  ${NMPC_SIM_LIB_DIR}/ocp/transcription_method.cc
   ${NMPC_SIM_LIB_DIR}/solvers/ipopt_options.cc)
 target_include_directories(fuzz_scenario PRIVATE ${PROJECT_SOURCE_DIR}/lib)
 target_compile_options(fuzz_scenario PRIVATE ${NMPC_SIM_FUZZ_FLAGS})
 target_link_options(fuzz_scenario PRIVATE -fsanitize=fuzzer,address,undefined)
-target_link_libraries(fuzz_scenario PRIVATE Eigen3::Eigen fmt::fmt yaml-cpp PkgConfig::IPOPT)
+target_link_libraries(fuzz_scenario PRIVATE Eigen3::Eigen fmt::fmt yaml-cpp PkgConfig::IPOPT
+                      nlohmann_json::nlohmann_json)
 target_compile_definitions(fuzz_scenario PRIVATE NMPC_SIM_VERSION="${PROJECT_VERSION}")

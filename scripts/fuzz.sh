@@ -3,7 +3,8 @@
 #   bash scripts/fuzz.sh [SECONDS]      (default 60)
 # Builds build-fuzz/ with clang (ASan + UBSan + libFuzzer), replays the
 # committed crash reproducers in tests/data/fuzz_regressions/, then fuzzes for
-# SECONDS from a seed corpus of scenarios/*.yaml and tests/data/bad/*.yaml.
+# SECONDS from a seed corpus of scenarios/*.yaml, tests/data/bad/*.yaml and
+# fuzz/seeds/*.yaml (scenarios followed by --set / --grid override lines).
 # A crash, leak, UB report or uncaught exception type fails the script and
 # leaves the reproducer in build-fuzz/artifacts/; copy it into
 # tests/data/fuzz_regressions/ (replayed by tests/unit/test_fuzz_regressions.cc).
@@ -22,7 +23,7 @@ fuzzer=build-fuzz/fuzz/fuzz_scenario
 corpus=build-fuzz/corpus
 artifacts=build-fuzz/artifacts
 mkdir -p "$corpus" "$artifacts"
-cp scenarios/*.yaml tests/data/bad/*.yaml "$corpus"/
+cp scenarios/*.yaml tests/data/bad/*.yaml fuzz/seeds/*.yaml "$corpus"/
 regressions=()
 for f in tests/data/fuzz_regressions/*; do
   [ -f "$f" ] && [ "$(basename "$f")" != README.md ] && regressions+=("$f")

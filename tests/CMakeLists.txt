@@ -29,3 +29,11 @@ set_tests_properties(sweep.horizons PROPERTIES ENVIRONMENT "NMPC_SIM=$<TARGET_FI
 add_test(NAME install.find_package_example
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/test_install.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(install.find_package_example PROPERTIES TIMEOUT 900)
+
+# Hostile inputs from the outside (scripts/check_hostile_inputs.sh): the bad
+# and fuzz corpora and command-line cases under a 2 GiB address-space limit and
+# a 20 s timeout each; one line per case with its exit code.
+add_test(NAME cli.hostile_inputs
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_hostile_inputs.sh $<TARGET_FILE:nmpc-sim>
+                 ${CMAKE_CURRENT_BINARY_DIR}/hostile_inputs)
+set_tests_properties(cli.hostile_inputs PROPERTIES TIMEOUT 300)

@@ -15,6 +15,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "nmpc_sim/models/autodiff_plant.h"
+#include "nmpc_sim/models/pendulum.h"
 #include "nmpc_sim/models/plant_factory.h"
 #include "nmpc_sim/ocp/make_transcription.h"
 #include "nmpc_sim/solvers/ipopt_solver.h"
@@ -327,4 +329,29 @@ TEST_CASE("the library leaves Ipopt's clock alone", "[ipopt][clock]") {
   const double after = UserCpuSeconds();
   CHECK(ipopt >= before - 0.02);
   CHECK(ipopt <= after + 0.02);
+
+TEST_CASE("Ipopt is never handed NaN or Inf: a callback that produces one reports an evaluation error",
+          "[ipopt][harden]") {
+  // A pendulum with a massless bob (built around the factory's range check):
+  // omega' = tau / (m L^2) is Inf or NaN at every point, in the constraints,
+  // their Jacobian and the Lagrangian's Hessian.
+  for (const double mass : {0.0, 1e-310}) {
+    INFO("m = " << mass);
+    nmpc::PendulumParameters p;
+    p.m = mass;
+    const nmpc::AutoDiffPlant<nmpc::PendulumModel> plant(p);
+    for (const std::string method : {"direct_transcription", "direct_shooting", "hermite_simpson"}) {
+      INFO(method);
+      auto tr = MakeTranscription(method, PendulumProblem(plant, false));
+      IpoptSolver solver(tr.get(), IpoptSolver::Options());
+      tr->SetProblemData(0.0, Eigen::Vector2d(1, 0), Eigen::MatrixXd::Zero(6, 2),
+                         Eigen::MatrixXd::Zero(tr->num_control_reference_rows(), 1));
+      const IpoptSolver::Summary s =
+          solver.Solve(Eigen::VectorXd::Constant(tr->num_variables(), 0.5));
+      CHECK_FALSE(s.success);
+      CHECK(s.status == "Invalid_Number_Detected");
+      CHECK(s.nonfinite_evaluations > 0);
+      CHECK_THAT(s.BriefReport(), Catch::Contains("non-finite evaluations refused"));
+    }
+  }
 }

@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include <catch2/catch.hpp>
 
@@ -28,16 +30,26 @@ TEST_CASE("every malformed scenario is rejected with its expected message", "[sc
     if (entry.path().extension() != ".yaml") continue;
     ++count;
     const std::string text = ReadFile(entry.path());
-    const std::string first_line = text.substr(0, text.find('\n'));
-    REQUIRE(first_line.rfind("# expect: ", 0) == 0);
-    const std::string expected = first_line.substr(10);
-    INFO(entry.path().filename().string() << " should say: " << expected);
+    // One or more leading "# expect: <substring>" lines: the message must
+    // contain each (a located key and a path-dependent detail, say).
+    std::vector<std::string> expected;
+    for (size_t at = 0; text.compare(at, 10, "# expect: ") == 0;) {
+      const size_t end = text.find('\n', at);
+      expected.push_back(text.substr(at + 10, end == std::string::npos ? end : end - at - 10));
+      if (end == std::string::npos) break;
+      at = end + 1;
+    }
+    INFO(entry.path().filename().string());
+    REQUIRE(!expected.empty());
     try {
       LoadScenario(entry.path().string());
       FAIL("accepted");
     } catch (const ScenarioError& e) {
       REQUIRE(!e.issues().empty());
-      CHECK_THAT(std::string(e.what()), Catch::Contains(expected));
+      for (const auto& part : expected) {
+        INFO("should say: " << part);
+        CHECK_THAT(std::string(e.what()), Catch::Contains(part));
+      }
       for (const auto& issue : e.issues()) CHECK(issue.file == entry.path().string());
     }
   }

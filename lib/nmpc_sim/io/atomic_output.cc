@@ -1,12 +1,15 @@
 #include "nmpc_sim/io/atomic_output.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
+#include <vector>
 
 #include <pwd.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
@@ -20,6 +23,55 @@ namespace {
 bool IsSameOrAncestor(const fs::path& a, const fs::path& b) {
   if (a.empty() || b.empty()) return false;
   return std::mismatch(a.begin(), a.end(), b.begin(), b.end()).first == a.end();
+}
+
+
+// This host's name, as staging folders carry it (a folder shared over NFS
+// may hold the staging folder of a live run on another host, whose process
+// id means nothing here).
+std::string HostName() {
+  char name[256] = {};
+  if (::gethostname(name, sizeof name - 1) != 0 || name[0] == '\0') return "localhost";
+  std::string out(name);
+  for (char& c : out)
+    if (c == '/' || static_cast<unsigned char>(c) < 0x20) c = '_';
+  return out;
+}
+
+// A run killed by a signal (or by an abort inside the linear solver) cannot
+// remove its staging folder ".<name>.staging-<host>-<pid>". The next run for
+// the same target, on the same host, removes those whose process no longer
+// exists. The ".old" folder of a replacement that died half-way holds the
+// previous results: if the target is missing it is moved back, never
+// deleted; only when the target exists (the replacement had committed) is
+// it removed.
+void RemoveStaleStaging(const fs::path& parent, const std::string& name) {
+  const std::string prefix = "." + name + ".staging-" + HostName() + "-";
+  const fs::path target = parent / name;
+  std::error_code ec;
+  std::vector<fs::path> stale, stale_old;
+  for (fs::directory_iterator it(parent, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string file = it->path().filename().string();
+    if (file.rfind(prefix, 0) != 0) continue;
+    std::string rest = file.substr(prefix.size());
+    const bool old = rest.size() > 4 && rest.compare(rest.size() - 4, 4, ".old") == 0;
+    if (old) rest.resize(rest.size() - 4);
+    if (rest.empty() || rest.size() > 9 ||
+        rest.find_first_not_of("0123456789") != std::string::npos)
+      continue;
+    const pid_t pid = static_cast<pid_t>(std::stol(rest));
+    if (pid <= 0 || pid == ::getpid()) continue;
+    if (::kill(pid, 0) == 0 || errno != ESRCH) continue;  // alive, or not ours to judge
+    std::error_code ignored;
+    if (!fs::is_directory(it->symlink_status(ignored))) continue;
+    (old ? stale_old : stale).push_back(it->path());
+  }
+  std::error_code ignored;
+  for (const auto& p : stale_old) {
+    if (!fs::exists(target, ignored)) fs::rename(p, target, ignored);  // the user's results back
+    else fs::remove_all(p, ignored);
+  }
+  for (const auto& p : stale) fs::remove_all(p, ignored);
 }
 
 }  // namespace
@@ -93,6 +145,9 @@ AtomicOutputDirectory::AtomicOutputDirectory(std::string target, bool force, Out
       t == t.root_path())
     throw std::runtime_error("output directory '" + target_ +
                              "' is not allowed: name a results folder (e.g. -o results/run1)");
+  // First, what killed runs left (it may move previous results back into
+  // place, which the checks below then see).
+  RemoveStaleStaging(t.has_parent_path() ? t.parent_path() : fs::path("."), t.filename().string());
   std::error_code ec;
   if (fs::exists(fs::symlink_status(t, ec))) {
     // Replacing a link would move the link itself aside and delete it.
@@ -112,8 +167,8 @@ AtomicOutputDirectory::AtomicOutputDirectory(std::string target, bool force, Out
   fs::create_directories(parent, ec);
   if (ec) throw std::runtime_error("cannot create '" + parent.string() + "': " + ec.message());
   // A fresh name: never delete something that happens to be there already.
-  const std::string base = (parent / ("." + t.filename().string() + ".staging-" +
-                                      std::to_string(::getpid()))).string();
+  const std::string base = (parent / ("." + t.filename().string() + ".staging-" + HostName() +
+                                      "-" + std::to_string(::getpid()))).string();
   for (int n = 0; staging_.empty(); ++n) {
     const std::string candidate = n == 0 ? base : base + "-" + std::to_string(n);
     if (fs::create_directory(candidate, ec)) staging_ = candidate;

@@ -2,7 +2,7 @@
 // Atomic result directories and files, and the rule for replacing one.
 //
 // A command writes every file into a fresh staging folder beside the target
-// (".<name>.staging-<pid>") and, only when all files are complete, renames it
+// (".<name>.staging-<host>-<pid>") and, only when all files are complete, renames it
 // into place. An existing non-empty target is refused unless `force`, in
 // which case it is replaced as a whole -- but only if nmpc-sim wrote it (it
 // holds the marker file of its kind, a JSON object with that kind's keys:
@@ -12,7 +12,11 @@
 // symbolic link or `..` cannot disguise them). "-", ".", ".." and "/" are
 // refused as targets, and so is a path with a control character. A failed,
 // refused or interrupted command leaves the target as it was: the old folder
-// is moved aside and deleted only after the new one is complete.
+// is moved aside and deleted only after the new one is complete. A staging
+// folder left by a command that was killed (on this host; its process no
+// longer exists) is removed by the next command for the same target, and
+// previous results that a killed replacement had moved aside are moved back,
+// never deleted.
 
 #include <string>
 #include <vector>

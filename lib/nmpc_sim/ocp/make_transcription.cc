@@ -8,33 +8,6 @@
 
 namespace nmpc {
 
-const char* TranscriptionMethodName(TranscriptionMethod method) {
-  switch (method) {
-    case TranscriptionMethod::kDirectTranscription: return "direct_transcription";
-    case TranscriptionMethod::kDirectShooting: return "direct_shooting";
-    case TranscriptionMethod::kHermiteSimpson: return "hermite_simpson";
-  }
-  return "unknown";
-}
-
-const std::vector<std::string>& TranscriptionMethodNames() {
-  static const std::vector<std::string> names = {"direct_transcription", "direct_shooting",
-                                                 "hermite_simpson"};
-  return names;
-}
-
-bool ParseTranscriptionMethod(const std::string& name, TranscriptionMethod* method) {
-  for (TranscriptionMethod m : {TranscriptionMethod::kDirectTranscription,
-                                TranscriptionMethod::kDirectShooting,
-                                TranscriptionMethod::kHermiteSimpson}) {
-    if (name == TranscriptionMethodName(m)) {
-      *method = m;
-      return true;
-    }
-  }
-  return false;
-}
-
 std::unique_ptr<Transcription> MakeTranscription(TranscriptionMethod method,
                                                  const OptimalControlProblem& problem) {
   switch (method) {

@@ -2,9 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include "nmpc_sim/io/regular_file.h"
 
 namespace nmpc {
 
@@ -49,12 +50,14 @@ void TableReference::Control(double t, Eigen::VectorXd* u) const {
 }
 
 CsvTable ReadCsvTable(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open file");
+  const std::string text = ReadRegularFile(path, CsvTableLimits::kMaxBytes);
+  auto fail = [&](int line_number, const std::string& message) {
+    throw std::runtime_error(path + ":" + std::to_string(line_number) + ": " + message);
+  };
   CsvTable table;
-  std::string line;
   int line_number = 0;
-  std::vector<std::vector<double>> rows;
+  std::vector<double> values;  // row-major
+  long num_rows = 0;
   auto split = [](const std::string& s) {
     std::vector<std::string> cells;
     std::stringstream ss(s);
@@ -64,22 +67,40 @@ CsvTable ReadCsvTable(const std::string& path) {
       const auto e = cell.find_last_not_of(" \t\r");
       cells.push_back(b == std::string::npos ? "" : cell.substr(b, e - b + 1));
     }
+    if (!s.empty() && s.back() == ',') cells.push_back("");  // a trailing empty cell
     return cells;
   };
+  std::istringstream in(text);
+  std::string line;
   while (std::getline(in, line)) {
     ++line_number;
+    if (line.find('\0') != std::string::npos) fail(line_number, "a NUL byte in the table");
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     if (line[line.find_first_not_of(" \t")] == '#') continue;
     auto cells = split(line);
     if (table.header.empty()) {
+      if (static_cast<long>(cells.size()) > CsvTableLimits::kMaxColumns)
+        fail(line_number, "more than " + std::to_string(CsvTableLimits::kMaxColumns) + " columns");
+      for (size_t c = 0; c < cells.size(); ++c) {
+        const std::string& name = cells[c];
+        if (name.empty()) fail(line_number, "column " + std::to_string(c + 1) + " has no name");
+        for (unsigned char ch : name)
+          if (ch < 0x20 || ch == 0x7f || ch >= 0x80)
+            fail(line_number, "column " + std::to_string(c + 1) +
+                                  ": expected a name of printable ASCII characters");
+        for (size_t p = 0; p < c; ++p)
+          if (cells[p] == name)
+            fail(line_number, "column '" + name + "' appears twice (columns " +
+                                  std::to_string(p + 1) + " and " + std::to_string(c + 1) + ")");
+      }
       table.header = cells;
       continue;
     }
     if (cells.size() != table.header.size())
-      throw std::runtime_error(path + ":" + std::to_string(line_number) + ": expected " +
-                               std::to_string(table.header.size()) + " columns, found " +
-                               std::to_string(cells.size()));
-    std::vector<double> row;
+      fail(line_number, "expected " + std::to_string(table.header.size()) + " columns, found " +
+                            std::to_string(cells.size()));
+    if (num_rows == CsvTableLimits::kMaxRows)
+      fail(line_number, "more than " + std::to_string(CsvTableLimits::kMaxRows) + " data rows");
     for (size_t c = 0; c < cells.size(); ++c) {
       size_t used = 0;
       double v = 0.0;
@@ -88,19 +109,22 @@ CsvTable ReadCsvTable(const std::string& path) {
       } catch (const std::exception&) {
         used = 0;
       }
-      if (used != cells[c].size() || cells[c].empty() || !std::isfinite(v))
-        throw std::runtime_error(path + ":" + std::to_string(line_number) + ": column '" +
-                                 table.header[c] + "': expected a finite number, found '" +
-                                 cells[c] + "'");
-      row.push_back(v);
+      if (used != cells[c].size() || cells[c].empty() || !std::isfinite(v)) {
+        std::string shown = cells[c].size() > 40 ? cells[c].substr(0, 40) + "..." : cells[c];
+        for (char& ch : shown)
+          if (static_cast<unsigned char>(ch) < 0x20 || static_cast<unsigned char>(ch) >= 0x7f)
+            ch = '?';
+        fail(line_number,
+             "column '" + table.header[c] + "': expected a finite number, found '" + shown + "'");
+      }
+      values.push_back(v);
     }
-    rows.push_back(std::move(row));
+    ++num_rows;
   }
   if (table.header.empty()) throw std::runtime_error(path + ": empty file (expected a header)");
-  table.rows.resize(static_cast<Eigen::Index>(rows.size()),
-                    static_cast<Eigen::Index>(table.header.size()));
-  for (size_t r = 0; r < rows.size(); ++r)
-    for (size_t c = 0; c < rows[r].size(); ++c) table.rows(r, c) = rows[r][c];
+  const Eigen::Index cols = static_cast<Eigen::Index>(table.header.size());
+  table.rows = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic,
+                                              Eigen::RowMajor>>(values.data(), num_rows, cols);
   return table;
 }
 

@@ -3,6 +3,7 @@
 // linearly interpolated, clamped to the first/last row outside the table
 // (like numpy/jax interp; spec section 6).
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -40,8 +41,19 @@ struct CsvTable {
   Eigen::MatrixXd rows;
 };
 
-/// Reads a numeric CSV with one header line. Throws std::runtime_error with
-/// "file:line: message" on a malformed file.
+/// Limits of ReadCsvTable, checked before the data are kept.
+struct CsvTableLimits {
+  static constexpr std::size_t kMaxBytes = std::size_t{32} << 20;  ///< file size: 32 MiB
+  static constexpr long kMaxRows = 1000000;                        ///< data rows
+  static constexpr long kMaxColumns = 1000;
+};
+
+/// Reads a numeric CSV with one header line (blank lines and lines starting
+/// with '#' are skipped). Throws std::runtime_error with "file:line: message"
+/// on a malformed file: not a regular file (a FIFO, a device, a directory are
+/// refused before reading), larger than the limits, a NUL byte, a column name
+/// that is empty, not printable or repeated, a row of another width, or a cell
+/// that is not a finite number.
 CsvTable ReadCsvTable(const std::string& path);
 
 }  // namespace nmpc

@@ -57,7 +57,10 @@ std::shared_ptr<const Reference> BuildReference(const Scenario& scenario, const 
   if (r.type == "table") {
     const CsvTable table = ReadCsvTable(ResolveScenarioPath(scenario, r.file));
     const Eigen::Index K = table.rows.rows();
-    Eigen::MatrixXd states(K, nx), controls(K, nu);
+    // Zero-filled, and every column counted: a column the table lacks must
+    // never leave an uninitialised value in the reference (the validator
+    // refuses such a table; this keeps the library safe without it).
+    Eigen::MatrixXd states = Eigen::MatrixXd::Zero(K, nx), controls = Eigen::MatrixXd::Zero(K, nu);
     int found_states = 0, found_controls = 0;
     for (size_t c = 1; c < table.header.size(); ++c) {
       for (int i = 0; i < nx; ++i)
@@ -71,6 +74,9 @@ std::shared_ptr<const Reference> BuildReference(const Scenario& scenario, const 
           ++found_controls;
         }
     }
+    if ((found_states != 0 && found_states != nx) || (found_controls != 0 && found_controls != nu))
+      throw std::invalid_argument(r.file + ": expected all state columns or none and all control "
+                                  "columns or none");
     return std::make_shared<TableReference>(nx, nu, table.rows.col(0),
                                             found_states ? states : Eigen::MatrixXd(),
                                             found_controls ? controls : Eigen::MatrixXd());

@@ -2,17 +2,19 @@
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
+#include <yaml-cpp/eventhandler.h>
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <functional>
 #include <limits>
 #include <set>
 #include <type_traits>
 #include <cctype>
+#include <filesystem>
 #include <sstream>
 
+#include "nmpc_sim/io/regular_file.h"
 #include "nmpc_sim/models/plant_factory.h"
 #include "nmpc_sim/scenario/scenario_serialize.h"
 #include "nmpc_sim/scenario/scenario_validate.h"
@@ -54,7 +56,28 @@ Eigen::MatrixXd MatrixSpec::Resolve(int n) const {
   return values;
 }
 
+// A user's text as a message quotes it: control characters escaped, and at
+// most 64 bytes of it (a megabyte-long key is named, not repeated).
+std::string ShownText(const std::string& text) {
+  constexpr size_t kMaxShown = 64;
+  size_t end = std::min(text.size(), kMaxShown);
+  while (end < text.size() && end > 0 && (static_cast<unsigned char>(text[end]) & 0xc0) == 0x80)
+    --end;  // never cut a UTF-8 sequence
+  std::string out;
+  for (size_t i = 0; i < end; ++i) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    if (c < 0x20 || c == 0x7f) out += fmt::format("\\x{:02x}", c);
+    else out += static_cast<char>(c);
+  }
+  if (end < text.size()) out += fmt::format("... ({} bytes)", text.size());
+  return out;
+}
+
 std::string DidYouMean(const std::string& word, const std::vector<std::string>& candidates) {
+  // The edit distance costs |word| x |candidate|: a key longer than any real
+  // one gets no suggestion (a megabyte-long key would take minutes).
+  constexpr size_t kMaxSuggestedLength = 64;
+  if (word.size() > kMaxSuggestedLength) return "";
   auto distance = [](const std::string& a, const std::string& b) {
     std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
     for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
@@ -71,6 +94,7 @@ std::string DidYouMean(const std::string& word, const std::vector<std::string>& 
   std::string best;
   size_t best_d = std::numeric_limits<size_t>::max();
   for (const auto& c : candidates) {
+    if (c.size() > kMaxSuggestedLength) continue;
     const size_t d = distance(word, c);
     if (d < best_d) {
       best_d = d;
@@ -86,9 +110,68 @@ namespace {
 
 // ---------------------------------------------------------------- reading
 
+// The offset of the first byte of `text` that is not well-formed UTF-8
+// (RFC 3629: no overlong forms, no surrogates, nothing above U+10FFFF), or
+// npos.
+size_t FirstInvalidUtf8(const std::string& text) {
+  const auto* b = reinterpret_cast<const unsigned char*>(text.data());
+  const size_t n = text.size();
+  for (size_t i = 0; i < n;) {
+    const unsigned char c = b[i];
+    if (c < 0x80) {
+      ++i;
+      continue;
+    }
+    size_t len = 0;
+    unsigned lo = 0x80, hi = 0xbf;  // the allowed range of the second byte
+    if (c >= 0xc2 && c <= 0xdf) len = 2;
+    else if (c >= 0xe0 && c <= 0xef) {
+      len = 3;
+      if (c == 0xe0) lo = 0xa0;
+      if (c == 0xed) hi = 0x9f;
+    } else if (c >= 0xf0 && c <= 0xf4) {
+      len = 4;
+      if (c == 0xf0) lo = 0x90;
+      if (c == 0xf4) hi = 0x8f;
+    } else {
+      return i;
+    }
+    if (i + len > n || b[i + 1] < lo || b[i + 1] > hi) return i;
+    for (size_t k = 2; k < len; ++k)
+      if (b[i + k] < 0x80 || b[i + k] > 0xbf) return i;
+    i += len;
+  }
+  return std::string::npos;
+}
+
+// Rejects a NUL byte or ill-formed UTF-8 anywhere in the file, located at its
+// line and column (the YAML parser would otherwise cut a string or read
+// garbage without a word).
+bool CheckText(const std::string& text, const std::string& file,
+               std::vector<ScenarioIssue>* issues) {
+  auto locate = [&](size_t offset, const std::string& message) {
+    const size_t newline = offset == 0 ? std::string::npos : text.rfind('\n', offset - 1);
+    const size_t column = newline == std::string::npos ? offset + 1 : offset - newline;
+    const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + offset, '\n'));
+    issues->push_back({file, line, static_cast<int>(column), "(text)", message});
+  };
+  const size_t nul = text.find('\0');
+  const size_t bad = FirstInvalidUtf8(text);
+  if (nul != std::string::npos && (bad == std::string::npos || nul < bad)) {
+    locate(nul, "a NUL byte: expected UTF-8 text");
+    return false;
+  }
+  if (bad != std::string::npos) {
+    locate(bad, fmt::format("invalid UTF-8 (byte 0x{:02x}): expected UTF-8 text",
+                            static_cast<unsigned char>(text[bad])));
+    return false;
+  }
+  return true;
+}
+
 std::string Describe(const YAML::Node& n) {
   if (!n || n.IsNull()) return "nothing (null)";
-  if (n.IsScalar()) return fmt::format("'{}'", n.Scalar());
+  if (n.IsScalar()) return fmt::format("'{}'", ShownText(n.Scalar()));
   if (n.IsSequence()) return fmt::format("a list of {} item{}", n.size(), n.size() == 1 ? "" : "s");
   if (n.IsMap()) return "a map";
   return "an unknown node";
@@ -107,6 +190,7 @@ class Reader {
       frames_.push_back({root, "", {}, false, true, YAML::Node(), {}, false});
       return;
     }
+    CheckDuplicates(root, "");
     frames_.push_back({root, "", {}, true, true, YAML::Node(), {}, false});
   }
   void End() {
@@ -154,7 +238,7 @@ class Reader {
       std::string list;
       for (const auto& c : choices) list += (list.empty() ? "" : " | ") + c;
       Error(n, Join(f.path, key),
-            fmt::format("expected one of {}, found '{}'{}", list, *value,
+            fmt::format("expected one of {}, found '{}'{}", list, ShownText(*value),
                         DidYouMean(*value, choices)));
       value->clear();
       f.failed_choices = choices;
@@ -227,6 +311,7 @@ class Reader {
         Error(n, path, fmt::format("expected a map, found {}", Describe(n)));
         child.valid = false;
       } else {
+        CheckDuplicates(n, path);
         child.node = n;
       }
     } else {
@@ -302,8 +387,25 @@ class Reader {
     for (const auto& kv : f.node) {
       const std::string key = kv.first.Scalar();
       if (std::find(f.visited.begin(), f.visited.end(), key) != f.visited.end()) continue;
-      Error(kv.first, Join(f.path, key),
-            fmt::format("unknown key '{}'{}", key, DidYouMean(key, f.visited)));
+      Error(kv.first, Join(f.path, ShownText(key)),
+            fmt::format("unknown key '{}'{}", ShownText(key), DidYouMean(key, f.visited)));
+    }
+  }
+
+  // yaml-cpp keeps every pair of a map but indexing finds only the first, so
+  // a repeated key would be ignored without a word: report each repetition
+  // where it is written.
+  void CheckDuplicates(const YAML::Node& map, const std::string& path) {
+    std::map<std::string, YAML::Mark> seen;
+    for (const auto& kv : map) {
+      if (!kv.first.IsScalar()) continue;
+      const std::string& key = kv.first.Scalar();
+      const auto [it, inserted] = seen.emplace(key, kv.first.Mark());
+      if (inserted) continue;
+      Error(kv.first, Join(path, ShownText(key)),
+            fmt::format("duplicate key '{}' (first written at line {}, column {}); a key may "
+                        "appear once in a map",
+                        ShownText(key), it->second.line + 1, it->second.column + 1));
     }
   }
 
@@ -318,11 +420,11 @@ class Reader {
     try {
       value = n.as<double>();
     } catch (const YAML::Exception&) {
-      Error(n, path, fmt::format("expected a number, found '{}'", text));
+      Error(n, path, fmt::format("expected a number, found '{}'", ShownText(text)));
       return false;
     }
     if (std::isnan(value) || (!allow_inf && std::isinf(value))) {
-      Error(n, path, fmt::format("expected a finite number, found '{}'", text));
+      Error(n, path, fmt::format("expected a finite number, found '{}'", ShownText(text)));
       return false;
     }
     *v = value;
@@ -339,12 +441,12 @@ class Reader {
     try {
       const long long value = n.as<long long>();
       if (value > std::numeric_limits<int>::max() || value < std::numeric_limits<int>::min()) {
-        Error(n, path, fmt::format("expected an integer in range, found '{}'", n.Scalar()));
+        Error(n, path, fmt::format("expected an integer in range, found '{}'", ShownText(n.Scalar())));
         return;
       }
       *v = static_cast<int>(value);
     } catch (const YAML::Exception&) {
-      Error(n, path, fmt::format("expected an integer, found '{}'", n.Scalar()));
+      Error(n, path, fmt::format("expected an integer, found '{}'", ShownText(n.Scalar())));
     }
   }
   void Parse(const YAML::Node& n, const std::string& path, bool* v) {
@@ -360,7 +462,30 @@ class Reader {
       Error(n, path, fmt::format("expected a string, found {}", Describe(n)));
       return;
     }
+    if (!CheckString(n, path, path == "description")) return;
     *v = n.Scalar();
+  }
+  // A string may hold no control character (a YAML escape such as "\0" or
+  // "\e" makes one without a raw byte in the file): names and paths end up
+  // in one-line reports, file names and Ipopt's options. Only the free-text
+  // description may span lines.
+  bool CheckString(const YAML::Node& n, const std::string& path, bool allow_newline) {
+    const std::string& text = n.Scalar();
+    for (size_t i = 0; i < text.size(); ++i) {
+      const unsigned char c = static_cast<unsigned char>(text[i]);
+      if (c >= 0x20 && c != 0x7f) continue;
+      if (c == '\t' || (c == '\n' && allow_newline)) continue;
+      Error(n, path,
+            fmt::format("expected printable text, found the control character \\x{:02x} at "
+                        "character {} of '{}'",
+                        c, i + 1, ShownText(text)));
+      return false;
+    }
+    if (FirstInvalidUtf8(text) != std::string::npos) {
+      Error(n, path, fmt::format("expected UTF-8 text, found '{}'", ShownText(text)));
+      return false;
+    }
+    return true;
   }
   // Vectors and matrices ------------------------------------------------
   bool ParseList(const YAML::Node& n, const std::string& path, bool allow_inf,
@@ -369,6 +494,7 @@ class Reader {
       Error(n, path, fmt::format("expected a list of numbers, found {}", Describe(n)));
       return false;
     }
+    if (!CheckListLength(n, path, ScenarioLimits::kMaxListLength)) return false;
     out->resize(static_cast<Eigen::Index>(n.size()));
     bool ok = true;
     for (size_t i = 0; i < n.size(); ++i) {
@@ -381,6 +507,12 @@ class Reader {
       return false;
     }
     return ok;
+  }
+  // Sizes are checked before anything is allocated for them.
+  bool CheckListLength(const YAML::Node& n, const std::string& path, long max) {
+    if (static_cast<long>(n.size()) <= max) return true;
+    Error(n, path, fmt::format("expected a list of at most {} items, found {}", max, n.size()));
+    return false;
   }
   void Parse(const YAML::Node& n, const std::string& path, VectorSpec* v) {
     if (n.IsScalar()) {
@@ -409,6 +541,7 @@ class Reader {
     }
     if (n[0].IsSequence()) {
       const size_t rows = n.size();
+      if (!CheckListLength(n, path, ScenarioLimits::kMaxMatrixDimension)) return;
       Eigen::MatrixXd full(rows, rows);
       bool ok = true;
       for (size_t r = 0; r < rows; ++r) {
@@ -433,6 +566,7 @@ class Reader {
       return;
     }
     Eigen::VectorXd diag;
+    if (!CheckListLength(n, path, ScenarioLimits::kMaxMatrixDimension)) return;
     if (!ParseList(n, path, false, &diag)) return;
     m->form = MatrixSpec::Form::kDiagonal;
     m->values = diag;
@@ -460,6 +594,7 @@ class Reader {
       Error(n, path, fmt::format("expected a list of vectors, found {}", Describe(n)));
       return;
     }
+    if (!CheckListLength(n, path, ScenarioLimits::kMaxListLength)) return;
     v->clear();
     for (size_t i = 0; i < n.size(); ++i) {
       Eigen::VectorXd row;
@@ -474,6 +609,7 @@ class Reader {
       Error(n, path, fmt::format("expected a map of name: number, found {}", Describe(n)));
       return;
     }
+    CheckDuplicates(n, path);
     for (const auto& kv : n) {
       const std::string key = kv.first.Scalar();
       double value = 0.0;
@@ -486,6 +622,7 @@ class Reader {
       Error(n, path, fmt::format("expected a map of option: value, found {}", Describe(n)));
       return;
     }
+    CheckDuplicates(n, path);
     for (const auto& kv : n) {
       const std::string key = kv.first.Scalar();
       Mark(path + "." + key, kv.first);
@@ -494,6 +631,7 @@ class Reader {
               fmt::format("expected a number or a string, found {}", Describe(kv.second)));
         continue;
       }
+      if (!CheckString(kv.second, path + "." + key, false)) continue;
       (*m)[key] = kv.second.Scalar();
     }
   }
@@ -796,6 +934,36 @@ class Documenter {
   std::vector<std::string> last_choices_;
 };
 
+// An override's text is checked as the file's is: an empty value would set
+// the key to null, which reads as "not given" and silently restores the
+// default; control characters and ill-formed UTF-8 are refused.
+bool CheckOverrideText(const ScenarioOverride& o, const std::string& file,
+                       std::vector<ScenarioIssue>* issues) {
+  if (o.value.find_first_not_of(" \t") == std::string::npos) {
+    issues->push_back({file, 0, 0, o.path,
+                       "expected a value after '=' (to restore the default, remove the --set)"});
+    return false;
+  }
+  for (const std::string* text : {&o.path, &o.value}) {
+    for (const char ch : *text) {
+      const unsigned char c = static_cast<unsigned char>(ch);
+      if (c < 0x20 || c == 0x7f) {
+        issues->push_back({file, 0, 0, o.path,
+                           fmt::format("expected printable text, found the control character "
+                                       "\\x{:02x} in '{}'",
+                                       c, ShownText(*text))});
+        return false;
+      }
+    }
+    if (FirstInvalidUtf8(*text) != std::string::npos) {
+      issues->push_back(
+          {file, 0, 0, o.path, fmt::format("expected UTF-8 text, found '{}'", ShownText(*text))});
+      return false;
+    }
+  }
+  return true;
+}
+
 // Applies key.path=value to the tree (creating maps as needed). A path
 // component may index into a list the scenario already holds: name[i] (or
 // name[i][j] for a list of lists); an index into a missing list, a value that
@@ -811,6 +979,7 @@ void ApplyOverride(YAML::Node root, const ScenarioOverride& o, const std::string
   };
   std::vector<Step> steps;
   std::stringstream ss(o.path);
+  if (!CheckOverrideText(o, file, issues)) return;
   for (std::string k; std::getline(ss, k, '.');) {
     Step step;
     const auto open = k.find('[');
@@ -836,9 +1005,9 @@ void ApplyOverride(YAML::Node root, const ScenarioOverride& o, const std::string
   YAML::Node value;
   try {
     value = YAML::Load(o.value);
-  } catch (const YAML::Exception& e) {
+  } catch (const YAML::Exception&) {
     issues->push_back(
-        {file, 0, 0, o.path, fmt::format("--set value '{}' is not valid YAML", o.value)});
+        {file, 0, 0, o.path, fmt::format("--set value '{}' is not valid YAML", ShownText(o.value))});
     return;
   }
   auto where = [](const YAML::Node& n) {
@@ -918,9 +1087,61 @@ ScenarioOverride ParseOverride(const std::string& text) {
   return o;
 }
 
+namespace {
+
+// Records where each document of a YAML stream starts.
+class DocumentStarts : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> starts;
+  void OnDocumentStart(const YAML::Mark& mark) override { starts.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+// YAML::Load reads the first document and ignores the rest: a second one
+// (after a '---' line) is refused where it starts.
+void CheckSingleDocument(const std::string& yaml, const std::string& file,
+                         std::vector<ScenarioIssue>* issues) {
+  std::istringstream in(yaml);
+  YAML::Parser parser(in);
+  DocumentStarts starts;
+  try {
+    while (starts.starts.size() < 2 && parser.HandleNextDocument(starts)) {
+    }
+  } catch (const YAML::Exception&) {
+    // A syntax error after the first document: a second one has started.
+  }
+  if (starts.starts.size() < 2) return;
+  const YAML::Mark m = starts.starts[1];
+  issues->push_back({file, m.line >= 0 ? m.line + 1 : 0, m.column >= 0 ? m.column + 1 : 0,
+                     "(document)",
+                     "a second YAML document: a scenario file holds exactly one (remove the "
+                     "'---' line and what follows, or merge the documents)"});
+}
+
+// The one message for a scenario over the size limit, read or not.
+[[noreturn]] void ThrowTooLarge(const std::string& file, unsigned long long bytes) {
+  throw ScenarioError({{file, 0, 0, "(file)",
+                        fmt::format("the scenario has {} bytes, more than the limit of {} MiB",
+                                    bytes, ScenarioLimits::kMaxFileBytes >> 20)}});
+}
+
+}  // namespace
+
 Scenario LoadScenarioFromString(const std::string& yaml, const std::string& file_label,
                                 const std::vector<ScenarioOverride>& overrides) {
   std::vector<ScenarioIssue> issues;
+  if (yaml.size() > ScenarioLimits::kMaxFileBytes) ThrowTooLarge(file_label, yaml.size());
+  if (!CheckText(yaml, file_label, &issues)) throw ScenarioError(issues);
   YAML::Node root;
   try {
     root = YAML::Load(yaml);
@@ -929,6 +1150,7 @@ Scenario LoadScenarioFromString(const std::string& yaml, const std::string& file
                       "YAML syntax error: " + e.msg});
     throw ScenarioError(issues);
   }
+  CheckSingleDocument(yaml, file_label, &issues);
   if (!root || root.IsNull()) {
     issues.push_back(
         {file_label, 1, 1, "(top level)", "expected a map of scenario keys, found an empty file"});
@@ -956,16 +1178,42 @@ Scenario LoadScenarioFromString(const std::string& yaml, const std::string& file
       issue.message += fmt::format(" (from --set {}={})", o.path, o.value);
     }
   }
+  // A key path or message that quotes a huge user text is cut to its start.
+  for (auto& issue : issues) {
+    if (issue.path.size() > 256) issue.path = ShownText(issue.path);
+    if (issue.message.size() > 1024)
+      issue.message = issue.message.substr(0, 512) +
+                      fmt::format("... ({} bytes)", issue.message.size());
+  }
+  if (issues.size() > ScenarioLimits::kMaxIssues) {
+    const size_t more = issues.size() - ScenarioLimits::kMaxIssues;
+    issues.resize(ScenarioLimits::kMaxIssues);
+    issues.push_back({file_label, 0, 0, "(more)",
+                      fmt::format("{} more error{} not shown", more, more == 1 ? "" : "s")});
+  }
   if (!issues.empty()) throw ScenarioError(issues);
   return scenario;
 }
 
 Scenario LoadScenario(const std::string& path, const std::vector<ScenarioOverride>& overrides) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ScenarioError({{path, 0, 0, "(file)", "cannot open the scenario file"}});
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return LoadScenarioFromString(ss.str(), path, overrides);
+  const std::string type = DescribeFileType(path);
+  if (type == "missing")
+    throw ScenarioError({{path, 0, 0, "(file)", "cannot open the scenario file"}});
+  if (type != "a regular file")
+    throw ScenarioError(
+        {{path, 0, 0, "(file)", "expected a regular file (the scenario), found " + type}});
+  std::error_code ec;
+  const auto bytes = std::filesystem::file_size(path, ec);
+  if (!ec && bytes > ScenarioLimits::kMaxFileBytes) ThrowTooLarge(path, bytes);
+  std::string text;
+  try {
+    text = ReadRegularFile(path, ScenarioLimits::kMaxFileBytes);  // bounded even if it grows
+  } catch (const std::runtime_error& e) {
+    std::string message = e.what();  // "<path>: <reason>", written by ReadRegularFile
+    if (message.rfind(path + ": ", 0) == 0) message.erase(0, path.size() + 2);
+    throw ScenarioError({{path, 0, 0, "(file)", message}});
+  }
+  return LoadScenarioFromString(text, path, overrides);
 }
 
 std::string WriteScenarioYaml(const Scenario& scenario) {

@@ -117,8 +117,31 @@ class Checker {
                               "eigenvalue {:.6g}", lambda_min));
   }
 
+  // A tolerance below 1e-14 is under the rounding error of the numbers it
+  // compares (the integrator or Ipopt would step forever or fail); one of 1
+  // or more accepts anything.
+  void Tolerance(const std::string& path, double v) {
+    if (!(v > 0)) {
+      Error(path, fmt::format("expected a number > 0, found {}", v));
+      return;
+    }
+    if (!(v >= ScenarioLimits::kMinTolerance && v < ScenarioLimits::kMaxTolerance))
+      Error(path, fmt::format("expected a tolerance in [{:g}, {:g}), found {}",
+                              ScenarioLimits::kMinTolerance, ScenarioLimits::kMaxTolerance, v));
+  }
+
+  // An option's text that reads as a number ("nan", "inf", "1e999") must be
+  // a finite one: Ipopt's range checks let NaN through to the solver.
+  bool FiniteOptionValue(const std::string& path, const std::string& text) {
+    const IpoptOptionValue value = IpoptOptionValueFromText(text);
+    const double* d = std::get_if<double>(&value);
+    if (!d || std::isfinite(*d)) return true;
+    Error(path, fmt::format("expected a finite number, found '{}'", text));
+    return false;
+  }
+
   void Ipopt(const std::string& path, const IpoptSpec& o) {
-    Positive(path + ".tol", o.tol);
+    Tolerance(path + ".tol", o.tol);
     if (o.max_iter < 0) Error(path + ".max_iter", fmt::format("expected >= 0, found {}", o.max_iter));
     Positive(path + ".max_cpu_time", o.max_cpu_time);
     if (o.print_level < 0 || o.print_level > 12)
@@ -134,9 +157,12 @@ class Checker {
       registry_ok = false;
     }
     for (const auto& [name, text] : o.options) {
+      if (!FiniteOptionValue(path + ".options." + name, text)) continue;
       if (CheckIpoptOption(name, IpoptOptionValueFromText(text), &message)) continue;
       if (name == "linear_solver") registry_ok = false;
-      if (message.rfind("unknown Ipopt option", 0) == 0) message += DidYouMean(name, IpoptOptionNames());
+      if (message.rfind("unknown Ipopt option", 0) == 0)
+        message = fmt::format("unknown Ipopt option '{}'{}", ShownText(name),
+                              DidYouMean(name, IpoptOptionNames()));
       Error(path + ".options." + name, message);
     }
     // The registry names every solver Ipopt knows; whether this build can
@@ -161,7 +187,7 @@ class Checker {
           std::string list;
           for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
           Error("plant.params." + name, fmt::format("unknown parameter '{}' for plant '{}'{}; expected one of {}",
-                                                    name, s_.plant.type, DidYouMean(name, names), list));
+                                                    ShownText(name), s_.plant.type, DidYouMean(name, names), list));
         }
       }
       for (const auto& info : DefaultPlantParameters(s_.plant.type)) {
@@ -269,16 +295,180 @@ class Checker {
     const SimulationSpec& sim = s_.simulation;
     if (!s_.trajopt && !(sim.t_end > sim.t0))
       Error("simulation.t_end", fmt::format("expected t_end > t0 = {}, found {}", sim.t0, sim.t_end));
-    Positive("simulation.rtol", sim.rtol);
-    Positive("simulation.atol", sim.atol);
+    Tolerance("simulation.rtol", sim.rtol);
+    Tolerance("simulation.atol", sim.atol);
+    CheckTimeWindow();
     if (sim.max_step < 0) Error("simulation.max_step", fmt::format("expected >= 0, found {}", sim.max_step));
     if (sim.wall_time_budget < 0)
       Error("simulation.wall_time_budget", fmt::format("expected >= 0, found {}", sim.wall_time_budget));
     if (s_.output.dt < 0) Error("output.dt", fmt::format("expected >= 0, found {}", s_.output.dt));
-    const double span = sim.t_end - sim.t0;
-    if (s_.output.dt > 0 && span / s_.output.dt > ScenarioLimits::kMaxRows)
-      Error("output.dt", fmt::format("{:.3g} output rows exceed the limit of {:.0g}",
-                                     span / s_.output.dt, ScenarioLimits::kMaxRows));
+    CheckRows();
+  }
+
+  // --- limits of time windows and of what a run will cost ----------------
+
+  // The simulated window [t0, t_end]. A run needs t_end > t0 (checked
+  // above); for a trajopt, t_end is optional (0: the plan's end) but, when
+  // not 0, must lie after t0 (the resolved scenario writes the 0 back).
+  void CheckTimeWindow() {
+    const SimulationSpec& sim = s_.simulation;
+    if (s_.trajopt && sim.t_end != 0 && !(sim.t_end > sim.t0))
+      Error("simulation.t_end",
+            fmt::format("expected t_end > t0 = {} (or 0: the plan's end), found {}", sim.t0,
+                        sim.t_end));
+  }
+
+  // The span a run simulates: [t0, t_end], or for a trajopt its replays.
+  double SimulatedSpan() const {
+    const SimulationSpec& sim = s_.simulation;
+    if (!s_.trajopt) return sim.t_end - sim.t0;
+    const double t_end = s_.replay.t_end > 0 ? s_.replay.t_end
+                         : sim.t_end > sim.t0 ? sim.t_end
+                                              : sim.t0 + s_.trajopt->tf;
+    return t_end - sim.t0;
+  }
+
+  // The key the user wrote that sets the end of SimulatedSpan(): a message
+  // names it, never a key that was left out.
+  std::string SpanKey() const {
+    if (!s_.trajopt) return "simulation.t_end";
+    if (s_.replay.t_end > 0) return "replay.t_end";
+    if (s_.simulation.t_end > s_.simulation.t0) return "simulation.t_end";
+    return "trajopt.tf";
+  }
+
+  // The trajectory's rows: one per controller sample and one per output.dt
+  // (0.01 s for a continuous controller and for replays without output.dt).
+  void CheckRows() {
+    const double span = SimulatedSpan();
+    if (!(span > 0) || !std::isfinite(span)) return;
+    const bool sampled = s_.controller && ((s_.controller->type == "nmpc") ||
+                                           (s_.controller->type == "lqr" &&
+                                            s_.controller->lqr.mode == "discrete"));
+    double output_dt = s_.output.dt;
+    if (!(output_dt > 0) && !sampled) output_dt = 0.01;
+    if (output_dt > 0 && span / output_dt > ScenarioLimits::kMaxRows)
+      Error(s_.output.dt > 0 ? "output.dt" : SpanKey(),
+            fmt::format("{:.3g} output rows exceed the limit of {:.0g} (t_end - t0 = {} s "
+                        "every {} s)",
+                        span / output_dt, ScenarioLimits::kMaxRows, span, output_dt));
+    if (s_.simulation.max_step > 0 &&
+        span / s_.simulation.max_step > ScenarioLimits::kMaxIntegratorSteps)
+      Error("simulation.max_step",
+            fmt::format("at least {:.3g} integrator steps (t_end - t0 = {} s, max_step {} s) "
+                        "exceed the limit of {:.0g}",
+                        span / s_.simulation.max_step, span, s_.simulation.max_step,
+                        ScenarioLimits::kMaxIntegratorSteps));
+  }
+
+  // Samples of a sampled controller over the run: (t_end - t0) / dt. A
+  // sample period longer than the run itself is a unit mistake (ms for s):
+  // the first control would be held to the end, planned over a horizon of
+  // N dt that the run never reaches, with RK4 steps far beyond any plant's
+  // time scale.
+  double CheckSamples(const std::string& path, double dt) {
+    const double span = s_.simulation.t_end - s_.simulation.t0;
+    if (!(span > 0) || !(dt > 0)) return 0.0;
+    if (dt > span * (1 + 1e-12)) {
+      Error(path, fmt::format("expected a sample period of at most the run's length t_end - t0 "
+                              "= {} s, found {}",
+                              span, dt));
+      return 1.0;
+    }
+    const double samples = span / dt;
+    if (samples > ScenarioLimits::kMaxRows)
+      Error(path, fmt::format("{:.3g} controller samples (t_end - t0 = {} s every {} s) exceed "
+                              "the limit of {:.0g}",
+                              samples, span, dt, ScenarioLimits::kMaxRows));
+    return samples;
+  }
+
+  // Variables of one NLP, as the transcriptions lay them out
+  // (ocp/transcription.cc): direct_shooting N controls; direct_transcription
+  // N controls and N + 1 states; hermite_simpson N + 1 of each.
+  double NlpVariables(const std::string& method, int N) const {
+    const double n = N, x = nx_, u = nu_;
+    if (method == "direct_shooting") return n * u;
+    if (method == "direct_transcription") return n * u + (n + 1) * x;
+    return (n + 1) * (u + x);
+  }
+
+  // One solve: RK4 steps per evaluation (N x nh) and the NLP's size.
+  void CheckHorizonCost(const std::string& section, const std::string& method, int N, int nh) {
+    if (N <= 0 || N > ScenarioLimits::kMaxHorizon) return;  // reported by PositiveInt
+    if (method != "hermite_simpson" && nh > 0 && nh <= ScenarioLimits::kMaxSubsteps &&
+        double(N) * nh > ScenarioLimits::kMaxHorizonSteps)
+      Error(section + ".nh", fmt::format("N x nh = {} x {} = {:.3g} RK4 steps per evaluation "
+                                         "exceed the limit of {:.0g}",
+                                         N, nh, double(N) * nh, ScenarioLimits::kMaxHorizonSteps));
+    const double variables = NlpVariables(method, N);
+    if (variables > ScenarioLimits::kMaxNlpVariables)
+      Error(section + ".N", fmt::format("the NLP would have {:.3g} variables, more than the limit "
+                                        "of {:.0g}",
+                                        variables, ScenarioLimits::kMaxNlpVariables));
+  }
+
+  void CheckNmpcCost(const NmpcSpec& n) {
+    CheckHorizonCost("controller", n.method, n.N, n.nh);
+    if (!(n.dt > 0)) return;
+    const double samples = CheckSamples("controller.dt", n.dt);
+    if (samples > ScenarioLimits::kMaxRows || n.N <= 0 || n.N > ScenarioLimits::kMaxHorizon)
+      return;
+    if (s_.output.plans && samples * (n.N + 1) > ScenarioLimits::kMaxPlanRows)
+      Error("output.plans",
+            fmt::format("plans.csv would have {:.3g} rows (samples x (N + 1) = {:.3g} x {}), "
+                        "more than the limit of {:.0g}",
+                        samples * (n.N + 1), samples, n.N + 1, ScenarioLimits::kMaxPlanRows));
+    const double work = samples * NlpVariables(n.method, n.N);
+    if (work > ScenarioLimits::kMaxClosedLoopVariables)
+      Error("controller.dt",
+            fmt::format("{:.3g} solves of {:.3g} variables each ({:.3g} in all) exceed the "
+                        "closed-loop limit of {:.0g} (shorten t_end, lengthen dt or N)",
+                        samples, NlpVariables(n.method, n.N), work,
+                        ScenarioLimits::kMaxClosedLoopVariables));
+  }
+
+  void CheckTrajoptCost(const TrajoptSpec& t) { CheckHorizonCost("trajopt", t.method, t.N, t.nh); }
+
+  // --- tables ---------------------------------------------------------------
+
+  // A guess table: a first column t with strictly increasing times, at least
+  // one row, a column for each of `names`, and no column that names nothing.
+  void CheckGuessTable(const std::string& key, const std::string& file,
+                       const std::vector<std::string>& names, const char* what) {
+    const std::string path = ResolveScenarioPath(s_, file);
+    CsvTable table;
+    try {
+      table = ReadCsvTable(path);
+    } catch (const std::exception& e) {
+      Error(key, e.what());
+      return;
+    }
+    if (table.header.empty() || table.header[0] != "t") {
+      Error(key, fmt::format("{}: expected the first column to be 't', found '{}'", path,
+                             table.header.empty() ? "" : table.header[0]));
+      return;
+    }
+    if (table.rows.rows() < 1) {
+      Error(key, fmt::format("{}: no data rows (expected at least one)", path));
+      return;
+    }
+    for (Eigen::Index i = 1; i < table.rows.rows(); ++i)
+      if (!(table.rows(i, 0) > table.rows(i - 1, 0))) {
+        Error(key, fmt::format("{}: times must increase strictly (data row {}: t = {} after {})",
+                               path, i + 1, table.rows(i, 0), table.rows(i - 1, 0)));
+        break;
+      }
+    std::vector<std::string> known = state_names_;
+    known.insert(known.end(), control_names_.begin(), control_names_.end());
+    for (size_t c = 1; c < table.header.size(); ++c)
+      if (std::find(known.begin(), known.end(), table.header[c]) == known.end())
+        Error(key, fmt::format("{}: unknown column '{}'{}", path, table.header[c],
+                               DidYouMean(table.header[c], known)));
+    for (const auto& name : names)
+      if (std::find(table.header.begin(), table.header.end(), name) == table.header.end())
+        Error(key, fmt::format("{}: no column '{}' (a {} guess needs one per {})", path, name,
+                               what, what));
   }
 
   void CheckReference() {
@@ -355,7 +545,7 @@ class Checker {
       const NmpcSpec& n = c.nmpc;
       PositiveInt("controller.N", n.N, ScenarioLimits::kMaxHorizon);
       Positive("controller.dt", n.dt);
-      PositiveInt("controller.nh", n.nh, 1000);
+      PositiveInt("controller.nh", n.nh, ScenarioLimits::kMaxSubsteps);
       Weight("controller.Q", n.Q, nx_, false, false);
       Weight("controller.QN", n.QN, nx_, false, false);
       Weight("controller.R", n.R, nu_, true, false);
@@ -370,8 +560,7 @@ class Checker {
         Error("controller.iterate_tolerance",
               fmt::format("expected a finite number > 0, found {}", n.iterate_tolerance));
       Ipopt("controller.ipopt", n.ipopt);
-      if (n.dt > 0 && (s_.simulation.t_end - s_.simulation.t0) / n.dt > ScenarioLimits::kMaxRows)
-        Error("controller.dt", "more than 1e7 controller samples");
+      CheckNmpcCost(n);
       if (has_table_ && n.dt > 0 && n.N > 0 && table_end_ < s_.simulation.t_end + n.N * n.dt - 1e-9)
         Error("reference.file", fmt::format("the table ends at t = {} but the horizon reaches t = {} "
                                             "(t_end + N dt)", table_end_, s_.simulation.t_end + n.N * n.dt));
@@ -381,10 +570,14 @@ class Checker {
       Weight("controller.R", l.R, nu_, true, false);
       FiniteVector("controller.x_eq", l.x_eq, nx_, "state");
       FiniteVector("controller.u_eq", l.u_eq, nu_, "control");
-      if (l.mode == "discrete") Positive("controller.dt", l.dt);
+      if (l.mode == "discrete") {
+        Positive("controller.dt", l.dt);
+        if (l.dt > 0) CheckSamples("controller.dt", l.dt);
+      }
       Bounds("controller.u_lower", l.u_lower, "controller.u_upper", l.u_upper, nu_, "control");
     } else if (c.type == "finite_horizon_lqr") {
       CheckFhLqr("controller", c.fh_lqr);
+      CheckFhLqrWindow("controller", c.fh_lqr);
       Bounds("controller.u_lower", c.fh_lqr.u_lower, "controller.u_upper", c.fh_lqr.u_upper, nu_,
              "control");
       if (!reference_has_state_ || !reference_has_control_)
@@ -407,8 +600,8 @@ class Checker {
     Weight(path + ".Q", l.Q, nx_, false, false);
     Weight(path + ".R", l.R, nu_, true, false);
     Weight(path + ".Qf", l.Qf, nx_, false, false);
-    Positive(path + ".rtol", l.rtol);
-    Positive(path + ".atol", l.atol);
+    Tolerance(path + ".rtol", l.rtol);
+    Tolerance(path + ".atol", l.atol);
   }
 
   void CheckGuess(const std::string& path, const GuessSpec& g, int n, const char* what) {
@@ -428,19 +621,15 @@ class Checker {
     } else if (g.type == "constant") {
       FiniteVector(path + ".value", g.value, n, what);
     } else if (g.type == "table") {
-      const std::string file = ResolveScenarioPath(s_, g.file);
-      try {
-        ReadCsvTable(file);
-      } catch (const std::exception& e) {
-        Error(path + ".file", e.what());
-      }
+      CheckGuessTable(path + ".file", g.file, std::string(what) == "state" ? state_names_ : control_names_,
+                      what);
     }
   }
 
   void CheckTrajopt(const TrajoptSpec& t) {
     PositiveInt("trajopt.N", t.N, ScenarioLimits::kMaxHorizon);
     Positive("trajopt.tf", t.tf);
-    PositiveInt("trajopt.nh", t.nh, 1000);
+    PositiveInt("trajopt.nh", t.nh, ScenarioLimits::kMaxSubsteps);
     Weight("trajopt.Q", t.Q, nx_, false, false);
     Weight("trajopt.QN", t.QN, nx_, false, false);
     Weight("trajopt.R", t.R, nu_, true, false);
@@ -454,8 +643,36 @@ class Checker {
     if (t.state_guess.type == "line" && !t.x_goal.is_set)
       Error("trajopt.state_guess.type", "a line guess needs trajopt.x_goal");
     Ipopt("trajopt.ipopt", t.ipopt);
+    CheckTrajoptCost(t);
     CheckFhLqr("replay.lqr", s_.replay.lqr);
     if (s_.replay.t_end < 0) Error("replay.t_end", "expected >= 0");
+    // A replay window that ends before the plan does would replay part of
+    // it and compare that with the goal: refuse it (0 = the plan's end).
+    const double plan_end = s_.simulation.t0 + t.tf;
+    if (t.tf > 0 && s_.replay.t_end > 0 && s_.replay.t_end < plan_end - 1e-12)
+      Error("replay.t_end",
+            fmt::format("expected at least the plan's end t0 + tf = {} (or 0: the plan's end), "
+                        "found {}",
+                        plan_end, s_.replay.t_end));
+  }
+
+  // The Riccati window [t0, tf] of a finite-horizon LQR controller: tf = 0
+  // means the run's end; any other tf must lie after t0, and the window must
+  // end after it starts.
+  void CheckFhLqrWindow(const std::string& path, const FiniteHorizonLqrSpec& l) {
+    if (l.tf < 0) {
+      Error(path + ".tf", fmt::format("expected >= 0 (0: the run's end), found {}", l.tf));
+      return;
+    }
+    if (l.tf != 0 && !(l.tf > l.t0)) {
+      Error(path + ".tf",
+            fmt::format("expected tf > t0 = {} (or 0: the run's end), found {}", l.t0, l.tf));
+      return;
+    }
+    if (l.tf == 0 && !(s_.simulation.t_end > l.t0))
+      Error(path + ".t0", fmt::format("expected t0 before the run's end t_end = {} (the window "
+                                      "[t0, t_end] is empty), found {}",
+                                      s_.simulation.t_end, l.t0));
   }
 
   const Scenario& s_;

@@ -131,14 +131,25 @@ bool IpoptSolver::Options::IsValid(std::string* error) const {
 
 std::string IpoptSolver::Summary::BriefReport() const {
   return fmt::format("Ipopt {}: {} iterations, objective {:.9g}, max constraint violation {:.3g}, "
-                     "{:.3f} ms ({:.3f} ms in callbacks){}",
+                     "{:.3f} ms ({:.3f} ms in callbacks){}{}",
                      status, iterations, objective, constraint_violation, 1e3 * solve_wall_s,
-                     1e3 * eval_wall_s, warm_started ? ", warm start" : "");
+                     1e3 * eval_wall_s, warm_started ? ", warm start" : "",
+                     nonfinite_evaluations > 0
+                         ? fmt::format(", {} non-finite evaluations refused", nonfinite_evaluations)
+                         : std::string());
 }
 
 namespace {
 
 // The TNLP: thin, allocation-free callbacks over the transcription.
+//
+// Every evaluation callback checks that what it hands Ipopt is finite and
+// returns false otherwise (Ipopt's check_derivatives_for_naninf is off by
+// default, and a NaN or Inf that reaches the linear solver can make it loop
+// or abort). Ipopt treats a false return as an evaluation error: in a line
+// search it cuts the step back; at a point it must use, the solve ends with
+// Invalid_Number_Detected (a failed solve, which the caller records) -- never
+// a non-finite number inside MUMPS. `nonfinite_evaluations_` counts them.
 class TranscriptionTnlp final : public Ipopt::TNLP {
  public:
   using Multipliers = IpoptSolver::Multipliers;
@@ -160,6 +171,7 @@ class TranscriptionTnlp final : public Ipopt::TNLP {
   Eigen::VectorXd z_;
   Multipliers result_;
   double objective_ = 0.0, violation_ = 0.0, bound_violation_ = 0.0, eval_s_ = 0.0;
+  int nonfinite_evaluations_ = 0;
   bool finalized_ = false;
   // Per-solve limits (set by IpoptSolver::Solve) and which one stopped it.
   enum class Stop { kNone, kCpu, kWall };
@@ -210,7 +222,7 @@ class TranscriptionTnlp final : public Ipopt::TNLP {
     const auto t = Clock::now();
     obj_value = tr_->Objective(Eigen::Map<const Eigen::VectorXd>(x, n));
     eval_s_ += Seconds(t);
-    return std::isfinite(obj_value);
+    return Finite(std::isfinite(obj_value));
   }
 
   bool eval_grad_f(Index n, const Number* x, bool, Number* grad_f) override {
@@ -218,7 +230,7 @@ class TranscriptionTnlp final : public Ipopt::TNLP {
     Eigen::Map<Eigen::VectorXd> g(grad_f, n);
     tr_->Gradient(Eigen::Map<const Eigen::VectorXd>(x, n), g);
     eval_s_ += Seconds(t);
-    return g.allFinite();
+    return Finite(g.allFinite());
   }
 
   bool eval_g(Index n, const Number* x, bool, Index m, Number* g) override {
@@ -227,7 +239,7 @@ class TranscriptionTnlp final : public Ipopt::TNLP {
     Eigen::Map<Eigen::VectorXd> c(g, m);
     tr_->Constraints(Eigen::Map<const Eigen::VectorXd>(x, n), c);
     eval_s_ += Seconds(t);
-    return c.allFinite();
+    return Finite(c.allFinite());
   }
 
   bool eval_jac_g(Index n, const Number* x, bool, Index, Index nele_jac, Index* iRow, Index* jCol,
@@ -244,7 +256,7 @@ class TranscriptionTnlp final : public Ipopt::TNLP {
     Eigen::Map<Eigen::VectorXd> v(values, nele_jac);
     tr_->JacobianValues(Eigen::Map<const Eigen::VectorXd>(x, n), v);
     eval_s_ += Seconds(t);
-    return v.allFinite();
+    return Finite(v.allFinite());
   }
 
   bool eval_h(Index n, const Number* x, bool, Number obj_factor, Index m, const Number* lambda,
@@ -262,7 +274,7 @@ class TranscriptionTnlp final : public Ipopt::TNLP {
     Eigen::Map<const Eigen::VectorXd> lam(m > 0 ? lambda : &kNoMultipliers, m);
     tr_->HessianValues(Eigen::Map<const Eigen::VectorXd>(x, n), obj_factor, lam, v);
     eval_s_ += Seconds(t);
-    return v.allFinite();
+    return Finite(v.allFinite());
   }
 
   void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* z_L,
@@ -306,6 +318,10 @@ class TranscriptionTnlp final : public Ipopt::TNLP {
   }
 
  private:
+  bool Finite(bool finite) {
+    if (!finite) ++nonfinite_evaluations_;
+    return finite;
+  }
   static double Seconds(Clock::time_point since) {
     return std::chrono::duration<double>(Clock::now() - since).count();
   }
@@ -352,6 +368,7 @@ IpoptSolver::Summary IpoptSolver::Solve(const Eigen::VectorXd& z0, const Multipl
   impl.start_ = z0;
   impl.warm_ = warm;
   impl.eval_s_ = 0.0;
+  impl.nonfinite_evaluations_ = 0;
   impl.finalized_ = false;
   impl.cpu_limit_ = impl_->cpu_limit;
   impl.wall_limit_ = options_.max_wall_time;
@@ -378,6 +395,7 @@ IpoptSolver::Summary IpoptSolver::Solve(const Eigen::VectorXd& z0, const Multipl
   }
   summary.solve_wall_s = std::chrono::duration<double>(Clock::now() - start).count();
   summary.eval_wall_s = impl.eval_s_;
+  summary.nonfinite_evaluations = impl.nonfinite_evaluations_;
   summary.status = StatusName(status);
   if (status == Ipopt::User_Requested_Stop && impl.stopped_by_ == TranscriptionTnlp::Stop::kCpu)
     summary.status = "Maximum_CpuTime_Exceeded";
@@ -387,7 +405,13 @@ IpoptSolver::Summary IpoptSolver::Solve(const Eigen::VectorXd& z0, const Multipl
   summary.warm_started = warm != nullptr;
   Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app.Statistics();
   if (Ipopt::IsValid(stats)) summary.iterations = stats->IterationCount();
-  summary.has_iterate = impl.finalized_;
+  summary.has_iterate = impl.finalized_ && impl.z_.allFinite();  // never a NaN iterate
+  // A solution with a non-finite entry is never a success (and never
+  // applied): the caller falls back as for any failed solve.
+  if (summary.success && (!impl.finalized_ || !impl.z_.allFinite())) {
+    summary.success = false;
+    summary.status = StatusName(Ipopt::Invalid_Number_Detected);
+  }
   if (impl.finalized_) {
     summary.objective = impl.objective_;
     summary.constraint_violation = impl.violation_;

@@ -98,6 +98,9 @@ class IpoptSolver {
     double solve_wall_s = 0.0;          ///< whole Optimize/ReOptimize call
     double eval_wall_s = 0.0;           ///< inside our f/grad/g/jac/h callbacks
     bool warm_started = false;          ///< multipliers were supplied
+    /// Callback evaluations that produced NaN or Inf and were refused
+    /// (returned false to Ipopt); see ipopt_solver.cc.
+    int nonfinite_evaluations = 0;
     std::string BriefReport() const;
   };
 

@@ -1,0 +1,16 @@
+# expect: fh_lqr_tf_negative.yaml:14:7: controller.tf: expected >= 0 (0: the run's end), found -1
+name: bad
+plant:
+  type: pendulum
+  x0: [1.0, 0.0]
+reference:
+  type: constant
+  state: 0
+  control: 0
+controller:
+  type: finite_horizon_lqr
+  Q: 1
+  R: 1
+  tf: -1
+simulation:
+  t_end: 1.0

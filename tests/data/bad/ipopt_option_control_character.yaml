@@ -1,0 +1,21 @@
+# expect: controller.ipopt.options.output_file: expected printable text, found the control character \x1b
+name: bad
+plant:
+  type: pendulum
+  x0: [1.0, 0.0]
+reference:
+  type: constant
+  state: 0
+  control: 0
+controller:
+  type: nmpc
+  method: direct_transcription
+  N: 5
+  dt: 0.1
+  nh: 2
+  Q: 1
+  R: 0.1
+  ipopt:
+    options: {output_file: "ipopt\e.log"}
+simulation:
+  t_end: 0.2

@@ -1,0 +1,20 @@
+# expect: controller.ipopt.tol: expected a tolerance in [1e-14, 1), found 1e-30
+name: bad
+plant:
+  type: pendulum
+  x0: [1.0, 0.0]
+reference:
+  type: constant
+  state: 0
+  control: 0
+controller:
+  type: nmpc
+  method: direct_transcription
+  N: 5
+  dt: 0.1
+  nh: 2
+  Q: 1
+  R: 0.1
+  ipopt: {tol: 1.0e-30}
+simulation:
+  t_end: 0.2

@@ -1,0 +1,19 @@
+# expect: controller.N: expected at most 10000, found 20000
+name: bad
+plant:
+  type: pendulum
+  x0: [1.0, 0.0]
+reference:
+  type: constant
+  state: 0
+  control: 0
+controller:
+  type: nmpc
+  method: direct_transcription
+  N: 20000
+  dt: 0.1
+  nh: 2
+  Q: 1
+  R: 0.1
+simulation:
+  t_end: 0.2

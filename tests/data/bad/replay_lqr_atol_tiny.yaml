@@ -1,0 +1,13 @@
+# expect: replay.lqr.atol: expected a tolerance in [1e-14, 1), found 1e-300
+name: bad
+plant:
+  type: pendulum
+  x0: [1.0, 0.0]
+trajopt:
+  method: hermite_simpson
+  N: 10
+  tf: 1.0
+  Q: 1
+  R: 1
+replay:
+  lqr: {Q: 1, R: 1, atol: 1.0e-300}
