@@ -191,14 +191,14 @@ run_case "--set tolerance out of range" 2 "simulation.rtol: expected a tolerance
   "$bin" validate "$good" --set simulation.rtol=1e-30
 run_case "--set NaN" 2 "simulation.t_end: expected a finite number, found '.nan' (from --set simulation.t_end=.nan)" - -- \
   "$bin" validate "$good" --set simulation.t_end=.nan
-run_case "sweep -j 0" 2 "--jobs" "$work/sweep_j0" -- \
+run_case "sweep -j 0" 2 "-j 0: the number of points run at once must be 1 or more" "$work/sweep_j0" -- \
   "$bin" sweep "$good" --grid simulation.t_end=0.1,0.2 -j 0 -q -o "$work/sweep_j0"
-run_case "sweep -j -1" 2 "--jobs" "$work/sweep_jm1" -- \
+run_case "sweep -j -1" 2 "-j -1: the number of points run at once must be 1 or more" "$work/sweep_jm1" -- \
   "$bin" sweep "$good" --grid simulation.t_end=0.1,0.2 -j -1 -q -o "$work/sweep_jm1"
-run_case "output path with a newline" 2 "it holds a control character" "$work/out
+run_case "output path with a newline" 2 "holds a control character" "$work/out
 x" -- "$bin" run "$good" -o "$work/out
 x"
-run_case "output path with an escape sequence" 2 "it holds a control character" "$work/out_esc" -- \
+run_case "output path with an escape sequence" 2 "holds a control character" "$work/out_esc" -- \
   "$bin" run "$good" -o "$work/out_esc$(printf '\033')[31m"
 if compgen -G "$work/out_esc*" > /dev/null; then
   echo "output path with an escape sequence: FAIL: something was created"; failures=$((failures + 1))

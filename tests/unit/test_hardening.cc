@@ -139,10 +139,13 @@ TEST_CASE("hardening: at most 100 errors are listed, then how many more", "[hard
 
 TEST_CASE("hardening: an empty or unprintable --set value is refused, naming the argument",
           "[harden]") {
-  CHECK_THAT(Rejection(kPendulum, {ParseOverride("simulation.t_end=")}),
+  // The command line refuses an empty value when it parses the argument;
+  // an override built in code is checked as it is applied.
+  CHECK_THROWS_WITH(ParseOverride("simulation.t_end="), Catch::Contains("empty value"));
+  CHECK_THAT(Rejection(kPendulum, {ScenarioOverride{"simulation.t_end", ""}}),
              Catch::Contains("mem.yaml: simulation.t_end: expected a value after '=' (to restore "
                              "the default, remove the --set) (from --set simulation.t_end=)"));
-  CHECK_THAT(Rejection(kPendulum, {ParseOverride("name=  ")}),
+  CHECK_THAT(Rejection(kPendulum, {ScenarioOverride{"name", "  "}}),
              Catch::Contains("name: expected a value after '='"));
   CHECK_THAT(Rejection(kPendulum, {ParseOverride("name=a\nb")}),
              Catch::Contains("name: expected printable text, found the control character \\x0a"));
@@ -233,7 +236,7 @@ TEST_CASE("hardening: an output path with a newline or control character is refu
   for (const std::string name : {"out\nx", "out\tx", "out\x1b[31m"}) {
     const std::string target = (dir / name).string();
     CHECK_THROWS_WITH(AtomicOutputDirectory(target, false),
-                      Catch::Contains("it holds a control character"));
+                      Catch::Contains("holds a control character"));
   }
   CHECK(fs::is_empty(dir));
   fs::remove_all(dir);
@@ -281,7 +284,7 @@ TEST_CASE("hardening: previous results moved aside by a killed --force run are m
   // Killed between its two renames: the target is gone, the previous
   // results are in <staging>.old, the new ones in <staging>.
   fs::create_directory(dir / (stem + ".old"));
-  WriteText(dir / (stem + ".old") / "summary.json", "{\"previous\": true}");
+  WriteText(dir / (stem + ".old") / "summary.json", "{\"nmpc_sim_version\": \"0\", \"status\": \"ok\", \"previous\": true}");
   fs::create_directory(dir / stem);
   WriteText(dir / stem / "summary.json", "{}");
   // The next run without --force: the previous results are back in place,
@@ -290,7 +293,7 @@ TEST_CASE("hardening: previous results moved aside by a killed --force run are m
                     Catch::Contains("exists and is not empty"));
   std::ifstream in(dir / "res" / "summary.json");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  CHECK(text == "{\"previous\": true}");
+  CHECK(text == "{\"nmpc_sim_version\": \"0\", \"status\": \"ok\", \"previous\": true}");
   CHECK(!fs::exists(dir / (stem + ".old")));
   CHECK(!fs::exists(dir / stem));
   // Killed after both renames: the target holds the new results; the .old
@@ -357,7 +360,7 @@ TEST_CASE("hardening: sweep -j 0 or -1 is refused, nothing written", "[harden]")
                                        (dir / "sweep").string());
     INFO(output);
     CHECK(code == 2);
-    CHECK_THAT(output, Catch::Contains("--jobs"));
+    CHECK_THAT(output, Catch::Contains("-j " + j + ": the number of points run at once must be 1 or more"));
     CHECK(!fs::exists(dir / "sweep"));
   }
   fs::remove_all(dir);

@@ -329,6 +329,7 @@ TEST_CASE("the library leaves Ipopt's clock alone", "[ipopt][clock]") {
   const double after = UserCpuSeconds();
   CHECK(ipopt >= before - 0.02);
   CHECK(ipopt <= after + 0.02);
+}
 
 TEST_CASE("Ipopt is never handed NaN or Inf: a callback that produces one reports an evaluation error",
           "[ipopt][harden]") {
