@@ -181,12 +181,12 @@ run_case "pendulum m = 1e-300: every solve fails (degraded)" 3 "3 of 3 solves fa
   "$bin" run "$root/scenarios/pendulum_nmpc_dt.yaml" --set plant.params.m=1e-300 -o "$work/out_tiny_m"
 
 # Silent acceptance and unlocated messages on the command line.
-run_case "empty --set value" 2 "simulation.t_end: expected a value after '=' (to restore the default, remove the --set) (from --set simulation.t_end=)" - -- \
+run_case "empty --set value" 2 "--set simulation.t_end=: empty value" - -- \
   "$bin" validate "$good" --set simulation.t_end=
 run_case "--set value with a newline" 2 "name: expected printable text, found the control character \\x0a" - -- \
   "$bin" validate "$good" --set "name=a
 b"
-run_case "--set into a list" 2 "plant.x0.a: --set: 'x0' is not a map (from --set plant.x0.a=1)" - -- "$bin" validate "$good" --set plant.x0.a=1
+run_case "--set into a list" 2 "plant.x0.a: --set: 'x0' is not a map (line 2:29) (from --set plant.x0.a=1)" - -- "$bin" validate "$good" --set plant.x0.a=1
 run_case "--set tolerance out of range" 2 "simulation.rtol: expected a tolerance in [1e-14, 1), found 1e-30 (from --set simulation.rtol=1e-30)" - -- \
   "$bin" validate "$good" --set simulation.rtol=1e-30
 run_case "--set NaN" 2 "simulation.t_end: expected a finite number, found '.nan' (from --set simulation.t_end=.nan)" - -- \

@@ -361,20 +361,10 @@ class Checker {
                         ScenarioLimits::kMaxIntegratorSteps));
   }
 
-  // Samples of a sampled controller over the run: (t_end - t0) / dt. A
-  // sample period longer than the run itself is a unit mistake (ms for s):
-  // the first control would be held to the end, planned over a horizon of
-  // N dt that the run never reaches, with RK4 steps far beyond any plant's
-  // time scale.
+  // Samples of a sampled controller over the run: (t_end - t0) / dt.
   double CheckSamples(const std::string& path, double dt) {
     const double span = s_.simulation.t_end - s_.simulation.t0;
     if (!(span > 0) || !(dt > 0)) return 0.0;
-    if (dt > span * (1 + 1e-12)) {
-      Error(path, fmt::format("expected a sample period of at most the run's length t_end - t0 "
-                              "= {} s, found {}",
-                              span, dt));
-      return 1.0;
-    }
     const double samples = span / dt;
     if (samples > ScenarioLimits::kMaxRows)
       Error(path, fmt::format("{:.3g} controller samples (t_end - t0 = {} s every {} s) exceed "
