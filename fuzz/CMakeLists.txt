@@ -10,6 +10,7 @@ add_executable(fuzz_scenario
   fuzz_scenario.cc
   ${NMPC_SIM_LIB_DIR}/scenario/scenario_io.cc
   ${NMPC_SIM_LIB_DIR}/scenario/scenario_validate.cc
+  ${NMPC_SIM_LIB_DIR}/io/atomic_output.cc
   ${NMPC_SIM_LIB_DIR}/io/regular_file.cc
   ${NMPC_SIM_LIB_DIR}/io/result_writers.cc
   ${NMPC_SIM_LIB_DIR}/runner/sweep.cc
@@ -18,7 +19,8 @@ add_executable(fuzz_scenario
   ${NMPC_SIM_LIB_DIR}/references/reference.cc
   ${NMPC_SIM_LIB_DIR}/ocp/transcription_capabilities.cc
   ${NMPC_SIM_LIB_DIR}/ocp/transcription_method.cc
-  ${NMPC_SIM_LIB_DIR}/solvers/ipopt_options.cc)
+  ${NMPC_SIM_LIB_DIR}/solvers/ipopt_options.cc
+  ${NMPC_SIM_LIB_DIR}/solvers/linear_solver_probe.cc)
 target_include_directories(fuzz_scenario PRIVATE ${PROJECT_SOURCE_DIR}/lib)
 target_compile_options(fuzz_scenario PRIVATE ${NMPC_SIM_FUZZ_FLAGS})
 target_link_options(fuzz_scenario PRIVATE -fsanitize=fuzzer,address,undefined)
