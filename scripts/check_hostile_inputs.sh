@@ -161,7 +161,7 @@ run_case "weight matrix of 200000 rows" 2 "q_200000_rows.yaml:6:6: controller.Q:
 run_case "flow list of 400000 numbers" 2 "plant.x0: expected a list of at most 100000 items, found 400000" - -- \
   "$bin" validate "$work/flow_list.yaml"
 run_case "megabyte-long Ipopt option name" 2 "... (1040000 bytes)" - -- "$bin" validate "$work/megabyte_key.yaml"
-run_case "megabyte-long name, misspelt plant" 2 "expected one of quadcopter | acrobot | pendulum | planar_quadrotor, found 'pendulm' (did you mean 'pendulum'?)" - -- \
+run_case "megabyte-long name, misspelt plant" 2 "plant.type: expected one of quadcopter | acrobot | pendulum | planar_quadrotor | equations, found 'pendulm' (did you mean 'pendulum'?)" - -- \
   "$bin" validate "$work/megabyte_name.yaml"
 run_case "scenario of 2 MiB" 2 "two_megabytes.yaml: (file): the scenario has 2097230 bytes, more than the limit of 1 MiB" - -- "$bin" validate "$work/two_megabytes.yaml"
 run_case "20000 unknown keys: 100 listed" 2 "19900 more errors not shown" - -- "$bin" validate "$work/many_errors.yaml"
