@@ -1,4 +1,4 @@
-# libFuzzer target for scenario parsing, validation and the --set / --grid
+# libFuzzer target for scenario parsing (equations plants included), validation and the --set / --grid
 # overrides (clang only; configure
 # with -DNMPC_SIM_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++-14). Builds only the
 # sources the scenario reader needs, instrumented for coverage, with
@@ -15,6 +15,10 @@ add_executable(fuzz_scenario
   ${NMPC_SIM_LIB_DIR}/io/result_writers.cc
   ${NMPC_SIM_LIB_DIR}/runner/sweep.cc
   ${NMPC_SIM_LIB_DIR}/models/plant_factory.cc
+  ${NMPC_SIM_LIB_DIR}/models/equations_plant.cc
+  ${NMPC_SIM_LIB_DIR}/scenario/scenario_plant.cc
+  ${NMPC_SIM_LIB_DIR}/expr/parser.cc
+  ${NMPC_SIM_LIB_DIR}/expr/compiled.cc
   ${NMPC_SIM_LIB_DIR}/references/table_reference.cc
   ${NMPC_SIM_LIB_DIR}/references/reference.cc
   ${NMPC_SIM_LIB_DIR}/ocp/transcription_capabilities.cc
