@@ -140,6 +140,7 @@ const char* ToString(Status status) {
     case Status::kMaxIterations: return "max_iter";
     case Status::kInfeasible: return "infeasible";
     case Status::kNumericalFailure: return "numerical_failure";
+    case Status::kInvalidInput: return "invalid_input";
   }
   return "unknown";
 }
@@ -324,8 +325,8 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
     GenN(up_) = qp.ug[d_.N];
     x0_ = qp.x0;
     if (!finite) {
-      *message = "the QP data has a NaN or infinite entry";
-      return Status::kNumericalFailure;
+      *message = "the QP data (A, B, b, Q, S, R, q, r, C, D or x0) has a NaN or infinite entry";
+      return Status::kInvalidInput;
     }
     // Masks of the bounds that exist.
     const int m = static_cast<int>(lo_.size());
@@ -333,7 +334,11 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
     for (int i = 0; i < m; ++i) {
       if (std::isnan(lo_[i]) || std::isnan(up_[i])) {
         *message = "a bound is NaN";
-        return Status::kNumericalFailure;
+        return Status::kInvalidInput;
+      }
+      if (lo_[i] >= kInfinity || up_[i] <= -kInfinity) {
+        *message = "a lower bound is +inf or an upper bound is -inf";
+        return Status::kInfeasible;
       }
       ml_[i] = lo_[i] > -kInfinity ? 1.0 : 0.0;
       mu_[i] = up_[i] < kInfinity ? 1.0 : 0.0;
@@ -470,9 +475,11 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
   }
 
   // ---- the Newton system ---------------------------------------------------
-  bool Factorize() {
+  // delta: absolute regularisation of the whole diagonal; rel: of the
+  // diagonal of Rbar relative to its own size (the rescue for rounding when
+  // Sigma is huge near convergence).
+  bool Factorize(double delta, double rel) {
     sig_ = ml_.cwiseProduct(ll_.cwiseQuotient(sl_)) + mu_.cwiseProduct(lu_.cwiseQuotient(su_));
-    const double delta = o_.regularization;
     PN_ = QN_;
     PN_.diagonal() += BoxN(sig_) + VecX::Constant(nx_, delta);
     if (d_.ng_N) {
@@ -489,6 +496,9 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
       }
       s.M.noalias() = Pnext(k) * s.AB;
       s.Hbar.noalias() += s.AB.transpose() * s.M;
+      if (rel > 0.0)
+        s.Hbar.template bottomRightCorner<NU, NU>(nu_, nu_).diagonal() +=
+            rel * s.Hbar.template bottomRightCorner<NU, NU>(nu_, nu_).diagonal().cwiseAbs();
       s.chol.compute(s.Hbar.template bottomRightCorner<NU, NU>(nu_, nu_));
       if (s.chol.info() != Eigen::Success) return false;
       s.Y = s.Hbar.template bottomLeftCorner<NU, NX>(nu_, nx_);
@@ -507,17 +517,19 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
   }
 
   // The step for complementarity residuals rcl_, rcu_ (lam .* s - target):
-  // dv, dpi, then ds, dlam.
+  // dv, dpi, then ds, dlam. Eliminating ds and dlam from the linearised
+  // KKT system turns G'(dlam_u - dlam_l) into G' Sigma G dv - G' w, so the
+  // reduced QP's gradient is the stationarity residual minus G' w.
   void SolveNewton() {
     w_ = mu_.cwiseProduct((rcu_ + lu_.cwiseProduct(rpu_)).cwiseQuotient(su_)) -
          ml_.cwiseProduct((rcl_ + ll_.cwiseProduct(rpl_)).cwiseQuotient(sl_));
-    rhsN_ = gradN_ + BoxN(w_);
-    if (d_.ng_N) rhsN_.noalias() += CN_.transpose() * GenN(w_);
+    rhsN_ = gradN_ - BoxN(w_);
+    if (d_.ng_N) rhsN_.noalias() -= CN_.transpose() * GenN(w_);
     pN_ = rhsN_;
     for (int k = d_.N - 1; k >= 0; --k) {
       Stage& s = st_[k];
-      s.rhs = s.grad + Box(w_, k);
-      if (d_.ng) s.rhs.noalias() += s.CD.transpose() * Gen(w_, k);
+      s.rhs = s.grad - Box(w_, k);
+      if (d_.ng) s.rhs.noalias() -= s.CD.transpose() * Gen(w_, k);
       s.P_c = pnext(k);
       s.P_c.noalias() += Pnext(k) * s.c;
       s.hbar = s.rhs;
@@ -587,7 +599,13 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
         sol->message = "the multipliers diverge (primal infeasible)";
         return Status::kInfeasible;
       }
-      if (!Factorize()) {
+      // Near convergence Sigma spans many orders of magnitude and rounding
+      // can make a reduced Hessian numerically indefinite: retry with a
+      // larger regularisation (it changes the step, not the solution).
+      bool factored = Factorize(o_.regularization, 0.0);
+      for (double rel = 1e-12; !factored && rel <= 1e-4; rel *= 100.0)
+        factored = Factorize(std::max(o_.regularization, 1e-8), rel);
+      if (!factored) {
         sol->message = "a Riccati Cholesky factorisation failed (indefinite reduced Hessian)";
         return Status::kNumericalFailure;
       }
@@ -603,12 +621,16 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
           mu_aff += (sl_[i] + a_aff * dsl_[i]) * (ll_[i] + a_aff * dll_[i]) +
                     (su_[i] + a_aff * dsu_[i]) * (lu_[i] + a_aff * dlu_[i]);
         mu_aff /= num_ineq_;
+        // Centring target sigma mu, floored at a tenth of the tolerance: below
+        // that the barrier terms Sigma only grow (and with them the rounding
+        // in the Riccati factors) without helping convergence.
         const double sigma = std::pow(std::max(0.0, mu_aff) / mu_avg_, 3);
+        const double target = std::max(sigma * mu_avg_, 0.1 * o_.tol);
         // Corrector: target sigma mu, with the second-order term.
         rcl_ = ml_.cwiseProduct(sl_.cwiseProduct(ll_) + dsl_.cwiseProduct(dll_) -
-                                Eigen::VectorXd::Constant(sl_.size(), sigma * mu_avg_));
+                                Eigen::VectorXd::Constant(sl_.size(), target));
         rcu_ = mu_.cwiseProduct(su_.cwiseProduct(lu_) + dsu_.cwiseProduct(dlu_) -
-                                Eigen::VectorXd::Constant(su_.size(), sigma * mu_avg_));
+                                Eigen::VectorXd::Constant(su_.size(), target));
         SolveNewton();
         alpha = std::min(1.0, o_.fraction_to_boundary * MaxStep());
         if (alpha < 1e-12) {

@@ -111,7 +111,11 @@ struct StagewiseQp {
 /// Multiplier signs: every lam >= 0; the stationarity of x_k reads
 /// Q x + S'u + q + A'pi_k - pi_{k-1} - lam_lx + lam_ux + C'(lam_ug - lam_lg) = 0.
 struct StagewiseQpSolution {
-  enum class Status { kNotSolved, kConverged, kMaxIterations, kInfeasible, kNumericalFailure };
+  /// kInvalidInput: a NaN anywhere, or an infinite entry in the matrices,
+  /// vectors or x0 (bounds may be +-inf); nothing was iterated.
+  enum class Status {
+    kNotSolved, kConverged, kMaxIterations, kInfeasible, kNumericalFailure, kInvalidInput
+  };
 
   StagewiseQpSolution() = default;
   explicit StagewiseQpSolution(const StagewiseQpDims& dims);
