@@ -15,6 +15,29 @@
 
 #include "nmpc_sim/solvers/stagewise_qp.h"
 
+// Counting malloc (Eigen allocates through std::malloc, not operator new):
+// lets a test assert that Solve never touches the heap. It forwards to
+// glibc's allocator; not with AddressSanitizer, which owns malloc itself.
+#if defined(__SANITIZE_ADDRESS__)
+#define NMPC_QP_COUNT_MALLOC 0
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define NMPC_QP_COUNT_MALLOC 0
+#endif
+#endif
+#if !defined(NMPC_QP_COUNT_MALLOC) && defined(__GLIBC__)
+#define NMPC_QP_COUNT_MALLOC 1
+#include <atomic>
+extern "C" void* __libc_malloc(std::size_t size);
+namespace {
+std::atomic<long> g_qp_mallocs{0};
+}
+extern "C" void* malloc(std::size_t size) {
+  g_qp_mallocs.fetch_add(1, std::memory_order_relaxed);
+  return __libc_malloc(size);
+}
+#endif
+
 using nmpc::StagewiseQp;
 using nmpc::StagewiseQpDims;
 using nmpc::StagewiseQpSolution;
@@ -451,3 +474,37 @@ TEST_CASE("stagewise QP rejects non-finite data with a clear status", "[qp]") {
   o.tol = nan;
   CHECK_THROWS_WITH(StagewiseQpSolver(d, o), Catch::Contains("tol must be > 0"));
 }
+
+#if NMPC_QP_COUNT_MALLOC
+TEST_CASE("stagewise QP Solve allocates nothing after construction", "[qp]") {
+  for (const int nx : {12, 5}) {  // the fixed-size kernel and the dynamic one
+    StagewiseQpDims d;
+    d.nx = nx;
+    d.nu = nx == 12 ? 4 : 2;
+    d.N = 15;
+    d.ng = 0;
+    StagewiseQp qp = RandomQp(d, 77);
+    for (int k = 0; k < d.N; ++k) {
+      qp.lu[k].setConstant(-0.5);
+      qp.uu[k].setConstant(0.5);
+      qp.r[k] *= 10.0;
+    }
+    StagewiseQpSolver solver(d, {});
+    StagewiseQpSolution sol(d);
+    REQUIRE(solver.Solve(qp, &sol) == Status::kConverged);  // warm-up
+    // The counter sees this very allocation: it is live.
+    const long probe = g_qp_mallocs.load();
+    void* p = std::malloc(8);
+    CHECK(g_qp_mallocs.load() == probe + 1);
+    std::free(p);
+    const long before = g_qp_mallocs.load();
+    const Status cold = solver.Solve(qp, &sol);
+    const Status warm = solver.Solve(qp, &sol, StagewiseQpSolver::WarmStart::kPrimalDual);
+    const long after = g_qp_mallocs.load();
+    INFO("nx " << nx << " mallocs " << (after - before));
+    CHECK(cold == Status::kConverged);
+    CHECK(warm == Status::kConverged);
+    CHECK(after == before);
+  }
+}
+#endif

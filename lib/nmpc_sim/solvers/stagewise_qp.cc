@@ -669,14 +669,16 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
       sol->lam_uu[k] = Up(Box(lu_, k));
       sol->lam_lg[k] = Gen(ll_, k);
       sol->lam_ug[k] = Gen(lu_, k);
-      obj += 0.5 * s.v.dot(s.H * s.v) + s.h.dot(s.v);
+      st_[k].rhs.noalias() = s.H * s.v;  // scratch (a temporary would allocate)
+      obj += 0.5 * s.v.dot(st_[k].rhs) + s.h.dot(s.v);
     }
     sol->x[d_.N] = xN_;
     sol->lam_lx[d_.N] = BoxN(ll_);
     sol->lam_ux[d_.N] = BoxN(lu_);
     sol->lam_lg[d_.N] = GenN(ll_);
     sol->lam_ug[d_.N] = GenN(lu_);
-    obj += 0.5 * xN_.dot(QN_ * xN_) + qN_.dot(xN_);
+    rhsN_.noalias() = QN_ * xN_;
+    obj += 0.5 * xN_.dot(rhsN_) + qN_.dot(xN_);
     if (!d_.x0_fixed) sol->lambda_x0.setZero();
     sol->objective = obj;
     sol->kkt_residual = kkt_;
