@@ -508,3 +508,61 @@ TEST_CASE("stagewise QP Solve allocates nothing after construction", "[qp]") {
   }
 }
 #endif
+
+TEST_CASE("stagewise QP general constraints give the solution of the same bounds as boxes", "[qp]") {
+  // The bounds of u_k and x_N written once as boxes and once as general rows
+  // (D = I, C_N = I): the same QP, so the same solution and multipliers.
+  StagewiseQpDims box;
+  box.nx = 3;
+  box.nu = 2;
+  box.N = 8;
+  StagewiseQpDims gen = box;
+  gen.ng = box.nu;
+  gen.ng_N = box.nx;
+  const StagewiseQp base = RandomQp(box, 123);
+  StagewiseQp qb = base;
+  StagewiseQp qg(gen);
+  qg.A = base.A;
+  qg.B = base.B;
+  qg.b = base.b;
+  qg.Q = base.Q;
+  qg.S = base.S;
+  qg.R = base.R;
+  qg.q = base.q;
+  qg.r = base.r;
+  qg.x0 = base.x0;
+  for (int k = 0; k < box.N; ++k) {
+    qb.r[k] *= 10.0;
+    qg.r[k] = qb.r[k];
+    qb.lu[k].setConstant(-0.2);
+    qb.uu[k].setConstant(0.3);
+    qg.D[k].setIdentity();
+    qg.lg[k] = qb.lu[k];
+    qg.ug[k] = qb.uu[k];
+  }
+  qb.q[box.N] *= 10.0;
+  qg.q[box.N] = qb.q[box.N];
+  qb.lx[box.N].setConstant(-0.1);
+  qb.ux[box.N].setConstant(0.1);
+  qg.C[box.N].setIdentity();
+  qg.lg[box.N] = qb.lx[box.N];
+  qg.ug[box.N] = qb.ux[box.N];
+  StagewiseQpSolver sb(box, {}), sg(gen, {});
+  StagewiseQpSolution xb(box), xg(gen);
+  REQUIRE(sb.Solve(qb, &xb) == Status::kConverged);
+  REQUIRE(sg.Solve(qg, &xg) == Status::kConverged);
+  REQUIRE(KktViolation(qb, box, xb) <= 1e-7);
+  int active = 0;
+  for (int k = 0; k < box.N; ++k) {
+    CHECK(MaxAbs(xb.u[k] - xg.u[k]) <= 1e-6);
+    CHECK(MaxAbs(xb.lam_lu[k] - xg.lam_lg[k]) <= 1e-6);
+    CHECK(MaxAbs(xb.lam_uu[k] - xg.lam_ug[k]) <= 1e-6);
+    CHECK(MaxAbs(xb.pi[k] - xg.pi[k]) <= 1e-6);
+    active += (xb.lam_lu[k].array() > 1e-3).count() + (xb.lam_uu[k].array() > 1e-3).count();
+  }
+  CHECK(active > 0);
+  CHECK(MaxAbs(xb.x[box.N] - xg.x[box.N]) <= 1e-6);
+  CHECK(MaxAbs(xb.lam_lx[box.N] - xg.lam_lg[box.N]) <= 1e-6);
+  CHECK(MaxAbs(xb.lam_ux[box.N] - xg.lam_ug[box.N]) <= 1e-6);
+  CHECK(xg.objective == Approx(xb.objective).epsilon(1e-8));
+}

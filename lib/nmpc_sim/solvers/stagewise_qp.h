@@ -50,15 +50,24 @@
 //
 // A singular (PSD) H_k is fine: Rbar is made PD by B'PB, by the barrier
 // terms of bounded directions, and by the small primal regularisation delta
-// (which changes only the step, not the solution: residuals are exact). A
-// failed Cholesky is reported as kNumericalFailure, never thrown.
+// (which changes only the step, not the solution: residuals are exact).
+// Near convergence Sigma spans many orders of magnitude; if rounding makes
+// a Cholesky fail, the factorisation is retried with Rbar's diagonal raised
+// by a growing multiple (1e-12 .. 1e-4) of itself; only if that fails too is
+// kNumericalFailure reported (never thrown). The centring target sigma mu is
+// floored at tol / 10, so Sigma does not grow beyond what convergence needs.
+//
+// Convergence is absolute: every one of stationarity, dynamics residual,
+// bound violation and max s_i lam_i at or below Options::tol.
 //
 // Everything is sized in the constructor (Dims); Solve allocates nothing
 // (for nx = 12, nu = 4 a fixed-size kernel is used, otherwise dynamic-size
 // Eigen matrices allocated once). Which bound entries exist is read from the
 // data at every Solve (finite entries), so it may change between solves.
 //
-// Infeasibility: lower > upper, or xbar outside the bounds of x_0, is
+// Data with a NaN (anywhere) or an infinite matrix/vector/x0 entry is
+// kInvalidInput, before iterating. Infeasibility: lower > upper, a lower
+// bound +inf or an upper bound -inf, or xbar outside the bounds of x_0, is
 // reported before iterating; otherwise a dual divergence (a multiplier
 // above Options::infeasible_dual_limit while the primal residual is above
 // tol) or a step length collapsing below 1e-12 with the primal residual
