@@ -17,11 +17,11 @@
 
 // Counting malloc (Eigen allocates through std::malloc, not operator new):
 // lets a test assert that Solve never touches the heap. It forwards to
-// glibc's allocator; not with AddressSanitizer, which owns malloc itself.
-#if defined(__SANITIZE_ADDRESS__)
+// glibc's allocator; not under a sanitizer (ASan, TSan), which owns malloc.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 #define NMPC_QP_COUNT_MALLOC 0
 #elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
 #define NMPC_QP_COUNT_MALLOC 0
 #endif
 #endif
