@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -25,7 +26,8 @@ int RunBinary(const std::string& args) {
 }
 
 fs::path FreshDir(const std::string& name) {
-  fs::path p = fs::temp_directory_path() / ("nmpc_sim_e2e_" + name);
+  // Per process: other checkouts may run the suite at the same time.
+  fs::path p = fs::temp_directory_path() / ("nmpc_sim_e2e_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(p);
   return p;
 }
@@ -142,7 +144,7 @@ TEST_CASE("e2e: an existing results directory needs --force, and runs are byte-i
   CHECK(RunBinary("run " + scenario + " -o -") == 2);
   // nothing but the results: no staging folders left beside them
   for (const auto& e : fs::directory_iterator(out.parent_path()))
-    CHECK(e.path().filename().string().find("nmpc_sim_e2e_force.staging") == std::string::npos);
+    CHECK(e.path().filename().string().find(out.filename().string() + ".staging") == std::string::npos);
 }
 
 TEST_CASE("e2e: quadcopter NMPC tracks the lemniscate with every solve succeeding", "[e2e][nmpc]") {

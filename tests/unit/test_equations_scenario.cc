@@ -4,6 +4,7 @@
 // runs of the same scenarios.
 #include <cmath>
 #include <filesystem>
+#include <unistd.h>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -61,7 +62,8 @@ Csv ReadCsv(const fs::path& path) {
 }
 
 fs::path FreshDir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("nmpc_sim_equations_" + name);
+  const fs::path p =
+      fs::temp_directory_path() / ("nmpc_sim_equations_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(p);
   return p;
 }

@@ -63,13 +63,16 @@ Outcome Run(const std::string& args, const std::string& prefix = "") {
 }
 
 fs::path FreshDir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("nmpc_sim_faults_" + name);
+  // Per process: other checkouts may run the suite at the same time.
+  const fs::path p =
+      fs::temp_directory_path() / ("nmpc_sim_faults_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(p);
   return p;
 }
 
 fs::path WriteScenario(const std::string& name, const std::string& yaml) {
-  const fs::path dir = fs::temp_directory_path() / "nmpc_sim_faults_scenarios";
+  const fs::path dir =
+      fs::temp_directory_path() / ("nmpc_sim_faults_scenarios_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const fs::path p = dir / (name + ".yaml");
   std::ofstream(p) << yaml;
@@ -514,7 +517,8 @@ TEST_CASE("output safety: a failed run writes its files atomically too", "[fault
 }
 
 TEST_CASE("faults: run progress counts solves and failures and ends with ETA 0", "[faults][nmpc]") {
-  const fs::path out = fs::temp_directory_path() / "nmpc_sim_progress_test";
+  const fs::path out =
+      fs::temp_directory_path() / ("nmpc_sim_progress_test_" + std::to_string(::getpid()));
   fs::remove_all(out);
   const nmpc::Scenario scenario = nmpc::LoadScenario(
       (fs::path(NMPC_SIM_SOURCE_DIR) / "scenarios/pendulum_nmpc_dt.yaml").string(),
