@@ -32,8 +32,14 @@ set_tests_properties(install.find_package_example PROPERTIES TIMEOUT 900)
 
 # Hostile inputs from the outside (scripts/check_hostile_inputs.sh): the bad
 # and fuzz corpora and command-line cases under a 2 GiB address-space limit and
-# a 20 s timeout each; one line per case with its exit code.
-add_test(NAME cli.hostile_inputs
-         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_hostile_inputs.sh $<TARGET_FILE:nmpc-sim>
-                 ${CMAKE_CURRENT_BINARY_DIR}/hostile_inputs)
-set_tests_properties(cli.hostile_inputs PROPERTIES TIMEOUT 300)
+# a 20 s timeout each; one line per case with its exit code. Not in the
+# sanitizer build: AddressSanitizer reserves terabytes of shadow address space
+# (it aborts under `ulimit -v`) and runs several times slower, so both limits
+# would measure the sanitizer, not nmpc-sim; the corpus itself still runs
+# there through the unit tests.
+if(NOT NMPC_SIM_SANITIZE)
+  add_test(NAME cli.hostile_inputs
+           COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_hostile_inputs.sh $<TARGET_FILE:nmpc-sim>
+                   ${CMAKE_CURRENT_BINARY_DIR}/hostile_inputs)
+  set_tests_properties(cli.hostile_inputs PROPERTIES TIMEOUT 300)
+endif()

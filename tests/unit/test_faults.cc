@@ -552,6 +552,8 @@ TEST_CASE("faults: non-finite dynamics never reach the linear solver: the run en
   // Ipopt evaluation callback now reports a non-finite value to Ipopt, so the
   // solves fail (recorded) and the run ends with complete files; `timeout`
   // turns a hang into exit 124 and a crash shows as a signal (-1 or > 128).
+  // (A dt = 100 case takes about 9 s in Release: the bound leaves room for
+  // the sanitizer build, several times slower.)
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"quad_lemniscate_hs", "controller.dt=100"},
       {"quad_lemniscate_dt", "controller.dt=100"},
@@ -563,7 +565,7 @@ TEST_CASE("faults: non-finite dynamics never reach the linear solver: the run en
     INFO(scenario << " --set " << set);
     const fs::path out = FreshDir("nonfinite_" + scenario);
     const Outcome o = Run("run " + Scenario(scenario) + " -o " + out.string() + " --set " + set +
-                          " --set simulation.t_end=0.5", "timeout 60 ");
+                          " --set simulation.t_end=0.5", "timeout 300 ");
     INFO(o.output);
     CHECK(o.exit_code != 124);
     // 0 or 1 (or a "completed, degraded" code), never 2 (input) or a signal.

@@ -317,7 +317,7 @@ namespace {
 std::pair<int, std::string> RunCli(const std::string& args) {
   const fs::path log = fs::temp_directory_path() /
                        ("nmpc_sim_harden_cli_" + std::to_string(::getpid()) + ".log");
-  const std::string cmd = "timeout 60 " + std::string(NMPC_SIM_BINARY) + " " + args + " > " +
+  const std::string cmd = "timeout 300 " + std::string(NMPC_SIM_BINARY) + " " + args + " > " +
                           log.string() + " 2>&1";
   const int status = std::system(cmd.c_str());
   std::ifstream in(log);
