@@ -578,16 +578,29 @@ TEST_CASE("faults: non-finite dynamics never reach the linear solver: the run en
   }
 }
 
-TEST_CASE("faults: max_cpu_time is per solve: 0.05 s fails at most the cold first solve", "[faults][nmpc][limits]") {
+TEST_CASE("faults: max_cpu_time is per solve: a limit above every solve's time fails none", "[faults][nmpc][limits]") {
   // Ipopt's own max_cpu_time counts from the first solve of the reused
-  // application, so after the cold first solve every later one failed.
+  // application, so once the run's total passed the limit every later solve
+  // failed. The limit here is 5 times the longest solve of an unlimited run
+  // of the same scenario (so it holds on any machine and in the sanitizer
+  // build), far below the 101 solves' total: an accumulating timer fails
+  // most of them, a per-solve one none.
+  const std::string extra = " --set simulation.t_end=10 --set controller.threads=1";
+  const fs::path free_out = FreshDir("cpu_time_unlimited");
+  REQUIRE(Run("run " + Scenario("quad_lemniscate_dt") + " -o " + free_out.string() + extra).exit_code == 0);
+  const json free_run = CheckCompleteRun(free_out);
+  const double longest = free_run["solves"]["solve_wall_s"]["max"].get<double>();
+  const double total = free_run["solves"]["solve_wall_s"]["total"].get<double>();
+  const double limit = 5 * longest;
+  INFO("longest solve " << longest << " s, total " << total << " s, limit " << limit << " s");
+  REQUIRE(limit < 0.5 * total);
   const fs::path out = FreshDir("cpu_time_per_solve");
-  const Outcome o = Run("run " + Scenario("quad_lemniscate_dt") + " -o " + out.string() +
-                        " --set controller.ipopt.max_cpu_time=0.05");
+  const Outcome o = Run("run " + Scenario("quad_lemniscate_dt") + " -o " + out.string() + extra +
+                        " --set controller.ipopt.max_cpu_time=" + std::to_string(limit));
   INFO(o.output);
   const json s = CheckCompleteRun(out);
-  CHECK(s["solves"]["count"] == 26);
-  CHECK(s["solves"]["failures"].get<int>() <= 1);
+  CHECK(s["solves"]["count"] == 101);
+  CHECK(s["solves"]["failures"].get<int>() == 0);
 }
 
 TEST_CASE("faults: controller.max_solve_time stops each solve and on_failure use_iterate applies feasible iterates", "[faults][nmpc][limits][on_failure]") {

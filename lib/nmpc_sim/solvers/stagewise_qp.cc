@@ -224,7 +224,9 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
       s.K.resize(nu_, nx_);
       s.Y.resize(nu_, nx_);
       s.kff.resize(nu_);
-      if constexpr (NU == kDyn) s.chol = Eigen::LLT<MatU>(nu_);
+      // Sized here (a factorisation of I), so that Solve allocates nothing;
+      // not by assigning LLT(n), whose info field Eigen leaves uninitialised.
+      if constexpr (NU == kDyn) s.chol.compute(MatU::Identity(nu_, nu_));
     }
     QN_.resize(nx_, nx_);
     qN_.resize(nx_);
@@ -233,7 +235,7 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
     for (VecX* v : {&xN_, &dxN_, &gradN_, &rhsN_, &pN_, &xn_}) v->setZero(nx_);
     PN_.resize(nx_, nx_);
     x0_.resize(nx_);
-    if constexpr (NX == kDyn) chol0_ = Eigen::LLT<MatX>(nx_);
+    if constexpr (NX == kDyn) chol0_.compute(MatX::Identity(nx_, nx_));
     // Inequality rows, stacked: stage k < N: [x; u; C x + D u], stage N: [x; C x].
     off_.resize(d.N + 1);
     int m = 0;
