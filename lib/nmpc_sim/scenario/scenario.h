@@ -143,6 +143,9 @@ struct SimulationSpec {
   double atol = 1e-8;
   double max_step = 0.0;                     ///< 0 = unlimited
   double wall_time_budget = 0.0;             ///< s, 0 = unlimited
+  /// Drives every random source of the run (simulation/random_stream.h);
+  /// the same seed gives byte-identical results.
+  int seed = 0;
 };
 
 struct OutputSpec {

@@ -307,6 +307,9 @@ void Serialize(A* a, Scenario* s) {
     a->Field("max_step", &s->simulation.max_step, "integrator step cap [s]; 0 = none");
     a->Field("wall_time_budget", &s->simulation.wall_time_budget,
              "stop the run after this many wall seconds; 0 = none");
+    a->Field("seed", &s->simulation.seed,
+             "seed (>= 0) of every random source (noise, random disturbances); "
+             "the same seed gives byte-identical results");
   });
   a->Section("output", "what a run writes", [&] {
     a->Field("dt", &s->output.dt, "extra uniform output grid [s]; 0 = controller samples only");

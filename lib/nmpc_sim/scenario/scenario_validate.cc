@@ -301,6 +301,7 @@ class Checker {
     if (sim.max_step < 0) Error("simulation.max_step", fmt::format("expected >= 0, found {}", sim.max_step));
     if (sim.wall_time_budget < 0)
       Error("simulation.wall_time_budget", fmt::format("expected >= 0, found {}", sim.wall_time_budget));
+    if (sim.seed < 0) Error("simulation.seed", fmt::format("expected >= 0, found {}", sim.seed));
     if (s_.output.dt < 0) Error("output.dt", fmt::format("expected >= 0, found {}", s_.output.dt));
     CheckRows();
   }
