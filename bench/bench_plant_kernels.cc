@@ -88,36 +88,6 @@ void BM_Linearize(benchmark::State& state) {
     benchmark::DoNotOptimize(s.fx.data());
   }
 }
-// The previous Jacobian kernel: dense forward mode over all nv inputs
-// (HessianScalar<nv, 0>, natural input order).
-template <typename Model>
-void DenseForwardJacobian(const typename Model::Parameters& p, const Eigen::VectorXd& x,
-                          const Eigen::VectorXd& u, Eigen::MatrixXd* jacobian) {
-  constexpr int kNx = Model::kNumStates, kNu = Model::kNumControls, kNv = kNx + kNu;
-  using S = nmpc::ad::HessianScalar<kNv, 0>;
-  Eigen::Matrix<S, kNx, 1> xa;
-  Eigen::Matrix<S, kNu, 1> ua;
-  for (int i = 0; i < kNx; ++i) xa(i) = S::Variable(x(i), i);
-  for (int j = 0; j < kNu; ++j) ua(j) = S::Variable(u(j), kNx + j);
-  Eigen::Matrix<S, kNx, 1> out;
-  Model::Rhs(p, xa, ua, 0.0, &out);
-  jacobian->resize(kNx, kNv);
-  for (int i = 0; i < kNx; ++i)
-    for (int j = 0; j < kNv; ++j) (*jacobian)(i, j) = out(i).g[j];
-}
-template <typename Model>
-void BM_LinearizeDenseForward(benchmark::State& state) {
-  Point<Model> s;
-  Eigen::MatrixXd jac;
-  for (auto _ : state) {
-    DenseForwardJacobian<Model>(s.plant.model_parameters(), s.x, s.u, &jac);
-    benchmark::DoNotOptimize(jac.data());
-  }
-  s.plant.Linearize(s.x, s.u, 0.0, &s.f, &s.fx, &s.fu);
-  Eigen::MatrixXd j(s.kNx, s.kNx + s.kNu);
-  j << s.fx, s.fu;
-  state.SetLabel("max |difference| to Linearize: " + Sci((jac - j).cwiseAbs().maxCoeff()));
-}
 template <typename Model>
 void BM_WeightedHessian(benchmark::State& state) {
   Point<Model> s;
@@ -170,20 +140,6 @@ void BM_NonlinearWeightedHessians8(benchmark::State& state) {
                  "WeightedHessianOnly: " + Sci(err));
 }
 template <typename Model>
-void BM_WeightedHessianForward(benchmark::State& state) {
-  Point<Model> s;
-  nmpc::AdKernels<Model> kernels(s.plant.model_parameters());
-  Eigen::MatrixXd jac, hess;
-  for (auto _ : state) {
-    kernels.WeightedHessianForward(s.plant.model_parameters(), s.x, s.u, 0.0, s.mu, &s.f, &jac,
-                                   &hess);
-    benchmark::DoNotOptimize(hess.data());
-  }
-  s.plant.WeightedHessian(s.x, s.u, 0.0, s.mu, &s.f, &s.jac, &s.hess);
-  const double err = (hess - s.hess).cwiseAbs().maxCoeff() + (jac - s.jac).cwiseAbs().maxCoeff();
-  state.SetLabel("forward HessianScalar; max |difference| to the tape: " + Sci(err));
-}
-template <typename Model>
 void BM_WeightedHessianNestedEigen(benchmark::State& state) {
   Point<Model> s;
   Eigen::MatrixXd jac, hess;
@@ -232,18 +188,14 @@ BENCHMARK_TEMPLATE(BM_Rk4Linearize, nmpc::QuadcopterModel);
 BENCHMARK_TEMPLATE(BM_Rk4WeightedHessian, nmpc::QuadcopterModel);
 BENCHMARK_TEMPLATE(BM_Dynamics, nmpc::QuadcopterModel);
 BENCHMARK_TEMPLATE(BM_Linearize, nmpc::QuadcopterModel);
-BENCHMARK_TEMPLATE(BM_LinearizeDenseForward, nmpc::QuadcopterModel);
 BENCHMARK_TEMPLATE(BM_WeightedHessian, nmpc::QuadcopterModel);
 BENCHMARK_TEMPLATE(BM_WeightedHessianOnly, nmpc::QuadcopterModel);
 BENCHMARK_TEMPLATE(BM_NonlinearWeightedHessians8, nmpc::QuadcopterModel);
-BENCHMARK_TEMPLATE(BM_WeightedHessianForward, nmpc::QuadcopterModel);
 BENCHMARK_TEMPLATE(BM_WeightedHessianNestedEigen, nmpc::QuadcopterModel);
 BENCHMARK_TEMPLATE(BM_Linearize, nmpc::AcrobotModel);
-BENCHMARK_TEMPLATE(BM_LinearizeDenseForward, nmpc::AcrobotModel);
 BENCHMARK_TEMPLATE(BM_WeightedHessian, nmpc::AcrobotModel);
 BENCHMARK_TEMPLATE(BM_WeightedHessianOnly, nmpc::AcrobotModel);
 BENCHMARK_TEMPLATE(BM_NonlinearWeightedHessians8, nmpc::AcrobotModel);
-BENCHMARK_TEMPLATE(BM_WeightedHessianForward, nmpc::AcrobotModel);
 BENCHMARK_TEMPLATE(BM_WeightedHessianNestedEigen, nmpc::AcrobotModel);
 
 BENCHMARK_MAIN();

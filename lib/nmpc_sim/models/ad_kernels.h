@@ -2,12 +2,21 @@
 // AdKernels<Model>: the AD kernels behind AutoDiffPlant (f, its Jacobian, and
 // the Hessian of mu' f), all from the model's one templated Rhs.
 //
-// At construction the model's Rhs is run on ad::SparsityScalar at a few
-// fixed points; the union of the outputs' `nl` sets is the set S of
-// variables f is nonlinear in (m = |S|), exactly (structural, no numerical
-// test). The variables are then numbered with S first.
+// Structure. At construction the model's Rhs is run on ad::SparsityScalar
+// (sparsity_scalar.h) at a few fixed points; the union of the outputs'
+// `dep` sets is the Jacobian's sparsity and of their `nl` sets the set S of
+// variables f is nonlinear in (m = |S|), from the operations, not from
+// values. If Rhs compares a value that depends on an input (a branch, a
+// saturation written with `if`), the operations of the other branch are not
+// seen: the structure is then the dense one (every output depends on every
+// variable, every variable nonlinear), which holds for every branch.
+// The variables are numbered with S first.
 //
-//  * Linearize: forward mode, ad::HessianScalar<nv, 0> (value + gradient).
+// Time. A model that declares kTimeInvariant is checked at construction: f
+// is evaluated at the probe points at several times, and a difference is a
+// std::logic_error (the lane kernel below relies on the declaration).
+//
+//  * Linearize: forward mode, ad::GradientScalar<nv> (value + gradient).
 //  * WeightedHessian: Rhs is recorded on a tape (ad::TapeScalar, tape_ad.h)
 //    with forward tangents over all nv inputs (the Jacobian); one reverse
 //    sweep of scalar adjoints weighted by mu, and one symmetric rank update
@@ -18,18 +27,10 @@
 //    points sharing u (an RK4 interval's stages), with Rhs recorded once on
 //    ad::Lanes values (lanes.h) for up to 8 points: the tape's bookkeeping
 //    is shared and the per-lane arithmetic runs in vector instructions.
-//  * WeightedHessianForward: the same by second-order forward mode,
-//    ad::HessianScalar<nv, m> (Hessian part over S only, active prefixes);
-//    m is a template argument chosen from a table of nv + 1 instantiations.
 //
-// Measured on the quadcopter (nv = 16, m = 10; bench/bench_plant_kernels):
-// tape 2.6-4 us (about 41k instructions for WeightedHessianOnly, 44k with
-// f and J, 46k before the support-limited updates; valgrind instruction
-// counts, as wall times on this shared machine vary by 30 %), forward
-// 4.5-6.5 us, the former nested Eigen::AutoDiffScalar<AutoDiffScalar>
-// forward-over-forward 45 us. The lane kernel: about 13k instructions per
-// point on 8 lanes (the DS closed loop's 4480 stage Hessians: 179M -> 71M
-// when it came, 60M after the tape's node kinds and slot reuse).
+// Every elementary function's derivatives come from the one table
+// (expr/elementary.h, via elementary_ad.h). Timings: docs/performance.md
+// (bench/bench_plant_kernels.cc).
 
 #include <algorithm>
 #include <array>
@@ -37,13 +38,16 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <stdexcept>
+#include <string>
 #include <type_traits>
 #include <utility>
 #include <vector>
 
 #include <Eigen/Core>
 
-#include "nmpc_sim/models/second_order_ad.h"
+#include "nmpc_sim/models/gradient_scalar.h"
+#include "nmpc_sim/models/sparsity_scalar.h"
 #include "nmpc_sim/models/tape_ad.h"
 
 namespace nmpc {
@@ -58,24 +62,54 @@ class AdKernels {
   using Parameters = typename Model::Parameters;
 
   explicit AdKernels(const Parameters& params) {
-    // Probe points: deterministic, spread over [-1, 1] and distinct per
-    // component (the union covers value-dependent branches at these points).
+    // Probe points: deterministic, spread over [-0.9, 0.9] and distinct per
+    // component. The sets do not depend on them unless Rhs branches, which
+    // the log detects.
     std::uint64_t nl = 0, state = 0x9E3779B97F4A7C15ull;
     std::array<std::uint64_t, kNx> dep{};
-    for (int point = 0; point < 3; ++point) {
+    ad::SparsityLog log;
+    constexpr int kProbes = 3;
+    std::array<Eigen::Matrix<double, kNx, 1>, kProbes> px;
+    std::array<Eigen::Matrix<double, kNu, 1>, kProbes> pu;
+    for (int point = 0; point < kProbes; ++point) {
       Eigen::Matrix<ad::SparsityScalar, kNx, 1> x;
       Eigen::Matrix<ad::SparsityScalar, kNu, 1> u;
       for (int i = 0; i < kNv; ++i) {
         state = state * 6364136223846793005ull + 1442695040888963407ull;
         const double value = static_cast<double>(state >> 11) * 0x1.0p-53 * 1.8 - 0.9;
-        if (i < kNx) x(i) = ad::SparsityScalar::Variable(value, i);
-        else u(i - kNx) = ad::SparsityScalar::Variable(value, i);
+        if (i < kNx) {
+          x(i) = ad::SparsityScalar::Variable(value, i, &log);
+          px[point](i) = value;
+        } else {
+          u(i - kNx) = ad::SparsityScalar::Variable(value, i, &log);
+          pu[point](i - kNx) = value;
+        }
       }
       Eigen::Matrix<ad::SparsityScalar, kNx, 1> out;
       Model::Rhs(params, x, u, 0.1 * point, &out);
       for (int i = 0; i < kNx; ++i) {
         nl |= out(i).nl;
         dep[i] |= out(i).dep;
+      }
+    }
+    const std::uint64_t all = kNv >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << kNv) - 1;
+    branches_ = log.compared != 0;
+    if (branches_) {
+      nl = all;
+      dep.fill(all);
+    }
+    if constexpr (kTimeInvariant) {
+      for (int point = 0; point < kProbes; ++point) {
+        Eigen::Matrix<double, kNx, 1> f0, f1;
+        Model::Rhs(params, px[point], pu[point], 0.0, &f0);
+        for (const double t : {0.37, -11.0, 1.0e4}) {
+          Model::Rhs(params, px[point], pu[point], t, &f1);
+          for (int i = 0; i < kNx; ++i)
+            if (!(f0(i) == f1(i)) && !(std::isnan(f0(i)) && std::isnan(f1(i))))
+              throw std::logic_error(std::string("plant '") + Model::TypeName() +
+                                     "' declares kTimeInvariant but its right-hand side "
+                                     "changes with t");
+        }
       }
     }
     jacobian_structure_.resize(kNx);
@@ -113,13 +147,15 @@ class AdKernels {
 
   /// Sorted indices into v = [x; u] of the variables f is nonlinear in.
   const std::vector<int>& nonlinear_variables() const { return nonlinear_; }
+  /// Rhs compares input-dependent values: the structure is the dense one.
+  bool branches() const { return branches_; }
   /// Per output f_i, the sorted indices into v it depends on (structural).
   const std::vector<std::vector<int>>& jacobian_structure() const { return jacobian_structure_; }
 
-  /// f, fx, fu by forward mode (HessianScalar<nv, 0>).
+  /// f, fx, fu by forward mode (GradientScalar<nv>).
   void Linearize(const Parameters& params, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
                  double t, Eigen::VectorXd* f, Eigen::MatrixXd* fx, Eigen::MatrixXd* fu) const {
-    using S = ad::HessianScalar<kNv, 0>;
+    using S = ad::GradientScalar<kNv>;
     Eigen::Matrix<S, kNx, 1> xa;
     Eigen::Matrix<S, kNu, 1> ua;
     for (int i = 0; i < kNx; ++i) xa(i).SetVariable(x(i), i);
@@ -402,16 +438,6 @@ class AdKernels {
     return true;
   }
 
- public:
-  /// The same by second-order forward mode (ad::HessianScalar): the
-  /// previous kernel, kept for comparison (bench/bench_plant_kernels.cc).
-  void WeightedHessianForward(const Parameters& params, const Eigen::VectorXd& x,
-                              const Eigen::VectorXd& u, double t, const Eigen::VectorXd& mu,
-                              Eigen::VectorXd* f, Eigen::MatrixXd* jacobian,
-                              Eigen::MatrixXd* hessian) const {
-    (this->*kTable[nonlinear_.size()])(params, x, u, t, mu, f, jacobian, hessian);
-  }
-
  private:
   template <typename V>
   static void ReserveThreadTape() {
@@ -430,49 +456,8 @@ class AdKernels {
     return adjoint;
   }
 
-  using Kernel = void (AdKernels::*)(const Parameters&, const Eigen::VectorXd&,
-                                     const Eigen::VectorXd&, double, const Eigen::VectorXd&,
-                                     Eigen::VectorXd*, Eigen::MatrixXd*, Eigen::MatrixXd*) const;
-
-  template <int M>
-  void WeightedHessianM(const Parameters& params, const Eigen::VectorXd& x,
-                        const Eigen::VectorXd& u, double t, const Eigen::VectorXd& mu,
-                        Eigen::VectorXd* f, Eigen::MatrixXd* jacobian,
-                        Eigen::MatrixXd* hessian) const {
-    using S = ad::HessianScalar<kNv, M>;
-    Eigen::Matrix<S, kNx, 1> xa;
-    Eigen::Matrix<S, kNu, 1> ua;
-    for (int i = 0; i < kNx; ++i) xa(i).SetVariable(x(i), position_[i]);
-    for (int j = 0; j < kNu; ++j) ua(j).SetVariable(u(j), position_[kNx + j]);
-    Eigen::Matrix<S, kNx, 1> out;
-    Model::Rhs(params, xa, ua, t, &out);
-    f->resize(kNx);
-    jacobian->resize(kNx, kNv);
-    std::array<double, S::kH> w{};
-    for (int i = 0; i < kNx; ++i) {
-      (*f)(i) = out(i).v;
-      for (int j = 0; j < kNv; ++j) (*jacobian)(i, j) = out(i).g[position_[j]];
-      const double m = mu(i);
-      if (m != 0.0)
-        for (int k = 0; k < S::kPacked; ++k) w[k] += m * out(i).h[k];
-    }
-    hessian->setZero(kNv, kNv);
-    for (int p = 0; p < M; ++p)
-      for (int q = 0; q <= p; ++q) {
-        const double value = w[S::Index(p, q)];
-        (*hessian)(order_[p], order_[q]) = value;
-        (*hessian)(order_[q], order_[p]) = value;
-      }
-  }
-
-  template <std::size_t... Ms>
-  static constexpr std::array<Kernel, sizeof...(Ms)> MakeTable(std::index_sequence<Ms...>) {
-    return {{&AdKernels::WeightedHessianM<static_cast<int>(Ms)>...}};
-  }
-  static constexpr std::array<Kernel, kNv + 1> kTable =
-      MakeTable(std::make_index_sequence<kNv + 1>());
-
   std::vector<int> nonlinear_;
+  bool branches_ = false;
   std::vector<std::vector<int>> jacobian_structure_;
   std::array<int, kNv> order_{};     // AD position -> variable index in v
   std::array<int, kNv> position_{};  // variable index in v -> AD position

@@ -17,7 +17,7 @@
 //                   Eigen::Matrix<T, kNumStates, 1>* xdot);
 //
 // Derivatives come from AdKernels<Model> (ad_kernels.h) on small
-// fixed-size scalar types (second_order_ad.h, tape_ad.h): the Jacobian by
+// fixed-size scalar types (gradient_scalar.h, tape_ad.h): the Jacobian by
 // forward mode, the Hessian of mu' f from a taped pass, a reverse sweep and
 // rank updates restricted to the variables f is nonlinear in (found exactly,
 // once, by a sparsity probe of Rhs). Nothing is allocated on the heap per

@@ -40,10 +40,26 @@
 #include <Eigen/Core>
 
 #include "nmpc_sim/models/lanes.h"
-#include "nmpc_sim/models/sin_cos.h"
+#include "nmpc_sim/models/elementary_ad.h"
 
 namespace nmpc {
 namespace ad {
+
+inline bool AllFinite(double v) { return std::isfinite(v); }
+template <int L>
+inline bool AllFinite(const Lanes<L>& v) {
+  bool finite = true;
+  for (int l = 0; l < L; ++l) finite = finite && std::isfinite(v[l]);
+  return finite;
+}
+// d * t, but 0 where t is 0 (so that an infinite d does not make NaN there).
+inline double TimesNonzero(double d, double t) { return t == 0.0 ? 0.0 : d * t; }
+template <int L>
+inline Lanes<L> TimesNonzero(const Lanes<L>& d, const Lanes<L>& t) {
+  Lanes<L> r;
+  for (int l = 0; l < L; ++l) r[l] = t[l] == 0.0 ? 0.0 : d[l] * t[l];
+  return r;
+}
 
 // V is the value type: double, or Lanes<L> to record one evaluation for L
 // points at once (the same operations, so one node list; values, partials
@@ -120,9 +136,16 @@ class HessianTape {
     Tangent& t = tangents_[n];
     const Tangent& ta = tangents_[a];
     Prepare(n, node.support & width_mask_);
-    for (std::uint64_t bits = node.support & width_mask_; bits != 0; bits &= bits - 1) {
-      const int i = __builtin_ctzll(bits);
-      t[i] = da * ta[i];
+    if (AllFinite(da)) {
+      for (std::uint64_t bits = node.support & width_mask_; bits != 0; bits &= bits - 1) {
+        const int i = __builtin_ctzll(bits);
+        t[i] = da * ta[i];
+      }
+    } else {  // an infinite partial (sqrt at 0) reaches the nonzero entries only
+      for (std::uint64_t bits = node.support & width_mask_; bits != 0; bits &= bits - 1) {
+        const int i = __builtin_ctzll(bits);
+        t[i] = TimesNonzero(da, ta[i]);
+      }
     }
     return n;
   }
@@ -155,9 +178,16 @@ class HessianTape {
     const Tangent& ta = tangents_[a];
     const Tangent& tb = tangents_[b];
     Prepare(n, node.support & width_mask_);
-    for (std::uint64_t bits = node.support & width_mask_; bits != 0; bits &= bits - 1) {
-      const int i = __builtin_ctzll(bits);
-      t[i] = da * ta[i] + db * tb[i];
+    if (AllFinite(da) && AllFinite(db)) {
+      for (std::uint64_t bits = node.support & width_mask_; bits != 0; bits &= bits - 1) {
+        const int i = __builtin_ctzll(bits);
+        t[i] = da * ta[i] + db * tb[i];
+      }
+    } else {  // a non-finite partial reaches the entries its argument has only
+      for (std::uint64_t bits = node.support & width_mask_; bits != 0; bits &= bits - 1) {
+        const int i = __builtin_ctzll(bits);
+        t[i] = TimesNonzero(da, ta[i]) + TimesNonzero(db, tb[i]);
+      }
     }
     return n;
   }
@@ -345,101 +375,50 @@ NMPC_AD_TAPE_COMPARE(==)
 NMPC_AD_TAPE_COMPARE(!=)
 #undef NMPC_AD_TAPE_COMPARE
 
-template <int N, typename V>
-inline TapeScalar<N, V> sin(const TapeScalar<N, V>& a) {
-  V s, c;
-  SinCos(a.v, &s, &c);
-  return Apply(a, s, c, -s);
-}
-template <int N, typename V>
-inline TapeScalar<N, V> cos(const TapeScalar<N, V>& a) {
-  V s, c;
-  SinCos(a.v, &s, &c);
-  return Apply(a, c, -s, -c);
-}
-template <int N, typename V>
-inline TapeScalar<N, V> tan(const TapeScalar<N, V>& a) {
-  using std::tan;
-  const V t = tan(a.v), d1 = 1.0 + t * t;
-  return Apply(a, t, d1, 2.0 * t * d1);
-}
-template <int N, typename V>
-inline TapeScalar<N, V> asin(const TapeScalar<N, V>& a) {
-  using std::asin; using std::sqrt;
-  const V q = 1.0 / (1.0 - a.v * a.v), d1 = sqrt(q);
-  return Apply(a, asin(a.v), d1, a.v * q * d1);
-}
-template <int N, typename V>
-inline TapeScalar<N, V> acos(const TapeScalar<N, V>& a) {
-  using std::acos; using std::sqrt;
-  const V q = 1.0 / (1.0 - a.v * a.v), d1 = sqrt(q);
-  return Apply(a, acos(a.v), -d1, -a.v * q * d1);
-}
-template <int N, typename V>
-inline TapeScalar<N, V> atan(const TapeScalar<N, V>& a) {
-  using std::atan;
-  const V d1 = 1.0 / (1.0 + a.v * a.v);
-  return Apply(a, atan(a.v), d1, -2.0 * a.v * d1 * d1);
-}
-template <int N, typename V>
-inline TapeScalar<N, V> sinh(const TapeScalar<N, V>& a) {
-  using std::cosh; using std::sinh;
-  const V s = sinh(a.v);
-  return Apply(a, s, cosh(a.v), s);
-}
-template <int N, typename V>
-inline TapeScalar<N, V> cosh(const TapeScalar<N, V>& a) {
-  using std::cosh; using std::sinh;
-  const V c = cosh(a.v);
-  return Apply(a, c, sinh(a.v), c);
-}
-template <int N, typename V>
-inline TapeScalar<N, V> tanh(const TapeScalar<N, V>& a) {
-  using std::tanh;
-  const V t = tanh(a.v), d1 = 1.0 - t * t;
-  return Apply(a, t, d1, -2.0 * t * d1);
-}
-template <int N, typename V>
-inline TapeScalar<N, V> exp(const TapeScalar<N, V>& a) {
-  using std::exp;
-  const V e = exp(a.v);
-  return Apply(a, e, e, e);
-}
-template <int N, typename V>
-inline TapeScalar<N, V> log(const TapeScalar<N, V>& a) {
-  using std::log;
-  const V inv = 1.0 / a.v;
-  return Apply(a, log(a.v), inv, -inv * inv);
-}
-template <int N, typename V>
-inline TapeScalar<N, V> sqrt(const TapeScalar<N, V>& a) {
-  using std::sqrt;
-  const V s = sqrt(a.v), d1 = 0.5 / s;
-  return Apply(a, s, d1, -0.5 * d1 / a.v);
-}
+// The elementary functions, from the one table (elementary_ad.h).
+#define NMPC_AD_TAPE_UNARY(name, entry)                                            \
+  template <int N, typename V>                                                     \
+  inline TapeScalar<N, V> name(const TapeScalar<N, V>& a) {                        \
+    const auto r = TabulateUnary(a.v, [](double x) { return expr::entry(x); });    \
+    return Apply(a, r.v, r.d, r.dd);                                               \
+  }
+NMPC_AD_UNARY_FUNCTIONS(NMPC_AD_TAPE_UNARY)
+#undef NMPC_AD_TAPE_UNARY
+#define NMPC_AD_TAPE_BINARY(name, entry)                                                      \
+  template <int N, typename V>                                                                \
+  inline TapeScalar<N, V> name(const TapeScalar<N, V>& a, const TapeScalar<N, V>& b) {        \
+    const auto r = TabulateBinary(a.v, b.v, [](double x, double y) { return expr::entry(x, y); }); \
+    return Apply(a, b, r.v, r.da, r.db, r.daa, r.dab, r.dbb);                                 \
+  }
+NMPC_AD_BINARY_FUNCTIONS(NMPC_AD_TAPE_BINARY)
+#undef NMPC_AD_TAPE_BINARY
+
+/// abs(x) = x >= 0 ? x : -x (the table's convention: d abs(0) = +1).
 template <int N, typename V>
 inline TapeScalar<N, V> abs(const TapeScalar<N, V>& a) {
   return a.v < 0.0 ? -a : a;
 }
+/// x^c for a constant c: 0 and 1 are identities, 2 a product (exact).
 template <int N, typename V>
-inline TapeScalar<N, V> pow(const TapeScalar<N, V>& a, double p) {
-  using std::pow;
-  if (p == 0.0) return TapeScalar<N, V>(1.0);
-  if (p == 1.0) return a;
-  if (p == 2.0) return a * a;
-  const V y = pow(a.v, p - 2.0);
-  return Apply(a, pow(a.v, p), p * y * a.v, p * (p - 1.0) * y);
+inline TapeScalar<N, V> pow(const TapeScalar<N, V>& a, double c) {
+  if (c == 0.0) return TapeScalar<N, V>(1.0);
+  if (c == 1.0) return a;
+  if (c == 2.0) return a * a;
+  const auto r = TabulateUnary(a.v, [c](double x) { return expr::PowConstD(x, c); });
+  return Apply(a, r.v, r.d, r.dd);
 }
+/// a^b; a constant exponent (no tape node) is the constant case.
 template <int N, typename V>
 inline TapeScalar<N, V> pow(const TapeScalar<N, V>& a, const TapeScalar<N, V>& b) {
-  return exp(b * log(a));
-}
-template <int N, typename V>
-inline TapeScalar<N, V> atan2(const TapeScalar<N, V>& y, const TapeScalar<N, V>& x) {
-  using std::atan2;
-  TapeScalar<N, V> r = atan(y / x);  // same derivatives; the value from atan2
-  r.v = atan2(y.v, x.v);
-  return r;
+  if (b.i < 0) {
+    const auto r = TabulateBinary(a.v, b.v, [](double x, double c) {
+      const expr::Unary u = expr::PowConstD(x, c);
+      return expr::Binary{u.v, u.d, 0.0, u.dd, 0.0, 0.0};
+    });
+    return Apply(a, r.v, r.da, r.daa);
+  }
+  const auto r = TabulateBinary(a.v, b.v, [](double x, double y) { return expr::PowD(x, y); });
+  return Apply(a, b, r.v, r.da, r.db, r.daa, r.dab, r.dbb);
 }
 
 }  // namespace ad
