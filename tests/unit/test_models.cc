@@ -17,6 +17,7 @@
 #include "nmpc_sim/models/pendulum.h"
 #include "nmpc_sim/models/planar_quadrotor.h"
 #include "nmpc_sim/models/plant_factory.h"
+#include "nmpc_sim/models/plant_registry.h"
 #include "nmpc_sim/models/quadcopter.h"
 #include "nmpc_sim/models/tape_ad.h"
 #include "nmpc_sim/ocp/rk4_step.h"
@@ -201,7 +202,7 @@ TEST_CASE("unknown plants and parameters are rejected", "[models]") {
 }
 
 TEST_CASE("AD sparsity: Jacobian structure and nonlinear variables cover every nonzero", "[models]") {
-  for (const std::string type : {"quadcopter", "acrobot", "pendulum", "planar_quadrotor"}) {
+  for (const std::string& type : nmpc::PlantTypeNames()) {
     INFO(type);
     auto plant = MakePlant(type);
     const int nx = plant->num_states(), nu = plant->num_controls(), nv = nx + nu;
@@ -456,4 +457,29 @@ TEST_CASE("RK4 step Hessian is the same from a plant that does not say its struc
   forwarded.WeightedHessian(lambda, &H_forwarded);
   REQUIRE(MaxAbs(H_direct) > 0.0);
   CHECK(MaxAbs(H_forwarded - H_direct) <= 1e-13 * MaxAbs(H_direct));
+}
+
+TEST_CASE("the plant registry refuses a taken, reserved or empty registration", "[models]") {
+  // (A successful registration is process-wide, so it is tested in its own
+  // program: examples/custom_plant, built and run by scripts/test_install.sh.)
+  const std::vector<std::string> before = nmpc::PlantTypeNames();
+  CHECK_THROWS_WITH(nmpc::RegisterPlant(nmpc::CompiledPlant<nmpc::PendulumModel>("again")),
+                    Catch::Contains("registered already"));
+  nmpc::PlantRegistration equations = nmpc::CompiledPlant<nmpc::PendulumModel>("x");
+  equations.name = "equations";
+  CHECK_THROWS_WITH(nmpc::RegisterPlant(equations), Catch::Contains("reserved"));
+  nmpc::PlantRegistration empty = nmpc::CompiledPlant<nmpc::PendulumModel>("x");
+  empty.name = "no_factory";
+  empty.make = nullptr;
+  CHECK_THROWS_WITH(nmpc::RegisterPlant(empty), Catch::Contains("no factory"));
+  CHECK(nmpc::PlantTypeNames() == before);
+  // Every registration builds its plant, names its type, and checks ranges.
+  for (const nmpc::PlantRegistration& r : nmpc::RegisteredPlants()) {
+    INFO(r.name);
+    CHECK(!r.description.empty());
+    auto plant = r.make({});
+    CHECK(plant->type_name() == r.name);
+    CHECK(plant->parameters().size() == r.default_parameters().size());
+    CHECK_THROWS_WITH(r.make({{"no_such_parameter", 1.0}}), Catch::Contains("unknown parameter"));
+  }
 }

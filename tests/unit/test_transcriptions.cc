@@ -469,7 +469,7 @@ TEST_CASE("RK4 step derivatives match central differences", "[ocp]") {
 }
 
 TEST_CASE("RK4 step: fixed-size and dynamic-size arithmetic agree", "[ocp]") {
-  for (const std::string type : {"quadcopter", "acrobot", "pendulum", "planar_quadrotor"}) {
+  for (const std::string& type : nmpc::PlantTypeNames()) {
     INFO(type);
     auto plant = MakePlant(type);
     const int nx = plant->num_states(), nu = plant->num_controls();

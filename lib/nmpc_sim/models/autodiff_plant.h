@@ -10,7 +10,10 @@
 //   static std::vector<std::string> StateUnits(), ControlUnits();  // same orders
 //   static std::vector<ParameterInfo> Describe(const Parameters&);
 //   static void Assign(const std::string& name, double value, Parameters*);
-//   static constexpr bool kTimeInvariant = true;  // optional: Rhs ignores t
+//   static constexpr bool kTimeInvariant = true;  // optional: Rhs ignores t (checked)
+//   // optional, where the equations are singular (Plant::SingularityMargin):
+//   static double SingularityMargin(const Parameters&, const Eigen::Matrix<double, kNumStates, 1>&);
+//   static const char* SingularityDescription();
 //   template <typename T>
 //   static void Rhs(const Parameters&, const Eigen::Matrix<T, kNumStates, 1>& x,
 //                   const Eigen::Matrix<T, kNumControls, 1>& u, double t,
@@ -24,6 +27,7 @@
 // evaluation (the per-thread tape keeps its storage).
 
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -89,6 +93,20 @@ class AutoDiffPlant final : public Plant, public PlantHessianStructure {
   }
   void PrepareThread() const override { kernels_.PrepareThread(parameters_); }
 
+  double SingularityMargin(const Eigen::VectorXd& x) const override {
+    if constexpr (HasSingularity<Model>::value) {
+      if (x.size() != kNx) return 1.0;
+      const Eigen::Matrix<double, kNx, 1> xs = x;
+      return Model::SingularityMargin(parameters_, xs);
+    } else {
+      return 1.0;
+    }
+  }
+  std::string SingularityDescription() const override {
+    if constexpr (HasSingularity<Model>::value) return Model::SingularityDescription();
+    else return "";
+  }
+
   /// The variables of v = [x; u] that f is nonlinear in (the only nonzero
   /// rows/columns of WeightedHessian).
   const std::vector<int>& nonlinear_variables() const override {
@@ -104,6 +122,11 @@ class AutoDiffPlant final : public Plant, public PlantHessianStructure {
   }
 
  private:
+  template <typename M, typename = void>
+  struct HasSingularity : std::false_type {};
+  template <typename M>
+  struct HasSingularity<M, std::void_t<decltype(M::SingularityDescription())>> : std::true_type {};
+
   Parameters parameters_;
   std::string type_name_;
   std::vector<std::string> state_names_;

@@ -70,6 +70,8 @@ class EquationsError : public std::invalid_argument {
 
 class EquationsPlant final : public Plant, public PlantHessianStructure {
  public:
+  /// The scenario's plant.type of an equations plant.
+  static constexpr const char* kTypeName = "equations";
   /// Throws EquationsError.
   explicit EquationsPlant(EquationsSpec spec);
 
@@ -123,7 +125,7 @@ class EquationsPlant final : public Plant, public PlantHessianStructure {
   ThreadState& Thread() const;
 
   EquationsSpec spec_;
-  std::string type_name_ = "equations";
+  std::string type_name_ = kTypeName;
   std::vector<std::string> state_units_, control_units_;
   std::vector<expr::Instruction> all_code_;  // every define and equation, for FindNonFinite
   std::vector<int> define_roots_;            // per define, into all_code_

@@ -102,6 +102,13 @@ class Plant {
     WeightedHessian(x, u, t, mu, &f, &jacobian, hessian);
   }
 
+  /// Where the plant's equations are singular (models/plant_singularity.h):
+  /// a smooth function of the state that vanishes on the singular set and
+  /// is of order 1 away from it; 1 for a plant without one (the default).
+  virtual double SingularityMargin(const Eigen::VectorXd& /*x*/) const { return 1.0; }
+  /// What SingularityMargin measures, for messages ("" without one).
+  virtual std::string SingularityDescription() const { return ""; }
+
   /// Sizes the calling thread's evaluation workspace (AutoDiffPlant: its AD
   /// tapes, which are per thread) so that this thread's later derivative
   /// calls neither allocate nor first touch fresh memory. The constructing

@@ -1,5 +1,6 @@
 #pragma once
-// Builds a Plant from its scenario type name and parameter overrides.
+// Builds a Plant from its scenario type name and parameter overrides, from
+// the plant registry (plant_registry.h).
 
 #include <map>
 #include <memory>
@@ -10,8 +11,14 @@
 
 namespace nmpc {
 
-/// The type names MakePlant accepts, in documentation order.
-const std::vector<std::string>& PlantTypeNames();
+/// The type names MakePlant accepts (the registry's), in documentation order.
+std::vector<std::string> PlantTypeNames();
+
+/// Every value plant.type may take: the registered plants, then the
+/// equations plant's type (models/equations_plant.h).
+std::vector<std::string> ScenarioPlantTypes();
+/// The type names the equations plant (written in the scenario).
+bool IsEquationsPlantType(const std::string& type);
 
 /// Default parameters of a plant type (empty if the type is unknown).
 std::vector<ParameterInfo> DefaultPlantParameters(const std::string& type);

@@ -14,12 +14,20 @@
 
 #include <Eigen/Core>
 
+#include <string>
+
 #include "nmpc_sim/models/quadcopter.h"
 #include "nmpc_sim/references/flat_output_trajectory.h"
 
 namespace nmpc {
 
 /// The 12 states (first) and 4 controls (last) of the flat map.
+/// The plant type the flatness reference is for (the built-in quadcopter).
+inline const char* FlatnessPlantType() { return QuadcopterModel::TypeName(); }
+inline bool FlatnessReferenceSupports(const std::string& plant_type) {
+  return plant_type == FlatnessPlantType();
+}
+
 Eigen::Matrix<double, 16, 1> QuadcopterFlatnessMap(const FlatOutputs& sigma,
                                                    const QuadcopterParameters& p);
 

@@ -12,6 +12,7 @@
 
 #include <string>
 
+#include "nmpc_sim/models/plant_factory.h"
 #include "nmpc_sim/ocp/transcription_capabilities.h"
 #include "nmpc_sim/scenario/scenario.h"
 
@@ -103,7 +104,7 @@ void SerializeGuess(A* a, GuessSpec* s) {
 template <class A>
 void SerializePlantModel(A* a, PlantSpec* p, bool is_plant) {
   a->Choice("type", &p->type,
-            {"quadcopter", "acrobot", "pendulum", "planar_quadrotor", "equations"},
+            ScenarioPlantTypes(),
             is_plant ? "plant model (equations: the right-hand side written in the scenario)"
                      : "model type (default: the plant's, with params as overrides)",
             is_plant);
@@ -113,7 +114,7 @@ void SerializePlantModel(A* a, PlantSpec* p, bool is_plant) {
   if (is_plant)
     a->Field("x0", &p->x0, "initial state: a vector, or 'reference' for x_ref(t0)", true);
   for (const std::string& v : a->Variants(p->type)) {
-    if (v != "equations") continue;
+    if (!IsEquationsPlantType(v)) continue;
     a->Field("states", &p->states, "state names, in order", true);
     a->Field("controls", &p->controls, "control names, in order");
     a->Field("define", &p->define,

@@ -9,6 +9,7 @@
 #include "nmpc_sim/models/plant_factory.h"
 #include "nmpc_sim/ocp/interval_workers.h"
 #include "nmpc_sim/ocp/transcription_capabilities.h"
+#include "nmpc_sim/references/quadcopter_flatness.h"
 #include "nmpc_sim/references/table_reference.h"
 #include "nmpc_sim/scenario/scenario_plant.h"
 #include "nmpc_sim/solvers/ipopt_options.h"
@@ -204,7 +205,7 @@ class Checker {
         state_names_ = plant->state_names();
         control_names_ = plant->control_names();
       }
-    } else if (s_.plant.type == "equations") {
+    } else if (IsEquationsPlantType(s_.plant.type)) {
       CheckEquations();
     }
     CheckSimulation();
@@ -466,9 +467,9 @@ class Checker {
     const ReferenceSpec& r = s_.reference;
     if (r.type == "flatness") {
       reference_has_state_ = reference_has_control_ = true;
-      if (s_.plant.type != "quadcopter")
-        Error("reference.type", fmt::format("the flatness reference needs plant.type quadcopter, found '{}'",
-                                            s_.plant.type));
+      if (!FlatnessReferenceSupports(s_.plant.type))
+        Error("reference.type", fmt::format("the flatness reference needs plant.type {}, found '{}'",
+                                            FlatnessPlantType(), s_.plant.type));
       const FlatTrajectorySpec& f = r.trajectory;
       if (f.type == "lemniscate") {
         if (f.tfac == 0) Error("reference.trajectory.tfac", "expected a non-zero number, found 0");
