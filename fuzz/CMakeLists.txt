@@ -10,6 +10,7 @@ add_executable(fuzz_scenario
   fuzz_scenario.cc
   ${NMPC_SIM_LIB_DIR}/scenario/scenario_io.cc
   ${NMPC_SIM_LIB_DIR}/scenario/scenario_validate.cc
+  ${NMPC_SIM_LIB_DIR}/scenario/scenario_names.cc
   ${NMPC_SIM_LIB_DIR}/io/atomic_output.cc
   ${NMPC_SIM_LIB_DIR}/io/regular_file.cc
   ${NMPC_SIM_LIB_DIR}/io/result_writers.cc

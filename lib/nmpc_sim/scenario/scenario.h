@@ -16,25 +16,39 @@
 
 namespace nmpc {
 
-/// A vector given as a scalar (broadcast to the needed size) or as a list.
+/// One entry of a vector written by name, {state or control name: value},
+/// as read (scenario_names.h turns the map into positions).
+struct NamedValue {
+  std::string name;
+  double value = 0.0;
+};
+
+/// A vector given as a scalar (broadcast to the needed size), as a list (by
+/// position), or as a map {name: value} by the plant's state or control
+/// names; a name left out takes the key's default (scenario_names.h).
 struct VectorSpec {
   bool is_set = false;
   Eigen::VectorXd values;  ///< size 1 means "broadcast"
+  std::vector<NamedValue> by_name;  ///< the map form, until resolved into values
   Eigen::VectorXd Resolve(int n, double default_value) const;
 };
 
-/// A weight matrix: a scalar s (s I), a list d (diag(d)) or a list of rows.
+/// A weight matrix: a scalar s (s I), a list d (diag(d)), a map {name: d_i}
+/// (diag, unnamed entries 0) or a list of rows.
 struct MatrixSpec {
   bool is_set = false;
   enum class Form { kScalar, kDiagonal, kFull } form = Form::kScalar;
   Eigen::MatrixXd values;  ///< 1x1, n x 1 or n x n
+  std::vector<NamedValue> by_name;  ///< the map form (kDiagonal), until resolved
   Eigen::MatrixXd Resolve(int n) const;
 };
 
-/// plant.x0: a vector, or the word "reference" (x_ref at t0).
+/// plant.x0: a vector (a list, or a map naming every state), or the word
+/// "reference" (x_ref at t0).
 struct InitialStateSpec {
   bool from_reference = false;
   Eigen::VectorXd values;
+  std::vector<NamedValue> by_name;  ///< the map form, until resolved into values
 };
 
 /// One named expression of an equations plant (plant.define / plant.equations

@@ -16,6 +16,7 @@
 
 #include "nmpc_sim/io/regular_file.h"
 #include "nmpc_sim/models/plant_factory.h"
+#include "nmpc_sim/scenario/scenario_names.h"
 #include "nmpc_sim/scenario/scenario_serialize.h"
 #include "nmpc_sim/scenario/scenario_validate.h"
 
@@ -289,7 +290,8 @@ class Reader {
   void NotApplicable(const char* key, const std::string& why) {
     Frame& f = frames_.back();
     f.visited.push_back(key);
-    if (!f.valid || f.names_only) return;
+    // An absent section holds no keys (Get gives a null node, not "none").
+    if (!f.valid || f.names_only || !f.node_present) return;
     const YAML::Node n = Get(f, key);
     if (!n) return;
     const std::string path = Join(f.path, key);
@@ -514,7 +516,45 @@ class Reader {
     Error(n, path, fmt::format("expected a list of at most {} items, found {}", max, n.size()));
     return false;
   }
+  // {name: number, ...}: the by-name form of a per-state or per-control
+  // vector; every entry is marked (an unknown name is reported where it is
+  // written), names are resolved once the plant is known (scenario_names.h).
+  bool ParseNamed(const YAML::Node& n, const std::string& path, bool allow_inf,
+                  std::vector<NamedValue>* out) {
+    if (!CheckListLength(n, path, ScenarioLimits::kMaxListLength)) return false;
+    if (n.size() == 0) {
+      Error(n, path, "expected a non-empty map of name: number, found an empty map");
+      return false;
+    }
+    const size_t before = issues_->size();
+    CheckDuplicates(n, path);
+    bool ok = issues_->size() == before;
+    out->clear();
+    for (const auto& kv : n) {
+      if (!kv.first.IsScalar()) {
+        Error(kv.first, path, fmt::format("expected a state or control name, found {}",
+                                          Describe(kv.first)));
+        ok = false;
+        continue;
+      }
+      const std::string key = kv.first.Scalar();
+      const std::string entry = path + "." + ShownText(key);
+      Mark(entry, kv.first);
+      double value = 0.0;
+      if (!ParseNumber(kv.second, entry, &value, allow_inf)) {
+        ok = false;
+        continue;
+      }
+      out->push_back({key, value});
+    }
+    if (!ok) out->clear();
+    return ok;
+  }
   void Parse(const YAML::Node& n, const std::string& path, VectorSpec* v) {
+    if (n.IsMap()) {
+      if (ParseNamed(n, path, true, &v->by_name)) v->is_set = true;
+      return;
+    }
     if (n.IsScalar()) {
       double value = 0.0;
       if (!ParseNumber(n, path, &value, true)) return;
@@ -533,9 +573,16 @@ class Reader {
       m->is_set = true;
       return;
     }
+    if (n.IsMap()) {
+      if (!ParseNamed(n, path, false, &m->by_name)) return;
+      m->form = MatrixSpec::Form::kDiagonal;
+      m->is_set = true;
+      return;
+    }
     if (!n.IsSequence() || n.size() == 0) {
       Error(n, path,
-            fmt::format("expected a scalar, a diagonal list or a list of rows, found {}",
+            fmt::format("expected a scalar, a diagonal list, a map {{name: weight}} or a list "
+                        "of rows, found {}",
                         Describe(n)));
       return;
     }
@@ -577,9 +624,15 @@ class Reader {
       x0->from_reference = true;
       return;
     }
+    if (n.IsMap()) {
+      ParseNamed(n, path, false, &x0->by_name);
+      return;
+    }
     if (!n.IsSequence()) {
       Error(n, path,
-            fmt::format("expected a list of numbers or 'reference', found {}", Describe(n)));
+            fmt::format("expected a list of numbers, a map {{state: number}} or 'reference', "
+                        "found {}",
+                        Describe(n)));
       return;
     }
     ParseList(n, path, false, &x0->values);
@@ -750,13 +803,21 @@ class Writer {
     for (Eigen::Index i = 0; i < v.size(); ++i) n.push_back(Number(v(i)));
     return n;
   }
+  static YAML::Node Encode(const std::vector<NamedValue>& named) {
+    YAML::Node n(YAML::NodeType::Map);
+    n.SetStyle(YAML::EmitterStyle::Flow);
+    for (const NamedValue& e : named) n[e.name] = Number(e.value);
+    return n;
+  }
   static YAML::Node Encode(const VectorSpec& v) {
     if (!v.is_set) return YAML::Node();
+    if (!v.by_name.empty()) return Encode(v.by_name);  // not resolved (no plant)
     if (v.values.size() == 1) return Scalar(Number(v.values(0)));
     return Encode(v.values);
   }
   static YAML::Node Encode(const MatrixSpec& m) {
     if (!m.is_set) return YAML::Node();
+    if (!m.by_name.empty()) return Encode(m.by_name);
     switch (m.form) {
       case MatrixSpec::Form::kScalar:
         return Scalar(Number(m.values(0, 0)));
@@ -773,6 +834,7 @@ class Writer {
   }
   static YAML::Node Encode(const InitialStateSpec& x0) {
     if (x0.from_reference) return Scalar("reference");
+    if (!x0.by_name.empty()) return Encode(x0.by_name);
     return Encode(x0.values);
   }
   static YAML::Node Encode(const std::vector<double>& v) {
@@ -899,11 +961,15 @@ class Documenter {
   static std::string TypeName(int) { return "integer"; }
   static std::string TypeName(bool) { return "bool"; }
   static std::string TypeName(const std::string&) { return "string"; }
-  static std::string TypeName(const VectorSpec&) { return "number or list of numbers"; }
-  static std::string TypeName(const MatrixSpec&) {
-    return "scalar, diagonal list, or list of rows";
+  static std::string TypeName(const VectorSpec&) {
+    return "number, list of numbers, or map name: number";
   }
-  static std::string TypeName(const InitialStateSpec&) { return "list of numbers or 'reference'"; }
+  static std::string TypeName(const MatrixSpec&) {
+    return "scalar, diagonal list, map name: weight, or list of rows";
+  }
+  static std::string TypeName(const InitialStateSpec&) {
+    return "list of numbers, map state: number, or 'reference'";
+  }
   static std::string TypeName(const std::vector<double>&) { return "list of numbers"; }
   static std::string TypeName(const std::vector<Eigen::VectorXd>&) {
     return "list of lists of numbers";
@@ -1166,6 +1232,7 @@ Scenario LoadScenarioFromString(const std::string& yaml, const std::string& file
   reader.Begin(root);
   Serialize(&reader, &scenario);
   reader.End();
+  ResolveNamedVectors(&scenario, marks, &issues);
   ValidateScenario(scenario, marks, &issues);
   // Issues about overridden keys point at the command line, not the file.
   for (auto& issue : issues) {

@@ -48,13 +48,13 @@ void IfSupported(A* a, const std::string& method, bool TranscriptionCapabilities
 template <class A>
 void SerializeBoundsAndWeights(A* a, MatrixSpec* Q, MatrixSpec* QN, MatrixSpec* R,
                                VectorSpec* xl, VectorSpec* xu, VectorSpec* ul, VectorSpec* uu) {
-  a->Field("Q", Q, "stage state weight: scalar (times I), diagonal list, or rows", true);
+  a->Field("Q", Q, "stage state weight: scalar (times I), diagonal list, {state: weight} (diagonal, unnamed 0), or rows", true);
   a->Field("QN", QN, "terminal state weight (default: Q)");
-  a->Field("R", R, "control weight: scalar, diagonal list, or rows", true);
-  a->Field("x_lower", xl, "state lower bounds: scalar or per state; -.inf = none");
-  a->Field("x_upper", xu, "state upper bounds: scalar or per state; .inf = none");
-  a->Field("u_lower", ul, "control lower bounds: scalar or per control");
-  a->Field("u_upper", uu, "control upper bounds: scalar or per control");
+  a->Field("R", R, "control weight: scalar, diagonal list, {control: weight}, or rows", true);
+  a->Field("x_lower", xl, "state lower bounds: scalar, per state, or {state: bound} (unnamed: none); -.inf = none");
+  a->Field("x_upper", xu, "state upper bounds: scalar, per state, or {state: bound} (unnamed: none); .inf = none");
+  a->Field("u_lower", ul, "control lower bounds: scalar, per control, or {control: bound} (unnamed: none)");
+  a->Field("u_upper", uu, "control upper bounds: scalar, per control, or {control: bound} (unnamed: none)");
 }
 
 /// bounds: the u_lower / u_upper keys are read (the controller); a trajopt
@@ -72,9 +72,9 @@ void SerializeFhLqr(A* a, FiniteHorizonLqrSpec* s, bool bounds) {
   a->Field("atol", &s->atol, "absolute tolerance of the Riccati integration");
   if (bounds) {
     a->Field("u_lower", &s->u_lower,
-             "the control is clipped to these: scalar or per control (default none)");
+             "the control is clipped to these: scalar, per control, or {control: bound} (default none)");
     a->Field("u_upper", &s->u_upper,
-             "the control is clipped to these: scalar or per control (default none)");
+             "the control is clipped to these: scalar, per control, or {control: bound} (default none)");
   } else {
     a->NotApplicable("u_lower", "the replay's LQR is clipped to trajopt.u_lower");
     a->NotApplicable("u_upper", "the replay's LQR is clipped to trajopt.u_upper");
@@ -90,7 +90,7 @@ void SerializeGuess(A* a, GuessSpec* s) {
       a->Field("times", &s->times, "waypoint times [s], increasing", true);
       a->Field("values", &s->values, "one vector per waypoint time", true);
     } else if (v == "constant") {
-      a->Field("value", &s->value, "the constant guess: scalar or vector", true);
+      a->Field("value", &s->value, "the constant guess: scalar, vector, or {name: value} naming every state (control)", true);
     } else if (v == "table") {
       a->Field("file", &s->file, "CSV with a t column and named columns", true);
     }
@@ -111,7 +111,7 @@ void SerializePlantModel(A* a, PlantSpec* p, bool is_plant) {
            "parameter overrides {name: value}; see docs for names (equations: the constants "
            "the expressions use)");
   if (is_plant)
-    a->Field("x0", &p->x0, "initial state: a vector, or 'reference' for x_ref(t0)", true);
+    a->Field("x0", &p->x0, "initial state: a vector, {state: value} naming every state, or 'reference' for x_ref(t0)", true);
   for (const std::string& v : a->Variants(p->type)) {
     if (v != "equations") continue;
     a->Field("states", &p->states, "state names, in order", true);
@@ -159,8 +159,8 @@ void Serialize(A* a, Scenario* s) {
           }
         });
       } else if (v == "constant") {
-        a->Field("state", &r.state, "x_ref: scalar or vector (omit for none)");
-        a->Field("control", &r.control, "u_ref: scalar or vector (omit for none)");
+        a->Field("state", &r.state, "x_ref: scalar, vector, or {state: value} (unnamed 0); omit for none");
+        a->Field("control", &r.control, "u_ref: scalar, vector, or {control: value} (unnamed 0); omit for none");
       } else if (v == "table") {
         a->Field("file", &r.file, "CSV: a t column, then state and/or control names", true);
       }
@@ -172,7 +172,7 @@ void Serialize(A* a, Scenario* s) {
               "controller kind", true);
     for (const std::string& v : a->Variants(c->type)) {
       if (v == "constant") {
-        a->Field("u", &c->u, "the constant control: scalar or vector", true);
+        a->Field("u", &c->u, "the constant control: scalar, vector, or {control: value} naming every control", true);
       } else if (v == "open_loop") {
         a->Choice("source", &c->source, {"reference"}, "where u(t) comes from");
       } else if (v == "nmpc") {
@@ -236,14 +236,14 @@ void Serialize(A* a, Scenario* s) {
         LqrSpec& l = c->lqr;
         a->Choice("mode", &l.mode, {"continuous", "discrete"}, "CARE or DARE (ZOH discretised)");
         a->Field("dt", &l.dt, "sample period for mode: discrete [s]");
-        a->Field("x_eq", &l.x_eq, "equilibrium state (default 0)");
-        a->Field("u_eq", &l.u_eq, "equilibrium control (default 0)");
+        a->Field("x_eq", &l.x_eq, "equilibrium state: vector or {state: value} (default 0)");
+        a->Field("u_eq", &l.u_eq, "equilibrium control: vector or {control: value} (default 0)");
         a->Field("Q", &l.Q, "state weight", true);
         a->Field("R", &l.R, "control weight", true);
         a->Field("u_lower", &l.u_lower,
-                 "the control is clipped to these: scalar or per control (default none)");
+                 "the control is clipped to these: scalar, per control, or {control: bound} (default none)");
         a->Field("u_upper", &l.u_upper,
-                 "the control is clipped to these: scalar or per control (default none)");
+                 "the control is clipped to these: scalar, per control, or {control: bound} (default none)");
       } else if (v == "finite_horizon_lqr") {
         SerializeFhLqr(a, &c->fh_lqr, true);
       }
@@ -266,8 +266,8 @@ void Serialize(A* a, Scenario* s) {
     });
     SerializeBoundsAndWeights(a, &t->Q, &t->QN, &t->R, &t->x_lower, &t->x_upper, &t->u_lower,
                               &t->u_upper);
-    a->Field("x_goal", &t->x_goal, "reference state at the last knot (default 0)");
-    a->Field("u_goal", &t->u_goal, "reference control at the last knot (default 0)");
+    a->Field("x_goal", &t->x_goal, "reference state at the last knot: vector or {state: value} (default 0)");
+    a->Field("u_goal", &t->u_goal, "reference control at the last knot: vector or {control: value} (default 0)");
     IfSupported(a, t->method, &TranscriptionCapabilities::terminal_state_constraint,
                 "terminal_state_constraint", "has no terminal state constraint (use QN)", [&] {
       a->Field("terminal_state_constraint", &t->terminal_state_constraint, "impose x_N = x_goal");
