@@ -1,8 +1,8 @@
-# expect: plant.x0: expected a list of numbers or 'reference', found a map
+# expect: plant.x0: expected a list of numbers, a map {state: number} or 'reference', found '1.5'
 name: bad
 plant:
   type: pendulum
-  x0: {a: 1}
+  x0: 1.5
 controller:
   type: constant
   u: [0.0]
