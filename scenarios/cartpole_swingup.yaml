@@ -3,8 +3,10 @@
 # distance l from the pivot, frictionless). theta = 0 hangs down, theta = pi
 # is upright. Hermite-Simpson trajectory optimisation from rest hanging down
 # to rest upright in 2.5 s, with the cart kept within |x| <= 1 m of the rail's
-# centre and |F| <= 20 N; then the plan replayed open loop and under the
-# stabilizing finite-horizon LQR (clipped to the same force bound) to 4 s.
+# centre and |F| <= 12 N (the plan rides the force bound on its first swings
+# and reaches x = 0.94 m); then the plan replayed open loop (it falls off the
+# unstable upright) and under the stabilizing finite-horizon LQR, clipped to
+# the same force bound, to 4 s. Vectors by state and control name.
 name: cartpole_swingup
 plant:
   type: equations
@@ -31,8 +33,8 @@ trajopt:
   R: 0.01
   x_lower: {x: -1.0}
   x_upper: {x: 1.0}
-  u_lower: {F: -20}
-  u_upper: {F: 20}
+  u_lower: {F: -12}
+  u_upper: {F: 12}
   x_goal: {theta: 3.141592653589793}
   terminal_state_constraint: true
   terminal_control_constraint: true
