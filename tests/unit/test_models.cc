@@ -1,6 +1,7 @@
 // Plants: right-hand sides against the spec's values (section 10), and the
 // AutoDiff Jacobians and weighted Hessians against central differences.
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <random>
 #include <string>
@@ -20,6 +21,8 @@
 #include "nmpc_sim/models/quadcopter.h"
 #include "nmpc_sim/models/tape_ad.h"
 #include "nmpc_sim/ocp/rk4_step.h"
+#include "nmpc_sim/scenario/scenario_io.h"
+#include "nmpc_sim/scenario/scenario_plant.h"
 
 using nmpc::MakePlant;
 using nmpc::Plant;
@@ -171,6 +174,51 @@ TEST_CASE("equation plants' derivatives match central differences", "[models][ex
   const nmpc::EquationsPlant quad(equation_models::Quadcopter());
   CheckDerivatives(quad, Vec({0.1, -0.2, 0.3, 0.2, -0.3, 0.4, 0.5, -0.1, 0.2, 0.3, -0.2, 0.1}),
                    Vec({4.0, 5.0, 6.0, 4.5}));
+}
+
+// The factory over shipped scenarios: every equations plant under scenarios/
+// (the shipped plants as equations, and the systems written only as
+// equations: cart-pole, car, CSTR) is checked as it is read, so a new
+// scenario is tested by being shipped. Points: x0 and two random points
+// about it (steps scaled to each state's size), random controls about the
+// middle of the scenario's control bounds where it has them.
+TEST_CASE("every shipped equations plant's derivatives match central differences",
+          "[models][expr]") {
+  namespace fs = std::filesystem;
+  const fs::path source = NMPC_SIM_SOURCE_DIR;
+  int plants = 0;
+  for (const fs::path dir : {source / "scenarios", source / "scenarios" / "equations"}) {
+    for (const auto& entry : fs::directory_iterator(dir)) {
+      if (entry.path().extension() != ".yaml") continue;
+      const nmpc::Scenario s = nmpc::LoadScenario(entry.path().string());
+      if (s.plant.type != "equations") continue;
+      INFO(entry.path().filename().string());
+      const auto plant = nmpc::MakeScenarioPlant(s.plant);
+      const int nx = plant->num_states(), nu = plant->num_controls();
+      Eigen::VectorXd x0 = s.plant.x0.values;
+      if (x0.size() != nx) x0 = Eigen::VectorXd::Zero(nx);
+      Eigen::VectorXd u_mid = Eigen::VectorXd::Zero(nu);
+      const nmpc::VectorSpec* lower = nullptr;
+      const nmpc::VectorSpec* upper = nullptr;
+      if (s.controller) lower = &s.controller->nmpc.u_lower, upper = &s.controller->nmpc.u_upper;
+      if (s.trajopt) lower = &s.trajopt->u_lower, upper = &s.trajopt->u_upper;
+      if (lower && lower->is_set && upper && upper->is_set)
+        u_mid = (lower->Resolve(nu, 0.0) + upper->Resolve(nu, 0.0)) / 2;
+      std::mt19937 rng(11);
+      std::normal_distribution<double> normal;
+      for (int k = 0; k < 3; ++k) {
+        Eigen::VectorXd x = x0, u = u_mid;
+        if (k > 0) {
+          for (int i = 0; i < nx; ++i) x(i) += 0.2 * (1 + 0.05 * std::abs(x0(i))) * normal(rng);
+          for (int i = 0; i < nu; ++i) u(i) += 0.5 * (1 + 0.05 * std::abs(u_mid(i))) * normal(rng);
+        }
+        INFO("point " << k);
+        CheckDerivatives(*plant, x, u);
+      }
+      ++plants;
+    }
+  }
+  CHECK(plants >= 9);  // 5 under scenarios/equations, 4 systems
 }
 
 TEST_CASE("every plant names its states and controls with one unit each, and ranges its parameters", "[models]") {
