@@ -25,6 +25,11 @@ class Resolver {
   Resolver(Scenario* s, const ScenarioMarks& marks, std::vector<ScenarioIssue>* issues)
       : s_(*s), marks_(marks), issues_(issues) {
     const PlantSpec& p = s_.plant;
+    // A names list that could not be read whole would make every name it
+    // lost "unknown": its own error says enough.
+    for (const ScenarioIssue& issue : *issues)
+      for (const char* key : {"plant.type", "plant.states", "plant.controls"})
+        if (issue.path.rfind(key, 0) == 0) return;
     if (p.type == "equations") {
       states_ = p.states;
       controls_ = p.controls;
