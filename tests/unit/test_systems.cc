@@ -219,6 +219,24 @@ TEST_CASE("e2e: NMPC takes the CSTR to its set point riding the temperature limi
   const nlohmann::json summary = ReadJson(out / "summary.json");
   CHECK(summary["solves"]["failures"].get<int>() == 0);
   CHECK(summary["degradation"]["state_bound_violation_rows"].get<int>() == 0);
+  // The scenario's vectors by name are written by position in the resolved
+  // scenario, which reruns to the same trajectory byte for byte.
+  std::ifstream resolved_in(out / "scenario.resolved.yaml");
+  std::stringstream resolved;
+  resolved << resolved_in.rdbuf();
+  CHECK_THAT(resolved.str(), Catch::Contains("x_upper: [.inf, 368]"));
+  CHECK_THAT(resolved.str(), Catch::Contains("x0: [0.5, 350]"));
+  const fs::path again = FreshDir("cstr_again");
+  REQUIRE(RunBinary("run " + (out / "scenario.resolved.yaml").string() + " -o " + again.string()) ==
+          0);
+  auto text = [](const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  };
+  CHECK(text(out / "trajectory.csv") == text(again / "trajectory.csv"));
+  fs::remove_all(again);
   fs::remove_all(out);
 
   // Without the limit the same controller overshoots it.
