@@ -159,3 +159,18 @@ TEST_CASE("LQR control bounds: scalar or per control, lower <= upper; not in rep
   CHECK_THROWS_WITH(LoadScenario(trajopt, {ParseOverride("replay.lqr.u_upper=8")}),
                     Catch::Contains("the replay's LQR is clipped to trajopt.u_upper"));
 }
+
+TEST_CASE("a trajopt without a replay section is told only what the replay needs", "[scenario]") {
+  // Keys a section does not use are errors only where written: an absent
+  // replay section holds no replay.lqr.u_lower.
+  const std::string text =
+      "name: t\nplant: {type: pendulum, x0: [0, 0]}\ntrajopt: {tf: 1, Q: 1, R: 1}\n";
+  try {
+    LoadScenarioFromString(text, "t.yaml");
+    FAIL("accepted");
+  } catch (const ScenarioError& e) {
+    std::vector<std::string> paths;
+    for (const auto& issue : e.issues()) paths.push_back(issue.path);
+    CHECK(paths == std::vector<std::string>{"replay.lqr.Q", "replay.lqr.R"});
+  }
+}
