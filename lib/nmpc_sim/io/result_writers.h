@@ -4,6 +4,7 @@
 // double, so identical runs give byte-identical files.
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "nmpc_sim/controllers/controller.h"
@@ -19,8 +20,11 @@ std::string FormatNumber(double v);
 /// Header t, states, controls, ref_<state> (if the reference has states),
 /// ref_<control> (if it has controls: the feed-forward); one row per
 /// simulation row. A reference that cannot be evaluated at a row gives nan.
-std::string TrajectoryCsv(const Plant& plant, const Reference* reference,
-                          const SimulationResult& result);
+/// `extra` columns (name, one value per row), if any, come last (a run's
+/// dist_<name> disturbance columns).
+std::string TrajectoryCsv(
+    const Plant& plant, const Reference* reference, const SimulationResult& result,
+    const std::vector<std::pair<std::string, std::vector<double>>>& extra = {});
 
 /// t, status, iterations, objective, constraint_violation, solve_wall_s, eval_wall_s.
 std::string SolvesCsv(const std::vector<SolveRecord>& solves);

@@ -2,6 +2,7 @@
 
 #include "nmpc_sim/models/acrobot.h"
 #include "nmpc_sim/models/autodiff_plant.h"
+#include "nmpc_sim/models/plant_wrapper.h"
 #include "nmpc_sim/models/quadcopter.h"
 
 namespace nmpc {
@@ -9,7 +10,7 @@ namespace {
 
 template <typename Model>
 const AutoDiffPlant<Model>* As(const Plant& plant) {
-  return dynamic_cast<const AutoDiffPlant<Model>*>(&plant);
+  return dynamic_cast<const AutoDiffPlant<Model>*>(&UnwrappedPlant(plant));
 }
 
 }  // namespace

@@ -14,9 +14,50 @@
 #include "nmpc_sim/runner/scenario_objects.h"
 #include "nmpc_sim/scenario/scenario_resolve.h"
 #include "nmpc_sim/scenario/scenario_io.h"
+#include "nmpc_sim/simulation/disturbance.h"
 #include "nmpc_sim/simulation/simulator.h"
 
 namespace nmpc {
+namespace {
+
+using DisturbanceColumnList = std::vector<std::pair<std::string, std::vector<double>>>;
+
+/// dist_<name>: the total disturbance on each disturbed state and control at
+/// every row (states first, then controls, in the plant's order).
+DisturbanceColumnList DisturbanceColumns(const DisturbedPlant& plant, const SimulationResult& result) {
+  const int nx = plant.num_states(), nu = plant.num_controls();
+  std::vector<bool> on(nx + nu, false);
+  for (const Disturbance& d : plant.disturbances())
+    on[d.target == Disturbance::Target::kState ? d.index : nx + d.index] = true;
+  DisturbanceColumnList columns;
+  std::vector<int> which;
+  for (int i = 0; i < nx + nu; ++i) {
+    if (!on[i]) continue;
+    columns.push_back({"dist_" + (i < nx ? plant.state_names()[i] : plant.control_names()[i - nx]), {}});
+    which.push_back(i);
+  }
+  Eigen::VectorXd dx, du;
+  for (const double t : result.times) {
+    plant.Offsets(t, &dx, &du);
+    for (size_t c = 0; c < which.size(); ++c)
+      columns[c].second.push_back(which[c] < nx ? dx(which[c]) : du(which[c] - nx));
+  }
+  return columns;
+}
+
+nlohmann::ordered_json DisturbancesJson(const Scenario& scenario, const DisturbedPlant& plant) {
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (size_t i = 0; i < plant.disturbances().size(); ++i) {
+    const Disturbance& d = plant.disturbances()[i];
+    const bool state = d.target == Disturbance::Target::kState;
+    list.push_back({{"on", state ? plant.state_names()[d.index] : plant.control_names()[d.index]},
+                    {"target", state ? "state" : "control"},
+                    {"kind", scenario.disturbances[i].kind}});
+  }
+  return list;
+}
+
+}  // namespace
 
 SimulatorOptions MakeSimulatorOptions(const Scenario& s) {
   SimulatorOptions o;
@@ -34,11 +75,16 @@ RunReport RunScenario(const Scenario& scenario, const RunOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   AtomicOutputDirectory out(options.output_dir, options.force);  // refuses before any work
 
-  auto plant = BuildPlant(scenario);
+  const std::shared_ptr<const Plant> plant = BuildPlant(scenario);
+  // What the simulator integrates: the plant with the scenario's
+  // disturbances, if any (the controller's model never sees them).
+  const std::shared_ptr<const DisturbedPlant> disturbed = BuildDisturbedPlant(scenario, plant);
+  const Plant& simulated = disturbed ? static_cast<const Plant&>(*disturbed) : *plant;
   // What the controller and the reference believe (controller.model; by
   // default the plant itself).
   const std::unique_ptr<Plant> model = BuildControllerModel(scenario);
   SimulatorOptions sim_options = MakeSimulatorOptions(scenario);
+  if (disturbed) sim_options.plant_break_times = disturbed->BreakTimes();
   // A validated scenario whose objects cannot be set up (the reference is
   // singular at t0 for x0: reference, a Riccati equation without a
   // stabilising solution, ...) is a run that failed at t0, with its files.
@@ -76,12 +122,14 @@ RunReport RunScenario(const Scenario& scenario, const RunOptions& options) {
         options.progress(p);
       };
     }
-    result = Simulate(*plant, *controller, x0, sim_options, progress);
+    result = Simulate(simulated, *controller, x0, sim_options, progress);
   }
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  out.WriteFile("trajectory.csv", TrajectoryCsv(*plant, reference.get(), result));
+  out.WriteFile("trajectory.csv", TrajectoryCsv(*plant, reference.get(), result,
+                                                disturbed ? DisturbanceColumns(*disturbed, result)
+                                                          : DisturbanceColumnList{}));
   nlohmann::ordered_json summary;
   summary["nmpc_sim_version"] = NMPC_SIM_VERSION;
   summary["scenario"] = scenario.name;
@@ -91,6 +139,7 @@ RunReport RunScenario(const Scenario& scenario, const RunOptions& options) {
   if (scenario.controller && scenario.controller->model)
     summary["controller_model"] = {{"type", model->type_name()},
                                    {"params", PlantParametersJson(*model)}};
+  if (disturbed) summary["disturbances"] = DisturbancesJson(scenario, *disturbed);
   summary["controller"] = {
       {"type", controller ? controller->type_name() : scenario.controller->type}};
   if (scenario.controller && scenario.controller->type == "nmpc")

@@ -118,6 +118,15 @@ struct FiniteHorizonLqrSpec {
   double t0 = 0.0, tf = 0.0;                 ///< s; tf <= t0 means the simulation's t_end
   std::string nominal_interpolation = "cubic";  ///< linear | cubic
   double rtol = 1e-5, atol = 1e-5;           ///< Riccati integration
+  /// Cross weight of 2 (x - xd)' N (u - ud): nx rows of nu numbers (default 0).
+  std::vector<Eigen::VectorXd> N;
+  /// controller only: CSV (t, then every state and/or every control) of the
+  /// desired xd(t), ud(t) (default: the nominal, i.e. the reference).
+  std::string desired_file;
+  /// controller only: CSV (t, then Q_<state> and/or R_<control> columns) of
+  /// time-varying diagonal entries of Q(t), R(t), linear between rows and
+  /// held beyond them; entries without a column keep Q's or R's.
+  std::string weights_file;
   /// controller.type finite_horizon_lqr: the law is clipped to these
   /// (default none); a trajopt replay uses trajopt.u_lower / u_upper.
   VectorSpec u_lower, u_upper;
@@ -146,6 +155,20 @@ struct SimulationSpec {
   /// Drives every random source of the run (simulation/random_stream.h);
   /// the same seed gives byte-identical results.
   int seed = 0;
+};
+
+/// One entry of `disturbances` (simulation/disturbance.h): acts on the
+/// plant only, in the plant's units (a state's: per second).
+struct DisturbanceSpec {
+  std::string on;                            ///< state or control name, or a state index; required
+  std::string kind;                          ///< constant | step | sinusoid | random; required
+  double value = 0.0;                        ///< constant, step
+  double at = 0.0;                           ///< step: s
+  double amplitude = 0.0;                    ///< sinusoid
+  double frequency = 0.0;                    ///< sinusoid: Hz
+  double phase = 0.0;                        ///< sinusoid: rad
+  double std = 0.0;                          ///< random
+  double bandwidth = 0.0;                    ///< random: Hz
 };
 
 struct OutputSpec {
@@ -193,6 +216,7 @@ struct Scenario {
   std::optional<ControllerSpec> controller;  ///< run
   std::optional<TrajoptSpec> trajopt;        ///< trajopt
   ReplaySpec replay;                         ///< trajopt
+  std::vector<DisturbanceSpec> disturbances;  ///< run: on the plant (default none)
   SimulationSpec simulation;
   OutputSpec output;
   std::string source_file;                   ///< not serialized

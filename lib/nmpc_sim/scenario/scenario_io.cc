@@ -340,6 +340,41 @@ class Reader {
     Section(key, doc, [&] { body(&**value); });
   }
 
+  /// A list of maps, each read by `body` with the path key[i].
+  template <class T, class F>
+  void List(const char* key, const char* /*doc*/, std::vector<T>* values, F&& body) {
+    Frame& f = frames_.back();
+    f.visited.push_back(key);
+    if (!f.valid || f.names_only) return;
+    const std::string path = Join(f.path, key);
+    const YAML::Node n = Get(f, key);
+    if (!n || n.IsNull()) return;
+    Mark(path, n);
+    if (!n.IsSequence()) {
+      Error(n, path, fmt::format("expected a list of maps, found {}", Describe(n)));
+      return;
+    }
+    if (!CheckListLength(n, path, ScenarioLimits::kMaxListLength)) return;
+    values->assign(n.size(), T());
+    for (size_t i = 0; i < n.size(); ++i) {
+      const std::string item = fmt::format("{}[{}]", path, i);
+      const YAML::Node e = n[i];
+      Mark(item, e);
+      Frame child{YAML::Node(YAML::NodeType::Map), item, {}, true, true, YAML::Node(), {}, false};
+      if (!e.IsMap()) {
+        Error(e, item, fmt::format("expected a map, found {}", Describe(e)));
+        child.valid = false;
+      } else {
+        CheckDuplicates(e, item);
+        child.node = e;
+      }
+      frames_.push_back(child);
+      body(&(*values)[i]);
+      CheckUnknown(frames_.back());
+      frames_.pop_back();
+    }
+  }
+
  private:
   struct Frame {
     YAML::Node node;
@@ -736,6 +771,19 @@ class Writer {
     if (!value->has_value()) return;
     Section(key, doc, [&] { body(&**value); });
   }
+  template <class T, class F>
+  void List(const char* key, const char*, std::vector<T>* values, F&& body) {
+    if (values->empty()) return;
+    YAML::Node items(YAML::NodeType::Sequence);
+    for (T& v : *values) {
+      YAML::Node child(YAML::NodeType::Map);
+      stack_.push_back(child);
+      body(&v);
+      stack_.pop_back();
+      items.push_back(child);
+    }
+    stack_.back()[key] = items;
+  }
 
  private:
   static YAML::Node Scalar(const std::string& s) { return YAML::Node(s); }
@@ -882,6 +930,14 @@ class Documenter {
   void OptionalSection(const char* key, const char* doc, std::optional<T>*, F&& body) {
     T value;
     Section(key, doc, [&] { body(&value); });
+  }
+  template <class T, class F>
+  void List(const char* key, const char* doc, std::vector<T>*, F&& body) {
+    docs_->push_back({Path(key), "list of maps", "empty", doc, false});
+    prefix_.push_back(std::string(key) + "[]");
+    T value;
+    body(&value);
+    prefix_.pop_back();
   }
 
  private:

@@ -22,6 +22,11 @@ std::string Absolute(const Scenario& scenario, const std::string& path) {
 Scenario ResolvedForRerun(const Scenario& scenario) {
   Scenario s = scenario;
   if (s.reference.type == "table") s.reference.file = Absolute(scenario, s.reference.file);
+  if (s.controller) {
+    FiniteHorizonLqrSpec& l = s.controller->fh_lqr;
+    l.desired_file = Absolute(scenario, l.desired_file);
+    l.weights_file = Absolute(scenario, l.weights_file);
+  }
   if (s.trajopt) {
     for (GuessSpec* g : {&s.trajopt->state_guess, &s.trajopt->control_guess})
       if (g->type == "table") g->file = Absolute(scenario, g->file);

@@ -8,6 +8,7 @@
 //   a->Choice(key, &string_value, {choices}, doc, required = false)
 //   a->Section(key, doc, [&] { ... nested fields ... })
 //   a->OptionalSection(key, doc, &std::optional<T>, [&](T*) { ... })
+//   a->List(key, doc, &std::vector<T>, [&](T*) { ... keys of one item ... })
 //   a->Variants(type_value)  -> the type names whose fields to visit
 
 #include <string>
@@ -70,12 +71,24 @@ void SerializeFhLqr(A* a, FiniteHorizonLqrSpec* s, bool bounds) {
             "state interpolation of the nominal between knots");
   a->Field("rtol", &s->rtol, "relative tolerance of the Riccati integration");
   a->Field("atol", &s->atol, "absolute tolerance of the Riccati integration");
+  a->Field("N", &s->N,
+           "cross weight of 2 (x - xd)' N (u - ud): one row per state, one number per "
+           "control (default 0); [Q N; N' R] must be positive semidefinite");
   if (bounds) {
+    a->Field("desired_file", &s->desired_file,
+             "CSV: a t column, then every state and/or every control: the desired xd(t), "
+             "ud(t), linear between rows (default: the nominal, i.e. the reference)");
+    a->Field("weights_file", &s->weights_file,
+             "CSV: a t column, then Q_<state> and/or R_<control> columns: time-varying "
+             "diagonal entries of Q(t), R(t), linear between rows, held beyond them (the "
+             "others keep Q's and R's)");
     a->Field("u_lower", &s->u_lower,
              "the control is clipped to these: scalar or per control (default none)");
     a->Field("u_upper", &s->u_upper,
              "the control is clipped to these: scalar or per control (default none)");
   } else {
+    a->NotApplicable("desired_file", "the replay's LQR tracks the plan");
+    a->NotApplicable("weights_file", "the replay's LQR has constant weights");
     a->NotApplicable("u_lower", "the replay's LQR is clipped to trajopt.u_lower");
     a->NotApplicable("u_upper", "the replay's LQR is clipped to trajopt.u_upper");
   }
@@ -298,6 +311,37 @@ void Serialize(A* a, Scenario* s) {
     a->Section("lqr", "the stabilizing finite-horizon LQR", [&] {
       SerializeFhLqr(a, &s->replay.lqr, false);
     });
+  });
+  a->List("disturbances",
+          "disturbances acting on the simulated plant, never on the controller's model "
+          "(nmpc-sim run); each adds to d/dt of a state (in the state's units per second: "
+          "on a velocity an acceleration, i.e. force / mass) or to a control the plant "
+          "receives (in its units)",
+          &s->disturbances, [&](DisturbanceSpec* d) {
+    a->Field("on", &d->on, "the state or control it acts on: a name, or a state's index", true);
+    a->Choice("kind", &d->kind, {"constant", "step", "sinusoid", "random"},
+              "constant | step (value from `at` on) | sinusoid | random (band-limited, "
+              "seeded by simulation.seed)",
+              true);
+    for (const std::string& v : a->Variants(d->kind)) {
+      if (v == "constant") {
+        a->Field("value", &d->value, "the constant value", true);
+      } else if (v == "step") {
+        a->Field("value", &d->value, "the value from `at` on (0 before)", true);
+        a->Field("at", &d->at, "the time of the step [s]", true);
+      } else if (v == "sinusoid") {
+        a->Field("amplitude", &d->amplitude, "amplitude: amplitude sin(2 pi frequency t + phase)",
+                 true);
+        a->Field("frequency", &d->frequency, "frequency [Hz], >= 0", true);
+        a->Field("phase", &d->phase, "phase at t = 0 [rad]");
+      } else if (v == "random") {
+        a->Field("std", &d->std, "standard deviation, >= 0", true);
+        a->Field("bandwidth", &d->bandwidth,
+                 "highest frequency [Hz], > 0: a sum of 64 seeded random-phase sinusoids, "
+                 "one in each of 64 equal bands of (0, bandwidth]",
+                 true);
+      }
+    }
   });
   a->Section("simulation", "closed-loop simulation", [&] {
     a->Field("t0", &s->simulation.t0, "start time [s]");

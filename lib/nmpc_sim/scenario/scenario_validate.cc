@@ -1,7 +1,9 @@
 #include "nmpc_sim/scenario/scenario_validate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
@@ -11,6 +13,7 @@
 #include "nmpc_sim/ocp/transcription_capabilities.h"
 #include "nmpc_sim/references/table_reference.h"
 #include "nmpc_sim/scenario/scenario_plant.h"
+#include "nmpc_sim/simulation/disturbance.h"
 #include "nmpc_sim/solvers/ipopt_options.h"
 #include "nmpc_sim/solvers/linear_solver_probe.h"
 
@@ -219,6 +222,7 @@ class Checker {
                         "flatness, table with state columns, or constant with state)");
     if (s_.controller) CheckController(*s_.controller);
     if (s_.controller && s_.controller->model) CheckControllerModel();
+    CheckDisturbances();
     if (s_.trajopt) CheckTrajopt(*s_.trajopt);
     if (s_.controller && s_.trajopt)
       Error("trajopt", "a scenario has either a controller (run) or a trajopt section, not both");
@@ -258,6 +262,44 @@ class Checker {
       Error("controller.model",
             fmt::format("expected a model with the plant's controls {}, found {}",
                         list(control_names_), list(model->control_names())));
+  }
+
+  // disturbances: each acts on a state or control of the plant, with
+  // parameters in range; a run's only (a trajopt plans without them).
+  void CheckDisturbances() {
+    if (s_.disturbances.empty()) return;
+    if (s_.trajopt) {
+      Error("disturbances", "disturbances act on a run's plant (nmpc-sim run); a trajopt "
+                            "scenario has none: remove them");
+      return;
+    }
+    std::vector<std::string> targets = state_names_;
+    targets.insert(targets.end(), control_names_.begin(), control_names_.end());
+    std::string list;
+    for (const auto& n : targets) list += (list.empty() ? "" : ", ") + n;
+    for (size_t i = 0; i < s_.disturbances.size(); ++i) {
+      const DisturbanceSpec& d = s_.disturbances[i];
+      const std::string path = fmt::format("disturbances[{}]", i);
+      Disturbance target;
+      if (!d.on.empty() && !FindDisturbanceTarget(d.on, state_names_, control_names_, &target)) {
+        const bool digits = std::all_of(d.on.begin(), d.on.end(),
+                                        [](char c) { return c >= '0' && c <= '9'; });
+        if (digits)
+          Error(path + ".on", fmt::format("expected a state index 0 to {}, found {}", nx_ - 1,
+                                          ShownText(d.on)));
+        else
+          Error(path + ".on", fmt::format("unknown state or control '{}'{}; expected one of {} "
+                                          "(or a state index)",
+                                          ShownText(d.on), DidYouMean(d.on, targets), list));
+      }
+      if (d.kind == "sinusoid" && d.frequency < 0)
+        Error(path + ".frequency", fmt::format("expected a frequency >= 0, found {}", d.frequency));
+      if (d.kind == "random") {
+        if (d.std < 0) Error(path + ".std", fmt::format("expected a std >= 0, found {}", d.std));
+        if (!(d.bandwidth > 0))
+          Error(path + ".bandwidth", fmt::format("expected a bandwidth > 0, found {}", d.bandwidth));
+      }
+    }
   }
 
   std::unique_ptr<Plant> MakePlantOrNull() {
@@ -593,6 +635,142 @@ class Checker {
     Weight(path + ".Qf", l.Qf, nx_, false, false);
     Tolerance(path + ".rtol", l.rtol);
     Tolerance(path + ".atol", l.atol);
+    CheckFhLqrExtensions(path, l);
+  }
+
+  // N (nx x nu, [Q N; N' R] positive semidefinite, R positive definite at
+  // every row of the weights table), desired_file (xd, ud), weights_file.
+  void CheckFhLqrExtensions(const std::string& path, const FiniteHorizonLqrSpec& l) {
+    Eigen::MatrixXd N = Eigen::MatrixXd::Zero(nx_, nu_);
+    bool sizes_ok = true;
+    if (!l.N.empty()) {
+      if (static_cast<int>(l.N.size()) != nx_) {
+        Error(path + ".N", fmt::format("expected {} rows (one per state), found {}", nx_, l.N.size()));
+        sizes_ok = false;
+      } else {
+        for (int i = 0; i < nx_; ++i) {
+          if (l.N[i].size() != nu_) {
+            Error(fmt::format("{}.N[{}]", path, i),
+                  fmt::format("expected {} numbers (one per control), found {}", nu_, l.N[i].size()));
+            sizes_ok = false;
+          } else {
+            N.row(i) = l.N[i].transpose();
+          }
+        }
+      }
+    }
+    const auto weight_ok = [&](const MatrixSpec& m, int n) {
+      return m.is_set && (m.form == MatrixSpec::Form::kScalar || m.values.rows() == n);
+    };
+    if (!sizes_ok || !weight_ok(l.Q, nx_) || !weight_ok(l.R, nu_)) return;
+    const Eigen::MatrixXd Q = l.Q.Resolve(nx_), R = l.R.Resolve(nu_);
+    std::vector<std::pair<Eigen::MatrixXd, Eigen::MatrixXd>> weights{{Q, R}};
+    if (!l.weights_file.empty()) CheckWeightsTable(path + ".weights_file", l.weights_file, Q, R, &weights);
+    if (!l.desired_file.empty()) CheckDesiredTable(path + ".desired_file", l.desired_file);
+    if (l.N.empty()) return;
+    for (const auto& [Qt, Rt] : weights) {
+      Eigen::MatrixXd W(nx_ + nu_, nx_ + nu_);
+      W << 0.5 * (Qt + Qt.transpose()), N, N.transpose(), 0.5 * (Rt + Rt.transpose());
+      const double scale = std::max(1.0, W.cwiseAbs().maxCoeff());
+      const double lambda_min =
+          Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(W).eigenvalues().minCoeff();
+      if (lambda_min < -1e-12 * scale) {
+        Error(path + ".N", fmt::format("expected [Q N; N' R] positive semidefinite (a convex "
+                                       "cost), found smallest eigenvalue {:.6g}",
+                                       lambda_min));
+        return;
+      }
+    }
+  }
+
+  // A CSV table with a t column of strictly increasing times and one row at
+  // least; null (with the error reported) otherwise.
+  std::optional<CsvTable> ReadTimeTable(const std::string& key, const std::string& file) {
+    const std::string path = ResolveScenarioPath(s_, file);
+    CsvTable table;
+    try {
+      table = ReadCsvTable(path);
+    } catch (const std::exception& e) {
+      Error(key, e.what());
+      return std::nullopt;
+    }
+    if (table.header.empty() || table.header[0] != "t") {
+      Error(key, fmt::format("{}: expected the first column to be 't', found '{}'", path,
+                             table.header.empty() ? "" : table.header[0]));
+      return std::nullopt;
+    }
+    if (table.rows.rows() < 1) {
+      Error(key, fmt::format("{}: no data rows (expected at least one)", path));
+      return std::nullopt;
+    }
+    for (Eigen::Index i = 1; i < table.rows.rows(); ++i)
+      if (!(table.rows(i, 0) > table.rows(i - 1, 0))) {
+        Error(key, fmt::format("{}: times must increase strictly (data row {}: t = {} after {})",
+                               path, i + 1, table.rows(i, 0), table.rows(i - 1, 0)));
+        return std::nullopt;
+      }
+    return table;
+  }
+
+  // desired_file: every state or none, every control or none, not neither.
+  void CheckDesiredTable(const std::string& key, const std::string& file) {
+    const auto table = ReadTimeTable(key, file);
+    if (!table) return;
+    const std::string path = ResolveScenarioPath(s_, file);
+    std::vector<std::string> known = state_names_;
+    known.insert(known.end(), control_names_.begin(), control_names_.end());
+    int states = 0, controls = 0;
+    for (size_t c = 1; c < table->header.size(); ++c) {
+      const std::string& name = table->header[c];
+      if (std::find(state_names_.begin(), state_names_.end(), name) != state_names_.end()) ++states;
+      else if (std::find(control_names_.begin(), control_names_.end(), name) != control_names_.end()) ++controls;
+      else Error(key, fmt::format("{}: unknown column '{}'{}", path, name, DidYouMean(name, known)));
+    }
+    if ((states != 0 && states != nx_) || (controls != 0 && controls != nu_) ||
+        states + controls == 0)
+      Error(key, fmt::format("{}: expected every state column or none and every control column "
+                             "or none (not neither), found {} of {} states and {} of {} controls",
+                             path, states, nx_, controls, nu_));
+  }
+
+  // weights_file: Q_<state> >= 0 and R_<control> columns; at every row Q
+  // positive semidefinite and R positive definite (then so are the linear
+  // interpolants between rows); the rows' (Q, R) are appended to `weights`.
+  void CheckWeightsTable(const std::string& key, const std::string& file, const Eigen::MatrixXd& Q,
+                         const Eigen::MatrixXd& R,
+                         std::vector<std::pair<Eigen::MatrixXd, Eigen::MatrixXd>>* weights) {
+    const auto table = ReadTimeTable(key, file);
+    if (!table) return;
+    const std::string path = ResolveScenarioPath(s_, file);
+    std::vector<std::string> known;
+    for (const auto& n : state_names_) known.push_back("Q_" + n);
+    for (const auto& n : control_names_) known.push_back("R_" + n);
+    std::vector<std::pair<int, size_t>> q, r;  // (index, column)
+    for (size_t c = 1; c < table->header.size(); ++c) {
+      const auto it = std::find(known.begin(), known.end(), table->header[c]);
+      if (it == known.end()) {
+        Error(key, fmt::format("{}: unknown column '{}'{}; expected Q_<state> or R_<control>", path,
+                               table->header[c], DidYouMean(table->header[c], known)));
+        return;
+      }
+      const int i = static_cast<int>(it - known.begin());
+      if (i < nx_) q.push_back({i, c}); else r.push_back({i - nx_, c});
+    }
+    for (Eigen::Index k = 0; k < table->rows.rows(); ++k) {
+      Eigen::MatrixXd Qk = Q, Rk = R;
+      for (const auto& [i, c] : q) Qk(i, i) = table->rows(k, c);
+      for (const auto& [j, c] : r) Rk(j, j) = table->rows(k, c);
+      const double lq = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (Qk + Qk.transpose())).eigenvalues().minCoeff();
+      const double lr = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (Rk + Rk.transpose())).eigenvalues().minCoeff();
+      if (lq < -1e-12 * std::max(1.0, Qk.cwiseAbs().maxCoeff()) ||
+          !(lr > 1e-12 * std::max(1.0, Rk.cwiseAbs().maxCoeff()))) {
+        Error(key, fmt::format("{}: data row {} (t = {}): expected Q positive semidefinite and R "
+                               "positive definite, found smallest eigenvalues {:.6g} and {:.6g}",
+                               path, k + 1, table->rows(k, 0), lq, lr));
+        return;
+      }
+      weights->push_back({Qk, Rk});
+    }
   }
 
   void CheckGuess(const std::string& path, const GuessSpec& g, int n, const char* what) {

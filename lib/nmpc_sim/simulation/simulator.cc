@@ -11,6 +11,7 @@
 
 #include "nmpc_sim/models/equations_plant.h"
 #include "nmpc_sim/models/plant_singularity.h"
+#include "nmpc_sim/models/plant_wrapper.h"
 
 namespace nmpc {
 namespace odeint = boost::numeric::odeint;
@@ -28,6 +29,8 @@ bool SimulatorOptions::IsValid(std::string* error) const {
   if (!(max_step > 0)) return fail("max_step must be > 0");
   if (max_steps <= 0) return fail("max_steps must be > 0");
   if (!(wall_time_budget_s >= 0)) return fail("wall_time_budget_s must be >= 0");
+  for (double b : plant_break_times)
+    if (!std::isfinite(b)) return fail("plant_break_times must be finite");
   return true;
 }
 
@@ -82,6 +85,8 @@ class ClosedLoopRhs {
         x_(plant.num_states()), u_held_(Eigen::VectorXd::Zero(plant.num_controls())) {}
 
   void set_held_control(const Eigen::VectorXd& u) { u_held_ = u; }
+  /// The plant has breaks of its own: read it below a break, too.
+  void set_plant_breaks(bool on) { plant_breaks_ = on; }
   /// The next break of a continuous controller's law (+inf: none): at
   /// t >= segment_end the law is read at the largest double below it.
   void set_segment_end(double t) {
@@ -98,10 +103,10 @@ class ClosedLoopRhs {
         throw std::runtime_error(fmt::format("non-finite control from the controller at t = {}", t));
       u = &u_cont_;
     }
-    plant_.Dynamics(x_, *u, t, &xdot_);
+    plant_.Dynamics(x_, *u, plant_breaks_ && t >= segment_end_ ? below_end_ : t, &xdot_);
     if (!AllFinite(xdot_)) {
       std::string where;  // an equations plant names the expression
-      if (const auto* equations = dynamic_cast<const EquationsPlant*>(&plant_))
+      if (const auto* equations = dynamic_cast<const EquationsPlant*>(&UnwrappedPlant(plant_)))
         if (const auto e = equations->FindNonFinite(x_, *u, t))
           where = fmt::format(" (plant.{}.{}: {})", e->section(), e->key(), e->message());
       throw std::runtime_error(fmt::format("non-finite plant derivative at t = {}{}", t, where));
@@ -113,6 +118,7 @@ class ClosedLoopRhs {
   const Plant& plant_;
   Controller& controller_;
   bool continuous_;
+  bool plant_breaks_ = false;
   double segment_end_ = std::numeric_limits<double>::infinity();
   double below_end_ = std::numeric_limits<double>::infinity();
   Eigen::VectorXd x_, u_held_, u_cont_, xdot_;
@@ -179,6 +185,13 @@ SimulationResult Simulate(const Plant& plant, Controller& controller, const Eige
     for (double b : controller.break_times())
       if (b > options.t0 && b < options.t_end && (breaks.empty() || b > breaks.back()))
         breaks.push_back(b);
+  if (!options.plant_break_times.empty()) {
+    for (double b : options.plant_break_times)
+      if (b > options.t0 && b < options.t_end) breaks.push_back(b);
+    std::sort(breaks.begin(), breaks.end());
+    breaks.erase(std::unique(breaks.begin(), breaks.end()), breaks.end());
+    rhs.set_plant_breaks(true);
+  }
   size_t next_break = 0;
   const double kNoBreak = std::numeric_limits<double>::infinity();
   rhs.set_segment_end(breaks.empty() ? kNoBreak : breaks[0]);

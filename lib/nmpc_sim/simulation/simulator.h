@@ -14,6 +14,12 @@
 // the largest double below the break, so each step integrates one smooth
 // piece of the law.
 //
+// The plant may have breaks of its own (SimulatorOptions::plant_break_times:
+// a step disturbance, simulation/disturbance.h): steps end on them too and
+// the integrator restarts there, and while any are given the plant's f is
+// read, like a continuous law, at the largest double below the break a step
+// ends on, so no step straddles the jump.
+//
 // Rows are recorded at every controller sample and, if output_dt > 0, on the
 // uniform grid t0 + j output_dt; the first row is at t0 and the last at t_end.
 // Steps are clipped to land exactly on every row time.
@@ -49,6 +55,9 @@ struct SimulatorOptions {
   /// ends as a fault in about a second instead of minutes.
   long max_steps = 1000000;
   double wall_time_budget_s = 0.0; ///< 0 = unlimited; checked between rows
+  /// Times (s) where the plant's right-hand side jumps (a step
+  /// disturbance); empty: none (and the plant is read at the step's own times).
+  std::vector<double> plant_break_times;
   bool IsValid(std::string* error) const;
 };
 

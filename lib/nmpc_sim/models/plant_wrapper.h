@@ -1,0 +1,25 @@
+#pragma once
+// A plant that wraps another (simulation/disturbance.h's DisturbedPlant: the
+// same model with disturbances added to its right-hand side). What depends
+// on the model itself rather than on f (the singular set of
+// models/plant_singularity.h, an equations plant's expression names) is
+// looked up on the innermost plant.
+
+#include "nmpc_sim/models/plant.h"
+
+namespace nmpc {
+
+class PlantWrapper : public Plant {
+ public:
+  /// The plant this one wraps.
+  virtual const Plant& wrapped() const = 0;
+};
+
+/// The innermost plant of a chain of wrappers (`plant` itself if it wraps none).
+inline const Plant& UnwrappedPlant(const Plant& plant) {
+  const Plant* p = &plant;
+  while (const auto* w = dynamic_cast<const PlantWrapper*>(p)) p = &w->wrapped();
+  return *p;
+}
+
+}  // namespace nmpc
