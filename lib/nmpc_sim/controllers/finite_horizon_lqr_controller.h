@@ -41,6 +41,10 @@
 // runner counts the samples at which the clip was active.
 // With a zero-order-hold nominal control, u0 (hence the law) jumps at the
 // nominal's knots; they are the law's break_times().
+// Q, R and N may vary with t (a scenario's weights_file schedules diagonal
+// entries of Q and R, linear between its rows, runner/scenario_objects.h);
+// the integration does not stop at such a schedule's rows (the adaptive
+// steps resolve their kinks), and R(t) must be positive definite throughout.
 
 #include <functional>
 #include <memory>
