@@ -298,7 +298,7 @@ _GREEK = {"phi": r"\phi", "theta": r"\theta", "psi": r"\psi", "omega": r"\omega"
           "alpha": r"\alpha", "beta": r"\beta", "gamma": r"\gamma", "delta": r"\delta",
           "tau": r"\tau", "eta": r"\eta", "lambda": r"\lambda", "mu": r"\mu", "rho": r"\rho",
           "sigma": r"\sigma", "xi": r"\xi", "zeta": r"\zeta", "kappa": r"\kappa"}
-_PREFIXES = ("ref_", "meas_", "est_")
+_PREFIXES = ("ref_", "meas_", "est_", "dist_")
 
 
 class Names:
@@ -365,7 +365,8 @@ def _tex_base(name):
 def split_columns(header, skip, summary, scenario):
     """(states, controls) of a trajectory-like CSV header: the columns are
     `skip` (t, or t_solve,k,t), the states, the controls, then prefixed
-    columns (ref_<state>, ref_<control>, meas_<state>, est_<state>). The
+    columns (ref_<state>, ref_<control>, meas_<state>, est_<state>,
+    dist_<state or control>: a disturbance, not plotted as a variable). The
     number of states comes, in this order, from summary.json's final_state
     (names), the meas_/est_ columns (states only), the ref_ columns when they
     cover only a leading part of the names, plant.x0 of the resolved
