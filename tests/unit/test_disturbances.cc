@@ -307,3 +307,29 @@ TEST_CASE("study: the lemniscate with the controller's mass 10 % off and a wind 
     CHECK(header.substr(header.size() - 16) == ",dist_dx,dist_dy");
   }
 }
+
+TEST_CASE("disturbance: the controller's model never sees it: the first plan is the undisturbed one",
+          "[disturbance][e2e][nmpc]") {
+  // The first solve sees only x0 and the model: its plan is byte-identical
+  // with and without a disturbance on the plant; the plans after it differ
+  // (the plant drifted from what the model predicted).
+  const std::string scenario =
+      (fs::path(NMPC_SIM_SOURCE_DIR) / "scenarios/pendulum_nmpc_dt.yaml").string();
+  const fs::path plain = FreshDir("plans_plain"), pushed = FreshDir("plans_pushed");
+  REQUIRE(RunBinary("run " + scenario + " -o " + plain.string() + " --set output.plans=true") == 0);
+  REQUIRE(RunBinary("run " + scenario + " -o " + pushed.string() +
+                    " --set output.plans=true --set 'disturbances=[{on: omega, kind: constant, value: 0.5}]'") == 0);
+  std::istringstream a(ReadText(plain / "plans.csv")), b(ReadText(pushed / "plans.csv"));
+  int first = 0, later_differ = 0;
+  for (std::string la, lb; std::getline(a, la) && std::getline(b, lb);) {
+    if (la.rfind("t_solve", 0) == 0) continue;
+    if (la.rfind("0,", 0) == 0) {
+      CHECK(la == lb);
+      ++first;
+    } else if (la != lb) {
+      ++later_differ;
+    }
+  }
+  CHECK(first == 6);  // N + 1 knots of the first plan
+  CHECK(later_differ > 0);
+}
