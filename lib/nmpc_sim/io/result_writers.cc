@@ -14,7 +14,7 @@ std::string FormatNumber(double v) {
 }
 
 std::string TrajectoryCsv(const Plant& plant, const Reference* reference,
-                          const SimulationResult& result) {
+                          const SimulationResult& result, const ExtraColumns* extra) {
   const bool with_ref = reference != nullptr && reference->has_state();
   const bool with_ref_u = reference != nullptr && reference->has_control();
   std::string out = "t";
@@ -24,6 +24,8 @@ std::string TrajectoryCsv(const Plant& plant, const Reference* reference,
     for (const auto& n : plant.state_names()) out += ",ref_" + n;
   if (with_ref_u)
     for (const auto& n : plant.control_names()) out += ",ref_" + n;
+  if (extra)
+    for (const auto& n : extra->names) out += "," + n;
   out += "\n";
   // A reference that cannot be evaluated at a row (it may be what ended the
   // run) gives nan columns, never a lost file.
@@ -45,6 +47,11 @@ std::string TrajectoryCsv(const Plant& plant, const Reference* reference,
     for (Eigen::Index j = 0; j < result.controls[i].size(); ++j) out += "," + FormatNumber(result.controls[i](j));
     if (with_ref) append_reference(&Reference::State, plant.num_states(), t);
     if (with_ref_u) append_reference(&Reference::Control, plant.num_controls(), t);
+    if (extra)
+      for (Eigen::Index j = 0; j < extra->values.cols(); ++j)
+        out += "," + FormatNumber(static_cast<Eigen::Index>(i) < extra->values.rows()
+                                      ? extra->values(static_cast<Eigen::Index>(i), j)
+                                      : NAN);
     out += "\n";
   }
   return out;

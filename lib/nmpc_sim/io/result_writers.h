@@ -16,11 +16,19 @@ namespace nmpc {
 /// Shortest round-trip decimal; "nan", "inf", "-inf" for non-finite values.
 std::string FormatNumber(double v);
 
+/// Columns appended after the reference's (meas_<state>, est_<state> of a
+/// sampled loop): values has one row per simulation row.
+struct ExtraColumns {
+  std::vector<std::string> names;
+  Eigen::MatrixXd values;
+};
+
 /// Header t, states, controls, ref_<state> (if the reference has states),
-/// ref_<control> (if it has controls: the feed-forward); one row per
-/// simulation row. A reference that cannot be evaluated at a row gives nan.
+/// ref_<control> (if it has controls: the feed-forward), then `extra`'s
+/// columns if given; one row per simulation row. A reference that cannot be
+/// evaluated at a row gives nan.
 std::string TrajectoryCsv(const Plant& plant, const Reference* reference,
-                          const SimulationResult& result);
+                          const SimulationResult& result, const ExtraColumns* extra = nullptr);
 
 /// t, status, iterations, objective, constraint_violation, solve_wall_s, eval_wall_s.
 std::string SolvesCsv(const std::vector<SolveRecord>& solves);

@@ -11,6 +11,7 @@
 #include "nmpc_sim/io/result_writers.h"
 #include "nmpc_sim/runner/control_saturation.h"
 #include "nmpc_sim/runner/run_summary.h"
+#include "nmpc_sim/runner/sampled_loop_setup.h"
 #include "nmpc_sim/runner/scenario_objects.h"
 #include "nmpc_sim/scenario/scenario_resolve.h"
 #include "nmpc_sim/scenario/scenario_io.h"
@@ -52,6 +53,8 @@ RunReport RunScenario(const Scenario& scenario, const RunOptions& options) {
     controller = BuildController(scenario, *model, reference);
     if (controller->sample_period() <= 0 && sim_options.output_dt <= 0)
       sim_options.output_dt = 0.01;  // a continuous controller has no samples to record at
+    // Measurement, estimator, delay, rate limits (runner/sampled_loop_setup.h).
+    controller = WrapInSampledLoop(scenario, *model, x0, sim_options, std::move(controller));
   } catch (const std::exception& e) {
     controller.reset();
     result.ok = false;
@@ -81,7 +84,11 @@ RunReport RunScenario(const Scenario& scenario, const RunOptions& options) {
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  out.WriteFile("trajectory.csv", TrajectoryCsv(*plant, reference.get(), result));
+  const auto* loop = dynamic_cast<const SampledLoop*>(controller.get());
+  ExtraColumns loop_columns;
+  if (loop) loop_columns = SampledLoopColumns(*loop, *plant, result, scenario.measurement.has_value());
+  out.WriteFile("trajectory.csv", TrajectoryCsv(*plant, reference.get(), result,
+                                                loop_columns.names.empty() ? nullptr : &loop_columns));
   nlohmann::ordered_json summary;
   summary["nmpc_sim_version"] = NMPC_SIM_VERSION;
   summary["scenario"] = scenario.name;
@@ -95,6 +102,7 @@ RunReport RunScenario(const Scenario& scenario, const RunOptions& options) {
       {"type", controller ? controller->type_name() : scenario.controller->type}};
   if (scenario.controller && scenario.controller->type == "nmpc")
     summary["controller"]["method"] = scenario.controller->nmpc.method;
+  if (loop) summary["sampled_loop"] = SampledLoopSummary(*loop, *plant, result);
   // What degraded the run: failed solves, fallbacks, the plant outside the
   // NMPC's state bounds (its declared safe region).
   Degradation degradation;

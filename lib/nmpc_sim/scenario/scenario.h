@@ -130,10 +130,33 @@ struct ControllerSpec {
   NmpcSpec nmpc;
   LqrSpec lqr;
   FiniteHorizonLqrSpec fh_lqr;
+  /// Sampled controllers (nmpc, lqr discrete; simulation/sampled_loop.h):
+  /// the command computed at t_k is applied at t_k+delay (0 | 1), and the
+  /// applied control moves by at most u_rate_max (per control, units/s) per
+  /// second (default unlimited).
+  int delay = 0;
+  VectorSpec u_rate_max;
   /// The controller's internal model (nmpc, lqr, finite_horizon_lqr);
   /// absent: the plant itself. Without a type, the plant's with these
   /// parameter overrides; with a type, a plant of its own (x0 unused).
   std::optional<PlantSpec> model;
+};
+
+/// What a sampled controller sees (simulation/sampled_loop.h): the measured
+/// states with seeded Gaussian noise, every 1/rate seconds.
+struct MeasurementSpec {
+  std::vector<std::string> states;           ///< measured states, in order; empty = every state
+  VectorSpec noise_std;                      ///< scalar or per measured state (default 0)
+  double rate = 0.0;                         ///< Hz; 0 = the controller's sample rate
+};
+
+/// The state estimate the controller uses (estimation/ekf.h).
+struct EstimatorSpec {
+  std::string type = "auto";                 ///< auto (ekf when a state is unmeasured) | ekf | none
+  VectorSpec process_std;                    ///< EKF: per state, std of the model error per sample
+  VectorSpec P0_std;                         ///< EKF: std of the initial estimate's error (default 0)
+  VectorSpec x0;                             ///< EKF: initial estimate (default the plant's x0)
+  int rk4_steps = 10;                        ///< RK4 substeps of each one-sample prediction
 };
 
 struct SimulationSpec {
@@ -191,6 +214,8 @@ struct Scenario {
   PlantSpec plant;
   ReferenceSpec reference;
   std::optional<ControllerSpec> controller;  ///< run
+  std::optional<MeasurementSpec> measurement;  ///< run: absent = the exact full state
+  std::optional<EstimatorSpec> estimator;      ///< run: absent = type auto
   std::optional<TrajoptSpec> trajopt;        ///< trajopt
   ReplaySpec replay;                         ///< trajopt
   SimulationSpec simulation;

@@ -128,6 +128,54 @@ void SerializePlantModel(A* a, PlantSpec* p, bool is_plant) {
   }
 }
 
+/// A sampled controller's timing as on hardware (simulation/sampled_loop.h).
+template <class A>
+void SerializeLoopTiming(A* a, ControllerSpec* c) {
+  a->Field("delay", &c->delay,
+           "samples (0 | 1) between the measurement a control is computed from and its "
+           "application: with 1, the control computed at t_k from the state predicted for "
+           "t_k+1 (the model over one sample with the control applied meanwhile) is applied "
+           "at t_k+1; the first control is applied at t0");
+  a->Field("u_rate_max", &c->u_rate_max,
+           "actuator rate limit: the applied control moves by at most u_rate_max x (t_k - "
+           "t_k-1) from one sample to the next (clipped; summary.json counts the samples); "
+           "scalar or per control, .inf = none (default none) [control units/s]");
+}
+
+/// What a sampled controller sees, and the estimate it uses
+/// (simulation/sampled_loop.h, estimation/ekf.h).
+template <class A>
+void SerializeMeasurement(A* a, Scenario* s) {
+  a->OptionalSection("measurement",
+                     "what a sampled controller measures (default: every state, exactly, at "
+                     "every sample)",
+                     &s->measurement, [&](MeasurementSpec* m) {
+    a->Field("states", &m->states, "the measured states by name, in order (default: every state)");
+    a->Field("noise_std", &m->noise_std,
+             "standard deviation of the Gaussian noise added to each measured state (seeded by "
+             "simulation.seed): scalar or one per measured state, >= 0 (default 0) [state units]");
+    a->Field("rate", &m->rate,
+             "measurements per second; 1/rate must be an integer multiple of the controller's "
+             "sample period; 0 = every sample [Hz]");
+  });
+  a->OptionalSection("estimator",
+                     "the state estimate the controller uses (default type auto)",
+                     &s->estimator, [&](EstimatorSpec* e) {
+    a->Choice("type", &e->type, {"auto", "ekf", "none"},
+              "auto: the extended Kalman filter when measurement.states leaves out a state, "
+              "else none (the controller uses the measurement); ekf: always filter");
+    a->Field("process_std", &e->process_std,
+             "EKF (required): standard deviation of the model's error per sample, Q = "
+             "diag(process_std^2): scalar or per state [state units]");
+    a->Field("P0_std", &e->P0_std,
+             "EKF: standard deviation of the initial estimate's error, P0 = diag(P0_std^2): "
+             "scalar or per state (default 0) [state units]");
+    a->Field("x0", &e->x0, "EKF: the initial estimate: scalar or per state (default the plant's x0)");
+    a->Field("rk4_steps", &e->rk4_steps,
+             "RK4 substeps of each one-sample model prediction (the EKF's and controller.delay's)");
+  });
+}
+
 template <class A>
 void Serialize(A* a, Scenario* s) {
   a->Field("name", &s->name, "scenario name (used in reports)", true);
@@ -247,6 +295,7 @@ void Serialize(A* a, Scenario* s) {
       } else if (v == "finite_horizon_lqr") {
         SerializeFhLqr(a, &c->fh_lqr, true);
       }
+      if (v == "nmpc" || v == "lqr") SerializeLoopTiming(a, c);
       if (v == "nmpc" || v == "lqr" || v == "finite_horizon_lqr")
         a->OptionalSection("model",
                            "the controller's internal model when it differs from the plant "
@@ -254,6 +303,7 @@ void Serialize(A* a, Scenario* s) {
                            &c->model, [&](PlantSpec* m) { SerializePlantModel(a, m, false); });
     }
   });
+  SerializeMeasurement(a, s);
   a->OptionalSection("trajopt", "a trajectory optimisation (nmpc-sim trajopt)", &s->trajopt,
                      [&](TrajoptSpec* t) {
     a->Choice("method", &t->method, {"hermite_simpson", "direct_transcription", "direct_shooting"},

@@ -10,6 +10,7 @@
 #include "nmpc_sim/ocp/interval_workers.h"
 #include "nmpc_sim/ocp/transcription_capabilities.h"
 #include "nmpc_sim/references/table_reference.h"
+#include "nmpc_sim/scenario/loop_validate.h"
 #include "nmpc_sim/scenario/scenario_plant.h"
 #include "nmpc_sim/solvers/ipopt_options.h"
 #include "nmpc_sim/solvers/linear_solver_probe.h"
@@ -220,6 +221,10 @@ class Checker {
     if (s_.controller) CheckController(*s_.controller);
     if (s_.controller && s_.controller->model) CheckControllerModel();
     if (s_.trajopt) CheckTrajopt(*s_.trajopt);
+    CheckSampledLoopKeys(s_, state_names_, nu_, ScenarioLimits::kMaxSubsteps,
+                         [&](const std::string& path, const std::string& message) {
+                           Error(path, message);
+                         });
     if (s_.controller && s_.trajopt)
       Error("trajopt", "a scenario has either a controller (run) or a trajopt section, not both");
     if (!s_.controller && !s_.trajopt)

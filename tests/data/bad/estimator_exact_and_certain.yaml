@@ -1,0 +1,7 @@
+# expect: measurement.noise_std: state 'theta' is measured without noise and the EKF would be certain of it
+name: bad
+plant: {type: pendulum, x0: [1, 0]}
+controller: {type: lqr, mode: discrete, dt: 0.1, Q: 1, R: 1}
+measurement: {states: [theta]}
+estimator: {process_std: 0.01}
+simulation: {t_end: 1}

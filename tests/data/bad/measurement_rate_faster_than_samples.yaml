@@ -1,0 +1,6 @@
+# expect: measurement.rate: expected a rate whose period 1/rate is an integer multiple of the controller's sample period 0.1 s (1/rate = 0.05 s is 0.5 periods
+name: bad
+plant: {type: pendulum, x0: [1, 0]}
+controller: {type: lqr, mode: discrete, dt: 0.1, Q: 1, R: 1}
+measurement: {rate: 20}
+simulation: {t_end: 1}
