@@ -8,6 +8,7 @@
 #include "nmpc_sim/ocp/make_transcription.h"
 #include "nmpc_sim/ocp/optimal_control_problem.h"
 #include "nmpc_sim/scenario/scenario.h"
+#include "nmpc_sim/simulation/sampled_loop.h"
 #include "nmpc_sim/simulation/simulator.h"
 #include "nmpc_sim/solvers/ipopt_solver.h"
 
@@ -52,6 +53,12 @@ TEST_CASE("scenario defaults equal the library's defaults for every shared knob"
   CHECK(sim_spec.rtol == sim.rtol);
   CHECK(sim_spec.atol == sim.atol);
   CHECK(sim_spec.wall_time_budget == sim.wall_time_budget_s);
+
+  const nmpc::EstimatorSpec estimator_spec;
+  const nmpc::ControllerSpec controller_spec;
+  const nmpc::SampledLoopOptions loop;
+  CHECK(estimator_spec.rk4_steps == loop.rk4_steps);
+  CHECK(controller_spec.delay == loop.delay);
 
   const nmpc::FiniteHorizonLqrSpec lqr_spec;
   const nmpc::FiniteHorizonLqrOptions lqr;

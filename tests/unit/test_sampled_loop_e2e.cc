@@ -1,6 +1,6 @@
 // End to end: measurement, EKF, delay and rate limits through the nmpc-sim
 // binary (trajectory.csv's meas_/est_ columns, summary.json's sampled_loop),
-// and the shipped studies quad_lemniscate_ekf and pendulum_delay.
+// and the shipped studies quad_lemniscate_ekf and quad_lemniscate_delay.
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -71,12 +71,13 @@ Csv ReadCsv(const fs::path& path) {
 }
 
 // A pendulum under a sampled (discrete) LQR about the bottom.
-std::string PendulumLqr(const std::string& extra, double dt = 0.01, double t_end = 15.0) {
+std::string PendulumLqr(const std::string& extra, double dt = 0.01, double t_end = 15.0,
+                        const std::string& controller_extra = "") {
   std::ostringstream s;
   s << "name: loop_test\n"
        "plant: {type: pendulum, x0: [0.5, 0.0]}\n"
        "controller: {type: lqr, mode: discrete, dt: "
-    << dt << ", Q: [10, 1], R: 1}\n"
+    << dt << ", Q: [10, 1], R: 1" << controller_extra << "}\n"
     << extra << "simulation: {t_end: " << t_end << ", seed: 3}\n";
   return s.str();
 }
@@ -178,19 +179,27 @@ TEST_CASE("e2e: an exact full measurement leaves the closed loop byte-identical"
 }
 
 TEST_CASE("e2e: the rate limit is counted in summary.json", "[e2e][sampled_loop][rate]") {
-  const std::string scenario = (kSource / "scenarios/pendulum_delay.yaml").string();
+  // The LQR's first control is applied at once; after it the law asks for
+  // changes of up to about 6 N m/s, more than the 2 N m/s allowed.
+  const fs::path scenario =
+      WriteScenario("rate", PendulumLqr("", 0.01, 3.0, ", u_rate_max: 2"));
   const fs::path out = FreshDir("rate");
-  REQUIRE(RunBinary("run " + scenario + " -o " + out.string() +
-                    " --set controller.u_rate_max=20 --set controller.delay=0") == 0);
+  REQUIRE(RunBinary("run " + scenario.string() + " -o " + out.string()) == 0);
   const auto summary = nlohmann::json::parse(ReadText(out / "summary.json"));
   const auto& limit = summary["sampled_loop"]["rate_limit"];
-  CHECK(limit["samples"] == 41);
-  CHECK(limit["limited_samples"].get<int>() > 0);
+  CHECK(limit["samples"] == 301);
+  CHECK(limit["u_rate_max"]["tau"] == 2.0);
+  CHECK(limit["limited_samples"].get<int>() > 10);
   CHECK(limit["limited_per_control"]["tau"] == limit["limited_samples"]);
   const Csv csv = ReadCsv(out / "trajectory.csv");
   const int tau = csv.column("tau");
-  for (size_t r = 1; r < csv.rows.size(); ++r)
-    CHECK(std::abs(csv.rows[r][tau] - csv.rows[r - 1][tau]) <= 20 * 0.1 * (1 + 1e-12));
+  int at_limit = 0;
+  for (size_t r = 1; r < csv.rows.size(); ++r) {
+    const double step = std::abs(csv.rows[r][tau] - csv.rows[r - 1][tau]);
+    CHECK(step <= 2 * 0.01 * (1 + 1e-9));
+    at_limit += step >= 2 * 0.01 * (1 - 1e-9);
+  }
+  CHECK(at_limit == limit["limited_samples"].get<int>());
 }
 
 TEST_CASE("e2e study: the quadcopter measuring only x, y, z, psi through noise tracks with the EKF",
@@ -221,24 +230,45 @@ TEST_CASE("e2e study: the quadcopter measuring only x, y, z, psi through noise t
   CHECK(csv.column("meas_dx") == -1);
 }
 
-TEST_CASE("e2e study: one sample of delay degrades the upright pendulum but it stays stable",
+TEST_CASE("e2e study: one sample of delay costs tracking accuracy when the model is wrong",
           "[e2e][sampled_loop][delay][nmpc]") {
-  const std::string scenario = (kSource / "scenarios/pendulum_delay.yaml").string();
+  // quad_lemniscate_delay: the controller's mass is 10 % high, so its
+  // one-sample prediction (where the delayed control starts from) is off.
+  const std::string scenario = (kSource / "scenarios/quad_lemniscate_delay.yaml").string();
   const fs::path d0 = FreshDir("delay0"), d1 = FreshDir("delay1");
   REQUIRE(RunBinary("run " + scenario + " -o " + d0.string() + " --set controller.delay=0") == 0);
   REQUIRE(RunBinary("run " + scenario + " -o " + d1.string()) == 0);
   const auto s0 = nlohmann::json::parse(ReadText(d0 / "summary.json"));
   const auto s1 = nlohmann::json::parse(ReadText(d1 / "summary.json"));
   CHECK(s1["sampled_loop"]["delay_samples"] == 1);
-  CHECK(s0["solves"]["failures"] == 0);
-  CHECK(s1["solves"]["failures"] == 0);
-  const double rmse0 = s0["tracking_rmse"]["theta"].get<double>();
-  const double rmse1 = s1["tracking_rmse"]["theta"].get<double>();
-  INFO("theta RMSE: delay 0 " << rmse0 << " rad, delay 1 " << rmse1 << " rad");
-  CHECK(rmse1 > 1.05 * rmse0);
-  // Stable: both end at the upright equilibrium.
+  CHECK(s0.count("sampled_loop") == 0);  // delay 0 and nothing else: the ideal loop's code path
   for (const auto* s : {&s0, &s1}) {
-    CHECK(std::abs((*s)["final_state"]["theta"].get<double>() - M_PI) <= 0.01);
-    CHECK(std::abs((*s)["final_state"]["omega"].get<double>()) <= 0.05);
+    CHECK((*s)["status"] == "ok");
+    CHECK((*s)["solves"]["count"] == 26);
+    CHECK((*s)["solves"]["failures"] == 0);
   }
+  const double rmse0 = s0["tracking_rmse"]["position"].get<double>();
+  const double rmse1 = s1["tracking_rmse"]["position"].get<double>();
+  INFO("position RMSE: delay 0 " << rmse0 << " m, delay 1 " << rmse1 << " m");
+  CHECK(rmse1 > 1.2 * rmse0);
+  CHECK(rmse1 < 0.5);  // still tracking: the loop stays stable
+}
+
+TEST_CASE("e2e: with an exact model the delayed loop's prediction makes it the ideal loop",
+          "[e2e][sampled_loop][delay][nmpc]") {
+  // The model is the plant (m = 2): the control applied at t_k+1 was
+  // computed from the predicted state, which is the true one to the RK4
+  // and integrator errors, so the trajectories agree to 1e-6.
+  const std::string scenario = (kSource / "scenarios/quad_lemniscate_delay.yaml").string();
+  const fs::path d0 = FreshDir("exact_delay0"), d1 = FreshDir("exact_delay1");
+  REQUIRE(RunBinary("run " + scenario + " -o " + d0.string() +
+                    " --set controller.delay=0 --set controller.model.params.m=2") == 0);
+  REQUIRE(RunBinary("run " + scenario + " -o " + d1.string() + " --set controller.model.params.m=2") == 0);
+  const Csv a = ReadCsv(d0 / "trajectory.csv"), b = ReadCsv(d1 / "trajectory.csv");
+  REQUIRE(a.rows.size() == b.rows.size());
+  double worst = 0;
+  for (size_t r = 0; r < a.rows.size(); ++r)
+    for (int c = 1; c <= 12; ++c) worst = std::max(worst, std::abs(a.rows[r][c] - b.rows[r][c]));
+  CHECK(worst <= 1e-6);
+  CHECK(worst > 0);  // the delayed loop did run differently
 }

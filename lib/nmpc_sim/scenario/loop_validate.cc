@@ -155,10 +155,12 @@ void CheckSampledLoopKeys(const Scenario& s, const std::vector<std::string>& nam
     }
   }
 
-  // estimator
-  const bool ekf = UsesEkf(s, names);
+  // estimator (not judged when the measured states or the type could not be
+  // read: which states the filter must estimate is then unknown)
   const EstimatorSpec e = s.estimator ? *s.estimator : EstimatorSpec();
-  if (e.type == "none" && nm < nx && measured_ok) {
+  if (!measured_ok || e.type.empty()) return;
+  const bool ekf = UsesEkf(s, names);
+  if (e.type == "none" && nm < nx) {
     std::vector<std::string> left;
     for (int i = 0; i < nx; ++i)
       if (std::find(measured.begin(), measured.end(), i) == measured.end()) left.push_back(names[i]);
@@ -203,11 +205,12 @@ void CheckSampledLoopKeys(const Scenario& s, const std::vector<std::string>& nam
                               : "the EKF estimates the states measurement.states leaves out";
   bool ok = true;
   if (!e.process_std.is_set) {
-    error(s.estimator ? "estimator.process_std" : "estimator",
-          fmt::format("{}: the EKF needs process_std (the model's error per sample, scalar or "
-                      "per state; e.g. estimator: {{process_std: 0.01}})",
-                      s.estimator ? "required key is missing (" + why + ")"
-                                  : "required (" + why + ")"));
+    // Located where the filter is asked for: the estimator section, or the
+    // measured states that leave a state out.
+    error(s.estimator ? "estimator.process_std" : "measurement.states",
+          fmt::format("{}the EKF needs estimator.process_std (the model's error per sample, "
+                      "scalar or per state; e.g. estimator: {{process_std: 0.01}}) ({})",
+                      s.estimator ? "required key is missing: " : "", why));
     ok = false;
   }
   ok = per_state("process_std", e.process_std, true) && ok;
