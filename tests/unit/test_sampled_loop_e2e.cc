@@ -272,3 +272,26 @@ TEST_CASE("e2e: with an exact model the delayed loop's prediction makes it the i
   CHECK(worst <= 1e-6);
   CHECK(worst > 0);  // the delayed loop did run differently
 }
+
+TEST_CASE("e2e: between samples meas_ is nan and est_ holds the latest sample's estimate",
+          "[e2e][sampled_loop][ekf]") {
+  const fs::path scenario = WriteScenario(
+      "grid", PendulumLqr("measurement: {states: [theta], noise_std: 0.01}\n"
+                          "estimator: {process_std: [0.001, 0.01], P0_std: 0.1}\n"
+                          "output: {dt: 0.025}\n",
+                          0.1, 1.0));
+  const fs::path out = FreshDir("grid");
+  REQUIRE(RunBinary("run " + scenario.string() + " -o " + out.string()) == 0);
+  const Csv csv = ReadCsv(out / "trajectory.csv");
+  REQUIRE(csv.rows.size() == 41);
+  const int meas = csv.column("meas_theta"), est = csv.column("est_omega");
+  REQUIRE(meas >= 0);
+  REQUIRE(est >= 0);
+  CHECK(csv.column("meas_omega") == -1);
+  for (size_t r = 0; r < csv.rows.size(); ++r) {
+    INFO("row " << r);
+    const bool sample = r % 4 == 0;
+    CHECK(std::isnan(csv.rows[r][meas]) == !sample);
+    CHECK(csv.rows[r][est] == csv.rows[r - r % 4][est]);
+  }
+}
