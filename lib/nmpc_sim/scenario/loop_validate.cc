@@ -75,6 +75,10 @@ void CheckSampledLoopKeys(const Scenario& s, const std::vector<std::string>& nam
                  "the exact state); remove it");
     return;
   }
+  const bool sampled_type = s.controller && (s.controller->type == "nmpc" ||
+                                             (s.controller->type == "lqr" &&
+                                              s.controller->lqr.mode == "discrete"));
+  if (sampled_type && !(dt > 0)) return;  // its dt is reported already
   if (s.controller && !(dt > 0)) {
     const std::string type = s.controller->type == "lqr"
                                  ? "lqr with mode: " + s.controller->lqr.mode
