@@ -138,7 +138,8 @@ void SerializeLoopTiming(A* a, ControllerSpec* c) {
            "at t_k+1; the first control is applied at t0");
   a->Field("u_rate_max", &c->u_rate_max,
            "actuator rate limit: the applied control moves by at most u_rate_max x (t_k - "
-           "t_k-1) from one sample to the next (clipped; summary.json counts the samples); "
+           "t_k-1) from one sample to the next, the first sample unlimited (clipped; "
+           "summary.json counts the samples); "
            "scalar or per control, .inf = none (default none) [control units/s]");
 }
 
