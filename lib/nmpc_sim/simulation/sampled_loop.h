@@ -18,7 +18,8 @@
 //       the update with y_k when there is one; at k = 0 the update of the
 //       initial estimate (x0_estimate, P0).
 //       No estimator: every state is measured; x^_k = y_k, or between
-//       measurements (a slower rate) the latest measurement, held.
+//       measurements (a slower rate) the latest measurement, held (and a
+//       delay's prediction then starts from that held measurement).
 //  3. Command c_k:
 //       delay 0: c_k = controller(t_k, x^_k);
 //       delay 1: c_k = the command computed at sample k-1 from the
