@@ -17,6 +17,13 @@ namespace nmpc {
 /// Shortest round-trip decimal; "nan", "inf", "-inf" for non-finite values.
 std::string FormatNumber(double v);
 
+/// Columns appended after the reference's (meas_<state>, est_<state> of a
+/// sampled loop): values has one row per simulation row.
+struct ExtraColumns {
+  std::vector<std::string> names;
+  Eigen::MatrixXd values;
+};
+
 /// Header t, states, controls, ref_<state> (if the reference has states),
 /// ref_<control> (if it has controls: the feed-forward); one row per
 /// simulation row. A reference that cannot be evaluated at a row gives nan.

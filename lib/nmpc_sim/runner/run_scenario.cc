@@ -11,6 +11,7 @@
 #include "nmpc_sim/io/result_writers.h"
 #include "nmpc_sim/runner/control_saturation.h"
 #include "nmpc_sim/runner/run_summary.h"
+#include "nmpc_sim/runner/sampled_loop_setup.h"
 #include "nmpc_sim/runner/scenario_objects.h"
 #include "nmpc_sim/scenario/scenario_resolve.h"
 #include "nmpc_sim/scenario/scenario_io.h"
@@ -98,6 +99,8 @@ RunReport RunScenario(const Scenario& scenario, const RunOptions& options) {
     controller = BuildController(scenario, *model, reference);
     if (controller->sample_period() <= 0 && sim_options.output_dt <= 0)
       sim_options.output_dt = 0.01;  // a continuous controller has no samples to record at
+    // Measurement, estimator, delay, rate limits (runner/sampled_loop_setup.h).
+    controller = WrapInSampledLoop(scenario, *model, x0, sim_options, std::move(controller));
   } catch (const std::exception& e) {
     controller.reset();
     result.ok = false;
@@ -127,9 +130,21 @@ RunReport RunScenario(const Scenario& scenario, const RunOptions& options) {
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  out.WriteFile("trajectory.csv", TrajectoryCsv(*plant, reference.get(), result,
-                                                disturbed ? DisturbanceColumns(*disturbed, result)
-                                                          : DisturbanceColumnList{}));
+  DisturbanceColumnList extra_columns;
+  const auto* loop = dynamic_cast<const SampledLoop*>(controller.get());
+  if (loop) {
+    const ExtraColumns loop_columns =
+        SampledLoopColumns(*loop, *plant, result, scenario.measurement.has_value());
+    for (std::size_t j = 0; j < loop_columns.names.size(); ++j) {
+      std::vector<double> values(static_cast<std::size_t>(loop_columns.values.rows()));
+      for (Eigen::Index i = 0; i < loop_columns.values.rows(); ++i)
+        values[static_cast<std::size_t>(i)] = loop_columns.values(i, static_cast<Eigen::Index>(j));
+      extra_columns.emplace_back(loop_columns.names[j], std::move(values));
+    }
+  }
+  if (disturbed)
+    for (auto& column : DisturbanceColumns(*disturbed, result)) extra_columns.push_back(std::move(column));
+  out.WriteFile("trajectory.csv", TrajectoryCsv(*plant, reference.get(), result, extra_columns));
   nlohmann::ordered_json summary;
   summary["nmpc_sim_version"] = NMPC_SIM_VERSION;
   summary["scenario"] = scenario.name;
@@ -144,6 +159,7 @@ RunReport RunScenario(const Scenario& scenario, const RunOptions& options) {
       {"type", controller ? controller->type_name() : scenario.controller->type}};
   if (scenario.controller && scenario.controller->type == "nmpc")
     summary["controller"]["method"] = scenario.controller->nmpc.method;
+  if (loop) summary["sampled_loop"] = SampledLoopSummary(*loop, *plant, result);
   // What degraded the run: failed solves, fallbacks, the plant outside the
   // NMPC's state bounds (its declared safe region).
   Degradation degradation;
