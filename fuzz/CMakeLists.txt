@@ -15,6 +15,9 @@ add_executable(fuzz_scenario
   ${NMPC_SIM_LIB_DIR}/io/regular_file.cc
   ${NMPC_SIM_LIB_DIR}/io/result_writers.cc
   ${NMPC_SIM_LIB_DIR}/runner/sweep.cc
+  ${NMPC_SIM_LIB_DIR}/runner/sweep_sampling.cc
+  ${NMPC_SIM_LIB_DIR}/runner/sweep_statistics.cc
+  ${NMPC_SIM_LIB_DIR}/simulation/random_stream.cc
   ${NMPC_SIM_LIB_DIR}/models/plant_factory.cc
   ${NMPC_SIM_LIB_DIR}/models/equations_plant.cc
   ${NMPC_SIM_LIB_DIR}/scenario/scenario_plant.cc

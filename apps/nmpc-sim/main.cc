@@ -2,6 +2,7 @@
 // library, reports. Exit codes: 0 success, 1 a run that failed, 2 bad input,
 // 3 a run that completed but degraded (a solve failed, a fallback was
 // applied, or the plant left its state bounds; 0 with --allow-degraded).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -72,15 +73,18 @@ void CatchStopSignals() {
 }
 
 int RunSweepCommand(const std::string& scenario_path, const std::vector<std::string>& grid_texts,
-                    const std::vector<std::string>& sets, int jobs, bool jobs_given,
+                    const std::vector<std::string>& sets, nmpc::SweepSampling sampling,
+                    const std::vector<std::string>& vary_texts, bool samples_given, bool seed_given,
+                    int jobs, bool jobs_given,
                     std::string output_dir, bool force, bool quiet, bool allow_degraded,
                     const std::string& emit_jobs, const std::string& collect_dir) {
   namespace fs = std::filesystem;
   try {
     if (!collect_dir.empty()) {
       if (!scenario_path.empty() || !grid_texts.empty() || !sets.empty() || !emit_jobs.empty() ||
-          !output_dir.empty()) {
-        std::cerr << "error: --collect DIR takes no scenario, --grid, --set, -o or --emit-jobs\n";
+          !output_dir.empty() || samples_given || seed_given || !vary_texts.empty()) {
+        std::cerr << "error: --collect DIR takes no scenario, --grid, --set, --samples, --seed, "
+                     "--vary, -o or --emit-jobs\n";
         return kExitBadInput;
       }
       const nmpc::SweepTally tally = nmpc::CollectSweep(collect_dir);
@@ -98,18 +102,34 @@ int RunSweepCommand(const std::string& scenario_path, const std::vector<std::str
                                jobs);
       return kExitBadInput;
     }
+    if (samples_given && sampling.samples <= 0) {
+      std::cerr << fmt::format("error: --samples {}: the number of random samples must be 1 or more\n",
+                               sampling.samples);
+      return kExitBadInput;
+    }
+    if (seed_given && !samples_given) {
+      std::cerr << "error: --seed needs --samples N (it seeds the random samples)\n";
+      return kExitBadInput;
+    }
     std::vector<nmpc::SweepGrid> grids;
     for (const auto& g : grid_texts) grids.push_back(nmpc::ParseSweepGrid(g));
+    for (const auto& v : vary_texts) sampling.varies.push_back(nmpc::ParseSweepVary(v));
     if (output_dir.empty())
       output_dir = (fs::path("results") / (fs::path(scenario_path).stem().string() + "_sweep")).string();
     const nmpc::SweepPlan plan =
-        nmpc::MakeSweepPlan(scenario_path, output_dir, grids, ParseOverrides(sets));
+        nmpc::MakeSweepPlan(scenario_path, output_dir, grids, ParseOverrides(sets), sampling);
     const std::string self = SelfExecutable("nmpc-sim");
     if (!emit_jobs.empty()) {
       nmpc::EmitSweepJobs(self, plan, force, emit_jobs);
-      if (!quiet)
+      const auto runnable = std::count_if(plan.points.begin(), plan.points.end(),
+                                          [](const nmpc::SweepPoint& p) { return p.invalid.empty(); });
+      if (!quiet) {
         std::cout << fmt::format("{} commands written to {}; afterwards: nmpc-sim sweep --collect {}\n",
-                                 plan.points.size(), emit_jobs, output_dir);
+                                 runnable, emit_jobs, output_dir);
+        if (runnable < static_cast<long>(plan.points.size()))
+          std::cout << fmt::format("  {} drawn points are invalid and have no command (see {}/logs)\n",
+                                   plan.points.size() - runnable, output_dir);
+      }
       return kExitOk;
     }
     if (!jobs_given) jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -187,7 +207,9 @@ int main(int argc, char** argv) {
 
   CLI::App* keys = app.add_subcommand("keys", "print every scenario key (type, default, meaning) as a Markdown table");
   CLI::App* sweep = app.add_subcommand(
-      "sweep", "run the cartesian product of --grid values, in parallel, and gather sweep.csv");
+      "sweep",
+      "run the cartesian product of --grid values and/or --samples random draws of --vary keys, "
+      "in parallel, and gather sweep.csv");
   sweep->footer(
       "GRID VALUES (KEY=VALUES; KEY as for --set, and may index a list: plant.x0[0]):\n"
       "  a,b,c              values separated by ','\n"
@@ -197,6 +219,12 @@ int main(int argc, char** argv) {
       "  start:step:stop    a range, stop included when reached, exact decimals "
       "(0.1:0.1:0.5)\n"
       "  @FILE              a YAML file holding a list, one value per element\n"
+      "MONTE CARLO (--samples N --seed S --vary KEY=DIST, DIST normal(mean, std) or uniform(a, b)):\n"
+      "  sample i draws KEY from RandomStream(S, \"sample <i>: KEY\") and runs with a simulation.seed\n"
+      "  derived from S and i (unless --set/--grid gives it); with --grid: grid x samples, the\n"
+      "  same draws at every grid point. A distribution whose centre or (uniform) ends are not\n"
+      "  valid is refused; a normal draw outside the valid range is an 'invalid' point (not run,\n"
+      "  counted failed). sweep.json gets statistics (mean, std, min, p5, p50, p95, max).\n"
       "--force replaces only a sweep directory nmpc-sim wrote (its sweep.json), never the\n"
       "working or home directory or one holding them; the new sweep replaces it when complete.\n"
       "Each point runs as `nmpc-sim run` (without --allow-degraded); sweep.csv has its status\n"
@@ -210,6 +238,14 @@ int main(int argc, char** argv) {
   sweep->add_option("scenario", scenario_path, "scenario YAML file");
   sweep->add_option("--grid", grids, "KEY=VALUES (see below; repeat for a cartesian product)");
   sweep->add_option("--set", sets, "override a scenario key for every point: key.path=value");
+  nmpc::SweepSampling sampling;
+  std::vector<std::string> varies;
+  CLI::Option* samples_option =
+      sweep->add_option("--samples", sampling.samples, "random samples (Monte Carlo), 1 or more");
+  CLI::Option* seed_option =
+      sweep->add_option("--seed", sampling.seed, "seed of the random samples (default 1)");
+  sweep->add_option("--vary", varies,
+                    "KEY=normal(mean, std) or KEY=uniform(a, b): draw KEY per sample (repeatable)");
   CLI::Option* jobs_option =
       sweep->add_option("-j,--jobs", jobs, "points run at once, 1 or more (default: all cores)");
   sweep->add_option("-o,--output", output_dir, "sweep directory (default results/<stem>_sweep)");
@@ -233,7 +269,9 @@ int main(int argc, char** argv) {
     return kExitOk;
   }
   if (*sweep)
-    return RunSweepCommand(scenario_path, grids, sets, jobs, jobs_option->count() > 0, output_dir,
+    return RunSweepCommand(scenario_path, grids, sets, sampling, varies,
+                           samples_option->count() > 0, seed_option->count() > 0, jobs,
+                           jobs_option->count() > 0, output_dir,
                            force, quiet, allow_degraded, emit_jobs, collect_dir);
 
   nmpc::Scenario scenario;

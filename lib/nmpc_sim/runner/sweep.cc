@@ -25,6 +25,7 @@
 
 #include "nmpc_sim/io/atomic_output.h"
 #include "nmpc_sim/io/result_writers.h"
+#include "nmpc_sim/runner/sweep_statistics.h"
 
 extern char** environ;
 
@@ -226,8 +227,32 @@ Json PlanJson(const SweepPlan& plan) {
     j["grids"].push_back({{"path", g.path}, {"argument", g.argument}, {"values", g.values}});
   j["set"] = Json::array();
   for (const auto& o : plan.base_overrides) j["set"].push_back(o.path + "=" + o.value);
+  if (plan.sampling.samples > 0) {
+    Json varies = Json::array();
+    for (const auto& v : plan.sampling.varies)
+      varies.push_back({{"path", v.path}, {"argument", v.argument}, {"distribution", v.DistributionText()}});
+    const bool derived = std::any_of(plan.points.begin(), plan.points.end(),
+                                     [](const SweepPoint& p) { return !p.seed.empty(); });
+    j["sampling"] = {{"samples", plan.sampling.samples},
+                     {"seed", plan.sampling.seed},
+                     {"varies", varies},
+                     {"draws", "sample i of KEY: the first number of RandomStream(seed, \"sample <i>: "
+                               "<KEY>\")"},
+                     {"simulation_seed", derived ? "derived: the top 31 bits of the first output of "
+                                                   "RandomStream(seed, \"sample <i>: simulation.seed\")"
+                                                 : "given by --set or --grid"}};
+  }
   j["points"] = Json::array();
-  for (const auto& p : plan.points) j["points"].push_back({{"label", p.label}, {"values", p.values}});
+  for (const auto& p : plan.points) {
+    Json point = {{"label", p.label}, {"values", p.values}};
+    if (p.sample >= 0) {
+      point["sample"] = p.sample;
+      point["drawn"] = p.drawn;
+      if (!p.seed.empty()) point["seed"] = p.seed;
+      if (!p.invalid.empty()) point["invalid"] = p.invalid;
+    }
+    j["points"].push_back(point);
+  }
   return j;
 }
 
@@ -300,6 +325,14 @@ void CheckInputsOutside(const SweepPlan& plan) {
   for (const auto& g : plan.grids)
     if (const auto eq = g.argument.find('='); eq != std::string::npos && g.argument[eq + 1] == '@')
       check(g.argument.substr(eq + 2), "the values file of --grid " + g.argument + ",");
+}
+
+// A point whose drawn values failed validation: its messages as its log,
+// exit code 2 (bad input), as if it had been run.
+void WriteInvalidPoint(const fs::path& logs, const SweepPoint& point) {
+  std::ofstream(logs / (point.label + ".log"))
+      << point.invalid << "\nnot run: the drawn values are not a valid scenario\n";
+  WriteExitCode(logs, point.label, 2);
 }
 
 // True if `path` holds nothing but lines of the form PointJobLine writes.
@@ -424,10 +457,60 @@ SweepGrid ParseSweepGrid(const std::string& text) {
   }
 }
 
+namespace {
+
+// "(from --set KEY=VALUE)" in the issues of a point, said as where the value
+// came from (a --grid, a --vary draw); `suffix` is added to every issue.
+struct Origin {
+  std::string path, value, text;
+};
+
+std::vector<ScenarioIssue> Attributed(std::vector<ScenarioIssue> issues,
+                                      const std::vector<Origin>& origins, const std::string& suffix) {
+  for (auto& i : issues) {
+    for (const auto& o : origins) {
+      const std::string from = "(from --set " + o.path + "=" + o.value + ")";
+      if (const auto at = i.message.find(from); at != std::string::npos) {
+        i.message.replace(at, from.size(), "(" + o.text + ")");
+        if (i.message.rfind("--set: ", 0) == 0) i.message.erase(0, 7);
+      }
+    }
+    i.message += suffix;
+  }
+  return issues;
+}
+
+// The issues of the scenario with `overrides`, none if it is valid.
+std::vector<ScenarioIssue> IssuesOf(const std::string& scenario_path,
+                                    const std::vector<ScenarioOverride>& overrides) {
+  try {
+    LoadScenario(scenario_path, overrides);
+  } catch (const ScenarioError& e) {
+    return e.issues();
+  }
+  return {};
+}
+
+}  // namespace
+
 SweepPlan MakeSweepPlan(const std::string& scenario_path, const std::string& output_dir,
                         const std::vector<SweepGrid>& grids,
                         const std::vector<ScenarioOverride>& base_overrides) {
-  if (grids.empty()) throw std::invalid_argument("a sweep needs at least one --grid");
+  return MakeSweepPlan(scenario_path, output_dir, grids, base_overrides, SweepSampling{});
+}
+
+SweepPlan MakeSweepPlan(const std::string& scenario_path, const std::string& output_dir,
+                        const std::vector<SweepGrid>& grids,
+                        const std::vector<ScenarioOverride>& base_overrides,
+                        const SweepSampling& sampling) {
+  const bool sampled = sampling.samples > 0;
+  if (grids.empty() && !sampled)
+    throw std::invalid_argument("a sweep needs at least one --grid, or --samples");
+  if (sampling.samples < 0 || sampling.samples > 100000)
+    throw std::invalid_argument(fmt::format("--samples {}: expected 1 to 100000", sampling.samples));
+  if (!sampled && !sampling.varies.empty())
+    throw std::invalid_argument("--vary '" + sampling.varies.front().argument +
+                                "' needs --samples N (how many points to draw)");
   for (size_t a = 0; a < grids.size(); ++a) {
     for (size_t b = a + 1; b < grids.size(); ++b)
       if (Overlap(grids[a].path, grids[b].path))
@@ -438,43 +521,118 @@ SweepPlan MakeSweepPlan(const std::string& scenario_path, const std::string& out
         throw std::invalid_argument("--grid " + grids[a].argument + " and --set " + o.path + "=" +
                                     o.value + " set the same key");
   }
-  SweepPlan plan{scenario_path, output_dir, grids, base_overrides, {}};
-  size_t total = 1;
+  const std::string kSeedKey = "simulation.seed";
+  for (size_t a = 0; a < sampling.varies.size(); ++a) {
+    const SweepVary& v = sampling.varies[a];
+    const std::string arg = "--vary '" + v.argument + "'";
+    if (Overlap(v.path, kSeedKey))
+      throw std::invalid_argument(arg + ": simulation.seed is derived per sample from --seed; "
+                                  "fix it for every point with --set simulation.seed=N instead");
+    for (size_t b = a + 1; b < sampling.varies.size(); ++b)
+      if (Overlap(v.path, sampling.varies[b].path))
+        throw std::invalid_argument(arg + " and --vary '" + sampling.varies[b].argument +
+                                    "' vary the same key");
+    for (const auto& g : grids)
+      if (Overlap(v.path, g.path))
+        throw std::invalid_argument(arg + " and --grid " + g.argument + " set the same key");
+    for (const auto& o : base_overrides)
+      if (Overlap(v.path, o.path))
+        throw std::invalid_argument(arg + " and --set " + o.path + "=" + o.value + " set the same key");
+  }
+  // The seed is derived unless the user gives it.
+  bool seed_given = false;
+  for (const auto& g : grids) seed_given = seed_given || Overlap(g.path, kSeedKey);
+  for (const auto& o : base_overrides) seed_given = seed_given || Overlap(o.path, kSeedKey);
+  const bool derive_seed = sampled && !seed_given;
+
+  SweepPlan plan{scenario_path, output_dir, grids, base_overrides, {}, sampling};
+  size_t grid_points = 1;
   for (const auto& g : grids) {
-    total *= g.values.size();
-    if (total > 100000)
+    grid_points *= g.values.size();
+    if (grid_points > 100000)
       throw std::invalid_argument("the grids make more than 100000 sweep points");
   }
+  const size_t per_grid_point = sampled ? static_cast<size_t>(sampling.samples) : 1;
+  if (grid_points * per_grid_point > 100000)
+    throw std::invalid_argument(fmt::format(
+        "{} grid points x {} samples make more than 100000 sweep points", grid_points, per_grid_point));
+
   std::vector<size_t> index(grids.size(), 0);
-  for (size_t p = 0; p < total; ++p) {
-    SweepPoint point;
-    point.overrides = base_overrides;
-    point.label = fmt::format("p{:03d}", p);
+  for (size_t p = 0; p < grid_points; ++p) {
+    SweepPoint base;
+    base.overrides = base_overrides;
+    std::string grid_label;
+    std::vector<Origin> origins;
     for (size_t g = 0; g < grids.size(); ++g) {
       const std::string& v = grids[g].values[index[g]];
-      point.values.push_back(v);
-      point.overrides.push_back({grids[g].path, v});
-      point.label += "_" + Sanitize(LastKey(grids[g].path)) + "-" + Sanitize(v);
+      base.values.push_back(v);
+      base.overrides.push_back({grids[g].path, v});
+      grid_label += "_" + Sanitize(LastKey(grids[g].path)) + "-" + Sanitize(v);
+      origins.push_back({grids[g].path, v, "from --grid " + grids[g].argument + ", value " + v});
     }
+    const std::string grid_point_label = fmt::format("p{:03d}", p) + grid_label;
     // Validate up front: a sweep never starts with a bad point.
-    try {
-      LoadScenario(scenario_path, point.overrides);
-    } catch (const ScenarioError& e) {
-      std::vector<ScenarioIssue> issues = e.issues();
-      for (auto& i : issues) {
-        for (size_t g = 0; g < grids.size(); ++g) {  // the value came from --grid, not --set
-          const std::string from = "(from --set " + grids[g].path + "=" + point.values[g] + ")";
-          if (const auto at = i.message.find(from); at != std::string::npos) {
-            i.message.replace(at, from.size(),
-                              "(from --grid " + grids[g].argument + ", value " + point.values[g] + ")");
-            if (i.message.rfind("--set: ", 0) == 0) i.message.erase(0, 7);
+    if (!sampled) {
+      base.label = grid_point_label;
+      if (auto issues = IssuesOf(scenario_path, base.overrides); !issues.empty())
+        throw ScenarioError(Attributed(issues, origins, " [sweep point " + base.label + "]"));
+      plan.points.push_back(base);
+    } else {
+      // Each distribution at its centre (the others at theirs), and each
+      // uniform at both ends: a distribution that leaves the valid range
+      // from there is refused before anything runs.
+      auto check = [&](size_t which, double value, const std::string& what) {
+        std::vector<ScenarioOverride> o = base.overrides;
+        std::vector<Origin> from = origins;
+        for (size_t k = 0; k < sampling.varies.size(); ++k) {
+          const SweepVary& v = sampling.varies[k];
+          const std::string text = ExactDecimal(k == which ? value : v.Centre());
+          o.push_back({v.path, text});
+          from.push_back({v.path, text,
+                          "from --vary '" + v.argument + "', " +
+                              (k == which ? what : std::string("its centre")) + " " + text});
+        }
+        if (derive_seed) o.push_back({kSeedKey, std::to_string(SampleSeed(sampling.seed, 0))});
+        if (auto issues = IssuesOf(scenario_path, o); !issues.empty())
+          throw ScenarioError(Attributed(
+              issues, from,
+              grids.empty() ? std::string(" [a --vary distribution must lie inside the key's valid range]")
+                            : " [grid point " + grid_point_label +
+                                  "; a --vary distribution must lie inside the key's valid range]"));
+      };
+      check(sampling.varies.size(), 0.0, "");
+      for (size_t k = 0; k < sampling.varies.size(); ++k)
+        if (sampling.varies[k].kind == SweepVary::Kind::kUniform) {
+          check(k, sampling.varies[k].p1, "its low end");
+          check(k, sampling.varies[k].p2, "its high end");
+        }
+      for (size_t i = 0; i < per_grid_point; ++i) {
+        SweepPoint point = base;
+        point.sample = static_cast<int>(i);
+        point.label = grids.empty() ? fmt::format("p{:03d}", i)
+                                    : fmt::format("p{:03d}{}_s{:03d}", p * per_grid_point + i,
+                                                  grid_label, i);
+        std::vector<Origin> from = origins;
+        for (const auto& v : sampling.varies) {
+          const std::string text = ExactDecimal(DrawSweepValue(v, sampling.seed, i));
+          point.drawn.push_back(text);
+          point.overrides.push_back({v.path, text});
+          from.push_back({v.path, text, "drawn by --vary '" + v.argument + "': " + text});
+        }
+        if (derive_seed) {
+          point.seed = std::to_string(SampleSeed(sampling.seed, i));
+          point.overrides.push_back({kSeedKey, point.seed});
+        }
+        // A draw outside the valid range (a normal's tail): recorded, not run.
+        if (auto issues = IssuesOf(scenario_path, point.overrides); !issues.empty()) {
+          for (const auto& issue : Attributed(issues, from, "")) {
+            if (!point.invalid.empty()) point.invalid += "\n";
+            point.invalid += issue.ToString();
           }
         }
-        i.message += " [sweep point " + point.label + "]";
+        plan.points.push_back(point);
       }
-      throw ScenarioError(issues);
     }
-    plan.points.push_back(point);
     for (size_t g = grids.size(); g-- > 0;) {
       if (++index[g] < grids[g].values.size()) break;
       index[g] = 0;
@@ -533,6 +691,7 @@ std::string SweepTallyText(const SweepTally& t) {
   std::string out = fmt::format("{} point{}: {} ok, {} degraded, {} failed", t.points,
                                 t.points == 1 ? "" : "s", t.ok, t.degraded, t.failed);
   if (t.missing) out += fmt::format(" ({} missing)", t.missing);
+  if (t.invalid) out += fmt::format(" ({} invalid)", t.invalid);
   return out;
 }
 
@@ -561,6 +720,14 @@ SweepTally RunSweep(const std::string& executable, const SweepPlan& plan, int jo
     stop_if_requested();
     while (next < plan.points.size() && static_cast<int>(running.size()) < std::max(1, jobs)) {
       const SweepPoint& point = plan.points[next];
+      if (!point.invalid.empty()) {  // a draw outside the valid range: recorded, not run
+        WriteInvalidPoint(logs, point);
+        ++state.failed;
+        ++state.done;
+        ++next;
+        if (progress) progress(state);
+        continue;
+      }
       const std::vector<std::string> argv_s = PointCommand(executable, plan, point, out.staging());
       std::vector<char*> argv;
       for (const auto& a : argv_s) argv.push_back(const_cast<char*>(a.c_str()));
@@ -579,6 +746,7 @@ SweepTally RunSweep(const std::string& executable, const SweepPlan& plan, int jo
       }
       running[pid] = next++;
     }
+    if (running.empty()) continue;  // only invalid points were left
     int status = 0;
     const pid_t pid = waitpid(-1, &status, 0);
     if (pid < 0) {
@@ -634,13 +802,16 @@ void EmitSweepJobs(const std::string& executable, const SweepPlan& plan, bool fo
                              [&](const SweepPoint& p) { return p.label == name; })))
     throw std::invalid_argument("--emit-jobs '" + jobs_file + "': that name is the sweep's own");
   std::string lines;
-  for (const auto& p : plan.points) lines += PointJobLine(executable, plan, p) + "\n";
+  for (const auto& p : plan.points)
+    if (p.invalid.empty()) lines += PointJobLine(executable, plan, p) + "\n";
 
   AtomicOutputDirectory out(plan.output_dir, force, SweepMarker());
   CheckInputsOutside(plan);
   out.WriteFile("sweep.json", PlanJson(plan).dump(2) + "\n");
   fs::create_directory(fs::path(out.staging()) / "logs", ec);
   if (ec) throw std::runtime_error("cannot create the logs folder: " + ec.message());
+  for (const auto& p : plan.points)
+    if (!p.invalid.empty()) WriteInvalidPoint(fs::path(out.staging()) / "logs", p);
   if (inside) {
     out.WriteFile(name, lines);
     out.Commit();
@@ -669,6 +840,77 @@ void EmitSweepJobs(const std::string& executable, const SweepPlan& plan, bool fo
   }
 }
 
+namespace {
+
+// One figure's statistics as JSON (NaN as null).
+Json StatisticsJson(const SampleStatistics& st, const std::string& unit) {
+  auto num = [](double v) { return std::isfinite(v) ? Json(v) : Json(); };
+  Json j;
+  if (!unit.empty()) j["unit"] = unit;
+  j["n"] = st.n;
+  j["mean"] = num(st.mean);
+  j["std"] = num(st.std);
+  j["min"] = num(st.min);
+  j["p5"] = num(st.p5);
+  j["p50"] = num(st.p50);
+  j["p95"] = num(st.p95);
+  j["max"] = num(st.max);
+  return j;
+}
+
+// sweep.json's statistics over the rows `which` of the table.
+Json SweepStatistics(const std::vector<std::string>& header,
+                     const std::vector<std::vector<std::string>>& cells,
+                     const std::vector<std::string>& classes, const std::vector<size_t>& which,
+                     const Json& rmse_units) {
+  int failed = 0, degraded = 0;
+  for (size_t r : which) {
+    if (Rank(classes[r]) == 2) ++failed;
+    if (classes[r] == "degraded") ++degraded;
+  }
+  Json j;
+  j["points"] = which.size();
+  j["failed"] = failed;
+  j["degraded"] = degraded;
+  j["failure_rate"] = which.empty() ? Json() : Json(static_cast<double>(failed) / which.size());
+  j["figures_over"] =
+      "the points that completed (status ok or degraded) and have the figure; n says how many. "
+      "std: sample standard deviation (n - 1); percentiles: linear interpolation between order "
+      "statistics at p (n - 1) (type 7)";
+  Json figures = Json::object();
+  auto add = [&](const std::string& column, const std::string& unit, const std::string& meaning) {
+    const auto it = std::find(header.begin(), header.end(), column);
+    if (it == header.end()) return;
+    const size_t c = static_cast<size_t>(it - header.begin());
+    std::vector<double> values;
+    bool any = false;
+    for (size_t r : which) {
+      any = any || !cells[r][c].empty();
+      if (classes[r] != "ok" && classes[r] != "degraded") continue;
+      if (cells[r][c].empty()) continue;
+      const double v = std::strtod(cells[r][c].c_str(), nullptr);
+      if (std::isfinite(v)) values.push_back(v);
+    }
+    if (!any) return;
+    Json f = StatisticsJson(Describe(values), unit);
+    f["of"] = meaning;
+    figures[column] = f;
+  };
+  add("position_rmse_m", "m", "each point's tracking RMSE of the position against the reference");
+  for (const auto& h : header)
+    if (h.rfind("rmse_", 0) == 0)
+      add(h, rmse_units.contains(h) ? rmse_units[h].get<std::string>() : std::string(),
+          "each point's tracking RMSE of " + h.substr(5) + " against the reference");
+  add("solve_median_s", "s", "each point's median NLP solve wall time");
+  add("solve_max_s", "s", "each point's longest NLP solve wall time");
+  add("solve_total_s", "s", "each point's total NLP solve wall time (all its solves)");
+  add("wall_s", "s", "each point's run wall time");
+  j["figures"] = figures;
+  return j;
+}
+
+}  // namespace
+
 SweepTally CollectSweep(const std::string& output_dir) {
   const fs::path dir(output_dir);
   std::error_code ec;
@@ -688,11 +930,28 @@ SweepTally CollectSweep(const std::string& output_dir) {
   if (!plan["grids"].is_array() || !plan["points"].is_array()) throw damaged("no grids or points list");
   for (const auto& g : plan["grids"])
     if (!g.is_object() || !g.contains("path") || !g["path"].is_string()) throw damaged("a grid has no path");
+  // Sampling: the varied keys, and whether the seed is derived.
+  const bool sampled = plan.contains("sampling");
+  std::vector<std::string> varied;
+  bool seed_column = false;
+  if (sampled) {
+    const Json& sm = plan["sampling"];
+    if (!sm.is_object() || !sm["varies"].is_array()) throw damaged("sampling has no varies list");
+    for (const auto& v : sm["varies"]) {
+      if (!v.is_object() || !v.contains("path") || !v["path"].is_string())
+        throw damaged("a varied key has no path");
+      varied.push_back(v["path"]);
+    }
+    for (const auto& p : plan["points"])
+      if (p.is_object() && p.contains("seed")) seed_column = true;
+  }
 
   // Pass 1: every point's summary, exit code and class; the state names.
   struct Row {
     std::string label;
     std::vector<std::string> values;
+    std::string sample, seed;
+    std::vector<std::string> drawn;
     std::optional<int> code;
     Json summary;  // null when missing
     std::string cls;
@@ -703,6 +962,7 @@ SweepTally CollectSweep(const std::string& output_dir) {
   auto add_state = [&](const std::string& name) {
     if (std::find(states.begin(), states.end(), name) == states.end()) states.push_back(name);
   };
+  auto text_of = [](const Json& v) { return v.is_string() ? v.get<std::string>() : v.dump(); };
   SweepTally tally;
   for (const auto& p : plan["points"]) {
     if (!p.is_object() || !p.contains("label") || !p["label"].is_string() || !p.contains("values") ||
@@ -713,14 +973,27 @@ SweepTally CollectSweep(const std::string& output_dir) {
     if (row.label.empty() || row.label.find('/') != std::string::npos || row.label == "." ||
         row.label == "..")
       throw damaged("a point label is not a plain name");
-    for (const auto& v : p["values"]) row.values.push_back(v.is_string() ? v.get<std::string>() : v.dump());
+    for (const auto& v : p["values"]) row.values.push_back(text_of(v));
+    if (sampled) {
+      if (!p.contains("sample") || !p["sample"].is_number_integer() || !p.contains("drawn") ||
+          !p["drawn"].is_array() || p["drawn"].size() != varied.size())
+        throw damaged("a point has no sample index or the wrong number of drawn values");
+      row.sample = p["sample"].dump();
+      for (const auto& v : p["drawn"]) row.drawn.push_back(text_of(v));
+      if (p.contains("seed")) row.seed = text_of(p["seed"]);
+    }
     ++tally.points;
     row.code = ReadExitCode(dir / "logs", row.label);
     {
       std::ifstream in(dir / row.label / "summary.json", std::ios::binary);
       if (in) row.summary = Json::parse(in, nullptr, false);
     }
-    if (!row.summary.is_object()) {
+    if (p.contains("invalid")) {  // drawn outside the valid range: never run
+      row.summary = Json();
+      row.cls = "invalid";
+      ++tally.invalid;
+      ++tally.failed;
+    } else if (!row.summary.is_object()) {
       row.summary = Json();
       row.cls = "missing";
       ++tally.missing;
@@ -752,35 +1025,67 @@ SweepTally CollectSweep(const std::string& output_dir) {
     }
     return node->is_number() ? FormatNumber(node->get<double>()) : std::string();
   };
-  std::string csv = "point";
-  for (const auto& g : plan["grids"]) csv += "," + CsvField(g["path"].get<std::string>());
-  csv += ",status,exit_code,samples,t_reached,solves,failures,first_failed_solve_t,fallbacks,"
-         "first_fallback_t,state_bound_violation_rows,first_state_bound_violation_t,solve_median_s,"
-         "solve_p95_s,iterations_mean,position_rmse_m";
-  for (const auto& name : states) csv += "," + CsvField("rmse_" + name);
-  csv += ",wall_s\n";
+  std::vector<std::string> header = {"point"};
+  for (const auto& g : plan["grids"]) header.push_back(g["path"].get<std::string>());
+  if (sampled) {
+    header.push_back("sample");
+    for (const auto& v : varied) header.push_back(v);
+    if (seed_column) header.push_back("simulation.seed");
+  }
+  for (const char* h : {"status", "exit_code", "samples", "t_reached", "solves", "failures",
+                        "first_failed_solve_t", "fallbacks", "first_fallback_t",
+                        "state_bound_violation_rows", "first_state_bound_violation_t",
+                        "solve_median_s", "solve_p95_s", "solve_max_s", "solve_total_s",
+                        "iterations_mean", "position_rmse_m"})
+    header.push_back(h);
+  for (const auto& name : states) header.push_back("rmse_" + name);
+  header.push_back("wall_s");
+  std::vector<std::vector<std::string>> cells;
+  std::vector<std::string> classes;
+  // Position RMSE in metres only where the plant has a position (the run
+  // writes tracking_rmse.position then); never a mean over mixed units.
+  const bool position_is_state = std::find(states.begin(), states.end(), "position") != states.end();
   for (const Row& r : rows) {
     const Json& s = r.summary;
-    csv += CsvField(r.label);
-    for (const auto& v : r.values) csv += "," + CsvField(v);
-    csv += "," + r.cls + "," + (r.code ? std::to_string(*r.code) : std::string());
-    csv += "," + at(s, {"samples"}) + "," + at(s, {"t_reached"}) + "," + at(s, {"solves", "count"});
+    std::vector<std::string> c = {r.label};
+    for (const auto& v : r.values) c.push_back(v);
+    if (sampled) {
+      c.push_back(r.sample);
+      for (const auto& v : r.drawn) c.push_back(v);
+      if (seed_column) c.push_back(r.seed);
+    }
+    c.push_back(r.cls);
+    c.push_back(r.code ? std::to_string(*r.code) : std::string());
+    c.push_back(at(s, {"samples"}));
+    c.push_back(at(s, {"t_reached"}));
+    c.push_back(at(s, {"solves", "count"}));
     // The degradation counts; a controller without solves has none to fail.
     std::string failed = at(s, {"degradation", "failed_solves"});
     if (failed.empty()) failed = at(s, {"solves", "failures"});
-    csv += "," + failed + "," + at(s, {"degradation", "first_failed_solve_t"}) + "," +
-           at(s, {"degradation", "fallbacks"}) + "," + at(s, {"degradation", "first_fallback_t"}) +
-           "," + at(s, {"degradation", "state_bound_violation_rows"}) + "," +
-           at(s, {"degradation", "first_state_bound_violation_t"});
-    csv += "," + at(s, {"solves", "solve_wall_s", "median"}) + "," +
-           at(s, {"solves", "solve_wall_s", "p95"}) + "," + at(s, {"solves", "iterations", "mean"});
-    // Position RMSE in metres only where the plant has a position (the run
-    // writes tracking_rmse.position then); never a mean over mixed units.
-    const bool position_is_state = std::find(states.begin(), states.end(), "position") != states.end();
-    csv += "," + (position_is_state ? std::string() : at(s, {"tracking_rmse", "position"}));
-    for (const auto& name : states) csv += "," + at(s, {"tracking_rmse", name.c_str()});
-    csv += "," + at(s, {"wall_s"}) + "\n";
+    c.push_back(failed);
+    c.push_back(at(s, {"degradation", "first_failed_solve_t"}));
+    c.push_back(at(s, {"degradation", "fallbacks"}));
+    c.push_back(at(s, {"degradation", "first_fallback_t"}));
+    c.push_back(at(s, {"degradation", "state_bound_violation_rows"}));
+    c.push_back(at(s, {"degradation", "first_state_bound_violation_t"}));
+    c.push_back(at(s, {"solves", "solve_wall_s", "median"}));
+    c.push_back(at(s, {"solves", "solve_wall_s", "p95"}));
+    c.push_back(at(s, {"solves", "solve_wall_s", "max"}));
+    c.push_back(at(s, {"solves", "solve_wall_s", "total"}));
+    c.push_back(at(s, {"solves", "iterations", "mean"}));
+    c.push_back(position_is_state ? std::string() : at(s, {"tracking_rmse", "position"}));
+    for (const auto& name : states) c.push_back(at(s, {"tracking_rmse", name.c_str()}));
+    c.push_back(at(s, {"wall_s"}));
+    cells.push_back(std::move(c));
+    classes.push_back(r.cls);
   }
+  std::string csv;
+  auto line = [&](const std::vector<std::string>& fields) {
+    for (size_t i = 0; i < fields.size(); ++i) csv += (i ? "," : "") + CsvField(fields[i]);
+    csv += "\n";
+  };
+  line(header);
+  for (const auto& c : cells) line(c);
   WriteFileAtomically(dir, "sweep.csv", csv);
 
   // sweep.json: the plan, with each point's status and the counts.
@@ -796,6 +1101,31 @@ SweepTally CollectSweep(const std::string& output_dir) {
   plan["status"] = tally.failed > 0 ? "failed" : tally.degraded > 0 ? "degraded" : "ok";
   plan["counts"] = {{"points", tally.points}, {"ok", tally.ok},       {"degraded", tally.degraded},
                     {"failed", tally.failed}, {"missing", tally.missing}};
+  if (sampled) {
+    plan["counts"]["invalid"] = tally.invalid;
+    std::vector<size_t> all(rows.size());
+    for (size_t i = 0; i < all.size(); ++i) all[i] = i;
+    plan["statistics"] = SweepStatistics(header, cells, classes, all, rmse_units);
+    if (!plan["grids"].empty()) {
+      // Per grid point: over its samples.
+      Json by = Json::array();
+      std::vector<std::vector<std::string>> seen;
+      for (size_t i = 0; i < rows.size(); ++i) {
+        if (std::find(seen.begin(), seen.end(), rows[i].values) != seen.end()) continue;
+        seen.push_back(rows[i].values);
+        std::vector<size_t> which;
+        for (size_t k = 0; k < rows.size(); ++k)
+          if (rows[k].values == rows[i].values) which.push_back(k);
+        Json entry;
+        entry["values"] = Json::object();
+        for (size_t g = 0; g < rows[i].values.size(); ++g)
+          entry["values"][plan["grids"][g]["path"].get<std::string>()] = rows[i].values[g];
+        entry["statistics"] = SweepStatistics(header, cells, classes, which, rmse_units);
+        by.push_back(entry);
+      }
+      plan["statistics_by_grid_point"] = by;
+    }
+  }
   WriteFileAtomically(dir, "sweep.json", plan.dump(2) + "\n");
   return tally;
 }

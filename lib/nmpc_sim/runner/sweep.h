@@ -30,8 +30,21 @@
 // Every value is YAML. Lists or maps must use ';', a flow list or a file: a
 // ','-separated VALUES holding '[' or '{' is an error.
 //
+// Monte Carlo sampling (runner/sweep_sampling.h): --samples S adds S random
+// samples; with grids, the sweep is grid x samples (each grid point runs
+// samples 0..S-1, drawing the same values at every grid point), labelled
+// p<index>_<grid values>_s<sample>; without grids, p<sample>. Before
+// anything runs, every grid point is validated with each varied key at its
+// distribution's centre (and, for uniform(a, b), at a and at b): a
+// distribution that reaches outside the key's valid range from there is
+// refused with the scenario's message. A normal draw can still leave the
+// range (its support is unbounded): such a point is recorded as "invalid"
+// (its validation message in logs/<label>.log and sweep.json, exit code 2),
+// not run, and counted as failed; the other points run.
+//
 // Status of a point: the `status` of its summary.json (ok, degraded,
-// failed), "missing" without one; its class is the worse of that status and
+// failed), "missing" without one, "invalid" for a drawn point that failed
+// validation; its class is the worse of that status and
 // its exit code (0 ok, 3 degraded, anything else failed); a missing point
 // is failed. A sweep is ok only if every point is.
 
@@ -40,6 +53,7 @@
 #include <string>
 #include <vector>
 
+#include "nmpc_sim/runner/sweep_sampling.h"
 #include "nmpc_sim/scenario/scenario_io.h"
 
 namespace nmpc {
@@ -62,10 +76,21 @@ std::vector<std::string> ExpandRange(const std::string& start, const std::string
                                      const std::string& stop, const std::string& what,
                                      std::size_t max_points = 10000);
 
+/// --samples, --seed and the --vary options (none: a grid-only sweep).
+struct SweepSampling {
+  int samples = 0;  ///< 0: no sampling
+  std::uint64_t seed = 1;
+  std::vector<SweepVary> varies;
+};
+
 struct SweepPoint {
   std::string label;                         ///< directory name, e.g. p003_N-20
   std::vector<std::string> values;           ///< one per grid, in grid order
-  std::vector<ScenarioOverride> overrides;   ///< base --set plus the grid values
+  std::vector<ScenarioOverride> overrides;   ///< base --set, grid values, drawn values, seed
+  int sample = -1;                           ///< the sample index, -1 without sampling
+  std::vector<std::string> drawn;            ///< one per --vary, exact decimal text
+  std::string seed;                          ///< the derived simulation.seed, empty if not derived
+  std::string invalid;                       ///< a drawn point's validation message; not run
 };
 
 struct SweepPlan {
@@ -74,6 +99,7 @@ struct SweepPlan {
   std::vector<SweepGrid> grids;
   std::vector<ScenarioOverride> base_overrides;
   std::vector<SweepPoint> points;
+  SweepSampling sampling;
 };
 
 /// The cartesian product (last grid varies fastest). Rejects a key given in
@@ -83,6 +109,15 @@ struct SweepPlan {
 SweepPlan MakeSweepPlan(const std::string& scenario_path, const std::string& output_dir,
                         const std::vector<SweepGrid>& grids,
                         const std::vector<ScenarioOverride>& base_overrides);
+/// The same with sampling (header comment): grid x samples. Also rejects
+/// --vary without --samples, a varied key in two --vary options or also in a
+/// --grid or --set, varying simulation.seed, and more than 100000 points;
+/// throws std::invalid_argument naming the --vary argument when a
+/// distribution's centre or a uniform's end is not a valid value.
+SweepPlan MakeSweepPlan(const std::string& scenario_path, const std::string& output_dir,
+                        const std::vector<SweepGrid>& grids,
+                        const std::vector<ScenarioOverride>& base_overrides,
+                        const SweepSampling& sampling);
 
 /// The command line that runs one point into `root`/<label> (absolute paths:
 /// it works from any directory).
@@ -101,12 +136,12 @@ std::string ShellJoin(const std::vector<std::string>& argv);
 
 /// Points by class (see the header comment). `missing` are also `failed`.
 struct SweepTally {
-  int points = 0, ok = 0, degraded = 0, failed = 0, missing = 0;
+  int points = 0, ok = 0, degraded = 0, failed = 0, missing = 0, invalid = 0;
 };
 /// 0 if every point is ok, 3 if some are degraded and none failed (0 with
 /// `allow_degraded`), else 1.
 int SweepExitCode(const SweepTally& tally, bool allow_degraded = false);
-/// "4 points: 3 ok, 1 degraded, 0 failed" (and "(k missing)").
+/// "4 points: 3 ok, 1 degraded, 0 failed" (and "(k missing)", "(k invalid)").
 std::string SweepTallyText(const SweepTally& tally);
 
 struct SweepProgress {
@@ -159,7 +194,18 @@ void EmitSweepJobs(const std::string& executable, const SweepPlan& plan, bool fo
 /// when the plant has no position or there is no reference), rmse_<state>
 /// for every state (in the state's own unit, listed in sweep.json's
 /// "rmse_units" where the points' summaries name it), wall_s. A value a
-/// point's summary does not have is empty.
+/// point's summary does not have is empty. solve_max_s and solve_total_s
+/// (the longest solve and the sum of all solves of the point) follow
+/// solve_p95_s.
+///
+/// With sampling, `sample`, one column per --vary (its key path, the drawn
+/// value) and `simulation.seed` (when derived) follow the grid columns, and
+/// sweep.json gets "statistics" (and "statistics_by_grid_point" with grids):
+/// the points, the failure rate (failed, missing or invalid over all points),
+/// and for position_rmse_m, every rmse_<state>, solve_median_s, solve_max_s,
+/// solve_total_s and wall_s the SampleStatistics (sweep_statistics.h) over
+/// the points that completed (ok or degraded) and have the figure, with the
+/// unit and n.
 SweepTally CollectSweep(const std::string& output_dir);
 
 }  // namespace nmpc
