@@ -522,7 +522,8 @@ TEST_CASE("sweep.csv: position RMSE in metres only with a position, one rmse_ co
                 "degradation": {"failed_solves": 2, "first_failed_solve_t": 0.1, "fallbacks": 1,
                                 "first_fallback_t": 0.2, "state_bound_violation_rows": 4,
                                 "first_state_bound_violation_t": 0.3},
-                "solves": {"count": 26, "failures": 2},
+                "solves": {"count": 26, "failures": 2,
+                           "solve_wall_s": {"median": 0.002, "p95": 0.004, "max": 0.005, "total": 0.06}},
                 "final_state": {"x": 0, "y": 0, "z": 1},
                 "tracking_rmse": {"x": 0.3, "y": 0.4, "z": 1.2, "position": 1.3}})");
   WriteText(dir / "logs" / "quad.exit_code", "3\n");
@@ -541,7 +542,8 @@ TEST_CASE("sweep.csv: position RMSE in metres only with a position, one rmse_ co
   CHECK(header ==
         "point,k,status,exit_code,samples,t_reached,solves,failures,first_failed_solve_t,fallbacks,"
         "first_fallback_t,state_bound_violation_rows,first_state_bound_violation_t,solve_median_s,"
-        "solve_p95_s,iterations_mean,position_rmse_m,rmse_x,rmse_y,rmse_z,rmse_theta,rmse_omega,wall_s");
+        "solve_p95_s,solve_max_s,solve_total_s,iterations_mean,position_rmse_m,rmse_x,rmse_y,rmse_z,"
+        "rmse_theta,rmse_omega,wall_s");
   const auto rows = ReadCsv(dir / "sweep.csv");
   REQUIRE(rows.size() == 2);
   const auto& quad = rows[0];
@@ -555,6 +557,10 @@ TEST_CASE("sweep.csv: position RMSE in metres only with a position, one rmse_ co
   CHECK(quad.at("first_fallback_t") == "0.2");
   CHECK(quad.at("state_bound_violation_rows") == "4");
   CHECK(quad.at("first_state_bound_violation_t") == "0.3");
+  CHECK(quad.at("solve_median_s") == "0.002");
+  CHECK(quad.at("solve_p95_s") == "0.004");
+  CHECK(quad.at("solve_max_s") == "0.005");
+  CHECK(quad.at("solve_total_s") == "0.06");
   const auto& pend = rows[1];
   CHECK(pend.at("position_rmse_m").empty());  // no position: never a mean over theta and omega
   CHECK(pend.at("rmse_theta") == "0.5");

@@ -504,13 +504,13 @@ SweepPlan MakeSweepPlan(const std::string& scenario_path, const std::string& out
                         const std::vector<ScenarioOverride>& base_overrides,
                         const SweepSampling& sampling) {
   const bool sampled = sampling.samples > 0;
+  if (!sampled && !sampling.varies.empty())
+    throw std::invalid_argument("--vary '" + sampling.varies.front().argument +
+                                "' needs --samples N (how many points to draw)");
   if (grids.empty() && !sampled)
     throw std::invalid_argument("a sweep needs at least one --grid, or --samples");
   if (sampling.samples < 0 || sampling.samples > 100000)
     throw std::invalid_argument(fmt::format("--samples {}: expected 1 to 100000", sampling.samples));
-  if (!sampled && !sampling.varies.empty())
-    throw std::invalid_argument("--vary '" + sampling.varies.front().argument +
-                                "' needs --samples N (how many points to draw)");
   for (size_t a = 0; a < grids.size(); ++a) {
     for (size_t b = a + 1; b < grids.size(); ++b)
       if (Overlap(grids[a].path, grids[b].path))
@@ -590,17 +590,45 @@ SweepPlan MakeSweepPlan(const std::string& scenario_path, const std::string& out
           o.push_back({v.path, text});
           from.push_back({v.path, text,
                           "from --vary '" + v.argument + "', " +
-                              (k == which ? what : std::string("its centre")) + " " + text});
+                              (k == which ? what : std::string("its centre")) + " " + text +
+                              ": a distribution's centre and a uniform's ends must be valid values"});
         }
         if (derive_seed) o.push_back({kSeedKey, std::to_string(SampleSeed(sampling.seed, 0))});
-        if (auto issues = IssuesOf(scenario_path, o); !issues.empty())
-          throw ScenarioError(Attributed(
-              issues, from,
-              grids.empty() ? std::string(" [a --vary distribution must lie inside the key's valid range]")
-                            : " [grid point " + grid_point_label +
-                                  "; a --vary distribution must lie inside the key's valid range]"));
+        if (auto issues = IssuesOf(scenario_path, o); !issues.empty()) {
+          issues = Attributed(issues, from, "");
+          // An issue of another key (output rows, a time window): say which
+          // values of the distributions it was found at.
+          std::string tried;
+          for (size_t k = 0; k < sampling.varies.size(); ++k)
+            tried += std::string(tried.empty() ? "" : ", ") + "--vary '" + sampling.varies[k].argument +
+                     "' at " + (k == which ? what : std::string("its centre")) + " " +
+                     ExactDecimal(k == which ? value : sampling.varies[k].Centre());
+          for (auto& i : issues) {
+            if (i.message.find("from --vary") == std::string::npos)
+              i.message += " [with " + tried + "; a distribution's centre and a uniform's ends "
+                           "must be valid values]";
+            if (!grids.empty()) i.message += " [grid point " + grid_point_label + "]";
+          }
+          throw ScenarioError(issues);
+        }
       };
       check(sampling.varies.size(), 0.0, "");
+      // The distributions draw real numbers: a key that takes integers only
+      // (controller.N) would make every point invalid.
+      for (size_t k = 0; k < sampling.varies.size(); ++k) {
+        std::vector<ScenarioOverride> o = base.overrides;
+        for (size_t j = 0; j < sampling.varies.size(); ++j)
+          o.push_back({sampling.varies[j].path,
+                       ExactDecimal(sampling.varies[j].Centre() + (j == k ? 0.5 : 0.0))});
+        if (derive_seed) o.push_back({kSeedKey, std::to_string(SampleSeed(sampling.seed, 0))});
+        for (const auto& issue : IssuesOf(scenario_path, o))
+          if (issue.path == sampling.varies[k].path &&
+              issue.message.find("expected an integer") != std::string::npos)
+            throw std::invalid_argument("--vary '" + sampling.varies[k].argument + "': " +
+                                        sampling.varies[k].path +
+                                        " takes integers, and normal/uniform draw real numbers: "
+                                        "sweep it with --grid instead");
+      }
       for (size_t k = 0; k < sampling.varies.size(); ++k)
         if (sampling.varies[k].kind == SweepVary::Kind::kUniform) {
           check(k, sampling.varies[k].p1, "its low end");
