@@ -3,7 +3,9 @@
 // 3 a run that completed but degraded (a solve failed, a fallback was
 // applied, or the plant left its state bounds; 0 with --allow-degraded).
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <fstream>
 #include <thread>
@@ -74,6 +76,7 @@ void CatchStopSignals() {
 
 int RunSweepCommand(const std::string& scenario_path, const std::vector<std::string>& grid_texts,
                     const std::vector<std::string>& sets, nmpc::SweepSampling sampling,
+                    const std::string& seed_text,
                     const std::vector<std::string>& vary_texts, bool samples_given, bool seed_given,
                     int jobs, bool jobs_given,
                     std::string output_dir, bool force, bool quiet, bool allow_degraded,
@@ -83,8 +86,8 @@ int RunSweepCommand(const std::string& scenario_path, const std::vector<std::str
     if (!collect_dir.empty()) {
       if (!scenario_path.empty() || !grid_texts.empty() || !sets.empty() || !emit_jobs.empty() ||
           !output_dir.empty() || samples_given || seed_given || !vary_texts.empty()) {
-        std::cerr << "error: --collect DIR takes no scenario, --grid, --set, --samples, --seed, "
-                     "--vary, -o or --emit-jobs\n";
+        std::cerr << "error: --collect DIR takes no scenario, --grid, --set, -o, --emit-jobs, "
+                     "--samples, --seed or --vary\n";
         return kExitBadInput;
       }
       const nmpc::SweepTally tally = nmpc::CollectSweep(collect_dir);
@@ -110,6 +113,19 @@ int RunSweepCommand(const std::string& scenario_path, const std::vector<std::str
     if (seed_given && !samples_given) {
       std::cerr << "error: --seed needs --samples N (it seeds the random samples)\n";
       return kExitBadInput;
+    }
+    if (seed_given) {
+      errno = 0;
+      char* end = nullptr;
+      const unsigned long long value = std::strtoull(seed_text.c_str(), &end, 10);
+      if (seed_text.empty() || seed_text.size() > 20 ||
+          seed_text.find_first_not_of("0123456789") != std::string::npos || errno == ERANGE ||
+          end != seed_text.c_str() + seed_text.size()) {
+        std::cerr << fmt::format("error: --seed {}: expected an integer from 0 to 18446744073709551615\n",
+                                 seed_text);
+        return kExitBadInput;
+      }
+      sampling.seed = value;
     }
     std::vector<nmpc::SweepGrid> grids;
     for (const auto& g : grid_texts) grids.push_back(nmpc::ParseSweepGrid(g));
@@ -242,8 +258,9 @@ int main(int argc, char** argv) {
   std::vector<std::string> varies;
   CLI::Option* samples_option =
       sweep->add_option("--samples", sampling.samples, "random samples (Monte Carlo), 1 or more");
-  CLI::Option* seed_option =
-      sweep->add_option("--seed", sampling.seed, "seed of the random samples (default 1)");
+  std::string seed_text;
+  CLI::Option* seed_option = sweep->add_option(
+      "--seed", seed_text, "seed of the random samples, an integer 0 to 2^64 - 1 (default 1)");
   sweep->add_option("--vary", varies,
                     "KEY=normal(mean, std) or KEY=uniform(a, b): draw KEY per sample (repeatable)");
   CLI::Option* jobs_option =
@@ -269,7 +286,7 @@ int main(int argc, char** argv) {
     return kExitOk;
   }
   if (*sweep)
-    return RunSweepCommand(scenario_path, grids, sets, sampling, varies,
+    return RunSweepCommand(scenario_path, grids, sets, sampling, seed_text, varies,
                            samples_option->count() > 0, seed_option->count() > 0, jobs,
                            jobs_option->count() > 0, output_dir,
                            force, quiet, allow_degraded, emit_jobs, collect_dir);

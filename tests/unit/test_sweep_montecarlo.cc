@@ -368,3 +368,153 @@ TEST_CASE("sweep plan: a normal draw outside the valid range is an invalid point
   CHECK(invalid > 0);
   CHECK(invalid < 40);
 }
+
+// ------------------------------------------------------------------ end to end
+
+TEST_CASE("sweep --samples: sweep.csv's drawn values, -j 1 = -j 2, sweep.json's statistics",
+          "[sweep][montecarlo][e2e]") {
+  const fs::path root = FreshDir("e2e");
+  const std::string sweep = "sweep " + kQuadMc +
+                            " --samples 6 --seed 1 --vary 'plant.params.m=normal(2,0.1)'"
+                            " --vary 'plant.x0[0]=uniform(1.5,2.5)' -q";
+  Outcome o1 = Sim(sweep + " -j 1 -o j1", root);
+  INFO(o1.output);
+  REQUIRE(o1.exit_code == 0);
+  Outcome o2 = Sim(sweep + " -j 2 -o j2", root);
+  INFO(o2.output);
+  REQUIRE(o2.exit_code == 0);
+  const Csv csv = ReadCsv(root / "j1" / "sweep.csv");
+  REQUIRE(csv.rows.size() == 6);
+  REQUIRE(csv.header.size() >= 6);
+  CHECK(std::vector<std::string>(csv.header.begin(), csv.header.begin() + 6) ==
+        std::vector<std::string>{"point", "sample", "plant.params.m", "plant.x0[0]", "simulation.seed",
+                                 "status"});
+  std::set<std::string> seeds;
+  for (size_t r = 0; r < 6; ++r) {
+    CHECK(csv.at(r, "point") == "p00" + std::to_string(r));
+    CHECK(csv.at(r, "sample") == std::to_string(r));
+    CHECK(csv.at(r, "status") == "ok");
+    // The drawn values: exactly the documented streams' numbers, in range.
+    const std::string m = csv.at(r, "plant.params.m"), x = csv.at(r, "plant.x0[0]");
+    CHECK(std::strtod(m.c_str(), nullptr) == nmpc::RandomStream(1, "sample " + std::to_string(r) +
+                                                                       ": plant.params.m").Normal(2, 0.1));
+    CHECK(std::abs(std::strtod(m.c_str(), nullptr) - 2.0) < 0.5);  // 5 sigma
+    const double xv = std::strtod(x.c_str(), nullptr);
+    CHECK((xv >= 1.5 && xv < 2.5));
+    seeds.insert(csv.at(r, "simulation.seed"));
+    // Each point ran with its drawn values and seed.
+    const std::string resolved = ReadText(root / "j1" / csv.at(r, "point") / "scenario.resolved.yaml");
+    CHECK_THAT(resolved, Contains(m));
+    CHECK_THAT(resolved, Contains(x));
+    CHECK_THAT(resolved, Contains("seed: " + csv.at(r, "simulation.seed")));
+  }
+  CHECK(seeds.size() == 6);
+  // -j 1 and -j 2: the same table but for the wall-clock columns.
+  CHECK(WithoutTimings(csv) == WithoutTimings(ReadCsv(root / "j2" / "sweep.csv")));
+  // The trajectories themselves do not depend on -j.
+  CHECK(ReadText(root / "j1" / "p003" / "trajectory.csv") == ReadText(root / "j2" / "p003" / "trajectory.csv"));
+  // Different points, different trajectories.
+  CHECK(ReadText(root / "j1" / "p003" / "trajectory.csv") != ReadText(root / "j1" / "p004" / "trajectory.csv"));
+
+  // sweep.json: the sampling, and statistics recomputed from sweep.csv.
+  std::ifstream in(root / "j1" / "sweep.json");
+  const auto j = nlohmann::json::parse(in);
+  CHECK(j["sampling"]["samples"] == 6);
+  CHECK(j["sampling"]["seed"] == 1);
+  CHECK(j["sampling"]["varies"][1]["path"] == "plant.x0[0]");
+  CHECK(j["counts"]["invalid"] == 0);
+  const auto& st = j["statistics"];
+  CHECK(st["points"] == 6);
+  CHECK(st["failed"] == 0);
+  CHECK(st["failure_rate"] == 0.0);
+  for (const std::string col : {"position_rmse_m", "rmse_z", "solve_median_s", "solve_max_s",
+                                "solve_total_s", "wall_s"}) {
+    INFO(col);
+    std::vector<double> v;
+    for (size_t r = 0; r < 6; ++r) v.push_back(std::strtod(csv.at(r, col).c_str(), nullptr));
+    const auto& f = st["figures"][col];
+    REQUIRE(f.is_object());
+    CHECK(f["n"] == 6);
+    double mean = 0;
+    for (double x : v) mean += x / 6;
+    double ss = 0;
+    for (double x : v) ss += (x - mean) * (x - mean);
+    CHECK(f["mean"].get<double>() == Approx(mean).epsilon(1e-12));
+    CHECK(f["std"].get<double>() == Approx(std::sqrt(ss / 5)).epsilon(1e-12));
+    CHECK(f["min"].get<double>() == *std::min_element(v.begin(), v.end()));
+    CHECK(f["max"].get<double>() == *std::max_element(v.begin(), v.end()));
+    CHECK(f["p5"].get<double>() == Approx(Type7(v, 0.05)).epsilon(1e-12));
+    CHECK(f["p50"].get<double>() == Approx(Type7(v, 0.5)).epsilon(1e-12));
+    CHECK(f["p95"].get<double>() == Approx(Type7(v, 0.95)).epsilon(1e-12));
+  }
+  CHECK(st["figures"]["position_rmse_m"]["unit"] == "m");
+  CHECK(st["figures"]["solve_total_s"]["unit"] == "s");
+  // The mass the controller does not know makes the loops differ.
+  CHECK(st["figures"]["position_rmse_m"]["std"].get<double>() > 0);
+}
+
+TEST_CASE("sweep --samples: an invalid draw is recorded and not run; the others run",
+          "[sweep][montecarlo][e2e]") {
+  const fs::path root = FreshDir("invalid");
+  // m1 ~ N(0.02, 0.1): seed 1 draws some m1 <= 0 among 8 samples.
+  const std::string sweep = "sweep " + kAcrobot +
+                            " --set simulation.t_end=0.1 --samples 8 --seed 1"
+                            " --vary 'plant.params.m1=normal(0.02,0.1)' -q -j 2";
+  const Outcome o = Sim(sweep + " -o out", root);
+  INFO(o.output);
+  CHECK(o.exit_code == 1);  // an invalid point is a failed point
+  const Csv csv = ReadCsv(root / "out" / "sweep.csv");
+  REQUIRE(csv.rows.size() == 8);
+  int invalid = 0;
+  for (size_t r = 0; r < 8; ++r) {
+    const std::string label = csv.at(r, "point");
+    const double m1 = std::strtod(csv.at(r, "plant.params.m1").c_str(), nullptr);
+    if (m1 > 0) {
+      CHECK(csv.at(r, "status") == "ok");
+      CHECK(fs::exists(root / "out" / label / "summary.json"));
+    } else {
+      ++invalid;
+      CHECK(csv.at(r, "status") == "invalid");
+      CHECK(csv.at(r, "exit_code") == "2");
+      CHECK(!fs::exists(root / "out" / label));
+      CHECK_THAT(ReadText(root / "out" / "logs" / (label + ".log")), Contains("plant.params.m1"));
+    }
+  }
+  REQUIRE(invalid > 0);
+  std::ifstream in(root / "out" / "sweep.json");
+  const auto j = nlohmann::json::parse(in);
+  CHECK(j["counts"]["invalid"] == invalid);
+  CHECK(j["statistics"]["failed"] == invalid);
+  CHECK(j["statistics"]["failure_rate"].get<double>() == Approx(invalid / 8.0));
+  CHECK(j["statistics"]["figures"]["wall_s"]["n"] == 8 - invalid);
+  // --emit-jobs: a command for every valid point only.
+  const Outcome e = Sim(sweep + " -o emitted --emit-jobs jobs.txt", root);
+  INFO(e.output);
+  CHECK(e.exit_code == 0);
+  const std::string jobs = ReadText(root / "jobs.txt");
+  CHECK(std::count(jobs.begin(), jobs.end(), '\n') == 8 - invalid);
+}
+
+TEST_CASE("sweep --samples: bad sampling options exit 2 and write nothing", "[sweep][montecarlo]") {
+  const fs::path root = FreshDir("bad_cli");
+  const std::string base = "sweep " + kAcrobot + " -q -o out ";
+  auto check = [&](const std::string& args, const std::string& message) {
+    const Outcome o = Sim(base + args, root);
+    INFO(args);
+    CHECK(o.exit_code == 2);
+    CHECK_THAT(o.output, Contains(message));
+    CHECK(!fs::exists(root / "out"));
+  };
+  check("--samples 0", "--samples 0: the number of random samples must be 1 or more");
+  check("--seed 3 --grid simulation.t_end=0.1", "--seed needs --samples N");
+  check("--vary 'plant.params.m1=normal(1,0.1)'", "needs --samples N");
+  check("--samples 2 --vary 'plant.params.m1=normal(1)'",
+        "--vary 'plant.params.m1=normal(1)': expected normal(mean, std), found 1 argument");
+  check("--samples 2 --vary 'plant.params.m1=uniform(-1,3)'", "its low end -1");
+  check("--samples 2 --seed -1", "--seed -1: expected an integer from 0 to 18446744073709551615");
+  check("--samples 2 --seed 18446744073709551616", "--seed 18446744073709551616: expected an integer");
+  check("--samples 2 --seed 1.5", "--seed 1.5: expected an integer");
+  const Outcome c = Sim("sweep --collect out --samples 3", root);
+  CHECK(c.exit_code == 2);
+  CHECK_THAT(c.output, Contains("--collect DIR takes no scenario"));
+}
