@@ -17,6 +17,13 @@ run (trajectory.csv)
 trajopt (plan.csv, open_loop.csv, stabilized.csv)
   trajopt_states.png   planned vs open-loop vs stabilized states
   trajopt_controls.png planned vs applied controls (the acrobot's torque)
+sweep (sweep.csv, from `nmpc-sim sweep`)
+  sweep.png            the swept (and drawn) values against RMSE, solve time
+                       and failed solves, points coloured by status
+  montecarlo.png       with --samples: the envelope of the points'
+                       trajectories over time (median, p5-p95 and min-max
+                       bands; positions, else the first states) and
+                       histograms of the position RMSE and the solve times
 animation.html         quadcopter, acrobot, pendulum and planar quadrotor:
                        inline SVG + JavaScript, no external resources
 
@@ -1102,6 +1109,8 @@ OTHER_STATUS_COLOR = "0.5"
 def _swept_keys(res, table):
     meta = _read_json(os.path.join(res.dir, "sweep.json"))
     keys = [g.get("path") for g in (meta.get("grids") or []) if isinstance(g, dict)]
+    sampling = meta.get("sampling") if isinstance(meta.get("sampling"), dict) else {}
+    keys += [v.get("path") for v in (sampling.get("varies") or []) if isinstance(v, dict)]
     keys = [k for k in keys if isinstance(k, str) and table.has(k)]
     if keys:
         return keys
@@ -1109,7 +1118,8 @@ def _swept_keys(res, table):
         raise ResultsError("%s: no status column (and no sweep.json naming the swept keys)"
                            % table.path)
     start = 1 if table.header[0] == "point" else 0
-    keys = table.header[start:table.index["status"]]
+    keys = [k for k in table.header[start:table.index["status"]]
+            if k not in ("sample", "simulation.seed")]
     if not keys:
         raise ResultsError("%s: no swept-key columns before status" % table.path)
     return keys
@@ -1245,6 +1255,177 @@ def plot_sweep(res):
                  "axis: a point without that value"
                  % (name, len(sw), ", ".join(keys)), fontsize=11)
     return _save(fig, os.path.join(res.dir, "sweep.png"))
+# Monte Carlo sweeps (sweep.json has "sampling"): the envelope of the
+# points' trajectories and the distribution of their figures.
+
+ENVELOPE_COLORS = ["tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:brown", "tab:cyan"]
+
+
+def _envelope_states(header):
+    states = [h for h in header if h != "t" and not h.startswith(("ref_", "meas_", "est_"))]
+    for group in (["x", "y", "z"], ["x", "y"]):
+        if all(g in states for g in group):
+            return group
+    return states[:3]
+
+
+def plot_montecarlo(res):
+    """montecarlo.png: per plotted state, the median over the points at each
+    time, the p5-p95 band and the min-max band (type-7 percentiles, like
+    sweep.json), with the reference; histograms of position RMSE (or the
+    first state's RMSE), median and longest solve time per point. Points
+    without a trajectory (invalid, missing) are left out and counted."""
+    import matplotlib.pyplot as plt
+    import numpy as np
+    from matplotlib.patches import Patch
+    from matplotlib.lines import Line2D
+    meta = _read_json(os.path.join(res.dir, "sweep.json"))
+    sampling = meta.get("sampling")
+    if not isinstance(sampling, dict):
+        return None
+    sw = res.tables["sweep"]
+    if not sw.has("point"):
+        raise ResultsError("%s: no point column" % sw.path)
+    labels = sw.strings("point")
+    grids = [g.get("path") for g in (meta.get("grids") or []) if isinstance(g, dict)]
+    grids = [g for g in grids if isinstance(g, str) and sw.has(g)]
+    group_of = [tuple(sw.strings(g)[i] for g in grids) for i in range(len(sw))]
+    groups = sorted(set(group_of), key=group_of.index)
+    # The trajectories, on the first one's time grid (a point that ended
+    # early has no value after its end).
+    trajs, t_ref, ref, states = {}, None, {}, None
+    for i, lab in enumerate(labels):
+        path = os.path.join(res.dir, lab, "trajectory.csv")
+        if not os.path.isfile(path):
+            continue
+        try:
+            tab = Table(path)
+        except ResultsError as e:
+            sys.stderr.write("plot.py: warning: %s (left out)\n" % e)
+            continue
+        if len(tab) == 0 or not tab.has("t"):
+            continue
+        if states is None:
+            states = _envelope_states(tab.header)
+            t_ref = tab.col("t")
+            ref = {s_: tab.col("ref_" + s_) for s_ in states if tab.has("ref_" + s_)}
+        if not all(tab.has(s_) for s_ in states):
+            continue
+        t = tab.col("t")
+        trajs[i] = {s_: np.interp(t_ref, t, tab.col(s_), right=np.nan) for s_ in states}
+    if not trajs:
+        raise ResultsError("%s: no point has a trajectory.csv to draw an envelope from" % res.dir)
+    first = labels[min(trajs)]
+    point_summary = _read_json(os.path.join(res.dir, first, "summary.json"))
+    names = Names(str(point_summary.get("plant") or res.plant or ""), states,
+                  point_summary.get("units"))
+    # Histograms: the figures sweep.json summarises.
+    rmse_col = "position_rmse_m" if sw.has("position_rmse_m") and np.isfinite(
+        sw.col("position_rmse_m")).any() else next(
+        (h for h in sw.header if h.startswith("rmse_") and np.isfinite(sw.col(h)).any()), None)
+    units = meta.get("rmse_units") or {}
+    hists = []
+    if rmse_col:
+        unit = "m" if rmse_col == "position_rmse_m" else units.get(rmse_col, "")
+        what = "position RMSE" if rmse_col == "position_rmse_m" else "RMSE of " + rmse_col[5:]
+        hists.append((rmse_col, "%s%s" % (what, " [%s]" % unit if unit else ""), 1.0))
+    for col, title in (("solve_median_s", "median solve time per point [ms]"),
+                       ("solve_max_s", "longest solve per point [ms]")):
+        if sw.has(col) and np.isfinite(sw.col(col)).any():
+            hists.append((col, title, 1e3))
+    status = sw.strings("status") if sw.has("status") else ["?"] * len(sw)
+    completed = [s_ in ("ok", "degraded") for s_ in status]
+
+    rows = max(len(states), len(hists))
+    fig, axs = plt.subplots(rows, 2, squeeze=False, layout="constrained",
+                            figsize=(13.5, 2.6 * rows + 1.4),
+                            gridspec_kw={"width_ratios": [1.6, 1.0]})
+    for r in range(rows):
+        if r >= len(states):
+            axs[r, 0].set_visible(False)
+        if r >= len(hists):
+            axs[r, 1].set_visible(False)
+    single = len(groups) == 1
+    for k, st in enumerate(states):
+        ax = axs[k, 0]
+        handles, texts = [], []
+        for gi, g in enumerate(groups):
+            members = [i for i in trajs if group_of[i] == g]
+            if not members:
+                continue
+            color = ENVELOPE_COLORS[gi % len(ENVELOPE_COLORS)]
+            Y = np.array([trajs[i][st] for i in members])
+            with np.errstate(all="ignore"):
+                import warnings
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore", RuntimeWarning)
+                    lo, hi = np.nanmin(Y, axis=0), np.nanmax(Y, axis=0)
+                    p5, p50, p95 = (np.nanpercentile(Y, q, axis=0) for q in (5, 50, 95))
+            name = ", ".join("%s=%s" % kv for kv in zip(grids, g))
+            if single:
+                ax.fill_between(t_ref, lo, hi, color=color, alpha=0.15, lw=0)
+                handles.append(Patch(color=color, alpha=0.15))
+                texts.append("min-max (%d points)" % len(members))
+            ax.fill_between(t_ref, p5, p95, color=color, alpha=0.35, lw=0)
+            ax.plot(t_ref, p50, color=color, lw=1.4)
+            handles += [Patch(color=color, alpha=0.35), Line2D([], [], color=color, lw=1.4)]
+            texts += ["p5-p95" + ("" if single else " " + name),
+                      "median" + ("" if single else " " + name + " (%d)" % len(members))]
+        if st in ref:
+            ax.plot(t_ref, ref[st], color="k", lw=1.0, ls="--")
+            handles.append(Line2D([], [], color="k", lw=1.0, ls="--"))
+            texts.append("reference")
+        ax.set_ylabel(names.label(st))
+        ax.grid(True, alpha=0.3)
+        _legend_right(ax, handles, texts, fontsize=7)
+        if k == len(states) - 1:
+            ax.set_xlabel("t [s]")
+    for k, (col, title, scale) in enumerate(hists):
+        ax = axs[k, 1]
+        v = sw.col(col) * scale
+        handles, texts = [], []
+        data = []
+        for gi, g in enumerate(groups):
+            sel = np.array([completed[i] and group_of[i] == g and np.isfinite(v[i])
+                            for i in range(len(sw))])
+            data.append(v[sel])
+        fin = np.concatenate(data) if data else np.array([])
+        if fin.size:
+            bins = np.histogram_bin_edges(fin, bins=min(30, max(5, int(np.sqrt(fin.size)))))
+            for gi, g in enumerate(groups):
+                color = ENVELOPE_COLORS[gi % len(ENVELOPE_COLORS)]
+                if data[gi].size:
+                    ax.hist(data[gi], bins=bins, color=color, alpha=0.75 if single else 0.5,
+                            edgecolor="k", linewidth=0.3)
+                    handles.append(Patch(facecolor=color, alpha=0.75 if single else 0.5))
+                    name = ", ".join("%s=%s" % kv for kv in zip(grids, g))
+                    texts.append("%s%d points" % (name + ": " if name else "", data[gi].size))
+            p50 = float(np.percentile(fin, 50))
+            ax.axvline(p50, color="k", lw=1.0, ls=":")
+            handles.append(Line2D([], [], color="k", lw=1.0, ls=":"))
+            texts.append("median %.3g" % p50)
+        ax.set_xlabel(title)
+        ax.set_ylabel("points")
+        ax.yaxis.get_major_locator().set_params(integer=True)
+        ax.grid(True, alpha=0.3)
+        _legend_right(ax, handles, texts, fontsize=7)
+    name = os.path.basename(os.path.normpath(res.dir))
+    if isinstance(meta.get("scenario"), str):
+        name = "%s (%s)" % (name, os.path.basename(meta["scenario"]))
+    varies = ", ".join("%s ~ %s" % (v.get("path"), v.get("distribution"))
+                       for v in (sampling.get("varies") or []) if isinstance(v, dict))
+    left_out = len(sw) - len(trajs)
+    fig.suptitle("Monte Carlo %s: %d samples, seed %s%s%s\ntrajectories of %d of %d points%s; "
+                 "histograms over the points that completed (ok or degraded)"
+                 % (name, sampling.get("samples", 0), sampling.get("seed"),
+                    "; " + varies if varies else "",
+                    "; %d grid points" % len(groups) if not single else "",
+                    len(trajs), len(sw),
+                    " (%d without a trajectory left out)" % left_out if left_out else ""),
+                 fontsize=10)
+    return _save(fig, os.path.join(res.dir, "montecarlo.png"))
+
+
 # --------------------------------------------------------------------------
 # Animations: one self-contained HTML file, data as JSON, drawn by the script
 # below into the inline <svg>; no external resources of any kind.
@@ -1716,6 +1897,7 @@ def plot_dir(d):
     written = []
     if "sweep" in res.kinds:
         written.append(plot_sweep(res))
+        written.append(plot_montecarlo(res))
     if "run" in res.kinds:
         for f in (plot_run_states, plot_run_controls, plot_run_path, plot_run_solves,
                   plot_run_plans):
