@@ -228,6 +228,37 @@ if errors:
     print("test_plots: FAIL:\n  " + "\n  ".join(errors), file=sys.stderr)
     sys.exit(1)
 PY
+# A small Monte Carlo sweep (the shipped study's scenario, 4 samples, 1 s):
+# montecarlo.png with an envelope panel per position and the histograms.
+if ! "$NMPC_SIM" sweep "$root/scenarios/quad_montecarlo.yaml" --set simulation.t_end=1 \
+    --samples 4 --seed 1 --vary 'plant.params.m=normal(2,0.1)' \
+    --vary 'plant.x0[0]=uniform(1.5,2.5)' -j 2 -q -o "$out/montecarlo" --force; then
+  echo "test_plots: FAIL: the Monte Carlo sweep failed" >&2
+  exit 1
+fi
+"$python" "$here/check_figures.py" "$out/mc_report.json" "$out/montecarlo" || exit 1
+"$python" - "$out/mc_report.json" <<'PY' || exit 1
+import json, sys
+r = json.load(open(sys.argv[1]))
+errors = []
+if "montecarlo/montecarlo.png" not in r:
+    errors.append("montecarlo.png: not written")
+else:
+    panels = r["montecarlo/montecarlo.png"]["panels"]
+    env = [p for p in panels if p["ylabel"] != "points"]
+    if [p["ylabel"] for p in env] != ["$\\mathrm{x}$ [m]", "$\\mathrm{y}$ [m]", "$\\mathrm{z}$ [m]"]:
+        errors.append("montecarlo.png: envelope panels %s are not x, y, z in m" % [p["ylabel"] for p in env])
+    for p in env:
+        if p["legend"][:4] != ["min-max (4 points)", "p5-p95", "median", "reference"]:
+            errors.append("montecarlo.png: panel %s legend %s" % (p["ylabel"], p["legend"]))
+    hists = [p for p in panels if p["ylabel"] == "points"]
+    if len(hists) != 3 or any(p["legend"][0] != "4 points" for p in hists):
+        errors.append("montecarlo.png: histograms %s" % [p["legend"] for p in hists])
+if errors:
+    print("test_plots: FAIL:\n  " + "\n  ".join(errors), file=sys.stderr)
+    sys.exit(1)
+PY
+echo "test_plots: Monte Carlo sweep: montecarlo.png valid"
 if "$python" "$root/scripts/plot.py" "$out/fake/not_results" 2>/dev/null; then
   echo "test_plots: FAIL: a directory that is not results was plotted" >&2
   exit 1
