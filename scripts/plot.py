@@ -1177,9 +1177,14 @@ def plot_sweep(res):
     fig, axs = plt.subplots(len(keys), len(metrics), squeeze=False, layout="constrained",
                             figsize=(4.6 * len(metrics) + 2.6, 3.3 * len(keys) + 1.2))
     markers = ["o", "s", "^", "D", "v", "P", "X"]
+    meta = _read_json(os.path.join(res.dir, "sweep.json"))
+    sampling = meta.get("sampling") if isinstance(meta.get("sampling"), dict) else {}
+    varied = [v.get("path") for v in (sampling.get("varies") or []) if isinstance(v, dict)]
     for r, key in enumerate(keys):
         x, cats = _axis_values(sw.strings(key))
-        others = [k for k in keys if k != key]
+        # Lines join the points that share the other grid keys' values; drawn
+        # values are random, so they neither group nor join points.
+        others = [k for k in keys if k != key and k not in varied]
         group = [tuple(sw.strings(k)[i] for k in others) for i in range(len(sw))]
         gids = sorted(set(group), key=group.index)
         for c, (title, cols, scale) in enumerate(metrics):
@@ -1196,7 +1201,7 @@ def plot_sweep(res):
                     lab = None
                     if len(cols) > 1 and gi == 0:
                         lab = colname
-                    if len(ok) > 1:
+                    if len(ok) > 1 and not varied:
                         ax.plot(x[ok], y[ok], color="0.6", lw=0.9, zorder=1,
                                 ls=["-", "--", ":", "-."][gi % 4])
                     ax.scatter(x[ok], y[ok], c=[colors[i] for i in ok], marker=mk, s=36,
