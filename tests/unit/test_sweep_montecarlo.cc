@@ -449,8 +449,15 @@ TEST_CASE("sweep --samples: sweep.csv's drawn values, -j 1 = -j 2, sweep.json's 
   }
   CHECK(st["figures"]["position_rmse_m"]["unit"] == "m");
   CHECK(st["figures"]["solve_total_s"]["unit"] == "s");
-  // The mass the controller does not know makes the loops differ.
+  // What the study shows: the mass the controller does not know and the
+  // initial offset make every sample track worse than the nominal loop.
   CHECK(st["figures"]["position_rmse_m"]["std"].get<double>() > 0);
+  const Outcome nominal = Sim("run " + kQuadMc + " -q -o nominal", root);
+  REQUIRE(nominal.exit_code == 0);
+  std::ifstream nin(root / "nominal" / "summary.json");
+  const double nominal_rmse = nlohmann::json::parse(nin)["tracking_rmse"]["position"].get<double>();
+  CHECK(nominal_rmse < 0.05);
+  CHECK(st["figures"]["position_rmse_m"]["min"].get<double>() > nominal_rmse);
 }
 
 TEST_CASE("sweep --samples: an invalid draw is recorded and not run; the others run",
