@@ -117,7 +117,7 @@ double Type7(std::vector<double> v, double p) {
 
 // ------------------------------------------------------------------ parser
 
-TEST_CASE("--vary: normal(mean, std) and uniform(a, b) over a key path", "[sweep][montecarlo]") {
+TEST_CASE("sweep --vary: normal(mean, std) and uniform(a, b) over a key path", "[sweep][montecarlo]") {
   const nmpc::SweepVary n = nmpc::ParseSweepVary("plant.params.m=normal(2,0.1)");
   CHECK(n.path == "plant.params.m");
   CHECK(n.kind == nmpc::SweepVary::Kind::kNormal);
@@ -137,7 +137,7 @@ TEST_CASE("--vary: normal(mean, std) and uniform(a, b) over a key path", "[sweep
   CHECK_NOTHROW(nmpc::ParseSweepVary("a.b=uniform(1, 1)"));
 }
 
-TEST_CASE("--vary: malformed distributions are errors naming the argument", "[sweep][montecarlo]") {
+TEST_CASE("sweep --vary: malformed distributions are errors naming the argument", "[sweep][montecarlo]") {
   auto message = [](const std::string& text) {
     try {
       nmpc::ParseSweepVary(text);
@@ -168,7 +168,7 @@ TEST_CASE("--vary: malformed distributions are errors naming the argument", "[sw
 
 // ------------------------------------------------------------------ draws
 
-TEST_CASE("--vary draws: per (seed, sample, key), inside their range, with their moments",
+TEST_CASE("sweep --vary draws: per (seed, sample, key), inside their range, with their moments",
           "[sweep][montecarlo]") {
   const nmpc::SweepVary n = nmpc::ParseSweepVary("plant.params.m=normal(2,0.1)");
   const nmpc::SweepVary u = nmpc::ParseSweepVary("plant.x0[0]=uniform(-0.5,0.5)");
