@@ -235,12 +235,14 @@ int main(int argc, char** argv) {
       "  start:step:stop    a range, stop included when reached, exact decimals "
       "(0.1:0.1:0.5)\n"
       "  @FILE              a YAML file holding a list, one value per element\n"
-      "MONTE CARLO (--samples N --seed S --vary KEY=DIST, DIST normal(mean, std) or uniform(a, b)):\n"
+      "MONTE CARLO (--samples N --seed S --vary KEY=DIST, DIST normal(mean, std), uniform(a, b)\n"
+      "or choice(v1, v2, ...)):\n"
       "  sample i draws KEY from RandomStream(S, \"sample <i>: KEY\") and runs with a simulation.seed\n"
       "  derived from S and i (unless --set/--grid gives it); with --grid: grid x samples, the\n"
-      "  same draws at every grid point. A distribution whose centre or (uniform) ends are not\n"
-      "  valid is refused; a normal draw outside the valid range is an 'invalid' point (not run,\n"
-      "  counted failed). sweep.json gets statistics (mean, std, min, p5, p50, p95, max).\n"
+      "  same draws at every grid point. A distribution whose centre, (uniform) ends or (choice)\n"
+      "  values are not valid is refused; a normal draw outside the valid range is an 'invalid'\n"
+      "  point (not run, counted failed). sweep.json gets statistics (mean, std, min, p5, p50,\n"
+      "  p95, max).\n"
       "--force replaces only a sweep directory nmpc-sim wrote (its sweep.json), never the\n"
       "working or home directory or one holding them; the new sweep replaces it when complete.\n"
       "Each point runs as `nmpc-sim run` (without --allow-degraded); sweep.csv has its status\n"
@@ -262,7 +264,8 @@ int main(int argc, char** argv) {
   CLI::Option* seed_option = sweep->add_option(
       "--seed", seed_text, "seed of the random samples, an integer 0 to 2^64 - 1 (default 1)");
   sweep->add_option("--vary", varies,
-                    "KEY=normal(mean, std) or KEY=uniform(a, b): draw KEY per sample (repeatable)");
+                    "KEY=normal(mean, std), KEY=uniform(a, b) or KEY=choice(v1, ...): draw KEY per sample "
+                    "(repeatable)");
   CLI::Option* jobs_option =
       sweep->add_option("-j,--jobs", jobs, "points run at once, 1 or more (default: all cores)");
   sweep->add_option("-o,--output", output_dir, "sweep directory (default results/<stem>_sweep)");

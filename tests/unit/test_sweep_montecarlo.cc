@@ -132,6 +132,11 @@ TEST_CASE("sweep --vary: normal(mean, std) and uniform(a, b) over a key path", "
   CHECK(u.p2 == 0.5);
   CHECK(u.Centre() == 0.0);
   CHECK(u.argument == "plant.x0[0]= uniform( -0.5 , 5e-1 ) ");
+  const nmpc::SweepVary c = nmpc::ParseSweepVary("controller.N=choice(5, 10,20)");
+  CHECK(c.kind == nmpc::SweepVary::Kind::kChoice);
+  CHECK(c.choices == std::vector<double>{5, 10, 20});
+  CHECK(c.Centre() == 5);
+  CHECK(c.DistributionText() == "choice(5, 10, 20)");
   // Degenerate distributions are constants, not errors.
   CHECK_NOTHROW(nmpc::ParseSweepVary("a.b=normal(1, 0)"));
   CHECK_NOTHROW(nmpc::ParseSweepVary("a.b=uniform(1, 1)"));
@@ -154,13 +159,18 @@ TEST_CASE("sweep --vary: malformed distributions are errors naming the argument"
   CHECK(message("a.b=normal(2,-0.1)") == "--vary 'a.b=normal(2,-0.1)': the standard deviation -0.1 must be >= 0");
   CHECK(message("a.b=uniform(1,0)") == "--vary 'a.b=uniform(1,0)': uniform(a, b) needs b >= a, found a = 1, b = 0");
   CHECK(message("a.b=gauss(1,2)") ==
-        "--vary 'a.b=gauss(1,2)': unknown distribution 'gauss' (expected KEY=normal(mean, std) or "
-        "KEY=uniform(a, b))");
+        "--vary 'a.b=gauss(1,2)': unknown distribution 'gauss' (expected KEY=normal(mean, std), "
+        "KEY=uniform(a, b) or KEY=choice(v1, v2, ...))");
+  CHECK(message("a.b=choice()") ==
+        "--vary 'a.b=choice()': expected choice(v1, v2, ...) with 1 to 10000 values, found 0");
+  CHECK(message("a.b=choice(1,,2)") ==
+        "--vary 'a.b=choice(1,,2)': expected choice(v1, v2, ...) with finite numbers, found ''");
   CHECK(message("a.b=normal(1,x)") == "--vary 'a.b=normal(1,x)': expected normal(mean, std) with finite numbers, found 'x'");
   CHECK_THAT(message("a.b=normal(nan,1)"), Contains("with finite numbers, found 'nan'"));
   CHECK_THAT(message("a.b=normal(1e999,1)"), Contains("with finite numbers, found '1e999'"));
   CHECK_THAT(message("a.b=normal(0x10,1)"), Contains("found '0x10'"));
-  CHECK_THAT(message("a.b=normal(1,2"), Contains("expected KEY=normal(mean, std) or KEY=uniform(a, b)"));
+  CHECK_THAT(message("a.b=normal(1,2"),
+             Contains("expected KEY=normal(mean, std), KEY=uniform(a, b) or KEY=choice(v1, v2, ...)"));
   CHECK_THAT(message("a.b"), Contains("--vary 'a.b': expected KEY="));
   CHECK_THAT(message("=normal(1,2)"), Contains("expected KEY="));
   CHECK_THAT(message("a..b=normal(1,2)"), Contains("malformed key path 'a..b'"));
@@ -208,6 +218,14 @@ TEST_CASE("sweep --vary draws: per (seed, sample, key), inside their range, with
   CHECK(std::abs(usum / count) < 4 * std::sqrt(1.0 / 12) / std::sqrt(count));
   CHECK(umin < -0.49);
   CHECK(umax > 0.49);
+  // choice: every listed value, each about 1/k of the time.
+  const nmpc::SweepVary c = nmpc::ParseSweepVary("a.b=choice(1, 2, 4)");
+  std::map<double, int> counts;
+  for (int i = 0; i < 3000; ++i) ++counts[nmpc::DrawSweepValue(c, 1, i)];
+  CHECK(counts.size() == 3);
+  for (double v : {1.0, 2.0, 4.0}) CHECK(std::abs(counts[v] - 1000) < 4 * std::sqrt(3000 * (1.0 / 3) * (2.0 / 3)));
+  CHECK(nmpc::DrawSweepValue(c, 1, 9) ==
+        c.choices[static_cast<size_t>(3 * nmpc::RandomStream(1, "sample 9: a.b").Uniform())]);
   // Degenerate distributions: the constant.
   CHECK(nmpc::DrawSweepValue(nmpc::ParseSweepVary("a.b=normal(1.5,0)"), 1, 0) == 1.5);
   CHECK(nmpc::DrawSweepValue(nmpc::ParseSweepVary("a.b=uniform(3,3)"), 1, 0) == 3.0);
@@ -345,7 +363,13 @@ TEST_CASE("sweep plan: refused samplings, with the argument named", "[sweep][mon
   const std::string pendulum = (kSource / "scenarios/pendulum_nmpc_dt.yaml").string();
   CHECK_THROWS_WITH(nmpc::MakeSweepPlan(pendulum, "unused", {}, {}, n_sampling),
                     "--vary 'controller.N=normal(5,1)': controller.N takes integers, and "
-                    "normal/uniform draw real numbers: sweep it with --grid instead");
+                    "normal/uniform draw real numbers: use choice(...) or --grid instead");
+  // choice(...) of integers suits an integer key; every listed value is checked.
+  n_sampling.varies = {nmpc::ParseSweepVary("controller.N=choice(5, 10)")};
+  CHECK(nmpc::MakeSweepPlan(pendulum, "unused", {}, {}, n_sampling).points.size() == 2);
+  n_sampling.varies = {nmpc::ParseSweepVary("controller.N=choice(5, 0)")};
+  CHECK_THROWS_WITH(nmpc::MakeSweepPlan(pendulum, "unused", {}, {}, n_sampling),
+                    Contains("controller.N") && Contains("its value 2 0"));
   CHECK_THAT(plan_message({"plant.x0[9]=normal(0,1)"}, 2), Contains("out of range"));
 }
 

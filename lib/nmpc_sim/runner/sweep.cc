@@ -480,6 +480,11 @@ std::vector<ScenarioIssue> Attributed(std::vector<ScenarioIssue> issues,
   return issues;
 }
 
+// How a distribution's Centre() is named in messages.
+std::string CentreWord(const SweepVary& v) {
+  return v.kind == SweepVary::Kind::kChoice ? "its first value" : "its centre";
+}
+
 // The issues of the scenario with `overrides`, none if it is valid.
 std::vector<ScenarioIssue> IssuesOf(const std::string& scenario_path,
                                     const std::vector<ScenarioOverride>& overrides) {
@@ -590,8 +595,8 @@ SweepPlan MakeSweepPlan(const std::string& scenario_path, const std::string& out
           o.push_back({v.path, text});
           from.push_back({v.path, text,
                           "from --vary '" + v.argument + "', " +
-                              (k == which ? what : std::string("its centre")) + " " + text +
-                              ": a distribution's centre and a uniform's ends must be valid values"});
+                              (k == which ? what : CentreWord(v)) + " " + text +
+                              ": a distribution's centre, a uniform's ends and every choice must be valid values"});
         }
         if (derive_seed) o.push_back({kSeedKey, std::to_string(SampleSeed(sampling.seed, 0))});
         if (auto issues = IssuesOf(scenario_path, o); !issues.empty()) {
@@ -601,12 +606,12 @@ SweepPlan MakeSweepPlan(const std::string& scenario_path, const std::string& out
           std::string tried;
           for (size_t k = 0; k < sampling.varies.size(); ++k)
             tried += std::string(tried.empty() ? "" : ", ") + "--vary '" + sampling.varies[k].argument +
-                     "' at " + (k == which ? what : std::string("its centre")) + " " +
+                     "' at " + (k == which ? what : CentreWord(sampling.varies[k])) + " " +
                      ExactDecimal(k == which ? value : sampling.varies[k].Centre());
           for (auto& i : issues) {
             if (i.message.find("from --vary") == std::string::npos)
-              i.message += " [with " + tried + "; a distribution's centre and a uniform's ends "
-                           "must be valid values]";
+              i.message += " [with " + tried + "; a distribution's centre, a uniform's ends "
+                           "and every choice must be valid values]";
             if (!grids.empty()) i.message += " [grid point " + grid_point_label + "]";
           }
           throw ScenarioError(issues);
@@ -616,6 +621,7 @@ SweepPlan MakeSweepPlan(const std::string& scenario_path, const std::string& out
       // The distributions draw real numbers: a key that takes integers only
       // (controller.N) would make every point invalid.
       for (size_t k = 0; k < sampling.varies.size(); ++k) {
+        if (sampling.varies[k].kind == SweepVary::Kind::kChoice) continue;  // values checked above
         std::vector<ScenarioOverride> o = base.overrides;
         for (size_t j = 0; j < sampling.varies.size(); ++j)
           o.push_back({sampling.varies[j].path,
@@ -627,13 +633,17 @@ SweepPlan MakeSweepPlan(const std::string& scenario_path, const std::string& out
             throw std::invalid_argument("--vary '" + sampling.varies[k].argument + "': " +
                                         sampling.varies[k].path +
                                         " takes integers, and normal/uniform draw real numbers: "
-                                        "sweep it with --grid instead");
+                                        "use choice(...) or --grid instead");
       }
-      for (size_t k = 0; k < sampling.varies.size(); ++k)
+      for (size_t k = 0; k < sampling.varies.size(); ++k) {
         if (sampling.varies[k].kind == SweepVary::Kind::kUniform) {
           check(k, sampling.varies[k].p1, "its low end");
           check(k, sampling.varies[k].p2, "its high end");
         }
+        if (sampling.varies[k].kind == SweepVary::Kind::kChoice)  // every listed value
+          for (size_t c = 1; c < sampling.varies[k].choices.size(); ++c)
+            check(k, sampling.varies[k].choices[c], fmt::format("its value {}", c + 1));
+      }
       for (size_t i = 0; i < per_grid_point; ++i) {
         SweepPoint point = base;
         point.sample = static_cast<int>(i);

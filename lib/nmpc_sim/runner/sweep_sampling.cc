@@ -1,5 +1,6 @@
 #include "nmpc_sim/runner/sweep_sampling.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -34,13 +35,19 @@ bool ParseNumber(const std::string& text, double* out) {
 }  // namespace
 
 std::string SweepVary::DistributionText() const {
+  if (kind == Kind::kChoice) {
+    std::string out = "choice(";
+    for (size_t i = 0; i < choices.size(); ++i) out += (i ? ", " : "") + ExactDecimal(choices[i]);
+    return out + ")";
+  }
   return fmt::format("{}({}, {})", kind == Kind::kNormal ? "normal" : "uniform", ExactDecimal(p1),
                      ExactDecimal(p2));
 }
 
 SweepVary ParseSweepVary(const std::string& text) {
   const std::string where = "--vary '" + text + "'";
-  const std::string expected = "expected KEY=normal(mean, std) or KEY=uniform(a, b)";
+  const std::string expected =
+      "expected KEY=normal(mean, std), KEY=uniform(a, b) or KEY=choice(v1, v2, ...)";
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0)
     throw std::invalid_argument(where + ": " + expected);
@@ -63,6 +70,9 @@ SweepVary ParseSweepVary(const std::string& text) {
   } else if (name == "uniform") {
     v.kind = SweepVary::Kind::kUniform;
     form = "uniform(a, b)";
+  } else if (name == "choice") {
+    v.kind = SweepVary::Kind::kChoice;
+    form = "choice(v1, v2, ...)";
   } else {
     throw std::invalid_argument(where + ": unknown distribution '" + name + "' (" + expected + ")");
   }
@@ -75,6 +85,19 @@ SweepVary ParseSweepVary(const std::string& text) {
     begin = comma + 1;
   }
   if (args.size() == 1 && args[0].empty()) args.clear();
+  if (v.kind == SweepVary::Kind::kChoice) {
+    if (args.empty() || args.size() > 10000)
+      throw std::invalid_argument(fmt::format("{}: expected {} with 1 to 10000 values, found {}",
+                                              where, form, args.size()));
+    for (const auto& a : args) {
+      double x = 0.0;
+      if (!ParseNumber(a, &x))
+        throw std::invalid_argument(where + ": expected " + form + " with finite numbers, found '" +
+                                    a + "'");
+      v.choices.push_back(x);
+    }
+    return v;
+  }
   if (args.size() != 2)
     throw std::invalid_argument(fmt::format("{}: expected {}, found {} argument{}", where, form,
                                             args.size(), args.size() == 1 ? "" : "s"));
@@ -95,6 +118,11 @@ SweepVary ParseSweepVary(const std::string& text) {
 
 double DrawSweepValue(const SweepVary& vary, std::uint64_t seed, std::size_t sample) {
   RandomStream stream(seed, fmt::format("sample {}: {}", sample, vary.path));
+  if (vary.kind == SweepVary::Kind::kChoice) {
+    const double k = static_cast<double>(vary.choices.size());
+    const std::size_t i = static_cast<std::size_t>(std::floor(k * stream.Uniform()));
+    return vary.choices[std::min(i, vary.choices.size() - 1)];
+  }
   if (vary.kind == SweepVary::Kind::kNormal) {
     if (vary.p2 == 0.0) return vary.p1;
     return stream.Normal(vary.p1, vary.p2);

@@ -5,7 +5,9 @@
 // KEY is a scenario key path as for --set (plant.params.m, plant.x0[0]) whose
 // value is a number. DIST is
 //   normal(mean, std)   Gaussian, std >= 0 (std 0: always the mean);
-//   uniform(a, b)       uniform on [a, b), b >= a (a == b: always a).
+//   uniform(a, b)       uniform on [a, b), b >= a (a == b: always a);
+//   choice(v1, ..., vk) one of the k listed numbers, each with probability
+//                       1/k (index floor(k U), U the stream's uniform).
 // The arguments are finite decimal numbers; anything else is an error naming
 // the --vary argument.
 //
@@ -27,24 +29,30 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace nmpc {
 
 struct SweepVary {
-  enum class Kind { kNormal, kUniform };
+  enum class Kind { kNormal, kUniform, kChoice };
   std::string path;      ///< the key path, as ParseOverride reads it
   Kind kind = Kind::kNormal;
   double p1 = 0.0;       ///< normal: mean; uniform: a
   double p2 = 0.0;       ///< normal: std;  uniform: b
+  std::vector<double> choices;  ///< choice: the listed values
   std::string argument;  ///< the --vary argument as given, for messages
 
-  /// The value at the distribution's centre: the mean, or (a + b) / 2.
-  double Centre() const { return kind == Kind::kNormal ? p1 : 0.5 * (p1 + p2); }
-  /// "normal(2, 0.1)" / "uniform(-0.5, 0.5)", the numbers in shortest form.
+  /// The value at the distribution's centre: the mean, (a + b) / 2, or the
+  /// first listed value.
+  double Centre() const {
+    return kind == Kind::kNormal ? p1 : kind == Kind::kUniform ? 0.5 * (p1 + p2) : choices.front();
+  }
+  /// "normal(2, 0.1)" / "uniform(-0.5, 0.5)" / "choice(1, 2)", the numbers in shortest form.
   std::string DistributionText() const;
 };
 
-/// Parses one --vary argument KEY=normal(mean, std) | KEY=uniform(a, b);
+/// Parses one --vary argument KEY=normal(mean, std) | KEY=uniform(a, b) |
+/// KEY=choice(v1, ...);
 /// throws std::invalid_argument "--vary 'ARG': ..." saying what was expected.
 SweepVary ParseSweepVary(const std::string& text);
 
