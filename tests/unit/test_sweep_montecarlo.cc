@@ -549,3 +549,42 @@ TEST_CASE("sweep --samples: bad sampling options exit 2 and write nothing", "[sw
   CHECK(c.exit_code == 2);
   CHECK_THAT(c.output, Contains("--collect DIR takes no scenario"));
 }
+
+TEST_CASE("sweep --grid x --samples: the same draws per grid point, statistics per grid point",
+          "[sweep][montecarlo][e2e]") {
+  const fs::path root = FreshDir("grid_samples");
+  const Outcome o = Sim("sweep " + kAcrobot +
+                            " --grid simulation.t_end=0.1,0.2 --samples 2 --seed 4"
+                            " --vary 'plant.x0[0]=uniform(0.1,0.3)' -q -j 2 -o out",
+                        root);
+  INFO(o.output);
+  REQUIRE(o.exit_code == 0);
+  const Csv csv = ReadCsv(root / "out" / "sweep.csv");
+  REQUIRE(csv.rows.size() == 4);
+  CHECK(std::vector<std::string>(csv.header.begin(), csv.header.begin() + 6) ==
+        std::vector<std::string>{"point", "simulation.t_end", "sample", "plant.x0[0]", "simulation.seed",
+                                 "status"});
+  CHECK(csv.at(0, "point") == "p000_t_end-0.1_s000");
+  CHECK(csv.at(3, "point") == "p003_t_end-0.2_s001");
+  for (size_t r = 0; r < 2; ++r) {
+    CHECK(csv.at(r, "plant.x0[0]") == csv.at(r + 2, "plant.x0[0]"));  // common random numbers
+    CHECK(csv.at(r, "simulation.seed") == csv.at(r + 2, "simulation.seed"));
+    CHECK(csv.at(r, "sample") == csv.at(r + 2, "sample"));
+  }
+  CHECK(csv.at(0, "plant.x0[0]") != csv.at(1, "plant.x0[0]"));
+  std::ifstream in(root / "out" / "sweep.json");
+  const auto j = nlohmann::json::parse(in);
+  CHECK(j["statistics"]["points"] == 4);
+  const auto& by = j["statistics_by_grid_point"];
+  REQUIRE(by.size() == 2);
+  CHECK(by[0]["values"] == nlohmann::json{{"simulation.t_end", "0.1"}});
+  CHECK(by[1]["values"] == nlohmann::json{{"simulation.t_end", "0.2"}});
+  for (size_t g = 0; g < 2; ++g) {
+    CHECK(by[g]["statistics"]["points"] == 2);
+    const double w0 = std::strtod(csv.at(2 * g, "wall_s").c_str(), nullptr);
+    const double w1 = std::strtod(csv.at(2 * g + 1, "wall_s").c_str(), nullptr);
+    CHECK(by[g]["statistics"]["figures"]["wall_s"]["n"] == 2);
+    CHECK(by[g]["statistics"]["figures"]["wall_s"]["max"].get<double>() == std::max(w0, w1));
+    CHECK(by[g]["statistics"]["figures"]["wall_s"]["mean"].get<double>() == Approx((w0 + w1) / 2));
+  }
+}

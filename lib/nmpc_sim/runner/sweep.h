@@ -35,7 +35,8 @@
 // samples 0..S-1, drawing the same values at every grid point), labelled
 // p<index>_<grid values>_s<sample>; without grids, p<sample>. Before
 // anything runs, every grid point is validated with each varied key at its
-// distribution's centre (and, for uniform(a, b), at a and at b): a
+// distribution's centre (and, for uniform(a, b), at a and at b; for
+// choice(...), at every value): a
 // distribution that reaches outside the key's valid range from there is
 // refused with the scenario's message. A normal draw can still leave the
 // range (its support is unbounded): such a point is recorded as "invalid"
