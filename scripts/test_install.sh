@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Installs the build into a temporary prefix, builds examples/closed_loop
-# against it with find_package(nmpc_sim), and runs the example.
+# Installs the build into a temporary prefix, builds examples/closed_loop and
+# examples/custom_plant against it with find_package(nmpc_sim), and runs
+# them (custom_plant registers a compiled plant of its own and runs a
+# scenario naming it).
 # Usage: scripts/test_install.sh [BUILD_DIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -13,5 +15,10 @@ test -f "$work/prefix/include/nmpc_sim/models/plant.h"
 cmake -S examples/closed_loop -B "$work/example" -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release > /dev/null
 cmake --build "$work/example" -j2 > /dev/null
 "$work/example/closed_loop"
+cmake -S examples/custom_plant -B "$work/custom" -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release > /dev/null
+cmake --build "$work/custom" -j2 > /dev/null
+"$work/custom/custom_plant" "$work/custom_results"
+test -f "$work/custom_results/trajectory.csv"
+grep -q '"type": "ball_and_beam"' "$work/custom_results/summary.json" || grep -q 'ball_and_beam' "$work/custom_results/scenario.resolved.yaml"
 "$work/prefix/bin/nmpc-sim" --version
-echo "install: 1 passed, 0 failed"
+echo "install: 2 passed, 0 failed"
