@@ -47,6 +47,11 @@ struct SolveRecord {
   double constraint_violation = 0.0;
   double solve_wall_s = 0.0;         ///< wall time of the whole solve
   double eval_wall_s = 0.0;          ///< wall time inside our derivative callbacks
+  /// SQP with real-time iterations: the preparation (linearisation before
+  /// the state is known) and feedback (one QP) phases; 0 otherwise.
+  double prepare_wall_s = 0.0;
+  double feedback_wall_s = 0.0;
+  int qp_iterations = 0;             ///< SQP: interior-point iterations over all QPs; 0 for Ipopt
 };
 
 /// The predicted trajectory of one solve (for plans.csv).

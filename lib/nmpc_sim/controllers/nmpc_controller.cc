@@ -27,6 +27,16 @@ bool NmpcControllerOptions::IsValid(std::string* error) const {
     return false;
   }
   std::string message;
+  if (solver == Solver::kSqp && method != TranscriptionMethod::kDirectTranscription) {
+    if (error)
+      *error = fmt::format("solver sqp supports direct_transcription only, not {}",
+                           TranscriptionMethodName(method));
+    return false;
+  }
+  if (solver == Solver::kSqp && !sqp.IsValid(&message)) {
+    if (error) *error = "sqp: " + message;
+    return false;
+  }
   if (!ipopt.IsValid(&message)) {
     if (error) *error = "ipopt: " + message;
     return false;
@@ -41,6 +51,17 @@ const char* WarmStartName(NmpcControllerOptions::WarmStart warm_start) {
 bool ParseWarmStart(const std::string& name, NmpcControllerOptions::WarmStart* warm_start) {
   if (name == "shift") *warm_start = NmpcControllerOptions::WarmStart::kShift;
   else if (name == "none") *warm_start = NmpcControllerOptions::WarmStart::kNone;
+  else return false;
+  return true;
+}
+
+const char* SolverName(NmpcControllerOptions::Solver solver) {
+  return solver == NmpcControllerOptions::Solver::kIpopt ? "ipopt" : "sqp";
+}
+
+bool ParseSolver(const std::string& name, NmpcControllerOptions::Solver* solver) {
+  if (name == "ipopt") *solver = NmpcControllerOptions::Solver::kIpopt;
+  else if (name == "sqp") *solver = NmpcControllerOptions::Solver::kSqp;
   else return false;
   return true;
 }
@@ -73,7 +94,14 @@ NmpcController::NmpcController(const OptimalControlProblem& problem,
       throw std::invalid_argument(fmt::format(
           "NMPC reference has {} controls, the plant {}", reference_->num_controls(), nu));
   }
-  solver_ = std::make_unique<IpoptSolver>(transcription_.get(), options_.ipopt);
+  if (options_.solver == NmpcControllerOptions::Solver::kSqp) {
+    SqpSolver::Options sqp = options_.sqp;
+    sqp.max_wall_time = options_.ipopt.max_wall_time;
+    sqp.num_threads = options_.num_threads;
+    sqp_ = std::make_unique<SqpSolver>(transcription_.get(), sqp);
+  } else {
+    solver_ = std::make_unique<IpoptSolver>(transcription_.get(), options_.ipopt);
+  }
   sample_period_ = options_.sample_period > 0.0 ? options_.sample_period : problem.dt;
   transcription_->VariableBounds(&z_lower_, &z_upper_);
   X_ref_.setZero(problem.N + 1, nx);
@@ -139,6 +167,7 @@ void NmpcController::Compute(double t, const Eigen::VectorXd& x, Eigen::VectorXd
   tr.SetProblemData(t, x, X_ref_, U_ref_);
   tr.VariableBounds(&z_lower_, &z_upper_);  // x_0 may be fixed by bounds to x
 
+  const bool rti = sqp_ && options_.sqp.rti;
   Eigen::VectorXd z0;
   IpoptSolver::Multipliers warm;
   bool use_multipliers = false;
@@ -152,7 +181,9 @@ void NmpcController::Compute(double t, const Eigen::VectorXd& x, Eigen::VectorXd
     const IpoptSolver::Multipliers& from_mult = from_iterate ? iterate_multipliers_ : plan_multipliers_;
     start = from_iterate ? "iterate" : "plan";
     z0 = tr.Shift(from);
-    if (tr.num_state_knots() > 0) z0.segment(tr.state_offset(0), nx) = x;
+    // (RTI prepares at the plan's predicted x_0: the measured state enters
+    // only the feedback QP.)
+    if (tr.num_state_knots() > 0 && !rti) z0.segment(tr.state_offset(0), nx) = x;
     // The knot the shift appends (a copy of the old last one) is a poor guess
     // for a moving reference: its defect is about |xdot| dt. With a state
     // reference, the new last knot starts from the reference instead (and
@@ -174,12 +205,34 @@ void NmpcController::Compute(double t, const Eigen::VectorXd& x, Eigen::VectorXd
   }
 
   last_guess_ = z0;
-  last_summary_ = solver_->Solve(z0, use_multipliers ? &warm : nullptr);
-  const Eigen::VectorXd& z = solver_->solution();
+  SqpSolver::Summary sqp_summary;
+  if (sqp_) {
+    if (rti) {
+      sqp_->Prepare(z0, use_multipliers ? &warm : nullptr);
+      sqp_summary = sqp_->Feedback();
+    } else {
+      sqp_summary = sqp_->Solve(z0, use_multipliers ? &warm : nullptr);
+    }
+    IpoptSolver::Summary& s = last_summary_;
+    s = IpoptSolver::Summary();
+    s.status = ToString(sqp_summary.status);
+    s.success = sqp_summary.success;
+    s.iterations = sqp_summary.iterations;
+    s.objective = sqp_summary.objective;
+    s.constraint_violation = sqp_summary.constraint_violation;
+    s.bound_violation = sqp_summary.bound_violation;
+    s.has_iterate = sqp_summary.has_iterate;
+    s.solve_wall_s = sqp_summary.solve_wall_s;
+    s.eval_wall_s = sqp_summary.eval_wall_s;
+    s.warm_started = use_multipliers;
+  } else {
+    last_summary_ = solver_->Solve(z0, use_multipliers ? &warm : nullptr);
+  }
+  const Eigen::VectorXd& z = sqp_ ? sqp_->solution() : solver_->solution();
   const bool usable = last_summary_.success && z.allFinite();
   // A failed solve's iterate, if asked for and primal feasible (NaN
   // violations compare false).
-  const IpoptSolver::Multipliers& mult = solver_->multipliers();
+  const IpoptSolver::Multipliers& mult = sqp_ ? sqp_->multipliers() : solver_->multipliers();
   const bool iterate_finite = last_summary_.has_iterate && z.allFinite() &&
                               mult.bound_lower.allFinite() && mult.bound_upper.allFinite() &&
                               mult.constraints.allFinite();
@@ -202,6 +255,9 @@ void NmpcController::Compute(double t, const Eigen::VectorXd& x, Eigen::VectorXd
   record.solve_wall_s = last_summary_.solve_wall_s;
   record.eval_wall_s = last_summary_.eval_wall_s;
   record.start = start;
+  record.prepare_wall_s = sqp_summary.prepare_wall_s;
+  record.feedback_wall_s = sqp_summary.feedback_wall_s;
+  record.qp_iterations = sqp_summary.qp_iterations;
 
   have_iterate_start_ = false;
   if (usable || iterate_usable) {

@@ -2,7 +2,19 @@
 // NmpcController: receding-horizon nonlinear MPC (Rawlings, Mayne & Diehl,
 // Model Predictive Control: Theory, Computation, and Design, 2nd ed., 2017,
 // ch. 2 and 8) over one of the three transcriptions of nmpc_sim/ocp, solved
-// by Ipopt (spec section 3).
+// by Ipopt (spec section 3), or, for direct transcription, by the SQP solver
+// on the stagewise QP (solvers/sqp_solver.h; options.solver = kSqp).
+//
+// SQP: the same NLP, the same guesses and multipliers (in Ipopt's layout),
+// the same failure handling below (its statuses: Solve_Succeeded,
+// Maximum_Iterations_Exceeded and Maximum_WallTime_Exceeded as Ipopt's,
+// Infeasible_QP, QP_Failure, Line_Search_Failure, Invalid_Input). With
+// sqp.rti (real-time iterations) each sample runs SqpSolver::Prepare on the
+// shifted plan, whose x_0 is the plan's prediction of the state (the
+// measured state is not read), then SqpSolver::Feedback with the measured
+// state: one QP, full step (status RTI_Step, a success). The first sample
+// (no plan yet) prepares at the cold guess, which starts at the measured
+// state. SolveRecord::prepare_wall_s / feedback_wall_s time the two phases.
 //
 // At every sample t (period dt of the problem unless overridden), with the
 // measured state x:
@@ -64,6 +76,7 @@
 #include "nmpc_sim/ocp/optimal_control_problem.h"
 #include "nmpc_sim/references/reference.h"
 #include "nmpc_sim/solvers/ipopt_solver.h"
+#include "nmpc_sim/solvers/sqp_solver.h"
 
 namespace nmpc {
 
@@ -76,8 +89,16 @@ struct NmpcControllerOptions {
     kFallback,    ///< apply the previous plan's next control (default)
     kUseIterate,  ///< apply Ipopt's last iterate if primal feasible, else fall back
   };
+  enum class Solver {
+    kIpopt,  ///< Ipopt (default; every transcription)
+    kSqp,    ///< SqpSolver (direct transcription only)
+  };
   /// Transcription of the horizon problem.
   TranscriptionMethod method = TranscriptionMethod::kDirectTranscription;
+  Solver solver = Solver::kIpopt;
+  /// SQP options (solver kSqp); max_wall_time and num_threads are taken
+  /// from ipopt.max_wall_time and num_threads.
+  SqpSolver::Options sqp;
   WarmStart warm_start = WarmStart::kShift;
   /// Keep one PlanRecord per solve (plan_records()).
   bool record_plans = false;
@@ -101,6 +122,9 @@ struct NmpcControllerOptions {
 /// "shift" / "none".
 const char* WarmStartName(NmpcControllerOptions::WarmStart warm_start);
 [[nodiscard]] bool ParseWarmStart(const std::string& name, NmpcControllerOptions::WarmStart* warm_start);
+/// "ipopt" / "sqp".
+const char* SolverName(NmpcControllerOptions::Solver solver);
+[[nodiscard]] bool ParseSolver(const std::string& name, NmpcControllerOptions::Solver* solver);
 /// "fallback" / "use_iterate".
 const char* OnFailureName(NmpcControllerOptions::OnFailure on_failure);
 [[nodiscard]] bool ParseOnFailure(const std::string& name, NmpcControllerOptions::OnFailure* on_failure);
@@ -143,7 +167,8 @@ class NmpcController final : public Controller {
   NmpcControllerOptions options_;
   std::shared_ptr<const Reference> reference_;
   std::unique_ptr<Transcription> transcription_;
-  std::unique_ptr<IpoptSolver> solver_;
+  std::unique_ptr<IpoptSolver> solver_;  // solver kIpopt
+  std::unique_ptr<SqpSolver> sqp_;       // solver kSqp
   double sample_period_;
   Eigen::VectorXd z_lower_, z_upper_;
 

@@ -57,12 +57,14 @@ std::string TrajectoryCsv(const Plant& plant, const Reference* reference,
 std::string SolvesCsv(const std::vector<SolveRecord>& solves) {
   std::string out =
       "t,status,iterations,objective,constraint_violation,solve_wall_s,eval_wall_s,used_iterate,"
-      "start\n";
+      "start,prepare_wall_s,feedback_wall_s,qp_iterations\n";
   for (const auto& s : solves)
-    out += fmt::format("{},{},{},{},{},{},{},{},{}\n", FormatNumber(s.t), s.status, s.iterations,
-                       FormatNumber(s.objective), FormatNumber(s.constraint_violation),
-                       FormatNumber(s.solve_wall_s), FormatNumber(s.eval_wall_s),
-                       s.used_iterate ? 1 : 0, s.start);
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", FormatNumber(s.t), s.status,
+                       s.iterations, FormatNumber(s.objective),
+                       FormatNumber(s.constraint_violation), FormatNumber(s.solve_wall_s),
+                       FormatNumber(s.eval_wall_s), s.used_iterate ? 1 : 0, s.start,
+                       FormatNumber(s.prepare_wall_s), FormatNumber(s.feedback_wall_s),
+                       s.qp_iterations);
   return out;
 }
 

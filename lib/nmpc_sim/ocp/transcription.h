@@ -72,6 +72,9 @@ class Transcription {
                       const Eigen::MatrixXd& U_ref);
   double t0() const { return t0_; }
   const Eigen::VectorXd& x0() const { return x0_; }
+  /// The reference rows of the last SetProblemData (for solvers other than Ipopt).
+  const Eigen::MatrixXd& X_ref() const { return X_ref_; }
+  const Eigen::MatrixXd& U_ref() const { return U_ref_; }
 
   /// Threads that share the per-interval derivative work (the RK4 step
   /// Jacobians and Hessians of direct transcription and direct shooting;

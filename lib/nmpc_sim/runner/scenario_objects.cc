@@ -272,6 +272,8 @@ std::unique_ptr<Controller> BuildController(const Scenario& scenario, const Plan
     options.record_plans = scenario.output.plans;
     options.sample_period = n.dt;
     options.ipopt = MakeIpoptOptions(n.ipopt);
+    RequireParsed(ParseSolver(n.solver, &options.solver), "solver", n.solver);
+    if (options.solver == NmpcControllerOptions::Solver::kSqp) options.sqp = MakeSqpOptions(n.sqp);
     options.ipopt.max_wall_time = n.max_solve_time;
     RequireParsed(ParseOnFailure(n.on_failure, &options.on_failure), "on_failure", n.on_failure);
     options.iterate_tolerance = n.iterate_tolerance;

@@ -16,4 +16,15 @@ IpoptSolver::Options MakeIpoptOptions(const IpoptSpec& spec) {
   return o;
 }
 
+SqpSolver::Options MakeSqpOptions(const SqpSpec& spec) {
+  SqpSolver::Options o;
+  RequireParsed(ParseHessian(spec.hessian, &o.hessian), "sqp.hessian", spec.hessian);
+  o.max_iter = spec.max_iter;
+  o.tol = spec.tol;
+  o.rti = spec.rti;
+  o.qp_tol = spec.qp_tol;
+  o.qp_max_iter = spec.qp_max_iter;
+  return o;
+}
+
 }  // namespace nmpc

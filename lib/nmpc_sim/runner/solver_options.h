@@ -7,6 +7,7 @@
 #include "nmpc_sim/ocp/optimal_control_problem.h"
 #include "nmpc_sim/scenario/scenario.h"
 #include "nmpc_sim/solvers/ipopt_solver.h"
+#include "nmpc_sim/solvers/sqp_solver.h"
 
 namespace nmpc {
 
@@ -19,6 +20,9 @@ inline void RequireParsed(bool parsed, const char* key, const std::string& value
 }
 
 IpoptSolver::Options MakeIpoptOptions(const IpoptSpec& spec);
+/// controller.sqp -> SqpSolver::Options (max_wall_time and num_threads are
+/// the controller's max_solve_time and threads, set by NmpcController).
+SqpSolver::Options MakeSqpOptions(const SqpSpec& spec);
 
 /// The optimal control problem of an NmpcSpec or a TrajoptSpec (the two share
 /// these keys) for `plant` with horizon step `dt`; QN defaults to Q and

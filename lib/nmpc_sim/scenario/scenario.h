@@ -99,6 +99,16 @@ struct IpoptSpec {
   std::map<std::string, std::string> options;  ///< any other Ipopt option by name
 };
 
+/// controller.sqp (solver: sqp); defaults = SqpSolver::Options's.
+struct SqpSpec {
+  std::string hessian = "gauss_newton";      ///< gauss_newton | exact
+  int max_iter = 50;                         ///< SQP iterations per solve
+  double tol = 1e-8;                         ///< NLP KKT residual (absolute)
+  bool rti = false;                          ///< real-time iterations
+  double qp_tol = 1e-10;                     ///< stagewise QP tolerance
+  int qp_max_iter = 100;                     ///< interior-point iterations per QP
+};
+
 struct NmpcSpec {
   std::string method;                        ///< direct_transcription | direct_shooting | hermite_simpson
   int N = 10;                                ///< horizon intervals
@@ -116,6 +126,8 @@ struct NmpcSpec {
   double max_solve_time = 0.0;               ///< s of wall time per solve, 0 = none
   std::string on_failure = "fallback";       ///< fallback | use_iterate
   double iterate_tolerance = 1e-6;           ///< use_iterate: max constraint/bound violation
+  std::string solver = "ipopt";              ///< ipopt | sqp (direct_transcription)
+  SqpSpec sqp;                               ///< solver: sqp
   IpoptSpec ipopt;
 };
 

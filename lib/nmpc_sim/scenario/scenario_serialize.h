@@ -34,6 +34,22 @@ void SerializeIpopt(A* a, IpoptSpec* s) {
   a->Field("options", &s->options, "any other Ipopt option by name: {name: value}");
 }
 
+template <class A>
+void SerializeSqp(A* a, SqpSpec* s) {
+  a->Choice("hessian", &s->hessian, {"gauss_newton", "exact"},
+            "gauss_newton: the cost Hessian only; exact: plus the multiplier-weighted RK4 "
+            "Hessians, each stage block's eigenvalues floored to stay positive definite");
+  a->Field("max_iter", &s->max_iter, "SQP iterations (QP solves) per solve");
+  a->Field("tol", &s->tol,
+           "converged when the NLP's KKT residual (absolute inf-norm: Lagrangian gradient, "
+           "equalities, bounds, complementarity) is at or below this");
+  a->Field("rti", &s->rti,
+           "real-time iterations: one QP per sample, prepared at the shifted plan before the "
+           "state is read, full step (status RTI_Step)");
+  a->Field("qp_tol", &s->qp_tol, "tolerance of the stagewise interior-point QP solver");
+  a->Field("qp_max_iter", &s->qp_max_iter, "interior-point iterations per QP");
+}
+
 /// Visits `key` through `field` when the method supports it (or while
 /// documenting, or when the method is unknown: its error is reported
 /// already and the keys are still read); otherwise the key must be absent.
@@ -294,7 +310,18 @@ void Serialize(A* a, Scenario* s) {
         a->Field("iterate_tolerance", &n.iterate_tolerance,
                  "use_iterate: largest violation of a constraint row or variable bound "
                  "(absolute, unscaled) of an applied iterate");
-        a->Section("ipopt", "Ipopt options", [&] { SerializeIpopt(a, &n.ipopt); });
+        a->Choice("solver", &n.solver, {"ipopt", "sqp"},
+                  "NLP solver: ipopt (every method) or sqp (direct_transcription: SQP on the "
+                  "stagewise interior-point QP with a Riccati recursion)");
+        // An unreadable solver (empty) reads both sections.
+        if (a->documenting() || n.solver != "ipopt")
+          a->Section("sqp", "SQP options (solver: sqp)", [&] { SerializeSqp(a, &n.sqp); });
+        else
+          a->NotApplicable("sqp", "solver ipopt has no sqp options (set solver: sqp)");
+        if (a->documenting() || n.solver != "sqp")
+          a->Section("ipopt", "Ipopt options", [&] { SerializeIpopt(a, &n.ipopt); });
+        else
+          a->NotApplicable("ipopt", "solver sqp does not run Ipopt");
       } else if (v == "lqr") {
         LqrSpec& l = c->lqr;
         a->Choice("mode", &l.mode, {"continuous", "discrete"}, "CARE or DARE (ZOH discretised)");

@@ -598,7 +598,21 @@ class Checker {
       if (!(n.iterate_tolerance > 0) || !std::isfinite(n.iterate_tolerance))
         Error("controller.iterate_tolerance",
               fmt::format("expected a finite number > 0, found {}", n.iterate_tolerance));
-      Ipopt("controller.ipopt", n.ipopt);
+      if (n.solver == "sqp") {
+        if (!n.method.empty() && n.method != "direct_transcription")
+          Error("controller.solver",
+                fmt::format("solver sqp supports method direct_transcription only, found method "
+                            "{}; use solver: ipopt", n.method));
+        PositiveInt("controller.sqp.max_iter", n.sqp.max_iter, 100000);
+        PositiveInt("controller.sqp.qp_max_iter", n.sqp.qp_max_iter, 100000);
+        if (!(n.sqp.tol > 0) || !std::isfinite(n.sqp.tol))
+          Error("controller.sqp.tol", fmt::format("expected a finite number > 0, found {}", n.sqp.tol));
+        if (!(n.sqp.qp_tol > 0) || !std::isfinite(n.sqp.qp_tol))
+          Error("controller.sqp.qp_tol",
+                fmt::format("expected a finite number > 0, found {}", n.sqp.qp_tol));
+      } else {
+        Ipopt("controller.ipopt", n.ipopt);
+      }
       CheckNmpcCost(n);
       if (has_table_ && n.dt > 0 && n.N > 0 && table_end_ < s_.simulation.t_end + n.N * n.dt - 1e-9)
         Error("reference.file", fmt::format("the table ends at t = {} but the horizon reaches t = {} "
