@@ -194,7 +194,9 @@ void SqpSolver::Load(const Eigen::VectorXd& z0, const IpoptSolver::Multipliers* 
   }
   const Eigen::VectorXd& lambda = warm->constraints;
   if (defect_row0_ > 0) lambda_x0_ = lambda.head(nx_);
-  else lambda_x0_.setZero();
+  else
+    lambda_x0_ = warm->bound_lower.segment(tr_->state_offset(0), nx_) -
+                 warm->bound_upper.segment(tr_->state_offset(0), nx_);
   for (int k = 0; k < N_; ++k) pi_[k] = -lambda.segment(defect_row0_ + k * nx_, nx_);
   for (int k = 0; k < N_; ++k) {
     lam_lu_[k] = warm->bound_lower.segment(tr_->control_offset(k), nu_).cwiseMax(0.0);
@@ -230,6 +232,12 @@ void SqpSolver::StoreMultipliers() {
     multipliers_.bound_upper.segment(tr_->state_offset(k), nx_) = lam_ux_[k];
   }
   if (terminal_) lambda.segment(terminal_row_, nx_) = lam_lx_[N_] - lam_ux_[N_];
+  // initial_state bounds: x_0's bound multipliers carry x_0 = x0's
+  // (zL - zU = lambda_x0, as the x_0 row's multiplier in the constraint form).
+  if (defect_row0_ == 0) {
+    multipliers_.bound_lower.segment(tr_->state_offset(0), nx_) = lambda_x0_.cwiseMax(0.0);
+    multipliers_.bound_upper.segment(tr_->state_offset(0), nx_) = (-lambda_x0_).cwiseMax(0.0);
+  }
 }
 
 bool SqpSolver::Linearize() {

@@ -1,0 +1,327 @@
+// SqpSolver (solvers/sqp_solver.h) and controller.solver: sqp.
+//  * every shipped direct-transcription NMPC scenario run with Ipopt and
+//    with SQP (both Hessians): applied controls within 1e-5, tracking RMSE
+//    within 0.1 %;
+//  * RTI on the quadcopter loop: RMSE within 10 % of the converged one;
+//  * the SQP solution satisfies the NLP's KKT conditions, checked here from
+//    the transcription's own gradient, sparse Jacobian and constraints;
+//  * statuses: iteration limit, infeasible bounds, non-finite guess.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include "nmpc_sim/models/plant_factory.h"
+#include "nmpc_sim/ocp/direct_transcription.h"
+#include "nmpc_sim/runner/run_scenario.h"
+#include "nmpc_sim/scenario/scenario_io.h"
+#include "nmpc_sim/solvers/sqp_solver.h"
+
+namespace fs = std::filesystem;
+using nmpc::SqpSolver;
+
+namespace {
+
+const fs::path kSource = NMPC_SIM_SOURCE_DIR;
+
+fs::path FreshDir(const std::string& name) {
+  fs::path p = fs::temp_directory_path() / ("nmpc_sim_sqp_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  return p;
+}
+
+std::string ReadText(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct Table {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  int column(const std::string& name) const {
+    for (size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return static_cast<int>(i);
+    return -1;
+  }
+};
+
+Table ReadCsv(const fs::path& p) {
+  Table t;
+  std::istringstream in(ReadText(p));
+  std::string line;
+  const auto split = [](const std::string& l) {
+    std::vector<std::string> cells;
+    std::stringstream ls(l);
+    for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
+    return cells;
+  };
+  if (std::getline(in, line)) t.header = split(line);
+  while (std::getline(in, line)) t.rows.push_back(split(line));
+  return t;
+}
+
+struct LoopResult {
+  Table trajectory, solves;
+  nlohmann::json summary;
+};
+
+LoopResult RunLoop(const fs::path& scenario_file, const std::vector<std::string>& sets,
+                   const std::string& tag) {
+  std::vector<nmpc::ScenarioOverride> overrides;
+  for (const auto& s : sets) overrides.push_back(nmpc::ParseOverride(s));
+  const nmpc::Scenario scenario = nmpc::LoadScenario(scenario_file.string(), overrides);
+  nmpc::RunOptions options;
+  options.output_dir = FreshDir(scenario.name + "_" + tag).string();
+  const nmpc::RunReport report = nmpc::RunScenario(scenario, options);
+  INFO(report.message);
+  REQUIRE(report.ok);
+  LoopResult r;
+  r.trajectory = ReadCsv(fs::path(options.output_dir) / "trajectory.csv");
+  r.solves = ReadCsv(fs::path(options.output_dir) / "solves.csv");
+  r.summary = nlohmann::json::parse(ReadText(fs::path(options.output_dir) / "summary.json"));
+  fs::remove_all(options.output_dir);
+  return r;
+}
+
+// The largest difference of the control columns (the plant's control names).
+double MaxControlDifference(const LoopResult& a, const LoopResult& b,
+                            const std::vector<std::string>& controls) {
+  REQUIRE(a.trajectory.rows.size() == b.trajectory.rows.size());
+  double d = 0.0;
+  for (const std::string& name : controls) {
+    const int c = a.trajectory.column(name);
+    REQUIRE(c >= 0);
+    for (size_t i = 0; i < a.trajectory.rows.size(); ++i)
+      d = std::max(d, std::abs(std::stod(a.trajectory.rows[i][c]) -
+                               std::stod(b.trajectory.rows[i][c])));
+  }
+  return d;
+}
+
+bool IsDirectTranscriptionNmpc(const fs::path& file) {
+  const std::string text = ReadText(file);
+  // (The SQP scenarios themselves are not switched to Ipopt: their sqp
+  // section is then a located error.)
+  return text.find("type: nmpc") != std::string::npos &&
+         text.find("method: direct_transcription") != std::string::npos &&
+         text.find("solver: sqp") == std::string::npos;
+}
+
+}  // namespace
+
+TEST_CASE("sqp: reproduces Ipopt on every shipped direct-transcription NMPC scenario",
+          "[sqp][e2e]") {
+  int scenarios = 0;
+  for (const auto& entry : fs::directory_iterator(kSource / "scenarios")) {
+    if (entry.path().extension() != ".yaml" || !IsDirectTranscriptionNmpc(entry.path())) continue;
+    ++scenarios;
+    INFO(entry.path().filename().string());
+    const nmpc::Scenario s = nmpc::LoadScenario(entry.path().string());
+    const auto plant = nmpc::MakePlant(s.plant.type, s.plant.params);
+    const LoopResult ipopt = RunLoop(entry.path(), {"controller.solver=ipopt"}, "ipopt");
+    for (const char* hessian : {"gauss_newton", "exact"}) {
+      INFO(hessian);
+      const LoopResult sqp = RunLoop(
+          entry.path(), {"controller.solver=sqp", std::string("controller.sqp.hessian=") + hessian,
+                         "controller.sqp.rti=false"},
+          hessian);
+      CHECK(sqp.summary["solves"]["failures"] == 0);
+      CHECK(sqp.summary["solves"]["count"] == ipopt.summary["solves"]["count"]);
+      CHECK(MaxControlDifference(ipopt, sqp, plant->control_names()) <= 1e-5);
+      for (const auto& [name, value] : ipopt.summary["tracking_rmse"].items()) {
+        INFO(name);
+        const double a = value.get<double>(), b = sqp.summary["tracking_rmse"][name].get<double>();
+        CHECK(std::abs(a - b) <= 1e-3 * std::abs(a));
+      }
+      // Every row: SQP's statuses, and the solves.csv columns it adds.
+      const int status = sqp.solves.column("status"), qp = sqp.solves.column("qp_iterations");
+      REQUIRE(status >= 0);
+      REQUIRE(qp >= 0);
+      for (const auto& row : sqp.solves.rows) {
+        CHECK(row[status] == "Solve_Succeeded");
+        CHECK(std::stoi(row[qp]) > 0);
+      }
+    }
+  }
+  CHECK(scenarios >= 2);  // pendulum_nmpc_dt, quad_lemniscate_dt
+}
+
+TEST_CASE("sqp: RTI keeps the quadcopter loop's RMSE within 10 % of the converged SQP",
+          "[sqp][rti][e2e]") {
+  const fs::path rti_file = kSource / "scenarios/quad_lemniscate_dt_rti.yaml";
+  const LoopResult converged = RunLoop(rti_file, {"controller.sqp.rti=false"}, "converged");
+  const LoopResult rti = RunLoop(rti_file, {}, "rti");
+  const double a = converged.summary["tracking_rmse"]["position"].get<double>();
+  const double b = rti.summary["tracking_rmse"]["position"].get<double>();
+  CHECK(a > 0.0);
+  CHECK(std::abs(b - a) <= 0.1 * a);
+  CHECK(rti.summary["solves"]["failures"] == 0);
+  // One QP per sample, both phases timed; the converged solves have no phases.
+  const int status = rti.solves.column("status"), it = rti.solves.column("iterations");
+  const int prep = rti.solves.column("prepare_wall_s"), fb = rti.solves.column("feedback_wall_s");
+  REQUIRE(prep >= 0);
+  REQUIRE(fb >= 0);
+  for (const auto& row : rti.solves.rows) {
+    CHECK(row[status] == "RTI_Step");
+    CHECK(row[it] == "1");
+    CHECK(std::stod(row[prep]) > 0.0);
+    CHECK(std::stod(row[fb]) > 0.0);
+  }
+  for (const auto& row : converged.solves.rows) CHECK(std::stod(row[prep]) == 0.0);
+}
+
+namespace {
+
+// A pendulum problem from [1, 0] to rest.
+struct PendulumCase {
+  std::unique_ptr<nmpc::Plant> plant = nmpc::MakePlant("pendulum", {});
+  nmpc::OptimalControlProblem problem;
+  PendulumCase() {
+    problem.plant = plant.get();
+    problem.N = 20;
+    problem.dt = 0.05;
+    problem.nh = 2;
+    problem.Q = Eigen::MatrixXd::Identity(2, 2);
+    problem.QN = 10.0 * Eigen::MatrixXd::Identity(2, 2);
+    problem.R = 0.1 * Eigen::MatrixXd::Identity(1, 1);
+  }
+};
+
+// The NLP's KKT residual from the transcription's own derivatives, with the
+// multipliers in Ipopt's layout (L = J + lambda'c - zL'(z - l) + zU'(z - u)).
+double IndependentKkt(nmpc::Transcription& tr, const Eigen::VectorXd& z,
+                      const nmpc::IpoptSolver::Multipliers& m) {
+  const int n = tr.num_variables(), rows = tr.num_constraints();
+  Eigen::VectorXd grad(n), c(rows), values(tr.num_jacobian_nonzeros());
+  tr.Gradient(z, grad);
+  tr.Constraints(z, c);
+  tr.JacobianValues(z, values);
+  Eigen::VectorXd stationarity = grad - m.bound_lower + m.bound_upper;
+  for (int i = 0; i < tr.num_jacobian_nonzeros(); ++i)
+    stationarity(tr.jacobian_cols()[i]) += values(i) * m.constraints(tr.jacobian_rows()[i]);
+  Eigen::VectorXd lower, upper;
+  tr.VariableBounds(&lower, &upper);
+  double r = std::max(stationarity.lpNorm<Eigen::Infinity>(), c.lpNorm<Eigen::Infinity>());
+  for (int i = 0; i < n; ++i) {
+    r = std::max({r, lower(i) - z(i), z(i) - upper(i), -m.bound_lower(i), -m.bound_upper(i)});
+    if (std::isfinite(lower(i))) r = std::max(r, std::abs(m.bound_lower(i) * (z(i) - lower(i))));
+    else r = std::max(r, std::abs(m.bound_lower(i)));
+    if (std::isfinite(upper(i))) r = std::max(r, std::abs(m.bound_upper(i) * (upper(i) - z(i))));
+    else r = std::max(r, std::abs(m.bound_upper(i)));
+  }
+  return r;
+}
+
+void SetData(nmpc::Transcription& tr, const Eigen::Vector2d& x0) {
+  tr.SetProblemData(0.0, x0, Eigen::MatrixXd::Zero(tr.horizon() + 1, 2),
+                    Eigen::MatrixXd::Zero(tr.num_control_knots(), 1));
+}
+
+}  // namespace
+
+TEST_CASE("sqp: the solution satisfies the NLP's KKT conditions (checked from the transcription)",
+          "[sqp]") {
+  for (const bool terminal : {false, true}) {
+    for (const auto hessian : {SqpSolver::Hessian::kGaussNewton, SqpSolver::Hessian::kExact}) {
+      for (const auto initial : {nmpc::OptimalControlProblem::InitialState::kConstraint,
+                                 nmpc::OptimalControlProblem::InitialState::kBounds}) {
+        INFO("terminal " << terminal << ", hessian " << nmpc::HessianName(hessian)
+                         << ", initial_state " << nmpc::InitialStateName(initial));
+        PendulumCase pc;
+        pc.problem.terminal_state_constraint = terminal;
+        pc.problem.initial_state = initial;
+        // Active bounds: the torque saturates, omega is capped.
+        // (With the terminal constraint the torque must reach further.)
+        const double u_max = terminal ? 10.0 : 3.0;
+        pc.problem.u_lower = Eigen::VectorXd::Constant(1, -u_max);
+        pc.problem.u_upper = Eigen::VectorXd::Constant(1, u_max);
+        pc.problem.x_lower = Eigen::Vector2d(-INFINITY, -5.0);
+        pc.problem.x_upper = Eigen::Vector2d(INFINITY, 5.0);
+        nmpc::DirectTranscription tr(pc.problem);
+        SetData(tr, Eigen::Vector2d(1.0, 0.0));
+        SqpSolver::Options o;
+        o.hessian = hessian;
+        SqpSolver sqp(&tr, o);
+        const SqpSolver::Summary s = sqp.Solve(Eigen::VectorXd::Zero(tr.num_variables()));
+        INFO(nmpc::ToString(s.status) << " " << s.message);
+        REQUIRE(s.status == SqpSolver::Status::kConverged);
+        CHECK(s.kkt_residual <= o.tol);
+        CHECK(IndependentKkt(tr, sqp.solution(), sqp.multipliers()) <= 1e-7);
+        // Some bound is active, so the check covers the bound multipliers.
+        if (!terminal) CHECK(sqp.multipliers().bound_lower.maxCoeff() + sqp.multipliers().bound_upper.maxCoeff() > 1e-3);
+        CHECK(s.objective == Approx(tr.Objective(sqp.solution())).epsilon(1e-12));
+      }
+    }
+  }
+}
+
+TEST_CASE("sqp: statuses (iteration limit, infeasible bounds, non-finite guess), never thrown",
+          "[sqp]") {
+  PendulumCase pc;
+  pc.problem.u_lower = Eigen::VectorXd::Constant(1, -3.0);
+  pc.problem.u_upper = Eigen::VectorXd::Constant(1, 3.0);
+  SECTION("iteration limit") {
+    nmpc::DirectTranscription tr(pc.problem);
+    SetData(tr, Eigen::Vector2d(1.0, 0.0));
+    SqpSolver::Options o;
+    o.max_iter = 1;
+    SqpSolver sqp(&tr, o);
+    const auto s = sqp.Solve(Eigen::VectorXd::Zero(tr.num_variables()));
+    CHECK(s.status == SqpSolver::Status::kMaxIterations);
+    CHECK_FALSE(s.success);
+    CHECK(s.iterations == 1);
+    CHECK(s.has_iterate);
+    CHECK(std::string(nmpc::ToString(s.status)) == "Maximum_Iterations_Exceeded");
+    // The same problem converges with the default limit.
+    SqpSolver full(&tr, SqpSolver::Options());
+    CHECK(full.Solve(Eigen::VectorXd::Zero(tr.num_variables())).status ==
+          SqpSolver::Status::kConverged);
+  }
+  SECTION("measured state outside the state bounds") {
+    pc.problem.x_lower = Eigen::Vector2d(-0.5, -INFINITY);
+    pc.problem.x_upper = Eigen::Vector2d(0.5, INFINITY);
+    nmpc::DirectTranscription tr(pc.problem);
+    SetData(tr, Eigen::Vector2d(1.0, 0.0));
+    SqpSolver sqp(&tr, SqpSolver::Options());
+    const auto s = sqp.Solve(Eigen::VectorXd::Zero(tr.num_variables()));
+    CHECK(s.status == SqpSolver::Status::kQpInfeasible);
+    CHECK(std::string(nmpc::ToString(s.status)) == "Infeasible_QP");
+  }
+  SECTION("terminal state unreachable with the torque bounds") {
+    pc.problem.N = 2;
+    pc.problem.terminal_state_constraint = true;
+    pc.problem.u_lower = Eigen::VectorXd::Constant(1, -0.1);
+    pc.problem.u_upper = Eigen::VectorXd::Constant(1, 0.1);
+    nmpc::DirectTranscription tr(pc.problem);
+    SetData(tr, Eigen::Vector2d(1.0, 0.0));
+    SqpSolver sqp(&tr, SqpSolver::Options());
+    const auto s = sqp.Solve(Eigen::VectorXd::Zero(tr.num_variables()));
+    CHECK(s.status == SqpSolver::Status::kQpInfeasible);
+    CHECK_FALSE(s.success);
+  }
+  SECTION("non-finite guess") {
+    nmpc::DirectTranscription tr(pc.problem);
+    SetData(tr, Eigen::Vector2d(1.0, 0.0));
+    SqpSolver sqp(&tr, SqpSolver::Options());
+    Eigen::VectorXd z0 = Eigen::VectorXd::Zero(tr.num_variables());
+    z0(3) = std::numeric_limits<double>::quiet_NaN();
+    const auto s = sqp.Solve(z0);
+    CHECK(s.status == SqpSolver::Status::kInvalidInput);
+    sqp.Prepare(z0);
+    CHECK(sqp.Feedback().status == SqpSolver::Status::kInvalidInput);
+  }
+  SECTION("bad options and transcriptions are programming errors") {
+    nmpc::DirectTranscription tr(pc.problem);
+    SqpSolver::Options o;
+    o.tol = 0.0;
+    CHECK_THROWS_AS(SqpSolver(&tr, o), std::invalid_argument);
+  }
+}
