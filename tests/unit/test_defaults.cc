@@ -11,6 +11,7 @@
 #include "nmpc_sim/simulation/sampled_loop.h"
 #include "nmpc_sim/simulation/simulator.h"
 #include "nmpc_sim/solvers/ipopt_solver.h"
+#include "nmpc_sim/solvers/sqp_solver.h"
 
 TEST_CASE("scenario defaults equal the library's defaults for every shared knob", "[defaults]") {
   const nmpc::NmpcSpec spec;
@@ -37,6 +38,22 @@ TEST_CASE("scenario defaults equal the library's defaults for every shared knob"
   CHECK(spec.iterate_tolerance == options.iterate_tolerance);
   CHECK(spec.threads == options.num_threads);
   CHECK(spec.max_solve_time == options.ipopt.max_wall_time);
+
+  nmpc::NmpcControllerOptions::Solver solver;
+  REQUIRE(nmpc::ParseSolver(spec.solver, &solver));
+  CHECK(solver == options.solver);
+  const nmpc::SqpSpec sqp_spec;
+  const nmpc::SqpSolver::Options sqp;
+  nmpc::SqpSolver::Hessian hessian;
+  REQUIRE(nmpc::ParseHessian(sqp_spec.hessian, &hessian));
+  CHECK(hessian == sqp.hessian);
+  CHECK(sqp_spec.max_iter == sqp.max_iter);
+  CHECK(sqp_spec.tol == sqp.tol);
+  CHECK(sqp_spec.rti == sqp.rti);
+  CHECK(sqp_spec.qp_tol == sqp.qp_tol);
+  CHECK(sqp_spec.qp_max_iter == sqp.qp_max_iter);
+  CHECK(spec.max_solve_time == sqp.max_wall_time);
+  CHECK(spec.threads == sqp.num_threads);
 
   const nmpc::IpoptSpec ipopt_spec;
   const nmpc::IpoptSolver::Options ipopt;

@@ -615,12 +615,12 @@ TEST_CASE("faults: controller.max_solve_time stops each solve and on_failure use
   CHECK_THAT(solves, Catch::Contains("Maximum_WallTime_Exceeded"));
   CHECK_THAT(solves, Catch::StartsWith(
       "t,status,iterations,objective,constraint_violation,solve_wall_s,eval_wall_s,used_iterate,"
-      "start\n"));
+      "start,prepare_wall_s,feedback_wall_s,qp_iterations\n"));
   // Each solve after the first starts from the previous one's iterate (all
   // were stopped by the limit before their first iteration), never cold.
   CHECK(std::count(solves.begin(), solves.end(), '\n') == 27);
-  CHECK(CountOf(solves, ",cold\n") == 1);
-  CHECK(CountOf(solves, ",iterate\n") == 25);
+  CHECK(CountOf(solves, ",cold,") == 1);
+  CHECK(CountOf(solves, ",iterate,") == 25);
   CHECK(s["degradation"]["failed_solves"] == 26);
   CHECK(s["degradation"]["fallbacks"] == 26);
   // max_iter 2 on direct shooting (no constraint rows, iterates inside the
@@ -643,6 +643,6 @@ TEST_CASE("faults: controller.max_solve_time stops each solve and on_failure use
   // Every solve after the first starts from the previous plan (the applied
   // iterate), never cold.
   const std::string solves2 = ReadText(out2 / "solves.csv");
-  CHECK(CountOf(solves2, ",cold\n") == 1);
-  CHECK(CountOf(solves2, ",plan\n") == 25);
+  CHECK(CountOf(solves2, ",cold,") == 1);
+  CHECK(CountOf(solves2, ",plan,") == 25);
 }

@@ -325,3 +325,32 @@ TEST_CASE("sqp: statuses (iteration limit, infeasible bounds, non-finite guess),
     CHECK_THROWS_AS(SqpSolver(&tr, o), std::invalid_argument);
   }
 }
+
+TEST_CASE("sqp: failed solves feed the controller's failure and fallback handling",
+          "[sqp][e2e][faults]") {
+  // max_iter 1 from the reference guess never converges to 1e-8: every solve
+  // fails with the iteration limit, is counted, and the next one starts from
+  // its iterate (shifted), as with Ipopt.
+  std::vector<nmpc::ScenarioOverride> overrides = {
+      nmpc::ParseOverride("controller.sqp.max_iter=1"), nmpc::ParseOverride("controller.sqp.tol=1e-14")};
+  const nmpc::Scenario scenario =
+      nmpc::LoadScenario((kSource / "scenarios/quad_lemniscate_dt_sqp.yaml").string(), overrides);
+  nmpc::RunOptions options;
+  options.output_dir = FreshDir("sqp_failures").string();
+  const nmpc::RunReport report = nmpc::RunScenario(scenario, options);
+  CHECK(report.ok);
+  CHECK(report.status == nmpc::RunStatus::kDegraded);
+  const auto summary =
+      nlohmann::json::parse(ReadText(fs::path(options.output_dir) / "summary.json"));
+  CHECK(summary["solves"]["failures"] == 26);
+  CHECK(summary["solves"]["fallbacks"] == 26);
+  const Table solves = ReadCsv(fs::path(options.output_dir) / "solves.csv");
+  const int status = solves.column("status"), start = solves.column("start");
+  REQUIRE(solves.rows.size() == 26);
+  CHECK(solves.rows[0][start] == "cold");
+  for (size_t i = 0; i < solves.rows.size(); ++i) {
+    CHECK(solves.rows[i][status] == "Maximum_Iterations_Exceeded");
+    if (i > 0) CHECK(solves.rows[i][start] == "iterate");
+  }
+  fs::remove_all(options.output_dir);
+}
