@@ -354,3 +354,51 @@ TEST_CASE("sqp: failed solves feed the controller's failure and fallback handlin
   }
   fs::remove_all(options.output_dir);
 }
+
+// The malloc counter of test_stagewise_qp.cc (same conditions).
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define NMPC_SQP_COUNT_MALLOC 0
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define NMPC_SQP_COUNT_MALLOC 0
+#endif
+#endif
+#if !defined(NMPC_SQP_COUNT_MALLOC) && defined(__GLIBC__)
+#define NMPC_SQP_COUNT_MALLOC 1
+#include <atomic>
+extern std::atomic<long> g_qp_mallocs;
+
+TEST_CASE("sqp: Solve, Prepare and Feedback allocate nothing after the first solve", "[sqp]") {
+  for (const bool terminal : {false, true}) {
+    for (const auto hessian : {SqpSolver::Hessian::kGaussNewton, SqpSolver::Hessian::kExact}) {
+      INFO("terminal " << terminal << ", hessian " << nmpc::HessianName(hessian));
+      PendulumCase pc;
+      pc.problem.terminal_state_constraint = terminal;
+      pc.problem.u_lower = Eigen::VectorXd::Constant(1, -10.0);
+      pc.problem.u_upper = Eigen::VectorXd::Constant(1, 10.0);
+      nmpc::DirectTranscription tr(pc.problem);
+      SetData(tr, Eigen::Vector2d(1.0, 0.0));
+      SqpSolver::Options o;
+      o.hessian = hessian;
+      SqpSolver sqp(&tr, o);
+      const Eigen::VectorXd zero = Eigen::VectorXd::Zero(tr.num_variables());
+      REQUIRE(sqp.Solve(zero).status == SqpSolver::Status::kConverged);
+      const Eigen::VectorXd z = sqp.solution();
+      const nmpc::IpoptSolver::Multipliers m = sqp.multipliers();
+      SetData(tr, Eigen::Vector2d(0.8, 0.1));
+      const long before = g_qp_mallocs.load();
+      const SqpSolver::Summary cold = sqp.Solve(zero);
+      const SqpSolver::Summary warm = sqp.Solve(z, &m);
+      sqp.Prepare(z, &m);
+      const SqpSolver::Summary rti = sqp.Feedback();
+      const long after = g_qp_mallocs.load();
+      CHECK(cold.status == SqpSolver::Status::kConverged);
+      CHECK(cold.iterations >= 2);
+      CHECK(warm.status == SqpSolver::Status::kConverged);
+      CHECK(rti.status == SqpSolver::Status::kRtiStep);
+      // Summary::message is a std::string: short texts (SSO) only, no heap.
+      CHECK(after - before == 0);
+    }
+  }
+}
+#endif

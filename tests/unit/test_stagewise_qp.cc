@@ -29,9 +29,8 @@
 #define NMPC_QP_COUNT_MALLOC 1
 #include <atomic>
 extern "C" void* __libc_malloc(std::size_t size);
-namespace {
+// External linkage: test_sqp_solver.cc counts with it too.
 std::atomic<long> g_qp_mallocs{0};
-}
 extern "C" void* malloc(std::size_t size) {
   g_qp_mallocs.fetch_add(1, std::memory_order_relaxed);
   return __libc_malloc(size);

@@ -23,6 +23,36 @@ Eigen::VectorXd Filled(const Eigen::VectorXd& v, int n, double value) {
   return v.size() ? v : Eigen::VectorXd::Constant(n, value);
 }
 
+// block <- V max(Lambda, floor) V' (its eigen-decomposition V Lambda V').
+// Fixed-size matrices on the stack for the shipped plants' nx + nu (3, 5,
+// 8, 16): no heap. Other sizes use the caller's preallocated dynamic solver,
+// whose Householder back-transformation allocates a workspace per call.
+template <int n>
+bool ProjectFixed(Eigen::MatrixXd* block, double floor) {
+  const Eigen::Matrix<double, n, n> H = *block;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, n, n>> es(H);
+  if (es.info() != Eigen::Success) return false;
+  const Eigen::Matrix<double, n, n> VL = es.eigenvectors() * es.eigenvalues().cwiseMax(floor).asDiagonal();
+  block->noalias() = VL * es.eigenvectors().transpose();
+  return true;
+}
+
+bool ProjectEigenvalues(Eigen::MatrixXd* block, double floor,
+                        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>* eig, Eigen::MatrixXd* tmp) {
+  switch (block->rows()) {
+    case 3: return ProjectFixed<3>(block, floor);
+    case 5: return ProjectFixed<5>(block, floor);
+    case 8: return ProjectFixed<8>(block, floor);
+    case 16: return ProjectFixed<16>(block, floor);
+    default: break;
+  }
+  eig->compute(*block);
+  if (eig->info() != Eigen::Success) return false;
+  *tmp = eig->eigenvectors() * eig->eigenvalues().cwiseMax(floor).asDiagonal();
+  block->noalias() = *tmp * eig->eigenvectors().transpose();
+  return true;
+}
+
 }  // namespace
 
 bool SqpSolver::Options::IsValid(std::string* error) const {
@@ -173,9 +203,8 @@ void SqpSolver::Load(const Eigen::VectorXd& z0, const IpoptSolver::Multipliers* 
   xN_lo_ = xl_;
   xN_hi_ = xu_;
   if (terminal_) {
-    const Eigen::VectorXd xr = tr_->X_ref().row(N_).transpose();
-    xN_lo_ = xr.cwiseMax(xl_);
-    xN_hi_ = xr.cwiseMin(xu_);
+    xN_lo_ = tr_->X_ref().row(N_).transpose().cwiseMax(xl_);
+    xN_hi_ = tr_->X_ref().row(N_).transpose().cwiseMin(xu_);
   }
 
   const bool ok = warm && warm->bound_lower.size() == tr_->num_variables() &&
@@ -209,9 +238,8 @@ void SqpSolver::Load(const Eigen::VectorXd& z0, const IpoptSolver::Multipliers* 
   lam_lx_[0].setZero();
   lam_ux_[0].setZero();
   if (terminal_) {
-    const Eigen::VectorXd lt = lambda.segment(terminal_row_, nx_);
-    lam_lx_[N_] += lt.cwiseMax(0.0);
-    lam_ux_[N_] += (-lt).cwiseMax(0.0);
+    lam_lx_[N_] += lambda.segment(terminal_row_, nx_).cwiseMax(0.0);
+    lam_ux_[N_] += (-lambda.segment(terminal_row_, nx_)).cwiseMax(0.0);
   }
 }
 
@@ -279,12 +307,7 @@ bool SqpSolver::BuildQp() {
       w.block = w.H;
       w.block.topLeftCorner(nx_, nx_) += (2.0 * w_) * Q_;
       w.block.bottomRightCorner(nu_, nu_) += (2.0 * w_) * R_;
-      w.eig.compute(w.block);
-      if (w.eig.info() != Eigen::Success) return false;
-      const double floor = options_.hessian_floor;
-      w.tmp = w.eig.eigenvectors() *
-              w.eig.eigenvalues().cwiseMax(floor).asDiagonal();
-      w.block.noalias() = w.tmp * w.eig.eigenvectors().transpose();
+      if (!ProjectEigenvalues(&w.block, options_.hessian_floor, &w.eig, &w.tmp)) return false;
       qp_.Q[k] = w.block.topLeftCorner(nx_, nx_);
       qp_.R[k] = w.block.bottomRightCorner(nu_, nu_);
       qp_.S[k] = w.block.bottomLeftCorner(nu_, nx_);

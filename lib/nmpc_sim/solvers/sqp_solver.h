@@ -77,7 +77,9 @@
 // options).
 //
 // Everything is allocated in the constructor; an iteration allocates
-// nothing (the QP solver neither). Interval linearisations and merit
+// nothing (the QP solver neither), except with the exact Hessian for a
+// stage size nx + nu other than the shipped plants' 3, 5, 8, 16 (the
+// eigen-decomposition of a dynamic-size block allocates its workspace). Interval linearisations and merit
 // evaluations run on `num_threads` IntervalWorkers (bit-identical results
 // for any count).
 
