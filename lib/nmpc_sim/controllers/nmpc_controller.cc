@@ -84,7 +84,9 @@ NmpcController::NmpcController(const OptimalControlProblem& problem,
   std::string error;
   if (!options_.IsValid(&error)) throw std::invalid_argument("invalid NMPC options: " + error);
   transcription_ = MakeTranscription(options_.method, problem);
-  transcription_->SetNumThreads(options_.num_threads);
+  // (SQP evaluates on its own workers: the transcription's would idle.)
+  if (options_.solver != NmpcControllerOptions::Solver::kSqp)
+    transcription_->SetNumThreads(options_.num_threads);
   const int nx = transcription_->num_states(), nu = transcription_->num_controls();
   if (reference_) {
     if (reference_->has_state() && reference_->num_states() != nx)
