@@ -402,3 +402,22 @@ TEST_CASE("sqp: Solve, Prepare and Feedback allocate nothing after the first sol
   }
 }
 #endif
+
+TEST_CASE("sqp: controller.max_solve_time stops SQP solves (Maximum_WallTime_Exceeded)",
+          "[sqp][e2e][faults][limits]") {
+  const nmpc::Scenario scenario =
+      nmpc::LoadScenario((kSource / "scenarios/quad_lemniscate_dt_sqp.yaml").string(),
+                         {nmpc::ParseOverride("controller.max_solve_time=1e-9")});
+  nmpc::RunOptions options;
+  options.output_dir = FreshDir("sqp_wall").string();
+  const nmpc::RunReport report = nmpc::RunScenario(scenario, options);
+  CHECK(report.status == nmpc::RunStatus::kDegraded);
+  const Table solves = ReadCsv(fs::path(options.output_dir) / "solves.csv");
+  const int status = solves.column("status"), it = solves.column("iterations");
+  REQUIRE(solves.rows.size() == 26);
+  for (const auto& row : solves.rows) {
+    CHECK(row[status] == "Maximum_WallTime_Exceeded");
+    CHECK(row[it] == "0");  // stopped before its first QP
+  }
+  fs::remove_all(options.output_dir);
+}

@@ -300,11 +300,11 @@ void Serialize(A* a, Scenario* s) {
                    "direct_shooting); results are identical for any count");
         });
         a->Field("max_solve_time", &n.max_solve_time,
-                 "wall-clock limit of each solve, checked once per Ipopt iteration "
+                 "wall-clock limit of each solve, checked once per Ipopt (or SQP) iteration "
                  "(status Maximum_WallTime_Exceeded); 0 = none [s]");
         a->Choice("on_failure", &n.on_failure, {"fallback", "use_iterate"},
                   "after a failed solve: fallback applies the previous plan's next control; "
-                  "use_iterate applies Ipopt's last iterate if it is primal feasible to "
+                  "use_iterate applies the solver's last iterate if it is primal feasible to "
                   "iterate_tolerance, else falls back (either way the solve counts as "
                   "failed)");
         a->Field("iterate_tolerance", &n.iterate_tolerance,

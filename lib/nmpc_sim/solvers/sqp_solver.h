@@ -39,9 +39,10 @@
 //   exact: plus sum_k Hess_{(x_k,u_k)}(pi_k' Phi_k) (Rk4Step::WeightedHessian),
 //     each stage block then projected onto the PD cone: eigenvalues below
 //     hessian_floor raised to it (the "projection" regularisation of
-//     Verschueren et al., acados, Math. Prog. Comp. 2022, sec. 4). That only
-//     changes the step, never the KKT point; it can cost the quadratic
-//     local rate where the true Hessian is indefinite.
+//     Verschueren et al., "acados", Math. Prog. Comp. 14, 2022; its
+//     regularize_method PROJECT). That only changes the step, never the
+//     KKT point; it can cost the quadratic local rate where the true
+//     Hessian is indefinite.
 //
 // Globalisation: the l1 merit function phi(z) = J(z) + nu ||c(z)||_1 over
 // every equality (x_0 row, defects, terminal), with nu raised to
