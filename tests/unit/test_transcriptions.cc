@@ -25,6 +25,7 @@
 #include "nmpc_sim/ocp/hermite_simpson.h"
 #include "nmpc_sim/ocp/interval_workers.h"
 #include "nmpc_sim/ocp/make_transcription.h"
+#include "nmpc_sim/ocp/path_constraints.h"
 #include "nmpc_sim/ocp/rk4_step.h"
 
 // Counting global allocator: lets a test assert that the evaluation
@@ -553,6 +554,82 @@ TEST_CASE("transcription derivatives match finite differences", "[ocp]") {
         for (int trial = 0; trial < 2; ++trial) {
           INFO(plant->type_name() << " " << method << " variant " << variant << " trial " << trial);
           RandomCase rc = Randomize(tr.get(), pc.x_center, pc.u_center, pc.spread, ++seed);
+          CheckDerivatives(tr.get(), rc.z, rc.sigma, rc.lambda);
+        }
+      }
+    }
+  }
+}
+
+namespace {
+// Path constraints over the plant's first two states and first control:
+// state-only (soft l1 two-sided; soft l2), reading a control and t (hard),
+// and a soft l1 one on a control expression (two slacks).
+std::shared_ptr<const nmpc::PathConstraints> TestPathConstraints(const Plant& plant) {
+  const std::string s0 = plant.state_names()[0], s1 = plant.state_names()[1];
+  const std::string c0 = plant.control_names()[0];
+  std::vector<nmpc::PathConstraintSpec> specs(4);
+  specs[0].expr = "sin(" + s0 + ")*" + s1 + " + " + s0 + "^2";
+  specs[0].lower = -1;
+  specs[0].upper = 2;
+  specs[0].soft = true;
+  specs[0].weight = 3;
+  specs[1].expr = c0 + "^2 + " + s0 + "*" + c0 + " + 0.1*t*" + s1;
+  specs[1].upper = 3;
+  specs[2].expr = s1;
+  specs[2].lower = -1;
+  specs[2].soft = true;
+  specs[2].weight = 2;
+  specs[2].penalty = nmpc::PathConstraintSpec::Penalty::kL2;
+  specs[3].expr = "exp(0.1*" + s0 + ")*" + c0;
+  specs[3].lower = -4;
+  specs[3].upper = 4;
+  specs[3].soft = true;
+  specs[3].weight = 1.5;
+  return std::make_shared<const nmpc::PathConstraints>(specs, plant);
+}
+}  // namespace
+
+TEST_CASE("transcription derivatives with path constraints, slacks and R_du match finite "
+          "differences", "[ocp][path]") {
+  const std::vector<std::string> methods = {"direct_transcription", "direct_shooting",
+                                            "hermite_simpson"};
+  struct PlantCase {
+    std::shared_ptr<const Plant> plant;
+    Eigen::VectorXd x_center, u_center;
+    double spread;
+  };
+  std::vector<PlantCase> plants = {
+      {MakePlant("pendulum"), Eigen::Vector2d(0.5, -0.3), Eigen::VectorXd::Constant(1, 0.5), 0.8},
+      {MakePlant("planar_quadrotor"), Eigen::VectorXd::Zero(6), Eigen::Vector2d(4.905, 4.905), 0.3},
+      {std::make_shared<nmpc::AutoDiffPlant<UnicycleTestModel>>(), Eigen::Vector3d(0.3, -0.2, 0.4),
+       Eigen::Vector2d(1.0, 0.5), 0.6},
+      {std::make_shared<nmpc::EquationsPlant>(equation_models::VanDerPol()),
+       Eigen::Vector2d(0.5, -0.3), Eigen::VectorXd::Constant(1, 0.5), 0.8},
+  };
+  unsigned seed = 101;
+  for (const PlantCase& pc : plants) {
+    const Plant* plant = pc.plant.get();
+    const int nu = plant->num_controls();
+    for (const std::string& method : methods) {
+      for (int variant = 0; variant < 2; ++variant) {
+        OptimalControlProblem p = RandomWeights(*plant, seed);
+        p.path_constraints = TestPathConstraints(*plant);
+        p.R_du = 0.3 * Eigen::MatrixXd::Identity(nu, nu);
+        p.R_du(0, nu - 1) += 0.05;
+        p.R_du(nu - 1, 0) += 0.05;
+        if (variant == 1) p.dt_weighted = true;
+        if (variant == 1 && method != "direct_shooting") p.terminal_state_constraint = true;
+        auto tr = MakeTranscription(method, p);
+        REQUIRE(tr->num_path_rows() > 0);
+        REQUIRE(tr->num_slacks() > 0);
+        for (int trial = 0; trial < 2; ++trial) {
+          INFO(plant->type_name() << " " << method << " variant " << variant << " trial " << trial);
+          RandomCase rc = Randomize(tr.get(), pc.x_center, pc.u_center, pc.spread, ++seed);
+          std::mt19937 rng(seed);
+          std::uniform_real_distribution<double> uni(-1.0, 1.0);
+          for (int j = 0; j < tr->num_slacks(); ++j) rc.z(tr->slack_offset() + j) = uni(rng);
+          tr->SetPreviousControl(trial == 0 ? Eigen::VectorXd() : Eigen::VectorXd(pc.u_center));
           CheckDerivatives(tr.get(), rc.z, rc.sigma, rc.lambda);
         }
       }

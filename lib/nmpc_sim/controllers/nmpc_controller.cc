@@ -85,6 +85,7 @@ void NmpcController::Reset() {
   plan_z_.resize(0);
   have_iterate_start_ = false;
   iterate_z_.resize(0);
+  last_u_.resize(0);
   last_guess_.resize(0);
   solve_records_.clear();
   plan_records_.clear();
@@ -137,6 +138,7 @@ void NmpcController::Compute(double t, const Eigen::VectorXd& x, Eigen::VectorXd
   else
     U_ref_.setZero(control_rows, nu);
   tr.SetProblemData(t, x, X_ref_, U_ref_);
+  tr.SetPreviousControl(last_u_);
   tr.VariableBounds(&z_lower_, &z_upper_);  // x_0 may be fixed by bounds to x
 
   Eigen::VectorXd z0;
@@ -229,6 +231,7 @@ void NmpcController::Compute(double t, const Eigen::VectorXd& x, Eigen::VectorXd
     }
   }
   solve_records_.push_back(record);
+  last_u_ = *u;
 
   if (options_.record_plans) {
     PlanRecord plan;

@@ -23,6 +23,11 @@
 //                       bench/bench_transcriptions.cc: on the pendulum this
 //                       guess needs fewer Ipopt iterations than zeros.
 //
+// Control rate (problem.R_du): the control this controller returned last
+// is the transcription's previous control (SetPreviousControl), so the
+// rate term covers u_0 - u_prev from the second sample on; the first
+// sample (and the first after Reset) has no u_0 term.
+//
 // Failures: a solve whose status is not Solve_Succeeded or
 // Solved_To_Acceptable_Level (an iteration or time limit, an evaluation
 // that was not finite, ...) is recorded (SolveRecord::success = false) and
@@ -156,6 +161,7 @@ class NmpcController final : public Controller {
   Eigen::VectorXd iterate_z_;
   IpoptSolver::Multipliers iterate_multipliers_;
   Eigen::MatrixXd X_ref_, U_ref_;
+  Eigen::VectorXd last_u_;  // the control returned last (empty: none yet)
   IpoptSolver::Summary last_summary_;
   Eigen::VectorXd last_guess_;
   std::vector<SolveRecord> solve_records_;

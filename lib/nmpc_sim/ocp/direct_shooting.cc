@@ -12,9 +12,9 @@ class DirectShooting::HessianRecursion {
  public:
   virtual ~HessianRecursion() = default;
   /// H (N nu x N nu): every entry written.
-  /// terminal_weight = 2 sigma: G_N = terminal_weight QN.
-  virtual void Compute(const std::vector<IntervalWork>& work, const Eigen::MatrixXd& QN,
-                       double terminal_weight, Eigen::MatrixXd* H) = 0;
+  /// GN: the terminal G_N (2 sigma QN plus the path constraints' at k = N).
+  virtual void Compute(const std::vector<IntervalWork>& work, const Eigen::MatrixXd& GN,
+                       Eigen::MatrixXd* H) = 0;
 };
 
 // NX, NU: compile-time sizes, or Eigen::Dynamic for both.
@@ -38,10 +38,10 @@ class DirectShooting::HessianRecursionArithmetic final : public DirectShooting::
     Z_.assign(N, MatXU::Zero(nx, nu));
   }
 
-  void Compute(const std::vector<IntervalWork>& work, const Eigen::MatrixXd& QN,
-               double terminal_weight, Eigen::MatrixXd* H) override {
+  void Compute(const std::vector<IntervalWork>& work, const Eigen::MatrixXd& GN,
+               Eigen::MatrixXd* H) override {
     const int nx = nx_, nu = nu_;
-    G_ = terminal_weight * QN;
+    G_ = GN;
     for (int k = N_ - 1; k >= 0; --k) {
       const IntervalWork& w = work[k];
       A_ = w.A;  // fixed-size copies: the products below then unroll
@@ -106,9 +106,21 @@ DirectShooting::DirectShooting(const OptimalControlProblem& problem)
   RequireSupported(TranscriptionMethod::kDirectShooting, problem);
   const int n = num_variables(), nv = nx_ + nu_;
   for (int k = 0; k < N_; ++k) steps_.push_back(std::make_unique<Rk4Step>(plant_, dt_, problem.nh));
-  const std::vector<int> all = IndexRange(0, n);
+  const std::vector<int> all = IndexRange(0, N_ * nu_);
   hess_block_ = hessian_.AddBlock(all, all);
-  FinalizeStructures(0);
+  RegisterSlackBlocks(0);
+  int max_rows = 0;
+  if (path_) {
+    for (const PathRows::Entry& e : path_->entries()) {
+      const int ncols = (e.knot + (path_->reads_control(e) ? 1 : 0)) * nu_;
+      jac_path_.push_back(jacobian_.AddBlock(IndexRange(e.row0, e.count), IndexRange(0, ncols)));
+      max_rows = std::max(max_rows, e.count);
+    }
+    Dx_.assign(N_ + 1, Eigen::MatrixXd::Zero(nx_, N_ * nu_));
+    path_px_.assign(N_ + 1, Eigen::VectorXd::Zero(nx_));
+    path_local_.setZero(max_rows, N_ * nu_);
+  }
+  FinalizeStructures(num_path_rows());
 
   xs_.assign(N_ + 1, Eigen::VectorXd::Zero(nx_));
   p_.assign(N_ + 1, Eigen::VectorXd::Zero(nx_));
@@ -123,12 +135,14 @@ DirectShooting::DirectShooting(const OptimalControlProblem& problem)
   }
   recursion_ = MakeRecursion(N_, nx_, nu_);
   e_.setZero(nx_);
+  GN_.setZero(nx_, nx_);
   rollout_z_.setZero(n);
   rollout_x0_.setZero(nx_);
-  H_.setZero(n, n);
+  H_.setZero(N_ * nu_, N_ * nu_);
 }
 
 void DirectShooting::Rollout(const ConstVectorRef& z) {
+  // Only the controls matter (the slacks do not enter the rollout).
   if (have_rollout_ && rollout_t0_ == t0_ && z == rollout_z_ && x0_ == rollout_x0_) return;
   rollout_z_ = z;
   rollout_x0_ = x0_;
@@ -155,16 +169,28 @@ double DirectShooting::Cost(const ConstVectorRef& z) {
   double J = 0.0;
   for (int k = 0; k <= N_; ++k) J += StateCost(k, xs_[k]);
   for (int k = 0; k < N_; ++k) J += ControlCost(k, z.segment(control_offset(k), nu_));
-  return J;
+  return J + ExtraObjective(z);
 }
 
-void DirectShooting::Adjoint(double scale) {
+void DirectShooting::Adjoint(double scale, bool with_path) {
+  with_path = with_path && path_;
   e_ = xs_[N_] - X_ref_.row(N_).transpose();
   p_[N_].noalias() = (2.0 * scale) * QN_ * e_;
+  if (with_path) p_[N_] += path_px_[N_];
   for (int k = N_ - 1; k >= 1; --k) {
     e_ = xs_[k] - X_ref_.row(k).transpose();
     p_[k].noalias() = (2.0 * scale * StateStageWeight(k)) * Q_ * e_;
     p_[k].noalias() += work_[k].A.transpose() * p_[k + 1];
+    if (with_path) p_[k] += path_px_[k];
+  }
+}
+
+void DirectShooting::Sensitivities() {
+  Dx_[0].setZero();
+  for (int k = 0; k < N_; ++k) {
+    Dx_[k + 1].leftCols(k * nu_).noalias() = work_[k].A * Dx_[k].leftCols(k * nu_);
+    Dx_[k + 1].middleCols(k * nu_, nu_) = work_[k].B;
+    Dx_[k + 1].rightCols((N_ - k - 1) * nu_).setZero();
   }
 }
 
@@ -176,16 +202,45 @@ double DirectShooting::Objective(const ConstVectorRef& z) {
 void DirectShooting::Gradient(const ConstVectorRef& z, VectorRef gradient) {
   Rollout(z);
   Linearize();
-  Adjoint(1.0);
+  Adjoint(1.0, false);
   for (int k = 0; k < N_; ++k) {
     auto g = gradient.segment(control_offset(k), nu_);
     ControlCostGradient(k, z.segment(control_offset(k), nu_), g);
     g.noalias() += work_[k].B.transpose() * p_[k + 1];
   }
+  ExtraGradient(z, gradient);
 }
 
-void DirectShooting::Constraints(const ConstVectorRef&, VectorRef) {}
-void DirectShooting::JacobianValues(const ConstVectorRef&, VectorRef) {}
+void DirectShooting::Constraints(const ConstVectorRef& z, VectorRef c) {
+  if (!path_) return;
+  Rollout(z);
+  for (const PathRows::Entry& e : path_->entries()) {
+    const double* u = path_->reads_control(e) ? z.data() + control_offset(e.knot) : nullptr;
+    c.segment(e.row0, e.count) = path_->Evaluate(e, xs_[e.knot].data(), u, KnotTime(e.knot));
+  }
+  SlackConstraintTerms(z, c);
+}
+
+void DirectShooting::JacobianValues(const ConstVectorRef& z, VectorRef values) {
+  values.setZero();
+  if (!path_) return;
+  Rollout(z);
+  Linearize();
+  Sensitivities();
+  const auto& entries = path_->entries();
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const PathRows::Entry& e = entries[i];
+    const bool reads_u = path_->reads_control(e);
+    const double* u = reads_u ? z.data() + control_offset(e.knot) : nullptr;
+    const Eigen::MatrixXd& J = path_->Jacobian(e, xs_[e.knot].data(), u, KnotTime(e.knot));
+    const int ncols = (e.knot + (reads_u ? 1 : 0)) * nu_;
+    auto local = path_local_.topLeftCorner(e.count, ncols);
+    local.noalias() = J.leftCols(nx_) * Dx_[e.knot].leftCols(ncols);
+    if (reads_u) local.rightCols(nu_) += J.rightCols(nu_);
+    jacobian_.Add(jac_path_[i], local, 1.0, values.data());
+  }
+  SlackJacobian(values.data());
+}
 
 // H_k = Hess(p_{k+1}' Phi_k) + 2 w blockdiag(Q [k > 0], R) (the k = 0 state
 // term is constant: Dx_0 = 0).
@@ -199,15 +254,44 @@ void DirectShooting::IntervalHessian(int k, double sigma_f) {
   w.H_step.bottomRightCorner(nu_, nu_) += (2.0 * sigma_f * ControlStageWeight()) * R_;
 }
 
-void DirectShooting::HessianValues(const ConstVectorRef& z, double sigma_f, const ConstVectorRef&,
+void DirectShooting::HessianValues(const ConstVectorRef& z, double sigma_f,
+                                   const ConstVectorRef& lambda,
                                    VectorRef values) {
   Rollout(z);
   Linearize();  // usually done already, by the gradient at this iterate
-  Adjoint(sigma_f);
+  GN_ = (2.0 * sigma_f) * QN_;
+  if (path_) {
+    // The path rows' adjoint terms gx' mu at their knots (k = 0 has no
+    // state sensitivity).
+    for (Eigen::VectorXd& px : path_px_) px.setZero();
+    for (const PathRows::Entry& e : path_->entries()) {
+      const auto mu = lambda.segment(e.row0, e.count);
+      if (e.knot == 0 || mu.isZero(0.0)) continue;
+      const double* u = path_->reads_control(e) ? z.data() + control_offset(e.knot) : nullptr;
+      const Eigen::MatrixXd& J = path_->Jacobian(e, xs_[e.knot].data(), u, KnotTime(e.knot));
+      path_px_[e.knot].noalias() += J.leftCols(nx_).transpose() * mu;
+    }
+  }
+  Adjoint(sigma_f, true);
   workers_->ForEach(N_, [this, sigma_f](int k) { IntervalHessian(k, sigma_f); });
-  recursion_->Compute(work_, QN_, 2.0 * sigma_f, &H_);
+  if (path_) {
+    for (const PathRows::Entry& e : path_->entries()) {
+      const auto mu = lambda.segment(e.row0, e.count);
+      if (!path_->HasCurvature(e.group) || mu.isZero(0.0)) continue;
+      const double* u = path_->reads_control(e) ? z.data() + control_offset(e.knot) : nullptr;
+      const Eigen::MatrixXd& Hg =
+          path_->Hessian(e, xs_[e.knot].data(), u, KnotTime(e.knot), mu.data());
+      if (e.knot < N_)
+        work_[e.knot].H_step += Hg;
+      else
+        GN_ += Hg.topLeftCorner(nx_, nx_);
+    }
+  }
+  recursion_->Compute(work_, GN_, &H_);
+  AddRateHessianDense(sigma_f, &H_);
   values.setZero();
   hessian_.Add(hess_block_, H_, 1.0, values.data());
+  SlackHessian(sigma_f, values.data());
 }
 
 void DirectShooting::Extract(const Eigen::VectorXd& z, Eigen::MatrixXd* X, Eigen::MatrixXd* U) {

@@ -31,6 +31,15 @@
 //   Only the lower triangle is passed on (both are written).
 // No terminal constraints (they are rejected).
 //
+// Path constraints (path_constraints.h) are imposed on the rolled-out
+// states: the row g(x_k(u), u_k, t_k) has the dense Jacobian
+//   dg/du_j = gx_k Dx_k[:, j] (+ gu_k for j = k)   over u_0 .. u_{k-1} (u_k),
+// with the forward sensitivities Dx_{k+1} = A_k Dx_k + B_k E_k, Dx_0 = 0.
+// Its Lagrangian Hessian enters the recursion above: gx_k' mu_k is added to
+// the adjoint p_k (the rollout's curvature), Hess_{x,u}(mu_k' g) to H_k
+// (k < N) or to G_N (k = N). The R_du term is added to the dense Hessian
+// after the recursion.
+//
 // Evaluation: the states x_k are always rolled out by Rk4Step::Evaluate (the
 // objective's rollout); given them, the intervals' linearisations (A_k, B_k)
 // and their H_k are independent and run on the transcription's
@@ -60,8 +69,11 @@ class DirectShooting final : public Transcription {
                      VectorRef values) override;
   /// X is the RK4 rollout from x0 (N+1 rows).
   void Extract(const Eigen::VectorXd& z, Eigen::MatrixXd* X, Eigen::MatrixXd* U) override;
+  /// The path rows' multipliers shifted one knot.
   Eigen::VectorXd ShiftConstraintMultipliers(const Eigen::VectorXd& lambda) const override {
-    return lambda;
+    Eigen::VectorXd out = lambda;
+    ShiftPathMultipliers(lambda, &out);
+    return out;
   }
 
  private:
@@ -79,7 +91,8 @@ class DirectShooting final : public Transcription {
   void Rollout(const ConstVectorRef& z);    // xs_ and work_[k].u (remembers z, t0, x0)
   void Linearize();                         // work_[k].A, .B at the rolled-out xs_ (once per rollout)
   double Cost(const ConstVectorRef& z);
-  void Adjoint(double scale);               // p_ from xs_ and the A_k
+  void Adjoint(double scale, bool with_path);  // p_ from xs_ and the A_k (+ path_px_)
+  void Sensitivities();                     // Dx_[k] from the A_k, B_k
   void IntervalHessian(int k, double sigma_f);  // work_[k].H_step
 
   std::vector<std::unique_ptr<Rk4Step>> steps_;
@@ -88,7 +101,12 @@ class DirectShooting final : public Transcription {
   std::vector<IntervalWork> work_;  // per interval
   std::unique_ptr<HessianRecursion> recursion_;
   Eigen::VectorXd e_;
-  Eigen::MatrixXd H_;
+  Eigen::MatrixXd H_, GN_;
+  // Path constraints: forward sensitivities, their adjoint terms, scratch.
+  std::vector<Eigen::MatrixXd> Dx_;
+  std::vector<Eigen::VectorXd> path_px_;
+  std::vector<int> jac_path_;
+  Eigen::MatrixXd path_local_;
   // The point of the last rollout (Ipopt evaluates f, the gradient and the
   // Hessian at the same iterate).
   bool have_rollout_ = false;

@@ -30,6 +30,9 @@ DirectTranscription::DirectTranscription(const OptimalControlProblem& problem)
     jac_terminal_ = jacobian_.AddBlock(IndexRange(rows, nx_), IndexRange(state_offset(N_), nx_), diag);
     rows += nx_;
   }
+  RegisterSlackBlocks(rows);
+  RegisterKnotPathBlocks();
+  rows += num_path_rows();
   for (int k = 0; k < N_; ++k) {
     std::vector<int> vars = IndexRange(control_offset(k), nu_);
     const std::vector<int> xs = IndexRange(state_offset(k), nx_);
@@ -44,6 +47,7 @@ DirectTranscription::DirectTranscription(const OptimalControlProblem& problem)
     const std::vector<int> us = IndexRange(control_offset(k), nu_);
     hess_control_.push_back(hessian_.AddBlock(us, us, NonzeroMask(R_)));
   }
+  RegisterRateBlocks();
   FinalizeStructures(rows);
 
   work_.resize(N_);
@@ -69,7 +73,7 @@ double DirectTranscription::Objective(const ConstVectorRef& z) {
   double J = 0.0;
   for (int k = 0; k <= N_; ++k) J += StateCost(k, z.segment(state_offset(k), nx_));
   for (int k = 0; k < N_; ++k) J += ControlCost(k, z.segment(control_offset(k), nu_));
-  return J;
+  return J + ExtraObjective(z);
 }
 
 void DirectTranscription::Gradient(const ConstVectorRef& z, VectorRef gradient) {
@@ -78,6 +82,7 @@ void DirectTranscription::Gradient(const ConstVectorRef& z, VectorRef gradient) 
   for (int k = 0; k < N_; ++k)
     ControlCostGradient(k, z.segment(control_offset(k), nu_),
                         gradient.segment(control_offset(k), nu_));
+  ExtraGradient(z, gradient);
 }
 
 void DirectTranscription::VariableBounds(Eigen::VectorXd* lower, Eigen::VectorXd* upper) const {
@@ -97,6 +102,7 @@ void DirectTranscription::Constraints(const ConstVectorRef& z, VectorRef c) {
   }
   if (terminal_row_ >= 0)
     c.segment(terminal_row_, nx_) = X_ref_.row(N_).transpose() - z.segment(state_offset(N_), nx_);
+  KnotPathConstraints(z, c);
 }
 
 void DirectTranscription::JacobianValues(const ConstVectorRef& z, VectorRef values) {
@@ -105,6 +111,7 @@ void DirectTranscription::JacobianValues(const ConstVectorRef& z, VectorRef valu
   if (jac_x0_ >= 0) jacobian_.Add(jac_x0_, identity_, -1.0, v);
   workers_->ForEach(N_, [&](int k) { IntervalJacobian(z, k, v); });
   if (jac_terminal_ >= 0) jacobian_.Add(jac_terminal_, identity_, -1.0, v);
+  KnotPathJacobian(z, v);
 }
 
 // Interval k's blocks are the defect rows c_{k+1}: no other interval's.
@@ -127,6 +134,9 @@ void DirectTranscription::HessianValues(const ConstVectorRef& z, double sigma_f,
     hessian_.Add(hess_control_[k], R_, 2.0 * sigma_f * ControlStageWeight(), v);
   // After the cost blocks, as each entry's additions must keep their order.
   workers_->ForEach(N_, [&](int k) { IntervalHessian(z, lambda, k, v); });
+  RateHessian(sigma_f, v);
+  SlackHessian(sigma_f, v);
+  KnotPathHessian(z, lambda, v);
 }
 
 // Interval k's block is over (u_k, x_k): no other interval's variables.
@@ -150,10 +160,12 @@ Eigen::VectorXd DirectTranscription::ShiftConstraintMultipliers(const Eigen::Vec
   Eigen::VectorXd out = lambda;
   if (x0_by_bounds_) {  // rows k = 0..N-1 are the defects c_{k+1}
     for (int k = 0; k + 1 < N_; ++k) out.segment(k * nx_, nx_) = lambda.segment((k + 1) * nx_, nx_);
+    ShiftPathMultipliers(lambda, &out);
     return out;
   }
   if (N_ >= 1) out.head(nx_) = -lambda.segment(nx_, nx_);
   for (int k = 1; k < N_; ++k) out.segment(k * nx_, nx_) = lambda.segment((k + 1) * nx_, nx_);
+  ShiftPathMultipliers(lambda, &out);
   return out;
 }
 

@@ -48,12 +48,16 @@ HermiteSimpson::HermiteSimpson(const OptimalControlProblem& problem)
         jacobian_.AddBlock(IndexRange(rows, nu_), IndexRange(control_offset(N_), nu_), diag_u);
     rows += nu_;
   }
+  RegisterSlackBlocks(rows);
+  RegisterKnotPathBlocks();
+  rows += num_path_rows();
   for (int k = 0; k <= N_; ++k) {
     const std::vector<int> xs = IndexRange(state_offset(k), nx_);
     hess_state_.push_back(hessian_.AddBlock(xs, xs, NonzeroMask(StateWeight(k))));
     const std::vector<int> us = IndexRange(control_offset(k), nu_);
     hess_control_.push_back(hessian_.AddBlock(us, us, NonzeroMask(R_)));
   }
+  RegisterRateBlocks();
   FinalizeStructures(rows);
 
   for (Eigen::VectorXd* v : {&xa_, &xb_, &xc_, &xdc_, &fa_, &fb_, &fc_, &we_, &lam_, &mua_,
@@ -184,7 +188,7 @@ double HermiteSimpson::Objective(const ConstVectorRef& z) {
   for (int k = 0; k <= N_; ++k)
     J += StateCost(k, z.segment(state_offset(k), nx_)) +
          ControlCost(k, z.segment(control_offset(k), nu_));
-  return J;
+  return J + ExtraObjective(z);
 }
 
 void HermiteSimpson::Gradient(const ConstVectorRef& z, VectorRef gradient) {
@@ -193,6 +197,7 @@ void HermiteSimpson::Gradient(const ConstVectorRef& z, VectorRef gradient) {
     ControlCostGradient(k, z.segment(control_offset(k), nu_),
                         gradient.segment(control_offset(k), nu_));
   }
+  ExtraGradient(z, gradient);
 }
 
 void HermiteSimpson::Constraints(const ConstVectorRef& z, VectorRef c) {
@@ -210,6 +215,7 @@ void HermiteSimpson::Constraints(const ConstVectorRef& z, VectorRef c) {
   if (terminal_u_row_ >= 0)
     c.segment(terminal_u_row_, nu_) =
         U_ref_.row(N_).transpose() - z.segment(control_offset(N_), nu_);
+  KnotPathConstraints(z, c);
 }
 
 void HermiteSimpson::JacobianValues(const ConstVectorRef& z, VectorRef values) {
@@ -228,6 +234,7 @@ void HermiteSimpson::JacobianValues(const ConstVectorRef& z, VectorRef values) {
   }
   if (jac_terminal_x_ >= 0) jacobian_.Add(jac_terminal_x_, identity_x_, -1.0, v);
   if (jac_terminal_u_ >= 0) jacobian_.Add(jac_terminal_u_, identity_u_, -1.0, v);
+  KnotPathJacobian(z, v);
 }
 
 void HermiteSimpson::HessianValues(const ConstVectorRef& z, double sigma_f,
@@ -238,6 +245,9 @@ void HermiteSimpson::HessianValues(const ConstVectorRef& z, double sigma_f,
     hessian_.Add(hess_state_[k], StateWeight(k), 2.0 * sigma_f * StateStageWeight(k), v);
     hessian_.Add(hess_control_[k], R_, 2.0 * sigma_f * ControlStageWeight(), v);
   }
+  RateHessian(sigma_f, v);
+  SlackHessian(sigma_f, v);
+  KnotPathHessian(z, lambda, v);
   const int m = static_cast<int>(nonlinear_.size());
   if (m == 0) return;  // f affine: the defects have no curvature
   FirstOrder(z);
@@ -294,6 +304,7 @@ Eigen::VectorXd HermiteSimpson::ShiftConstraintMultipliers(const Eigen::VectorXd
   Eigen::VectorXd out = lambda;
   for (int k = 0; k + 1 < N_; ++k)
     out.segment(nx_ + k * nx_, nx_) = lambda.segment(nx_ + (k + 1) * nx_, nx_);
+  ShiftPathMultipliers(lambda, &out);
   return out;
 }
 

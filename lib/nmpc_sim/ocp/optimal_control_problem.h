@@ -10,6 +10,12 @@
 //            + sum_{k in K_u} w_u,k (u_k - ur_k)' R (u_k - ur_k)
 //   subject to x_0 = x_measured, the discretised dynamics xdot = f(x, u, t),
 //              x_lower <= x_k <= x_upper, u_lower <= u_k <= u_upper,
+//              lower_i <= g_i(x_k, u_k, t_k) <= upper_i (path constraints,
+//              path_constraints.h: where they are imposed, soft slacks),
+//   plus, with R_du, the rate penalty
+//     sum_{k in K_u, k >= 1} w_u (u_k - u_{k-1})' R_du (u_k - u_{k-1})
+//     [+ w_u (u_0 - u_prev)' R_du (u_0 - u_prev) when the control applied
+//      last, u_prev, is known (Transcription::SetPreviousControl)],
 //
 // on the knots t_k = t0 + k dt, k = 0..N. K_u = {0..N-1} for direct
 // transcription and direct shooting, {0..N} for Hermite-Simpson.
@@ -29,11 +35,13 @@
 // Bounds may be +-infinity (or empty vectors, meaning unbounded); the solver
 // maps infinite bounds to +-1e20, which Ipopt treats as absent.
 
+#include <memory>
 #include <string>
 
 #include <Eigen/Core>
 
 #include "nmpc_sim/models/plant.h"
+#include "nmpc_sim/ocp/path_constraints.h"
 
 namespace nmpc {
 
@@ -72,6 +80,10 @@ struct OptimalControlProblem {
   Eigen::MatrixXd Q, QN, R;
   /// State and control bounds (size nx / nu, or empty for unbounded).
   Eigen::VectorXd x_lower, x_upper, u_lower, u_upper;
+  /// Control-rate weight (nu x nu, symmetric part used), or empty for none.
+  Eigen::MatrixXd R_du;
+  /// Nonlinear path constraints (compiled for `plant`), or null for none.
+  std::shared_ptr<const PathConstraints> path_constraints;
   /// Impose x_N = xr_N as equality rows (Hermite-Simpson and direct transcription).
   bool terminal_state_constraint = false;
   /// Impose u_N = ur_N as equality rows (Hermite-Simpson only).

@@ -10,10 +10,16 @@
 // The evaluation callbacks (Objective ... HessianValues) do not allocate.
 //
 // Decision-variable layout (controls first, spec 3.2-3.4):
-//   z = [u_0, ..., u_{K_u - 1}, x_0, ..., x_{K_x - 1}]
-// with K_u = num_control_knots() (N for DT/DS, N+1 for HS) and K_x =
-// num_state_knots() (N+1 for DT/HS, 0 for DS). All constraints are
-// equalities c(z) = 0.
+//   z = [u_0, ..., u_{K_u - 1}, x_0, ..., x_{K_x - 1}, s_0, ..., s_{S-1}]
+// with K_u = num_control_knots() (N for DT/DS, N+1 for HS), K_x =
+// num_state_knots() (N+1 for DT/HS, 0 for DS) and S = num_slacks() the
+// soft path constraints' slacks (path_rows.h). The method's own
+// constraints are equalities c(z) = 0; the path-constraint rows follow
+// them, with the bounds lower <= g + slack terms <= upper.
+//
+// The control-rate term of R_du (optimal_control_problem.h) and the slack
+// cost are added by the base class to every method's objective (RateCost,
+// slack cost), gradient and Hessian.
 //
 // The Lagrangian is  L = sigma_f J(z) + lambda' c(z)  (Ipopt's convention);
 // HessianValues returns its lower triangle on HessianStructure().
@@ -26,6 +32,7 @@
 
 #include "nmpc_sim/ocp/interval_workers.h"
 #include "nmpc_sim/ocp/optimal_control_problem.h"
+#include "nmpc_sim/ocp/path_rows.h"
 #include "nmpc_sim/ocp/sparsity_pattern.h"
 
 namespace nmpc {
@@ -62,8 +69,21 @@ class Transcription {
   /// them to +-1e20). They may depend on SetProblemData (direct
   /// transcription with x_0 fixed by bounds), so read them after it.
   virtual void VariableBounds(Eigen::VectorXd* lower, Eigen::VectorXd* upper) const;
-  /// All constraints are equalities: lower = upper = 0.
+  /// The method's rows are equalities (lower = upper = 0); the path rows
+  /// have their constraints' bounds (+-infinity where not given).
   void ConstraintBounds(Eigen::VectorXd* lower, Eigen::VectorXd* upper) const;
+
+  /// Path-constraint rows and slacks (0 without path constraints).
+  int num_path_rows() const { return path_ ? path_->num_rows() : 0; }
+  int path_row_offset() const { return path_row0_; }
+  int num_slacks() const { return path_ ? path_->num_slacks() : 0; }
+  int slack_offset() const { return num_control_knots_ * nu_ + num_state_knots_ * nx_; }
+  /// The path rows' layout (null without path constraints).
+  const PathRows* path_rows() const { return path_.get(); }
+
+  /// The control applied last (nu entries), for the R_du term on u_0;
+  /// an empty vector: unknown (the term is left out).
+  void SetPreviousControl(const Eigen::VectorXd& u_previous);
 
   /// Sets the sample time, the measured state and the reference rows
   /// (X_ref: (N+1) x nx; U_ref: num_control_reference_rows() x nu; row k is
@@ -123,6 +143,36 @@ class Transcription {
   /// Derived constructors call this after registering their blocks.
   void FinalizeStructures(int num_constraints);
 
+  // --- path constraints, slacks and the rate term (shared by all methods) ---
+  /// Registers the slack columns of the path rows (which start at `row0`)
+  /// and the Hessian diagonal of the l2 slacks; sets path_row_offset().
+  void RegisterSlackBlocks(int row0);
+  /// DT and HS (knot variables): registers each entry's Jacobian block over
+  /// (x_k, u_k) and its Hessian block; call after RegisterSlackBlocks.
+  void RegisterKnotPathBlocks();
+  /// The R_du Hessian blocks over (u_{k-1}, u_k) (and u_0); call before
+  /// FinalizeStructures when the problem has R_du (DT, HS).
+  void RegisterRateBlocks();
+  /// Path rows of c at z (DT, HS: x_k, u_k from z), slack terms included.
+  void KnotPathConstraints(const ConstVectorRef& z, VectorRef c);
+  void KnotPathJacobian(const ConstVectorRef& z, double* values);
+  void KnotPathHessian(const ConstVectorRef& z, const ConstVectorRef& lambda, double* values);
+  /// c(path rows) += slack terms; the slacks' Jacobian entries.
+  void SlackConstraintTerms(const ConstVectorRef& z, VectorRef c) const;
+  void SlackJacobian(double* values) const;
+  /// Slack cost + rate cost; their gradient (slack entries written, control
+  /// entries added to); their Hessian (sparse, on the registered blocks;
+  /// DS adds the rate part to its dense control block instead).
+  double ExtraObjective(const ConstVectorRef& z);
+  void ExtraGradient(const ConstVectorRef& z, VectorRef gradient);
+  void SlackHessian(double sigma_f, double* values) const;
+  void RateHessian(double sigma_f, double* values) const;
+  void AddRateHessianDense(double sigma_f, Eigen::MatrixXd* H) const;
+  /// out's path-row multipliers shifted one knot (ShiftConstraintMultipliers).
+  void ShiftPathMultipliers(const Eigen::VectorXd& lambda, Eigen::VectorXd* out) const;
+  /// Time of knot k.
+  double KnotTime(int k) const { return t0_ + k * dt_; }
+
   // Cost pieces. Stage weights already include dt weighting.
   double StateStageWeight(int k) const { return k < N_ ? stage_weight_ : 1.0; }
   double ControlStageWeight() const { return stage_weight_; }
@@ -142,6 +192,10 @@ class Transcription {
   double stage_weight_;
   Eigen::MatrixXd Q_, QN_, R_;  // symmetric parts
   Eigen::VectorXd z_lower_, z_upper_;
+  std::unique_ptr<PathRows> path_;  // null without path constraints
+  int path_row0_ = 0;
+  Eigen::MatrixXd R_du_;   // symmetric part; empty without
+  Eigen::VectorXd u_previous_;  // empty: unknown
   SparsityPattern jacobian_{false};
   SparsityPattern hessian_{true};
   std::unique_ptr<IntervalWorkers> workers_;  // never null
@@ -154,6 +208,11 @@ class Transcription {
   int num_control_knots_, num_state_knots_;
   int num_variables_ = 0, num_constraints_ = 0;
   Eigen::VectorXd cost_ex_, cost_wx_, cost_eu_, cost_wu_;  // cost scratch
+  // Path and rate blocks.
+  std::vector<int> jac_path_, hess_path_, jac_slack_, hess_slack_, hess_rate_;
+  int hess_rate0_ = -1;
+  Eigen::MatrixXd rate_block_, path_J_, path_H_, path_Hl_;
+  Eigen::VectorXd path_g_, path_mu_, rate_d_, knot_x_, knot_u_;
 };
 
 /// Sparsity mask of a weight matrix (its structurally nonzero entries).

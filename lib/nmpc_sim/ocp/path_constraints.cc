@@ -1,0 +1,107 @@
+#include "nmpc_sim/ocp/path_constraints.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "nmpc_sim/expr/parser.h"
+
+namespace nmpc {
+
+const char* PenaltyName(PathConstraintSpec::Penalty penalty) {
+  return penalty == PathConstraintSpec::Penalty::kL1 ? "l1" : "l2";
+}
+
+bool ParsePenalty(const std::string& name, PathConstraintSpec::Penalty* penalty) {
+  if (name == "l1") *penalty = PathConstraintSpec::Penalty::kL1;
+  else if (name == "l2") *penalty = PathConstraintSpec::Penalty::kL2;
+  else return false;
+  return true;
+}
+
+PathConstraintError::PathConstraintError(int index, int column, const std::string& message)
+    : std::invalid_argument(fmt::format("constraint {}{}: {}", index,
+                                        column > 0 ? fmt::format(", column {}", column) : "",
+                                        message)),
+      index_(index),
+      column_(column),
+      message_(message) {}
+
+PathConstraints::PathConstraints(std::vector<PathConstraintSpec> specs, const Plant& plant)
+    : specs_(std::move(specs)), nx_(plant.num_states()), nu_(plant.num_controls()) {
+  expr::ProgramBuilder builder;
+  expr::Scope scope;
+  std::vector<int> values;
+  for (int i = 0; i < nx_; ++i) {
+    scope.names.push_back(plant.state_names()[static_cast<std::size_t>(i)]);
+    values.push_back(builder.State(i));
+  }
+  for (int i = 0; i < nu_; ++i) {
+    scope.names.push_back(plant.control_names()[static_cast<std::size_t>(i)]);
+    values.push_back(builder.Control(i));
+  }
+  for (const ParameterInfo& p : plant.parameters()) {
+    scope.names.push_back(p.name);
+    values.push_back(builder.Constant(p.value));
+  }
+  scope.names.push_back("t");
+  values.push_back(builder.Time());
+  scope.names.push_back("pi");
+  values.push_back(builder.Constant(M_PI));
+
+  std::vector<int> roots;
+  for (int i = 0; i < size(); ++i) {
+    const PathConstraintSpec& s = specs_[static_cast<std::size_t>(i)];
+    if (std::isnan(s.lower) || std::isnan(s.upper))
+      throw PathConstraintError(i, 0, "a bound is NaN");
+    if (s.lower == -INFINITY && s.upper == INFINITY)
+      throw PathConstraintError(i, 0, "give lower, upper or both (neither constrains nothing)");
+    if (s.lower > s.upper)
+      throw PathConstraintError(i, 0, fmt::format("lower {} is above upper {}", s.lower, s.upper));
+    if (s.lower == INFINITY) throw PathConstraintError(i, 0, "a lower bound of +inf admits nothing");
+    if (s.upper == -INFINITY)
+      throw PathConstraintError(i, 0, "an upper bound of -inf admits nothing");
+    if (s.soft && !(s.weight > 0.0 && std::isfinite(s.weight)))
+      throw PathConstraintError(i, 0,
+                                fmt::format("soft weight must be finite and > 0, got {}", s.weight));
+    if (s.state_index >= 0) {
+      if (s.state_index >= nx_)
+        throw PathConstraintError(i, 0, fmt::format("state index {} out of range", s.state_index));
+      roots.push_back(values[static_cast<std::size_t>(s.state_index)]);
+      continue;
+    }
+    try {
+      roots.push_back(builder.Lower(expr::Parse(s.expr, scope), values));
+    } catch (const expr::ParseError& e) {
+      throw PathConstraintError(i, e.column(), e.message());
+    }
+  }
+  // Which variables each expression reads (structurally: every branch).
+  std::vector<bool> reads_control(static_cast<std::size_t>(size()), false);
+  if (size() > 0) {
+    const expr::CompiledEquations all(builder.instructions(), roots, nx_, nu_);
+    reads_time_ = all.reads_time();
+    for (int i = 0; i < size(); ++i) {
+      const std::vector<int>& vars = all.jacobian_structure()[static_cast<std::size_t>(i)];
+      if (vars.empty())
+        throw PathConstraintError(i, 0,
+                                  "the expression reads no state and no control (it constrains "
+                                  "nothing the solver can change)");
+      for (int v : vars)
+        if (v >= nx_) reads_control[static_cast<std::size_t>(i)] = true;
+    }
+  }
+  for (int group = 0; group < 2; ++group) {
+    std::vector<int> outputs;
+    for (int i = 0; i < size(); ++i)
+      if (reads_control[static_cast<std::size_t>(i)] == (group == kControlGroup)) {
+        members_[group].push_back(i);
+        outputs.push_back(roots[static_cast<std::size_t>(i)]);
+      }
+    if (!outputs.empty())
+      programs_[group] =
+          std::make_shared<const expr::CompiledEquations>(builder.instructions(), outputs, nx_, nu_);
+  }
+}
+
+}  // namespace nmpc
