@@ -19,11 +19,13 @@ bool ParsePenalty(const std::string& name, PathConstraintSpec::Penalty* penalty)
   return true;
 }
 
-PathConstraintError::PathConstraintError(int index, int column, const std::string& message)
-    : std::invalid_argument(fmt::format("constraint {}{}: {}", index,
+PathConstraintError::PathConstraintError(int index, std::string field, int column,
+                                         const std::string& message)
+    : std::invalid_argument(fmt::format("constraint {} {}{}: {}", index, field,
                                         column > 0 ? fmt::format(", column {}", column) : "",
                                         message)),
       index_(index),
+      field_(std::move(field)),
       column_(column),
       message_(message) {}
 
@@ -53,27 +55,27 @@ PathConstraints::PathConstraints(std::vector<PathConstraintSpec> specs, const Pl
   for (int i = 0; i < size(); ++i) {
     const PathConstraintSpec& s = specs_[static_cast<std::size_t>(i)];
     if (std::isnan(s.lower) || std::isnan(s.upper))
-      throw PathConstraintError(i, 0, "a bound is NaN");
+      throw PathConstraintError(i, std::isnan(s.lower) ? "lower" : "upper", 0, "a bound is NaN");
     if (s.lower == -INFINITY && s.upper == INFINITY)
-      throw PathConstraintError(i, 0, "give lower, upper or both (neither constrains nothing)");
+      throw PathConstraintError(i, "lower", 0, "give lower, upper or both (neither constrains nothing)");
     if (s.lower > s.upper)
-      throw PathConstraintError(i, 0, fmt::format("lower {} is above upper {}", s.lower, s.upper));
-    if (s.lower == INFINITY) throw PathConstraintError(i, 0, "a lower bound of +inf admits nothing");
+      throw PathConstraintError(i, "lower", 0, fmt::format("lower {} is above upper {}", s.lower, s.upper));
+    if (s.lower == INFINITY) throw PathConstraintError(i, "lower", 0, "a lower bound of +inf admits nothing");
     if (s.upper == -INFINITY)
-      throw PathConstraintError(i, 0, "an upper bound of -inf admits nothing");
+      throw PathConstraintError(i, "upper", 0, "an upper bound of -inf admits nothing");
     if (s.soft && !(s.weight > 0.0 && std::isfinite(s.weight)))
-      throw PathConstraintError(i, 0,
+      throw PathConstraintError(i, "soft.weight", 0,
                                 fmt::format("soft weight must be finite and > 0, got {}", s.weight));
     if (s.state_index >= 0) {
       if (s.state_index >= nx_)
-        throw PathConstraintError(i, 0, fmt::format("state index {} out of range", s.state_index));
+        throw PathConstraintError(i, "expr", 0, fmt::format("state index {} out of range", s.state_index));
       roots.push_back(values[static_cast<std::size_t>(s.state_index)]);
       continue;
     }
     try {
       roots.push_back(builder.Lower(expr::Parse(s.expr, scope), values));
     } catch (const expr::ParseError& e) {
-      throw PathConstraintError(i, e.column(), e.message());
+      throw PathConstraintError(i, "expr", e.column(), e.message());
     }
   }
   // Which variables each expression reads (structurally: every branch).
@@ -84,7 +86,7 @@ PathConstraints::PathConstraints(std::vector<PathConstraintSpec> specs, const Pl
     for (int i = 0; i < size(); ++i) {
       const std::vector<int>& vars = all.jacobian_structure()[static_cast<std::size_t>(i)];
       if (vars.empty())
-        throw PathConstraintError(i, 0,
+        throw PathConstraintError(i, "expr", 0,
                                   "the expression reads no state and no control (it constrains "
                                   "nothing the solver can change)");
       for (int v : vars)

@@ -59,17 +59,21 @@ struct PathConstraintSpec {
 const char* PenaltyName(PathConstraintSpec::Penalty penalty);
 [[nodiscard]] bool ParsePenalty(const std::string& name, PathConstraintSpec::Penalty* penalty);
 
-/// An error in constraint `index`: in its expression (column >= 1, 1-based)
-/// or in its bounds or soft settings (column 0).
+/// An error in constraint `index`: in its expression (field "expr"; column
+/// >= 1, 1-based, inside it, or 0 for the expression as a whole) or in its
+/// bounds or soft settings (field "lower", "upper" or "soft.weight").
 class PathConstraintError : public std::invalid_argument {
  public:
-  PathConstraintError(int index, int column, const std::string& message);
+  PathConstraintError(int index, std::string field, int column, const std::string& message);
   int index() const { return index_; }
+  const std::string& field() const { return field_; }
   int column() const { return column_; }
   const std::string& message() const { return message_; }
 
  private:
-  int index_, column_;
+  int index_;
+  std::string field_;
+  int column_;
   std::string message_;
 };
 

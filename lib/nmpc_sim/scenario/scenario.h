@@ -99,13 +99,30 @@ struct IpoptSpec {
   std::map<std::string, std::string> options;  ///< any other Ipopt option by name
 };
 
+/// soft: {weight, penalty} of a path constraint or of the state bounds.
+struct SoftSpec {
+  double weight = 0.0;                       ///< required, > 0
+  std::string penalty = "l1";                ///< l1 | l2
+};
+
+/// One entry of controller.constraints / trajopt.constraints
+/// (ocp/path_constraints.h).
+struct ConstraintSpec {
+  std::string expr;                          ///< required
+  std::optional<double> lower, upper;        ///< at least one
+  std::optional<SoftSpec> soft;
+};
+
 struct NmpcSpec {
   std::string method;                        ///< direct_transcription | direct_shooting | hermite_simpson
   int N = 10;                                ///< horizon intervals
   double dt = 0.1;                           ///< s, horizon step and sample period
   int nh = 2;                                ///< RK4 substeps per interval (DT, DS)
   MatrixSpec Q, QN, R;                       ///< QN defaults to Q
+  MatrixSpec R_du;                           ///< control-rate weight (default none)
   VectorSpec x_lower, x_upper, u_lower, u_upper;  ///< default unbounded
+  std::optional<SoftSpec> x_bounds_soft;     ///< the state bounds as soft constraints
+  std::vector<ConstraintSpec> constraints;   ///< path constraints
   bool terminal_state_constraint = false;
   bool terminal_control_constraint = false;
   bool dt_weighted = false;                  ///< cost.dt_weighted
@@ -228,7 +245,10 @@ struct TrajoptSpec {
   double tf = 1.0;                           ///< s, plan over [t0, t0 + tf]
   int nh = 2;
   MatrixSpec Q, QN, R;
+  MatrixSpec R_du;                           ///< control-rate weight (k >= 1 terms)
   VectorSpec x_lower, x_upper, u_lower, u_upper;
+  std::optional<SoftSpec> x_bounds_soft;
+  std::vector<ConstraintSpec> constraints;
   VectorSpec x_goal, u_goal;                 ///< reference at the last knot (and terminal constraints)
   bool terminal_state_constraint = false;
   bool terminal_control_constraint = false;

@@ -470,6 +470,11 @@ class Reader {
   void Parse(const YAML::Node& n, const std::string& path, double* v) {
     ParseNumber(n, path, v, false);
   }
+  // An optional bound: +-.inf reads as given (and means none).
+  void Parse(const YAML::Node& n, const std::string& path, std::optional<double>* v) {
+    double value = 0.0;
+    if (ParseNumber(n, path, &value, true)) *v = value;
+  }
   void Parse(const YAML::Node& n, const std::string& path, int* v) {
     if (!n.IsScalar()) {
       Error(n, path, fmt::format("expected an integer, found {}", Describe(n)));
@@ -841,6 +846,9 @@ class Writer {
  private:
   static YAML::Node Scalar(const std::string& s) { return YAML::Node(s); }
   static YAML::Node Encode(double v) { return Scalar(Number(v)); }
+  static YAML::Node Encode(const std::optional<double>& v) {
+    return v ? Scalar(Number(*v)) : YAML::Node();
+  }
   static YAML::Node Encode(int v) { return YAML::Node(v); }
   static YAML::Node Encode(bool v) { return YAML::Node(v); }
   static YAML::Node Encode(const std::string& v) {
@@ -1014,6 +1022,7 @@ class Documenter {
     return p;
   }
   static std::string TypeName(double) { return "number"; }
+  static std::string TypeName(const std::optional<double>&) { return "number"; }
   static std::string TypeName(int) { return "integer"; }
   static std::string TypeName(bool) { return "bool"; }
   static std::string TypeName(const std::string&) { return "string"; }
@@ -1039,6 +1048,7 @@ class Documenter {
     return "map name: expression";
   }
   static std::string Default(double v) { return Number(v); }
+  static std::string Default(const std::optional<double>& v) { return v ? Number(*v) : "none"; }
   static std::string Default(int v) { return std::to_string(v); }
   static std::string Default(bool v) { return v ? "true" : "false"; }
   static std::string Default(const std::string& v) { return v.empty() ? "\"\"" : v; }

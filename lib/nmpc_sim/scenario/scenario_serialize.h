@@ -59,6 +59,42 @@ void SerializeBoundsAndWeights(A* a, MatrixSpec* Q, MatrixSpec* QN, MatrixSpec* 
   a->Field("u_upper", uu, "control upper bounds: scalar, per control, or {control: bound} (unnamed: none)");
 }
 
+/// R_du, the path constraints and the soft state bounds (controller and
+/// trajopt alike; ocp/path_constraints.h states where they are imposed).
+template <class A>
+void SerializeRateAndPathConstraints(A* a, MatrixSpec* R_du, std::vector<ConstraintSpec>* list,
+                                     std::optional<SoftSpec>* x_bounds_soft, bool controller) {
+  a->Field("R_du", R_du,
+           controller ? "control-rate weight: sum_k (u_k - u_{k-1})' R_du (u_k - u_{k-1}), "
+                        "u_{-1} the control applied last (none at the first sample); scalar, "
+                        "diagonal list or rows"
+                      : "control-rate weight: sum_{k>=1} (u_k - u_{k-1})' R_du (u_k - u_{k-1}); "
+                        "scalar, diagonal list or rows");
+  const auto soft = [&](SoftSpec* s) {
+    a->Field("weight", &s->weight, "penalty weight (> 0) of each slack", true);
+    a->Choice("penalty", &s->penalty, {"l1", "l2"},
+              "l1: exact penalty weight*s, s >= 0 per bound; l2: weight*s^2, one free slack");
+  };
+  a->List("constraints",
+          "path constraints lower <= expr <= upper at every knot: state-only ones at k = 1..N, "
+          "ones reading a control at every control knot (k = 0..N-1; hermite_simpson 0..N); "
+          "no hermite_simpson midpoints",
+          list, [&](ConstraintSpec* c) {
+            a->Field("expr", &c->expr,
+                     "expression over the plant's state and control names, its params, t and pi "
+                     "(the plant-equation grammar)",
+                     true);
+            a->Field("lower", &c->lower, "lower bound (at least one of lower, upper)");
+            a->Field("upper", &c->upper, "upper bound");
+            a->OptionalSection("soft", "a slack per knot instead of a hard constraint", &c->soft,
+                               soft);
+          });
+  a->OptionalSection("x_bounds_soft",
+                     "x_lower / x_upper as soft path constraints at k = 1..N (also with "
+                     "direct_shooting, on the rolled-out states)",
+                     x_bounds_soft, soft);
+}
+
 /// bounds: the u_lower / u_upper keys are read (the controller); a trajopt
 /// replay takes trajopt's bounds instead.
 template <class A>
@@ -250,6 +286,7 @@ void Serialize(A* a, Scenario* s) {
         });
         SerializeBoundsAndWeights(a, &n.Q, &n.QN, &n.R, &n.x_lower, &n.x_upper, &n.u_lower,
                                   &n.u_upper);
+        SerializeRateAndPathConstraints(a, &n.R_du, &n.constraints, &n.x_bounds_soft, true);
         IfSupported(a, n.method, &TranscriptionCapabilities::terminal_state_constraint,
                     "terminal_state_constraint", "has no terminal state constraint", [&] {
           a->Field("terminal_state_constraint", &n.terminal_state_constraint,
@@ -331,6 +368,7 @@ void Serialize(A* a, Scenario* s) {
     });
     SerializeBoundsAndWeights(a, &t->Q, &t->QN, &t->R, &t->x_lower, &t->x_upper, &t->u_lower,
                               &t->u_upper);
+    SerializeRateAndPathConstraints(a, &t->R_du, &t->constraints, &t->x_bounds_soft, false);
     a->Field("x_goal", &t->x_goal, "reference state at the last knot: vector or {state: value} (default 0)");
     a->Field("u_goal", &t->u_goal, "reference control at the last knot: vector or {control: value} (default 0)");
     IfSupported(a, t->method, &TranscriptionCapabilities::terminal_state_constraint,

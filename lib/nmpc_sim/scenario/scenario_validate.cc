@@ -10,6 +10,7 @@
 
 #include "nmpc_sim/models/plant_factory.h"
 #include "nmpc_sim/ocp/interval_workers.h"
+#include "nmpc_sim/ocp/path_constraints.h"
 #include "nmpc_sim/ocp/transcription_capabilities.h"
 #include "nmpc_sim/references/quadcopter_flatness.h"
 #include "nmpc_sim/references/table_reference.h"
@@ -590,7 +591,9 @@ class Checker {
       Weight("controller.R", n.R, nu_, true, false);
       Bounds("controller.x_lower", n.x_lower, "controller.x_upper", n.x_upper, nx_, "state");
       Bounds("controller.u_lower", n.u_lower, "controller.u_upper", n.u_upper, nu_, "control");
-      StateBoundsSupported("controller", n.method, n.x_lower, n.x_upper);
+      if (!n.x_bounds_soft) StateBoundsSupported("controller", n.method, n.x_lower, n.x_upper);
+      Weight("controller.R_du", n.R_du, nu_, false, false);
+      CheckPathConstraints("controller", n.constraints, n.x_bounds_soft, n.x_lower, n.x_upper, true);
       PositiveInt("controller.threads", n.threads, IntervalWorkers::kMaxThreads);
       if (!(n.max_solve_time >= 0) || !std::isfinite(n.max_solve_time))
         Error("controller.max_solve_time",
@@ -622,6 +625,53 @@ class Checker {
       if (!reference_has_state_ || !reference_has_control_)
         Error("controller.type", "finite_horizon_lqr tracks the reference as its nominal: it needs a "
                                  "reference with state and control parts");
+    }
+  }
+
+  // Path constraints: each compiled on its own against the model the
+  // optimiser uses (the controller's model, or the plant for trajopt), so
+  // that every entry's error is reported, located at its key (and the
+  // column inside the expression).
+  void CheckPathConstraints(const std::string& path, const std::vector<ConstraintSpec>& list,
+                            const std::optional<SoftSpec>& x_soft, const VectorSpec& x_lower,
+                            const VectorSpec& x_upper, bool controller) {
+    if (x_soft) {
+      if (!x_lower.is_set && !x_upper.is_set)
+        Error(path + ".x_bounds_soft", "softens nothing: give x_lower and/or x_upper");
+      if (!(x_soft->weight > 0))
+        Error(path + ".x_bounds_soft.weight",
+              fmt::format("expected a number > 0, found {}", x_soft->weight));
+    }
+    if (list.empty()) return;
+    std::unique_ptr<Plant> model;
+    try {
+      model = MakeScenarioPlant(controller ? ControllerModelSpec(s_) : s_.plant);
+    } catch (const std::exception&) {
+      return;  // the plant's own errors are reported
+    }
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const ConstraintSpec& c = list[i];
+      const std::string item = fmt::format("{}.constraints[{}]", path, i);
+      if (c.expr.empty()) continue;  // reported as missing
+      PathConstraintSpec spec;
+      spec.expr = c.expr;
+      if (c.lower) spec.lower = *c.lower;
+      if (c.upper) spec.upper = *c.upper;
+      if (c.soft) {
+        spec.soft = true;
+        spec.weight = c.soft->weight;
+        if (!ParsePenalty(c.soft->penalty, &spec.penalty)) continue;  // reported
+      }
+      try {
+        const PathConstraints compiled({spec}, *model);
+      } catch (const PathConstraintError& e) {
+        std::string field = e.field();
+        if (field == "lower" && !c.lower) field = "";
+        Error(field.empty() ? item : item + "." + field,
+              e.column() > 0 ? fmt::format("column {} of the expression: {}", e.column(),
+                                           e.message())
+                             : e.message());
+      }
     }
   }
 
@@ -812,7 +862,9 @@ class Checker {
     Bounds("trajopt.u_lower", t.u_lower, "trajopt.u_upper", t.u_upper, nu_, "control");
     FiniteVector("trajopt.x_goal", t.x_goal, nx_, "state");
     FiniteVector("trajopt.u_goal", t.u_goal, nu_, "control");
-    StateBoundsSupported("trajopt", t.method, t.x_lower, t.x_upper);
+    if (!t.x_bounds_soft) StateBoundsSupported("trajopt", t.method, t.x_lower, t.x_upper);
+    Weight("trajopt.R_du", t.R_du, nu_, false, false);
+    CheckPathConstraints("trajopt", t.constraints, t.x_bounds_soft, t.x_lower, t.x_upper, false);
     CheckGuess("trajopt.state_guess", t.state_guess, nx_, "state");
     CheckGuess("trajopt.control_guess", t.control_guess, nu_, "control");
     if (t.state_guess.type == "line" && !t.x_goal.is_set)
