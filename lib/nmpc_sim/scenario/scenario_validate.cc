@@ -680,9 +680,9 @@ class Checker {
     const TranscriptionCapabilities* c = CapabilitiesOf(method);
     if (c == nullptr || c->state_bounds) return;
     if (lower.is_set)
-      Error(path + ".x_lower", method + " has no state variables, so no state bounds");
+      Error(path + ".x_lower", method + " has no state variables, so no state bounds; x_bounds_soft imposes them as soft constraints on the rolled-out states");
     if (upper.is_set)
-      Error(path + ".x_upper", method + " has no state variables, so no state bounds");
+      Error(path + ".x_upper", method + " has no state variables, so no state bounds; x_bounds_soft imposes them as soft constraints on the rolled-out states");
   }
 
   void CheckFhLqr(const std::string& path, const FiniteHorizonLqrSpec& l) {

@@ -1,0 +1,15 @@
+# expect: trajopt.constraints[0]: give lower, upper or both
+name: bad
+plant:
+  type: planar_quadrotor
+  x0: [0, 0, 0, 0, 0, 0]
+trajopt:
+  N: 10
+  tf: 1.0
+  Q: 1
+  R: 0.1
+  constraints:
+    - {expr: "x + y"}
+replay:
+  stabilized: false
+  lqr: {Q: 1, R: 1}

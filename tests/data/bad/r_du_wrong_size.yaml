@@ -1,0 +1,14 @@
+# expect: trajopt.R_du: expected a diagonal of 2 numbers, found 3
+name: bad
+plant:
+  type: planar_quadrotor
+  x0: [0, 0, 0, 0, 0, 0]
+trajopt:
+  N: 10
+  tf: 1.0
+  Q: 1
+  R: 0.1
+  R_du: [1, 2, 3]
+replay:
+  stabilized: false
+  lqr: {Q: 1, R: 1}

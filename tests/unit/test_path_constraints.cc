@@ -1,0 +1,185 @@
+// Path constraints, soft slacks and the control-rate term end to end: the
+// shipped obstacle plan keeps out of its disc at every knot in every method
+// (and without the constraint the plan goes through it), a soft constraint
+// survives an infeasible instant that fails the hard one, and R_du measurably
+// reduces the control increments of an NMPC closed loop.
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <catch2/catch.hpp>
+
+#include "nmpc_sim/models/plant_factory.h"
+#include "nmpc_sim/ocp/make_transcription.h"
+#include "nmpc_sim/ocp/path_constraints.h"
+#include "nmpc_sim/runner/run_scenario.h"
+#include "nmpc_sim/runner/run_trajopt.h"
+#include "nmpc_sim/scenario/scenario_io.h"
+#include "nmpc_sim/solvers/ipopt_solver.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kSource = NMPC_SIM_SOURCE_DIR;
+
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+  int Column(const std::string& name) const {
+    for (std::size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return static_cast<int>(i);
+    FAIL("no column " << name);
+    return -1;
+  }
+};
+
+Csv ReadCsv(const fs::path& path) {
+  Csv csv;
+  std::ifstream in(path);
+  REQUIRE(in);
+  std::string line;
+  std::getline(in, line);
+  std::stringstream hs(line);
+  for (std::string cell; std::getline(hs, cell, ',');) csv.header.push_back(cell);
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::vector<double> row;
+    for (std::string cell; std::getline(ss, cell, ',');) row.push_back(std::stod(cell));
+    csv.rows.push_back(row);
+  }
+  return csv;
+}
+
+fs::path FreshDir(const std::string& name) {
+  const fs::path p =
+      fs::temp_directory_path() / ("nmpc_sim_path_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  return p;
+}
+
+// The smallest distance of the plan's knots from (1.0, 0.6).
+double ClosestApproach(const fs::path& plan) {
+  const Csv csv = ReadCsv(plan);
+  const int x = csv.Column("x"), y = csv.Column("y");
+  double d = INFINITY;
+  for (const auto& row : csv.rows) d = std::min(d, std::hypot(row[x] - 1.0, row[y] - 0.6));
+  return d;
+}
+
+}  // namespace
+
+TEST_CASE("the obstacle plan keeps out of the disc at every knot, in every method",
+          "[path][scenario]") {
+  const nmpc::Scenario base =
+      nmpc::LoadScenario((kSource / "scenarios/planar_quadrotor_obstacle.yaml").string());
+  REQUIRE(base.trajopt);
+  REQUIRE(base.trajopt->constraints.size() == 1);
+  const double radius = std::sqrt(*base.trajopt->constraints[0].lower);
+  for (const char* method : {"hermite_simpson", "direct_transcription", "direct_shooting"}) {
+    INFO(method);
+    nmpc::Scenario s = base;
+    s.trajopt->method = method;
+    const fs::path with = FreshDir(std::string("with_") + method);
+    REQUIRE(nmpc::RunTrajopt(s, {with.string(), false, {}}).ok);
+    const double d = ClosestApproach(with / "plan.csv");
+    // Outside the disc at every knot (Ipopt's tolerance), and on its
+    // boundary somewhere: the constraint is active.
+    CHECK(d >= radius - 1e-6);
+    CHECK(d <= radius + 1e-3);
+    // Without it the plan goes through the disc: the constraint changed it.
+    s.trajopt->constraints.clear();
+    const fs::path without = FreshDir(std::string("without_") + method);
+    REQUIRE(nmpc::RunTrajopt(s, {without.string(), false, {}}).ok);
+    CHECK(ClosestApproach(without / "plan.csv") < 0.5 * radius);
+    fs::remove_all(with);
+    fs::remove_all(without);
+  }
+}
+
+TEST_CASE("a soft path constraint survives an infeasible instant that fails the hard one",
+          "[path]") {
+  // The pendulum from rest at theta = 0 with |tau| <= 10 cannot reach
+  // theta >= 0.5 by t = 0.1 (it needs about 100 rad/s^2): the first knot's
+  // constraint is infeasible; from t = 0.4 on it can be met.
+  auto plant = nmpc::MakePlant("pendulum");
+  nmpc::OptimalControlProblem p;
+  p.plant = plant.get();
+  p.N = 10;
+  p.dt = 0.1;
+  p.Q = Eigen::MatrixXd::Identity(2, 2);
+  p.QN = p.Q;
+  p.R = 0.1 * Eigen::MatrixXd::Identity(1, 1);
+  p.u_lower = Eigen::VectorXd::Constant(1, -10.0);
+  p.u_upper = Eigen::VectorXd::Constant(1, 10.0);
+  const Eigen::VectorXd x0 = Eigen::Vector2d(0.0, 0.0);
+  for (const char* method : {"direct_transcription", "direct_shooting", "hermite_simpson"}) {
+    for (int soft = 0; soft < 2; ++soft) {
+      INFO(method << (soft ? " soft" : " hard"));
+      nmpc::PathConstraintSpec c;
+      c.expr = "theta";
+      c.lower = 0.5;
+      c.soft = soft == 1;
+      c.weight = 100.0;
+      p.path_constraints = std::make_shared<const nmpc::PathConstraints>(
+          std::vector<nmpc::PathConstraintSpec>{c}, *plant);
+      auto tr = nmpc::MakeTranscription(method, p);
+      tr->SetProblemData(0.0, x0, Eigen::MatrixXd::Zero(p.N + 1, 2),
+                         Eigen::MatrixXd::Zero(tr->num_control_reference_rows(), 1));
+      nmpc::IpoptSolver::Options options;
+      options.max_iter = 200;
+      nmpc::IpoptSolver solver(tr.get(), options);
+      const Eigen::MatrixXd X = x0.transpose().replicate(p.N + 1, 1);
+      const nmpc::IpoptSolver::Summary s =
+          solver.Solve(tr->MakeGuess(X, Eigen::MatrixXd::Zero(tr->num_control_knots(), 1)));
+      if (!soft) {
+        CHECK_FALSE(s.success);
+        continue;
+      }
+      REQUIRE(s.success);
+      Eigen::MatrixXd Xs, U;
+      tr->Extract(solver.solution(), &Xs, &U);
+      // The first knot falls short, its slack pays for exactly that, and
+      // the plan meets the bound later (the exact l1 penalty).
+      CHECK(Xs(1, 0) < 0.5 - 1e-3);
+      CHECK(U(0, 0) > 5.0);
+      const Eigen::VectorXd slacks = solver.solution().tail(tr->num_slacks());
+      CHECK(slacks(0) == Approx(0.5 - Xs(1, 0)).margin(1e-6));
+      CHECK(Xs(p.N, 0) >= 0.5 - 1e-6);
+    }
+  }
+}
+
+TEST_CASE("R_du reduces the control increments of the NMPC closed loop", "[path][scenario]") {
+  for (const char* method : {"direct_transcription", "direct_shooting", "hermite_simpson"}) {
+    INFO(method);
+    nmpc::Scenario s =
+        nmpc::LoadScenario((kSource / "scenarios/pendulum_nmpc_dt.yaml").string());
+    s.controller->nmpc.method = method;
+    s.simulation.t_end = 2.0;
+    if (std::string(method) == "direct_shooting") {
+      s.controller->nmpc.x_bounds_soft = nmpc::SoftSpec{1000.0, "l1"};  // DS: soft state bounds
+    }
+    double increments[2];
+    for (int with = 0; with < 2; ++with) {
+      if (with) s.controller->nmpc.R_du = s.controller->nmpc.R;  // 0.1, as R
+      if (with) s.controller->nmpc.R_du.values *= 50.0;
+      const fs::path dir = FreshDir(std::string("rdu_") + method + std::to_string(with));
+      REQUIRE(nmpc::RunScenario(s, {dir.string(), false, {}}).ok);
+      const Csv csv = ReadCsv(dir / "trajectory.csv");
+      const int u = csv.Column("tau");
+      double sum = 0.0;
+      for (std::size_t k = 1; k < csv.rows.size(); ++k)
+        sum += std::abs(csv.rows[k][u] - csv.rows[k - 1][u]);
+      increments[with] = sum;
+      fs::remove_all(dir);
+    }
+    INFO("sum |u_k - u_k-1|: without " << increments[0] << ", with R_du " << increments[1]);
+    CHECK(increments[1] < 0.7 * increments[0]);
+  }
+}
