@@ -11,12 +11,15 @@ run (trajectory.csv)
                        reference's 6x2 grid, positions/angles left, rates right)
   controls.png         every control (zero-order hold steps for sampled
                        controllers) with controller.u_lower/u_upper
-  path.png             x-y path against the reference (plants with x and y)
+  path.png             x-y path against the reference (plants with x and y),
+                       with the path constraints drawn (see below)
   solves.png           NLP solve wall time and Ipopt iterations per sample
                        (when solves.csv exists)
 trajopt (plan.csv, open_loop.csv, stabilized.csv)
   trajopt_states.png   planned vs open-loop vs stabilized states
   trajopt_controls.png planned vs applied controls (the acrobot's torque)
+  trajopt_path.png     x-y plan and replays (plants with x and y), with the
+                       path constraints drawn
 sweep (sweep.csv, from `nmpc-sim sweep`)
   sweep.png            the swept (and drawn) values against RMSE, solve time
                        and failed solves, points coloured by status
@@ -26,6 +29,13 @@ sweep (sweep.csv, from `nmpc-sim sweep`)
                        histograms of the position RMSE and the solve times
 animation.html         quadcopter, acrobot, pendulum and planar quadrotor:
                        inline SVG + JavaScript, no external resources
+
+Path constraints (controller.constraints / trajopt.constraints in
+scenario.resolved.yaml) whose expression reads only the states x and y, pi and
+numbers (e.g. "(x - 1)^2 + (y - 0.4)^2" >= 0.09, a disc) are drawn on the x-y
+plots: the region where they are violated is shaded and its boundary outlined,
+by evaluating the expression on a grid (^ as power; the plant-equation
+functions). Any other constraint is not drawn.
 
 Needs only Python 3 with Debian's python3-matplotlib and python3-numpy
 (scripts/install-deps.sh installs them); the Agg backend, no display, no
@@ -751,6 +761,100 @@ def plot_run_controls(res):
     return _save(fig, os.path.join(res.dir, "controls.png"))
 
 
+_CONSTRAINT_FUNCTIONS = ("sin", "cos", "tan", "asin", "acos", "atan", "atan2", "sinh", "cosh",
+                         "tanh", "exp", "log", "sqrt", "abs", "min", "max", "pow", "hypot")
+
+
+def _xy_constraints(res):
+    """(expression text, lower, upper) of the path constraints over x and y
+    alone (see the module doc)."""
+    section = res.section("controller") if "run" in res.kinds else res.section("trajopt")
+    out = []
+    for c in section.get("constraints") or []:
+        if not isinstance(c, dict) or not isinstance(c.get("expr"), str):
+            continue
+        text = c["expr"]
+        names = set(re.findall(r"[A-Za-z_][A-Za-z0-9_]*", text))
+        if not names & {"x", "y"} or names - {"x", "y", "pi"} - set(_CONSTRAINT_FUNCTIONS):
+            continue
+        if re.search(r"[<>=!&|]", text):
+            continue
+        lo, hi = c.get("lower"), c.get("upper")
+        lo = float(lo) if isinstance(lo, (int, float)) and math.isfinite(lo) else None
+        hi = float(hi) if isinstance(hi, (int, float)) and math.isfinite(hi) else None
+        if lo is not None or hi is not None:
+            out.append((text, lo, hi))
+    return out
+
+
+def _draw_xy_constraints(ax, res):
+    """Shades where each x-y path constraint is violated over the axes'
+    current limits and outlines its boundary; returns how many were drawn."""
+    import numpy as np
+    cons = _xy_constraints(res)
+    if not cons:
+        return 0
+    x0, x1 = ax.get_xlim()
+    y0, y1 = ax.get_ylim()
+    X, Y = np.meshgrid(np.linspace(x0, x1, 400), np.linspace(y0, y1, 400))
+    env = {"x": X, "y": Y, "pi": math.pi, "sin": np.sin, "cos": np.cos, "tan": np.tan,
+           "asin": np.arcsin, "acos": np.arccos, "atan": np.arctan, "atan2": np.arctan2,
+           "sinh": np.sinh, "cosh": np.cosh, "tanh": np.tanh, "exp": np.exp, "log": np.log,
+           "sqrt": np.sqrt, "abs": np.abs, "min": np.minimum, "max": np.maximum,
+           "pow": np.power, "hypot": np.hypot}
+    drawn = 0
+    for text, lo, hi in cons:
+        try:
+            with np.errstate(all="ignore"):
+                G = eval(text.replace("^", "**"), {"__builtins__": {}}, env) + 0 * X
+        except Exception:
+            continue
+        bad = np.zeros_like(X, dtype=bool)
+        for level, below in ((lo, True), (hi, False)):
+            if level is None:
+                continue
+            bad |= (G < level) if below else (G > level)
+            ax.contour(X, Y, G, levels=[level], colors="0.25", linewidths=1.2, zorder=2)
+        ax.contourf(X, Y, bad.astype(float), levels=[0.5, 1.5], colors=["0.6"], alpha=0.45,
+                    zorder=1)
+        drawn += 1
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0, y1)
+    if drawn:
+        import matplotlib.patches as mpatches
+        ax.add_artist(ax.legend(handles=[mpatches.Patch(color="0.6", alpha=0.45,
+                                                        label="path constraint violated")],
+                                loc="lower right", fontsize=8))
+    return drawn
+
+
+def plot_trajopt_path(res):
+    import matplotlib.pyplot as plt
+    plan = res.tables.get("plan")
+    if plan is None or not (plan.has("x") and plan.has("y")) or res.plant == "quadcopter":
+        return None
+    fig = plt.figure(figsize=(10, 6.5), layout="constrained")
+    ax = fig.add_subplot(1, 1, 1)
+    for key, color, label in (("open_loop", "tab:orange", "open-loop replay"),
+                              ("stabilized", "tab:blue", "stabilized replay")):
+        t = res.tables.get(key)
+        if t is not None and t.has("x") and t.has("y"):
+            ax.plot(t.col("x"), t.col("y"), color=color, lw=1.6, label=label)
+    x, y = plan.col("x"), plan.col("y")
+    ax.plot(x, y, "o", color="k", ms=4, mfc="white", label="plan knots")
+    ax.plot(x[:1], y[:1], "o", color="tab:green", ms=8, label="start")
+    ax.plot(x[-1:], y[-1:], "s", color="tab:red", ms=8, label="end of plan")
+    ax.set_xlabel(res.names.label("x"))
+    ax.set_ylabel(res.names.label("y") if res.plant != "planar_quadrotor" else "y (height) [m]")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(True, alpha=0.3)
+    fig.canvas.draw()  # fixes the limits the constraints are drawn over
+    _draw_xy_constraints(ax, res)
+    _legend_right(ax, fontsize=9)
+    fig.suptitle("%s\npath" % res.title(), fontsize=11)
+    return _save(fig, os.path.join(res.dir, "trajopt_path.png"))
+
+
 def plot_run_path(res):
     import matplotlib.pyplot as plt
     tr = res.tables["trajectory"]
@@ -778,6 +882,8 @@ def plot_run_path(res):
     ax.set_aspect("equal", adjustable="datalim")
     ax.grid(True, alpha=0.3)
     ax.set_title("top view" if three_d else "", fontsize=9, loc="left", color="0.3")
+    fig.canvas.draw()  # fixes the limits the constraints are drawn over
+    _draw_xy_constraints(ax, res)
     if three_d:
         a3 = fig.add_subplot(1, 2, 2, projection="3d")
         z = tr.col("z")
@@ -1909,7 +2015,7 @@ def plot_dir(d):
                   plot_run_plans):
             written.append(f(res))
     if "trajopt" in res.kinds:
-        for f in (plot_trajopt_states, plot_trajopt_controls):
+        for f in (plot_trajopt_states, plot_trajopt_controls, plot_trajopt_path):
             written.append(f(res))
     written.append(write_animation(res))
     return res, [w for w in written if w]

@@ -161,6 +161,8 @@ for stem in scenarios:
     plant = sub_type(text, "plant")
     if re.search(r"^trajopt:", text, re.M):
         pngs = ["trajopt_states.png", "trajopt_controls.png"]
+        if plant == "planar_quadrotor":
+            pngs.append("trajopt_path.png")
     else:
         pngs = ["states.png", "controls.png"]
         if plant in ("quadcopter", "planar_quadrotor"):
