@@ -19,6 +19,7 @@
 #include "nmpc_sim/ocp/path_constraints.h"
 #include "nmpc_sim/runner/run_scenario.h"
 #include "nmpc_sim/runner/run_trajopt.h"
+#include "nmpc_sim/runner/solver_options.h"
 #include "nmpc_sim/scenario/scenario_io.h"
 #include "nmpc_sim/solvers/ipopt_solver.h"
 
@@ -182,4 +183,51 @@ TEST_CASE("R_du reduces the control increments of the NMPC closed loop", "[path]
     INFO("sum |u_k - u_k-1|: without " << increments[0] << ", with R_du " << increments[1]);
     CHECK(increments[1] < 0.7 * increments[0]);
   }
+}
+
+TEST_CASE("constraints, soft settings and R_du survive the resolved scenario", "[path][scenario]") {
+  nmpc::Scenario s =
+      nmpc::LoadScenario((kSource / "scenarios/planar_quadrotor_obstacle.yaml").string());
+  s.trajopt->constraints.push_back({"u1 - u2", -2.0, 2.0, nmpc::SoftSpec{5.0, "l2"}});
+  s.trajopt->x_lower.is_set = true;
+  s.trajopt->x_lower.values = Eigen::VectorXd::Constant(1, -3.0);
+  s.trajopt->x_bounds_soft = nmpc::SoftSpec{100.0, "l1"};
+  const std::string yaml = nmpc::WriteScenarioYaml(s);
+  const nmpc::Scenario back = nmpc::LoadScenarioFromString(yaml, "resolved.yaml");
+  REQUIRE(back.trajopt->constraints.size() == 2);
+  const nmpc::ConstraintSpec& c = back.trajopt->constraints[1];
+  CHECK(c.expr == "u1 - u2");
+  CHECK(*c.lower == -2.0);
+  CHECK(*c.upper == 2.0);
+  REQUIRE(c.soft);
+  CHECK(c.soft->weight == 5.0);
+  CHECK(c.soft->penalty == "l2");
+  CHECK_FALSE(back.trajopt->constraints[0].upper);
+  CHECK_FALSE(back.trajopt->constraints[0].soft);
+  REQUIRE(back.trajopt->x_bounds_soft);
+  CHECK(back.trajopt->x_bounds_soft->weight == 100.0);
+  REQUIRE(back.trajopt->R_du.is_set);
+  CHECK(back.trajopt->R_du.values(0, 0) == 0.1);
+}
+
+TEST_CASE("x_bounds_soft turns the state bounds into soft path rows", "[path]") {
+  nmpc::Scenario s = nmpc::LoadScenario((kSource / "scenarios/pendulum_nmpc_dt.yaml").string());
+  auto plant = nmpc::MakePlant("pendulum");
+  nmpc::NmpcSpec n = s.controller->nmpc;
+  nmpc::OptimalControlProblem hard = nmpc::MakeOptimalControlProblem(n, *plant, n.dt);
+  CHECK_FALSE(hard.path_constraints);
+  n.x_bounds_soft = nmpc::SoftSpec{50.0, "l1"};
+  nmpc::OptimalControlProblem soft = nmpc::MakeOptimalControlProblem(n, *plant, n.dt);
+  REQUIRE(soft.path_constraints);
+  CHECK(soft.path_constraints->size() == 2);  // theta and omega, both bounded both ways
+  CHECK(soft.x_lower.size() == 0);  // no variable bounds: the rows impose them
+  CHECK(soft.x_upper.size() == 0);
+  auto tr = nmpc::MakeTranscription("direct_transcription", soft);
+  // Knots 1..N, two rows each, two l1 slacks per row (lower and upper).
+  CHECK(tr->num_path_rows() == 2 * n.N);
+  CHECK(tr->num_slacks() == 4 * n.N);
+  Eigen::VectorXd lo, up;
+  tr->ConstraintBounds(&lo, &up);
+  CHECK(lo(tr->path_row_offset()) == Approx(-M_PI / 2));
+  CHECK(up(tr->path_row_offset() + 1) == 5.0);
 }
