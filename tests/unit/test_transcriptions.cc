@@ -690,11 +690,17 @@ TEST_CASE("evaluation callbacks do not allocate", "[ocp]") {
   const std::shared_ptr<const Plant> plants[] = {
       MakePlant("quadcopter"), std::make_shared<nmpc::EquationsPlant>(equation_models::Quadcopter())};
   for (const auto& plant : plants)
-  for (const std::string& method : nmpc::TranscriptionMethodNames()) {
-    INFO(plant->type_name());
+  for (const std::string& method : nmpc::TranscriptionMethodNames())
+  for (int path = 0; path < 2; ++path) {
+    INFO(plant->type_name() << (path ? " with path constraints and R_du" : ""));
     OptimalControlProblem p = RandomWeights(*plant, 3);
     p.N = 10;
+    if (path) {
+      p.path_constraints = TestPathConstraints(*plant);
+      p.R_du = Eigen::MatrixXd::Identity(4, 4);
+    }
     auto tr = MakeTranscription(method, p);
+    if (path) tr->SetPreviousControl(Eigen::VectorXd::Constant(4, 4.9));
     RandomCase rc = Randomize(tr.get(), Eigen::VectorXd::Zero(12), Eigen::VectorXd::Constant(4, 4.9),
                               0.2, 5);
     Eigen::VectorXd g(tr->num_variables()), c(tr->num_constraints()),
