@@ -564,8 +564,10 @@ TEST_CASE("transcription derivatives match finite differences", "[ocp]") {
 namespace {
 // Path constraints over the plant's first two states and first control:
 // state-only (soft l1 two-sided; soft l2), reading a control and t (hard),
-// and a soft l1 one on a control expression (two slacks).
-std::shared_ptr<const nmpc::PathConstraints> TestPathConstraints(const Plant& plant) {
+// and a soft l1 one on a control expression (two slacks). With midpoints
+// (Hermite-Simpson) the first two are also imposed at the midpoints.
+std::shared_ptr<const nmpc::PathConstraints> TestPathConstraints(const Plant& plant,
+                                                                 bool midpoints = false) {
   const std::string s0 = plant.state_names()[0], s1 = plant.state_names()[1];
   const std::string c0 = plant.control_names()[0];
   std::vector<nmpc::PathConstraintSpec> specs(4);
@@ -586,6 +588,7 @@ std::shared_ptr<const nmpc::PathConstraints> TestPathConstraints(const Plant& pl
   specs[3].upper = 4;
   specs[3].soft = true;
   specs[3].weight = 1.5;
+  specs[0].at_midpoints = specs[1].at_midpoints = midpoints;
   return std::make_shared<const nmpc::PathConstraints>(specs, plant);
 }
 }  // namespace
@@ -612,9 +615,10 @@ TEST_CASE("transcription derivatives with path constraints, slacks and R_du matc
     const Plant* plant = pc.plant.get();
     const int nu = plant->num_controls();
     for (const std::string& method : methods) {
-      for (int variant = 0; variant < 2; ++variant) {
+      for (int variant = 0; variant < (method == "hermite_simpson" ? 4 : 2); ++variant) {
         OptimalControlProblem p = RandomWeights(*plant, seed);
-        p.path_constraints = TestPathConstraints(*plant);
+        p.path_constraints = TestPathConstraints(*plant, variant >= 2);
+        if (variant == 3) p.control_hold = OptimalControlProblem::ControlHold::kZeroOrder;
         p.R_du = 0.3 * Eigen::MatrixXd::Identity(nu, nu);
         p.R_du(0, nu - 1) += 0.05;
         p.R_du(nu - 1, 0) += 0.05;
@@ -696,7 +700,7 @@ TEST_CASE("evaluation callbacks do not allocate", "[ocp]") {
     OptimalControlProblem p = RandomWeights(*plant, 3);
     p.N = 10;
     if (path) {
-      p.path_constraints = TestPathConstraints(*plant);
+      p.path_constraints = TestPathConstraints(*plant, method == "hermite_simpson");
       p.R_du = Eigen::MatrixXd::Identity(4, 4);
     }
     auto tr = MakeTranscription(method, p);

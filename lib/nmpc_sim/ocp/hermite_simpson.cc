@@ -7,7 +7,7 @@
 namespace nmpc {
 
 HermiteSimpson::HermiteSimpson(const OptimalControlProblem& problem)
-    : Transcription(problem, problem.N + 1, problem.N + 1),
+    : Transcription(problem, problem.N + 1, problem.N + 1, true),
       linear_(problem.control_hold == OptimalControlProblem::ControlHold::kLinear),
       h_(problem.dt) {
   RequireSupported(TranscriptionMethod::kHermiteSimpson, problem);
@@ -50,6 +50,20 @@ HermiteSimpson::HermiteSimpson(const OptimalControlProblem& problem)
   }
   RegisterSlackBlocks(rows);
   RegisterKnotPathBlocks();
+  int max_mid_rows = 0;
+  if (path_) {
+    for (const PathRows::Entry& e : path_->entries()) {
+      if (!e.midpoint) {
+        jac_path_mid_.push_back(-1);
+        continue;
+      }
+      std::vector<int> vars = IndexRange(state_offset(e.knot), 2 * nx_);
+      const std::vector<int> us = IndexRange(control_offset(e.knot), linear_ ? 2 * nu_ : nu_);
+      vars.insert(vars.end(), us.begin(), us.end());
+      jac_path_mid_.push_back(jacobian_.AddBlock(IndexRange(rows + e.row0, e.count), vars));
+      max_mid_rows = std::max(max_mid_rows, e.count);
+    }
+  }
   rows += num_path_rows();
   for (int k = 0; k <= N_; ++k) {
     const std::vector<int> xs = IndexRange(state_offset(k), nx_);
@@ -96,6 +110,19 @@ HermiteSimpson::HermiteSimpson(const OptimalControlProblem& problem)
   fmid_.assign(N_, Eigen::VectorXd::Zero(nx_));
   Jmid_.assign(N_, Eigen::MatrixXd::Zero(nx_, nv));
   cache_z_.setZero(num_variables());
+  path_w_.assign(N_, Eigen::VectorXd::Zero(nx_));
+  path_local_.setZero(max_mid_rows, nl_);
+  path_T_.setZero(nv, nl_);
+  path_Hl_.setZero(nl_, nl_);
+}
+
+void HermiteSimpson::MidpointFromCache(const ConstVectorRef& z, int k) {
+  Load(z, k);
+  fa_ = fp_[PointA(k)];
+  fb_ = fp_[PointB(k)];
+  Midpoint();
+  LoadEndJacobians(k);
+  BuildLocalJacobians();
 }
 
 void HermiteSimpson::LoadPoint(const ConstVectorRef& z, int p, Eigen::VectorXd* x,
@@ -202,6 +229,17 @@ void HermiteSimpson::Gradient(const ConstVectorRef& z, VectorRef gradient) {
 
 void HermiteSimpson::Constraints(const ConstVectorRef& z, VectorRef c) {
   c.head(nx_) = x0_ - z.segment(state_offset(0), nx_);
+  if (path_) {  // midpoint rows first: KnotPathConstraints adds every row's slack terms
+    for (const PathRows::Entry& e : path_->entries()) {
+      if (!e.midpoint) continue;
+      Load(z, e.knot);
+      plant_.Dynamics(xa_, ua_, ta_, &fa_);
+      plant_.Dynamics(xb_, ub_, tb_, &fb_);
+      Midpoint();
+      c.segment(path_row_offset() + e.row0, e.count) =
+          path_->Evaluate(e, xc_.data(), uc_.data(), tc_);
+    }
+  }
   for (int k = 0; k < N_; ++k) {
     Load(z, k);
     plant_.Dynamics(xa_, ua_, ta_, &fa_);
@@ -235,6 +273,17 @@ void HermiteSimpson::JacobianValues(const ConstVectorRef& z, VectorRef values) {
   if (jac_terminal_x_ >= 0) jacobian_.Add(jac_terminal_x_, identity_x_, -1.0, v);
   if (jac_terminal_u_ >= 0) jacobian_.Add(jac_terminal_u_, identity_u_, -1.0, v);
   KnotPathJacobian(z, v);
+  if (!path_) return;
+  const auto& entries = path_->entries();
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const PathRows::Entry& e = entries[i];
+    if (!e.midpoint) continue;
+    MidpointFromCache(z, e.knot);
+    const Eigen::MatrixXd& J = path_->Jacobian(e, xc_.data(), uc_.data(), tc_);
+    auto local = path_local_.topRows(e.count);
+    local.noalias() = J * Dyc_;
+    jacobian_.Add(jac_path_mid_[i], local, 1.0, v);
+  }
 }
 
 void HermiteSimpson::HessianValues(const ConstVectorRef& z, double sigma_f,
@@ -248,6 +297,25 @@ void HermiteSimpson::HessianValues(const ConstVectorRef& z, double sigma_f,
   RateHessian(sigma_f, v);
   SlackHessian(sigma_f, v);
   KnotPathHessian(z, lambda, v);
+  // Midpoint path rows: Dy_c' Hess(mu' g) Dy_c on the interval's block, and
+  // g_x' mu for the end points' adjoints below.
+  for (Eigen::VectorXd& w : path_w_) w.setZero();
+  if (path_ && path_->num_rows() > 0) {
+    FirstOrder(z);
+    for (const PathRows::Entry& e : path_->entries()) {
+      if (!e.midpoint) continue;
+      const auto mu = lambda.segment(path_row_offset() + e.row0, e.count);
+      if (mu.isZero(0.0)) continue;
+      MidpointFromCache(z, e.knot);
+      const Eigen::MatrixXd& J = path_->Jacobian(e, xc_.data(), uc_.data(), tc_);
+      path_w_[e.knot].noalias() += J.leftCols(nx_).transpose() * mu;
+      if (!path_->HasCurvature(e.group)) continue;
+      const Eigen::MatrixXd& Hg = path_->Hessian(e, xc_.data(), uc_.data(), tc_, mu.data());
+      path_T_.noalias() = Hg * Dyc_;
+      path_Hl_.noalias() = Dyc_.transpose() * path_T_;
+      hessian_.Add(hess_interval_[e.knot], path_Hl_, 1.0, v);
+    }
+  }
   const int m = static_cast<int>(nonlinear_.size());
   if (m == 0) return;  // f affine: the defects have no curvature
   FirstOrder(z);
@@ -259,6 +327,8 @@ void HermiteSimpson::HessianValues(const ConstVectorRef& z, double sigma_f,
     we_.noalias() = Jmid_[k].leftCols(nx_).transpose() * lam_;
     mup_[PointA(k)] += 0.25 * lam_ + (h_ / 8.0) * we_;
     mup_[PointB(k)] += 0.25 * lam_ - (h_ / 8.0) * we_;
+    mup_[PointA(k)] += (h_ / 8.0) * path_w_[k];  // midpoint path rows through x_c
+    mup_[PointB(k)] -= (h_ / 8.0) * path_w_[k];
   }
   double t = 0.0;
   for (int k = 0; k < N_; ++k) {

@@ -28,7 +28,11 @@
 //   xr_N - x_N (nx, only if terminal_state_constraint);
 //   ur_N - u_N (nu, only if terminal_control_constraint).
 // Unlike the reference, the terminal rows are not declared when off (no
-// identically-zero rows).
+// identically-zero rows). Then the path rows (path_rows.h): at the knots,
+// and for constraints with at_midpoints at every interval's midpoint
+// g(x_c, u_c, t_k + h/2), with x_c above: its Jacobian is g_[x,u] Dy_c, its
+// Hessian Dy_c' Hess(mu' g) Dy_c plus the curvature of x_c, which enters as
+// +-h/8 g_x' mu in the end points' adjoints (as the defect's does).
 // Cost: sum_{k<N} w (x_k-xr_k)'Q(.) + (x_N-xr_N)'QN(.) + sum_{k<=N} w (u_k-ur_k)'R(.)
 //
 // Derivatives: each defect depends on the interval's local variables
@@ -86,6 +90,8 @@ class HermiteSimpson final : public Transcription {
   int PointB(int k) const { return linear_ ? k + 1 : 2 * k + 1; }
   /// f and [fx fu] at every point and every midpoint for z (cached per z, t0).
   void FirstOrder(const ConstVectorRef& z);
+  /// xc_, uc_, tc_ of interval k from the cached first-order data, and Dyc_.
+  void MidpointFromCache(const ConstVectorRef& z, int k);
   /// fxa_.. fub_ from the cached point Jacobians of interval k.
   void LoadEndJacobians(int k);
 
@@ -109,6 +115,10 @@ class HermiteSimpson final : public Transcription {
   Eigen::VectorXd cache_z_;
   std::vector<Eigen::VectorXd> fp_, fmid_, mup_;
   std::vector<Eigen::MatrixXd> Jp_, Jmid_;
+  // Path constraints at the midpoints.
+  std::vector<int> jac_path_mid_;          // per path entry (-1 for knot entries)
+  std::vector<Eigen::VectorXd> path_w_;    // per interval: g_x' mu of its midpoint rows
+  Eigen::MatrixXd path_local_, path_T_, path_Hl_;
 };
 
 }  // namespace nmpc

@@ -93,10 +93,11 @@ PathConstraints::PathConstraints(std::vector<PathConstraintSpec> specs, const Pl
         if (v >= nx_) reads_control[static_cast<std::size_t>(i)] = true;
     }
   }
-  for (int group = 0; group < 2; ++group) {
+  for (int group = 0; group < kNumGroups; ++group) {
     std::vector<int> outputs;
     for (int i = 0; i < size(); ++i)
-      if (reads_control[static_cast<std::size_t>(i)] == (group == kControlGroup)) {
+      if (reads_control[static_cast<std::size_t>(i)] == !IsStateGroup(group) &&
+          (group < 2 || specs_[static_cast<std::size_t>(i)].at_midpoints)) {
         members_[group].push_back(i);
         outputs.push_back(roots[static_cast<std::size_t>(i)]);
       }

@@ -13,8 +13,12 @@
 //   a constraint that reads a control: at every control knot, k = 0..K_u-1
 //     (K_u = N for direct transcription and direct shooting, N+1 for
 //     Hermite-Simpson), with that knot's state x_k and control u_k.
-// Hermite-Simpson midpoints are not constrained. Direct shooting imposes
-// them on the rolled-out states (ocp/direct_shooting.h).
+//   at_midpoints (Hermite-Simpson only): also at every interval's midpoint
+//     t_k + dt/2, k = 0..N-1, on the collocation midpoint state
+//     x_c = (x_k + x_{k+1})/2 + dt/8 (f_k - f_{k+1}) and control u_c
+//     (hermite_simpson.h), whatever the constraint reads.
+// Direct shooting imposes them on the rolled-out states
+// (ocp/direct_shooting.h).
 // Whether an expression reads a control is structural (it names one, in any
 // branch). An expression that reads neither a state nor a control is an
 // error (it constrains nothing).
@@ -53,6 +57,8 @@ struct PathConstraintSpec {
   bool soft = false;
   double weight = 0.0;  ///< soft: > 0, finite
   Penalty penalty = Penalty::kL1;
+  /// Also at the Hermite-Simpson midpoints.
+  bool at_midpoints = false;
 };
 
 /// "l1" / "l2".
@@ -90,8 +96,13 @@ class PathConstraints {
   int num_controls() const { return nu_; }
   const PathConstraintSpec& spec(int i) const { return specs_[static_cast<std::size_t>(i)]; }
 
-  /// Group 0: state-only constraints; group 1: constraints reading a control.
-  static constexpr int kStateGroup = 0, kControlGroup = 1;
+  /// Group 0: state-only constraints; group 1: constraints reading a
+  /// control; groups 2 and 3: the same with at_midpoints (the midpoint rows).
+  static constexpr int kStateGroup = 0, kControlGroup = 1, kStateMidpointGroup = 2,
+                       kControlMidpointGroup = 3, kNumGroups = 4;
+  static bool IsStateGroup(int group) { return group % 2 == 0; }
+  /// Whether some constraint is imposed at the midpoints.
+  bool has_midpoints() const { return !members_[2].empty() || !members_[3].empty(); }
   /// The constraints of a group (indices into the specs), in the order of
   /// its program's outputs.
   const std::vector<int>& members(int group) const { return members_[group]; }
@@ -104,8 +115,8 @@ class PathConstraints {
  private:
   std::vector<PathConstraintSpec> specs_;
   int nx_ = 0, nu_ = 0;
-  std::vector<int> members_[2];
-  std::shared_ptr<const expr::CompiledEquations> programs_[2];
+  std::vector<int> members_[kNumGroups];
+  std::shared_ptr<const expr::CompiledEquations> programs_[kNumGroups];
   bool reads_time_ = false;
 };
 

@@ -6,7 +6,8 @@
 
 namespace nmpc {
 
-PathRows::PathRows(const PathConstraints& constraints, int N, int num_control_knots)
+PathRows::PathRows(const PathConstraints& constraints, int N, int num_control_knots,
+                   bool midpoints)
     : constraints_(constraints),
       nx_(constraints.num_states()),
       nu_(constraints.num_controls()),
@@ -20,7 +21,18 @@ PathRows::PathRows(const PathConstraints& constraints, int N, int num_control_kn
       entries_.push_back({group, k, num_rows_, count});
       for (int i = 0; i < count; ++i) {
         row_constraint_.push_back(constraints.members(group)[static_cast<std::size_t>(i)]);
-        row_knot_.push_back(k);
+        row_knot_.push_back(2 * k);  // knots even, midpoints odd (the shift's key)
+      }
+      num_rows_ += count;
+    }
+  for (int k = 0; midpoints && k < N; ++k)
+    for (int group = 2; group < kGroups; ++group) {
+      const int count = static_cast<int>(constraints.members(group).size());
+      if (count == 0) continue;
+      entries_.push_back({group, k, num_rows_, count, true});
+      for (int i = 0; i < count; ++i) {
+        row_constraint_.push_back(constraints.members(group)[static_cast<std::size_t>(i)]);
+        row_knot_.push_back(2 * k + 1);
       }
       num_rows_ += count;
     }
@@ -41,7 +53,7 @@ PathRows::PathRows(const PathConstraints& constraints, int N, int num_control_kn
   shift_row_.resize(static_cast<std::size_t>(num_rows_));
   for (int r = 0; r < num_rows_; ++r) {
     const auto it = row_of.find(
-        {row_constraint_[static_cast<std::size_t>(r)], row_knot_[static_cast<std::size_t>(r)] + 1});
+        {row_constraint_[static_cast<std::size_t>(r)], row_knot_[static_cast<std::size_t>(r)] + 2});
     shift_row_[static_cast<std::size_t>(r)] = it == row_of.end() ? r : it->second;
   }
   std::map<std::pair<int, double>, int> slack_of;  // (row, sign) -> slack
@@ -51,7 +63,7 @@ PathRows::PathRows(const PathConstraints& constraints, int N, int num_control_kn
     const auto it = slack_of.find({shift_row_[static_cast<std::size_t>(slacks_[j].row)], slacks_[j].sign});
     shift_slack_[static_cast<std::size_t>(j)] = it == slack_of.end() ? j : it->second;
   }
-  for (int group = 0; group < 2; ++group) {
+  for (int group = 0; group < kGroups; ++group) {
     const expr::CompiledEquations* p = constraints.program(group);
     const int count = static_cast<int>(constraints.members(group).size());
     jacobian_mask_[group].setConstant(count, nv_, false);
@@ -64,7 +76,7 @@ PathRows::PathRows(const PathConstraints& constraints, int N, int num_control_kn
     workspace_[group] = p->NewWorkspace();
   }
   zero_u_.setZero(nu_);
-  for (int group = 0; group < 2; ++group) {
+  for (int group = 0; group < kGroups; ++group) {
     const int count = static_cast<int>(constraints.members(group).size());
     g_[group].setZero(count);
     J_[group].setZero(count, nv_);
@@ -96,14 +108,14 @@ void PathRows::SlackBounds(Eigen::VectorXd* lower, Eigen::VectorXd* upper) const
 
 const Eigen::VectorXd& PathRows::Evaluate(const Entry& e, const double* x, const double* u,
                                           double t) {
-  if (e.group == PathConstraints::kStateGroup) u = zero_u_.data();
+  if (PathConstraints::IsStateGroup(e.group)) u = zero_u_.data();
   constraints_.program(e.group)->Evaluate(workspace_[e.group].get(), x, u, t, g_[e.group].data());
   return g_[e.group];
 }
 
 const Eigen::MatrixXd& PathRows::Jacobian(const Entry& e, const double* x, const double* u,
                                           double t) {
-  if (e.group == PathConstraints::kStateGroup) u = zero_u_.data();
+  if (PathConstraints::IsStateGroup(e.group)) u = zero_u_.data();
   Eigen::MatrixXd& J = J_[e.group];
   J.setZero();
   constraints_.program(e.group)->Jacobian(workspace_[e.group].get(), x, u, t, g_[e.group].data(),
@@ -113,7 +125,7 @@ const Eigen::MatrixXd& PathRows::Jacobian(const Entry& e, const double* x, const
 
 const Eigen::MatrixXd& PathRows::Hessian(const Entry& e, const double* x, const double* u,
                                          double t, const double* mu) {
-  if (e.group == PathConstraints::kStateGroup) u = zero_u_.data();
+  if (PathConstraints::IsStateGroup(e.group)) u = zero_u_.data();
   H_.setZero();
   if (HasCurvature(e.group))
     constraints_.program(e.group)->Hessian(workspace_[e.group].get(), x, u, t, mu, nullptr,

@@ -4,8 +4,9 @@
 //
 // Layout. The entries are (group, knot) pairs in knot order, at each knot
 // the state-only group (knots 1..N) before the control group (knots
-// 0..K_u-1); an entry's rows are its group's constraints in program order,
-// consecutive. Slacks (soft constraints only) are numbered per row in row
+// 0..K_u-1); then, with midpoints, the midpoint entries of intervals
+// k = 0..N-1 (their groups: the constraints with at_midpoints). An entry's
+// rows are its group's constraints in program order, consecutive. Slacks (soft constraints only) are numbered per row in row
 // order: penalty l1 gives one slack >= 0 per finite bound (sign +1 for the
 // lower bound: g + s >= lower; sign -1 for the upper: g - s <= upper), l2
 // one free slack with sign +1. A row is  lower <= g + sum_j sign_j s_j <= upper.
@@ -28,6 +29,7 @@ class PathRows {
  public:
   struct Entry {
     int group = 0, knot = 0, row0 = 0, count = 0;
+    bool midpoint = false;  ///< the midpoint of interval `knot`
   };
   struct Slack {
     int row = 0;         ///< local row (0-based among the path rows)
@@ -37,7 +39,8 @@ class PathRows {
   };
 
   /// `constraints` must outlive this object.
-  PathRows(const PathConstraints& constraints, int N, int num_control_knots);
+  /// `midpoints`: add the midpoint entries (Hermite-Simpson).
+  PathRows(const PathConstraints& constraints, int N, int num_control_knots, bool midpoints);
 
   int num_states() const { return nx_; }
   int num_controls() const { return nu_; }
@@ -47,7 +50,7 @@ class PathRows {
   const std::vector<Slack>& slacks() const { return slacks_; }
   /// The constraint (index into the specs) of local row r.
   int constraint_of_row(int r) const { return row_constraint_[static_cast<std::size_t>(r)]; }
-  bool reads_control(const Entry& e) const { return e.group == PathConstraints::kControlGroup; }
+  bool reads_control(const Entry& e) const { return !PathConstraints::IsStateGroup(e.group); }
 
   /// Row bounds (num_rows()) and slack bounds (num_slacks()).
   void RowBounds(Eigen::VectorXd* lower, Eigen::VectorXd* upper) const;
@@ -93,11 +96,12 @@ class PathRows {
   std::vector<Entry> entries_;
   std::vector<Slack> slacks_;
   std::vector<int> row_constraint_, row_knot_, shift_row_, shift_slack_;
-  Eigen::Array<bool, Eigen::Dynamic, Eigen::Dynamic> jacobian_mask_[2], hessian_mask_[2];
-  std::unique_ptr<expr::CompiledEquations::Workspace> workspace_[2];
+  static constexpr int kGroups = PathConstraints::kNumGroups;
+  Eigen::Array<bool, Eigen::Dynamic, Eigen::Dynamic> jacobian_mask_[kGroups], hessian_mask_[kGroups];
+  std::unique_ptr<expr::CompiledEquations::Workspace> workspace_[kGroups];
   Eigen::VectorXd zero_u_;
-  Eigen::VectorXd g_[2];
-  Eigen::MatrixXd J_[2], H_;
+  Eigen::VectorXd g_[kGroups];
+  Eigen::MatrixXd J_[kGroups], H_;
 };
 
 }  // namespace nmpc

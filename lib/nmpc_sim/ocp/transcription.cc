@@ -36,7 +36,7 @@ void Transcription::SetNumThreads(int num_threads) {
 }
 
 Transcription::Transcription(const OptimalControlProblem& problem, int num_control_knots,
-                             int num_state_knots)
+                             int num_state_knots, bool midpoint_rows)
     : problem_(Validated(problem)),
       plant_(*problem.plant),
       nx_(problem.num_states()),
@@ -51,7 +51,8 @@ Transcription::Transcription(const OptimalControlProblem& problem, int num_contr
   QN_ = 0.5 * (problem.QN + problem.QN.transpose());
   R_ = 0.5 * (problem.R + problem.R.transpose());
   if (problem_.path_constraints)
-    path_ = std::make_unique<PathRows>(*problem_.path_constraints, N_, num_control_knots_);
+    path_ = std::make_unique<PathRows>(*problem_.path_constraints, N_, num_control_knots_,
+                                       midpoint_rows);
   if (problem.R_du.size() != 0) R_du_ = 0.5 * (problem.R_du + problem.R_du.transpose());
   num_variables_ = num_control_knots_ * nu_ + num_state_knots_ * nx_ + num_slacks();
   const double inf = std::numeric_limits<double>::infinity();
@@ -156,6 +157,11 @@ void Transcription::RegisterSlackBlocks(int row0) {
 void Transcription::RegisterKnotPathBlocks() {
   if (!path_) return;
   for (const PathRows::Entry& e : path_->entries()) {
+    if (e.midpoint) {
+      jac_path_.push_back(-1);
+      hess_path_.push_back(-1);
+      continue;
+    }
     std::vector<int> cols = IndexRange(state_offset(e.knot), nx_);
     const bool u = path_->reads_control(e);
     if (u) {
@@ -187,6 +193,7 @@ void Transcription::RegisterRateBlocks() {
 void Transcription::KnotPathConstraints(const ConstVectorRef& z, VectorRef c) {
   if (!path_) return;
   for (const PathRows::Entry& e : path_->entries()) {
+    if (e.midpoint) continue;
     const double* x = z.data() + state_offset(e.knot);
     const double* u = path_->reads_control(e) ? z.data() + control_offset(e.knot) : nullptr;
     c.segment(path_row0_ + e.row0, e.count) = path_->Evaluate(e, x, u, KnotTime(e.knot));
@@ -199,6 +206,7 @@ void Transcription::KnotPathJacobian(const ConstVectorRef& z, double* values) {
   const auto& entries = path_->entries();
   for (std::size_t i = 0; i < entries.size(); ++i) {
     const PathRows::Entry& e = entries[i];
+    if (e.midpoint) continue;
     const bool reads_u = path_->reads_control(e);
     const double* x = z.data() + state_offset(e.knot);
     const double* u = reads_u ? z.data() + control_offset(e.knot) : nullptr;

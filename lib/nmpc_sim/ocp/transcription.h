@@ -138,8 +138,10 @@ class Transcription {
 
  protected:
   /// Validates `problem` (throws std::invalid_argument).
+  /// midpoint_rows: the path rows include the constraints' midpoint
+  /// entries (Hermite-Simpson evaluates them itself).
   Transcription(const OptimalControlProblem& problem, int num_control_knots,
-                int num_state_knots);
+                int num_state_knots, bool midpoint_rows = false);
   /// Derived constructors call this after registering their blocks.
   void FinalizeStructures(int num_constraints);
 
@@ -147,8 +149,9 @@ class Transcription {
   /// Registers the slack columns of the path rows (which start at `row0`)
   /// and the Hessian diagonal of the l2 slacks; sets path_row_offset().
   void RegisterSlackBlocks(int row0);
-  /// DT and HS (knot variables): registers each entry's Jacobian block over
-  /// (x_k, u_k) and its Hessian block; call after RegisterSlackBlocks.
+  /// DT and HS (knot variables): registers each knot entry's Jacobian block
+  /// over (x_k, u_k) and its Hessian block (midpoint entries are the
+  /// method's own); call after RegisterSlackBlocks.
   void RegisterKnotPathBlocks();
   /// The R_du Hessian blocks over (u_{k-1}, u_k) (and u_0); call before
   /// FinalizeStructures when the problem has R_du (DT, HS).

@@ -22,7 +22,7 @@ const TranscriptionCapabilities& CapabilitiesOf(TranscriptionMethod method) {
   static const TranscriptionCapabilities kHermiteSimpson = [] {
     TranscriptionCapabilities c;
     c.state_bounds = c.terminal_state_constraint = c.terminal_control_constraint =
-        c.control_hold_option = true;
+        c.control_hold_option = c.midpoint_constraints = true;
     return c;
   }();
   switch (method) {
@@ -58,6 +58,9 @@ void RequireSupported(TranscriptionMethod method, const OptimalControlProblem& p
     fail("a terminal control constraint (it has no control at the last knot)");
   if (!c.control_hold_option && problem.control_hold != OptimalControlProblem::ControlHold::kLinear)
     fail("control_hold zero_order (its controls are held over each interval already)");
+  if (!c.midpoint_constraints && problem.path_constraints &&
+      problem.path_constraints->has_midpoints())
+    fail("path constraints at midpoints (at: knots_and_midpoints is hermite_simpson's)");
   if (!c.initial_state_option &&
       problem.initial_state != OptimalControlProblem::InitialState::kConstraint)
     fail("initial_state bounds");

@@ -11,6 +11,8 @@
 //   control_hold option         no    no    yes
 //   initial_state option        yes   no    no
 //   derivative threads          yes   yes   no
+//   path constraints            yes   yes   yes
+//   ... at midpoints            no    no    yes   (at: knots_and_midpoints)
 
 #include <string>
 
@@ -27,6 +29,7 @@ struct TranscriptionCapabilities {
   bool control_hold_option = false;
   bool initial_state_option = false;
   bool threads = false;
+  bool midpoint_constraints = false;
 };
 
 const TranscriptionCapabilities& CapabilitiesOf(TranscriptionMethod method);
