@@ -101,6 +101,21 @@ TEST_CASE("the obstacle plan keeps out of the disc at every knot, in every metho
     fs::remove_all(with);
     fs::remove_all(without);
   }
+  // Hermite-Simpson with the midpoints constrained too: the continuous
+  // replay cuts less of the disc between knots.
+  double replay_approach[2];
+  for (int mid = 0; mid < 2; ++mid) {
+    nmpc::Scenario s = base;
+    if (mid) s.trajopt->constraints[0].at = "knots_and_midpoints";
+    const fs::path dir = FreshDir("midpoints" + std::to_string(mid));
+    REQUIRE(nmpc::RunTrajopt(s, {dir.string(), false, {}}).ok);
+    CHECK(ClosestApproach(dir / "plan.csv") >= radius - 1e-6);
+    replay_approach[mid] = ClosestApproach(dir / "stabilized.csv");
+    fs::remove_all(dir);
+  }
+  INFO("replay closest approach: knots " << replay_approach[0] << ", with midpoints "
+                                         << replay_approach[1]);
+  CHECK(replay_approach[1] > replay_approach[0] + 1e-4);
 }
 
 TEST_CASE("a soft path constraint survives an infeasible instant that fails the hard one",

@@ -30,6 +30,7 @@ inline PathConstraintSpec ToPathConstraintSpec(const ConstraintSpec& c) {
   p.expr = c.expr;
   if (c.lower) p.lower = *c.lower;
   if (c.upper) p.upper = *c.upper;
+  p.at_midpoints = c.at == "knots_and_midpoints";
   if (c.soft) {
     p.soft = true;
     p.weight = c.soft->weight;

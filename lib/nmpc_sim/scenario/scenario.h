@@ -111,6 +111,7 @@ struct ConstraintSpec {
   std::string expr;                          ///< required
   std::optional<double> lower, upper;        ///< at least one
   std::optional<SoftSpec> soft;
+  std::string at = "knots";                  ///< knots | knots_and_midpoints (hermite_simpson)
 };
 
 struct NmpcSpec {

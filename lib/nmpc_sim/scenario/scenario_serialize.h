@@ -77,8 +77,7 @@ void SerializeRateAndPathConstraints(A* a, MatrixSpec* R_du, std::vector<Constra
   };
   a->List("constraints",
           "path constraints lower <= expr <= upper at every knot: state-only ones at k = 1..N, "
-          "ones reading a control at every control knot (k = 0..N-1; hermite_simpson 0..N); "
-          "no hermite_simpson midpoints",
+          "ones reading a control at every control knot (k = 0..N-1; hermite_simpson 0..N)",
           list, [&](ConstraintSpec* c) {
             a->Field("expr", &c->expr,
                      "expression over the plant's state and control names, its params, t and pi "
@@ -88,6 +87,8 @@ void SerializeRateAndPathConstraints(A* a, MatrixSpec* R_du, std::vector<Constra
             a->Field("upper", &c->upper, "upper bound");
             a->OptionalSection("soft", "a slack per knot instead of a hard constraint", &c->soft,
                                soft);
+            a->Choice("at", &c->at, {"knots", "knots_and_midpoints"},
+                      "knots_and_midpoints: also at every interval's midpoint (hermite_simpson)");
           });
   a->OptionalSection("x_bounds_soft",
                      "x_lower / x_upper as soft path constraints at k = 1..N (also with "

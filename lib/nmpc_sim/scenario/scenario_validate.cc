@@ -593,7 +593,8 @@ class Checker {
       Bounds("controller.u_lower", n.u_lower, "controller.u_upper", n.u_upper, nu_, "control");
       if (!n.x_bounds_soft) StateBoundsSupported("controller", n.method, n.x_lower, n.x_upper);
       Weight("controller.R_du", n.R_du, nu_, false, false);
-      CheckPathConstraints("controller", n.constraints, n.x_bounds_soft, n.x_lower, n.x_upper, true);
+      CheckPathConstraints("controller", n.method, n.constraints, n.x_bounds_soft, n.x_lower,
+                           n.x_upper, true);
       PositiveInt("controller.threads", n.threads, IntervalWorkers::kMaxThreads);
       if (!(n.max_solve_time >= 0) || !std::isfinite(n.max_solve_time))
         Error("controller.max_solve_time",
@@ -632,7 +633,8 @@ class Checker {
   // optimiser uses (the controller's model, or the plant for trajopt), so
   // that every entry's error is reported, located at its key (and the
   // column inside the expression).
-  void CheckPathConstraints(const std::string& path, const std::vector<ConstraintSpec>& list,
+  void CheckPathConstraints(const std::string& path, const std::string& method,
+                            const std::vector<ConstraintSpec>& list,
                             const std::optional<SoftSpec>& x_soft, const VectorSpec& x_lower,
                             const VectorSpec& x_upper, bool controller) {
     if (x_soft) {
@@ -642,6 +644,11 @@ class Checker {
         Error(path + ".x_bounds_soft.weight",
               fmt::format("expected a number > 0, found {}", x_soft->weight));
     }
+    const TranscriptionCapabilities* caps = CapabilitiesOf(method);
+    for (std::size_t i = 0; i < list.size(); ++i)
+      if (caps && !caps->midpoint_constraints && list[i].at == "knots_and_midpoints")
+        Error(fmt::format("{}.constraints[{}].at", path, i),
+              method + " has no interval midpoints (at: knots_and_midpoints is hermite_simpson's)");
     if (list.empty()) return;
     std::unique_ptr<Plant> model;
     try {
@@ -864,7 +871,8 @@ class Checker {
     FiniteVector("trajopt.u_goal", t.u_goal, nu_, "control");
     if (!t.x_bounds_soft) StateBoundsSupported("trajopt", t.method, t.x_lower, t.x_upper);
     Weight("trajopt.R_du", t.R_du, nu_, false, false);
-    CheckPathConstraints("trajopt", t.constraints, t.x_bounds_soft, t.x_lower, t.x_upper, false);
+    CheckPathConstraints("trajopt", t.method, t.constraints, t.x_bounds_soft, t.x_lower,
+                         t.x_upper, false);
     CheckGuess("trajopt.state_guess", t.state_guess, nx_, "state");
     CheckGuess("trajopt.control_guess", t.control_guess, nu_, "control");
     if (t.state_guess.type == "line" && !t.x_goal.is_set)
