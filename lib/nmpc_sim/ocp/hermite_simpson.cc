@@ -7,7 +7,7 @@
 namespace nmpc {
 
 HermiteSimpson::HermiteSimpson(const OptimalControlProblem& problem)
-    : Transcription(problem, problem.N + 1, problem.N + 1),
+    : Transcription(problem, problem.N + 1, problem.N + 1, true),
       linear_(problem.control_hold == OptimalControlProblem::ControlHold::kLinear),
       h_(problem.dt) {
   RequireSupported(TranscriptionMethod::kHermiteSimpson, problem);
@@ -48,12 +48,30 @@ HermiteSimpson::HermiteSimpson(const OptimalControlProblem& problem)
         jacobian_.AddBlock(IndexRange(rows, nu_), IndexRange(control_offset(N_), nu_), diag_u);
     rows += nu_;
   }
+  RegisterSlackBlocks(rows);
+  RegisterKnotPathBlocks();
+  int max_mid_rows = 0;
+  if (path_) {
+    for (const PathRows::Entry& e : path_->entries()) {
+      if (!e.midpoint) {
+        jac_path_mid_.push_back(-1);
+        continue;
+      }
+      std::vector<int> vars = IndexRange(state_offset(e.knot), 2 * nx_);
+      const std::vector<int> us = IndexRange(control_offset(e.knot), linear_ ? 2 * nu_ : nu_);
+      vars.insert(vars.end(), us.begin(), us.end());
+      jac_path_mid_.push_back(jacobian_.AddBlock(IndexRange(rows + e.row0, e.count), vars));
+      max_mid_rows = std::max(max_mid_rows, e.count);
+    }
+  }
+  rows += num_path_rows();
   for (int k = 0; k <= N_; ++k) {
     const std::vector<int> xs = IndexRange(state_offset(k), nx_);
     hess_state_.push_back(hessian_.AddBlock(xs, xs, NonzeroMask(StateWeight(k))));
     const std::vector<int> us = IndexRange(control_offset(k), nu_);
     hess_control_.push_back(hessian_.AddBlock(us, us, NonzeroMask(R_)));
   }
+  RegisterRateBlocks();
   FinalizeStructures(rows);
 
   for (Eigen::VectorXd* v : {&xa_, &xb_, &xc_, &xdc_, &fa_, &fb_, &fc_, &we_, &lam_, &mua_,
@@ -92,6 +110,19 @@ HermiteSimpson::HermiteSimpson(const OptimalControlProblem& problem)
   fmid_.assign(N_, Eigen::VectorXd::Zero(nx_));
   Jmid_.assign(N_, Eigen::MatrixXd::Zero(nx_, nv));
   cache_z_.setZero(num_variables());
+  path_w_.assign(N_, Eigen::VectorXd::Zero(nx_));
+  path_local_.setZero(max_mid_rows, nl_);
+  path_T_.setZero(nv, nl_);
+  path_Hl_.setZero(nl_, nl_);
+}
+
+void HermiteSimpson::MidpointFromCache(const ConstVectorRef& z, int k) {
+  Load(z, k);
+  fa_ = fp_[PointA(k)];
+  fb_ = fp_[PointB(k)];
+  Midpoint();
+  LoadEndJacobians(k);
+  BuildLocalJacobians();
 }
 
 void HermiteSimpson::LoadPoint(const ConstVectorRef& z, int p, Eigen::VectorXd* x,
@@ -184,7 +215,7 @@ double HermiteSimpson::Objective(const ConstVectorRef& z) {
   for (int k = 0; k <= N_; ++k)
     J += StateCost(k, z.segment(state_offset(k), nx_)) +
          ControlCost(k, z.segment(control_offset(k), nu_));
-  return J;
+  return J + ExtraObjective(z);
 }
 
 void HermiteSimpson::Gradient(const ConstVectorRef& z, VectorRef gradient) {
@@ -193,10 +224,22 @@ void HermiteSimpson::Gradient(const ConstVectorRef& z, VectorRef gradient) {
     ControlCostGradient(k, z.segment(control_offset(k), nu_),
                         gradient.segment(control_offset(k), nu_));
   }
+  ExtraGradient(z, gradient);
 }
 
 void HermiteSimpson::Constraints(const ConstVectorRef& z, VectorRef c) {
   c.head(nx_) = x0_ - z.segment(state_offset(0), nx_);
+  if (path_) {  // midpoint rows first: KnotPathConstraints adds every row's slack terms
+    for (const PathRows::Entry& e : path_->entries()) {
+      if (!e.midpoint) continue;
+      Load(z, e.knot);
+      plant_.Dynamics(xa_, ua_, ta_, &fa_);
+      plant_.Dynamics(xb_, ub_, tb_, &fb_);
+      Midpoint();
+      c.segment(path_row_offset() + e.row0, e.count) =
+          path_->Evaluate(e, xc_.data(), uc_.data(), tc_);
+    }
+  }
   for (int k = 0; k < N_; ++k) {
     Load(z, k);
     plant_.Dynamics(xa_, ua_, ta_, &fa_);
@@ -210,6 +253,7 @@ void HermiteSimpson::Constraints(const ConstVectorRef& z, VectorRef c) {
   if (terminal_u_row_ >= 0)
     c.segment(terminal_u_row_, nu_) =
         U_ref_.row(N_).transpose() - z.segment(control_offset(N_), nu_);
+  KnotPathConstraints(z, c);
 }
 
 void HermiteSimpson::JacobianValues(const ConstVectorRef& z, VectorRef values) {
@@ -228,6 +272,18 @@ void HermiteSimpson::JacobianValues(const ConstVectorRef& z, VectorRef values) {
   }
   if (jac_terminal_x_ >= 0) jacobian_.Add(jac_terminal_x_, identity_x_, -1.0, v);
   if (jac_terminal_u_ >= 0) jacobian_.Add(jac_terminal_u_, identity_u_, -1.0, v);
+  KnotPathJacobian(z, v);
+  if (!path_) return;
+  const auto& entries = path_->entries();
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const PathRows::Entry& e = entries[i];
+    if (!e.midpoint) continue;
+    MidpointFromCache(z, e.knot);
+    const Eigen::MatrixXd& J = path_->Jacobian(e, xc_.data(), uc_.data(), tc_);
+    auto local = path_local_.topRows(e.count);
+    local.noalias() = J * Dyc_;
+    jacobian_.Add(jac_path_mid_[i], local, 1.0, v);
+  }
 }
 
 void HermiteSimpson::HessianValues(const ConstVectorRef& z, double sigma_f,
@@ -237,6 +293,28 @@ void HermiteSimpson::HessianValues(const ConstVectorRef& z, double sigma_f,
   for (int k = 0; k <= N_; ++k) {
     hessian_.Add(hess_state_[k], StateWeight(k), 2.0 * sigma_f * StateStageWeight(k), v);
     hessian_.Add(hess_control_[k], R_, 2.0 * sigma_f * ControlStageWeight(), v);
+  }
+  RateHessian(sigma_f, v);
+  SlackHessian(sigma_f, v);
+  KnotPathHessian(z, lambda, v);
+  // Midpoint path rows: Dy_c' Hess(mu' g) Dy_c on the interval's block, and
+  // g_x' mu for the end points' adjoints below.
+  for (Eigen::VectorXd& w : path_w_) w.setZero();
+  if (path_ && path_->num_rows() > 0) {
+    FirstOrder(z);
+    for (const PathRows::Entry& e : path_->entries()) {
+      if (!e.midpoint) continue;
+      const auto mu = lambda.segment(path_row_offset() + e.row0, e.count);
+      if (mu.isZero(0.0)) continue;
+      MidpointFromCache(z, e.knot);
+      const Eigen::MatrixXd& J = path_->Jacobian(e, xc_.data(), uc_.data(), tc_);
+      path_w_[e.knot].noalias() += J.leftCols(nx_).transpose() * mu;
+      if (!path_->HasCurvature(e.group)) continue;
+      const Eigen::MatrixXd& Hg = path_->Hessian(e, xc_.data(), uc_.data(), tc_, mu.data());
+      path_T_.noalias() = Hg * Dyc_;
+      path_Hl_.noalias() = Dyc_.transpose() * path_T_;
+      hessian_.Add(hess_interval_[e.knot], path_Hl_, 1.0, v);
+    }
   }
   const int m = static_cast<int>(nonlinear_.size());
   if (m == 0) return;  // f affine: the defects have no curvature
@@ -249,6 +327,8 @@ void HermiteSimpson::HessianValues(const ConstVectorRef& z, double sigma_f,
     we_.noalias() = Jmid_[k].leftCols(nx_).transpose() * lam_;
     mup_[PointA(k)] += 0.25 * lam_ + (h_ / 8.0) * we_;
     mup_[PointB(k)] += 0.25 * lam_ - (h_ / 8.0) * we_;
+    mup_[PointA(k)] += (h_ / 8.0) * path_w_[k];  // midpoint path rows through x_c
+    mup_[PointB(k)] -= (h_ / 8.0) * path_w_[k];
   }
   double t = 0.0;
   for (int k = 0; k < N_; ++k) {
@@ -294,6 +374,7 @@ Eigen::VectorXd HermiteSimpson::ShiftConstraintMultipliers(const Eigen::VectorXd
   Eigen::VectorXd out = lambda;
   for (int k = 0; k + 1 < N_; ++k)
     out.segment(nx_ + k * nx_, nx_) = lambda.segment(nx_ + (k + 1) * nx_, nx_);
+  ShiftPathMultipliers(lambda, &out);
   return out;
 }
 

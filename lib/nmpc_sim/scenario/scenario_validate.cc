@@ -10,6 +10,7 @@
 
 #include "nmpc_sim/models/plant_factory.h"
 #include "nmpc_sim/ocp/interval_workers.h"
+#include "nmpc_sim/ocp/path_constraints.h"
 #include "nmpc_sim/ocp/transcription_capabilities.h"
 #include "nmpc_sim/references/quadcopter_flatness.h"
 #include "nmpc_sim/references/table_reference.h"
@@ -590,7 +591,10 @@ class Checker {
       Weight("controller.R", n.R, nu_, true, false);
       Bounds("controller.x_lower", n.x_lower, "controller.x_upper", n.x_upper, nx_, "state");
       Bounds("controller.u_lower", n.u_lower, "controller.u_upper", n.u_upper, nu_, "control");
-      StateBoundsSupported("controller", n.method, n.x_lower, n.x_upper);
+      if (!n.x_bounds_soft) StateBoundsSupported("controller", n.method, n.x_lower, n.x_upper);
+      Weight("controller.R_du", n.R_du, nu_, false, false);
+      CheckPathConstraints("controller", n.method, n.constraints, n.x_bounds_soft, n.x_lower,
+                           n.x_upper, true);
       PositiveInt("controller.threads", n.threads, IntervalWorkers::kMaxThreads);
       if (!(n.max_solve_time >= 0) || !std::isfinite(n.max_solve_time))
         Error("controller.max_solve_time",
@@ -603,6 +607,15 @@ class Checker {
           Error("controller.solver",
                 fmt::format("solver sqp supports method direct_transcription only, found method "
                             "{}; use solver: ipopt", n.method));
+        if (!n.constraints.empty())
+          Error("controller.constraints",
+                "path constraints are not supported by solver sqp; use solver: ipopt");
+        if (n.x_bounds_soft)
+          Error("controller.x_bounds_soft",
+                "soft state bounds are not supported by solver sqp; use solver: ipopt");
+        if (n.R_du.is_set)
+          Error("controller.R_du", "the control-rate weight is not supported by solver sqp; "
+                                   "use solver: ipopt");
         PositiveInt("controller.sqp.max_iter", n.sqp.max_iter, 100000);
         PositiveInt("controller.sqp.qp_max_iter", n.sqp.qp_max_iter, 100000);
         if (!(n.sqp.tol > 0) || !std::isfinite(n.sqp.tol))
@@ -639,14 +652,67 @@ class Checker {
     }
   }
 
+  // Path constraints: each compiled on its own against the model the
+  // optimiser uses (the controller's model, or the plant for trajopt), so
+  // that every entry's error is reported, located at its key (and the
+  // column inside the expression).
+  void CheckPathConstraints(const std::string& path, const std::string& method,
+                            const std::vector<ConstraintSpec>& list,
+                            const std::optional<SoftSpec>& x_soft, const VectorSpec& x_lower,
+                            const VectorSpec& x_upper, bool controller) {
+    if (x_soft) {
+      if (!x_lower.is_set && !x_upper.is_set)
+        Error(path + ".x_bounds_soft", "softens nothing: give x_lower and/or x_upper");
+      if (!(x_soft->weight > 0))
+        Error(path + ".x_bounds_soft.weight",
+              fmt::format("expected a number > 0, found {}", x_soft->weight));
+    }
+    const TranscriptionCapabilities* caps = CapabilitiesOf(method);
+    for (std::size_t i = 0; i < list.size(); ++i)
+      if (caps && !caps->midpoint_constraints && list[i].at == "knots_and_midpoints")
+        Error(fmt::format("{}.constraints[{}].at", path, i),
+              method + " has no interval midpoints (at: knots_and_midpoints is hermite_simpson's)");
+    if (list.empty()) return;
+    std::unique_ptr<Plant> model;
+    try {
+      model = MakeScenarioPlant(controller ? ControllerModelSpec(s_) : s_.plant);
+    } catch (const std::exception&) {
+      return;  // the plant's own errors are reported
+    }
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const ConstraintSpec& c = list[i];
+      const std::string item = fmt::format("{}.constraints[{}]", path, i);
+      if (c.expr.empty()) continue;  // reported as missing
+      PathConstraintSpec spec;
+      spec.expr = c.expr;
+      if (c.lower) spec.lower = *c.lower;
+      if (c.upper) spec.upper = *c.upper;
+      if (c.soft) {
+        spec.soft = true;
+        spec.weight = c.soft->weight;
+        if (!ParsePenalty(c.soft->penalty, &spec.penalty)) continue;  // reported
+      }
+      try {
+        const PathConstraints compiled({spec}, *model);
+      } catch (const PathConstraintError& e) {
+        std::string field = e.field();
+        if (field == "lower" && !c.lower) field = "";
+        Error(field.empty() ? item : item + "." + field,
+              e.column() > 0 ? fmt::format("column {} of the expression: {}", e.column(),
+                                           e.message())
+                             : e.message());
+      }
+    }
+  }
+
   void StateBoundsSupported(const std::string& path, const std::string& method,
                             const VectorSpec& lower, const VectorSpec& upper) {
     const TranscriptionCapabilities* c = CapabilitiesOf(method);
     if (c == nullptr || c->state_bounds) return;
     if (lower.is_set)
-      Error(path + ".x_lower", method + " has no state variables, so no state bounds");
+      Error(path + ".x_lower", method + " has no state variables, so no state bounds; x_bounds_soft imposes them as soft constraints on the rolled-out states");
     if (upper.is_set)
-      Error(path + ".x_upper", method + " has no state variables, so no state bounds");
+      Error(path + ".x_upper", method + " has no state variables, so no state bounds; x_bounds_soft imposes them as soft constraints on the rolled-out states");
   }
 
   void CheckFhLqr(const std::string& path, const FiniteHorizonLqrSpec& l) {
@@ -826,7 +892,10 @@ class Checker {
     Bounds("trajopt.u_lower", t.u_lower, "trajopt.u_upper", t.u_upper, nu_, "control");
     FiniteVector("trajopt.x_goal", t.x_goal, nx_, "state");
     FiniteVector("trajopt.u_goal", t.u_goal, nu_, "control");
-    StateBoundsSupported("trajopt", t.method, t.x_lower, t.x_upper);
+    if (!t.x_bounds_soft) StateBoundsSupported("trajopt", t.method, t.x_lower, t.x_upper);
+    Weight("trajopt.R_du", t.R_du, nu_, false, false);
+    CheckPathConstraints("trajopt", t.method, t.constraints, t.x_bounds_soft, t.x_lower,
+                         t.x_upper, false);
     CheckGuess("trajopt.state_guess", t.state_guess, nx_, "state");
     CheckGuess("trajopt.control_guess", t.control_guess, nu_, "control");
     if (t.state_guess.type == "line" && !t.x_goal.is_set)

@@ -113,6 +113,13 @@ SqpSolver::SqpSolver(Transcription* transcription, const Options& options)
   std::string error;
   if (!options_.IsValid(&error)) throw std::invalid_argument("invalid SQP options: " + error);
   const OptimalControlProblem& p = tr_->problem();
+  // Not (yet) in the stagewise QP: path-constraint rows and their slacks,
+  // and the rate penalty (it couples u_k with u_{k-1}).
+  if (p.path_constraints)
+    throw std::invalid_argument("SqpSolver: path constraints (and soft state bounds) are not "
+                                "supported; use Ipopt");
+  if (p.R_du.size() > 0 && !p.R_du.isZero(0.0))
+    throw std::invalid_argument("SqpSolver: the control-rate weight R_du is not supported; use Ipopt");
   nx_ = tr_->num_states();
   nu_ = tr_->num_controls();
   N_ = tr_->horizon();

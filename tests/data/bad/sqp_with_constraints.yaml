@@ -1,0 +1,13 @@
+# expect: controller.constraints: path constraints are not supported by solver sqp
+name: bad
+plant: {type: pendulum, x0: [1, 0]}
+controller:
+  type: nmpc
+  method: direct_transcription
+  N: 5
+  dt: 0.1
+  Q: 1
+  R: 0.1
+  solver: sqp
+  constraints: [{expr: "theta", upper: 2}]
+simulation: {t_end: 0.2}

@@ -1,0 +1,14 @@
+# expect: controller.x_bounds_soft: soft state bounds are not supported by solver sqp
+name: bad
+plant: {type: pendulum, x0: [1, 0]}
+controller:
+  type: nmpc
+  method: direct_transcription
+  N: 5
+  dt: 0.1
+  Q: 1
+  R: 0.1
+  solver: sqp
+  x_upper: [2, 5]
+  x_bounds_soft: {weight: 10}
+simulation: {t_end: 0.2}
