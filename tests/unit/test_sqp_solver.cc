@@ -430,3 +430,11 @@ TEST_CASE("sqp: controller.max_solve_time stops SQP solves (Maximum_WallTime_Exc
   }
   fs::remove_all(options.output_dir);
 }
+
+TEST_CASE("sqp: a problem with terms the stagewise QP does not hold is refused, not ignored",
+          "[sqp]") {
+  PendulumCase pc;
+  pc.problem.R_du = Eigen::MatrixXd::Identity(1, 1);
+  nmpc::DirectTranscription tr(pc.problem);
+  CHECK_THROWS_WITH(SqpSolver(&tr, SqpSolver::Options()), Catch::Contains("R_du is not supported"));
+}
