@@ -20,11 +20,14 @@
 #include "nmpc_sim/simulation/disturbance.h"
 #include "nmpc_sim/simulation/random_stream.h"
 #include "nmpc_sim/simulation/simulator.h"
+#include "test_support.h"
 
 using namespace nmpc;
 namespace fs = std::filesystem;
 
 namespace {
+using nmpc_test::RunBinary;
+using nmpc_test::ReadText;
 
 // p' = v, v' = u: a disturbance a on v (or on u) gives v = a t, p = a t^2 / 2.
 std::shared_ptr<const Plant> DoubleIntegrator() {
@@ -69,25 +72,9 @@ SimulationResult Run(const DisturbedPlant& plant, Controller& controller, double
   return Simulate(plant, controller, Eigen::VectorXd::Zero(2), o);
 }
 
-int RunBinary(const std::string& args) {
-  const std::string cmd = std::string(NMPC_SIM_BINARY) + " " + args + " > /dev/null 2>&1";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
 
-fs::path FreshDir(const std::string& name) {
-  fs::path p = fs::temp_directory_path() /
-               ("nmpc_sim_disturb_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  return p;
-}
+fs::path FreshDir(const std::string& name) { return nmpc_test::FreshDir("nmpc_sim_disturb_", name); }
 
-std::string ReadText(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 fs::path WriteScenario(const std::string& name, const std::string& text) {
   const fs::path p = FreshDir(name + "_yaml");

@@ -13,57 +13,22 @@
 
 #include "nmpc_sim/models/plant_factory.h"
 #include "nmpc_sim/references/flatness_reference.h"
+#include "test_support.h"
 
 namespace fs = std::filesystem;
 
 namespace {
+using nmpc_test::RunBinary;
+using nmpc_test::ReadText;
+using nmpc_test::Csv;
+using nmpc_test::ReadCsv;
 const fs::path kSource = NMPC_SIM_SOURCE_DIR;
 
-int RunBinary(const std::string& args) {
-  const std::string cmd = std::string(NMPC_SIM_BINARY) + " " + args + " > /dev/null 2>&1";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
 
-fs::path FreshDir(const std::string& name) {
-  // Per process: other checkouts may run the suite at the same time.
-  fs::path p = fs::temp_directory_path() / ("nmpc_sim_e2e_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  return p;
-}
+fs::path FreshDir(const std::string& name) { return nmpc_test::FreshDir("nmpc_sim_e2e_", name); }
 
-struct Csv {
-  std::vector<std::string> header;
-  std::vector<std::vector<double>> rows;
-  int column(const std::string& name) const {
-    for (size_t i = 0; i < header.size(); ++i)
-      if (header[i] == name) return static_cast<int>(i);
-    return -1;
-  }
-};
 
-Csv ReadCsv(const fs::path& path) {
-  Csv csv;
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);
-  std::stringstream hs(line);
-  for (std::string cell; std::getline(hs, cell, ',');) csv.header.push_back(cell);
-  while (std::getline(in, line)) {
-    std::stringstream ss(line);
-    std::vector<double> row;
-    for (std::string cell; std::getline(ss, cell, ',');) row.push_back(std::stod(cell));
-    csv.rows.push_back(row);
-  }
-  return csv;
-}
 
-std::string ReadText(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 }  // namespace
 
 TEST_CASE("e2e: acrobot free swing matches a 1e-10 integration to 1e-5", "[e2e]") {

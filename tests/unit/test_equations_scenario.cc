@@ -16,6 +16,7 @@
 #include "nmpc_sim/runner/run_trajopt.h"
 #include "nmpc_sim/runner/scenario_objects.h"
 #include "nmpc_sim/scenario/scenario_io.h"
+#include "test_support.h"
 
 namespace fs = std::filesystem;
 
@@ -61,12 +62,7 @@ Csv ReadCsv(const fs::path& path) {
   return csv;
 }
 
-fs::path FreshDir(const std::string& name) {
-  const fs::path p =
-      fs::temp_directory_path() / ("nmpc_sim_equations_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  return p;
-}
+fs::path FreshDir(const std::string& name) { return nmpc_test::FreshDir("nmpc_sim_equations_", name); }
 
 // Same columns, same rows, every number within `tolerance` (relative to 1).
 void CheckSameCsv(const fs::path& a, const fs::path& b, double tolerance) {

@@ -26,11 +26,13 @@
 #include "nmpc_sim/scenario/scenario_io.h"
 #include "nmpc_sim/models/plant_factory.h"
 #include "nmpc_sim/simulation/simulator.h"
+#include "test_support.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
+using nmpc_test::ReadText;
 
 const fs::path kSource = NMPC_SIM_SOURCE_DIR;
 
@@ -62,13 +64,7 @@ Outcome Run(const std::string& args, const std::string& prefix = "") {
   return o;
 }
 
-fs::path FreshDir(const std::string& name) {
-  // Per process: other checkouts may run the suite at the same time.
-  const fs::path p =
-      fs::temp_directory_path() / ("nmpc_sim_faults_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  return p;
-}
+fs::path FreshDir(const std::string& name) { return nmpc_test::FreshDir("nmpc_sim_faults_", name); }
 
 fs::path WriteScenario(const std::string& name, const std::string& yaml) {
   const fs::path dir =
@@ -79,12 +75,6 @@ fs::path WriteScenario(const std::string& name, const std::string& yaml) {
   return p;
 }
 
-std::string ReadText(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 struct Table {
   std::vector<std::string> header;

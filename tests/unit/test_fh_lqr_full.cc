@@ -18,6 +18,7 @@
 #include "nmpc_sim/controllers/finite_horizon_lqr_controller.h"
 #include "nmpc_sim/lqr/riccati.h"
 #include "nmpc_sim/models/equations_plant.h"
+#include "test_support.h"
 
 using namespace nmpc;
 using Eigen::MatrixXd;
@@ -25,6 +26,8 @@ using Eigen::VectorXd;
 namespace fs = std::filesystem;
 
 namespace {
+using nmpc_test::RunBinary;
+using nmpc_test::ReadText;
 
 double MaxAbs(const MatrixXd& M) { return M.cwiseAbs().maxCoeff(); }
 
@@ -56,25 +59,9 @@ class Desired final : public Reference {
   void Control(double t, VectorXd* u) const override { *u = VectorXd::Constant(1, 0.5 * t); }
 };
 
-int RunBinary(const std::string& args) {
-  const std::string cmd = std::string(NMPC_SIM_BINARY) + " " + args + " > /dev/null 2>&1";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
 
-fs::path FreshDir(const std::string& name) {
-  fs::path p = fs::temp_directory_path() /
-               ("nmpc_sim_fhlqr_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  return p;
-}
+fs::path FreshDir(const std::string& name) { return nmpc_test::FreshDir("nmpc_sim_fhlqr_", name); }
 
-std::string ReadText(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 }  // namespace
 

@@ -22,6 +22,7 @@
 #include "nmpc_sim/runner/solver_options.h"
 #include "nmpc_sim/scenario/scenario_io.h"
 #include "nmpc_sim/solvers/ipopt_solver.h"
+#include "test_support.h"
 
 namespace fs = std::filesystem;
 
@@ -57,12 +58,7 @@ Csv ReadCsv(const fs::path& path) {
   return csv;
 }
 
-fs::path FreshDir(const std::string& name) {
-  const fs::path p =
-      fs::temp_directory_path() / ("nmpc_sim_path_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  return p;
-}
+fs::path FreshDir(const std::string& name) { return nmpc_test::FreshDir("nmpc_sim_path_", name); }
 
 // The smallest distance of the plan's knots from (1.0, 0.6).
 double ClosestApproach(const fs::path& plan) {

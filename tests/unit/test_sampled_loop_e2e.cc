@@ -10,31 +10,20 @@
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
+#include "test_support.h"
 
 namespace fs = std::filesystem;
 
 namespace {
+using nmpc_test::RunBinary;
+using nmpc_test::ReadText;
+using nmpc_test::Csv;
+using nmpc_test::ReadCsv;
 const fs::path kSource = NMPC_SIM_SOURCE_DIR;
 
-int RunBinary(const std::string& args) {
-  const std::string cmd = std::string(NMPC_SIM_BINARY) + " " + args + " > /dev/null 2>&1";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
 
-fs::path FreshDir(const std::string& name) {
-  fs::path p = fs::temp_directory_path() /
-               ("nmpc_sim_loop_e2e_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  return p;
-}
+fs::path FreshDir(const std::string& name) { return nmpc_test::FreshDir("nmpc_sim_loop_e2e_", name); }
 
-std::string ReadText(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 fs::path WriteScenario(const std::string& name, const std::string& text) {
   const fs::path dir = FreshDir("scenario_" + name);
@@ -44,31 +33,7 @@ fs::path WriteScenario(const std::string& name, const std::string& text) {
   return p;
 }
 
-struct Csv {
-  std::vector<std::string> header;
-  std::vector<std::vector<double>> rows;
-  int column(const std::string& name) const {
-    for (size_t i = 0; i < header.size(); ++i)
-      if (header[i] == name) return static_cast<int>(i);
-    return -1;
-  }
-};
 
-Csv ReadCsv(const fs::path& path) {
-  Csv csv;
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);
-  std::stringstream hs(line);
-  for (std::string cell; std::getline(hs, cell, ',');) csv.header.push_back(cell);
-  while (std::getline(in, line)) {
-    std::stringstream ss(line);
-    std::vector<double> row;
-    for (std::string cell; std::getline(ss, cell, ',');) row.push_back(std::stod(cell));
-    csv.rows.push_back(row);
-  }
-  return csv;
-}
 
 // A pendulum under a sampled (discrete) LQR about the bottom.
 std::string PendulumLqr(const std::string& extra, double dt = 0.01, double t_end = 15.0,

@@ -22,6 +22,7 @@
 #include "nmpc_sim/runner/run_scenario.h"
 #include "nmpc_sim/scenario/scenario_io.h"
 #include "nmpc_sim/solvers/sqp_solver.h"
+#include "test_support.h"
 
 namespace fs = std::filesystem;
 using nmpc::SqpSolver;
@@ -30,11 +31,7 @@ namespace {
 
 const fs::path kSource = NMPC_SIM_SOURCE_DIR;
 
-fs::path FreshDir(const std::string& name) {
-  fs::path p = fs::temp_directory_path() / ("nmpc_sim_sqp_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  return p;
-}
+fs::path FreshDir(const std::string& name) { return nmpc_test::FreshDir("nmpc_sim_sqp_", name); }
 
 std::string ReadText(const fs::path& p) {
   std::ifstream in(p);

@@ -16,26 +16,18 @@
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
+#include "test_support.h"
 
 namespace fs = std::filesystem;
 
 namespace {
+using nmpc_test::RunBinary;
 
 const fs::path kSource = NMPC_SIM_SOURCE_DIR;
 constexpr double kPi = 3.141592653589793;
 
-int RunBinary(const std::string& args) {
-  const std::string cmd = std::string(NMPC_SIM_BINARY) + " " + args + " > /dev/null 2>&1";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
 
-fs::path FreshDir(const std::string& name) {
-  fs::path p = fs::temp_directory_path() /
-               ("nmpc_sim_systems_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  return p;
-}
+fs::path FreshDir(const std::string& name) { return nmpc_test::FreshDir("nmpc_sim_systems_", name); }
 
 // A CSV by column name: column(name)[row].
 struct Table {

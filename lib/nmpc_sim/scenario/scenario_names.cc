@@ -130,17 +130,7 @@ class Resolver {
 
   void Error(const std::string& path, const std::string& message) {
     ScenarioIssue issue{s_.source_file, 0, 0, path, message};
-    for (std::string p = path;;) {
-      const auto it = marks_.find(p);
-      if (it != marks_.end()) {
-        issue.line = it->second.first;
-        issue.column = it->second.second;
-        break;
-      }
-      const auto dot = p.find_last_of(".[");
-      if (dot == std::string::npos) break;
-      p = p.substr(0, dot);
-    }
+    LocateIssue(marks_, path, &issue);
     issues_->push_back(issue);
   }
 

@@ -42,19 +42,7 @@ class Checker {
     for (std::size_t i = 0; i < parse_issues_; ++i)
       if ((*issues_)[i].path == path) return;
     ScenarioIssue issue{s_.source_file, 0, 0, path, message};
-    // The closest recorded mark: the key itself or its nearest parent.
-    std::string p = path;
-    while (true) {
-      auto it = marks_.find(p);
-      if (it != marks_.end()) {
-        issue.line = it->second.first;
-        issue.column = it->second.second;
-        break;
-      }
-      const auto dot = p.find_last_of(".[");
-      if (dot == std::string::npos) break;
-      p = p.substr(0, dot);
-    }
+    LocateIssue(marks_, path, &issue);
     issues_->push_back(issue);
   }
 

@@ -16,6 +16,22 @@ namespace nmpc {
 /// key path -> (line, column), 1-based, recorded while reading.
 using ScenarioMarks = std::map<std::string, std::pair<int, int>>;
 
+/// Sets issue's line and column from the closest recorded mark: the key
+/// path itself or its nearest parent (a.b[2].c -> a.b[2] -> a.b -> a).
+inline void LocateIssue(const ScenarioMarks& marks, const std::string& path, ScenarioIssue* issue) {
+  for (std::string p = path;;) {
+    const auto it = marks.find(p);
+    if (it != marks.end()) {
+      issue->line = it->second.first;
+      issue->column = it->second.second;
+      return;
+    }
+    const auto dot = p.find_last_of(".[");
+    if (dot == std::string::npos) return;
+    p = p.substr(0, dot);
+  }
+}
+
 /// Limits that keep a scenario from exhausting memory or running for hours:
 /// each is checked before anything of that size is allocated, and a
 /// scenario beyond one is refused with a located error (docs/scenarios.md,

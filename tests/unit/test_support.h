@@ -1,0 +1,70 @@
+#pragma once
+// Helpers the end-to-end tests share: running the nmpc-sim binary, a fresh
+// per-process temporary folder, reading a file's text and a results CSV.
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace nmpc_test {
+
+namespace fs = std::filesystem;
+
+/// Runs `nmpc-sim ARGS` (output discarded); its exit code, -1 if it did not exit.
+inline int RunBinary(const std::string& args) {
+  const std::string cmd = std::string(NMPC_SIM_BINARY) + " " + args + " > /dev/null 2>&1";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/// <tmp>/<prefix><name>_<pid>, removed if it exists (not created). Per
+/// process: other checkouts may run the suite at the same time.
+inline fs::path FreshDir(const std::string& prefix, const std::string& name) {
+  const fs::path p =
+      fs::temp_directory_path() / (prefix + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  return p;
+}
+
+inline std::string ReadText(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// A results CSV: the header's names and every row's numbers.
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+  /// The column named `name`, -1 if there is none.
+  int column(const std::string& name) const {
+    for (size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return static_cast<int>(i);
+    return -1;
+  }
+};
+
+inline Csv ReadCsv(const fs::path& path) {
+  Csv csv;
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::stringstream hs(line);
+  for (std::string cell; std::getline(hs, cell, ',');) csv.header.push_back(cell);
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::vector<double> row;
+    for (std::string cell; std::getline(ss, cell, ',');) row.push_back(std::stod(cell));
+    csv.rows.push_back(row);
+  }
+  return csv;
+}
+
+}  // namespace nmpc_test
