@@ -20,6 +20,7 @@
 #include "nmpc_sim/models/autodiff_plant.h"
 #include "nmpc_sim/models/equations_plant.h"
 #include "nmpc_sim/models/plant_factory.h"
+#include "nmpc_sim/ocp/transcription_capabilities.h"
 #include "nmpc_sim/ocp/direct_shooting.h"
 #include "nmpc_sim/ocp/direct_transcription.h"
 #include "nmpc_sim/ocp/hermite_simpson.h"
@@ -899,4 +900,18 @@ TEST_CASE("interval workers run thread_init once on each worker before construct
     for (const std::thread::id& id : owner)
       CHECK((id == std::this_thread::get_id() || initialised.count(id) == 1));
   }
+}
+
+TEST_CASE("the transcription table's NLP size is each transcription's layout", "[ocp]") {
+  auto plant = MakePlant("quadcopter");
+  for (const std::string& method : nmpc::TranscriptionMethodNames())
+    for (int N : {1, 7, 20}) {
+      INFO(method << " N = " << N);
+      OptimalControlProblem p = RandomWeights(*plant, 3);
+      p.N = N;
+      auto tr = MakeTranscription(method, p);
+      const nmpc::TranscriptionCapabilities* caps = nmpc::CapabilitiesOf(method);
+      REQUIRE(caps != nullptr);
+      CHECK(caps->NlpVariables(N, 12, 4) == tr->num_variables());
+    }
 }

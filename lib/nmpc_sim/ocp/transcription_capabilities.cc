@@ -11,7 +11,7 @@ const TranscriptionCapabilities& CapabilitiesOf(TranscriptionMethod method) {
   static const TranscriptionCapabilities kDirectTranscription = [] {
     TranscriptionCapabilities c;
     c.state_bounds = c.terminal_state_constraint = c.rk4_substeps = c.initial_state_option =
-        c.threads = true;
+        c.threads = c.sqp = true;
     return c;
   }();
   static const TranscriptionCapabilities kDirectShooting = [] {
@@ -22,7 +22,7 @@ const TranscriptionCapabilities& CapabilitiesOf(TranscriptionMethod method) {
   static const TranscriptionCapabilities kHermiteSimpson = [] {
     TranscriptionCapabilities c;
     c.state_bounds = c.terminal_state_constraint = c.terminal_control_constraint =
-        c.control_hold_option = c.midpoint_constraints = true;
+        c.control_hold_option = c.midpoint_constraints = c.linear_controls = true;
     return c;
   }();
   switch (method) {
@@ -37,6 +37,13 @@ const TranscriptionCapabilities* CapabilitiesOf(const std::string& method) {
   TranscriptionMethod m;
   if (!ParseTranscriptionMethod(method, &m)) return nullptr;
   return &CapabilitiesOf(m);
+}
+
+std::string MethodsWith(bool TranscriptionCapabilities::*flag) {
+  std::string out;
+  for (const std::string& name : TranscriptionMethodNames())
+    if (CapabilitiesOf(name)->*flag) out += (out.empty() ? "" : ", ") + name;
+  return out;
 }
 
 void RequireSupported(TranscriptionMethod method, const OptimalControlProblem& problem) {

@@ -13,6 +13,12 @@
 //   derivative threads          yes   yes   no
 //   path constraints            yes   yes   yes
 //   ... at midpoints            no    no    yes   (at: knots_and_midpoints)
+//   controls linear in time     no    no    yes   (unless control_hold: zero_order)
+//   solver sqp                  yes   no    no    (solvers/sqp_solver.h)
+//
+// With the names (transcription_method.cc) and the factory
+// (make_transcription.cc) this is the transcriptions' registry: no other
+// file of the library names a method.
 
 #include <string>
 
@@ -30,7 +36,23 @@ struct TranscriptionCapabilities {
   bool initial_state_option = false;
   bool threads = false;
   bool midpoint_constraints = false;
+  /// The plan's controls interpolate linearly between knots (unless
+  /// control_hold: zero_order); otherwise each u_k is held over its interval.
+  bool linear_controls = false;
+  /// The SQP solver takes its NLP (stagewise RK4 maps).
+  bool sqp = false;
+
+  /// Variables of one NLP with horizon N, as Transcription lays them out:
+  /// N controls (N + 1 with a control at the last knot), N + 1 states if it
+  /// has state variables.
+  double NlpVariables(int N, int nx, int nu) const {
+    return double(N + (terminal_control_constraint ? 1 : 0)) * nu +
+           (state_bounds ? double(N + 1) * nx : 0.0);
+  }
 };
+
+/// The methods whose capabilities have `flag` set, as "a, b" (for messages).
+std::string MethodsWith(bool TranscriptionCapabilities::*flag);
 
 const TranscriptionCapabilities& CapabilitiesOf(TranscriptionMethod method);
 /// Null for an unknown method name.

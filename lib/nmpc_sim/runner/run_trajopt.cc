@@ -13,6 +13,7 @@
 #include "nmpc_sim/io/result_writers.h"
 #include "nmpc_sim/runner/control_saturation.h"
 #include "nmpc_sim/ocp/make_transcription.h"
+#include "nmpc_sim/ocp/transcription_capabilities.h"
 #include "nmpc_sim/references/nominal_trajectory.h"
 #include "nmpc_sim/references/table_reference.h"
 #include "nmpc_sim/runner/run_summary.h"
@@ -262,9 +263,10 @@ RunReport RunTrajopt(const Scenario& scenario, const RunOptions& options) {
   // Hermite-Simpson with control_hold: zero_order; Hermite-Simpson's default
   // interpolates linearly. The replays and the LQR's nominal use it.
   const NominalControl control =
-      spec.method != "hermite_simpson" || spec.control_hold == "zero_order"
-          ? NominalControl::kZeroOrder
-          : NominalControl::kLinear;
+      CapabilitiesOf(spec.method) && CapabilitiesOf(spec.method)->linear_controls &&
+              spec.control_hold != "zero_order"
+          ? NominalControl::kLinear
+          : NominalControl::kZeroOrder;
   summary["control_parameterisation"] = NominalControlName(control);
   const NominalInterpolation interpolation =
       ParseNominalInterpolation(scenario.replay.lqr.nominal_interpolation);

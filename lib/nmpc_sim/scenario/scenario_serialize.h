@@ -293,7 +293,7 @@ void Serialize(A* a, Scenario* s) {
         a->Choice("source", &c->source, {"reference"}, "where u(t) comes from");
       } else if (v == "nmpc") {
         NmpcSpec& n = c->nmpc;
-        a->Choice("method", &n.method, {"direct_transcription", "direct_shooting", "hermite_simpson"},
+        a->Choice("method", &n.method, TranscriptionMethodNames(),
                   "transcription", true);
         a->Field("N", &n.N, "horizon intervals");
         a->Field("dt", &n.dt, "horizon step and sample period [s]");
@@ -386,7 +386,7 @@ void Serialize(A* a, Scenario* s) {
   SerializeMeasurement(a, s);
   a->OptionalSection("trajopt", "a trajectory optimisation (nmpc-sim trajopt)", &s->trajopt,
                      [&](TrajoptSpec* t) {
-    a->Choice("method", &t->method, {"hermite_simpson", "direct_transcription", "direct_shooting"},
+    a->Choice("method", &t->method, TranscriptionMethodNames(),
               "transcription");
     a->Field("N", &t->N, "intervals");
     a->Field("tf", &t->tf, "duration of the plan [s]", true);

@@ -412,19 +412,18 @@ class Checker {
   }
 
   // Variables of one NLP, as the transcriptions lay them out
-  // (ocp/transcription.cc): direct_shooting N controls; direct_transcription
-  // N controls and N + 1 states; hermite_simpson N + 1 of each.
+  // (TranscriptionCapabilities::NlpVariables); an unknown method (reported
+  // elsewhere) counts as the largest layout.
   double NlpVariables(const std::string& method, int N) const {
-    const double n = N, x = nx_, u = nu_;
-    if (method == "direct_shooting") return n * u;
-    if (method == "direct_transcription") return n * u + (n + 1) * x;
-    return (n + 1) * (u + x);
+    const TranscriptionCapabilities* c = CapabilitiesOf(method);
+    return c ? c->NlpVariables(N, nx_, nu_) : (double(N) + 1) * (nx_ + nu_);
   }
 
   // One solve: RK4 steps per evaluation (N x nh) and the NLP's size.
   void CheckHorizonCost(const std::string& section, const std::string& method, int N, int nh) {
     if (N <= 0 || N > ScenarioLimits::kMaxHorizon) return;  // reported by PositiveInt
-    if (method != "hermite_simpson" && nh > 0 && nh <= ScenarioLimits::kMaxSubsteps &&
+    const TranscriptionCapabilities* caps = CapabilitiesOf(method);
+    if (caps && caps->rk4_substeps && nh > 0 && nh <= ScenarioLimits::kMaxSubsteps &&
         double(N) * nh > ScenarioLimits::kMaxHorizonSteps)
       Error(section + ".nh", fmt::format("N x nh = {} x {} = {:.3g} RK4 steps per evaluation "
                                          "exceed the limit of {:.0g}",
@@ -591,10 +590,11 @@ class Checker {
         Error("controller.iterate_tolerance",
               fmt::format("expected a finite number > 0, found {}", n.iterate_tolerance));
       if (n.solver == "sqp") {
-        if (!n.method.empty() && n.method != "direct_transcription")
+        const TranscriptionCapabilities* caps = CapabilitiesOf(n.method);
+        if (caps && !caps->sqp)
           Error("controller.solver",
-                fmt::format("solver sqp supports method direct_transcription only, found method "
-                            "{}; use solver: ipopt", n.method));
+                fmt::format("solver sqp supports method {} only, found method {}; use solver: ipopt",
+                            MethodsWith(&TranscriptionCapabilities::sqp), n.method));
         if (!n.constraints.empty())
           Error("controller.constraints",
                 "path constraints are not supported by solver sqp; use solver: ipopt");

@@ -9,6 +9,8 @@
 
 #include <fmt/format.h>
 
+#include "nmpc_sim/ocp/transcription_capabilities.h"
+
 namespace nmpc {
 
 namespace {
@@ -107,9 +109,11 @@ bool ParseHessian(const std::string& name, SqpSolver::Hessian* hessian) {
 SqpSolver::SqpSolver(Transcription* transcription, const Options& options)
     : tr_(transcription), options_(options) {
   if (!tr_) throw std::invalid_argument("SqpSolver: null transcription");
-  if (std::strcmp(tr_->method_name(), "direct_transcription") != 0)
-    throw std::invalid_argument(fmt::format(
-        "SqpSolver supports direct_transcription only, not {}", tr_->method_name()));
+  const TranscriptionCapabilities* caps = CapabilitiesOf(tr_->method_name());
+  if (!caps || !caps->sqp)
+    throw std::invalid_argument(fmt::format("SqpSolver supports {} only, not {}",
+                                            MethodsWith(&TranscriptionCapabilities::sqp),
+                                            tr_->method_name()));
   std::string error;
   if (!options_.IsValid(&error)) throw std::invalid_argument("invalid SQP options: " + error);
   const OptimalControlProblem& p = tr_->problem();
