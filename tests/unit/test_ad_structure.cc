@@ -261,3 +261,18 @@ TEST_CASE("every elementary function on every AD type is the table's, edges incl
         }
   }
 }
+
+TEST_CASE("plants check their argument sizes in every build (an internal invariant)",
+          "[models][ad]") {
+  const nmpc::AutoDiffPlant<nmpc::PendulumModel> plant;
+  Eigen::VectorXd f, mu = Eigen::VectorXd::Ones(2);
+  Eigen::MatrixXd fx, fu, jac, hess;
+  const Eigen::VectorXd x3 = Eigen::VectorXd::Zero(3), x2 = Eigen::VectorXd::Zero(2),
+                        u1 = Eigen::VectorXd::Zero(1);
+  CHECK_THROWS_AS(plant.Dynamics(x3, u1, 0.0, &f), std::logic_error);
+  CHECK_THROWS_AS(plant.Linearize(x2, x2, 0.0, &f, &fx, &fu), std::logic_error);
+  CHECK_THROWS_WITH(plant.WeightedHessian(x3, u1, 0.0, mu, &f, &jac, &hess),
+                    Catch::Contains("internal invariant failed"));
+  CHECK_THROWS_AS(plant.WeightedHessianOnly(x2, u1, 0.0, x3, &hess), std::logic_error);
+  CHECK_NOTHROW(plant.Dynamics(x2, u1, 0.0, &f));
+}

@@ -46,6 +46,7 @@
 
 #include <Eigen/Core>
 
+#include "nmpc_sim/common/checks.h"
 #include "nmpc_sim/models/gradient_scalar.h"
 #include "nmpc_sim/models/sparsity_scalar.h"
 #include "nmpc_sim/models/tape_ad.h"
@@ -234,7 +235,7 @@ class AdKernels {
   void NonlinearWeightedHessians(const Parameters& params, const Eigen::MatrixXd& X,
                                  const Eigen::VectorXd& u, const double* t,
                                  const Eigen::MatrixXd& Mu, Eigen::MatrixXd* hessians) const {
-    eigen_assert(X.rows() == kNx && Mu.rows() == kNx && Mu.cols() == X.cols() &&
+    NMPC_DEMAND(X.rows() == kNx && Mu.rows() == kNx && Mu.cols() == X.cols() &&
                  u.size() == kNu && (t != nullptr || X.cols() == 0));
     const int count = static_cast<int>(X.cols());
     const int m = static_cast<int>(nonlinear_.size());

@@ -32,6 +32,7 @@
 
 #include <Eigen/Core>
 
+#include "nmpc_sim/common/checks.h"
 #include "nmpc_sim/models/ad_kernels.h"
 #include "nmpc_sim/models/hessian_structure.h"
 #include "nmpc_sim/models/plant.h"
@@ -67,6 +68,7 @@ class AutoDiffPlant final : public Plant, public PlantHessianStructure {
 
   void Dynamics(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t,
                 Eigen::VectorXd* xdot) const override {
+    NMPC_DEMAND(x.size() == kNx && u.size() == kNu);
     Eigen::Matrix<double, kNx, 1> xs = x;
     Eigen::Matrix<double, kNu, 1> us = u;
     Eigen::Matrix<double, kNx, 1> out;
@@ -77,6 +79,7 @@ class AutoDiffPlant final : public Plant, public PlantHessianStructure {
   void Linearize(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t,
                  Eigen::VectorXd* f, Eigen::MatrixXd* fx,
                  Eigen::MatrixXd* fu) const override {
+    NMPC_DEMAND(x.size() == kNx && u.size() == kNu);
     kernels_.Linearize(parameters_, x, u, t, f, fx, fu);
   }
 
@@ -84,11 +87,13 @@ class AutoDiffPlant final : public Plant, public PlantHessianStructure {
                        double t, const Eigen::VectorXd& mu, Eigen::VectorXd* f,
                        Eigen::MatrixXd* jacobian,
                        Eigen::MatrixXd* hessian) const override {
+    NMPC_DEMAND(x.size() == kNx && u.size() == kNu && mu.size() == kNx);
     kernels_.WeightedHessian(parameters_, x, u, t, mu, f, jacobian, hessian);
   }
 
   void WeightedHessianOnly(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t,
                            const Eigen::VectorXd& mu, Eigen::MatrixXd* hessian) const override {
+    NMPC_DEMAND(x.size() == kNx && u.size() == kNu && mu.size() == kNx);
     kernels_.WeightedHessianOnly(parameters_, x, u, t, mu, hessian);
   }
   void PrepareThread() const override { kernels_.PrepareThread(parameters_); }

@@ -5,6 +5,7 @@
 #include <limits>
 #include <map>
 
+#include "nmpc_sim/common/checks.h"
 #include "nmpc_sim/expr/parser.h"
 
 namespace nmpc {
@@ -225,7 +226,7 @@ void EquationsPlant::PrepareThread() const { Thread(); }
 
 void EquationsPlant::Dynamics(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t,
                               Eigen::VectorXd* xdot) const {
-  eigen_assert(x.size() == num_states() && u.size() == num_controls());
+  NMPC_DEMAND(x.size() == num_states() && u.size() == num_controls());
   xdot->resize(num_states());
   compiled_->Evaluate(Thread().workspace.get(), x.data(), u.data(), t, xdot->data());
 }
@@ -233,7 +234,7 @@ void EquationsPlant::Dynamics(const Eigen::VectorXd& x, const Eigen::VectorXd& u
 void EquationsPlant::Linearize(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t,
                                Eigen::VectorXd* f, Eigen::MatrixXd* fx,
                                Eigen::MatrixXd* fu) const {
-  eigen_assert(x.size() == num_states() && u.size() == num_controls());
+  NMPC_DEMAND(x.size() == num_states() && u.size() == num_controls());
   ThreadState& ts = Thread();
   const int nx = num_states(), nu = num_controls();
   f->resize(nx);
@@ -245,7 +246,7 @@ void EquationsPlant::Linearize(const Eigen::VectorXd& x, const Eigen::VectorXd& 
 void EquationsPlant::WeightedHessian(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t,
                                      const Eigen::VectorXd& mu, Eigen::VectorXd* f,
                                      Eigen::MatrixXd* jacobian, Eigen::MatrixXd* hessian) const {
-  eigen_assert(x.size() == num_states() && u.size() == num_controls() && mu.size() == num_states());
+  NMPC_DEMAND(x.size() == num_states() && u.size() == num_controls() && mu.size() == num_states());
   f->resize(num_states());
   jacobian->resize(num_states(), num_variables());
   hessian->setZero(num_variables(), num_variables());
@@ -256,7 +257,7 @@ void EquationsPlant::WeightedHessian(const Eigen::VectorXd& x, const Eigen::Vect
 void EquationsPlant::WeightedHessianOnly(const Eigen::VectorXd& x, const Eigen::VectorXd& u,
                                          double t, const Eigen::VectorXd& mu,
                                          Eigen::MatrixXd* hessian) const {
-  eigen_assert(x.size() == num_states() && u.size() == num_controls() && mu.size() == num_states());
+  NMPC_DEMAND(x.size() == num_states() && u.size() == num_controls() && mu.size() == num_states());
   hessian->setZero(num_variables(), num_variables());
   compiled_->Hessian(Thread().workspace.get(), x.data(), u.data(), t, mu.data(), nullptr, nullptr,
                      hessian->data(), false);
@@ -265,7 +266,7 @@ void EquationsPlant::WeightedHessianOnly(const Eigen::VectorXd& x, const Eigen::
 void EquationsPlant::NonlinearWeightedHessians(const Eigen::MatrixXd& X, const Eigen::VectorXd& u,
                                                const double* t, const Eigen::MatrixXd& Mu,
                                                Eigen::MatrixXd* hessians) const {
-  eigen_assert(X.rows() == num_states() && Mu.rows() == num_states() && Mu.cols() == X.cols() &&
+  NMPC_DEMAND(X.rows() == num_states() && Mu.rows() == num_states() && Mu.cols() == X.cols() &&
                u.size() == num_controls() && (t != nullptr || X.cols() == 0));
   const int count = static_cast<int>(X.cols());
   const int m = static_cast<int>(nonlinear_variables().size());
@@ -279,7 +280,7 @@ void EquationsPlant::NonlinearWeightedHessians(const Eigen::MatrixXd& X, const E
 std::optional<EquationsError> EquationsPlant::FindNonFinite(const Eigen::VectorXd& x,
                                                             const Eigen::VectorXd& u,
                                                             double t) const {
-  eigen_assert(x.size() == num_states() && u.size() == num_controls());
+  NMPC_DEMAND(x.size() == num_states() && u.size() == num_controls());
   std::vector<double> values(all_code_.size());
   for (std::size_t i = 0; i < all_code_.size(); ++i)
     values[i] = expr::EvaluateInstruction(all_code_[i], values.data(), x.data(), u.data(), t);
