@@ -19,6 +19,9 @@ add_executable(fuzz_scenario
   ${NMPC_SIM_LIB_DIR}/runner/sweep_statistics.cc
   ${NMPC_SIM_LIB_DIR}/simulation/random_stream.cc
   ${NMPC_SIM_LIB_DIR}/models/plant_factory.cc
+  ${NMPC_SIM_LIB_DIR}/models/plant_registry.cc
+  ${NMPC_SIM_LIB_DIR}/simulation/disturbance.cc
+  ${NMPC_SIM_LIB_DIR}/scenario/loop_validate.cc
   ${NMPC_SIM_LIB_DIR}/models/equations_plant.cc
   ${NMPC_SIM_LIB_DIR}/scenario/scenario_plant.cc
   ${NMPC_SIM_LIB_DIR}/expr/parser.cc
