@@ -1,5 +1,6 @@
 #include "nmpc_sim/ocp/path_constraints.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -105,6 +106,28 @@ PathConstraints::PathConstraints(std::vector<PathConstraintSpec> specs, const Pl
       programs_[group] =
           std::make_shared<const expr::CompiledEquations>(builder.instructions(), outputs, nx_, nu_);
   }
+  reads_control_ = reads_control;
+}
+
+Eigen::VectorXd PathConstraints::Values(const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                                        double t, bool state_only) const {
+  Eigen::VectorXd g = Eigen::VectorXd::Constant(size(), std::numeric_limits<double>::quiet_NaN());
+  const Eigen::VectorXd u0 = u.size() == nu_ ? u : Eigen::VectorXd::Zero(nu_);
+  for (int group : {kStateGroup, kControlGroup}) {
+    if (group == kControlGroup && state_only) continue;
+    const expr::CompiledEquations* p = program(group);
+    if (!p) continue;
+    const std::vector<int>& m = members(group);
+    std::vector<double> out(m.size());
+    p->Evaluate(p->NewWorkspace().get(), x.data(), u0.data(), t, out.data());
+    for (std::size_t k = 0; k < m.size(); ++k) g(m[k]) = out[k];
+  }
+  return g;
+}
+
+double PathConstraints::Violation(const PathConstraintSpec& spec, double g) {
+  if (!std::isfinite(g)) return std::numeric_limits<double>::infinity();
+  return std::max({0.0, spec.lower - g, g - spec.upper});
 }
 
 }  // namespace nmpc

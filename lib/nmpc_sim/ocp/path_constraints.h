@@ -40,6 +40,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "nmpc_sim/expr/compiled.h"
 #include "nmpc_sim/models/plant.h"
 
@@ -111,6 +113,18 @@ class PathConstraints {
   const expr::CompiledEquations* program(int group) const { return programs_[group].get(); }
   /// True when some constraint reads t.
   bool reads_time() const { return reads_time_; }
+  /// Whether constraint i reads a control (structurally).
+  bool reads_control(int i) const { return reads_control_[static_cast<std::size_t>(i)]; }
+
+  /// g_i(x, u, t) for every constraint i (size()); u may be empty when
+  /// `state_only`, then only the state-only constraints are evaluated and
+  /// the others are NaN. Allocates its own workspaces (for reports, not for
+  /// the solver's loops).
+  Eigen::VectorXd Values(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t,
+                         bool state_only) const;
+  /// How far g lies outside [lower, upper] (0 inside; +inf for a NaN or
+  /// infinite g).
+  static double Violation(const PathConstraintSpec& spec, double g);
 
  private:
   std::vector<PathConstraintSpec> specs_;
@@ -118,6 +132,7 @@ class PathConstraints {
   std::vector<int> members_[kNumGroups];
   std::shared_ptr<const expr::CompiledEquations> programs_[kNumGroups];
   bool reads_time_ = false;
+  std::vector<bool> reads_control_;
 };
 
 }  // namespace nmpc

@@ -13,6 +13,7 @@
 #include "nmpc_sim/runner/run_summary.h"
 #include "nmpc_sim/runner/sampled_loop_setup.h"
 #include "nmpc_sim/runner/scenario_objects.h"
+#include "nmpc_sim/runner/solver_options.h"
 #include "nmpc_sim/scenario/scenario_resolve.h"
 #include "nmpc_sim/scenario/scenario_io.h"
 #include "nmpc_sim/simulation/disturbance.h"
@@ -173,9 +174,22 @@ RunReport RunScenario(const Scenario& scenario, const RunOptions& options) {
                          n.x_upper.is_set ? n.x_upper.Resolve(nx, inf) : Eigen::VectorXd(), result,
                          &degradation);
   }
+  // The path constraints along the closed loop: state-only ones on every
+  // row, ones reading a control on the sample rows with the applied control.
+  nlohmann::ordered_json path_constraints_json;
+  if (scenario.controller && scenario.controller->type == "nmpc" &&
+      !scenario.controller->nmpc.constraints.empty()) {
+    std::vector<PathConstraintSpec> specs;
+    for (const ConstraintSpec& c : scenario.controller->nmpc.constraints)
+      specs.push_back(ToPathConstraintSpec(c));
+    const PathConstraints constraints(specs, *model);
+    path_constraints_json = CheckPathConstraintRows(constraints, result.times, result.states,
+                                                    result.controls, result.is_sample, &degradation);
+  }
   const RunStatus status = ClassifyRun(result.ok, degradation);
   summary["status"] = RunStatusName(status);
   summary["degradation"] = degradation.ToJson();
+  if (!path_constraints_json.is_null()) summary["path_constraints"] = path_constraints_json;
   // A clipped law (the LQR controllers' u_lower / u_upper): how often the
   // clip was active (recorded; not itself a degradation).
   Saturation saturation;

@@ -42,6 +42,8 @@ nlohmann::ordered_json Degradation::ToJson() const {
     for (const auto& [name, value] : max_bound_excess) excess[name] = value;
     j["max_state_bound_excess"] = excess;
   }
+  j["path_constraint_violation_rows"] = path_constraint_violation_rows;
+  j["first_path_constraint_violation_t"] = TimeOrNull(first_path_constraint_violation_t);
   return j;
 }
 
@@ -61,6 +63,11 @@ std::string Degradation::Brief() const {
     parts.push_back(fmt::format("state bounds left at {} row{} (first: {} at t = {} s)",
                                 bound_violation_rows, bound_violation_rows == 1 ? "" : "s",
                                 first_violated_state, FormatNumber(first_bound_violation_t)));
+  if (path_constraint_violation_rows > 0)
+    parts.push_back(fmt::format("hard path constraints violated at {} row{} (first at t = {} s)",
+                                path_constraint_violation_rows,
+                                path_constraint_violation_rows == 1 ? "" : "s",
+                                FormatNumber(first_path_constraint_violation_t)));
   std::string out;
   for (size_t i = 0; i < parts.size(); ++i) out += (i ? ", " : "") + parts[i];
   return out;
@@ -121,6 +128,56 @@ void CountBoundViolations(const std::vector<std::string>& state_names,
   d->max_bound_excess.clear();
   for (Eigen::Index i = 0; i < nx; ++i)
     if (excess[i] > 0.0) d->max_bound_excess.emplace_back(state_names[i], excess[i]);
+}
+
+nlohmann::ordered_json CheckPathConstraintRows(const PathConstraints& constraints,
+                                               const std::vector<double>& times,
+                                               const std::vector<Eigen::VectorXd>& states,
+                                               const std::vector<Eigen::VectorXd>& controls,
+                                               const std::vector<bool>& with_control,
+                                               Degradation* d) {
+  const int n = constraints.size();
+  std::vector<double> worst(static_cast<std::size_t>(n), 0.0);
+  std::vector<double> first(static_cast<std::size_t>(n), Degradation::kNever);
+  for (std::size_t row = 0; row < states.size() && row < times.size(); ++row) {
+    if (states[row].size() != constraints.num_states()) continue;
+    const bool u_here = row < with_control.size() && with_control[row] && row < controls.size() &&
+                        controls[row].size() == constraints.num_controls();
+    const Eigen::VectorXd g = constraints.Values(
+        states[row], u_here ? controls[row] : Eigen::VectorXd(), times[row], !u_here);
+    bool hard_row = false;
+    for (int i = 0; i < n; ++i) {
+      if (constraints.reads_control(i) && !u_here) continue;
+      const PathConstraintSpec& spec = constraints.spec(i);
+      const double e = PathConstraints::Violation(spec, g(i));
+      worst[static_cast<std::size_t>(i)] = std::max(worst[static_cast<std::size_t>(i)], e);
+      const double bound = g(i) < spec.lower ? spec.lower : spec.upper;
+      if (!(e > kBoundTolerance * (1.0 + std::abs(bound)))) continue;
+      if (std::isnan(first[static_cast<std::size_t>(i)])) first[static_cast<std::size_t>(i)] = times[row];
+      if (!spec.soft) hard_row = true;
+    }
+    if (hard_row && d->path_constraint_violation_rows++ == 0)
+      d->first_path_constraint_violation_t = times[row];
+  }
+  auto number = [](double v) {
+    return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json();
+  };
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (int i = 0; i < n; ++i) {
+    const PathConstraintSpec& spec = constraints.spec(i);
+    nlohmann::ordered_json item;
+    item["expr"] = spec.expr;
+    item["lower"] = number(spec.lower);
+    item["upper"] = number(spec.upper);
+    item["soft"] = spec.soft;
+    // +inf (a non-finite value) is written as the string "inf": JSON has no infinity.
+    item["max_violation"] = std::isfinite(worst[static_cast<std::size_t>(i)])
+                                ? nlohmann::ordered_json(worst[static_cast<std::size_t>(i)])
+                                : nlohmann::ordered_json("inf");
+    item["first_violation_time"] = TimeOrNull(first[static_cast<std::size_t>(i)]);
+    list.push_back(item);
+  }
+  return list;
 }
 
 RunStatus ClassifyRun(bool completed, const Degradation& d) {

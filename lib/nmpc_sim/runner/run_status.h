@@ -20,6 +20,7 @@
 
 #include "nmpc_sim/controllers/controller.h"
 #include "nmpc_sim/models/plant.h"
+#include "nmpc_sim/ocp/path_constraints.h"
 #include "nmpc_sim/simulation/simulator.h"
 
 namespace nmpc {
@@ -53,7 +54,16 @@ struct Degradation {
   std::string first_violated_state;
   std::vector<std::pair<std::string, double>> max_bound_excess;
 
-  bool any() const { return failed_solves > 0 || fallbacks > 0 || bound_violation_rows > 0; }
+  /// Rows at which some HARD path constraint is violated by more than
+  /// kBoundTolerance (1 + |bound|), and the first such row's time (soft
+  /// constraints are reported, never counted).
+  int path_constraint_violation_rows = 0;
+  double first_path_constraint_violation_t = kNever;
+
+  bool any() const {
+    return failed_solves > 0 || fallbacks > 0 || bound_violation_rows > 0 ||
+           path_constraint_violation_rows > 0;
+  }
   /// The JSON object summary.json carries under "degradation".
   nlohmann::ordered_json ToJson() const;
   /// One clause for the terminal, e.g. "25 of 26 solves failed (first at
@@ -72,6 +82,20 @@ void CountSolveDegradation(const std::vector<SolveRecord>* solves, Degradation* 
 void CountBoundViolations(const std::vector<std::string>& state_names,
                           const Eigen::VectorXd& x_lower, const Eigen::VectorXd& x_upper,
                           const SimulationResult& result, Degradation* d);
+
+/// Evaluates every path constraint on the rows given: state-only ones on
+/// every row, ones reading a control on the rows with with_control[row]
+/// (controls[row] is then the applied control). Returns, per constraint,
+/// {expr, lower, upper, soft, max_violation, first_violation_time} (the
+/// largest distance outside [lower, upper], +inf for a non-finite value;
+/// the first row beyond the tolerance, null if none), and counts the rows
+/// with a hard violation beyond kBoundTolerance (1 + |bound|) into `d`.
+nlohmann::ordered_json CheckPathConstraintRows(const PathConstraints& constraints,
+                                               const std::vector<double>& times,
+                                               const std::vector<Eigen::VectorXd>& states,
+                                               const std::vector<Eigen::VectorXd>& controls,
+                                               const std::vector<bool>& with_control,
+                                               Degradation* d);
 
 /// failed if !completed, else degraded if d.any(), else ok.
 RunStatus ClassifyRun(bool completed, const Degradation& d);

@@ -220,6 +220,7 @@ RunReport RunTrajopt(const Scenario& scenario, const RunOptions& options) {
   const IpoptSolver::Summary solve = solver.Solve(transcription->MakeGuess(X_guess, U_guess));
   Eigen::MatrixXd X, U;
   transcription->Extract(solver.solution(), &X, &U);
+  const Eigen::Index plan_control_rows = U.rows();
   if (U.rows() == spec.N) {  // DT: hold the last control at the last knot
     U.conservativeResize(spec.N + 1, Eigen::NoChange);
     U.row(spec.N) = U.row(spec.N - 1);
@@ -287,6 +288,32 @@ RunReport RunTrajopt(const Scenario& scenario, const RunOptions& options) {
       spec.x_upper.is_set ? spec.x_upper.Resolve(nx, inf) : Eigen::VectorXd();
   Degradation degradation;
   degradation.solves = 1;
+  // The path constraints: on the plan's knots (reported; the solve's own
+  // status judges the plan) and on the executing replay's rows (every row
+  // carries its applied control), which degrades the run like the bounds.
+  std::unique_ptr<PathConstraints> path;
+  if (!spec.constraints.empty()) {
+    std::vector<PathConstraintSpec> specs;
+    for (const ConstraintSpec& c : spec.constraints) specs.push_back(ToPathConstraintSpec(c));
+    path = std::make_unique<PathConstraints>(specs, *plant);
+    std::vector<double> times;
+    std::vector<Eigen::VectorXd> xs, us;
+    std::vector<bool> with_control;
+    for (int k = 0; k <= spec.N; ++k) {
+      times.push_back(knot_times(k));
+      xs.push_back(X.row(k).transpose());
+      us.push_back(U.row(k).transpose());
+      with_control.push_back(k < plan_control_rows);
+    }
+    Degradation plan_only;
+    summary["path_constraints"] = CheckPathConstraintRows(*path, times, xs, us, with_control, &plan_only);
+  }
+  auto replay_path = [&](const SimulationResult& r, Json* replay, Degradation* d) {
+    if (!path) return;
+    Degradation own;
+    (*replay)["path_constraints"] = CheckPathConstraintRows(
+        *path, r.times, r.states, r.controls, std::vector<bool>(r.times.size(), true), d ? d : &own);
+  };
   Json replays = Json::object();
   bool replays_ok = true;
   std::string brief_replays;
@@ -301,6 +328,7 @@ RunReport RunTrajopt(const Scenario& scenario, const RunOptions& options) {
       replays["open_loop"]["state_bound_violation_rows"] = open_loop_bounds.bound_violation_rows;
     if (!scenario.replay.stabilized)
       CountBoundViolations(plant->state_names(), x_lower, x_upper, r, &degradation);
+    replay_path(r, &replays["open_loop"], scenario.replay.stabilized ? nullptr : &degradation);
     brief_replays += ", open loop " + GoalBrief(*plant, replays["open_loop"]);
   }
   if (scenario.replay.stabilized) {
@@ -314,6 +342,7 @@ RunReport RunTrajopt(const Scenario& scenario, const RunOptions& options) {
     const bool clipped = CountSaturation(*lqr, plant->control_names(), r, &saturation);
     if (clipped) replays["stabilized"]["saturation"] = saturation.ToJson();
     CountBoundViolations(plant->state_names(), x_lower, x_upper, r, &degradation);
+    replay_path(r, &replays["stabilized"], &degradation);
     brief_replays += fmt::format(", stabilized {} (largest deviation from the plan: {}{})",
                                  GoalBrief(*plant, replays["stabilized"]),
                                  DeviationBrief(*plant, replays["stabilized"]),

@@ -682,6 +682,21 @@ class Checker {
       }
       try {
         const PathConstraints compiled({spec}, *model);
+        // Before any solve: the value at the initial point (x0, t0), with
+        // u = 0 for a constraint reading a control when the reference has
+        // no control part (with one, the first control is the reference's,
+        // not known here, and such a constraint is not checked).
+        const Eigen::VectorXd& x0 = s_.plant.x0.values;
+        const bool state_only = reference_has_control_;
+        if (!s_.plant.x0.from_reference && x0.size() == model->num_states() &&
+            x0.allFinite() && !(state_only && compiled.reads_control(0))) {
+          const double g = compiled.Values(x0, Eigen::VectorXd(), s_.simulation.t0, state_only)(0);
+          if (!std::isfinite(g))
+            Error(item + ".expr",
+                  fmt::format("'{}' is not finite at the initial point (x0, t0 = {}{}): {}", c.expr,
+                              s_.simulation.t0, compiled.reads_control(0) ? ", u = 0" : "",
+                              std::isnan(g) ? "nan" : g > 0 ? "inf" : "-inf"));
+        }
       } catch (const PathConstraintError& e) {
         std::string field = e.field();
         if (field == "lower" && !c.lower) field = "";
