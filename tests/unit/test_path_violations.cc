@@ -1,0 +1,124 @@
+// The path constraints' report in summary.json: per constraint, the largest
+// violation along the rows it can be evaluated on (a trajopt's plan knots
+// and replays, a run's closed-loop rows), checked against the written CSVs;
+// a hard constraint the closed loop violates degrades the run, a soft one
+// is only reported; a constraint that is not finite at the initial point is
+// refused before any solve.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include "nmpc_sim/runner/run_scenario.h"
+#include "nmpc_sim/runner/run_trajopt.h"
+#include "nmpc_sim/scenario/scenario_io.h"
+#include "test_support.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kSource = NMPC_SIM_SOURCE_DIR;
+constexpr double kBobMass = 1.0;  // kg, the plant's bob (set explicitly)
+
+nlohmann::json ReadJson(const fs::path& p) { return nlohmann::json::parse(nmpc_test::ReadText(p)); }
+
+// max over the CSV's rows of lower - g(row) (0 when all are inside).
+template <class G>
+double LargestShortfall(const nmpc_test::Csv& csv, double lower, G g) {
+  double worst = 0.0;
+  for (const auto& row : csv.rows) worst = std::max(worst, lower - g(row));
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE("the obstacle plan's path constraint report: the plan keeps out, the replays are measured",
+          "[path][scenario]") {
+  const nmpc::Scenario s =
+      nmpc::LoadScenario((kSource / "scenarios/planar_quadrotor_obstacle.yaml").string());
+  const fs::path dir = nmpc_test::FreshDir("nmpc_sim_pviol_", "obstacle");
+  REQUIRE(nmpc::RunTrajopt(s, {dir.string(), false, {}}).ok);
+  const nlohmann::json j = ReadJson(dir / "summary.json");
+  REQUIRE(j.contains("path_constraints"));
+  REQUIRE(j["path_constraints"].size() == 1);
+  const nlohmann::json& c = j["path_constraints"][0];
+  CHECK(c["expr"] == "(x - 1.0)^2 + (y - 0.6)^2");
+  CHECK(c["lower"].get<double>() == 0.1225);
+  CHECK(c["upper"].is_null());
+  CHECK(c["soft"] == false);
+  CHECK(c["max_violation"].get<double>() >= 0.0);
+  CHECK(c["max_violation"].get<double>() <= 1e-6);
+  CHECK(c["first_violation_time"].is_null());
+  auto g = [](const nmpc_test::Csv& csv) {
+    const int x = csv.column("x"), y = csv.column("y");
+    REQUIRE(x >= 0);
+    REQUIRE(y >= 0);
+    return [x, y](const std::vector<double>& r) {
+      return (r[x] - 1.0) * (r[x] - 1.0) + (r[y] - 0.6) * (r[y] - 0.6);
+    };
+  };
+  const nmpc_test::Csv plan = nmpc_test::ReadCsv(dir / "plan.csv");
+  CHECK(c["max_violation"].get<double>() ==
+        Approx(LargestShortfall(plan, 0.1225, g(plan))).margin(1e-9));
+  // The continuous replays cut the disc between knots: measured from their
+  // own rows, as their CSVs show.
+  for (const char* replay : {"open_loop", "stabilized"}) {
+    INFO(replay);
+    REQUIRE(j["replays"].contains(replay));
+    const nlohmann::json& r = j["replays"][replay]["path_constraints"][0];
+    const nmpc_test::Csv csv = nmpc_test::ReadCsv(dir / (std::string(replay) + ".csv"));
+    CHECK(r["max_violation"].get<double>() ==
+          Approx(LargestShortfall(csv, 0.1225, g(csv))).margin(1e-6));
+  }
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a closed loop that violates a hard path constraint is degraded; a soft one is reported",
+          "[path][scenario]") {
+  // The pendulum NMPC from theta = 1 to rest, kept at theta >= 0.9: the
+  // controller's model has 70 % of the bob's mass, so the torque that holds
+  // the model on the boundary lets the real pendulum sag below it.
+  nmpc::Scenario base = nmpc::LoadScenario((kSource / "scenarios/pendulum_nmpc_dt.yaml").string());
+  base.simulation.t_end = 2.0;
+  nmpc::ConstraintSpec c;
+  c.expr = "theta";
+  c.lower = 0.9;
+  base.controller->nmpc.constraints = {c};
+  for (int soft = 0; soft < 2; ++soft) {
+    INFO((soft ? "soft" : "hard"));
+    nmpc::Scenario s = base;
+    if (soft) s.controller->nmpc.constraints[0].soft = nmpc::SoftSpec{100.0, "l1"};
+    s.controller->model = nmpc::PlantSpec{};
+    s.plant.params["m"] = kBobMass;
+    s.controller->model->params["m"] = 0.7 * kBobMass;
+    const fs::path dir = nmpc_test::FreshDir("nmpc_sim_pviol_", soft ? "soft" : "hard");
+    const nmpc::RunReport report = nmpc::RunScenario(s, {dir.string(), false, {}});
+    REQUIRE(report.ok);
+    const nlohmann::json j = ReadJson(dir / "summary.json");
+    INFO(j.dump(2));
+    CHECK(j["degradation"]["failed_solves"] == 0);
+    const nlohmann::json& p = j["path_constraints"][0];
+    const nmpc_test::Csv csv = nmpc_test::ReadCsv(dir / "trajectory.csv");
+    const int theta = csv.column("theta");
+    REQUIRE(theta >= 0);
+    const double shortfall =
+        LargestShortfall(csv, 0.9, [theta](const std::vector<double>& r) { return r[theta]; });
+    CHECK(shortfall > 1e-3);
+    CHECK(p["max_violation"].get<double>() == Approx(shortfall).margin(1e-6));
+    CHECK(p["first_violation_time"].is_number());
+    CHECK(p["soft"] == (soft == 1));
+    if (soft) {
+      CHECK(j["degradation"]["path_constraint_violation_rows"] == 0);
+      CHECK(j["status"] == "ok");
+    } else {
+      CHECK(j["degradation"]["path_constraint_violation_rows"].get<int>() > 0);
+      CHECK(j["status"] == "degraded");
+      CHECK(report.status == nmpc::RunStatus::kDegraded);
+    }
+    fs::remove_all(dir);
+  }
+}
