@@ -80,7 +80,7 @@ TEST_CASE("the obstacle plan's path constraint report: the plan keeps out, the r
 TEST_CASE("a closed loop that violates a hard path constraint is degraded; a soft one is reported",
           "[path][scenario]") {
   // The pendulum NMPC from theta = 1 to rest, kept at theta >= 0.9: the
-  // controller's model has 70 % of the bob's mass, so the torque that holds
+  // controller's model has 80 % of the bob's mass, so the torque that holds
   // the model on the boundary lets the real pendulum sag below it.
   nmpc::Scenario base = nmpc::LoadScenario((kSource / "scenarios/pendulum_nmpc_dt.yaml").string());
   base.simulation.t_end = 2.0;
@@ -94,7 +94,7 @@ TEST_CASE("a closed loop that violates a hard path constraint is degraded; a sof
     if (soft) s.controller->nmpc.constraints[0].soft = nmpc::SoftSpec{100.0, "l1"};
     s.controller->model = nmpc::PlantSpec{};
     s.plant.params["m"] = kBobMass;
-    s.controller->model->params["m"] = 0.7 * kBobMass;
+    s.controller->model->params["m"] = 0.8 * kBobMass;
     const fs::path dir = nmpc_test::FreshDir("nmpc_sim_pviol_", soft ? "soft" : "hard");
     const nmpc::RunReport report = nmpc::RunScenario(s, {dir.string(), false, {}});
     REQUIRE(report.ok);

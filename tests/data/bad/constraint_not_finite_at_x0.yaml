@@ -5,6 +5,7 @@ plant:
   x0: [0.1, 0]
 controller:
   type: nmpc
+  method: direct_transcription
   N: 10
   dt: 0.05
   Q: 1
