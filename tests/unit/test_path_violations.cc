@@ -64,8 +64,11 @@ TEST_CASE("the obstacle plan's path constraint report: the plan keeps out, the r
   const nmpc_test::Csv plan = nmpc_test::ReadCsv(dir / "plan.csv");
   CHECK(c["max_violation"].get<double>() ==
         Approx(LargestShortfall(plan, 0.1225, g(plan))).margin(1e-9));
-  // The continuous replays cut the disc between knots: measured from their
-  // own rows, as their CSVs show.
+  // The plan keeps out, so the run is not degraded; the continuous replays
+  // cut the disc between knots: measured from their own rows, as their CSVs
+  // show, and reported without degrading the run.
+  CHECK(j["status"] == "ok");
+  CHECK(j["degradation"]["path_constraint_violation_rows"] == 0);
   for (const char* replay : {"open_loop", "stabilized"}) {
     INFO(replay);
     REQUIRE(j["replays"].contains(replay));
@@ -73,6 +76,8 @@ TEST_CASE("the obstacle plan's path constraint report: the plan keeps out, the r
     const nmpc_test::Csv csv = nmpc_test::ReadCsv(dir / (std::string(replay) + ".csv"));
     CHECK(r["max_violation"].get<double>() ==
           Approx(LargestShortfall(csv, 0.1225, g(csv))).margin(1e-6));
+    CHECK(r["max_violation"].get<double>() > 1e-4);
+    CHECK(j["replays"][replay]["path_constraint_violation_rows"].get<int>() > 0);
   }
   fs::remove_all(dir);
 }

@@ -3,8 +3,10 @@
 //
 // A run is
 //   ok       : it reached its end, every solve succeeded, no fallback was
-//              applied, and the plant stayed inside the scenario's state
-//              bounds (its declared safe region, if it has one);
+//              applied, the plant stayed inside the scenario's state
+//              bounds (its declared safe region, if it has one), and no hard
+//              path constraint was violated beyond kBoundTolerance (a run:
+//              on the closed-loop rows; a trajopt: on the plan's knots);
 //   degraded : it reached its end, but at least one of those did not hold;
 //   failed   : it did not reach its end (a fault, a failed plan).
 // The command line maps them to exit codes 0, 3 and 1 (--allow-degraded

@@ -288,9 +288,11 @@ RunReport RunTrajopt(const Scenario& scenario, const RunOptions& options) {
       spec.x_upper.is_set ? spec.x_upper.Resolve(nx, inf) : Eigen::VectorXd();
   Degradation degradation;
   degradation.solves = 1;
-  // The path constraints: on the plan's knots (reported; the solve's own
-  // status judges the plan) and on the executing replay's rows (every row
-  // carries its applied control), which degrades the run like the bounds.
+  // The path constraints: on the plan's knots, where they are imposed (a
+  // hard one violated there degrades the run), and on each replay's rows
+  // (every row carries its applied control): reported with their own count,
+  // never a degradation (the continuous replay may cut a constraint between
+  // knots, which the plan does not promise).
   std::unique_ptr<PathConstraints> path;
   if (!spec.constraints.empty()) {
     std::vector<PathConstraintSpec> specs;
@@ -305,14 +307,14 @@ RunReport RunTrajopt(const Scenario& scenario, const RunOptions& options) {
       us.push_back(U.row(k).transpose());
       with_control.push_back(k < plan_control_rows);
     }
-    Degradation plan_only;
-    summary["path_constraints"] = CheckPathConstraintRows(*path, times, xs, us, with_control, &plan_only);
+    summary["path_constraints"] = CheckPathConstraintRows(*path, times, xs, us, with_control, &degradation);
   }
-  auto replay_path = [&](const SimulationResult& r, Json* replay, Degradation* d) {
+  auto replay_path = [&](const SimulationResult& r, Json* replay) {
     if (!path) return;
     Degradation own;
     (*replay)["path_constraints"] = CheckPathConstraintRows(
-        *path, r.times, r.states, r.controls, std::vector<bool>(r.times.size(), true), d ? d : &own);
+        *path, r.times, r.states, r.controls, std::vector<bool>(r.times.size(), true), &own);
+    (*replay)["path_constraint_violation_rows"] = own.path_constraint_violation_rows;
   };
   Json replays = Json::object();
   bool replays_ok = true;
@@ -328,7 +330,7 @@ RunReport RunTrajopt(const Scenario& scenario, const RunOptions& options) {
       replays["open_loop"]["state_bound_violation_rows"] = open_loop_bounds.bound_violation_rows;
     if (!scenario.replay.stabilized)
       CountBoundViolations(plant->state_names(), x_lower, x_upper, r, &degradation);
-    replay_path(r, &replays["open_loop"], scenario.replay.stabilized ? nullptr : &degradation);
+    replay_path(r, &replays["open_loop"]);
     brief_replays += ", open loop " + GoalBrief(*plant, replays["open_loop"]);
   }
   if (scenario.replay.stabilized) {
@@ -342,7 +344,7 @@ RunReport RunTrajopt(const Scenario& scenario, const RunOptions& options) {
     const bool clipped = CountSaturation(*lqr, plant->control_names(), r, &saturation);
     if (clipped) replays["stabilized"]["saturation"] = saturation.ToJson();
     CountBoundViolations(plant->state_names(), x_lower, x_upper, r, &degradation);
-    replay_path(r, &replays["stabilized"], &degradation);
+    replay_path(r, &replays["stabilized"]);
     brief_replays += fmt::format(", stabilized {} (largest deviation from the plan: {}{})",
                                  GoalBrief(*plant, replays["stabilized"]),
                                  DeviationBrief(*plant, replays["stabilized"]),
