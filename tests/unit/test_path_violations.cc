@@ -12,7 +12,10 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include "nmpc_sim/models/plant_factory.h"
+#include "nmpc_sim/ocp/path_constraints.h"
 #include "nmpc_sim/runner/run_scenario.h"
+#include "nmpc_sim/runner/run_status.h"
 #include "nmpc_sim/runner/run_trajopt.h"
 #include "nmpc_sim/scenario/scenario_io.h"
 #include "test_support.h"
@@ -126,4 +129,52 @@ TEST_CASE("a closed loop that violates a hard path constraint is degraded; a sof
     }
     fs::remove_all(dir);
   }
+}
+
+TEST_CASE("CheckPathConstraintRows: which rows each constraint is read on, soft never counted",
+          "[path]") {
+  auto plant = nmpc::MakePlant("pendulum");
+  nmpc::PathConstraintSpec state_only, with_u, soft;
+  state_only.expr = "theta";
+  state_only.upper = 1.0;
+  with_u.expr = "tau";
+  with_u.lower = 0.0;
+  soft.expr = "omega";
+  soft.upper = 0.0;
+  soft.soft = true;
+  soft.weight = 1.0;
+  const nmpc::PathConstraints c({state_only, with_u, soft}, *plant);
+  // Row 1 breaks theta <= 1 by 0.5 and tau >= 0 by 2, but has no control:
+  // only theta counts there; row 2 breaks tau by 3 with its control; omega
+  // (soft) is above 0 on every row.
+  const std::vector<double> t = {0.0, 0.1, 0.2};
+  const std::vector<Eigen::VectorXd> x = {Eigen::Vector2d(0.0, 1.0), Eigen::Vector2d(1.5, 1.0),
+                                          Eigen::Vector2d(0.5, 2.0)};
+  const std::vector<Eigen::VectorXd> u = {Eigen::VectorXd::Constant(1, 1.0),
+                                          Eigen::VectorXd::Constant(1, -2.0),
+                                          Eigen::VectorXd::Constant(1, -3.0)};
+  nmpc::Degradation d;
+  const nlohmann::ordered_json j = nmpc::CheckPathConstraintRows(c, t, x, u, {true, false, true}, &d);
+  REQUIRE(j.size() == 3);
+  CHECK(j[0]["max_violation"].get<double>() == Approx(0.5));
+  CHECK(j[0]["first_violation_time"].get<double>() == 0.1);
+  CHECK(j[1]["max_violation"].get<double>() == Approx(3.0));
+  CHECK(j[1]["first_violation_time"].get<double>() == 0.2);
+  CHECK(j[2]["max_violation"].get<double>() == Approx(2.0));
+  CHECK(j[2]["first_violation_time"].get<double>() == 0.0);
+  CHECK(j[2]["soft"] == true);
+  // Hard violations at rows 1 and 2 only (row 0's is soft).
+  CHECK(d.path_constraint_violation_rows == 2);
+  CHECK(d.first_path_constraint_violation_t == 0.1);
+  CHECK(d.any());
+  // A non-finite value is an infinite violation, written "inf".
+  nmpc::PathConstraintSpec log_spec;
+  log_spec.expr = "log(theta)";
+  log_spec.upper = 0.0;
+  const nmpc::PathConstraints l({log_spec}, *plant);
+  nmpc::Degradation d2;
+  const nlohmann::ordered_json k =
+      nmpc::CheckPathConstraintRows(l, {0.0}, {Eigen::Vector2d(-1.0, 0.0)}, {}, {false}, &d2);
+  CHECK(k[0]["max_violation"] == "inf");
+  CHECK(d2.path_constraint_violation_rows == 1);
 }
