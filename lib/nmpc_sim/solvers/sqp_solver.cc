@@ -155,7 +155,9 @@ SqpSolver::SqpSolver(Transcription* transcription, const Options& options)
     w.H.setZero(nv, nv);
     w.block.setZero(nv, nv);
     w.tmp.setZero(nv, nv);
-    w.eig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(nv);
+    // Sized by one decomposition (of I): move-assigning a sized solver reads
+    // Eigen's uninitialised info field (UBSan).
+    w.eig.compute(Eigen::MatrixXd::Identity(nv, nv));
   }
   dims_.nx = nx_;
   dims_.nu = nu_;
