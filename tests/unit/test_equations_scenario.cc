@@ -40,27 +40,8 @@ controller: {type: constant, u: 0.5}
 simulation: {t_end: 1}
 )";
 
-struct Csv {
-  std::vector<std::string> header;
-  std::vector<std::vector<double>> rows;
-};
-
-Csv ReadCsv(const fs::path& path) {
-  Csv csv;
-  std::ifstream in(path);
-  REQUIRE(in);
-  std::string line;
-  std::getline(in, line);
-  std::stringstream hs(line);
-  for (std::string cell; std::getline(hs, cell, ',');) csv.header.push_back(cell);
-  while (std::getline(in, line)) {
-    std::stringstream ss(line);
-    std::vector<double> row;
-    for (std::string cell; std::getline(ss, cell, ',');) row.push_back(std::stod(cell));
-    csv.rows.push_back(row);
-  }
-  return csv;
-}
+using nmpc_test::Csv;
+using nmpc_test::ReadCsv;
 
 fs::path FreshDir(const std::string& name) { return nmpc_test::FreshDir("nmpc_sim_equations_", name); }
 

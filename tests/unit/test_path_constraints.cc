@@ -30,33 +30,8 @@ namespace {
 
 const fs::path kSource = NMPC_SIM_SOURCE_DIR;
 
-struct Csv {
-  std::vector<std::string> header;
-  std::vector<std::vector<double>> rows;
-  int Column(const std::string& name) const {
-    for (std::size_t i = 0; i < header.size(); ++i)
-      if (header[i] == name) return static_cast<int>(i);
-    FAIL("no column " << name);
-    return -1;
-  }
-};
-
-Csv ReadCsv(const fs::path& path) {
-  Csv csv;
-  std::ifstream in(path);
-  REQUIRE(in);
-  std::string line;
-  std::getline(in, line);
-  std::stringstream hs(line);
-  for (std::string cell; std::getline(hs, cell, ',');) csv.header.push_back(cell);
-  while (std::getline(in, line)) {
-    std::stringstream ss(line);
-    std::vector<double> row;
-    for (std::string cell; std::getline(ss, cell, ',');) row.push_back(std::stod(cell));
-    csv.rows.push_back(row);
-  }
-  return csv;
-}
+using nmpc_test::Csv;
+using nmpc_test::ReadCsv;
 
 fs::path FreshDir(const std::string& name) { return nmpc_test::FreshDir("nmpc_sim_path_", name); }
 

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include <catch2/catch.hpp>
+
 namespace nmpc_test {
 
 namespace fs = std::filesystem;
@@ -49,11 +51,19 @@ struct Csv {
       if (header[i] == name) return static_cast<int>(i);
     return -1;
   }
+  /// The column named `name`; the test fails if there is none.
+  int Column(const std::string& name) const {
+    const int i = column(name);
+    if (i < 0) FAIL("no column " << name);
+    return i;
+  }
 };
 
+/// The test fails if the file cannot be opened.
 inline Csv ReadCsv(const fs::path& path) {
   Csv csv;
   std::ifstream in(path);
+  REQUIRE(in);
   std::string line;
   std::getline(in, line);
   std::stringstream hs(line);
