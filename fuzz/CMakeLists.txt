@@ -8,7 +8,13 @@ set(NMPC_SIM_FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined
 set(NMPC_SIM_LIB_DIR ${PROJECT_SOURCE_DIR}/lib/nmpc_sim)
 add_executable(fuzz_scenario
   fuzz_scenario.cc
-  ${NMPC_SIM_LIB_DIR}/scenario/scenario_io.cc
+  ${NMPC_SIM_LIB_DIR}/scenario/scenario_reader.cc
+  ${NMPC_SIM_LIB_DIR}/scenario/scenario_writer.cc
+  ${NMPC_SIM_LIB_DIR}/scenario/scenario_documenter.cc
+  ${NMPC_SIM_LIB_DIR}/scenario/scenario_overrides.cc
+  ${NMPC_SIM_LIB_DIR}/scenario/scenario_issue.cc
+  ${NMPC_SIM_LIB_DIR}/scenario/scenario_specs.cc
+  ${NMPC_SIM_LIB_DIR}/scenario/scenario_text.cc
   ${NMPC_SIM_LIB_DIR}/scenario/scenario_validate.cc
   ${NMPC_SIM_LIB_DIR}/scenario/scenario_names.cc
   ${NMPC_SIM_LIB_DIR}/io/atomic_output.cc

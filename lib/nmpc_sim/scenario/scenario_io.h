@@ -1,5 +1,10 @@
 #pragma once
-// Reading, validating, writing and documenting scenarios.
+// Reading, validating, writing and documenting scenarios. Implemented by
+// concept: scenario_reader.cc (LoadScenario*), scenario_overrides.cc
+// (ParseOverride and applying --set), scenario_writer.cc (WriteScenarioYaml),
+// scenario_documenter.cc (DescribeScenarioKeys, ScenarioKeysMarkdown),
+// scenario_issue.cc (ScenarioIssue, ScenarioError), scenario_text.cc (the
+// text's UTF-8 and one-document checks).
 
 #include <stdexcept>
 #include <string>
