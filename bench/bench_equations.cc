@@ -13,7 +13,7 @@
 #include "nmpc_sim/models/equations_plant.h"
 #include "nmpc_sim/models/hessian_structure.h"
 #include "nmpc_sim/models/plant_factory.h"
-#include "nmpc_sim/ocp/make_transcription.h"
+#include "nmpc_sim/ocp/transcription_registry.h"
 #include "nmpc_sim/scenario/scenario_io.h"
 #include "nmpc_sim/scenario/scenario_plant.h"
 

@@ -13,7 +13,7 @@
 
 #include "nmpc_sim/models/plant_factory.h"
 #include "nmpc_sim/models/quadcopter.h"
-#include "nmpc_sim/ocp/make_transcription.h"
+#include "nmpc_sim/ocp/transcription_registry.h"
 #include "nmpc_sim/references/flatness_reference.h"
 #include "nmpc_sim/solvers/ipopt_solver.h"
 #include "nmpc_sim/solvers/malloc_tuning.h"
@@ -22,7 +22,6 @@ namespace {
 
 using nmpc::IpoptSolver;
 using nmpc::Transcription;
-using nmpc::TranscriptionMethod;
 
 struct Setup {
   std::unique_ptr<nmpc::Plant> plant = nmpc::MakePlant("quadcopter");
@@ -33,7 +32,7 @@ struct Setup {
   Eigen::VectorXd x0, z, z_other, lambda;
   long evaluations = 0;
 
-  explicit Setup(TranscriptionMethod method, int threads = 1) {
+  explicit Setup(const std::string& method, int threads = 1) {
     nmpc::OptimalControlProblem p;
     p.plant = plant.get();
     p.N = 10;
@@ -62,7 +61,8 @@ struct Setup {
   }
 };
 
-TranscriptionMethod Method(int64_t i) { return static_cast<TranscriptionMethod>(i); }
+// Benchmark argument i: the i-th registered method.
+std::string Method(int64_t i) { return nmpc::TranscriptionMethodNames().at(static_cast<std::size_t>(i)); }
 
 void Label(benchmark::State& state, const Setup& s) {
   state.SetLabel(std::string(s.tr->method_name()) + " threads=" + std::to_string(s.tr->num_threads()) +

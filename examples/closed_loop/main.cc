@@ -22,7 +22,7 @@ int main() {
   problem.u_lower = Eigen::VectorXd::Constant(1, -10.0);
   problem.u_upper = Eigen::VectorXd::Constant(1, 10.0);
   nmpc::NmpcControllerOptions options;
-  options.method = nmpc::TranscriptionMethod::kDirectTranscription;
+  options.method = "direct_transcription";
   problem.nh = 2;
   auto reference = std::make_shared<nmpc::ConstantReference>(
       2, 1, Eigen::VectorXd::Zero(2), Eigen::VectorXd::Zero(1));

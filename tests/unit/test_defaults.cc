@@ -5,7 +5,7 @@
 
 #include "nmpc_sim/controllers/finite_horizon_lqr_controller.h"
 #include "nmpc_sim/controllers/nmpc_controller.h"
-#include "nmpc_sim/ocp/make_transcription.h"
+#include "nmpc_sim/ocp/transcription_registry.h"
 #include "nmpc_sim/ocp/optimal_control_problem.h"
 #include "nmpc_sim/scenario/scenario.h"
 #include "nmpc_sim/simulation/sampled_loop.h"

@@ -18,7 +18,7 @@
 #include "nmpc_sim/models/autodiff_plant.h"
 #include "nmpc_sim/models/pendulum.h"
 #include "nmpc_sim/models/plant_factory.h"
-#include "nmpc_sim/ocp/make_transcription.h"
+#include "nmpc_sim/ocp/transcription_registry.h"
 #include "nmpc_sim/solvers/ipopt_solver.h"
 #include "nmpc_sim/solvers/linear_solver_probe.h"
 

@@ -13,7 +13,6 @@ using nmpc::MakePlant;
 using nmpc::NmpcController;
 using nmpc::NmpcControllerOptions;
 using nmpc::OptimalControlProblem;
-using nmpc::TranscriptionMethod;
 
 namespace {
 
@@ -51,9 +50,9 @@ OptimalControlProblem PendulumProblem(const nmpc::Plant& plant) {
 
 // The same problem as `method` can state it: direct shooting has no state
 // variables and so no state bounds (its constructor rejects finite ones).
-OptimalControlProblem PendulumProblemFor(const nmpc::Plant& plant, TranscriptionMethod method) {
+OptimalControlProblem PendulumProblemFor(const nmpc::Plant& plant, const std::string& method) {
   OptimalControlProblem p = PendulumProblem(plant);
-  if (method == TranscriptionMethod::kDirectShooting) {
+  if (method == "direct_shooting") {
     p.x_lower.setConstant(-std::numeric_limits<double>::infinity());
     p.x_upper.setConstant(std::numeric_limits<double>::infinity());
   }
@@ -94,10 +93,8 @@ LoopResult RunLoop(NmpcController* controller, const nmpc::Plant& plant, int sam
 
 TEST_CASE("NMPC stabilizes the pendulum with every transcription", "[nmpc]") {
   auto plant = MakePlant("pendulum");
-  for (TranscriptionMethod method : {TranscriptionMethod::kDirectTranscription,
-                                     TranscriptionMethod::kDirectShooting,
-                                     TranscriptionMethod::kHermiteSimpson}) {
-    INFO(nmpc::TranscriptionMethodName(method));
+  for (const std::string method : {"direct_transcription", "direct_shooting", "hermite_simpson"}) {
+    INFO(method);
     NmpcControllerOptions options;
     options.method = method;
     options.record_plans = true;
@@ -107,7 +104,7 @@ TEST_CASE("NMPC stabilizes the pendulum with every transcription", "[nmpc]") {
     const LoopResult r = RunLoop(&controller, *plant, 80);
     // Hermite-Simpson with the reference's linear control hold mis-models the
     // zero-order-hold plant and converges more slowly (see the next test).
-    CHECK(r.final_state.norm() < (method == TranscriptionMethod::kHermiteSimpson ? 0.1 : 1e-2));
+    CHECK(r.final_state.norm() < (method == "hermite_simpson" ? 0.1 : 1e-2));
     REQUIRE(controller.plan_records() != nullptr);
     REQUIRE(controller.plan_records()->size() == 80);
     const nmpc::PlanRecord& plan = controller.plan_records()->front();
@@ -115,7 +112,7 @@ TEST_CASE("NMPC stabilizes the pendulum with every transcription", "[nmpc]") {
     CHECK(plan.states.rows() == 6);
     CHECK(plan.states(0, 0) == Approx(1.0));
     CHECK(plan.controls.rows() == 6);
-    CHECK(std::isnan(plan.controls(5, 0)) == (method != TranscriptionMethod::kHermiteSimpson));
+    CHECK(std::isnan(plan.controls(5, 0)) == (method != "hermite_simpson"));
     // Reset forgets everything: the same run again gives the same records.
     const std::vector<nmpc::SolveRecord> first = *controller.solve_records();
     controller.Reset();
@@ -128,7 +125,7 @@ TEST_CASE("NMPC stabilizes the pendulum with every transcription", "[nmpc]") {
 TEST_CASE("zero-order-hold Hermite-Simpson matches a ZOH plant better", "[nmpc]") {
   auto plant = MakePlant("pendulum");
   NmpcControllerOptions options;
-  options.method = TranscriptionMethod::kHermiteSimpson;
+  options.method = "hermite_simpson";
   OptimalControlProblem p = PendulumProblem(*plant);
   NmpcController linear(p, ZeroReference(), options);
   p.control_hold = OptimalControlProblem::ControlHold::kZeroOrder;
@@ -143,9 +140,7 @@ TEST_CASE("zero-order-hold Hermite-Simpson matches a ZOH plant better", "[nmpc]"
 
 TEST_CASE("NMPC warm start reduces Ipopt iterations", "[nmpc]") {
   auto plant = MakePlant("pendulum");
-  for (TranscriptionMethod method : {TranscriptionMethod::kDirectTranscription,
-                                     TranscriptionMethod::kDirectShooting,
-                                     TranscriptionMethod::kHermiteSimpson}) {
+  for (const std::string method : {"direct_transcription", "direct_shooting", "hermite_simpson"}) {
     NmpcControllerOptions options;
     options.method = method;
     options.warm_start = NmpcControllerOptions::WarmStart::kNone;
@@ -156,7 +151,7 @@ TEST_CASE("NMPC warm start reduces Ipopt iterations", "[nmpc]") {
     const LoopResult rw = RunLoop(&warm, *plant, 20);
     const auto& c = *cold.solve_records();
     const auto& w = *warm.solve_records();
-    INFO(nmpc::TranscriptionMethodName(method)
+    INFO(method
          << ": total iterations over 20 samples, zeros " << rc.total_iterations << ", shift "
          << rw.total_iterations << "; first solve zeros " << c[0].iterations
          << ", x0/u_ref guess " << w[0].iterations);
@@ -217,7 +212,7 @@ TEST_CASE("NMPC records a failed solve and applies the fallback", "[nmpc]") {
 TEST_CASE("NMPC works without reference parts", "[nmpc]") {
   auto plant = MakePlant("pendulum");
   NmpcControllerOptions options;
-  options.method = TranscriptionMethod::kHermiteSimpson;
+  options.method = "hermite_simpson";
   auto ref = std::make_shared<FixedReference>(Eigen::Vector2d(0.2, 0), Eigen::VectorXd::Zero(1),
                                               true, false);
   NmpcController controller(PendulumProblem(*plant), ref, options);
@@ -273,7 +268,7 @@ TEST_CASE("NMPC on_failure use_iterate applies a feasible iterate and warm-start
   for (const bool use_iterate : {false, true}) {
     INFO("use_iterate " << use_iterate);
     NmpcControllerOptions options;
-    options.method = TranscriptionMethod::kDirectShooting;
+    options.method = "direct_shooting";
     options.record_plans = true;
     options.ipopt.max_iter = 1;
     if (use_iterate) options.on_failure = NmpcControllerOptions::OnFailure::kUseIterate;

@@ -15,7 +15,7 @@
 #include <catch2/catch.hpp>
 
 #include "nmpc_sim/models/plant_factory.h"
-#include "nmpc_sim/ocp/make_transcription.h"
+#include "nmpc_sim/ocp/transcription_registry.h"
 #include "nmpc_sim/ocp/path_constraints.h"
 #include "nmpc_sim/runner/run_scenario.h"
 #include "nmpc_sim/runner/run_trajopt.h"

@@ -20,12 +20,11 @@
 #include "nmpc_sim/models/autodiff_plant.h"
 #include "nmpc_sim/models/equations_plant.h"
 #include "nmpc_sim/models/plant_factory.h"
-#include "nmpc_sim/ocp/transcription_capabilities.h"
 #include "nmpc_sim/ocp/direct_shooting.h"
 #include "nmpc_sim/ocp/direct_transcription.h"
 #include "nmpc_sim/ocp/hermite_simpson.h"
 #include "nmpc_sim/ocp/interval_workers.h"
-#include "nmpc_sim/ocp/make_transcription.h"
+#include "nmpc_sim/ocp/transcription_registry.h"
 #include "nmpc_sim/ocp/path_constraints.h"
 #include "nmpc_sim/ocp/rk4_step.h"
 

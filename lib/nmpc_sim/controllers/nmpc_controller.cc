@@ -27,10 +27,15 @@ bool NmpcControllerOptions::IsValid(std::string* error) const {
     return false;
   }
   std::string message;
-  if (solver == Solver::kSqp && method != TranscriptionMethod::kDirectTranscription) {
+  const TranscriptionCapabilities* capabilities = CapabilitiesOf(method);
+  if (!capabilities) {
+    if (error) *error = fmt::format("unknown transcription method '{}'", method);
+    return false;
+  }
+  if (solver == Solver::kSqp && !capabilities->sqp) {
     if (error)
-      *error = fmt::format("solver sqp supports direct_transcription only, not {}",
-                           TranscriptionMethodName(method));
+      *error = fmt::format("solver sqp supports {} only, not {}",
+                           MethodsWith(&TranscriptionCapabilities::sqp), method);
     return false;
   }
   if (solver == Solver::kSqp && !sqp.IsValid(&message)) {

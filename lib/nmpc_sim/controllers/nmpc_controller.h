@@ -77,7 +77,7 @@
 #include <Eigen/Core>
 
 #include "nmpc_sim/controllers/controller.h"
-#include "nmpc_sim/ocp/make_transcription.h"
+#include "nmpc_sim/ocp/transcription_registry.h"
 #include "nmpc_sim/ocp/optimal_control_problem.h"
 #include "nmpc_sim/references/reference.h"
 #include "nmpc_sim/solvers/ipopt_solver.h"
@@ -98,8 +98,8 @@ struct NmpcControllerOptions {
     kIpopt,  ///< Ipopt (default; every transcription)
     kSqp,    ///< SqpSolver (direct transcription only)
   };
-  /// Transcription of the horizon problem.
-  TranscriptionMethod method = TranscriptionMethod::kDirectTranscription;
+  /// Transcription of the horizon problem: a registered method name.
+  std::string method = DefaultNmpcMethod();
   Solver solver = Solver::kIpopt;
   /// SQP options (solver kSqp); max_wall_time and num_threads are taken
   /// from ipopt.max_wall_time and num_threads.

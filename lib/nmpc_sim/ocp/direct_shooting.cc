@@ -1,6 +1,6 @@
 #include "nmpc_sim/ocp/direct_shooting.h"
 
-#include "nmpc_sim/ocp/transcription_capabilities.h"
+#include "nmpc_sim/ocp/transcription_registry.h"
 
 #include <stdexcept>
 
@@ -103,7 +103,7 @@ DirectShooting::~DirectShooting() = default;
 
 DirectShooting::DirectShooting(const OptimalControlProblem& problem)
     : Transcription(problem, problem.N, 0) {
-  RequireSupported(TranscriptionMethod::kDirectShooting, problem);
+  RequireSupported(kMethodName, problem);
   const int n = num_variables(), nv = nx_ + nu_;
   for (int k = 0; k < N_; ++k) steps_.push_back(std::make_unique<Rk4Step>(plant_, dt_, problem.nh));
   const std::vector<int> all = IndexRange(0, N_ * nu_);

@@ -60,7 +60,9 @@ class DirectShooting final : public Transcription {
   explicit DirectShooting(const OptimalControlProblem& problem);
   ~DirectShooting() override;
 
-  const char* method_name() const override { return "direct_shooting"; }
+  /// The name it is registered under (transcription_registry.cc).
+  static constexpr const char* kMethodName = "direct_shooting";
+  const char* method_name() const override { return kMethodName; }
   double Objective(const ConstVectorRef& z) override;
   void Gradient(const ConstVectorRef& z, VectorRef gradient) override;
   void Constraints(const ConstVectorRef& z, VectorRef constraints) override;

@@ -1,6 +1,6 @@
 #include "nmpc_sim/ocp/direct_transcription.h"
 
-#include "nmpc_sim/ocp/transcription_capabilities.h"
+#include "nmpc_sim/ocp/transcription_registry.h"
 
 #include <stdexcept>
 
@@ -8,7 +8,7 @@ namespace nmpc {
 
 DirectTranscription::DirectTranscription(const OptimalControlProblem& problem)
     : Transcription(problem, problem.N, problem.N + 1) {
-  RequireSupported(TranscriptionMethod::kDirectTranscription, problem);
+  RequireSupported(kMethodName, problem);
   for (int k = 0; k < N_; ++k) steps_.push_back(std::make_unique<Rk4Step>(plant_, dt_, problem.nh));
   const Eigen::Array<bool, -1, -1> diag = NonzeroMask(Eigen::MatrixXd::Identity(nx_, nx_));
   x0_by_bounds_ = problem.initial_state == OptimalControlProblem::InitialState::kBounds;

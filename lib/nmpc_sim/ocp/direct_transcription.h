@@ -29,11 +29,15 @@
 
 namespace nmpc {
 
-class DirectTranscription final : public Transcription {
+// Not final: a registration may reuse it under another name and capabilities
+// (tests/unit/test_registry_dummies.cc).
+class DirectTranscription : public Transcription {
  public:
   explicit DirectTranscription(const OptimalControlProblem& problem);
 
-  const char* method_name() const override { return "direct_transcription"; }
+  /// The name it is registered under (transcription_registry.cc).
+  static constexpr const char* kMethodName = "direct_transcription";
+  const char* method_name() const override { return kMethodName; }
   double Objective(const ConstVectorRef& z) override;
   void Gradient(const ConstVectorRef& z, VectorRef gradient) override;
   void Constraints(const ConstVectorRef& z, VectorRef constraints) override;

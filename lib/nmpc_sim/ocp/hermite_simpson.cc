@@ -1,6 +1,6 @@
 #include "nmpc_sim/ocp/hermite_simpson.h"
 
-#include "nmpc_sim/ocp/transcription_capabilities.h"
+#include "nmpc_sim/ocp/transcription_registry.h"
 
 #include "nmpc_sim/models/hessian_structure.h"
 
@@ -10,7 +10,7 @@ HermiteSimpson::HermiteSimpson(const OptimalControlProblem& problem)
     : Transcription(problem, problem.N + 1, problem.N + 1, true),
       linear_(problem.control_hold == OptimalControlProblem::ControlHold::kLinear),
       h_(problem.dt) {
-  RequireSupported(TranscriptionMethod::kHermiteSimpson, problem);
+  RequireSupported(kMethodName, problem);
   const int nv = nx_ + nu_;
   nl_ = 2 * nx_ + (linear_ ? 2 : 1) * nu_;
   lu0_ = 2 * nx_;

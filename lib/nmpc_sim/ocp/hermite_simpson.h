@@ -65,7 +65,9 @@ class HermiteSimpson final : public Transcription {
  public:
   explicit HermiteSimpson(const OptimalControlProblem& problem);
 
-  const char* method_name() const override { return "hermite_simpson"; }
+  /// The name it is registered under (transcription_registry.cc).
+  static constexpr const char* kMethodName = "hermite_simpson";
+  const char* method_name() const override { return kMethodName; }
   double Objective(const ConstVectorRef& z) override;
   void Gradient(const ConstVectorRef& z, VectorRef gradient) override;
   void Constraints(const ConstVectorRef& z, VectorRef constraints) override;

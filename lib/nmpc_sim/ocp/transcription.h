@@ -46,7 +46,7 @@ class Transcription {
   Transcription(const Transcription&) = delete;
   Transcription& operator=(const Transcription&) = delete;
 
-  /// "direct_transcription", "direct_shooting" or "hermite_simpson".
+  /// The registered name (transcription_registry.h).
   virtual const char* method_name() const = 0;
 
   const OptimalControlProblem& problem() const { return problem_; }

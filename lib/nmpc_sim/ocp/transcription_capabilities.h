@@ -1,45 +1,34 @@
 #pragma once
-// What each transcription supports, in one table: the scenario reader (which
-// keys a method takes), the validator and the transcriptions' own
-// constructors all ask it, so the three cannot disagree.
-//
-//                               DT    DS    HS
-//   state variables (bounds)    yes   no    yes
-//   terminal state constraint   yes   no    yes
-//   control at the last knot    no    no    yes   (terminal control constraint)
-//   RK4 substeps nh             yes   yes   no
-//   control_hold option         no    no    yes
-//   initial_state option        yes   no    no
-//   derivative threads          yes   yes   no
-//   path constraints            yes   yes   yes
-//   ... at midpoints            no    no    yes   (at: knots_and_midpoints)
-//   controls linear in time     no    no    yes   (unless control_hold: zero_order)
-//   solver sqp                  yes   no    no    (solvers/sqp_solver.h)
-//
-// With the names (transcription_method.cc) and the factory
-// (make_transcription.cc) this is the transcriptions' registry: no other
-// file of the library names a method.
-
-#include <string>
-
-#include "nmpc_sim/ocp/make_transcription.h"
-#include "nmpc_sim/ocp/optimal_control_problem.h"
+// What a transcription method supports: one value per method, held by its
+// registration (transcription_registry.h; the built-in methods' values are
+// the registrations in transcription_registry.cc, the one place the table is
+// written). The scenario reader (which keys a method takes), the validator,
+// the factory and the transcriptions' own constructors all ask it, so they
+// cannot disagree.
 
 namespace nmpc {
 
 struct TranscriptionCapabilities {
+  /// The NLP has state variables, so x_lower / x_upper bound them.
   bool state_bounds = false;
+  /// terminal_state_constraint: x_N = x_ref,N.
   bool terminal_state_constraint = false;
+  /// A control at the last knot, so terminal_control_constraint u_N = u_ref,N.
   bool terminal_control_constraint = false;
+  /// The intervals are RK4 maps with nh substeps.
   bool rk4_substeps = false;
+  /// The control_hold option (linear | zero_order) is read.
   bool control_hold_option = false;
+  /// The initial_state option (constraint | bounds) is read.
   bool initial_state_option = false;
+  /// The intervals' derivatives are evaluated on several threads.
   bool threads = false;
+  /// Path constraints also at the interval midpoints (at: knots_and_midpoints).
   bool midpoint_constraints = false;
   /// The plan's controls interpolate linearly between knots (unless
   /// control_hold: zero_order); otherwise each u_k is held over its interval.
   bool linear_controls = false;
-  /// The SQP solver takes its NLP (stagewise RK4 maps).
+  /// The SQP solver takes its NLP (solvers/sqp_solver.h: stagewise RK4 maps).
   bool sqp = false;
 
   /// Variables of one NLP with horizon N, as Transcription lays them out:
@@ -50,20 +39,5 @@ struct TranscriptionCapabilities {
            (state_bounds ? double(N + 1) * nx : 0.0);
   }
 };
-
-/// The methods whose capabilities have `flag` set, as "a, b" (for messages).
-std::string MethodsWith(bool TranscriptionCapabilities::*flag);
-
-const TranscriptionCapabilities& CapabilitiesOf(TranscriptionMethod method);
-/// Null for an unknown method name.
-const TranscriptionCapabilities* CapabilitiesOf(const std::string& method);
-
-/// Throws std::invalid_argument naming the first option of `problem` the
-/// method does not support (state bounds with direct shooting, a terminal
-/// control constraint without a last-knot control, a control_hold other
-/// than linear outside Hermite-Simpson, an initial_state other than
-/// constraint outside direct transcription). Every transcription's
-/// constructor calls it.
-void RequireSupported(TranscriptionMethod method, const OptimalControlProblem& problem);
 
 }  // namespace nmpc

@@ -267,7 +267,8 @@ std::unique_ptr<Controller> BuildController(const Scenario& scenario, const Plan
     RequireParsed(ParseInitialState(n.initial_state, &problem.initial_state), "initial_state",
                   n.initial_state);
     NmpcControllerOptions options;
-    RequireParsed(ParseTranscriptionMethod(n.method, &options.method), "method", n.method);
+    RequireParsed(FindTranscription(n.method) != nullptr, "method", n.method);
+    options.method = n.method;
     RequireParsed(ParseWarmStart(n.warm_start, &options.warm_start), "warm_start", n.warm_start);
     options.record_plans = scenario.output.plans;
     options.sample_period = n.dt;

@@ -14,6 +14,8 @@
 
 #include <Eigen/Core>
 
+#include "nmpc_sim/ocp/transcription_defaults.h"
+
 namespace nmpc {
 
 /// One entry of a vector written by name, {state or control name: value},
@@ -253,7 +255,7 @@ struct GuessSpec {
 };
 
 struct TrajoptSpec {
-  std::string method = "hermite_simpson";
+  std::string method = DefaultTrajoptMethod();
   int N = 20;
   double tf = 1.0;                           ///< s, plan over [t0, t0 + tf]
   int nh = 2;

@@ -14,7 +14,7 @@
 #include <string>
 
 #include "nmpc_sim/models/plant_factory.h"
-#include "nmpc_sim/ocp/transcription_capabilities.h"
+#include "nmpc_sim/ocp/transcription_registry.h"
 #include "nmpc_sim/scenario/scenario.h"
 
 namespace nmpc {

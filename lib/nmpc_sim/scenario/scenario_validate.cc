@@ -11,7 +11,7 @@
 #include "nmpc_sim/models/plant_factory.h"
 #include "nmpc_sim/ocp/interval_workers.h"
 #include "nmpc_sim/ocp/path_constraints.h"
-#include "nmpc_sim/ocp/transcription_capabilities.h"
+#include "nmpc_sim/ocp/transcription_registry.h"
 #include "nmpc_sim/references/quadcopter_flatness.h"
 #include "nmpc_sim/references/table_reference.h"
 #include "nmpc_sim/scenario/loop_validate.h"
@@ -659,7 +659,8 @@ class Checker {
     for (std::size_t i = 0; i < list.size(); ++i)
       if (caps && !caps->midpoint_constraints && list[i].at == "knots_and_midpoints")
         Error(fmt::format("{}.constraints[{}].at", path, i),
-              method + " has no interval midpoints (at: knots_and_midpoints is hermite_simpson's)");
+              method + " has no interval midpoints (at: knots_and_midpoints is " +
+                  MethodsWith(&TranscriptionCapabilities::midpoint_constraints) + "'s)");
     if (list.empty()) return;
     std::unique_ptr<Plant> model;
     try {

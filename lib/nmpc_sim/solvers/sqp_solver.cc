@@ -9,7 +9,7 @@
 
 #include <fmt/format.h>
 
-#include "nmpc_sim/ocp/transcription_capabilities.h"
+#include "nmpc_sim/ocp/transcription_registry.h"
 
 namespace nmpc {
 
