@@ -35,8 +35,7 @@ add_executable(fuzz_scenario
   ${NMPC_SIM_LIB_DIR}/references/table_reference.cc
   ${NMPC_SIM_LIB_DIR}/references/reference.cc
   ${NMPC_SIM_LIB_DIR}/ocp/path_constraints.cc
-  ${NMPC_SIM_LIB_DIR}/ocp/transcription_capabilities.cc
-  ${NMPC_SIM_LIB_DIR}/ocp/transcription_method.cc
+  ${NMPC_SIM_LIB_DIR}/ocp/transcription_registry.cc
   ${NMPC_SIM_LIB_DIR}/solvers/ipopt_options.cc
   ${NMPC_SIM_LIB_DIR}/solvers/linear_solver_probe.cc)
 target_include_directories(fuzz_scenario PRIVATE ${PROJECT_SOURCE_DIR}/lib)

@@ -9,6 +9,19 @@ target_compile_definitions(nmpc_sim_tests PRIVATE
 add_dependencies(nmpc_sim_tests nmpc-sim)
 catch_discover_tests(nmpc_sim_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
+# The registries' acceptance test (registry_dummies/test_registry_dummies.cc):
+# a dummy plant and a dummy transcription, registered by this program only,
+# run through the generic tests that enumerate the registries.
+add_executable(nmpc_sim_registry_dummies test_main.cc registry_dummies/test_registry_dummies.cc
+  unit/test_models.cc unit/test_lqr.cc unit/test_transcriptions.cc)
+target_link_libraries(nmpc_sim_registry_dummies PRIVATE nmpc_sim Catch2::Catch2 yaml-cpp)
+target_compile_definitions(nmpc_sim_registry_dummies PRIVATE
+  NMPC_SIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  NMPC_SIM_BINARY="$<TARGET_FILE:nmpc-sim>")
+add_test(NAME registry.dummies COMMAND nmpc_sim_registry_dummies "[dummies],[models],[lqr],[ocp]"
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(registry.dummies PROPERTIES TIMEOUT 900)
+
 # Plots and animations of every shipped scenario (scripts/plot_all.sh,
 # scripts/plot.py): the files exist and are valid PNG / self-contained HTML.
 find_package(Python3 COMPONENTS Interpreter)

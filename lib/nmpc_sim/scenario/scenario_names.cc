@@ -30,7 +30,7 @@ class Resolver {
     for (const ScenarioIssue& issue : *issues)
       for (const char* key : {"plant.type", "plant.states", "plant.controls"})
         if (issue.path.rfind(key, 0) == 0) return;
-    if (p.type == "equations") {
+    if (IsEquationsPlantType(p.type)) {
       states_ = p.states;
       controls_ = p.controls;
       known_ = !p.states.empty();
