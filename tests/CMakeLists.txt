@@ -14,7 +14,7 @@ catch_discover_tests(nmpc_sim_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR
 # run through the generic tests that enumerate the registries.
 add_executable(nmpc_sim_registry_dummies test_main.cc registry_dummies/test_registry_dummies.cc
   unit/test_models.cc unit/test_lqr.cc unit/test_transcriptions.cc)
-target_link_libraries(nmpc_sim_registry_dummies PRIVATE nmpc_sim Catch2::Catch2 yaml-cpp)
+target_link_libraries(nmpc_sim_registry_dummies PRIVATE nmpc_sim Catch2::Catch2 yaml-cpp nlohmann_json::nlohmann_json)
 target_compile_definitions(nmpc_sim_registry_dummies PRIVATE
   NMPC_SIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   NMPC_SIM_BINARY="$<TARGET_FILE:nmpc-sim>")

@@ -222,6 +222,24 @@ TEST_CASE("every shipped equations plant's derivatives match central differences
   CHECK(plants >= 9);  // 5 under scenarios/equations, 4 systems
 }
 
+// The factory over the registry: every registered plant (a program's own
+// included: tests/registry_dummies) at three points, the states spread over
+// [-0.4, 0.3] and the controls over [1, 3] (off any equilibrium, so that
+// every term of the dynamics is exercised), then shifted.
+TEST_CASE("every registered plant's derivatives match central differences", "[models]") {
+  for (const nmpc::PlantRegistration& r : nmpc::RegisteredPlants()) {
+    INFO(r.name);
+    auto plant = r.make({});
+    const int nx = plant->num_states(), nu = plant->num_controls();
+    for (int k = 0; k < 3; ++k) {
+      INFO("point " << k);
+      const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(nx, -0.4, 0.3).array() + 0.2 * k;
+      const Eigen::VectorXd u = Eigen::VectorXd::LinSpaced(nu, 1.0, 3.0).array() - 0.5 * k;
+      CheckDerivatives(*plant, x, u);
+    }
+  }
+}
+
 TEST_CASE("every plant names its states and controls with one unit each, and ranges its parameters", "[models]") {
   for (const std::string& type : nmpc::PlantTypeNames()) {
     INFO(type);

@@ -510,8 +510,8 @@ nmpc::EquationsSpec TimeVaryingEquations() {
 
 TEST_CASE("transcription derivatives match finite differences", "[ocp]") {
   REQUIRE_FALSE(nmpc::EquationsPlant(TimeVaryingEquations()).time_invariant());
-  const std::vector<std::string> methods = {"direct_transcription", "direct_shooting",
-                                            "hermite_simpson"};
+  // Every registered method; its variants are the options it supports.
+  const std::vector<std::string> methods = nmpc::TranscriptionMethodNames();
   struct PlantCase {
     std::shared_ptr<const Plant> plant;
     Eigen::VectorXd x_center, u_center;
@@ -541,15 +541,17 @@ TEST_CASE("transcription derivatives match finite differences", "[ocp]") {
     for (const std::string& method : methods) {
       for (int variant = 0; variant < 4; ++variant) {
         OptimalControlProblem p = RandomWeights(*plant, seed);
-        if (method != "hermite_simpson" && variant >= 2 &&
-            !(method == "direct_transcription" && variant == 2))
-          continue;
+        const nmpc::TranscriptionCapabilities& c = *nmpc::CapabilitiesOf(method);
+        if (variant == 2 && !c.initial_state_option && !c.terminal_control_constraint) continue;
+        if (variant == 3 && !c.control_hold_option) continue;
         if (variant == 1) p.dt_weighted = true;
-        if (variant == 2 && method == "direct_transcription")
+        if (variant == 2 && c.initial_state_option)
           p.initial_state = OptimalControlProblem::InitialState::kBounds;
         else if (variant == 2) p.terminal_state_constraint = p.terminal_control_constraint = true;
         if (variant == 3) p.control_hold = OptimalControlProblem::ControlHold::kZeroOrder;
-        if (variant == 1 && method == "direct_transcription") p.terminal_state_constraint = true;
+        // The terminal state row with the state knots' own variables.
+        if (variant == 1 && c.terminal_state_constraint && !c.terminal_control_constraint)
+          p.terminal_state_constraint = true;
         auto tr = MakeTranscription(method, p);
         for (int trial = 0; trial < 2; ++trial) {
           INFO(plant->type_name() << " " << method << " variant " << variant << " trial " << trial);
