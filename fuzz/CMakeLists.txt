@@ -36,6 +36,16 @@ add_executable(fuzz_scenario
   ${NMPC_SIM_LIB_DIR}/references/reference.cc
   ${NMPC_SIM_LIB_DIR}/ocp/path_constraints.cc
   ${NMPC_SIM_LIB_DIR}/ocp/transcription_registry.cc
+  # the registry's factories: the transcriptions themselves
+  ${NMPC_SIM_LIB_DIR}/ocp/direct_shooting.cc
+  ${NMPC_SIM_LIB_DIR}/ocp/direct_transcription.cc
+  ${NMPC_SIM_LIB_DIR}/ocp/hermite_simpson.cc
+  ${NMPC_SIM_LIB_DIR}/ocp/optimal_control_problem.cc
+  ${NMPC_SIM_LIB_DIR}/ocp/transcription.cc
+  ${NMPC_SIM_LIB_DIR}/ocp/rk4_step.cc
+  ${NMPC_SIM_LIB_DIR}/ocp/interval_workers.cc
+  ${NMPC_SIM_LIB_DIR}/ocp/path_rows.cc
+  ${NMPC_SIM_LIB_DIR}/ocp/sparsity_pattern.cc
   ${NMPC_SIM_LIB_DIR}/solvers/ipopt_options.cc
   ${NMPC_SIM_LIB_DIR}/solvers/linear_solver_probe.cc)
 target_include_directories(fuzz_scenario PRIVATE ${PROJECT_SOURCE_DIR}/lib)
