@@ -4,6 +4,7 @@
 #include <deque>
 #include <mutex>
 #include <stdexcept>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -15,7 +16,8 @@ namespace nmpc {
 namespace {
 
 // The built-in methods' capabilities: the one statement of the table
-// (docs/scenarios.md prints it from here).
+// (TranscriptionTableMarkdown prints it into `nmpc-sim keys` and
+// docs/scenarios.md).
 TranscriptionCapabilities DirectTranscriptionCapabilities() {
   TranscriptionCapabilities c;
   c.state_bounds = true;
@@ -135,6 +137,35 @@ const std::string& DefaultTrajoptMethod() {
 const std::string& DefaultNmpcMethod() {
   static const std::string name = DirectTranscription::kMethodName;
   return name;
+}
+
+std::string TranscriptionTableMarkdown() {
+  const std::vector<std::pair<bool TranscriptionCapabilities::*, const char*>> columns = {
+      {&TranscriptionCapabilities::state_bounds, "state bounds"},
+      {&TranscriptionCapabilities::terminal_state_constraint, "terminal_state_constraint"},
+      {&TranscriptionCapabilities::terminal_control_constraint, "terminal_control_constraint"},
+      {&TranscriptionCapabilities::rk4_substeps, "nh"},
+      {&TranscriptionCapabilities::control_hold_option, "control_hold"},
+      {&TranscriptionCapabilities::initial_state_option, "initial_state"},
+      {&TranscriptionCapabilities::threads, "threads"},
+      {&TranscriptionCapabilities::midpoint_constraints, "at: knots_and_midpoints"},
+      {&TranscriptionCapabilities::linear_controls, "controls linear in time"},
+      {&TranscriptionCapabilities::sqp, "solver: sqp"},
+  };
+  std::string out = "\nTranscription methods (`controller.method`, `trajopt.method`) and what each "
+                    "supports:\n\n| method | description |";
+  std::string rule = "|---|---|";
+  for (const auto& column : columns) {
+    out += fmt::format(" {} |", column.second);
+    rule += "---|";
+  }
+  out += "\n" + rule + "\n";
+  for (const TranscriptionRegistration& m : RegisteredTranscriptions()) {
+    out += fmt::format("| {} | {} |", m.name, m.description);
+    for (const auto& column : columns) out += m.capabilities.*column.first ? " yes |" : " no |";
+    out += "\n";
+  }
+  return out;
 }
 
 void RequireSupported(const TranscriptionCapabilities& c, const std::string& method,

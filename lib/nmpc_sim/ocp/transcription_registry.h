@@ -66,6 +66,10 @@ const TranscriptionCapabilities* CapabilitiesOf(const std::string& method);
 /// The methods whose capabilities have `flag` set, as "a, b" (for messages).
 std::string MethodsWith(bool TranscriptionCapabilities::*flag);
 
+/// The registered methods and their capabilities as a Markdown table (the
+/// end of `nmpc-sim keys` and docs/scenarios.md).
+std::string TranscriptionTableMarkdown();
+
 /// Throws std::invalid_argument naming the first option of `problem` that a
 /// method with capabilities `c` (named `method` in the message) does not
 /// support: state bounds without state variables, a terminal state

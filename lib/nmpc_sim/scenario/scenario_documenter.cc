@@ -203,6 +203,7 @@ std::string ScenarioKeysMarkdown() {
     for (const auto& p : DefaultPlantParameters(type))
       out += fmt::format("| {} | `{}` | {} | {} | {} | {} |\n", type, p.name, p.value, p.unit,
                          p.RangeText(), p.description);
+  out += TranscriptionTableMarkdown();
   return out;
 }
 
