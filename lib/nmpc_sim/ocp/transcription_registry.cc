@@ -69,9 +69,9 @@ struct Registry {
   std::deque<TranscriptionRegistration> methods;
   Registry() {
     // The built-in methods, in documentation order: one line each.
-    methods.push_back(TranscriptionClass<DirectTranscription>("RK4 multiple shooting: states and controls at the knots, RK4 defects", DirectTranscriptionCapabilities()));
+    methods.push_back(TranscriptionClass<DirectTranscription>("multiple shooting: states and controls at the knots, RK4 defects between", DirectTranscriptionCapabilities()));
     methods.push_back(TranscriptionClass<DirectShooting>("single shooting: controls only, states rolled out by RK4", DirectShootingCapabilities()));
-    methods.push_back(TranscriptionClass<HermiteSimpson>("Hermite-Simpson collocation, controls linear between knots", HermiteSimpsonCapabilities()));
+    methods.push_back(TranscriptionClass<HermiteSimpson>("compressed Hermite-Simpson collocation: states and controls at the knots, cubic states between", HermiteSimpsonCapabilities()));
   }
 };
 
