@@ -177,7 +177,8 @@ TEST_CASE("a trajopt scenario plans the dummy plant with the dummy transcription
       "  R: 0.1\n"
       "  u_lower: -5\n"
       "  u_upper: 5\n"
-      "  terminal_state_constraint: true\n";
+      "  terminal_state_constraint: true\n"
+      "replay: {lqr: {Q: 1, R: 0.1}}\n";
   const nmpc::Scenario s = nmpc::LoadScenarioFromString(text, "dummies.yaml");
   const fs::path out = nmpc_test::FreshDir("nmpc_sim_dummies_", "trajopt");
   const nmpc::RunReport r = nmpc::RunTrajopt(s, {out.string(), false, {}});
