@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "nmpc_sim/ocp/interval_workers.h"
+#include "nmpc_sim/ocp/transcription_capabilities.h"
 
 namespace nmpc {
 
@@ -27,10 +28,10 @@ bool NmpcControllerOptions::IsValid(std::string* error) const {
     return false;
   }
   std::string message;
-  if (solver == Solver::kSqp && method != TranscriptionMethod::kDirectTranscription) {
+  if (solver == Solver::kSqp && !CapabilitiesOf(method).sqp) {
     if (error)
-      *error = fmt::format("solver sqp supports direct_transcription only, not {}",
-                           TranscriptionMethodName(method));
+      *error = fmt::format("solver sqp supports {} only, not {}",
+                           MethodsWith(&TranscriptionCapabilities::sqp), TranscriptionMethodName(method));
     return false;
   }
   if (solver == Solver::kSqp && !sqp.IsValid(&message)) {

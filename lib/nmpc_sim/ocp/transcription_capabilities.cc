@@ -22,7 +22,7 @@ const TranscriptionCapabilities& CapabilitiesOf(TranscriptionMethod method) {
   static const TranscriptionCapabilities kHermiteSimpson = [] {
     TranscriptionCapabilities c;
     c.state_bounds = c.terminal_state_constraint = c.terminal_control_constraint =
-        c.control_hold_option = c.midpoint_constraints = c.linear_controls = true;
+        c.control_hold_option = c.midpoint_constraints = c.linear_controls = c.sqp = true;
     return c;
   }();
   switch (method) {

@@ -14,7 +14,7 @@
 //   path constraints            yes   yes   yes
 //   ... at midpoints            no    no    yes   (at: knots_and_midpoints)
 //   controls linear in time     no    no    yes   (unless control_hold: zero_order)
-//   solver sqp                  yes   no    no    (solvers/sqp_solver.h)
+//   solver sqp                  yes   no    yes   (solvers/sqp_solver.h)
 //
 // With the names (transcription_method.cc) and the factory
 // (make_transcription.cc) this is the transcriptions' registry: no other

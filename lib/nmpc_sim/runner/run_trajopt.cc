@@ -25,6 +25,7 @@
 #include "nmpc_sim/simulation/simulator.h"
 #include "nmpc_sim/simulation/time_grid.h"
 #include "nmpc_sim/solvers/ipopt_solver.h"
+#include "nmpc_sim/solvers/sqp_solver.h"
 
 namespace nmpc {
 namespace {
@@ -216,10 +217,33 @@ RunReport RunTrajopt(const Scenario& scenario, const RunOptions& options) {
   Eigen::MatrixXd U_guess = GuessRows(scenario, spec.control_guess, knot_times, nu,
                                       Eigen::VectorXd::Zero(nu), u_goal, plant->control_names())
                                 .topRows(control_rows);
-  IpoptSolver solver(transcription.get(), MakeIpoptOptions(spec.ipopt));
-  const IpoptSolver::Summary solve = solver.Solve(transcription->MakeGuess(X_guess, U_guess));
+  // trajopt.solver: Ipopt, or SQP (solvers/sqp_solver.h), whose summary is
+  // reported in Ipopt's fields (status names as Ipopt's where they mean the same).
+  const Eigen::VectorXd z_guess = transcription->MakeGuess(X_guess, U_guess);
+  IpoptSolver::Summary solve;
+  Eigen::VectorXd z_plan;
+  int qp_iterations = -1;
+  if (spec.solver == "sqp") {
+    SqpSolver sqp(transcription.get(), MakeSqpOptions(spec.sqp));
+    const SqpSolver::Summary s = sqp.Solve(z_guess);
+    solve.status = ToString(s.status);
+    solve.success = s.success;
+    solve.iterations = s.iterations;
+    solve.objective = s.objective;
+    solve.constraint_violation = s.constraint_violation;
+    solve.bound_violation = s.bound_violation;
+    solve.has_iterate = s.has_iterate;
+    solve.solve_wall_s = s.solve_wall_s;
+    solve.eval_wall_s = s.eval_wall_s;
+    qp_iterations = s.qp_iterations;
+    z_plan = sqp.solution();
+  } else {
+    IpoptSolver solver(transcription.get(), MakeIpoptOptions(spec.ipopt));
+    solve = solver.Solve(z_guess);
+    z_plan = solver.solution();
+  }
   Eigen::MatrixXd X, U;
-  transcription->Extract(solver.solution(), &X, &U);
+  transcription->Extract(z_plan, &X, &U);
   const Eigen::Index plan_control_rows = U.rows();
   if (U.rows() == spec.N) {  // DT: hold the last control at the last knot
     U.conservativeResize(spec.N + 1, Eigen::NoChange);
@@ -242,6 +266,8 @@ RunReport RunTrajopt(const Scenario& scenario, const RunOptions& options) {
                       {"constraint_violation", solve.constraint_violation},
                       {"solve_wall_s", solve.solve_wall_s},
                       {"eval_wall_s", solve.eval_wall_s}};
+  summary["solve"]["solver"] = spec.solver;
+  if (qp_iterations >= 0) summary["solve"]["qp_iterations"] = qp_iterations;
   if (spec.terminal_state_constraint)
     summary["solve"]["terminal_state_error"] = (X.row(spec.N).transpose() - x_goal).cwiseAbs().maxCoeff();
   if (spec.terminal_control_constraint)

@@ -99,7 +99,7 @@ struct IpoptSpec {
   std::map<std::string, std::string> options;  ///< any other Ipopt option by name
 };
 
-/// controller.sqp (solver: sqp); defaults = SqpSolver::Options's.
+/// controller.sqp / trajopt.sqp (solver: sqp); defaults = SqpSolver::Options's.
 struct SqpSpec {
   std::string hessian = "gauss_newton";      ///< gauss_newton | exact
   int max_iter = 50;                         ///< SQP iterations per solve
@@ -144,7 +144,7 @@ struct NmpcSpec {
   double max_solve_time = 0.0;               ///< s of wall time per solve, 0 = none
   std::string on_failure = "fallback";       ///< fallback | use_iterate
   double iterate_tolerance = 1e-6;           ///< use_iterate: max constraint/bound violation
-  std::string solver = "ipopt";              ///< ipopt | sqp (direct_transcription)
+  std::string solver = "ipopt";              ///< ipopt | sqp (direct_transcription, hermite_simpson)
   SqpSpec sqp;                               ///< solver: sqp
   IpoptSpec ipopt;
 };
@@ -268,6 +268,8 @@ struct TrajoptSpec {
   bool dt_weighted = false;
   std::string control_hold = "linear";
   GuessSpec state_guess, control_guess;
+  std::string solver = "ipopt";              ///< ipopt | sqp (methods with the sqp capability)
+  SqpSpec sqp;                               ///< solver: sqp (rti not applicable)
   IpoptSpec ipopt;
 };
 

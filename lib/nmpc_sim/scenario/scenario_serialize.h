@@ -37,8 +37,9 @@ void SerializeIpopt(A* a, IpoptSpec* s) {
 template <class A>
 void SerializeSqp(A* a, SqpSpec* s) {
   a->Choice("hessian", &s->hessian, {"gauss_newton", "exact"},
-            "gauss_newton: the cost Hessian only; exact: plus the multiplier-weighted RK4 "
-            "Hessians, each stage block's eigenvalues floored to stay positive definite");
+            "gauss_newton: the cost Hessian only; exact: plus the multiplier-weighted defect "
+            "Hessians (RK4 steps; Hermite-Simpson intervals), each stage (interval) block's "
+            "eigenvalues floored to stay positive definite");
   a->Field("max_iter", &s->max_iter, "SQP iterations (QP solves) per solve");
   a->Field("tol", &s->tol,
            "converged when the NLP's KKT residual (absolute inf-norm: Lagrangian gradient, "
@@ -349,8 +350,9 @@ void Serialize(A* a, Scenario* s) {
                  "use_iterate: largest violation of a constraint row or variable bound "
                  "(absolute, unscaled) of an applied iterate");
         a->Choice("solver", &n.solver, {"ipopt", "sqp"},
-                  "NLP solver: ipopt (every method) or sqp (direct_transcription: SQP on the "
-                  "stagewise interior-point QP with a Riccati recursion)");
+                  "NLP solver: ipopt (every method) or sqp (direct_transcription, "
+                  "hermite_simpson: SQP on the stagewise interior-point QP with a Riccati "
+                  "recursion)");
         // An unreadable solver (empty) reads both sections.
         if (a->documenting() || n.solver != "ipopt")
           a->Section("sqp", "SQP options (solver: sqp)", [&] { SerializeSqp(a, &n.sqp); });
@@ -419,7 +421,17 @@ void Serialize(A* a, Scenario* s) {
     a->Section("state_guess", "initial guess of the states", [&] { SerializeGuess(a, &t->state_guess); });
     a->Section("control_guess", "initial guess of the controls",
                [&] { SerializeGuess(a, &t->control_guess); });
-    a->Section("ipopt", "Ipopt options", [&] { SerializeIpopt(a, &t->ipopt); });
+    a->Choice("solver", &t->solver, {"ipopt", "sqp"},
+              "NLP solver: ipopt (every method) or sqp (direct_transcription, hermite_simpson: "
+              "SQP on the stagewise interior-point QP; rti does not apply)");
+    if (a->documenting() || t->solver != "ipopt")
+      a->Section("sqp", "SQP options (solver: sqp)", [&] { SerializeSqp(a, &t->sqp); });
+    else
+      a->NotApplicable("sqp", "solver ipopt has no sqp options (set solver: sqp)");
+    if (a->documenting() || t->solver != "sqp")
+      a->Section("ipopt", "Ipopt options", [&] { SerializeIpopt(a, &t->ipopt); });
+    else
+      a->NotApplicable("ipopt", "solver sqp does not run Ipopt");
   });
   if (a->documenting() || s->trajopt) a->Section("replay", "replays of a trajopt plan", [&] {
     a->Field("open_loop", &s->replay.open_loop, "replay the planned controls open loop");

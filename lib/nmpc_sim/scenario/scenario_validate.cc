@@ -903,7 +903,33 @@ class Checker {
     CheckGuess("trajopt.control_guess", t.control_guess, nu_, "control");
     if (t.state_guess.type == "line" && !t.x_goal.is_set)
       Error("trajopt.state_guess.type", "a line guess needs trajopt.x_goal");
-    Ipopt("trajopt.ipopt", t.ipopt);
+    if (t.solver == "sqp") {
+      const TranscriptionCapabilities* caps = CapabilitiesOf(t.method);
+      if (caps && !caps->sqp)
+        Error("trajopt.solver",
+              fmt::format("solver sqp supports method {} only, found method {}; use solver: ipopt",
+                          MethodsWith(&TranscriptionCapabilities::sqp), t.method));
+      if (!t.constraints.empty())
+        Error("trajopt.constraints",
+              "path constraints are not supported by solver sqp; use solver: ipopt");
+      if (t.x_bounds_soft)
+        Error("trajopt.x_bounds_soft",
+              "soft state bounds are not supported by solver sqp; use solver: ipopt");
+      if (t.R_du.is_set)
+        Error("trajopt.R_du",
+              "the control-rate weight is not supported by solver sqp; use solver: ipopt");
+      if (t.sqp.rti)
+        Error("trajopt.sqp.rti", "real-time iterations are a controller's; a trajopt converges "
+                                 "(set rti: false)");
+      PositiveInt("trajopt.sqp.max_iter", t.sqp.max_iter, 100000);
+      PositiveInt("trajopt.sqp.qp_max_iter", t.sqp.qp_max_iter, 100000);
+      if (!(t.sqp.tol > 0) || !std::isfinite(t.sqp.tol))
+        Error("trajopt.sqp.tol", fmt::format("expected a finite number > 0, found {}", t.sqp.tol));
+      if (!(t.sqp.qp_tol > 0) || !std::isfinite(t.sqp.qp_tol))
+        Error("trajopt.sqp.qp_tol", fmt::format("expected a finite number > 0, found {}", t.sqp.qp_tol));
+    } else {
+      Ipopt("trajopt.ipopt", t.ipopt);
+    }
     CheckTrajoptCost(t);
     CheckFhLqr("replay.lqr", s_.replay.lqr);
     if (s_.replay.t_end < 0) Error("replay.t_end", "expected >= 0");

@@ -9,7 +9,9 @@
 
 #include <fmt/format.h>
 
+#include "nmpc_sim/ocp/hermite_simpson.h"
 #include "nmpc_sim/ocp/transcription_capabilities.h"
+#include "nmpc_sim/solvers/collocation_sqp.h"
 
 namespace nmpc {
 
@@ -124,6 +126,10 @@ SqpSolver::SqpSolver(Transcription* transcription, const Options& options)
                                 "supported; use Ipopt");
   if (p.R_du.size() > 0 && !p.R_du.isZero(0.0))
     throw std::invalid_argument("SqpSolver: the control-rate weight R_du is not supported; use Ipopt");
+  if (dynamic_cast<HermiteSimpson*>(tr_)) {
+    collocation_ = std::make_unique<CollocationSqp>(tr_, options_);
+    return;
+  }
   nx_ = tr_->num_states();
   nu_ = tr_->num_controls();
   N_ = tr_->horizon();
@@ -196,6 +202,14 @@ SqpSolver::SqpSolver(Transcription* transcription, const Options& options)
 }
 
 SqpSolver::~SqpSolver() = default;
+
+const Eigen::VectorXd& SqpSolver::solution() const {
+  return collocation_ ? collocation_->solution() : z_;
+}
+
+const IpoptSolver::Multipliers& SqpSolver::multipliers() const {
+  return collocation_ ? collocation_->multipliers() : multipliers_;
+}
 
 void SqpSolver::Load(const Eigen::VectorXd& z0, const IpoptSolver::Multipliers* warm, bool pin_x0) {
   if (z0.size() != tr_->num_variables())
@@ -476,6 +490,7 @@ SqpSolver::Summary SqpSolver::Finish(Summary s, Status status, const char* messa
 }
 
 SqpSolver::Summary SqpSolver::Solve(const Eigen::VectorXd& z0, const IpoptSolver::Multipliers* warm) {
+  if (collocation_) return collocation_->Solve(z0, warm);
   const auto start = Clock::now();
   eval_s_ = 0.0;
   Summary s;
@@ -568,6 +583,7 @@ SqpSolver::Summary SqpSolver::Solve(const Eigen::VectorXd& z0, const IpoptSolver
 }
 
 void SqpSolver::Prepare(const Eigen::VectorXd& z0, const IpoptSolver::Multipliers* warm) {
+  if (collocation_) return collocation_->Prepare(z0, warm);
   const auto start = Clock::now();
   eval_s_ = 0.0;
   prepared_ = true;
@@ -584,6 +600,7 @@ void SqpSolver::Prepare(const Eigen::VectorXd& z0, const IpoptSolver::Multiplier
 }
 
 SqpSolver::Summary SqpSolver::Feedback() {
+  if (collocation_) return collocation_->Feedback();
   const auto start = Clock::now();
   Summary s;
   s.kkt_residual = NAN;

@@ -99,6 +99,8 @@
 
 namespace nmpc {
 
+class CollocationSqp;
+
 class SqpSolver {
  public:
   enum class Hessian { kExact, kGaussNewton };
@@ -167,8 +169,8 @@ class SqpSolver {
   /// RTI feedback: one QP with dx_0 = x0 - x_0, full step.
   Summary Feedback();
 
-  const Eigen::VectorXd& solution() const { return z_; }
-  const IpoptSolver::Multipliers& multipliers() const { return multipliers_; }
+  const Eigen::VectorXd& solution() const;
+  const IpoptSolver::Multipliers& multipliers() const;
   const Options& options() const { return options_; }
 
  private:
@@ -183,6 +185,7 @@ class SqpSolver {
 
   Transcription* tr_;
   Options options_;
+  std::unique_ptr<CollocationSqp> collocation_;  // hermite_simpson (collocation_sqp.h)
   int nx_, nu_, N_;
   bool terminal_ = false;
   int defect_row0_ = 0, terminal_row_ = -1;
