@@ -103,22 +103,26 @@ double MaxControlDifference(const LoopResult& a, const LoopResult& b,
   return d;
 }
 
-bool IsDirectTranscriptionNmpc(const fs::path& file) {
+// The NMPC scenarios of the methods SQP supports (direct transcription,
+// Hermite-Simpson).
+bool IsSqpMethodNmpc(const fs::path& file) {
   const std::string text = ReadText(file);
   // (The SQP scenarios themselves are not switched to Ipopt: their sqp
   // section is then a located error.)
   return text.find("type: nmpc") != std::string::npos &&
-         text.find("method: direct_transcription") != std::string::npos &&
+         (text.find("method: direct_transcription") != std::string::npos ||
+          text.find("method: hermite_simpson") != std::string::npos) &&
          text.find("solver: sqp") == std::string::npos;
 }
 
 }  // namespace
 
-TEST_CASE("sqp: reproduces Ipopt on every shipped direct-transcription NMPC scenario",
+TEST_CASE("sqp: reproduces Ipopt on every shipped direct-transcription and Hermite-Simpson "
+          "NMPC scenario",
           "[sqp][e2e]") {
   int scenarios = 0;
   for (const auto& entry : fs::directory_iterator(kSource / "scenarios")) {
-    if (entry.path().extension() != ".yaml" || !IsDirectTranscriptionNmpc(entry.path())) continue;
+    if (entry.path().extension() != ".yaml" || !IsSqpMethodNmpc(entry.path())) continue;
     // KNOWN ISSUE (not hidden: reported by WARN on every run): on the CSTR
     // loop (cstr.yaml, T ~ 350 K, the T <= 368 K bound active) the exact-
     // Hessian SQP's applied T_c differs from Ipopt's by 2.8e-5 K (also with
@@ -157,12 +161,16 @@ TEST_CASE("sqp: reproduces Ipopt on every shipped direct-transcription NMPC scen
       }
     }
   }
-  CHECK(scenarios >= 2);  // pendulum_nmpc_dt, quad_lemniscate_dt
+  // pendulum_nmpc_dt, quad_lemniscate_dt, pendulum_nmpc_hs, quad_lemniscate_hs
+  CHECK(scenarios >= 4);
 }
 
 TEST_CASE("sqp: RTI keeps the quadcopter loop's RMSE within 10 % of the converged SQP",
           "[sqp][rti][e2e]") {
-  const fs::path rti_file = kSource / "scenarios/quad_lemniscate_dt_rti.yaml";
+  const std::string name = GENERATE(as<std::string>{}, "quad_lemniscate_dt_rti.yaml",
+                                             "quad_lemniscate_hs_rti.yaml");
+  INFO(name);
+  const fs::path rti_file = kSource / "scenarios" / name;
   const LoopResult converged = RunLoop(rti_file, {"controller.sqp.rti=false"}, "converged");
   const LoopResult rti = RunLoop(rti_file, {}, "rti");
   const double a = converged.summary["tracking_rmse"]["position"].get<double>();

@@ -107,6 +107,7 @@ CollocationSqp::CollocationSqp(Transcription* transcription, const Options& opti
   hv_.setZero(nl_);
   lin_.setZero(ns_ + nu_);
   pi1_.setZero(nx_);
+  y_.setZero(nx_);
   eig_.compute(Eigen::MatrixXd::Identity(nl_, nl_));
 
   dims_.nx = ns_;
@@ -338,7 +339,8 @@ void CollocationSqp::ReadQpSolution() {
     if (linear_) lv_.tail(nu_) = d_.segment(tr_->control_offset(k + 1), nu_);
     hv_.noalias() = piece_[k] * lv_;
     pi1_ = qp_sol_.pi[k + 1].head(nx_) + hv_.segment(nx_, nx_);
-    lambda_qp_.segment(nx_ + k * nx_, nx_) = -lu_[k].transpose().solve(pi1_);
+    y_ = lu_[k].transpose().solve(pi1_);
+    lambda_qp_.segment(nx_ + k * nx_, nx_) = -y_;
   }
   for (int k = 0; k <= N_; ++k) {
     const int j = k + 1;

@@ -113,7 +113,7 @@ class CollocationSqp {
   std::vector<Eigen::VectorXd> bk_;     // per interval: -Db^-1 d_k
   std::vector<Eigen::PartialPivLU<Eigen::MatrixXd>> lu_;
   Eigen::MatrixXd T_, HT_, block_, terminal_cost_, P_;
-  Eigen::VectorXd lv_, hv_, lin_, pi1_, st_;
+  Eigen::VectorXd lv_, hv_, lin_, pi1_, y_, st_;
   const char* failure_ = nullptr;
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig_;
 

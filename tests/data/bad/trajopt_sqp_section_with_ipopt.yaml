@@ -1,0 +1,10 @@
+# expect: trajopt.sqp: solver ipopt has no sqp options
+name: bad
+plant: {type: pendulum, x0: [0, 0]}
+trajopt:
+  method: hermite_simpson
+  N: 10
+  tf: 1.0
+  R: 1
+  x_goal: [1, 0]
+  sqp: {hessian: exact}
