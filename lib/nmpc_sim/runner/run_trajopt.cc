@@ -223,6 +223,7 @@ RunReport RunTrajopt(const Scenario& scenario, const RunOptions& options) {
   IpoptSolver::Summary solve;
   Eigen::VectorXd z_plan;
   int qp_iterations = -1;
+  std::string sqp_message;  // SQP failures: what happened
   if (spec.solver == "sqp") {
     SqpSolver sqp(transcription.get(), MakeSqpOptions(spec.sqp));
     const SqpSolver::Summary s = sqp.Solve(z_guess);
@@ -236,6 +237,7 @@ RunReport RunTrajopt(const Scenario& scenario, const RunOptions& options) {
     solve.solve_wall_s = s.solve_wall_s;
     solve.eval_wall_s = s.eval_wall_s;
     qp_iterations = s.qp_iterations;
+    sqp_message = s.message;
     z_plan = sqp.solution();
   } else {
     IpoptSolver solver(transcription.get(), MakeIpoptOptions(spec.ipopt));
@@ -268,6 +270,7 @@ RunReport RunTrajopt(const Scenario& scenario, const RunOptions& options) {
                       {"eval_wall_s", solve.eval_wall_s}};
   summary["solve"]["solver"] = spec.solver;
   if (qp_iterations >= 0) summary["solve"]["qp_iterations"] = qp_iterations;
+  if (!sqp_message.empty()) summary["solve"]["message"] = sqp_message;
   if (spec.terminal_state_constraint)
     summary["solve"]["terminal_state_error"] = (X.row(spec.N).transpose() - x_goal).cwiseAbs().maxCoeff();
   if (spec.terminal_control_constraint)
