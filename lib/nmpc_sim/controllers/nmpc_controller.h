@@ -96,7 +96,7 @@ struct NmpcControllerOptions {
   };
   enum class Solver {
     kIpopt,  ///< Ipopt (default; every transcription)
-    kSqp,    ///< SqpSolver (direct transcription only)
+    kSqp,    ///< SqpSolver (direct transcription, Hermite-Simpson)
   };
   /// Transcription of the horizon problem.
   TranscriptionMethod method = TranscriptionMethod::kDirectTranscription;

@@ -2,6 +2,9 @@
 // SqpSolver: sequential quadratic programming for the direct-transcription
 // NLP (direct_transcription.h), each QP solved by the stagewise
 // interior-point method with its Riccati recursion (stagewise_qp.h).
+// For a HermiteSimpson transcription it delegates to CollocationSqp
+// (collocation_sqp.h: the same iteration, statuses and RTI on that NLP,
+// brought into stagewise form); what follows states the DT case.
 //
 // The NLP is exactly the one DirectTranscription gives Ipopt (same cost,
 // same RK4 map Phi with nh substeps, same bounds), with z in the same layout
@@ -74,8 +77,8 @@
 // step, QP infeasible, QP failure (the IPM's iteration limit or numerical
 // failure), line-search failure, invalid input (a non-finite guess, or a
 // non-finite model value or derivative). std::invalid_argument only for a
-// programming error (wrong sizes, a transcription other than DT, bad
-// options).
+// programming error (wrong sizes, a transcription without the sqp
+// capability (direct shooting), bad options).
 //
 // Everything is allocated in the constructor; an iteration allocates
 // nothing (the QP solver neither), except with the exact Hessian for a
@@ -151,8 +154,8 @@ class SqpSolver {
     std::string message;            ///< failures: what happened
   };
 
-  /// `transcription` must be a DirectTranscription (method_name), is not
-  /// owned and must outlive the solver; its problem data (t0, x0, the
+  /// `transcription` must be a DirectTranscription or a HermiteSimpson, is
+  /// not owned and must outlive the solver; its problem data (t0, x0, the
   /// references) are read at every solve. Throws std::invalid_argument.
   SqpSolver(Transcription* transcription, const Options& options);
   ~SqpSolver();
