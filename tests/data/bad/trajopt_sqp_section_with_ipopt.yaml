@@ -1,4 +1,4 @@
-# expect: trajopt.sqp: solver ipopt has no sqp options
+# expect: trajopt.sqp: not used here: solver ipopt has no sqp options (set solver: sqp)
 name: bad
 plant: {type: pendulum, x0: [0, 0]}
 trajopt:
