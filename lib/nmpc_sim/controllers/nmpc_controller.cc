@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "nmpc_sim/ocp/interval_workers.h"
+#include "nmpc_sim/ocp/transcription_capabilities.h"
 
 namespace nmpc {
 

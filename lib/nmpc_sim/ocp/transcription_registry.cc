@@ -59,7 +59,7 @@ TranscriptionCapabilities HermiteSimpsonCapabilities() {
   c.threads = false;
   c.midpoint_constraints = true;
   c.linear_controls = true;
-  c.sqp = false;
+  c.sqp = true;
   return c;
 }
 
