@@ -20,6 +20,35 @@ constexpr int SumDims(int a, int b) { return (a == kDyn || b == kDyn) ? kDyn : a
 
 bool Finite(double v) { return std::isfinite(v); }
 
+// Small dense products on fixed-size blocks: d (=, +=, -=) l * r, one result
+// column at a time, accumulated in a fixed-size vector (in registers) from
+// the columns of l broadcast by the entries of r. For the quadcopter's
+// 12 x 16 blocks this is about 1.7x faster than Eigen's general product
+// kernel (which packs its operands); dynamic sizes use Eigen's product.
+enum class Acc { kSet, kAdd, kSub };
+template <Acc kAcc, typename Dst, typename L, typename R>
+inline void Product(Dst&& d, const L& l, const R& r) {
+  constexpr bool kFixed = L::RowsAtCompileTime != kDyn && L::ColsAtCompileTime != kDyn &&
+                          R::ColsAtCompileTime != kDyn;
+  if constexpr (kFixed) {
+    using Col = Eigen::Matrix<double, L::RowsAtCompileTime, 1>;
+    for (int j = 0; j < R::ColsAtCompileTime; ++j) {
+      Col c;
+      if constexpr (kAcc == Acc::kSet) c.noalias() = l.col(0) * r(0, j);
+      else c = d.col(j);
+      for (int p = kAcc == Acc::kSet ? 1 : 0; p < L::ColsAtCompileTime; ++p) {
+        if constexpr (kAcc == Acc::kSub) c.noalias() -= l.col(p) * r(p, j);
+        else c.noalias() += l.col(p) * r(p, j);
+      }
+      d.col(j) = c;
+    }
+  } else {
+    if constexpr (kAcc == Acc::kSet) d.noalias() = l * r;
+    else if constexpr (kAcc == Acc::kAdd) d.noalias() += l * r;
+    else d.noalias() -= l * r;
+  }
+}
+
 template <typename Vec>
 bool SizeIs(const std::vector<Vec>& v, size_t n, int rows, int cols) {
   if (v.size() != n) return false;
@@ -180,6 +209,8 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
   using MatV = Eigen::Matrix<double, NV, NV>;
   using MatXV = Eigen::Matrix<double, NX, NV>;
   using MatUX = Eigen::Matrix<double, NU, NX>;
+  using MatXU = Eigen::Matrix<double, NX, NU>;
+  using MatVX = Eigen::Matrix<double, NV, NX>;
   using MatGV = Eigen::Matrix<double, kDyn, NV>;
   using MatGX = Eigen::Matrix<double, kDyn, NX>;
   using VecX = Eigen::Matrix<double, NX, 1>;
@@ -191,6 +222,7 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
   // Stage k < N: v = [x; u].
   struct Stage {
     MatXV AB;          // [A B]
+    MatVX ABt;         // [A B]'
     VecX b;
     MatV H;            // [Q S'; S R]
     VecV h;            // [q; r]
@@ -200,9 +232,9 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
     MatV Ht, Hbar;     // Newton Hessian, and with [A B]' P [A B]
     MatXV M;           // P_{k+1} [A B]
     MatX P;            // cost-to-go Hessian of this stage's x
-    MatUX K, Y;
+    MatU L;            // Cholesky factor of Rbar (lower triangle)
+    MatXU Yt, Kt;      // Hbar_xu L^-T, and K' = -Hbar_xu Rbar^-1
     VecU kff;
-    Eigen::LLT<MatU> chol;
   };
 
  public:
@@ -210,6 +242,7 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
       : d_(d), o_(o), nx_(d.nx), nu_(d.nu), nv_(d.nx + d.nu), st_(d.N) {
     for (Stage& s : st_) {
       s.AB.resize(nx_, nv_);
+      s.ABt.resize(nv_, nx_);
       s.b.resize(nx_);
       s.H.resize(nv_, nv_);
       s.h.resize(nv_);
@@ -221,12 +254,10 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
       s.Hbar.resize(nv_, nv_);
       s.M.resize(nx_, nv_);
       s.P.resize(nx_, nx_);
-      s.K.resize(nu_, nx_);
-      s.Y.resize(nu_, nx_);
-      s.kff.resize(nu_);
-      // Sized here (a factorisation of I), so that Solve allocates nothing;
-      // not by assigning LLT(n), whose info field Eigen leaves uninitialised.
-      if constexpr (NU == kDyn) s.chol.compute(MatU::Identity(nu_, nu_));
+      s.L.setZero(nu_, nu_);
+      s.Yt.setZero(nx_, nu_);
+      s.Kt.setZero(nx_, nu_);
+      s.kff.setZero(nu_);
     }
     QN_.resize(nx_, nx_);
     qN_.resize(nx_);
@@ -298,6 +329,7 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
       Stage& s = st_[k];
       s.AB.template leftCols<NX>(nx_) = qp.A[k];
       s.AB.template rightCols<NU>(nu_) = qp.B[k];
+      s.ABt = s.AB.transpose();
       s.b = qp.b[k];
       s.H.template topLeftCorner<NX, NX>(nx_, nx_) = qp.Q[k];
       s.H.template bottomLeftCorner<NU, NX>(nu_, nx_) = qp.S[k];
@@ -442,14 +474,14 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
     double stat = 0.0, eq = 0.0;
     for (int k = 0; k < d_.N; ++k) {
       Stage& s = st_[k];
-      s.grad.noalias() = s.H * s.v;
+      Product<Acc::kSet>(s.grad, s.H, s.v);
       s.grad += s.h + Box(w_, k);
       if (d_.ng) s.grad.noalias() += s.CD.transpose() * Gen(w_, k);
-      s.c.noalias() = s.AB * s.v;
+      Product<Acc::kSet>(s.c, s.AB, s.v);
       s.c += s.b - Xnext(k);
       eq = std::max(eq, s.c.template lpNorm<Eigen::Infinity>());
       s.hbar = s.grad;  // scratch: the stationarity
-      s.hbar.noalias() += s.AB.transpose() * s.pi;
+      Product<Acc::kAdd>(s.hbar, s.ABt, s.pi);
       if (k > 0) Xp(s.hbar) -= st_[k - 1].pi;
       if (k == 0 && d_.x0_fixed) {
         if (sol) sol->lambda_x0 = Xp(s.hbar);
@@ -496,20 +528,33 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
         s.W.noalias() = Gen(sig_, k).asDiagonal() * s.CD;
         s.Hbar.noalias() += s.CD.transpose() * s.W;
       }
-      s.M.noalias() = Pnext(k) * s.AB;
-      s.Hbar.noalias() += s.AB.transpose() * s.M;
-      if (rel > 0.0)
-        s.Hbar.template bottomRightCorner<NU, NU>(nu_, nu_).diagonal() +=
-            rel * s.Hbar.template bottomRightCorner<NU, NU>(nu_, nu_).diagonal().cwiseAbs();
-      s.chol.compute(s.Hbar.template bottomRightCorner<NU, NU>(nu_, nu_));
-      if (s.chol.info() != Eigen::Success) return false;
-      s.Y = s.Hbar.template bottomLeftCorner<NU, NX>(nu_, nx_);
-      s.chol.matrixL().solveInPlace(s.Y);
+      Product<Acc::kSet>(s.M, Pnext(k), s.AB);
+      Product<Acc::kAdd>(s.Hbar, s.ABt, s.M);
+      // Rbar = L L' (Cholesky, unblocked: nu is small), Yt = Hbar_xu L^-T,
+      // P = Hbar_xx - Yt Yt', K' = -Yt L^-1.
+      s.L = s.Hbar.template bottomRightCorner<NU, NU>(nu_, nu_);
+      s.Yt = s.Hbar.template topRightCorner<NX, NU>(nx_, nu_);
+      for (int j = 0; j < nu_; ++j) {
+        double dj = s.L(j, j) + rel * std::abs(s.L(j, j));
+        for (int i = 0; i < j; ++i) dj -= s.L(j, i) * s.L(j, i);
+        if (!(dj > 0.0)) return false;  // also NaN
+        const double ljj = std::sqrt(dj);
+        s.L(j, j) = ljj;
+        for (int i = j + 1; i < nu_; ++i) {
+          double a = s.L(i, j);
+          for (int m = 0; m < j; ++m) a -= s.L(i, m) * s.L(j, m);
+          s.L(i, j) = a / ljj;
+        }
+        for (int m = 0; m < j; ++m) s.Yt.col(j) -= s.L(j, m) * s.Yt.col(m);
+        s.Yt.col(j) /= ljj;
+      }
       s.P = s.Hbar.template topLeftCorner<NX, NX>(nx_, nx_);
-      s.P.noalias() -= s.Y.transpose() * s.Y;
-      s.K = s.Y;
-      s.chol.matrixU().solveInPlace(s.K);
-      s.K = -s.K;
+      Product<Acc::kSub>(s.P, s.Yt, s.Yt.transpose());
+      for (int j = nu_ - 1; j >= 0; --j) {
+        s.Kt.col(j) = -s.Yt.col(j);
+        for (int m = j + 1; m < nu_; ++m) s.Kt.col(j) -= s.L(m, j) * s.Kt.col(m);
+        s.Kt.col(j) /= s.L(j, j);
+      }
     }
     if (!d_.x0_fixed) {
       chol0_.compute(st_[0].P);
@@ -533,13 +578,21 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
       s.rhs = s.grad - Box(w_, k);
       if (d_.ng) s.rhs.noalias() -= s.CD.transpose() * Gen(w_, k);
       s.P_c = pnext(k);
-      s.P_c.noalias() += Pnext(k) * s.c;
+      Product<Acc::kAdd>(s.P_c, Pnext(k), s.c);
       s.hbar = s.rhs;
-      s.hbar.noalias() += s.AB.transpose() * s.P_c;
+      Product<Acc::kAdd>(s.hbar, s.ABt, s.P_c);
+      // kff = -Rbar^-1 hbar_u (two triangular solves with L).
       s.kff = -Up(s.hbar);
-      s.chol.solveInPlace(s.kff);
+      for (int i = 0; i < nu_; ++i) {
+        for (int m = 0; m < i; ++m) s.kff[i] -= s.L(i, m) * s.kff[m];
+        s.kff[i] /= s.L(i, i);
+      }
+      for (int i = nu_ - 1; i >= 0; --i) {
+        for (int m = i + 1; m < nu_; ++m) s.kff[i] -= s.L(m, i) * s.kff[m];
+        s.kff[i] /= s.L(i, i);
+      }
       s.p = Xp(s.hbar);
-      s.p.noalias() += s.K.transpose() * Up(s.hbar);
+      Product<Acc::kAdd>(s.p, s.Kt, Up(s.hbar));
     }
     Stage& s0 = st_[0];
     if (d_.x0_fixed) {
@@ -550,13 +603,12 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
     }
     for (int k = 0; k < d_.N; ++k) {
       Stage& s = st_[k];
-      Up(s.dv) = s.kff;
-      Up(s.dv).noalias() += s.K * Xp(s.dv);
+      for (int i = 0; i < nu_; ++i) s.dv[nx_ + i] = s.kff[i] + s.Kt.col(i).dot(Xp(s.dv));
       xn_ = s.c;
-      xn_.noalias() += s.AB * s.dv;
+      Product<Acc::kAdd>(xn_, s.AB, s.dv);
       if (k + 1 < d_.N) Xp(st_[k + 1].dv) = xn_; else dxN_ = xn_;
       s.dpi = pnext(k) - s.pi;
-      s.dpi.noalias() += Pnext(k) * xn_;
+      Product<Acc::kAdd>(s.dpi, Pnext(k), xn_);
     }
     ComputeGdv();
     dsl_ = ml_.cwiseProduct(dgv_ + rpl_);
@@ -671,7 +723,7 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
       sol->lam_uu[k] = Up(Box(lu_, k));
       sol->lam_lg[k] = Gen(ll_, k);
       sol->lam_ug[k] = Gen(lu_, k);
-      st_[k].rhs.noalias() = s.H * s.v;  // scratch (a temporary would allocate)
+      Product<Acc::kSet>(st_[k].rhs, s.H, s.v);  // scratch (a temporary would allocate)
       obj += 0.5 * s.v.dot(st_[k].rhs) + s.h.dot(s.v);
     }
     sol->x[d_.N] = xN_;
