@@ -229,8 +229,6 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
     MatGV CD, W;       // [C D]; W = diag(Sigma_g) [C D]
     VecV v, dv, grad, rhs, hbar;
     VecX pi, dpi, c, P_c, p;
-    MatV Ht, Hbar;     // Newton Hessian, and with [A B]' P [A B]
-    MatXV M;           // P_{k+1} [A B]
     MatX P;            // cost-to-go Hessian of this stage's x
     MatU L;            // Cholesky factor of Rbar (lower triangle)
     MatXU Yt, Kt;      // Hbar_xu L^-T, and K' = -Hbar_xu Rbar^-1
@@ -250,9 +248,6 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
       s.W.resize(d.ng, nv_);
       for (VecV* v : {&s.v, &s.dv, &s.grad, &s.rhs, &s.hbar}) v->setZero(nv_);
       for (VecX* v : {&s.pi, &s.dpi, &s.c, &s.P_c, &s.p}) v->setZero(nx_);
-      s.Ht.resize(nv_, nv_);
-      s.Hbar.resize(nv_, nv_);
-      s.M.resize(nx_, nv_);
       s.P.resize(nx_, nx_);
       s.L.setZero(nu_, nu_);
       s.Yt.setZero(nx_, nu_);
@@ -265,6 +260,8 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
     WN_.resize(d.ng_N, nx_);
     for (VecX* v : {&xN_, &dxN_, &gradN_, &rhsN_, &pN_, &xn_}) v->setZero(nx_);
     PN_.resize(nx_, nx_);
+    Hbar_.resize(nv_, nv_);
+    M_.resize(nx_, nv_);
     x0_.resize(nx_);
     if constexpr (NX == kDyn) chol0_.compute(MatX::Identity(nx_, nx_));
     // Inequality rows, stacked: stage k < N: [x; u; C x + D u], stage N: [x; C x].
@@ -522,18 +519,18 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
     }
     for (int k = d_.N - 1; k >= 0; --k) {
       Stage& s = st_[k];
-      s.Hbar = s.H;
-      s.Hbar.diagonal() += Box(sig_, k) + VecV::Constant(nv_, delta);
+      Hbar_ = s.H;
+      Hbar_.diagonal() += Box(sig_, k) + VecV::Constant(nv_, delta);
       if (d_.ng) {
         s.W.noalias() = Gen(sig_, k).asDiagonal() * s.CD;
-        s.Hbar.noalias() += s.CD.transpose() * s.W;
+        Hbar_.noalias() += s.CD.transpose() * s.W;
       }
-      Product<Acc::kSet>(s.M, Pnext(k), s.AB);
-      Product<Acc::kAdd>(s.Hbar, s.ABt, s.M);
+      Product<Acc::kSet>(M_, Pnext(k), s.AB);
+      Product<Acc::kAdd>(Hbar_, s.ABt, M_);
       // Rbar = L L' (Cholesky, unblocked: nu is small), Yt = Hbar_xu L^-T,
       // P = Hbar_xx - Yt Yt', K' = -Yt L^-1.
-      s.L = s.Hbar.template bottomRightCorner<NU, NU>(nu_, nu_);
-      s.Yt = s.Hbar.template topRightCorner<NX, NU>(nx_, nu_);
+      s.L = Hbar_.template bottomRightCorner<NU, NU>(nu_, nu_);
+      s.Yt = Hbar_.template topRightCorner<NX, NU>(nx_, nu_);
       for (int j = 0; j < nu_; ++j) {
         double dj = s.L(j, j) + rel * std::abs(s.L(j, j));
         for (int i = 0; i < j; ++i) dj -= s.L(j, i) * s.L(j, i);
@@ -548,7 +545,7 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
         for (int m = 0; m < j; ++m) s.Yt.col(j) -= s.L(j, m) * s.Yt.col(m);
         s.Yt.col(j) /= ljj;
       }
-      s.P = s.Hbar.template topLeftCorner<NX, NX>(nx_, nx_);
+      s.P = Hbar_.template topLeftCorner<NX, NX>(nx_, nx_);
       Product<Acc::kSub>(s.P, s.Yt, s.Yt.transpose());
       for (int j = nu_ - 1; j >= 0; --j) {
         s.Kt.col(j) = -s.Yt.col(j);
@@ -747,6 +744,10 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
   int nx_, nu_, nv_;
   std::vector<Stage> st_;
   MatX QN_, PN_;
+  // Factorisation scratch, shared by the stages (only L, Yt, Kt and P are
+  // kept per stage: less memory traffic at long horizons).
+  MatV Hbar_;  // Newton Hessian of the stage plus [A B]' P_{k+1} [A B]
+  MatXV M_;    // P_{k+1} [A B]
   VecX qN_, xN_, dxN_, gradN_, rhsN_, pN_, x0_, xn_;
   MatGX CN_, WN_;
   Eigen::LLT<MatX> chol0_;
