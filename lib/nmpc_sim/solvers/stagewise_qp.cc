@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <cstdio>
+#include <cstdlib>
 
 #include <Eigen/Cholesky>
 #include <fmt/format.h>
@@ -525,8 +527,22 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
         s.W.noalias() = Gen(sig_, k).asDiagonal() * s.CD;
         Hbar_.noalias() += s.CD.transpose() * s.W;
       }
-      Product<Acc::kSet>(M_, Pnext(k), s.AB);
-      Product<Acc::kAdd>(Hbar_, s.ABt, M_);
+      // Hbar += [A B]' P_{k+1} [A B], by blocks (the symmetric u-x block
+      // once). With x_0 fixed, stage 0 needs only Rbar (dx_0 = 0: neither
+      // P_0 nor K_0 is used).
+      const bool full = k > 0 || !d_.x0_fixed;
+      auto Mx = M_.template leftCols<NX>(nx_);
+      auto Mu = M_.template rightCols<NU>(nu_);
+      Product<Acc::kSet>(Mu, Pnext(k), s.AB.template rightCols<NU>(nu_));
+      Product<Acc::kAdd>(Hbar_.template bottomRightCorner<NU, NU>(nu_, nu_),
+                         s.ABt.template bottomRows<NU>(nu_), Mu);
+      if (full) {
+        Product<Acc::kSet>(Mx, Pnext(k), s.AB.template leftCols<NX>(nx_));
+        Product<Acc::kAdd>(Hbar_.template topLeftCorner<NX, NX>(nx_, nx_),
+                           s.ABt.template topRows<NX>(nx_), Mx);
+        Product<Acc::kAdd>(Hbar_.template topRightCorner<NX, NU>(nx_, nu_),
+                           s.ABt.template topRows<NX>(nx_), Mu);
+      }
       // Rbar = L L' (Cholesky, unblocked: nu is small), Yt = Hbar_xu L^-T,
       // P = Hbar_xx - Yt Yt', K' = -Yt L^-1.
       s.L = Hbar_.template bottomRightCorner<NU, NU>(nu_, nu_);
@@ -542,9 +558,11 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
           for (int m = 0; m < j; ++m) a -= s.L(i, m) * s.L(j, m);
           s.L(i, j) = a / ljj;
         }
+        if (!full) continue;
         for (int m = 0; m < j; ++m) s.Yt.col(j) -= s.L(j, m) * s.Yt.col(m);
         s.Yt.col(j) /= ljj;
       }
+      if (!full) continue;
       s.P = Hbar_.template topLeftCorner<NX, NX>(nx_, nx_);
       Product<Acc::kSub>(s.P, s.Yt, s.Yt.transpose());
       for (int j = nu_ - 1; j >= 0; --j) {
@@ -588,6 +606,7 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
         for (int m = i + 1; m < nu_; ++m) s.kff[i] -= s.L(m, i) * s.kff[m];
         s.kff[i] /= s.L(i, i);
       }
+      if (k == 0 && d_.x0_fixed) continue;  // p_0 unused
       s.p = Xp(s.hbar);
       Product<Acc::kAdd>(s.p, s.Kt, Up(s.hbar));
     }
@@ -600,7 +619,9 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
     }
     for (int k = 0; k < d_.N; ++k) {
       Stage& s = st_[k];
-      for (int i = 0; i < nu_; ++i) s.dv[nx_ + i] = s.kff[i] + s.Kt.col(i).dot(Xp(s.dv));
+      if (k == 0 && d_.x0_fixed) Up(s.dv) = s.kff;  // dx_0 = 0
+      else
+        for (int i = 0; i < nu_; ++i) s.dv[nx_ + i] = s.kff[i] + s.Kt.col(i).dot(Xp(s.dv));
       xn_ = s.c;
       Product<Acc::kAdd>(xn_, s.AB, s.dv);
       if (k + 1 < d_.N) Xp(st_[k + 1].dv) = xn_; else dxN_ = xn_;
@@ -683,7 +704,9 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
         rcu_ = mu_.cwiseProduct(su_.cwiseProduct(lu_) + dsu_.cwiseProduct(dlu_) -
                                 Eigen::VectorXd::Constant(su_.size(), target));
         SolveNewton();
-        alpha = std::min(1.0, o_.fraction_to_boundary * MaxStep());
+        const double tau = std::max(o_.fraction_to_boundary, 1.0 - mu_avg_);
+        alpha = std::min(1.0, tau * MaxStep());
+        if (std::getenv("QPDBG")) fprintf(stderr, "it %d mu %.3e aff %.3e alpha %.4f kkt %.3e st %.2e eq %.2e\n", it, mu_avg_, a_aff, alpha, kkt_, stationarity_, equality_);
         if (alpha < 1e-12) {
           sol->message = primal > o_.tol ? "the step length vanished (primal infeasible)"
                                          : "the step length vanished";
