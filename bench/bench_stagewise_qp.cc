@@ -5,8 +5,9 @@
 //    quad_lemniscate_dt controller: RK4 with nh = 2, dt = 0.1, Q = I,
 //    QN = 3 I, R = 0.01 I, 0 <= u <= 20) linearised along the lemniscate
 //    reference, in the SQP's step form (variables = deviations from the
-//    linearisation point), from a measured state 0.3 m, 0.3 rad and
-//    0.3 m/s off the reference: the QP of the first SQP iteration.
+//    linearisation point), from a measured state 0.05 m, 0.05 rad and
+//    0.05 m/s off the reference: a typical closed-loop QP (5 IPM
+//    iterations, as the SQP's QPs on quad_lemniscate_dt take; 0.1 takes 7).
 //  * BM_StagewiseQpSolve: a random well-posed QP (non-expansive A, positive
 //    definite stage Hessians with cross terms) with box bounds on every
 //    state and control, tight enough that many are active at the solution;
@@ -105,7 +106,7 @@ StagewiseQp MakeQuadQp(const StagewiseQpDims& d) {
   }
   // State order of the quadcopter: position, attitude, velocity, rates.
   qp.x0.setZero();
-  const double off = std::getenv("QPOFF") ? std::atof(std::getenv("QPOFF")) : 0.05;
+  const double off = 0.05;
   qp.x0.segment(0, 3).setConstant(off);
   qp.x0.segment(3, 3).setConstant(off);
   qp.x0.segment(6, 3).setConstant(off);

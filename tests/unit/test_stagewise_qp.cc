@@ -8,6 +8,7 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -564,4 +565,162 @@ TEST_CASE("stagewise QP general constraints give the solution of the same bounds
   CHECK(MaxAbs(xb.lam_lx[box.N] - xg.lam_lg[box.N]) <= 1e-6);
   CHECK(MaxAbs(xb.lam_ux[box.N] - xg.lam_ug[box.N]) <= 1e-6);
   CHECK(xg.objective == Approx(xb.objective).epsilon(1e-8));
+}
+
+namespace {
+
+// The dense KKT solve of a bounded QP on a given active set: each bound the
+// solution's multipliers mark active (lam > threshold) is imposed as an
+// equality. For a solution with strict complementarity this is the QP's
+// solution, computed independently of the interior-point iterates.
+Eigen::VectorXd ActiveSetKkt(const StagewiseQp& qp, const StagewiseQpDims& d,
+                             const StagewiseQpSolution& s, int* num_active) {
+  const Dense D = MakeDense(qp, d);
+  std::vector<std::pair<int, double>> fixed;  // (dense index, value)
+  auto mark = [&](int at, const Eigen::VectorXd& lo, const Eigen::VectorXd& up,
+                  const Eigen::VectorXd& ll, const Eigen::VectorXd& lu) {
+    for (int i = 0; i < lo.size(); ++i) {
+      if (ll[i] > 1e-6) fixed.emplace_back(at + i, lo[i]);
+      else if (lu[i] > 1e-6) fixed.emplace_back(at + i, up[i]);
+    }
+  };
+  for (int k = 0; k <= d.N; ++k) {
+    if (k > 0 || !d.x0_fixed) mark(D.Xi(k), qp.lx[k], qp.ux[k], s.lam_lx[k], s.lam_ux[k]);
+    if (k < d.N) mark(D.Ui(k), qp.lu[k], qp.uu[k], s.lam_lu[k], s.lam_uu[k]);
+  }
+  *num_active = static_cast<int>(fixed.size());
+  Eigen::MatrixXd E = Eigen::MatrixXd::Zero(D.E.rows() + fixed.size(), D.E.cols());
+  Eigen::VectorXd e(E.rows());
+  E.topRows(D.E.rows()) = D.E;
+  e.head(D.E.rows()) = D.e;
+  for (size_t i = 0; i < fixed.size(); ++i) {
+    E(D.E.rows() + i, fixed[i].first) = 1.0;
+    e[D.E.rows() + i] = fixed[i].second;
+  }
+  return SolveDenseKkt(D.H, D.h, E, e).head(D.H.rows());
+}
+
+// Bounds around the u = 0 trajectory (feasible with an interior), tight
+// enough that many are active at the solution.
+void AddBounds(StagewiseQp* qp, const StagewiseQpDims& d) {
+  Eigen::VectorXd x = qp->x0;
+  for (int k = 0; k <= d.N; ++k) {
+    qp->lx[k] = x.array() - 0.3;
+    qp->ux[k] = x.array() + 0.3;
+    qp->q[k] *= 10.0;
+    if (k < d.N) {
+      x = qp->A[k] * x + qp->b[k];
+      qp->lu[k].setConstant(-0.5);
+      qp->uu[k].setConstant(0.5);
+      qp->r[k] *= 10.0;
+    }
+  }
+}
+
+}  // namespace
+
+TEST_CASE("random stagewise QPs with active bounds match a dense KKT solve on their active set",
+          "[qp]") {
+  struct Size { int nx, nu, N; };
+  int tried = 0;
+  for (const Size sz : {Size{2, 1, 6}, Size{4, 2, 10}, Size{12, 4, 10}, Size{5, 3, 20}}) {
+    for (const unsigned seed : {1u, 2u, 3u}) {
+      StagewiseQpDims d;
+      d.nx = sz.nx;
+      d.nu = sz.nu;
+      d.N = sz.N;
+      d.x0_fixed = seed != 2u;
+      StagewiseQp qp = RandomQp(d, 1000u * seed + 7u * sz.nx + sz.N);
+      AddBounds(&qp, d);
+      StagewiseQpSolver::Options o;
+      o.tol = 1e-12;
+      StagewiseQpSolver solver(d, o);
+      StagewiseQpSolution sol(d);
+      INFO("nx " << d.nx << " nu " << d.nu << " N " << d.N << " seed " << seed);
+      const Status st = solver.Solve(qp, &sol);
+      INFO(nmpc::ToString(st) << ": " << sol.message << " kkt " << sol.kkt_residual);
+      REQUIRE(st == Status::kConverged);
+      int active = 0;
+      const Eigen::VectorXd z = ActiveSetKkt(qp, d, sol, &active);
+      CHECK(active > 0);
+      const Dense D = MakeDense(qp, d);
+      CHECK(MaxAbs(Stack(sol, D) - z) <= 1e-9 * std::max(1.0, MaxAbs(z)));
+      CHECK(KktViolation(qp, d, sol) <= 1e-9);
+      ++tried;
+    }
+  }
+  CHECK(tried == 12);
+}
+
+TEST_CASE("stagewise QP with rank-deficient control Hessians is solved through its bounds",
+          "[qp]") {
+  // R = 0 and S = 0 at every other stage, R of rank 1 at the others: the
+  // cost is linear in those controls, whose bounds make the problem well
+  // posed (they end up at a bound or where the dynamics price them).
+  StagewiseQpDims d;
+  d.nx = 4;
+  d.nu = 2;
+  d.N = 8;
+  StagewiseQp qp = RandomQp(d, 41);
+  for (int k = 0; k < d.N; ++k) {
+    qp.S[k].setZero();
+    if (k % 2 == 0) {
+      qp.R[k].setZero();
+    } else {
+      const Eigen::Vector2d g(1.0, -2.0);
+      qp.R[k] = g * g.transpose();  // rank 1
+    }
+    qp.r[k] *= 20.0;  // a linear cost that pushes the flat directions to their bounds
+    qp.lu[k].setConstant(-1.0);
+    qp.uu[k].setConstant(1.0);
+  }
+  StagewiseQpSolver::Options o;
+  o.tol = 1e-12;
+  StagewiseQpSolver solver(d, o);
+  StagewiseQpSolution sol(d);
+  const Status st = solver.Solve(qp, &sol);
+  INFO(nmpc::ToString(st) << ": " << sol.message << " kkt " << sol.kkt_residual);
+  REQUIRE(st == Status::kConverged);
+  CHECK(KktViolation(qp, d, sol) <= 1e-9);
+  int active = 0;
+  const Eigen::VectorXd z = ActiveSetKkt(qp, d, sol, &active);
+  CHECK(active > 0);
+  const Dense D = MakeDense(qp, d);
+  CHECK(MaxAbs(Stack(sol, D) - z) <= 1e-8 * std::max(1.0, MaxAbs(z)));
+}
+
+TEST_CASE("stagewise QP unbounded below (singular Hessian, no bounds) is reported, not thrown",
+          "[qp]") {
+  // No cost curvature on u_1, a linear cost on it and no bound: the
+  // objective decreases without limit along u_1 (its effect on the state
+  // is cancelled by nothing: x has no cost either). Not a converged status.
+  StagewiseQpDims d;
+  d.nx = 2;
+  d.nu = 1;
+  d.N = 3;
+  StagewiseQp qp(d);
+  for (int k = 0; k < d.N; ++k) {
+    qp.A[k].setIdentity();
+    qp.B[k].setOnes();
+    qp.r[k].setConstant(1.0);
+  }
+  qp.x0.setZero();
+  StagewiseQpSolver::Options o;
+  o.max_iter = 50;
+  StagewiseQpSolver solver(d, o);
+  StagewiseQpSolution sol(d);
+  Status st = Status::kNotSolved;
+  REQUIRE_NOTHROW(st = solver.Solve(qp, &sol));
+  INFO(nmpc::ToString(st) << ": " << sol.message << " after " << sol.iterations);
+  CHECK(st != Status::kConverged);
+  CHECK(st != Status::kNotSolved);
+  CHECK(std::string(sol.message).size() > 0);
+  CHECK(sol.iterations <= o.max_iter);
+  // The same problem with the controls bounded is well posed: u = lower bound.
+  for (int k = 0; k < d.N; ++k) {
+    qp.lu[k].setConstant(-2.0);
+    qp.uu[k].setConstant(2.0);
+  }
+  REQUIRE(solver.Solve(qp, &sol) == Status::kConverged);
+  for (int k = 0; k < d.N; ++k) CHECK(sol.u[k][0] == Approx(-2.0).margin(1e-7));
 }

@@ -4,8 +4,6 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-#include <cstdio>
-#include <cstdlib>
 
 #include <Eigen/Cholesky>
 #include <fmt/format.h>
@@ -706,7 +704,6 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
         SolveNewton();
         const double tau = std::max(o_.fraction_to_boundary, 1.0 - mu_avg_);
         alpha = std::min(1.0, tau * MaxStep());
-        if (std::getenv("QPDBG")) fprintf(stderr, "it %d mu %.3e aff %.3e alpha %.4f kkt %.3e st %.2e eq %.2e\n", it, mu_avg_, a_aff, alpha, kkt_, stationarity_, equality_);
         if (alpha < 1e-12) {
           sol->message = primal > o_.tol ? "the step length vanished (primal infeasible)"
                                          : "the step length vanished";
