@@ -23,7 +23,8 @@
 //
 // (pi_{-1} := the multiplier of x_0 = xbar, reported as `lambda_x0`; it is
 // the gradient of the optimal value with respect to xbar). The iteration is
-// Mehrotra's predictor-corrector: from the residuals, eliminating ds and
+// Mehrotra's predictor-corrector (Mehrotra, "On the implementation of a
+// primal-dual interior point method", SIAM J. Optim. 2, 1992): from the residuals, eliminating ds and
 // dlam leaves, per IPM iteration, the equality-constrained stagewise QP
 //
 //   min sum 1/2 dv_k' (H_k + G_k' Sigma_k G_k + delta I) dv_k + g_k' dv_k
@@ -41,6 +42,9 @@
 // (affine predictor and corrector), each a backward vector sweep
 // p_k = qbar_k + K_k' rbar_k and a forward substitution
 // du_k = K_k dx_k + k_k, dx_{k+1} = A dx + B du + c, pi_k = P_{k+1} dx_{k+1} + p_{k+1}.
+// [A B]' P [A B] is formed by blocks (the u-x block once); with x_0 fixed,
+// stage 0 factors only Rbar (dx_0 = 0). On fixed-size blocks the products
+// run column by column on register-held accumulators (no general GEMM).
 // Cost O(N (nx + nu)^3) per iteration, as in HPIPM (Frison & Diehl, "HPIPM:
 // a high-performance quadratic programming framework for model predictive
 // control", IFAC 2020) and Fatrop (Vanroye, Sathya, De Schutter & Decre,
@@ -160,7 +164,10 @@ class StagewiseQpSolver {
     /// Cold start: slacks start at max(G v - l, sqrt(mu0)) and lam = sqrt(mu0)
     /// (so every s lam starts at mu0 or above).
     double mu0 = 1.0;
-    /// Fraction of the step to the boundary of s, lam >= 0 (0 < tau < 1).
+    /// Least fraction tau of the step to the boundary of s, lam >= 0
+    /// (0 < tau < 1); each iteration uses max(tau, 1 - mu), mu the mean
+    /// s_i lam_i (as Ipopt, Waechter & Biegler 2006), so the last steps go
+    /// nearly all the way.
     double fraction_to_boundary = 0.995;
     /// Primal regularisation delta added to the Newton Hessian's diagonal.
     double regularization = 1e-10;
