@@ -20,6 +20,35 @@ constexpr int SumDims(int a, int b) { return (a == kDyn || b == kDyn) ? kDyn : a
 
 bool Finite(double v) { return std::isfinite(v); }
 
+// Small dense products on fixed-size blocks: d (=, +=, -=) l * r, one result
+// column at a time, accumulated in a fixed-size vector (in registers) from
+// the columns of l broadcast by the entries of r. For the quadcopter's
+// 12 x 16 blocks this is about 1.7x faster than Eigen's general product
+// kernel (which packs its operands); dynamic sizes use Eigen's product.
+enum class Acc { kSet, kAdd, kSub };
+template <Acc kAcc, typename Dst, typename L, typename R>
+inline void Product(Dst&& d, const L& l, const R& r) {
+  constexpr bool kFixed = L::RowsAtCompileTime != kDyn && L::ColsAtCompileTime != kDyn &&
+                          R::ColsAtCompileTime != kDyn;
+  if constexpr (kFixed) {
+    using Col = Eigen::Matrix<double, L::RowsAtCompileTime, 1>;
+    for (int j = 0; j < R::ColsAtCompileTime; ++j) {
+      Col c;
+      if constexpr (kAcc == Acc::kSet) c.noalias() = l.col(0) * r(0, j);
+      else c = d.col(j);
+      for (int p = kAcc == Acc::kSet ? 1 : 0; p < L::ColsAtCompileTime; ++p) {
+        if constexpr (kAcc == Acc::kSub) c.noalias() -= l.col(p) * r(p, j);
+        else c.noalias() += l.col(p) * r(p, j);
+      }
+      d.col(j) = c;
+    }
+  } else {
+    if constexpr (kAcc == Acc::kSet) d.noalias() = l * r;
+    else if constexpr (kAcc == Acc::kAdd) d.noalias() += l * r;
+    else d.noalias() -= l * r;
+  }
+}
+
 template <typename Vec>
 bool SizeIs(const std::vector<Vec>& v, size_t n, int rows, int cols) {
   if (v.size() != n) return false;
@@ -180,6 +209,8 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
   using MatV = Eigen::Matrix<double, NV, NV>;
   using MatXV = Eigen::Matrix<double, NX, NV>;
   using MatUX = Eigen::Matrix<double, NU, NX>;
+  using MatXU = Eigen::Matrix<double, NX, NU>;
+  using MatVX = Eigen::Matrix<double, NV, NX>;
   using MatGV = Eigen::Matrix<double, kDyn, NV>;
   using MatGX = Eigen::Matrix<double, kDyn, NX>;
   using VecX = Eigen::Matrix<double, NX, 1>;
@@ -191,18 +222,17 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
   // Stage k < N: v = [x; u].
   struct Stage {
     MatXV AB;          // [A B]
+    MatVX ABt;         // [A B]'
     VecX b;
     MatV H;            // [Q S'; S R]
     VecV h;            // [q; r]
     MatGV CD, W;       // [C D]; W = diag(Sigma_g) [C D]
     VecV v, dv, grad, rhs, hbar;
     VecX pi, dpi, c, P_c, p;
-    MatV Ht, Hbar;     // Newton Hessian, and with [A B]' P [A B]
-    MatXV M;           // P_{k+1} [A B]
     MatX P;            // cost-to-go Hessian of this stage's x
-    MatUX K, Y;
+    MatU L;            // Cholesky factor of Rbar (lower triangle)
+    MatXU Yt, Kt;      // Hbar_xu L^-T, and K' = -Hbar_xu Rbar^-1
     VecU kff;
-    Eigen::LLT<MatU> chol;
   };
 
  public:
@@ -210,6 +240,7 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
       : d_(d), o_(o), nx_(d.nx), nu_(d.nu), nv_(d.nx + d.nu), st_(d.N) {
     for (Stage& s : st_) {
       s.AB.resize(nx_, nv_);
+      s.ABt.resize(nv_, nx_);
       s.b.resize(nx_);
       s.H.resize(nv_, nv_);
       s.h.resize(nv_);
@@ -217,16 +248,11 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
       s.W.resize(d.ng, nv_);
       for (VecV* v : {&s.v, &s.dv, &s.grad, &s.rhs, &s.hbar}) v->setZero(nv_);
       for (VecX* v : {&s.pi, &s.dpi, &s.c, &s.P_c, &s.p}) v->setZero(nx_);
-      s.Ht.resize(nv_, nv_);
-      s.Hbar.resize(nv_, nv_);
-      s.M.resize(nx_, nv_);
       s.P.resize(nx_, nx_);
-      s.K.resize(nu_, nx_);
-      s.Y.resize(nu_, nx_);
-      s.kff.resize(nu_);
-      // Sized here (a factorisation of I), so that Solve allocates nothing;
-      // not by assigning LLT(n), whose info field Eigen leaves uninitialised.
-      if constexpr (NU == kDyn) s.chol.compute(MatU::Identity(nu_, nu_));
+      s.L.setZero(nu_, nu_);
+      s.Yt.setZero(nx_, nu_);
+      s.Kt.setZero(nx_, nu_);
+      s.kff.setZero(nu_);
     }
     QN_.resize(nx_, nx_);
     qN_.resize(nx_);
@@ -234,6 +260,8 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
     WN_.resize(d.ng_N, nx_);
     for (VecX* v : {&xN_, &dxN_, &gradN_, &rhsN_, &pN_, &xn_}) v->setZero(nx_);
     PN_.resize(nx_, nx_);
+    Hbar_.resize(nv_, nv_);
+    M_.resize(nx_, nv_);
     x0_.resize(nx_);
     if constexpr (NX == kDyn) chol0_.compute(MatX::Identity(nx_, nx_));
     // Inequality rows, stacked: stage k < N: [x; u; C x + D u], stage N: [x; C x].
@@ -298,6 +326,7 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
       Stage& s = st_[k];
       s.AB.template leftCols<NX>(nx_) = qp.A[k];
       s.AB.template rightCols<NU>(nu_) = qp.B[k];
+      s.ABt = s.AB.transpose();
       s.b = qp.b[k];
       s.H.template topLeftCorner<NX, NX>(nx_, nx_) = qp.Q[k];
       s.H.template bottomLeftCorner<NU, NX>(nu_, nx_) = qp.S[k];
@@ -442,14 +471,14 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
     double stat = 0.0, eq = 0.0;
     for (int k = 0; k < d_.N; ++k) {
       Stage& s = st_[k];
-      s.grad.noalias() = s.H * s.v;
+      Product<Acc::kSet>(s.grad, s.H, s.v);
       s.grad += s.h + Box(w_, k);
       if (d_.ng) s.grad.noalias() += s.CD.transpose() * Gen(w_, k);
-      s.c.noalias() = s.AB * s.v;
+      Product<Acc::kSet>(s.c, s.AB, s.v);
       s.c += s.b - Xnext(k);
       eq = std::max(eq, s.c.template lpNorm<Eigen::Infinity>());
       s.hbar = s.grad;  // scratch: the stationarity
-      s.hbar.noalias() += s.AB.transpose() * s.pi;
+      Product<Acc::kAdd>(s.hbar, s.ABt, s.pi);
       if (k > 0) Xp(s.hbar) -= st_[k - 1].pi;
       if (k == 0 && d_.x0_fixed) {
         if (sol) sol->lambda_x0 = Xp(s.hbar);
@@ -490,26 +519,55 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
     }
     for (int k = d_.N - 1; k >= 0; --k) {
       Stage& s = st_[k];
-      s.Hbar = s.H;
-      s.Hbar.diagonal() += Box(sig_, k) + VecV::Constant(nv_, delta);
+      Hbar_ = s.H;
+      Hbar_.diagonal() += Box(sig_, k) + VecV::Constant(nv_, delta);
       if (d_.ng) {
         s.W.noalias() = Gen(sig_, k).asDiagonal() * s.CD;
-        s.Hbar.noalias() += s.CD.transpose() * s.W;
+        Hbar_.noalias() += s.CD.transpose() * s.W;
       }
-      s.M.noalias() = Pnext(k) * s.AB;
-      s.Hbar.noalias() += s.AB.transpose() * s.M;
-      if (rel > 0.0)
-        s.Hbar.template bottomRightCorner<NU, NU>(nu_, nu_).diagonal() +=
-            rel * s.Hbar.template bottomRightCorner<NU, NU>(nu_, nu_).diagonal().cwiseAbs();
-      s.chol.compute(s.Hbar.template bottomRightCorner<NU, NU>(nu_, nu_));
-      if (s.chol.info() != Eigen::Success) return false;
-      s.Y = s.Hbar.template bottomLeftCorner<NU, NX>(nu_, nx_);
-      s.chol.matrixL().solveInPlace(s.Y);
-      s.P = s.Hbar.template topLeftCorner<NX, NX>(nx_, nx_);
-      s.P.noalias() -= s.Y.transpose() * s.Y;
-      s.K = s.Y;
-      s.chol.matrixU().solveInPlace(s.K);
-      s.K = -s.K;
+      // Hbar += [A B]' P_{k+1} [A B], by blocks (the symmetric u-x block
+      // once). With x_0 fixed, stage 0 needs only Rbar (dx_0 = 0: neither
+      // P_0 nor K_0 is used).
+      const bool full = k > 0 || !d_.x0_fixed;
+      auto Mx = M_.template leftCols<NX>(nx_);
+      auto Mu = M_.template rightCols<NU>(nu_);
+      Product<Acc::kSet>(Mu, Pnext(k), s.AB.template rightCols<NU>(nu_));
+      Product<Acc::kAdd>(Hbar_.template bottomRightCorner<NU, NU>(nu_, nu_),
+                         s.ABt.template bottomRows<NU>(nu_), Mu);
+      if (full) {
+        Product<Acc::kSet>(Mx, Pnext(k), s.AB.template leftCols<NX>(nx_));
+        Product<Acc::kAdd>(Hbar_.template topLeftCorner<NX, NX>(nx_, nx_),
+                           s.ABt.template topRows<NX>(nx_), Mx);
+        Product<Acc::kAdd>(Hbar_.template topRightCorner<NX, NU>(nx_, nu_),
+                           s.ABt.template topRows<NX>(nx_), Mu);
+      }
+      // Rbar = L L' (Cholesky, unblocked: nu is small), Yt = Hbar_xu L^-T,
+      // P = Hbar_xx - Yt Yt', K' = -Yt L^-1.
+      s.L = Hbar_.template bottomRightCorner<NU, NU>(nu_, nu_);
+      s.Yt = Hbar_.template topRightCorner<NX, NU>(nx_, nu_);
+      for (int j = 0; j < nu_; ++j) {
+        double dj = s.L(j, j) + rel * std::abs(s.L(j, j));
+        for (int i = 0; i < j; ++i) dj -= s.L(j, i) * s.L(j, i);
+        if (!(dj > 0.0)) return false;  // also NaN
+        const double ljj = std::sqrt(dj);
+        s.L(j, j) = ljj;
+        for (int i = j + 1; i < nu_; ++i) {
+          double a = s.L(i, j);
+          for (int m = 0; m < j; ++m) a -= s.L(i, m) * s.L(j, m);
+          s.L(i, j) = a / ljj;
+        }
+        if (!full) continue;
+        for (int m = 0; m < j; ++m) s.Yt.col(j) -= s.L(j, m) * s.Yt.col(m);
+        s.Yt.col(j) /= ljj;
+      }
+      if (!full) continue;
+      s.P = Hbar_.template topLeftCorner<NX, NX>(nx_, nx_);
+      Product<Acc::kSub>(s.P, s.Yt, s.Yt.transpose());
+      for (int j = nu_ - 1; j >= 0; --j) {
+        s.Kt.col(j) = -s.Yt.col(j);
+        for (int m = j + 1; m < nu_; ++m) s.Kt.col(j) -= s.L(m, j) * s.Kt.col(m);
+        s.Kt.col(j) /= s.L(j, j);
+      }
     }
     if (!d_.x0_fixed) {
       chol0_.compute(st_[0].P);
@@ -533,13 +591,22 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
       s.rhs = s.grad - Box(w_, k);
       if (d_.ng) s.rhs.noalias() -= s.CD.transpose() * Gen(w_, k);
       s.P_c = pnext(k);
-      s.P_c.noalias() += Pnext(k) * s.c;
+      Product<Acc::kAdd>(s.P_c, Pnext(k), s.c);
       s.hbar = s.rhs;
-      s.hbar.noalias() += s.AB.transpose() * s.P_c;
+      Product<Acc::kAdd>(s.hbar, s.ABt, s.P_c);
+      // kff = -Rbar^-1 hbar_u (two triangular solves with L).
       s.kff = -Up(s.hbar);
-      s.chol.solveInPlace(s.kff);
+      for (int i = 0; i < nu_; ++i) {
+        for (int m = 0; m < i; ++m) s.kff[i] -= s.L(i, m) * s.kff[m];
+        s.kff[i] /= s.L(i, i);
+      }
+      for (int i = nu_ - 1; i >= 0; --i) {
+        for (int m = i + 1; m < nu_; ++m) s.kff[i] -= s.L(m, i) * s.kff[m];
+        s.kff[i] /= s.L(i, i);
+      }
+      if (k == 0 && d_.x0_fixed) continue;  // p_0 unused
       s.p = Xp(s.hbar);
-      s.p.noalias() += s.K.transpose() * Up(s.hbar);
+      Product<Acc::kAdd>(s.p, s.Kt, Up(s.hbar));
     }
     Stage& s0 = st_[0];
     if (d_.x0_fixed) {
@@ -550,13 +617,14 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
     }
     for (int k = 0; k < d_.N; ++k) {
       Stage& s = st_[k];
-      Up(s.dv) = s.kff;
-      Up(s.dv).noalias() += s.K * Xp(s.dv);
+      if (k == 0 && d_.x0_fixed) Up(s.dv) = s.kff;  // dx_0 = 0
+      else
+        for (int i = 0; i < nu_; ++i) s.dv[nx_ + i] = s.kff[i] + s.Kt.col(i).dot(Xp(s.dv));
       xn_ = s.c;
-      xn_.noalias() += s.AB * s.dv;
+      Product<Acc::kAdd>(xn_, s.AB, s.dv);
       if (k + 1 < d_.N) Xp(st_[k + 1].dv) = xn_; else dxN_ = xn_;
       s.dpi = pnext(k) - s.pi;
-      s.dpi.noalias() += Pnext(k) * xn_;
+      Product<Acc::kAdd>(s.dpi, Pnext(k), xn_);
     }
     ComputeGdv();
     dsl_ = ml_.cwiseProduct(dgv_ + rpl_);
@@ -634,7 +702,8 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
         rcu_ = mu_.cwiseProduct(su_.cwiseProduct(lu_) + dsu_.cwiseProduct(dlu_) -
                                 Eigen::VectorXd::Constant(su_.size(), target));
         SolveNewton();
-        alpha = std::min(1.0, o_.fraction_to_boundary * MaxStep());
+        const double tau = std::max(o_.fraction_to_boundary, 1.0 - mu_avg_);
+        alpha = std::min(1.0, tau * MaxStep());
         if (alpha < 1e-12) {
           sol->message = primal > o_.tol ? "the step length vanished (primal infeasible)"
                                          : "the step length vanished";
@@ -671,7 +740,7 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
       sol->lam_uu[k] = Up(Box(lu_, k));
       sol->lam_lg[k] = Gen(ll_, k);
       sol->lam_ug[k] = Gen(lu_, k);
-      st_[k].rhs.noalias() = s.H * s.v;  // scratch (a temporary would allocate)
+      Product<Acc::kSet>(st_[k].rhs, s.H, s.v);  // scratch (a temporary would allocate)
       obj += 0.5 * s.v.dot(st_[k].rhs) + s.h.dot(s.v);
     }
     sol->x[d_.N] = xN_;
@@ -695,6 +764,10 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
   int nx_, nu_, nv_;
   std::vector<Stage> st_;
   MatX QN_, PN_;
+  // Factorisation scratch, shared by the stages (only L, Yt, Kt and P are
+  // kept per stage: less memory traffic at long horizons).
+  MatV Hbar_;  // Newton Hessian of the stage plus [A B]' P_{k+1} [A B]
+  MatXV M_;    // P_{k+1} [A B]
   VecX qN_, xN_, dxN_, gradN_, rhsN_, pN_, x0_, xn_;
   MatGX CN_, WN_;
   Eigen::LLT<MatX> chol0_;
