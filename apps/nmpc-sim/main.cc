@@ -295,6 +295,7 @@ int main(int argc, char** argv) {
                            force, quiet, allow_degraded, emit_jobs, collect_dir);
 
   nmpc::Scenario scenario;
+  const auto load_start = std::chrono::steady_clock::now();
   try {
     scenario = nmpc::LoadScenario(scenario_path, ParseOverrides(sets));
   } catch (const nmpc::ScenarioError& e) {
@@ -321,6 +322,8 @@ int main(int argc, char** argv) {
       return kExitBadInput;
     }
     nmpc::RunOptions options;
+    options.load_wall_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - load_start).count();
     options.output_dir = output_dir.empty() ? DefaultOutputDir(scenario_path) : output_dir;
     options.force = force;
     const bool tty = isatty(fileno(stderr)) && !quiet;

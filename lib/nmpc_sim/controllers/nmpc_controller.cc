@@ -38,9 +38,17 @@ bool NmpcControllerOptions::IsValid(std::string* error) const {
                            MethodsWith(&TranscriptionCapabilities::sqp), method);
     return false;
   }
-  if (solver == Solver::kSqp && !sqp.IsValid(&message)) {
-    if (error) *error = "sqp: " + message;
-    return false;
+  if (solver == Solver::kSqp) {
+    // SQP takes max_wall_time from `ipopt` and nothing else: Ipopt's own
+    // checks (an application and a trial solve of its linear solver, some
+    // milliseconds) are for the solver that runs them.
+    SqpSolver::Options checked = sqp;
+    checked.max_wall_time = ipopt.max_wall_time;
+    if (!checked.IsValid(&message)) {
+      if (error) *error = "sqp: " + message;
+      return false;
+    }
+    return true;
   }
   if (!ipopt.IsValid(&message)) {
     if (error) *error = "ipopt: " + message;

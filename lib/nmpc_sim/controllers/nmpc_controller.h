@@ -121,6 +121,9 @@ struct NmpcControllerOptions {
   /// shooting). The results are bit-for-bit the same for any count.
   int num_threads = 1;
 
+  /// The options of the solver that runs: `ipopt` in full for kIpopt (its
+  /// registry and linear-solver probe, IpoptSolver::Options::IsValid), only
+  /// ipopt.max_wall_time for kSqp.
   bool IsValid(std::string* error) const;
 };
 

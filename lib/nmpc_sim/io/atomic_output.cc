@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <vector>
 
+#include <dirent.h>
 #include <pwd.h>
 #include <signal.h>
 #include <unistd.h>
@@ -48,12 +50,16 @@ std::string HostName() {
 void RemoveStaleStaging(const fs::path& parent, const std::string& name) {
   const std::string prefix = "." + name + ".staging-" + HostName() + "-";
   const fs::path target = parent / name;
-  std::error_code ec;
   std::vector<fs::path> stale, stale_old;
-  for (fs::directory_iterator it(parent, ec), end; !ec && it != end; it.increment(ec)) {
-    const std::string file = it->path().filename().string();
-    if (file.rfind(prefix, 0) != 0) continue;
-    std::string rest = file.substr(prefix.size());
+  // The entries' names straight from readdir: the parent may be a busy
+  // folder (/tmp: thousands of entries), and a directory_iterator builds a
+  // path object for every one of them (about 1 us each).
+  DIR* dir = ::opendir(parent.c_str());
+  if (!dir) return;
+  while (const dirent* entry = ::readdir(dir)) {
+    const char* file = entry->d_name;
+    if (std::strncmp(file, prefix.c_str(), prefix.size()) != 0) continue;
+    std::string rest = file + prefix.size();
     const bool old = rest.size() > 4 && rest.compare(rest.size() - 4, 4, ".old") == 0;
     if (old) rest.resize(rest.size() - 4);
     if (rest.empty() || rest.size() > 9 ||
@@ -62,10 +68,12 @@ void RemoveStaleStaging(const fs::path& parent, const std::string& name) {
     const pid_t pid = static_cast<pid_t>(std::stol(rest));
     if (pid <= 0 || pid == ::getpid()) continue;
     if (::kill(pid, 0) == 0 || errno != ESRCH) continue;  // alive, or not ours to judge
+    const fs::path path = parent / file;
     std::error_code ignored;
-    if (!fs::is_directory(it->symlink_status(ignored))) continue;
-    (old ? stale_old : stale).push_back(it->path());
+    if (!fs::is_directory(fs::symlink_status(path, ignored))) continue;
+    (old ? stale_old : stale).push_back(path);
   }
+  ::closedir(dir);
   std::error_code ignored;
   for (const auto& p : stale_old) {
     if (!fs::exists(target, ignored)) fs::rename(p, target, ignored);  // the user's results back

@@ -11,6 +11,7 @@
 #include "nmpc_sim/io/result_writers.h"
 #include "nmpc_sim/runner/control_saturation.h"
 #include "nmpc_sim/runner/run_summary.h"
+#include "nmpc_sim/runner/run_timings.h"
 #include "nmpc_sim/runner/sampled_loop_setup.h"
 #include "nmpc_sim/runner/scenario_objects.h"
 #include "nmpc_sim/runner/solver_options.h"
@@ -94,6 +95,8 @@ RunReport RunScenario(const Scenario& scenario, const RunOptions& options) {
   std::unique_ptr<Controller> controller;
   SimulationResult result;
   Eigen::VectorXd x0;
+  RunTimings timings;  // runner/run_timings.h
+  timings.load_s = options.load_wall_s;
   try {
     reference = BuildReference(scenario, *model);
     x0 = BuildInitialState(scenario, reference.get());
@@ -126,10 +129,14 @@ RunReport RunScenario(const Scenario& scenario, const RunOptions& options) {
         options.progress(p);
       };
     }
+    timings.setup_s = SecondsSince(start);
     result = Simulate(simulated, *controller, x0, sim_options, progress);
+    timings.simulate_s = result.wall_s;
+  } else {
+    timings.setup_s = SecondsSince(start);
   }
-  const double wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const auto results_start = std::chrono::steady_clock::now();
+  const double wall_s = std::chrono::duration<double>(results_start - start).count();
 
   DisturbanceColumnList extra_columns;
   const auto* loop = dynamic_cast<const SampledLoop*>(controller.get());
@@ -231,6 +238,10 @@ RunReport RunScenario(const Scenario& scenario, const RunOptions& options) {
       summary["tracking_rmse_units"] = units;
     }
   }
+  if (!solves_json.is_null()) timings.solves_s = solves_json["solve_wall_s"]["total"].get<double>();
+  timings.results_s = SecondsSince(results_start);
+  timings.process_cpu_s = ProcessCpuSeconds();
+  summary["timings"] = timings.ToJson();
   out.WriteFile("summary.json", summary.dump(2) + "\n");
   out.WriteFile("scenario.resolved.yaml", WriteScenarioYaml(ResolvedForRerun(scenario)));
   out.Commit();

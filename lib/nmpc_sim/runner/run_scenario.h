@@ -32,6 +32,9 @@ struct RunOptions {
   bool force = false;       ///< replace an existing non-empty output directory
   /// Called after every recorded row of the simulation (progress).
   std::function<void(const RunProgress&)> progress;
+  /// Wall time the caller spent loading (parsing, validating) the scenario,
+  /// s; reported as summary.json timings.load_s when >= 0 (runner/run_timings.h).
+  double load_wall_s = -1.0;
 };
 
 struct RunReport {
