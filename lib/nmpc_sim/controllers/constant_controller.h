@@ -9,9 +9,11 @@ namespace nmpc {
 
 class ConstantController final : public Controller {
  public:
+  /// controller.type of a scenario (runner/controllers/constant_entry.cc).
+  static constexpr const char kTypeName[] = "constant";
   explicit ConstantController(Eigen::VectorXd u) : u_(std::move(u)) {}
   const std::string& type_name() const override {
-    static const std::string name = "constant";
+    static const std::string name = kTypeName;
     return name;
   }
   int num_controls() const override { return static_cast<int>(u_.size()); }

@@ -95,7 +95,7 @@ FiniteHorizonLqrController::FiniteHorizonLqrController(std::shared_ptr<const Pla
 }
 
 const std::string& FiniteHorizonLqrController::type_name() const {
-  static const std::string name = "finite_horizon_lqr";
+  static const std::string name = kTypeName;
   return name;
 }
 

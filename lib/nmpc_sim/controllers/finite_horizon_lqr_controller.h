@@ -114,7 +114,9 @@ class FiniteHorizonLqrController final : public Controller {
   FiniteHorizonLqrController(std::shared_ptr<const Plant> plant, FiniteHorizonLqrProblem problem,
                              const FiniteHorizonLqrOptions& options = FiniteHorizonLqrOptions());
 
-  /// "finite_horizon_lqr".
+  /// controller.type of a scenario (runner/controllers/finite_horizon_lqr_entry.cc).
+  static constexpr const char kTypeName[] = "finite_horizon_lqr";
+  /// kTypeName.
   const std::string& type_name() const override;
   int num_controls() const override { return nu_; }
   double sample_period() const override { return 0.0; }

@@ -38,7 +38,7 @@ LqrController::LqrController(const Plant& plant, const Eigen::VectorXd& x_equili
     throw std::invalid_argument("LqrController: the equilibrium must be finite");
   if (!options_.u_bounds.IsValid(nu, &error))
     throw std::invalid_argument("LqrController: " + error);
-  type_name_ = is_discrete() ? "discrete_lqr" : "lqr";
+  type_name_ = is_discrete() ? "discrete_lqr" : kTypeName;
   Eigen::VectorXd f;
   plant.Linearize(x_equilibrium_, u_equilibrium_, options_.linearization_time, &f, &A_, &B_);
   const double mismatch = f.size() ? f.cwiseAbs().maxCoeff() : 0.0;

@@ -60,7 +60,9 @@ class LqrController final : public Controller {
                 const Eigen::MatrixXd& R, const Eigen::MatrixXd& N = Eigen::MatrixXd(),
                 const LqrControllerOptions& options = LqrControllerOptions());
 
-  /// "lqr" (continuous) or "discrete_lqr".
+  /// controller.type of a scenario (runner/controllers/lqr_entry.cc).
+  static constexpr const char kTypeName[] = "lqr";
+  /// kTypeName (continuous) or "discrete_lqr".
   const std::string& type_name() const override { return type_name_; }
   int num_controls() const override { return static_cast<int>(u_equilibrium_.size()); }
   double sample_period() const override { return options_.sample_period; }

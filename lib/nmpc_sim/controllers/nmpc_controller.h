@@ -143,7 +143,9 @@ class NmpcController final : public Controller {
                  std::shared_ptr<const Reference> reference,
                  const NmpcControllerOptions& options = NmpcControllerOptions());
 
-  /// "nmpc".
+  /// controller.type of a scenario (runner/controllers/nmpc_entry.cc).
+  static constexpr const char kTypeName[] = "nmpc";
+  /// kTypeName.
   const std::string& type_name() const override { return type_name_; }
   int num_controls() const override { return transcription_->num_controls(); }
   double sample_period() const override { return sample_period_; }
@@ -168,7 +170,7 @@ class NmpcController final : public Controller {
   void ShiftPlan();  // advance plan_ by one sample
   Eigen::VectorXd Clamp(const Eigen::VectorXd& z) const;
 
-  std::string type_name_ = "nmpc";
+  std::string type_name_ = kTypeName;
   NmpcControllerOptions options_;
   std::shared_ptr<const Reference> reference_;
   std::unique_ptr<Transcription> transcription_;

@@ -18,10 +18,12 @@ namespace nmpc {
 
 class OpenLoopController final : public Controller {
  public:
+  /// controller.type of a scenario (runner/controllers/open_loop_entry.cc).
+  static constexpr const char kTypeName[] = "open_loop";
   explicit OpenLoopController(std::shared_ptr<const Reference> source)
       : source_(std::move(source)) {}
   const std::string& type_name() const override {
-    static const std::string name = "open_loop";
+    static const std::string name = kTypeName;
     return name;
   }
   int num_controls() const override { return source_->num_controls(); }

@@ -14,6 +14,7 @@
 #include "nmpc_sim/runner/sampled_loop_setup.h"
 #include "nmpc_sim/runner/scenario_objects.h"
 #include "nmpc_sim/runner/solver_options.h"
+#include "nmpc_sim/scenario/controller_registry.h"
 #include "nmpc_sim/scenario/scenario_resolve.h"
 #include "nmpc_sim/scenario/scenario_io.h"
 #include "nmpc_sim/simulation/disturbance.h"
@@ -158,30 +159,31 @@ RunReport RunScenario(const Scenario& scenario, const RunOptions& options) {
   if (disturbed) summary["disturbances"] = DisturbancesJson(scenario, *disturbed);
   summary["controller"] = {
       {"type", controller ? controller->type_name() : scenario.controller->type}};
-  if (scenario.controller && scenario.controller->type == "nmpc")
-    summary["controller"]["method"] = scenario.controller->nmpc.method;
+  // What the controller's registration reports of it.
+  const ControllerRegistration* registration =
+      scenario.controller ? FindController(*scenario.controller) : nullptr;
+  if (registration && registration->method)
+    summary["controller"]["method"] = registration->method(scenario.controller->params);
   if (loop) summary["sampled_loop"] = SampledLoopSummary(*loop, *plant, result);
   // What degraded the run: failed solves, fallbacks, the plant outside the
   // NMPC's state bounds (its declared safe region).
   Degradation degradation;
   if (controller) CountSolveDegradation(controller->solve_records(), &degradation);
-  if (scenario.controller && scenario.controller->type == "nmpc") {
-    const NmpcSpec& n = scenario.controller->nmpc;
-    const int nx = plant->num_states();
-    const double inf = std::numeric_limits<double>::infinity();
-    CountBoundViolations(plant->state_names(),
-                         n.x_lower.is_set ? n.x_lower.Resolve(nx, -inf) : Eigen::VectorXd(),
-                         n.x_upper.is_set ? n.x_upper.Resolve(nx, inf) : Eigen::VectorXd(), result,
-                         &degradation);
+  if (registration && registration->state_bounds) {
+    Eigen::VectorXd lower, upper;
+    registration->state_bounds(scenario.controller->params, plant->num_states(), &lower, &upper);
+    CountBoundViolations(plant->state_names(), lower, upper, result, &degradation);
   }
   // The path constraints along the closed loop: state-only ones on every
   // row, ones reading a control on the sample rows with the applied control.
   nlohmann::ordered_json path_constraints_json;
-  if (scenario.controller && scenario.controller->type == "nmpc" &&
-      !scenario.controller->nmpc.constraints.empty()) {
+  const std::vector<ConstraintSpec> checked =
+      registration && registration->path_constraints
+          ? registration->path_constraints(scenario.controller->params)
+          : std::vector<ConstraintSpec>();
+  if (!checked.empty()) {
     std::vector<PathConstraintSpec> specs;
-    for (const ConstraintSpec& c : scenario.controller->nmpc.constraints)
-      specs.push_back(ToPathConstraintSpec(c));
+    for (const ConstraintSpec& c : checked) specs.push_back(ToPathConstraintSpec(c));
     const PathConstraints constraints(specs, *model);
     path_constraints_json = CheckPathConstraintRows(constraints, result.times, result.states,
                                                     result.controls, result.is_sample, &degradation);

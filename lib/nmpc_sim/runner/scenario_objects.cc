@@ -4,18 +4,15 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "nmpc_sim/controllers/constant_controller.h"
 #include "nmpc_sim/controllers/finite_horizon_lqr_controller.h"
-#include "nmpc_sim/controllers/lqr_controller.h"
-#include "nmpc_sim/controllers/nmpc_controller.h"
 #include "nmpc_sim/runner/solver_options.h"
-#include "nmpc_sim/controllers/open_loop_controller.h"
 #include "nmpc_sim/models/autodiff_plant.h"
 #include "nmpc_sim/models/plant_factory.h"
 #include "nmpc_sim/models/quadcopter.h"
 #include "nmpc_sim/references/constant_reference.h"
 #include "nmpc_sim/references/flatness_reference.h"
 #include "nmpc_sim/references/table_reference.h"
+#include "nmpc_sim/scenario/controller_registry.h"
 #include "nmpc_sim/scenario/scenario_plant.h"
 #include "nmpc_sim/scenario/scenario_validate.h"
 #include "nmpc_sim/simulation/random_stream.h"
@@ -254,52 +251,8 @@ std::unique_ptr<Controller> BuildController(const Scenario& scenario, const Plan
                                             std::shared_ptr<const Reference> reference) {
   if (!scenario.controller) throw std::invalid_argument("the scenario has no controller");
   const ControllerSpec& c = *scenario.controller;
-  const int nu = plant.num_controls();
-  if (c.type == "constant") return std::make_unique<ConstantController>(c.u.Resolve(nu, 0.0));
-  if (c.type == "open_loop") {
-    if (!reference || !reference->has_control())
-      throw std::invalid_argument("open_loop needs a reference with controls");
-    return std::make_unique<OpenLoopController>(reference);
-  }
-  if (c.type == "nmpc") {
-    const NmpcSpec& n = c.nmpc;
-    OptimalControlProblem problem = MakeOptimalControlProblem(n, plant, n.dt);
-    RequireParsed(ParseInitialState(n.initial_state, &problem.initial_state), "initial_state",
-                  n.initial_state);
-    NmpcControllerOptions options;
-    RequireParsed(ParseTranscriptionMethod(n.method, &options.method), "method", n.method);
-    RequireParsed(ParseWarmStart(n.warm_start, &options.warm_start), "warm_start", n.warm_start);
-    options.record_plans = scenario.output.plans;
-    options.sample_period = n.dt;
-    options.ipopt = MakeIpoptOptions(n.ipopt);
-    RequireParsed(ParseSolver(n.solver, &options.solver), "solver", n.solver);
-    if (options.solver == NmpcControllerOptions::Solver::kSqp) options.sqp = MakeSqpOptions(n.sqp);
-    options.ipopt.max_wall_time = n.max_solve_time;
-    RequireParsed(ParseOnFailure(n.on_failure, &options.on_failure), "on_failure", n.on_failure);
-    options.iterate_tolerance = n.iterate_tolerance;
-    options.num_threads = n.threads;
-    return std::make_unique<NmpcController>(problem, reference, options);
-  }
-  if (c.type == "lqr") {
-    const LqrSpec& l = c.lqr;
-    LqrControllerOptions options;
-    options.sample_period = l.mode == "discrete" ? l.dt : 0.0;
-    options.linearization_time = scenario.simulation.t0;
-    options.u_bounds = MakeControlBounds(l.u_lower, l.u_upper, nu);
-    return std::make_unique<LqrController>(plant, l.x_eq.Resolve(plant.num_states(), 0.0),
-                                           l.u_eq.Resolve(nu, 0.0), l.Q.Resolve(plant.num_states()),
-                                           l.R.Resolve(nu), Eigen::MatrixXd(), options);
-  }
-  if (c.type == "finite_horizon_lqr") {
-    if (!reference) throw std::invalid_argument("finite_horizon_lqr needs a reference");
-    const FiniteHorizonLqrSpec& l = c.fh_lqr;
-    const double t0 = l.t0;
-    const double tf = l.tf > l.t0 ? l.tf : scenario.simulation.t_end;
-    auto nominal = std::make_shared<NominalTrajectory>(
-        NominalFromReference(*reference, plant, t0, tf, ParseNominalInterpolation(l.nominal_interpolation)));
-    return MakeFiniteHorizonLqr(BuildControllerModel(scenario), nominal, l, t0, tf,
-                                MakeControlBounds(l.u_lower, l.u_upper, nu), &scenario);
-  }
+  const ControllerRegistration* r = FindController(c);
+  if (r != nullptr) return r->make(c.params, ControllerBuildContext{scenario, plant, reference});
   throw std::invalid_argument("controller type '" + c.type + "' is not available in this build");
 }
 

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "nmpc_sim/scenario/controller_registry.h"
 #include "nmpc_sim/scenario/scenario_validate.h"
 
 namespace nmpc {
@@ -35,10 +36,7 @@ bool UsesEkf(const Scenario& s, const std::vector<std::string>& names) {
 }
 
 double ControllerSamplePeriod(const Scenario& s) {
-  if (!s.controller) return 0.0;
-  if (s.controller->type == "nmpc") return s.controller->nmpc.dt;
-  if (s.controller->type == "lqr" && s.controller->lqr.mode == "discrete") return s.controller->lqr.dt;
-  return 0.0;
+  return s.controller ? SamplePeriodOf(*s.controller) : 0.0;
 }
 
 int MeasurementEvery(double rate, double dt) {
@@ -75,17 +73,11 @@ void CheckSampledLoopKeys(const Scenario& s, const std::vector<std::string>& nam
                  "the exact state); remove it");
     return;
   }
-  const bool sampled_type = s.controller && (s.controller->type == "nmpc" ||
-                                             (s.controller->type == "lqr" &&
-                                              s.controller->lqr.mode == "discrete"));
+  const bool sampled_type = s.controller && IsSampled(*s.controller);
   if (sampled_type && !(dt > 0)) return;  // its dt is reported already
   if (s.controller && !(dt > 0)) {
-    const std::string type = s.controller->type == "lqr"
-                                 ? "lqr with mode: " + s.controller->lqr.mode
-                                 : s.controller->type;
-    error(asked, fmt::format("needs a sampled controller (nmpc, or lqr with mode: discrete); "
-                             "controller.type {} is continuous",
-                             type));
+    error(asked, fmt::format("needs a sampled controller ({}); controller.type {} is continuous",
+                             SampledControllerTypesText(), QualifiedTypeOf(*s.controller)));
     return;
   }
   if (s.controller) {

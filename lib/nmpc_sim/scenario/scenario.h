@@ -8,11 +8,14 @@
 // ValidateScenario() after reading, in the same error list.
 
 #include <map>
+#include <stdexcept>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
+
+#include "nmpc_sim/scenario/any_spec.h"
 
 namespace nmpc {
 
@@ -124,39 +127,6 @@ struct ConstraintSpec {
   std::string at = "knots";                  ///< knots | knots_and_midpoints (hermite_simpson)
 };
 
-struct NmpcSpec {
-  std::string method;                        ///< direct_transcription | direct_shooting | hermite_simpson
-  int N = 10;                                ///< horizon intervals
-  double dt = 0.1;                           ///< s, horizon step and sample period
-  int nh = 2;                                ///< RK4 substeps per interval (DT, DS)
-  MatrixSpec Q, QN, R;                       ///< QN defaults to Q
-  MatrixSpec R_du;                           ///< control-rate weight (default none)
-  VectorSpec x_lower, x_upper, u_lower, u_upper;  ///< default unbounded
-  std::optional<SoftSpec> x_bounds_soft;     ///< the state bounds as soft constraints
-  std::vector<ConstraintSpec> constraints;   ///< path constraints
-  bool terminal_state_constraint = false;
-  bool terminal_control_constraint = false;
-  bool dt_weighted = false;                  ///< cost.dt_weighted
-  std::string control_hold = "linear";       ///< hermite_simpson: linear | zero_order
-  std::string initial_state = "constraint";  ///< direct_transcription: constraint | bounds
-  std::string warm_start = "shift";          ///< shift | none
-  int threads = 1;                           ///< derivative threads (DT, DS; HS uses one)
-  double max_solve_time = 0.0;               ///< s of wall time per solve, 0 = none
-  std::string on_failure = "fallback";       ///< fallback | use_iterate
-  double iterate_tolerance = 1e-6;           ///< use_iterate: max constraint/bound violation
-  std::string solver = "ipopt";              ///< ipopt | sqp (direct_transcription)
-  SqpSpec sqp;                               ///< solver: sqp
-  IpoptSpec ipopt;
-};
-
-struct LqrSpec {
-  std::string mode = "continuous";           ///< continuous | discrete
-  double dt = 0.1;                           ///< s, discrete only
-  VectorSpec x_eq, u_eq;                     ///< equilibrium (default 0)
-  MatrixSpec Q, R;
-  VectorSpec u_lower, u_upper;               ///< the law is clipped to these (default none)
-};
-
 struct FiniteHorizonLqrSpec {
   MatrixSpec Q, R, Qf;                       ///< Qf defaults to Q
   double t0 = 0.0, tf = 0.0;                 ///< s; tf <= t0 means the simulation's t_end
@@ -176,23 +146,43 @@ struct FiniteHorizonLqrSpec {
   VectorSpec u_lower, u_upper;
 };
 
+/// controller: the type, the keys every controller shares (delay,
+/// u_rate_max, model: which ones a type reads, its registration says), and
+/// the selected type's own keys, a spec of the type its registration names
+/// (scenario/controller_registry.h; e.g. NmpcSpec in
+/// runner/controllers/nmpc_entry.h).
 struct ControllerSpec {
-  std::string type;                          ///< constant | open_loop | nmpc | lqr | finite_horizon_lqr
-  VectorSpec u;                              ///< constant
-  std::string source = "reference";          ///< open_loop: reference
-  NmpcSpec nmpc;
-  LqrSpec lqr;
-  FiniteHorizonLqrSpec fh_lqr;
-  /// Sampled controllers (nmpc, lqr discrete; simulation/sampled_loop.h):
+  std::string type;                          ///< a registered controller type; required
+  AnySpec params;                            ///< the type's own keys
+  /// Sampled controllers (simulation/sampled_loop.h):
   /// the command computed at t_k is applied at t_k+delay (0 | 1), and the
   /// applied control moves by at most u_rate_max (per control, units/s) per
   /// second (default unlimited).
   int delay = 0;
   VectorSpec u_rate_max;
-  /// The controller's internal model (nmpc, lqr, finite_horizon_lqr);
+  /// The controller's internal model (types with an internal model);
   /// absent: the plant itself. Without a type, the plant's with these
   /// parameter overrides; with a type, a plant of its own (x0 unused).
   std::optional<PlantSpec> model;
+
+  /// The own keys as a T, or nullptr when they are another type's.
+  template <class T>
+  const T* Find() const { return params.get_if<T>(); }
+  template <class T>
+  T* Find() { return params.get_if<T>(); }
+  /// The own keys as a T (default ones emplaced when there are none yet);
+  /// throws std::logic_error when they are another type's.
+  template <class T>
+  T& As() {
+    if (!params.has_value()) return params.emplace<T>();
+    if (T* p = params.get_if<T>()) return *p;
+    throw std::logic_error("controller '" + type + "': its keys are not of the type asked for");
+  }
+  template <class T>
+  const T& As() const {
+    if (const T* p = params.get_if<T>()) return *p;
+    throw std::logic_error("controller '" + type + "': its keys are not of the type asked for");
+  }
 };
 
 /// What a sampled controller sees (simulation/sampled_loop.h): the measured

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "nmpc_sim/models/plant_factory.h"
+#include "nmpc_sim/scenario/controller_registry.h"
 
 namespace nmpc {
 namespace {
@@ -167,21 +168,28 @@ void ResolveNamedVectors(Scenario* scenario, const ScenarioMarks& marks,
     r.Matrix(at + ".Qf", &l->Qf, X);
   };
   if (scenario->controller) {
+    // The controller's own keys: named by its registration.
     ControllerSpec& c = *scenario->controller;
-    r.Vector("controller.u", &c.u, U, std::nullopt);
-    NmpcSpec& n = c.nmpc;
-    r.Matrix("controller.Q", &n.Q, X);
-    r.Matrix("controller.QN", &n.QN, X);
-    r.Matrix("controller.R", &n.R, U);
-    bounds("controller", &n.x_lower, &n.x_upper, &n.u_lower, &n.u_upper);
-    LqrSpec& l = c.lqr;
-    r.Vector("controller.x_eq", &l.x_eq, X, 0.0);
-    r.Vector("controller.u_eq", &l.u_eq, U, 0.0);
-    r.Matrix("controller.Q", &l.Q, X);
-    r.Matrix("controller.R", &l.R, U);
-    bounds("controller", nullptr, nullptr, &l.u_lower, &l.u_upper);
-    fh_lqr("controller", &c.fh_lqr);
-    bounds("controller", nullptr, nullptr, &c.fh_lqr.u_lower, &c.fh_lqr.u_upper);
+    const ControllerRegistration* reg = FindController(c);
+    if (reg && reg->resolve_names) {
+      struct Names final : NamedVectors {
+        Resolver* r;
+        explicit Names(Resolver* resolver) : r(resolver) {}
+        void States(const std::string& p, VectorSpec* v, std::optional<double> fill) override {
+          r->Vector(p, v, Axis::kState, fill);
+        }
+        void Controls(const std::string& p, VectorSpec* v, std::optional<double> fill) override {
+          r->Vector(p, v, Axis::kControl, fill);
+        }
+        void StateWeight(const std::string& p, MatrixSpec* m) override {
+          r->Matrix(p, m, Axis::kState);
+        }
+        void ControlWeight(const std::string& p, MatrixSpec* m) override {
+          r->Matrix(p, m, Axis::kControl);
+        }
+      } names(&r);
+      reg->resolve_names(&c.params, &names);
+    }
   }
   if (scenario->trajopt) {
     TrajoptSpec& t = *scenario->trajopt;

@@ -4,6 +4,7 @@
 #include <system_error>
 
 #include "nmpc_sim/models/plant_factory.h"
+#include "nmpc_sim/scenario/controller_registry.h"
 #include "nmpc_sim/scenario/scenario_validate.h"
 
 namespace nmpc {
@@ -23,9 +24,10 @@ Scenario ResolvedForRerun(const Scenario& scenario) {
   Scenario s = scenario;
   if (s.reference.type == "table") s.reference.file = Absolute(scenario, s.reference.file);
   if (s.controller) {
-    FiniteHorizonLqrSpec& l = s.controller->fh_lqr;
-    l.desired_file = Absolute(scenario, l.desired_file);
-    l.weights_file = Absolute(scenario, l.weights_file);
+    const ControllerRegistration* r = FindController(*s.controller);
+    if (r && r->absolute_files)
+      r->absolute_files(&s.controller->params,
+                        [&](const std::string& path) { return Absolute(scenario, path); });
   }
   if (s.trajopt) {
     for (GuessSpec* g : {&s.trajopt->state_guess, &s.trajopt->control_guess})

@@ -15,7 +15,9 @@
 
 #include "nmpc_sim/models/plant_factory.h"
 #include "nmpc_sim/ocp/transcription_capabilities.h"
+#include "nmpc_sim/scenario/controller_registry.h"
 #include "nmpc_sim/scenario/scenario.h"
+#include "nmpc_sim/scenario/spec_archive.h"
 
 namespace nmpc {
 
@@ -244,6 +246,28 @@ void SerializeMeasurement(A* a, Scenario* s) {
   });
 }
 
+/// The keys of the controller's type (its registration,
+/// scenario/controller_registry.h), then the shared ones it reads: the loop
+/// timing of a type that can be sampled, the model of one with a model.
+template <class A>
+void SerializeControllerKeys(A* a, ControllerSpec* c) {
+  for (const std::string& v : a->Variants(c->type)) {
+    const ControllerRegistration* r = FindController(v);
+    if (r == nullptr) continue;
+    // A fresh spec of this type when the one held is another's (while
+    // documenting, or visiting every variant's names after a wrong type).
+    if (c->type != v || !c->params.has_value()) c->params = r->make_spec();
+    SpecArchiveOf<A> erased(a);
+    r->serialize(&erased, &c->params);
+    if (r->sample_period) SerializeLoopTiming(a, c);
+    if (r->has_model)
+      a->OptionalSection("model",
+                         "the controller's internal model when it differs from the plant "
+                         "(default: the plant)",
+                         &c->model, [&](PlantSpec* m) { SerializePlantModel(a, m, false); });
+  }
+}
+
 template <class A>
 void Serialize(A* a, Scenario* s) {
   a->Field("name", &s->name, "scenario name (used in reports)", true);
@@ -284,104 +308,8 @@ void Serialize(A* a, Scenario* s) {
   });
   a->OptionalSection("controller", "the controller (nmpc-sim run)", &s->controller,
                      [&](ControllerSpec* c) {
-    a->Choice("type", &c->type, {"constant", "open_loop", "nmpc", "lqr", "finite_horizon_lqr"},
-              "controller kind", true);
-    for (const std::string& v : a->Variants(c->type)) {
-      if (v == "constant") {
-        a->Field("u", &c->u, "the constant control: scalar, vector, or {control: value} naming every control", true);
-      } else if (v == "open_loop") {
-        a->Choice("source", &c->source, {"reference"}, "where u(t) comes from");
-      } else if (v == "nmpc") {
-        NmpcSpec& n = c->nmpc;
-        a->Choice("method", &n.method, TranscriptionMethodNames(),
-                  "transcription", true);
-        a->Field("N", &n.N, "horizon intervals");
-        a->Field("dt", &n.dt, "horizon step and sample period [s]");
-        IfSupported(a, n.method, &TranscriptionCapabilities::rk4_substeps, "nh",
-                    "has no RK4 substeps", [&] {
-          a->Field("nh", &n.nh, "RK4 substeps per interval (direct_transcription, direct_shooting)");
-        });
-        SerializeBoundsAndWeights(a, &n.Q, &n.QN, &n.R, &n.x_lower, &n.x_upper, &n.u_lower,
-                                  &n.u_upper);
-        SerializeRateAndPathConstraints(a, &n.R_du, &n.constraints, &n.x_bounds_soft, true);
-        IfSupported(a, n.method, &TranscriptionCapabilities::terminal_state_constraint,
-                    "terminal_state_constraint", "has no terminal state constraint", [&] {
-          a->Field("terminal_state_constraint", &n.terminal_state_constraint,
-                   "impose x_N = x_ref,N (hermite_simpson, direct_transcription)");
-        });
-        IfSupported(a, n.method, &TranscriptionCapabilities::terminal_control_constraint,
-                    "terminal_control_constraint", "has no control at the last knot", [&] {
-          a->Field("terminal_control_constraint", &n.terminal_control_constraint,
-                   "impose u_N = u_ref,N (hermite_simpson)");
-        });
-        a->Section("cost", "cost convention", [&] {
-          a->Field("dt_weighted", &n.dt_weighted,
-                   "false: the reference's plain sum; true: quadrature weighted by dt");
-        });
-        IfSupported(a, n.method, &TranscriptionCapabilities::control_hold_option, "control_hold",
-                    "holds each control over its interval (control_hold is hermite_simpson's)", [&] {
-          a->Choice("control_hold", &n.control_hold, {"linear", "zero_order"},
-                    "hermite_simpson control between knots");
-        });
-        IfSupported(a, n.method, &TranscriptionCapabilities::initial_state_option, "initial_state",
-                    "has no initial_state option (direct_transcription's)", [&] {
-          a->Choice("initial_state", &n.initial_state, {"constraint", "bounds"},
-                    "direct_transcription: x_0 = measured state by equality rows or by bounds");
-        });
-        a->Choice("warm_start", &n.warm_start, {"shift", "none"},
-                  "shift: previous solution shifted one sample; none: cold start from zeros");
-        IfSupported(a, n.method, &TranscriptionCapabilities::threads, "threads",
-                    "evaluates on one thread (threads is direct_transcription's and "
-                    "direct_shooting's)", [&] {
-          a->Field("threads", &n.threads,
-                   "threads sharing the intervals' derivative work (direct_transcription, "
-                   "direct_shooting); results are identical for any count");
-        });
-        a->Field("max_solve_time", &n.max_solve_time,
-                 "wall-clock limit of each solve, checked once per Ipopt (or SQP) iteration "
-                 "(status Maximum_WallTime_Exceeded); 0 = none [s]");
-        a->Choice("on_failure", &n.on_failure, {"fallback", "use_iterate"},
-                  "after a failed solve: fallback applies the previous plan's next control; "
-                  "use_iterate applies the solver's last iterate if it is primal feasible to "
-                  "iterate_tolerance, else falls back (either way the solve counts as "
-                  "failed)");
-        a->Field("iterate_tolerance", &n.iterate_tolerance,
-                 "use_iterate: largest violation of a constraint row or variable bound "
-                 "(absolute, unscaled) of an applied iterate");
-        a->Choice("solver", &n.solver, {"ipopt", "sqp"},
-                  "NLP solver: ipopt (every method) or sqp (direct_transcription: SQP on the "
-                  "stagewise interior-point QP with a Riccati recursion)");
-        // An unreadable solver (empty) reads both sections.
-        if (a->documenting() || n.solver != "ipopt")
-          a->Section("sqp", "SQP options (solver: sqp)", [&] { SerializeSqp(a, &n.sqp); });
-        else
-          a->NotApplicable("sqp", "solver ipopt has no sqp options (set solver: sqp)");
-        if (a->documenting() || n.solver != "sqp")
-          a->Section("ipopt", "Ipopt options", [&] { SerializeIpopt(a, &n.ipopt); });
-        else
-          a->NotApplicable("ipopt", "solver sqp does not run Ipopt");
-      } else if (v == "lqr") {
-        LqrSpec& l = c->lqr;
-        a->Choice("mode", &l.mode, {"continuous", "discrete"}, "CARE or DARE (ZOH discretised)");
-        a->Field("dt", &l.dt, "sample period for mode: discrete [s]");
-        a->Field("x_eq", &l.x_eq, "equilibrium state: vector or {state: value} (default 0)");
-        a->Field("u_eq", &l.u_eq, "equilibrium control: vector or {control: value} (default 0)");
-        a->Field("Q", &l.Q, "state weight", true);
-        a->Field("R", &l.R, "control weight", true);
-        a->Field("u_lower", &l.u_lower,
-                 "the control is clipped to these: scalar, per control, or {control: bound} (default none)");
-        a->Field("u_upper", &l.u_upper,
-                 "the control is clipped to these: scalar, per control, or {control: bound} (default none)");
-      } else if (v == "finite_horizon_lqr") {
-        SerializeFhLqr(a, &c->fh_lqr, true);
-      }
-      if (v == "nmpc" || v == "lqr") SerializeLoopTiming(a, c);
-      if (v == "nmpc" || v == "lqr" || v == "finite_horizon_lqr")
-        a->OptionalSection("model",
-                           "the controller's internal model when it differs from the plant "
-                           "(default: the plant)",
-                           &c->model, [&](PlantSpec* m) { SerializePlantModel(a, m, false); });
-    }
+    a->Choice("type", &c->type, ControllerTypeNames(), "controller kind", true);
+    SerializeControllerKeys(a, c);
   });
   SerializeMeasurement(a, s);
   a->OptionalSection("trajopt", "a trajectory optimisation (nmpc-sim trajopt)", &s->trajopt,

@@ -14,6 +14,7 @@
 #include "nmpc_sim/ocp/transcription_capabilities.h"
 #include "nmpc_sim/references/quadcopter_flatness.h"
 #include "nmpc_sim/references/table_reference.h"
+#include "nmpc_sim/scenario/controller_registry.h"
 #include "nmpc_sim/scenario/loop_validate.h"
 #include "nmpc_sim/scenario/scenario_plant.h"
 #include "nmpc_sim/simulation/disturbance.h"
@@ -32,6 +33,8 @@ std::string ResolveScenarioPath(const Scenario& scenario, const std::string& pat
 namespace {
 
 class Checker {
+  friend class CheckerControllerChecks;
+
  public:
   Checker(const Scenario& s, const ScenarioMarks& marks, std::vector<ScenarioIssue>* issues)
       : s_(s), marks_(marks), issues_(issues), parse_issues_(issues->size()) {}
@@ -380,9 +383,7 @@ class Checker {
   void CheckRows() {
     const double span = SimulatedSpan();
     if (!(span > 0) || !std::isfinite(span)) return;
-    const bool sampled = s_.controller && ((s_.controller->type == "nmpc") ||
-                                           (s_.controller->type == "lqr" &&
-                                            s_.controller->lqr.mode == "discrete"));
+    const bool sampled = s_.controller && IsSampled(*s_.controller);
     double output_dt = s_.output.dt;
     if (!(output_dt > 0) && !sampled) output_dt = 0.01;
     if (output_dt > 0 && span / output_dt > ScenarioLimits::kMaxRows)
@@ -433,26 +434,6 @@ class Checker {
       Error(section + ".N", fmt::format("the NLP would have {:.3g} variables, more than the limit "
                                         "of {:.0g}",
                                         variables, ScenarioLimits::kMaxNlpVariables));
-  }
-
-  void CheckNmpcCost(const NmpcSpec& n) {
-    CheckHorizonCost("controller", n.method, n.N, n.nh);
-    if (!(n.dt > 0)) return;
-    const double samples = CheckSamples("controller.dt", n.dt);
-    if (samples > ScenarioLimits::kMaxRows || n.N <= 0 || n.N > ScenarioLimits::kMaxHorizon)
-      return;
-    if (s_.output.plans && samples * (n.N + 1) > ScenarioLimits::kMaxPlanRows)
-      Error("output.plans",
-            fmt::format("plans.csv would have {:.3g} rows (samples x (N + 1) = {:.3g} x {}), "
-                        "more than the limit of {:.0g}",
-                        samples * (n.N + 1), samples, n.N + 1, ScenarioLimits::kMaxPlanRows));
-    const double work = samples * NlpVariables(n.method, n.N);
-    if (work > ScenarioLimits::kMaxClosedLoopVariables)
-      Error("controller.dt",
-            fmt::format("{:.3g} solves of {:.3g} variables each ({:.3g} in all) exceed the "
-                        "closed-loop limit of {:.0g} (shorten t_end, lengthen dt or N)",
-                        samples, NlpVariables(n.method, n.N), work,
-                        ScenarioLimits::kMaxClosedLoopVariables));
   }
 
   void CheckTrajoptCost(const TrajoptSpec& t) { CheckHorizonCost("trajopt", t.method, t.N, t.nh); }
@@ -561,84 +542,9 @@ class Checker {
     }
   }
 
-  void CheckController(const ControllerSpec& c) {
-    if (c.type == "constant") {
-      if (!c.u.is_set) return;  // reported as missing
-      FiniteVector("controller.u", c.u, nu_, "control");
-    } else if (c.type == "open_loop") {
-      if (!reference_has_control_)
-        Error("controller.source", "open_loop needs a reference with a control part");
-    } else if (c.type == "nmpc") {
-      const NmpcSpec& n = c.nmpc;
-      PositiveInt("controller.N", n.N, ScenarioLimits::kMaxHorizon);
-      Positive("controller.dt", n.dt);
-      PositiveInt("controller.nh", n.nh, ScenarioLimits::kMaxSubsteps);
-      Weight("controller.Q", n.Q, nx_, false, false);
-      Weight("controller.QN", n.QN, nx_, false, false);
-      Weight("controller.R", n.R, nu_, true, false);
-      Bounds("controller.x_lower", n.x_lower, "controller.x_upper", n.x_upper, nx_, "state");
-      Bounds("controller.u_lower", n.u_lower, "controller.u_upper", n.u_upper, nu_, "control");
-      if (!n.x_bounds_soft) StateBoundsSupported("controller", n.method, n.x_lower, n.x_upper);
-      Weight("controller.R_du", n.R_du, nu_, false, false);
-      CheckPathConstraints("controller", n.method, n.constraints, n.x_bounds_soft, n.x_lower,
-                           n.x_upper, true);
-      PositiveInt("controller.threads", n.threads, IntervalWorkers::kMaxThreads);
-      if (!(n.max_solve_time >= 0) || !std::isfinite(n.max_solve_time))
-        Error("controller.max_solve_time",
-              fmt::format("expected a finite number >= 0 (0 = none), found {}", n.max_solve_time));
-      if (!(n.iterate_tolerance > 0) || !std::isfinite(n.iterate_tolerance))
-        Error("controller.iterate_tolerance",
-              fmt::format("expected a finite number > 0, found {}", n.iterate_tolerance));
-      if (n.solver == "sqp") {
-        const TranscriptionCapabilities* caps = CapabilitiesOf(n.method);
-        if (caps && !caps->sqp)
-          Error("controller.solver",
-                fmt::format("solver sqp supports method {} only, found method {}; use solver: ipopt",
-                            MethodsWith(&TranscriptionCapabilities::sqp), n.method));
-        if (!n.constraints.empty())
-          Error("controller.constraints",
-                "path constraints are not supported by solver sqp; use solver: ipopt");
-        if (n.x_bounds_soft)
-          Error("controller.x_bounds_soft",
-                "soft state bounds are not supported by solver sqp; use solver: ipopt");
-        if (n.R_du.is_set)
-          Error("controller.R_du", "the control-rate weight is not supported by solver sqp; "
-                                   "use solver: ipopt");
-        PositiveInt("controller.sqp.max_iter", n.sqp.max_iter, 100000);
-        PositiveInt("controller.sqp.qp_max_iter", n.sqp.qp_max_iter, 100000);
-        if (!(n.sqp.tol > 0) || !std::isfinite(n.sqp.tol))
-          Error("controller.sqp.tol", fmt::format("expected a finite number > 0, found {}", n.sqp.tol));
-        if (!(n.sqp.qp_tol > 0) || !std::isfinite(n.sqp.qp_tol))
-          Error("controller.sqp.qp_tol",
-                fmt::format("expected a finite number > 0, found {}", n.sqp.qp_tol));
-      } else {
-        Ipopt("controller.ipopt", n.ipopt);
-      }
-      CheckNmpcCost(n);
-      if (has_table_ && n.dt > 0 && n.N > 0 && table_end_ < s_.simulation.t_end + n.N * n.dt - 1e-9)
-        Error("reference.file", fmt::format("the table ends at t = {} but the horizon reaches t = {} "
-                                            "(t_end + N dt)", table_end_, s_.simulation.t_end + n.N * n.dt));
-    } else if (c.type == "lqr") {
-      const LqrSpec& l = c.lqr;
-      Weight("controller.Q", l.Q, nx_, false, false);
-      Weight("controller.R", l.R, nu_, true, false);
-      FiniteVector("controller.x_eq", l.x_eq, nx_, "state");
-      FiniteVector("controller.u_eq", l.u_eq, nu_, "control");
-      if (l.mode == "discrete") {
-        Positive("controller.dt", l.dt);
-        if (l.dt > 0) CheckSamples("controller.dt", l.dt);
-      }
-      Bounds("controller.u_lower", l.u_lower, "controller.u_upper", l.u_upper, nu_, "control");
-    } else if (c.type == "finite_horizon_lqr") {
-      CheckFhLqr("controller", c.fh_lqr);
-      CheckFhLqrWindow("controller", c.fh_lqr);
-      Bounds("controller.u_lower", c.fh_lqr.u_lower, "controller.u_upper", c.fh_lqr.u_upper, nu_,
-             "control");
-      if (!reference_has_state_ || !reference_has_control_)
-        Error("controller.type", "finite_horizon_lqr tracks the reference as its nominal: it needs a "
-                                 "reference with state and control parts");
-    }
-  }
+  // The controller's own keys: its registration's checks, through the
+  // ControllerChecks this validator implements.
+  void CheckController(const ControllerSpec& c);
 
   // Path constraints: each compiled on its own against the model the
   // optimiser uses (the controller's model, or the plant for trajopt), so
@@ -946,6 +852,76 @@ class Checker {
   bool has_table_ = false;
   double table_end_ = 0.0;
 };
+
+// What a controller's registration may ask (scenario/controller_checks.h).
+class CheckerControllerChecks final : public ControllerChecks {
+ public:
+  explicit CheckerControllerChecks(Checker* c) : c_(c) {}
+  const Scenario& scenario() const override { return c_->s_; }
+  int nx() const override { return c_->nx_; }
+  int nu() const override { return c_->nu_; }
+  bool reference_has_state() const override { return c_->reference_has_state_; }
+  bool reference_has_control() const override { return c_->reference_has_control_; }
+  std::optional<double> reference_table_end() const override {
+    return c_->has_table_ ? std::optional<double>(c_->table_end_) : std::nullopt;
+  }
+  void Error(const std::string& path, const std::string& message) override {
+    c_->Error(path, message);
+  }
+  void Positive(const std::string& path, double v) override { c_->Positive(path, v); }
+  void PositiveInt(const std::string& path, int v, int max) override {
+    c_->PositiveInt(path, v, max);
+  }
+  void FiniteVector(const std::string& path, const VectorSpec& v, int n,
+                    const char* what) override {
+    c_->FiniteVector(path, v, n, what);
+  }
+  void Bounds(const std::string& lower_path, const VectorSpec& lower,
+              const std::string& upper_path, const VectorSpec& upper, int n,
+              const char* what) override {
+    c_->Bounds(lower_path, lower, upper_path, upper, n, what);
+  }
+  void Weight(const std::string& path, const MatrixSpec& m, int n, bool definite,
+              bool required) override {
+    c_->Weight(path, m, n, definite, required);
+  }
+  void Tolerance(const std::string& path, double v) override { c_->Tolerance(path, v); }
+  void Ipopt(const std::string& path, const IpoptSpec& spec) override { c_->Ipopt(path, spec); }
+  double CheckSamples(const std::string& path, double dt) override {
+    return c_->CheckSamples(path, dt);
+  }
+  void StateBoundsSupported(const std::string& section, const std::string& method,
+                            const VectorSpec& lower, const VectorSpec& upper) override {
+    c_->StateBoundsSupported(section, method, lower, upper);
+  }
+  void PathConstraints(const std::string& section, const std::string& method,
+                       const std::vector<ConstraintSpec>& list,
+                       const std::optional<SoftSpec>& x_soft, const VectorSpec& x_lower,
+                       const VectorSpec& x_upper) override {
+    c_->CheckPathConstraints(section, method, list, x_soft, x_lower, x_upper, true);
+  }
+  void HorizonCost(const std::string& section, const std::string& method, int N,
+                   int nh) override {
+    c_->CheckHorizonCost(section, method, N, nh);
+  }
+  double NlpVariables(const std::string& method, int N) const override {
+    return c_->NlpVariables(method, N);
+  }
+  void FiniteHorizonLqr(const std::string& section, const FiniteHorizonLqrSpec& spec) override {
+    c_->CheckFhLqr(section, spec);
+    c_->CheckFhLqrWindow(section, spec);
+  }
+
+ private:
+  Checker* c_;
+};
+
+void Checker::CheckController(const ControllerSpec& c) {
+  const ControllerRegistration* r = FindController(c);
+  if (r == nullptr || !r->validate) return;  // an unknown type is reported by the reader
+  CheckerControllerChecks checks(this);
+  r->validate(c.params, &checks);
+}
 
 }  // namespace
 
