@@ -12,6 +12,9 @@
 #include "nmpc_sim/simulation/simulator.h"
 #include "nmpc_sim/solvers/ipopt_solver.h"
 #include "nmpc_sim/solvers/sqp_solver.h"
+#include "nmpc_sim/controllers/lqr_controller.h"
+#include "nmpc_sim/runner/controllers/nmpc_entry.h"
+#include "nmpc_sim/scenario/controller_registry.h"
 
 TEST_CASE("scenario defaults equal the library's defaults for every shared knob", "[defaults]") {
   const nmpc::NmpcSpec spec;
@@ -87,4 +90,13 @@ TEST_CASE("scenario defaults equal the library's defaults for every shared knob"
   CHECK(trajopt.dt_weighted == problem.dt_weighted);
   REQUIRE(nmpc::ParseControlHold(trajopt.control_hold, &hold));
   CHECK(hold == problem.control_hold);
+}
+
+TEST_CASE("a default lqr spec is the library's default LQR: continuous", "[defaults]") {
+  const nmpc::ControllerRegistration* lqr = nmpc::FindController(nmpc::LqrController::kTypeName);
+  REQUIRE(lqr);
+  const nmpc::LqrControllerOptions options;
+  // The registration's sample period of the default spec (none: continuous)
+  // is the options' default sample period (0: continuous).
+  CHECK(lqr->sample_period(lqr->make_spec()).value_or(0.0) == options.sample_period);
 }

@@ -24,6 +24,7 @@
 #include "nmpc_sim/ocp/rk4_step.h"
 #include "nmpc_sim/scenario/scenario_io.h"
 #include "nmpc_sim/scenario/scenario_plant.h"
+#include "nmpc_sim/runner/controllers/nmpc_entry.h"
 
 using nmpc::MakePlant;
 using nmpc::Plant;
@@ -201,7 +202,8 @@ TEST_CASE("every shipped equations plant's derivatives match central differences
       Eigen::VectorXd u_mid = Eigen::VectorXd::Zero(nu);
       const nmpc::VectorSpec* lower = nullptr;
       const nmpc::VectorSpec* upper = nullptr;
-      if (s.controller) lower = &s.controller->nmpc.u_lower, upper = &s.controller->nmpc.u_upper;
+      if (const auto* n = s.controller ? s.controller->Find<nmpc::NmpcSpec>() : nullptr)
+        lower = &n->u_lower, upper = &n->u_upper;
       if (s.trajopt) lower = &s.trajopt->u_lower, upper = &s.trajopt->u_upper;
       if (lower && lower->is_set && upper && upper->is_set)
         u_mid = (lower->Resolve(nu, 0.0) + upper->Resolve(nu, 0.0)) / 2;

@@ -22,6 +22,7 @@
 #include "nmpc_sim/runner/solver_options.h"
 #include "nmpc_sim/scenario/scenario_io.h"
 #include "nmpc_sim/solvers/ipopt_solver.h"
+#include "nmpc_sim/runner/controllers/nmpc_entry.h"
 #include "test_support.h"
 
 namespace fs = std::filesystem;
@@ -147,15 +148,15 @@ TEST_CASE("R_du reduces the control increments of the NMPC closed loop", "[path]
     INFO(method);
     nmpc::Scenario s =
         nmpc::LoadScenario((kSource / "scenarios/pendulum_nmpc_dt.yaml").string());
-    s.controller->nmpc.method = method;
+    s.controller->As<nmpc::NmpcSpec>().method = method;
     s.simulation.t_end = 2.0;
     if (std::string(method) == "direct_shooting") {
-      s.controller->nmpc.x_bounds_soft = nmpc::SoftSpec{1000.0, "l1"};  // DS: soft state bounds
+      s.controller->As<nmpc::NmpcSpec>().x_bounds_soft = nmpc::SoftSpec{1000.0, "l1"};  // DS: soft state bounds
     }
     double increments[2];
     for (int with = 0; with < 2; ++with) {
-      if (with) s.controller->nmpc.R_du = s.controller->nmpc.R;  // 0.1, as R
-      if (with) s.controller->nmpc.R_du.values *= 50.0;
+      if (with) s.controller->As<nmpc::NmpcSpec>().R_du = s.controller->As<nmpc::NmpcSpec>().R;  // 0.1, as R
+      if (with) s.controller->As<nmpc::NmpcSpec>().R_du.values *= 50.0;
       const fs::path dir = FreshDir(std::string("rdu_") + method + std::to_string(with));
       REQUIRE(nmpc::RunScenario(s, {dir.string(), false, {}}).ok);
       const Csv csv = ReadCsv(dir / "trajectory.csv");
@@ -199,7 +200,7 @@ TEST_CASE("constraints, soft settings and R_du survive the resolved scenario", "
 TEST_CASE("x_bounds_soft turns the state bounds into soft path rows", "[path]") {
   nmpc::Scenario s = nmpc::LoadScenario((kSource / "scenarios/pendulum_nmpc_dt.yaml").string());
   auto plant = nmpc::MakePlant("pendulum");
-  nmpc::NmpcSpec n = s.controller->nmpc;
+  nmpc::NmpcSpec n = s.controller->As<nmpc::NmpcSpec>();
   nmpc::OptimalControlProblem hard = nmpc::MakeOptimalControlProblem(n, *plant, n.dt);
   CHECK_FALSE(hard.path_constraints);
   n.x_bounds_soft = nmpc::SoftSpec{50.0, "l1"};

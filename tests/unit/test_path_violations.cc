@@ -18,6 +18,7 @@
 #include "nmpc_sim/runner/run_status.h"
 #include "nmpc_sim/runner/run_trajopt.h"
 #include "nmpc_sim/scenario/scenario_io.h"
+#include "nmpc_sim/runner/controllers/nmpc_entry.h"
 #include "test_support.h"
 
 namespace fs = std::filesystem;
@@ -95,11 +96,11 @@ TEST_CASE("a closed loop that violates a hard path constraint is degraded; a sof
   nmpc::ConstraintSpec c;
   c.expr = "theta";
   c.lower = 0.9;
-  base.controller->nmpc.constraints = {c};
+  base.controller->As<nmpc::NmpcSpec>().constraints = {c};
   for (int soft = 0; soft < 2; ++soft) {
     INFO((soft ? "soft" : "hard"));
     nmpc::Scenario s = base;
-    if (soft) s.controller->nmpc.constraints[0].soft = nmpc::SoftSpec{100.0, "l1"};
+    if (soft) s.controller->As<nmpc::NmpcSpec>().constraints[0].soft = nmpc::SoftSpec{100.0, "l1"};
     s.controller->model = nmpc::PlantSpec{};
     s.plant.params["m"] = kBobMass;
     s.controller->model->params["m"] = 0.8 * kBobMass;

@@ -10,6 +10,7 @@
 #include <catch2/catch.hpp>
 
 #include "nmpc_sim/scenario/scenario_io.h"
+#include "nmpc_sim/runner/controllers/lqr_entry.h"
 
 using namespace nmpc;
 namespace fs = std::filesystem;
@@ -143,8 +144,8 @@ TEST_CASE("LQR control bounds: scalar or per control, lower <= upper; not in rep
   const std::string lqr = (kSource / "scenarios/planar_quadrotor_lqr_continuous.yaml").string();
   Scenario s = LoadScenario(lqr, {ParseOverride("controller.u_lower=0"),
                                   ParseOverride("controller.u_upper=[6, 7]")});
-  CHECK(s.controller->lqr.u_lower.Resolve(2, 0.0) == Eigen::Vector2d(0.0, 0.0));
-  CHECK(s.controller->lqr.u_upper.Resolve(2, 0.0) == Eigen::Vector2d(6.0, 7.0));
+  CHECK(s.controller->As<LqrSpec>().u_lower.Resolve(2, 0.0) == Eigen::Vector2d(0.0, 0.0));
+  CHECK(s.controller->As<LqrSpec>().u_upper.Resolve(2, 0.0) == Eigen::Vector2d(6.0, 7.0));
   CHECK_THROWS_WITH(LoadScenario(lqr, {ParseOverride("controller.u_lower=8"),
                                        ParseOverride("controller.u_upper=6")}),
                     Catch::Contains("controller.u_lower: lower bound 8 is above the upper bound 6"));
@@ -154,7 +155,7 @@ TEST_CASE("LQR control bounds: scalar or per control, lower <= upper; not in rep
   CHECK_THROWS_WITH(LoadScenario(fh, {ParseOverride("controller.u_lower=[0, 9]"),
                                       ParseOverride("controller.u_upper=[8, 8]")}),
                     Catch::Contains("lower bound 9 is above the upper bound 8 (component 1)"));
-  CHECK(LoadScenario(fh, {ParseOverride("controller.u_upper=8")}).controller->fh_lqr.u_upper.is_set);
+  CHECK(LoadScenario(fh, {ParseOverride("controller.u_upper=8")}).controller->As<FiniteHorizonLqrSpec>().u_upper.is_set);
   const std::string trajopt = (kSource / "scenarios/planar_quadrotor_trajopt.yaml").string();
   CHECK_THROWS_WITH(LoadScenario(trajopt, {ParseOverride("replay.lqr.u_upper=8")}),
                     Catch::Contains("the replay's LQR is clipped to trajopt.u_upper"));

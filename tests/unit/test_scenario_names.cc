@@ -7,6 +7,8 @@
 #include <catch2/catch.hpp>
 
 #include "nmpc_sim/scenario/scenario_io.h"
+#include "nmpc_sim/runner/controllers/lqr_entry.h"
+#include "nmpc_sim/runner/controllers/nmpc_entry.h"
 
 namespace {
 
@@ -34,7 +36,7 @@ TEST_CASE("a vector by name reads as the same vector by position", "[scenario]")
       "map.yaml");
   // The resolved scenarios are the same text: positions, defaults filled in.
   CHECK(nmpc::WriteScenarioYaml(by_name) == nmpc::WriteScenarioYaml(by_position));
-  const nmpc::NmpcSpec& n = by_name.controller->nmpc;
+  const nmpc::NmpcSpec& n = by_name.controller->As<nmpc::NmpcSpec>();
   CHECK(by_name.plant.x0.values(0) == 1.0);
   CHECK(by_name.plant.x0.values(1) == -0.5);
   CHECK(n.x_lower.values(0) == -INFINITY);  // unnamed bound: none
@@ -49,7 +51,7 @@ TEST_CASE("a named entry is overridable with --set, and a named key reads back",
   const std::string text = Pendulum("[1.0, 0.0]", "  Q: 1\n  R: 0.1\n  x_upper: {theta: 3.2}\n");
   const nmpc::Scenario s = nmpc::LoadScenarioFromString(
       text, "p.yaml", {nmpc::ParseOverride("controller.x_upper.omega=7")});
-  const Eigen::VectorXd& hi = s.controller->nmpc.x_upper.values;
+  const Eigen::VectorXd& hi = s.controller->As<nmpc::NmpcSpec>().x_upper.values;
   REQUIRE(hi.size() == 2);
   CHECK(hi(0) == 3.2);
   CHECK(hi(1) == 7.0);
@@ -88,8 +90,8 @@ TEST_CASE("trajopt goals, LQR equilibria and replay weights take names of an equ
       plant + "controller:\n  type: lqr\n  x_eq: {p: 2}\n  Q: {p: 1, v: 1}\n  R: 1\n"
               "simulation: {t_end: 1}\n",
       "l.yaml");
-  CHECK(l.controller->lqr.x_eq.values(0) == 2.0);
-  CHECK(l.controller->lqr.x_eq.values(1) == 0.0);
+  CHECK(l.controller->As<nmpc::LqrSpec>().x_eq.values(0) == 2.0);
+  CHECK(l.controller->As<nmpc::LqrSpec>().x_eq.values(1) == 0.0);
   // An incomplete constant guess is refused: it has no default.
   CHECK_THROWS_WITH(
       nmpc::LoadScenarioFromString(

@@ -17,6 +17,7 @@ struct Registry {
   std::mutex mutex;
   // A deque: FindController's pointers stay valid while controllers are added.
   std::deque<ControllerRegistration> controllers;
+  std::size_t built_in = 0;
   Registry() {
     // The built-in controllers, in documentation order: one line each.
     controllers.push_back(ConstantControllerEntry());
@@ -24,6 +25,7 @@ struct Registry {
     controllers.push_back(NmpcControllerEntry());
     controllers.push_back(LqrControllerEntry());
     controllers.push_back(FiniteHorizonLqrControllerEntry());
+    built_in = controllers.size();
   }
 };
 
@@ -69,6 +71,15 @@ void RegisterController(ControllerRegistration registration) {
       throw std::invalid_argument("RegisterController: a controller named '" + registration.name +
                                   "' is registered already");
   r.controllers.push_back(std::move(registration));
+}
+
+void UnregisterController(const std::string& name) {
+  Registry& r = TheRegistry();
+  std::lock_guard<std::mutex> lock(r.mutex);
+  if (r.controllers.size() <= r.built_in || r.controllers.back().name != name)
+    throw std::invalid_argument("UnregisterController: '" + name +
+                                "' is not the controller registered last");
+  r.controllers.pop_back();
 }
 
 const ControllerRegistration* FindController(const ControllerSpec& spec) {

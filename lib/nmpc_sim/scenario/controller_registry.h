@@ -119,6 +119,11 @@ void RegisterController(const ControllerType<Spec>& type) {
   RegisterController(type.Erase());
 }
 
+/// Removes the controller added last by RegisterController, which must be
+/// named `name` (a test's own, registered for its duration); throws
+/// std::invalid_argument otherwise. Pointers to it become invalid.
+void UnregisterController(const std::string& name);
+
 /// The registration of a scenario's controller, or nullptr (no controller,
 /// or a type no registration names).
 const ControllerRegistration* FindController(const ControllerSpec& spec);
