@@ -6,6 +6,20 @@
 set(NMPC_SIM_FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined
     -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1)
 set(NMPC_SIM_LIB_DIR ${PROJECT_SOURCE_DIR}/lib/nmpc_sim)
+# The controller registry (scenario/controller_registry.cc) holds each
+# controller's builder (runner/controllers/), which links the controllers and
+# what they build on.
+file(GLOB NMPC_SIM_FUZZ_CONTROLLER_SOURCES CONFIGURE_DEPENDS
+  ${NMPC_SIM_LIB_DIR}/scenario/controller_registry.cc
+  ${NMPC_SIM_LIB_DIR}/runner/controllers/*.cc
+  ${NMPC_SIM_LIB_DIR}/runner/scenario_objects.cc
+  ${NMPC_SIM_LIB_DIR}/runner/solver_options.cc
+  ${NMPC_SIM_LIB_DIR}/controllers/*.cc
+  ${NMPC_SIM_LIB_DIR}/lqr/*.cc
+  ${NMPC_SIM_LIB_DIR}/ocp/*.cc
+  ${NMPC_SIM_LIB_DIR}/solvers/*.cc
+  ${NMPC_SIM_LIB_DIR}/references/*.cc
+  ${NMPC_SIM_LIB_DIR}/models/*.cc)
 add_executable(fuzz_scenario
   fuzz_scenario.cc
   ${NMPC_SIM_LIB_DIR}/scenario/scenario_reader.cc
@@ -38,7 +52,8 @@ add_executable(fuzz_scenario
   ${NMPC_SIM_LIB_DIR}/ocp/transcription_capabilities.cc
   ${NMPC_SIM_LIB_DIR}/ocp/transcription_method.cc
   ${NMPC_SIM_LIB_DIR}/solvers/ipopt_options.cc
-  ${NMPC_SIM_LIB_DIR}/solvers/linear_solver_probe.cc)
+  ${NMPC_SIM_LIB_DIR}/solvers/linear_solver_probe.cc
+  ${NMPC_SIM_FUZZ_CONTROLLER_SOURCES})
 target_include_directories(fuzz_scenario PRIVATE ${PROJECT_SOURCE_DIR}/lib)
 target_compile_options(fuzz_scenario PRIVATE ${NMPC_SIM_FUZZ_FLAGS})
 target_link_options(fuzz_scenario PRIVATE -fsanitize=fuzzer,address,undefined)
