@@ -20,6 +20,7 @@
 #include "nmpc_sim/models/equations_plant.h"
 #include "nmpc_sim/models/plant_factory.h"
 #include "nmpc_sim/ocp/transcription_registry.h"
+#include "nmpc_sim/scenario/controller_registry.h"
 
 namespace {
 
@@ -87,30 +88,9 @@ const std::vector<Allowed> kAllowed = {
     {"constant", "runner/run_trajopt.cc", 1, "trajopt guess type"},
     {"open_loop", "runner/run_trajopt.cc", 4, "the open-loop replay's summary key"},
     {"open_loop", "scenario/scenario_serialize.h", 1, "the key replay.open_loop"},
-    // The controller dispatch by name, before the controller registry.
-    {"constant", "scenario/scenario_serialize.h", 2, "controller dispatch"},
-    {"constant", "scenario/scenario_validate.cc", 1, "controller dispatch"},
-    {"constant", "runner/scenario_objects.cc", 1, "controller dispatch"},
-    {"open_loop", "scenario/scenario_serialize.h", 2, "controller dispatch"},
-    {"open_loop", "scenario/scenario_validate.cc", 1, "controller dispatch"},
-    {"open_loop", "runner/scenario_objects.cc", 1, "controller dispatch"},
-    {"nmpc", "scenario/scenario_serialize.h", 4, "controller dispatch"},
-    {"nmpc", "scenario/scenario_validate.cc", 2, "controller dispatch"},
-    {"nmpc", "scenario/loop_validate.cc", 2, "controller dispatch"},
-    {"nmpc", "runner/scenario_objects.cc", 1, "controller dispatch"},
-    {"nmpc", "runner/run_scenario.cc", 3, "controller dispatch"},
-    {"lqr", "scenario/scenario_serialize.h", 5, "controller dispatch (and the key replay.lqr)"},
-    {"lqr", "scenario/scenario_validate.cc", 2, "controller dispatch"},
-    {"lqr", "scenario/loop_validate.cc", 3, "controller dispatch"},
-    {"lqr", "runner/scenario_objects.cc", 1, "controller dispatch"},
-    {"finite_horizon_lqr", "scenario/scenario_serialize.h", 3, "controller dispatch"},
-    {"finite_horizon_lqr", "scenario/scenario_validate.cc", 1, "controller dispatch"},
-    {"finite_horizon_lqr", "runner/scenario_objects.cc", 1, "controller dispatch"},
+    {"lqr", "scenario/scenario_serialize.h", 1, "the key replay.lqr (the trajopt replay's LQR)"},
 };
 
-// The controller names: the controller registry's list once it exists.
-const std::vector<std::string> kControllerNames = {"constant", "open_loop", "nmpc", "lqr",
-                                                   "finite_horizon_lqr"};
 
 // The files a name may appear in freely: its own and its registry's.
 std::set<std::string> OwnFiles(const std::string& kind, const std::string& name) {
@@ -122,7 +102,9 @@ std::set<std::string> OwnFiles(const std::string& kind, const std::string& name)
   if (kind == "method")
     return {"ocp/" + name + ".h", "ocp/" + name + ".cc", "ocp/transcription_registry.h",
             "ocp/transcription_registry.cc"};
-  return {"controllers/" + name + "_controller.h", "controllers/" + name + "_controller.cc"};
+  return {"controllers/" + name + "_controller.h", "controllers/" + name + "_controller.cc",
+          "runner/controllers/" + name + "_entry.h", "runner/controllers/" + name + "_entry.cc",
+          "scenario/controller_registry.h", "scenario/controller_registry.cc"};
 }
 
 }  // namespace
@@ -144,7 +126,7 @@ TEST_CASE("no plant, method or controller name is a string literal in lib/ outsi
   std::vector<std::pair<std::string, std::string>> names;  // kind, name
   for (const std::string& p : nmpc::ScenarioPlantTypes()) names.emplace_back("plant", p);
   for (const std::string& m : nmpc::TranscriptionMethodNames()) names.emplace_back("method", m);
-  for (const std::string& c : kControllerNames) names.emplace_back("controller", c);
+  for (const std::string& c : nmpc::ControllerTypeNames()) names.emplace_back("controller", c);
   REQUIRE(names.size() == 5 + 3 + 5);
 
   std::map<std::pair<std::string, std::string>, int> allowed;  // (name, file) -> count
