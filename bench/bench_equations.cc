@@ -35,13 +35,14 @@ struct Point {
   Eigen::VectorXd mu = Eigen::VectorXd::LinSpaced(12, -1.0, 1.0);
   Eigen::VectorXd f;
   Eigen::MatrixXd fx, fu, jac, hess;
-  explicit Point(int64_t which) : plant(MakeQuadcopter(which)) {}
+  std::unique_ptr<nmpc::PlantWorkspace> ws;
+  explicit Point(int64_t which) : plant(MakeQuadcopter(which)), ws(plant->MakeWorkspace()) {}
 };
 
 void BM_Dynamics(benchmark::State& state) {
   Point s(state.range(0));
   for (auto _ : state) {
-    s.plant->Dynamics(s.x, s.u, 0.0, &s.f);
+    s.plant->Dynamics(*s.ws, s.x, s.u, 0.0, &s.f);
     benchmark::DoNotOptimize(s.f.data());
   }
   state.SetLabel(Name(state.range(0)));
@@ -49,7 +50,7 @@ void BM_Dynamics(benchmark::State& state) {
 void BM_Linearize(benchmark::State& state) {
   Point s(state.range(0));
   for (auto _ : state) {
-    s.plant->Linearize(s.x, s.u, 0.0, &s.f, &s.fx, &s.fu);
+    s.plant->Linearize(*s.ws, s.x, s.u, 0.0, &s.f, &s.fx, &s.fu);
     benchmark::DoNotOptimize(s.fx.data());
   }
   state.SetLabel(Name(state.range(0)));
@@ -57,7 +58,7 @@ void BM_Linearize(benchmark::State& state) {
 void BM_WeightedHessian(benchmark::State& state) {
   Point s(state.range(0));
   for (auto _ : state) {
-    s.plant->WeightedHessian(s.x, s.u, 0.0, s.mu, &s.f, &s.jac, &s.hess);
+    s.plant->WeightedHessian(*s.ws, s.x, s.u, 0.0, s.mu, &s.f, &s.jac, &s.hess);
     benchmark::DoNotOptimize(s.hess.data());
   }
   state.SetLabel(Name(state.range(0)));
@@ -69,7 +70,7 @@ void BM_NonlinearWeightedHessians4(benchmark::State& state) {
   for (int l = 0; l < 4; ++l) X.col(l) = s.x * (1.0 + 0.01 * l), Mu.col(l) = s.mu;
   const double t[4] = {0.0, 0.05, 0.05, 0.1};
   for (auto _ : state) {
-    structure->NonlinearWeightedHessians(X, s.u, t, Mu, &blocks);
+    structure->NonlinearWeightedHessians(*s.ws, X, s.u, t, Mu, &blocks);
     benchmark::DoNotOptimize(blocks.data());
   }
   state.SetLabel(Name(state.range(0)));

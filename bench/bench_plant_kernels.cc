@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -65,6 +66,7 @@ template <typename Model>
 struct Point {
   static constexpr int kNx = Model::kNumStates, kNu = Model::kNumControls;
   nmpc::AutoDiffPlant<Model> plant;
+  std::unique_ptr<nmpc::PlantWorkspace> ws = plant.MakeWorkspace();
   Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(kNx, -0.3, 0.4);
   Eigen::VectorXd u = Eigen::VectorXd::LinSpaced(kNu, 4.0, 6.0);
   Eigen::VectorXd mu = Eigen::VectorXd::LinSpaced(kNx, -1.0, 1.0);
@@ -76,7 +78,7 @@ template <typename Model>
 void BM_Dynamics(benchmark::State& state) {
   Point<Model> s;
   for (auto _ : state) {
-    s.plant.Dynamics(s.x, s.u, 0.0, &s.f);
+    s.plant.Dynamics(*s.ws, s.x, s.u, 0.0, &s.f);
     benchmark::DoNotOptimize(s.f.data());
   }
 }
@@ -84,7 +86,7 @@ template <typename Model>
 void BM_Linearize(benchmark::State& state) {
   Point<Model> s;
   for (auto _ : state) {
-    s.plant.Linearize(s.x, s.u, 0.0, &s.f, &s.fx, &s.fu);
+    s.plant.Linearize(*s.ws, s.x, s.u, 0.0, &s.f, &s.fx, &s.fu);
     benchmark::DoNotOptimize(s.fx.data());
   }
 }
@@ -92,7 +94,7 @@ template <typename Model>
 void BM_WeightedHessian(benchmark::State& state) {
   Point<Model> s;
   for (auto _ : state) {
-    s.plant.WeightedHessian(s.x, s.u, 0.0, s.mu, &s.f, &s.jac, &s.hess);
+    s.plant.WeightedHessian(*s.ws, s.x, s.u, 0.0, s.mu, &s.f, &s.jac, &s.hess);
     benchmark::DoNotOptimize(s.hess.data());
   }
   state.SetLabel("nonlinear variables: " + std::to_string(s.plant.nonlinear_variables().size()) +
@@ -103,10 +105,10 @@ void BM_WeightedHessianOnly(benchmark::State& state) {
   Point<Model> s;
   Eigen::MatrixXd hess;
   for (auto _ : state) {
-    s.plant.WeightedHessianOnly(s.x, s.u, 0.0, s.mu, &hess);
+    s.plant.WeightedHessianOnly(*s.ws, s.x, s.u, 0.0, s.mu, &hess);
     benchmark::DoNotOptimize(hess.data());
   }
-  s.plant.WeightedHessian(s.x, s.u, 0.0, s.mu, &s.f, &s.jac, &s.hess);
+  s.plant.WeightedHessian(*s.ws, s.x, s.u, 0.0, s.mu, &s.f, &s.jac, &s.hess);
   state.SetLabel("tangents over the nonlinear variables only; max |difference|: " +
                  Sci((hess - s.hess).cwiseAbs().maxCoeff()));
 }
@@ -123,7 +125,7 @@ void BM_NonlinearWeightedHessians8(benchmark::State& state) {
     Mu.col(l) = s.mu * (1.0 - 0.03 * l);
   }
   for (auto _ : state) {
-    s.plant.NonlinearWeightedHessians(X, s.u, t, Mu, &W);
+    s.plant.NonlinearWeightedHessians(*s.ws, X, s.u, t, Mu, &W);
     benchmark::DoNotOptimize(W.data());
   }
   state.SetItemsProcessed(state.iterations() * kPoints);
@@ -132,7 +134,7 @@ void BM_NonlinearWeightedHessians8(benchmark::State& state) {
   const int m = static_cast<int>(S.size());
   for (int l = 0; l < kPoints; ++l) {
     Eigen::MatrixXd hess;
-    s.plant.WeightedHessianOnly(X.col(l), s.u, 0.0, Mu.col(l), &hess);
+    s.plant.WeightedHessianOnly(*s.ws, X.col(l), s.u, 0.0, Mu.col(l), &hess);
     for (int a = 0; a < m; ++a)
       for (int b = 0; b < m; ++b) err = std::max(err, std::abs(W(a, l * m + b) - hess(S[a], S[b])));
   }
@@ -147,7 +149,7 @@ void BM_WeightedHessianNestedEigen(benchmark::State& state) {
     NestedEigenHessian<Model>(s.plant.model_parameters(), s.x, s.u, s.mu, &jac, &hess);
     benchmark::DoNotOptimize(hess.data());
   }
-  s.plant.WeightedHessian(s.x, s.u, 0.0, s.mu, &s.f, &s.jac, &s.hess);
+  s.plant.WeightedHessian(*s.ws, s.x, s.u, 0.0, s.mu, &s.f, &s.jac, &s.hess);
   const double err = (hess - s.hess).cwiseAbs().maxCoeff() + (jac - s.jac).cwiseAbs().maxCoeff();
   state.SetLabel("max |difference| to AutoDiffPlant: " + Sci(err));
 }
@@ -163,7 +165,7 @@ void BM_Rk4Linearize(benchmark::State& state) {
   Eigen::MatrixXd A, B;
   long i = 0;
   for (auto _ : state) {
-    step.Linearize((i++ & 1) ? x_other : s.x, s.u, 0.0, &x_next, &A, &B);
+    step.Linearize(*s.ws, (i++ & 1) ? x_other : s.x, s.u, 0.0, &x_next, &A, &B);
     benchmark::DoNotOptimize(A.data());
   }
   state.SetLabel("8 stages per call");
@@ -174,9 +176,9 @@ void BM_Rk4WeightedHessian(benchmark::State& state) {
   nmpc::Rk4Step step(s.plant, 0.1, 2);
   Eigen::VectorXd x_next;
   Eigen::MatrixXd A, B, H;
-  step.Linearize(s.x, s.u, 0.0, &x_next, &A, &B);
+  step.Linearize(*s.ws, s.x, s.u, 0.0, &x_next, &A, &B);
   for (auto _ : state) {
-    step.WeightedHessian(s.mu, &H);
+    step.WeightedHessian(*s.ws, s.x, s.u, 0.0, s.mu, &H);  // at the linearised point
     benchmark::DoNotOptimize(H.data());
   }
   state.SetLabel("8 stages per call");

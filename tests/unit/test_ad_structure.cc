@@ -131,14 +131,15 @@ double CentralHessianEntry(const nmpc::Plant& plant, Eigen::VectorXd x, const Ei
                            int i, int j) {
   // d/dx_j of (df_0/dx_i), by central differences of the exact Jacobian.
   const double h = 1e-6;
+  const auto ws = plant.MakeWorkspace();
   Eigen::VectorXd f;
   Eigen::MatrixXd fx, fu;
   Eigen::VectorXd xp = x, xm = x;
   xp(j) += h;
   xm(j) -= h;
-  plant.Linearize(xp, u, 0.0, &f, &fx, &fu);
+  plant.Linearize(*ws, xp, u, 0.0, &f, &fx, &fu);
   const double up = fx(0, i);
-  plant.Linearize(xm, u, 0.0, &f, &fx, &fu);
+  plant.Linearize(*ws, xm, u, 0.0, &f, &fx, &fu);
   return (up - fx(0, i)) / (2 * h);
 }
 
@@ -146,6 +147,7 @@ double CentralHessianEntry(const nmpc::Plant& plant, Eigen::VectorXd x, const Ei
 
 TEST_CASE("a branch the structure probe never takes still has its derivatives", "[models][ad]") {
   const nmpc::AutoDiffPlant<HiddenBranchModel> plant;
+  const auto ws = plant.MakeWorkspace();
   // The dense structure: every output may depend on every variable.
   const std::vector<std::vector<int>> structure = nmpc::JacobianStructure(plant);
   CHECK(structure[0] == std::vector<int>{0, 1, 2});
@@ -154,7 +156,7 @@ TEST_CASE("a branch the structure probe never takes still has its derivatives", 
   const Eigen::Matrix<double, 1, 1> u(0.25);
   Eigen::VectorXd f, mu = Eigen::Vector2d(1.0, 0.0);
   Eigen::MatrixXd jac, hess;
-  plant.WeightedHessian(x, u, 0.0, mu, &f, &jac, &hess);
+  plant.WeightedHessian(*ws, x, u, 0.0, mu, &f, &jac, &hess);
   CHECK(f(0) == 8.0 + 0.125);
   CHECK(jac(0, 0) == 12.0);  // 3 a^2
   CHECK(jac(0, 1) == 0.25);
@@ -167,11 +169,11 @@ TEST_CASE("a branch the structure probe never takes still has its derivatives", 
   Eigen::MatrixXd X(2, 8), Mu = Eigen::MatrixXd::Ones(2, 8), W;
   for (int l = 0; l < 8; ++l) X.col(l) = Eigen::Vector2d(l % 2 ? 2.0 + l : 0.5, 0.1 * l);
   std::vector<double> t(8, 0.0);
-  plant.NonlinearWeightedHessians(X, u, t.data(), Mu, &W);
+  plant.NonlinearWeightedHessians(*ws, X, u, t.data(), Mu, &W);
   const int m = static_cast<int>(S.size());
   for (int l = 0; l < 8; ++l) {
     Eigen::MatrixXd H;
-    plant.WeightedHessianOnly(X.col(l), u, 0.0, Mu.col(l), &H);
+    plant.WeightedHessianOnly(*ws, X.col(l), u, 0.0, Mu.col(l), &H);
     for (int a = 0; a < m; ++a)
       for (int b = 0; b < m; ++b) CHECK(W(a, l * m + b) == H(S[a], S[b]));
   }
@@ -219,16 +221,17 @@ TEST_CASE("every elementary function on every AD type is the table's, edges incl
     p.function = c.function;
     p.exponent = c.exponent;
     const nmpc::AutoDiffPlant<OneFunctionModel> plant(p);
+    const auto ws = plant.MakeWorkspace();
     const nmpc::expr::Binary want = Table(c.function, c.a, c.b, c.exponent);
     const Eigen::Vector2d x(c.a, c.b);
     const Eigen::Matrix<double, 1, 1> u(0.0);
     Eigen::VectorXd f, mu = Eigen::Vector2d(1.0, 0.0);
     Eigen::MatrixXd fx, fu, jac, hess;
-    plant.Linearize(x, u, 0.0, &f, &fx, &fu);  // GradientScalar
+    plant.Linearize(*ws, x, u, 0.0, &f, &fx, &fu);  // GradientScalar
     CHECK(Same(f(0), want.v));
     CHECK(Same(fx(0, 0), want.da));
     CHECK(Same(fx(0, 1), want.db));
-    plant.WeightedHessian(x, u, 0.0, mu, &f, &jac, &hess);  // tape on double
+    plant.WeightedHessian(*ws, x, u, 0.0, mu, &f, &jac, &hess);  // tape on double
     CHECK(Same(f(0), want.v));
     CHECK(Same(jac(0, 0), want.da));
     CHECK(Same(jac(0, 1), want.db));
@@ -248,7 +251,7 @@ TEST_CASE("every elementary function on every AD type is the table's, edges incl
     const int m = static_cast<int>(S.size());
     Eigen::MatrixXd X = x.replicate(1, 8), Mu = mu.replicate(1, 8), W;
     std::vector<double> t(8, 0.0);
-    plant.NonlinearWeightedHessians(X, u, t.data(), Mu, &W);
+    plant.NonlinearWeightedHessians(*ws, X, u, t.data(), Mu, &W);
     for (int l = 0; l < 8; ++l)
       for (int i = 0; i < m; ++i)
         for (int j = 0; j < m; ++j) {
@@ -262,17 +265,34 @@ TEST_CASE("every elementary function on every AD type is the table's, edges incl
   }
 }
 
-TEST_CASE("plants check their argument sizes in every build (an internal invariant)",
+TEST_CASE("plants check argument sizes and the workspace in every build (internal invariants)",
           "[models][ad]") {
   const nmpc::AutoDiffPlant<nmpc::PendulumModel> plant;
+  const auto ws = plant.MakeWorkspace();
   Eigen::VectorXd f, mu = Eigen::VectorXd::Ones(2);
   Eigen::MatrixXd fx, fu, jac, hess;
   const Eigen::VectorXd x3 = Eigen::VectorXd::Zero(3), x2 = Eigen::VectorXd::Zero(2),
                         u1 = Eigen::VectorXd::Zero(1);
-  CHECK_THROWS_AS(plant.Dynamics(x3, u1, 0.0, &f), std::logic_error);
-  CHECK_THROWS_AS(plant.Linearize(x2, x2, 0.0, &f, &fx, &fu), std::logic_error);
-  CHECK_THROWS_WITH(plant.WeightedHessian(x3, u1, 0.0, mu, &f, &jac, &hess),
+  CHECK_THROWS_AS(plant.Dynamics(*ws, x3, u1, 0.0, &f), std::logic_error);
+  CHECK_THROWS_AS(plant.Linearize(*ws, x2, x2, 0.0, &f, &fx, &fu), std::logic_error);
+  CHECK_THROWS_WITH(plant.WeightedHessian(*ws, x3, u1, 0.0, mu, &f, &jac, &hess),
                     Catch::Contains("internal invariant failed"));
-  CHECK_THROWS_AS(plant.WeightedHessianOnly(x2, u1, 0.0, x3, &hess), std::logic_error);
-  CHECK_NOTHROW(plant.Dynamics(x2, u1, 0.0, &f));
+  CHECK_THROWS_AS(plant.WeightedHessianOnly(*ws, x2, u1, 0.0, x3, &hess), std::logic_error);
+  CHECK_NOTHROW(plant.Dynamics(*ws, x2, u1, 0.0, &f));
+  // A workspace belongs to the plant that made it (and to that plant's
+  // copies): another plant's, even of the same type, is refused.
+  const nmpc::AutoDiffPlant<nmpc::PendulumModel> other;
+  const auto other_ws = other.MakeWorkspace();
+  CHECK_THROWS_WITH(plant.Dynamics(*other_ws, x2, u1, 0.0, &f),
+                    Catch::Contains("internal invariant failed"));
+  CHECK_THROWS_AS(plant.WeightedHessian(*other_ws, x2, u1, 0.0, mu, &f, &jac, &hess),
+                  std::logic_error);
+  const Eigen::MatrixXd X = Eigen::MatrixXd::Zero(2, 3), Mu = Eigen::MatrixXd::Ones(2, 3);
+  const double t[3] = {0.0, 0.0, 0.0};
+  CHECK_THROWS_AS(plant.NonlinearWeightedHessians(*other_ws, X, u1, t, Mu, &hess),
+                  std::logic_error);
+  CHECK_THROWS_AS(plant.lane_counts(*other_ws), std::logic_error);
+  const nmpc::AutoDiffPlant<nmpc::PendulumModel> copy = plant;
+  CHECK_NOTHROW(copy.WeightedHessian(*ws, x2, u1, 0.0, mu, &f, &jac, &hess));
+  CHECK_NOTHROW(copy.NonlinearWeightedHessians(*ws, X, u1, t, Mu, &hess));
 }

@@ -46,9 +46,10 @@ TEST_CASE("e2e: acrobot free swing matches a 1e-10 integration to 1e-5", "[e2e]"
   namespace odeint = boost::numeric::odeint;
   std::vector<double> s = {M_PI / 16, M_PI / 16, 0, 0};
   const Eigen::VectorXd u = Eigen::VectorXd::Zero(1);
+  const auto ws = plant->MakeWorkspace();
   auto rhs = [&](const std::vector<double>& y, std::vector<double>& dy, double t) {
     Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(y.data(), 4), f;
-    plant->Dynamics(x, u, t, &f);
+    plant->Dynamics(*ws, x, u, t, &f);
     for (int i = 0; i < 4; ++i) dy[i] = f(i);
   };
   odeint::integrate_adaptive(

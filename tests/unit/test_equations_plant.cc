@@ -35,18 +35,19 @@ EquationsSpec WithParameters(EquationsSpec spec, const Plant& plant) {
 void CheckAgainstDifferences(const Plant& plant, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
                              double t, const Eigen::VectorXd& mu, double tolerance = 1e-6) {
   const int nx = plant.num_states(), nu = plant.num_controls(), nv = nx + nu;
+  const auto ws = plant.MakeWorkspace();
   Eigen::VectorXd f;
   Eigen::MatrixXd jac, hess;
-  plant.WeightedHessian(x, u, t, mu, &f, &jac, &hess);
+  plant.WeightedHessian(*ws, x, u, t, mu, &f, &jac, &hess);
   auto value = [&](const Eigen::VectorXd& v) {
     Eigen::VectorXd out;
-    plant.Dynamics(v.head(nx), v.tail(nu), t, &out);
+    plant.Dynamics(*ws, v.head(nx), v.tail(nu), t, &out);
     return out;
   };
   auto gradient = [&](const Eigen::VectorXd& v) {
     Eigen::VectorXd fv;
     Eigen::MatrixXd a, b;
-    plant.Linearize(v.head(nx), v.tail(nu), t, &fv, &a, &b);
+    plant.Linearize(*ws, v.head(nx), v.tail(nu), t, &fv, &a, &b);
     Eigen::MatrixXd j(nx, nv);
     j << a, b;
     return Eigen::VectorXd(j.transpose() * mu);
@@ -129,24 +130,25 @@ TEST_CASE("the shipped plants written as equations agree with their compiled mod
     // The structure read off the expressions is the AD model's.
     CHECK(nmpc::JacobianStructure(eq) == nmpc::JacobianStructure(*builtin));
     CHECK(nmpc::NonlinearVariables(eq) == nmpc::NonlinearVariables(*builtin));
+    const auto builtin_ws = builtin->MakeWorkspace(), ws = eq.MakeWorkspace();
     for (int trial = 0; trial < 5; ++trial) {
       Eigen::VectorXd x(nx), u(nu), mu(nx);
       for (int i = 0; i < nx; ++i) x(i) = uniform(rng), mu(i) = uniform(rng);
       for (int i = 0; i < nu; ++i) u(i) = 2.0 + uniform(rng);
       Eigen::VectorXd f1, f2;
       Eigen::MatrixXd j1, j2, h1, h2, only;
-      builtin->WeightedHessian(x, u, 0.4, mu, &f1, &j1, &h1);
-      eq.WeightedHessian(x, u, 0.4, mu, &f2, &j2, &h2);
+      builtin->WeightedHessian(*builtin_ws, x, u, 0.4, mu, &f1, &j1, &h1);
+      eq.WeightedHessian(*ws, x, u, 0.4, mu, &f2, &j2, &h2);
       const double fs = std::max(1.0, MaxAbs(f1)), js = std::max(1.0, MaxAbs(j1)),
                    hs = std::max(1.0, MaxAbs(h1));
       CHECK(MaxAbs(f1 - f2) <= 1e-14 * fs);
       CHECK(MaxAbs(j1 - j2) <= 1e-13 * js);
       CHECK(MaxAbs(h1 - h2) <= 1e-13 * hs);
-      eq.WeightedHessianOnly(x, u, 0.4, mu, &only);
+      eq.WeightedHessianOnly(*ws, x, u, 0.4, mu, &only);
       CHECK(MaxAbs(only - h2) == 0.0);
       Eigen::VectorXd f3;
       Eigen::MatrixXd fx, fu;
-      eq.Linearize(x, u, 0.4, &f3, &fx, &fu);
+      eq.Linearize(*ws, x, u, 0.4, &f3, &fx, &fu);
       CHECK(MaxAbs(f3 - f2) == 0.0);
       CHECK(MaxAbs(fx - j2.leftCols(nx)) == 0.0);
       CHECK(MaxAbs(fu - j2.rightCols(nu)) == 0.0);
@@ -156,12 +158,12 @@ TEST_CASE("the shipped plants written as equations agree with their compiled mod
       Eigen::MatrixXd X(nx, 3), Mu(nx, 3), blocks;
       const double times[3] = {0.0, 0.1, 0.2};
       for (int l = 0; l < 3; ++l) X.col(l) = x * (1.0 + 0.1 * l), Mu.col(l) = mu * (1.0 - 0.2 * l);
-      eq.NonlinearWeightedHessians(X, u, times, Mu, &blocks);
+      eq.NonlinearWeightedHessians(*ws, X, u, times, Mu, &blocks);
       REQUIRE(blocks.rows() == m);
       REQUIRE(blocks.cols() == 3 * m);
       for (int l = 0; l < 3; ++l) {
         Eigen::MatrixXd full;
-        eq.WeightedHessianOnly(X.col(l), u, times[l], Mu.col(l), &full);
+        eq.WeightedHessianOnly(*ws, X.col(l), u, times[l], Mu.col(l), &full);
         for (int p = 0; p < m; ++p)
           for (int q = 0; q < m; ++q) CHECK(blocks(p, l * m + q) == full(S[p], S[q]));
       }
@@ -198,7 +200,7 @@ TEST_CASE("every function and operator is differentiated exactly inside a model"
     CheckAgainstDifferences(plant, x, u, t, mu);
     Eigen::VectorXd f;
     Eigen::MatrixXd jac, hess;
-    plant.WeightedHessian(x, u, t, mu, &f, &jac, &hess);
+    plant.WeightedHessian(*plant.MakeWorkspace(), x, u, t, mu, &f, &jac, &hess);
     CheckStructureCovers(plant, jac, hess);
     seen_j += jac.cwiseAbs();
     seen_h += hess.cwiseAbs();
@@ -220,15 +222,17 @@ TEST_CASE("equation plant structure comes from the expressions, both branches co
   Eigen::VectorXd f;
   Eigen::MatrixXd fx, fu, jac, hess;
   // At p = 0 the condition p > 0 is false: the else branch's derivative.
-  plant.Linearize(Eigen::Vector2d(0.0, 1.0), Eigen::VectorXd::Constant(1, 5.0), 0.0, &f, &fx, &fu);
+  const auto ws = plant.MakeWorkspace();
+  plant.Linearize(*ws, Eigen::Vector2d(0.0, 1.0), Eigen::VectorXd::Constant(1, 5.0), 0.0, &f, &fx,
+                  &fu);
   CHECK(f(0) == 10.0);
   CHECK(fx(0, 1) == 0.0);
   CHECK(fu(0, 0) == 2.0);
   CHECK(f(1) == 1.0 + 3.0 + 1.0);
   CHECK(fx(1, 1) == 2.0);  // abs at q = 1 and max(p, q) selecting q
   CHECK(fu(1, 0) == 0.0);  // min(5, 3) selects the constant
-  plant.WeightedHessian(Eigen::Vector2d(0.3, -1.0), Eigen::VectorXd::Constant(1, 1.0),
-                        0.0, Eigen::Vector2d(1.0, 1.0), &f, &jac, &hess);
+  plant.WeightedHessian(*ws, Eigen::Vector2d(0.3, -1.0), Eigen::VectorXd::Constant(1, 1.0), 0.0,
+                        Eigen::Vector2d(1.0, 1.0), &f, &jac, &hess);
   CHECK(hess.isZero(0.0));
   CHECK(jac(0, 1) == 1.0);
   CHECK(jac(1, 1) == -1.0);  // abs below 0
@@ -242,8 +246,9 @@ TEST_CASE("an equation plant reading t is detected as time-varying", "[expr]") {
   const EquationsPlant varying(s);
   CHECK_FALSE(varying.time_invariant());
   Eigen::VectorXd f0, f1;
-  varying.Dynamics(Eigen::Vector2d(1.0, 2.0), Eigen::VectorXd::Constant(1, 1.0), 0.0, &f0);
-  varying.Dynamics(Eigen::Vector2d(1.0, 2.0), Eigen::VectorXd::Constant(1, 1.0), M_PI, &f1);
+  const auto ws = varying.MakeWorkspace();
+  varying.Dynamics(*ws, Eigen::Vector2d(1.0, 2.0), Eigen::VectorXd::Constant(1, 1.0), 0.0, &f0);
+  varying.Dynamics(*ws, Eigen::Vector2d(1.0, 2.0), Eigen::VectorXd::Constant(1, 1.0), M_PI, &f1);
   CHECK(f0(1) - f1(1) == Approx(2.0));
   // No algebraic simplification: 0*t still reads t; a define nobody uses does not count.
   s.equations[1].second = "damp*v - p + u + 0*t";
@@ -256,7 +261,8 @@ TEST_CASE("an equation plant reading t is detected as time-varying", "[expr]") {
 TEST_CASE("the Van der Pol example of the issue", "[expr]") {
   const EquationsPlant plant(equation_models::VanDerPol(1.5));
   Eigen::VectorXd f;
-  plant.Dynamics(Eigen::Vector2d(2.0, 3.0), Eigen::VectorXd::Constant(1, 0.5), 0.0, &f);
+  plant.Dynamics(*plant.MakeWorkspace(), Eigen::Vector2d(2.0, 3.0),
+                 Eigen::VectorXd::Constant(1, 0.5), 0.0, &f);
   CHECK(f(0) == 3.0);
   CHECK(f(1) == 1.5 * (1 - 4.0) * 3.0 - 2.0 + 0.5);
   CHECK(plant.state_units() == std::vector<std::string>{"1", "1"});
@@ -272,7 +278,8 @@ TEST_CASE("the Van der Pol example of the issue", "[expr]") {
   s.states = {"x"};
   s.equations = {{"x", "-x^2 + 2^3^2"}};
   EquationsPlant power(s);
-  power.Dynamics(Eigen::VectorXd::Constant(1, 3.0), Eigen::VectorXd(0), 0.0, &f);
+  power.Dynamics(*power.MakeWorkspace(), Eigen::VectorXd::Constant(1, 3.0), Eigen::VectorXd(0), 0.0,
+                 &f);
   CHECK(f(0) == -9.0 + 512.0);
 }
 
@@ -397,44 +404,59 @@ TEST_CASE("FindNonFinite names the first expression that is not finite at a poin
   CHECK(Has(*derivative, "derivative with respect to 'p' is +Inf"));
   Eigen::VectorXd f;
   Eigen::MatrixXd fx, fu;
-  plant.Linearize(Eigen::Vector2d(0.0, 1.0), u, 0.0, &f, &fx, &fu);
+  plant.Linearize(*plant.MakeWorkspace(), Eigen::Vector2d(0.0, 1.0), u, 0.0, &f, &fx, &fu);
   CHECK(fx(0, 0) == INFINITY);  // p's equation: reported, not replaced
   CHECK(fx(0, 1) == 1.0);       // the finite partial beside it stays exact
   CHECK(fx.row(1).isZero(0.0)); // v's equation is unaffected
 }
 
-TEST_CASE("equation plants' per-thread storage never mixes programs", "[expr]") {
-  // Twelve live plants (more than a thread keeps storage for), used in turn.
+TEST_CASE("equation plants' workspaces never mix programs", "[expr]") {
+  // Twelve live plants of different sizes, each with its own workspace, used in turn.
   std::vector<std::unique_ptr<EquationsPlant>> plants;
+  std::vector<std::unique_ptr<nmpc::PlantWorkspace>> workspaces;
   for (int k = 0; k < 12; ++k) {
     EquationsSpec s;
     s.states.resize(static_cast<std::size_t>(k + 1));
     for (int i = 0; i <= k; ++i) {
       s.states[static_cast<std::size_t>(i)] = "x" + std::to_string(i);
-      s.equations.push_back({"x" + std::to_string(i), std::to_string(k) + " * x" + std::to_string(i) + "^2"});
+      s.equations.push_back(
+          {"x" + std::to_string(i), std::to_string(k) + " * x" + std::to_string(i) + "^2"});
     }
     plants.push_back(std::make_unique<EquationsPlant>(s));
+    workspaces.push_back(plants.back()->MakeWorkspace());
   }
   for (int round = 0; round < 2; ++round)
     for (int k = 0; k < 12; ++k) {
       const Eigen::VectorXd x = Eigen::VectorXd::Constant(k + 1, 2.0);
       Eigen::VectorXd f, mu = Eigen::VectorXd::Ones(k + 1);
       Eigen::MatrixXd jac, hess;
-      plants[static_cast<std::size_t>(k)]->WeightedHessian(x, Eigen::VectorXd(0), 0.0, mu, &f, &jac, &hess);
+      const EquationsPlant& plant = *plants[static_cast<std::size_t>(k)];
+      plant.WeightedHessian(*workspaces[static_cast<std::size_t>(k)], x, Eigen::VectorXd(0), 0.0,
+                            mu, &f, &jac, &hess);
       CHECK(f == Eigen::VectorXd::Constant(k + 1, 4.0 * k));
       CHECK(hess == Eigen::MatrixXd(2.0 * k * Eigen::MatrixXd::Identity(k + 1, k + 1)));
+      // Another plant's workspace (registers for another program) is refused.
+      CHECK_THROWS_AS(plant.WeightedHessian(*workspaces[static_cast<std::size_t>((k + 1) % 12)], x,
+                                            Eigen::VectorXd(0), 0.0, mu, &f, &jac, &hess),
+                      std::logic_error);
     }
-  // Destroyed and re-created with another size, possibly at the same address.
+  // Destroyed and re-created with another size, possibly at the same
+  // address: the old plant's workspace (kept) is still refused.
+  std::unique_ptr<nmpc::PlantWorkspace> previous;
   for (int k = 0; k < 20; ++k) {
     EquationsSpec s;
     s.states = {"a"};
     if (k % 2) s.states.push_back("b");
     for (const std::string& name : s.states) s.equations.push_back({name, "a * " + std::to_string(k)});
     auto plant = std::make_unique<EquationsPlant>(s);
+    const Eigen::VectorXd x = Eigen::VectorXd::Constant(plant->num_states(), 1.0);
     Eigen::VectorXd f;
     Eigen::MatrixXd fx, fu;
-    plant->Linearize(Eigen::VectorXd::Constant(plant->num_states(), 1.0), Eigen::VectorXd(0), 0.0,
-                     &f, &fx, &fu);
+    if (previous)
+      CHECK_THROWS_AS(plant->Linearize(*previous, x, Eigen::VectorXd(0), 0.0, &f, &fx, &fu),
+                      std::logic_error);
+    previous = plant->MakeWorkspace();
+    plant->Linearize(*previous, x, Eigen::VectorXd(0), 0.0, &f, &fx, &fu);
     CHECK(f == Eigen::VectorXd::Constant(plant->num_states(), k));
     CHECK(fx.col(0) == Eigen::VectorXd::Constant(plant->num_states(), k));
   }
@@ -460,8 +482,9 @@ TEST_CASE("random token strings either compile or fail with a located EquationsE
       const EquationsPlant plant(s);
       Eigen::VectorXd f;
       Eigen::MatrixXd jac, hess;
-      plant.WeightedHessian(Eigen::Vector2d(0.3, -0.2), Eigen::VectorXd::Constant(1, 0.1), 0.5,
-                            Eigen::Vector2d(1.0, 1.0), &f, &jac, &hess);
+      plant.WeightedHessian(*plant.MakeWorkspace(), Eigen::Vector2d(0.3, -0.2),
+                            Eigen::VectorXd::Constant(1, 0.1), 0.5, Eigen::Vector2d(1.0, 1.0), &f,
+                            &jac, &hess);
       CHECK(MaxAbs(hess - hess.transpose()) == 0.0);
       ++compiled;
     } catch (const EquationsError& e) {

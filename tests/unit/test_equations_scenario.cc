@@ -77,12 +77,14 @@ TEST_CASE("an equations plant is read from a scenario, params overridable with -
   auto plant = nmpc::BuildPlant(s);
   CHECK(plant->type_name() == "equations");
   Eigen::VectorXd f;
-  plant->Dynamics(Eigen::Vector2d(2.0, 1.0), Eigen::VectorXd::Constant(1, 0.0), 0.0, &f);
+  plant->Dynamics(*plant->MakeWorkspace(), Eigen::Vector2d(2.0, 1.0),
+                  Eigen::VectorXd::Constant(1, 0.0), 0.0, &f);
   CHECK(f(1) == 1.5 * (1 - 4.0) - 2.0);
   const nmpc::Scenario changed =
       nmpc::LoadScenarioFromString(kVanDerPol, "vdp.yaml", {nmpc::ParseOverride("plant.params.mu=2")});
   auto plant2 = nmpc::BuildPlant(changed);
-  plant2->Dynamics(Eigen::Vector2d(2.0, 1.0), Eigen::VectorXd::Constant(1, 0.0), 0.0, &f);
+  plant2->Dynamics(*plant2->MakeWorkspace(), Eigen::Vector2d(2.0, 1.0),
+                        Eigen::VectorXd::Constant(1, 0.0), 0.0, &f);
   CHECK(f(1) == 2.0 * (1 - 4.0) - 2.0);
   REQUIRE(plant2->parameters().size() == 1);
   CHECK(plant2->parameters()[0].value == 2.0);

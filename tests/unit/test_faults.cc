@@ -194,18 +194,24 @@ class BlowUpPlant final : public nmpc::Plant {
   }
   const std::vector<std::string>& control_units() const override { return state_units(); }
   std::vector<nmpc::ParameterInfo> parameters() const override { return {}; }
-  void Dynamics(const Eigen::VectorXd& x, const Eigen::VectorXd&, double, Eigen::VectorXd* xdot) const override {
+
+ protected:  // (no workspace of its own: the default, empty one)
+  void DoDynamics(nmpc::PlantWorkspace&, const Eigen::VectorXd& x, const Eigen::VectorXd&, double,
+                  Eigen::VectorXd* xdot) const override {
     *xdot = x.array().square().matrix();
   }
-  void Linearize(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t, Eigen::VectorXd* f,
-                 Eigen::MatrixXd* fx, Eigen::MatrixXd* fu) const override {
-    Dynamics(x, u, t, f);
+  void DoLinearize(nmpc::PlantWorkspace& ws, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                   double t, Eigen::VectorXd* f, Eigen::MatrixXd* fx,
+                   Eigen::MatrixXd* fu) const override {
+    DoDynamics(ws, x, u, t, f);
     *fx = 2.0 * x;
     *fu = Eigen::MatrixXd::Zero(1, 1);
   }
-  void WeightedHessian(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t, const Eigen::VectorXd& mu,
-                       Eigen::VectorXd* f, Eigen::MatrixXd* jacobian, Eigen::MatrixXd* hessian) const override {
-    Dynamics(x, u, t, f);
+  void DoWeightedHessian(nmpc::PlantWorkspace& ws, const Eigen::VectorXd& x,
+                         const Eigen::VectorXd& u, double t, const Eigen::VectorXd& mu,
+                         Eigen::VectorXd* f, Eigen::MatrixXd* jacobian,
+                         Eigen::MatrixXd* hessian) const override {
+    DoDynamics(ws, x, u, t, f);
     jacobian->setZero(1, 2);
     (*jacobian)(0, 0) = 2.0 * x(0);
     hessian->setZero(2, 2);

@@ -85,11 +85,12 @@ VectorXd SimulateClosedLoop(const Plant& plant, Controller& controller, const Ve
   std::vector<double> x = ToStd(x0);
   const double dt = controller.sample_period();
   VectorXd u;
+  const auto ws = plant.MakeWorkspace();
   auto rhs = [&](const std::vector<double>& s, std::vector<double>& ds, double t) {
     const VectorXd xs = FromStd(s);
     if (dt == 0.0) controller.Compute(t, xs, &u);
     VectorXd f;
-    plant.Dynamics(xs, u, t, &f);
+    plant.Dynamics(*ws, xs, u, t, &f);
     ds = ToStd(f);
   };
   auto integrate = [&](double a, double b) {
@@ -300,7 +301,8 @@ TEST_CASE("ZOH discretization matches a tight numerical integration", "[lqr]") {
   auto acrobot = MakePlant("acrobot");
   VectorXd f;
   MatrixXd A, B;
-  acrobot->Linearize(Vec({0.3, -0.2, 0.5, -0.4}), Vec({1.0}), 0.0, &f, &A, &B);
+  acrobot->Linearize(*acrobot->MakeWorkspace(), Vec({0.3, -0.2, 0.5, -0.4}), Vec({1.0}), 0.0, &f,
+                     &A, &B);
   for (double dt : {0.01, 0.1, 0.5}) {
     MatrixXd Ad, Bd;
     nmpc::DiscretizeZeroOrderHold(A, B, dt, &Ad, &Bd);
@@ -333,13 +335,14 @@ TEST_CASE("linearizations agree with central differences of the dynamics", "[lqr
   for (const std::string& type : nmpc::PlantTypeNames()) {
     auto plant = MakePlant(type);
     const int nx = plant->num_states(), nu = plant->num_controls();
+    const auto ws = plant->MakeWorkspace();
     for (int trial = 0; trial < 3; ++trial) {
       VectorXd x(nx), u(nu);
       for (int i = 0; i < nx; ++i) x(i) = 0.5 * uniform(rng);
       for (int i = 0; i < nu; ++i) u(i) = 4.0 + uniform(rng);
       VectorXd f;
       MatrixXd A, B;
-      plant->Linearize(x, u, 0.0, &f, &A, &B);
+      plant->Linearize(*ws, x, u, 0.0, &f, &A, &B);
       MatrixXd A_fd(nx, nx), B_fd(nx, nu);
       const double h = 1e-6;
       VectorXd fp, fm;
@@ -347,16 +350,16 @@ TEST_CASE("linearizations agree with central differences of the dynamics", "[lqr
         VectorXd xp = x, xm = x;
         xp(j) += h;
         xm(j) -= h;
-        plant->Dynamics(xp, u, 0.0, &fp);
-        plant->Dynamics(xm, u, 0.0, &fm);
+        plant->Dynamics(*ws, xp, u, 0.0, &fp);
+        plant->Dynamics(*ws, xm, u, 0.0, &fm);
         A_fd.col(j) = (fp - fm) / (2 * h);
       }
       for (int j = 0; j < nu; ++j) {
         VectorXd up = u, um = u;
         up(j) += h;
         um(j) -= h;
-        plant->Dynamics(x, up, 0.0, &fp);
-        plant->Dynamics(x, um, 0.0, &fm);
+        plant->Dynamics(*ws, x, up, 0.0, &fp);
+        plant->Dynamics(*ws, x, um, 0.0, &fm);
         B_fd.col(j) = (fp - fm) / (2 * h);
       }
       INFO(type << " trial " << trial);
@@ -454,7 +457,8 @@ TEST_CASE("nominal trajectory: cubic Hermite is exact on a cubic", "[lqr]") {
   const NominalTrajectory collocation =
       NominalTrajectory::FromCollocation(*pendulum, Vec({0.0, 0.1}), px, pu);
   VectorXd f;
-  pendulum->Dynamics(px.row(1).transpose(), pu.row(1).transpose(), 0.1, &f);
+  pendulum->Dynamics(*pendulum->MakeWorkspace(), px.row(1).transpose(), pu.row(1).transpose(), 0.1,
+                     &f);
   collocation.StateDerivative(0.1, &xdot);
   CHECK(MaxAbs(xdot - f) < 1e-14);
   CHECK(nmpc::ParseNominalInterpolation("cubic") == NominalInterpolation::kCubic);
@@ -571,9 +575,10 @@ TEST_CASE("FH-LQR stabilizes a time-varying acrobot trajectory", "[lqr]") {
   MatrixXd states(knots, 4), controls(knots, 1);
   auto u_nominal = [](double t) { return 0.5 * std::sin(2.0 * t); };
   std::vector<double> y = ToStd(Vec({kPi - 0.1, 0.05, 0.0, 0.0}));
+  const auto ws = acrobot->MakeWorkspace();
   auto open_loop = [&](const std::vector<double>& s, std::vector<double>& ds, double t) {
     VectorXd f;
-    acrobot->Dynamics(FromStd(s), Vec({u_nominal(t)}), t, &f);
+    acrobot->Dynamics(*ws, FromStd(s), Vec({u_nominal(t)}), t, &f);
     ds = ToStd(f);
   };
   for (int k = 0; k < knots; ++k) {
@@ -753,8 +758,9 @@ TEST_CASE("nominal trajectory: a zero-order-hold control is held over each inter
   const NominalTrajectory cubic = NominalTrajectory::FromCollocation(
       *pendulum, Vec({0.0, 0.1, 0.2}), px, pu, NominalControl::kZeroOrder);
   VectorXd f_left, f_right;
-  pendulum->Dynamics(px.row(1).transpose(), pu.row(0).transpose(), 0.1, &f_left);
-  pendulum->Dynamics(px.row(1).transpose(), pu.row(1).transpose(), 0.1, &f_right);
+  const auto ws = pendulum->MakeWorkspace();
+  pendulum->Dynamics(*ws, px.row(1).transpose(), pu.row(0).transpose(), 0.1, &f_left);
+  pendulum->Dynamics(*ws, px.row(1).transpose(), pu.row(1).transpose(), 0.1, &f_right);
   REQUIRE(MaxAbs(f_left - f_right) > 0.1);
   cubic.Evaluate(0.1, nullptr, &xdot, &u, /*left_limit=*/true);
   CHECK(MaxAbs(xdot - f_left) < 1e-14);

@@ -2,6 +2,7 @@
 // AutoDiff Jacobians and weighted Hessians against central differences.
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <random>
 #include <string>
@@ -19,6 +20,7 @@
 #include "nmpc_sim/models/planar_quadrotor.h"
 #include "nmpc_sim/models/plant_factory.h"
 #include "nmpc_sim/models/plant_registry.h"
+#include "nmpc_sim/models/plant_wrapper.h"
 #include "nmpc_sim/models/quadcopter.h"
 #include "nmpc_sim/models/tape_ad.h"
 #include "nmpc_sim/ocp/rk4_step.h"
@@ -42,31 +44,32 @@ double MaxAbs(const Eigen::MatrixXd& m) { return m.size() ? m.cwiseAbs().maxCoef
 // Central differences of f and of mu' J in v = [x; u].
 void CheckDerivatives(const Plant& plant, const Eigen::VectorXd& x, const Eigen::VectorXd& u) {
   const int nx = plant.num_states(), nu = plant.num_controls(), nv = nx + nu;
+  const auto ws = plant.MakeWorkspace();
   Eigen::VectorXd f, f_lin;
   Eigen::MatrixXd fx, fu, jac, hess;
-  plant.Linearize(x, u, 0.0, &f_lin, &fx, &fu);
+  plant.Linearize(*ws, x, u, 0.0, &f_lin, &fx, &fu);
   std::mt19937 rng(7);
   std::normal_distribution<double> normal;
   Eigen::VectorXd mu(nx);
   for (int i = 0; i < nx; ++i) mu(i) = normal(rng);
-  plant.WeightedHessian(x, u, 0.0, mu, &f, &jac, &hess);
+  plant.WeightedHessian(*ws, x, u, 0.0, mu, &f, &jac, &hess);
   Eigen::MatrixXd hess_only;
-  plant.WeightedHessianOnly(x, u, 0.0, mu, &hess_only);
+  plant.WeightedHessianOnly(*ws, x, u, 0.0, mu, &hess_only);
   REQUIRE(MaxAbs(hess_only - hess) <= 1e-15 * std::max(1.0, MaxAbs(hess)));
-  plant.Dynamics(x, u, 0.0, &f);
+  plant.Dynamics(*ws, x, u, 0.0, &f);
   REQUIRE(MaxAbs(f - f_lin) == 0.0);
   REQUIRE(MaxAbs(jac.leftCols(nx) - fx) == 0.0);
   REQUIRE(MaxAbs(jac.rightCols(nu) - fu) == 0.0);
 
   auto eval = [&](const Eigen::VectorXd& v) {
     Eigen::VectorXd out;
-    plant.Dynamics(v.head(nx), v.tail(nu), 0.0, &out);
+    plant.Dynamics(*ws, v.head(nx), v.tail(nu), 0.0, &out);
     return out;
   };
   auto weighted_gradient = [&](const Eigen::VectorXd& v) {
     Eigen::VectorXd fv;
     Eigen::MatrixXd a, b;
-    plant.Linearize(v.head(nx), v.tail(nu), 0.0, &fv, &a, &b);
+    plant.Linearize(*ws, v.head(nx), v.tail(nu), 0.0, &fv, &a, &b);
     Eigen::MatrixXd j(nx, nv);
     j << a, b;
     return Eigen::VectorXd(j.transpose() * mu);
@@ -101,12 +104,13 @@ TEST_CASE("quadcopter right-hand side matches the spec", "[models]") {
       Vec({0.5, -0.4, 0.3, 0.2, -0.1, 0.05, -1.633287062907, -1.576367979387, 0.185495853819,
            0.132223417657, 0.653326541168, 0.176677397464});
   Eigen::VectorXd xdot;
-  plant->Dynamics(x, u, 0.0, &xdot);
+  plant->Dynamics(*plant->MakeWorkspace(), x, u, 0.0, &xdot);
   CHECK(MaxAbs(xdot - expected) < 1e-10);
   CheckDerivatives(*plant, x, u);
 
   // Hover: u_i = m g / (4 k) = 4.905 balances gravity.
-  plant->Dynamics(Eigen::VectorXd::Zero(12), Eigen::VectorXd::Constant(4, 4.905), 0.0, &xdot);
+  plant->Dynamics(*plant->MakeWorkspace(), Eigen::VectorXd::Zero(12),
+                  Eigen::VectorXd::Constant(4, 4.905), 0.0, &xdot);
   CHECK(MaxAbs(xdot) < 1e-12);
 }
 
@@ -115,7 +119,7 @@ TEST_CASE("acrobot right-hand side matches the spec", "[models]") {
   const Eigen::VectorXd u = Vec({1.0});
   Eigen::VectorXd xdot;
   auto notebook = MakePlant("acrobot");
-  notebook->Dynamics(x, u, 0.0, &xdot);
+  notebook->Dynamics(*notebook->MakeWorkspace(), x, u, 0.0, &xdot);
   CHECK(MaxAbs(xdot - Vec({0.5, -0.4, -8.844795475089, 15.415314233261})) < 1e-10);
   CheckDerivatives(*notebook, x, u);
 
@@ -133,29 +137,30 @@ TEST_CASE("acrobot right-hand side matches the spec", "[models]") {
   auto class_defaults = std::make_shared<nmpc::AutoDiffPlant<nmpc::AcrobotModel>>(spec_class);
   CHECK_THROWS_WITH(MakePlant("acrobot", {{"I1", -4.7443}}),
                     Catch::Contains("parameter I1 (inertia of link 1 about the shoulder) must be > 0"));
-  class_defaults->Dynamics(x, u, 0.0, &xdot);
+  class_defaults->Dynamics(*class_defaults->MakeWorkspace(), x, u, 0.0, &xdot);
   CHECK(MaxAbs(xdot - Vec({0.5, -0.4, 2.856264057369, -2.232116392021})) < 1e-10);
 
   // The torque is applied (the reference's scalar-torque bug is not reproduced).
   Eigen::VectorXd xdot0;
-  notebook->Dynamics(x, Vec({0.0}), 0.0, &xdot0);
+  notebook->Dynamics(*notebook->MakeWorkspace(), x, Vec({0.0}), 0.0, &xdot0);
   CHECK(std::abs(xdot(3) - xdot0(3)) > 1e-3);
 }
 
 TEST_CASE("pendulum and planar quadrotor dynamics and derivatives", "[models]") {
   auto pendulum = MakePlant("pendulum", {{"b", 0.3}});
   Eigen::VectorXd xdot;
-  pendulum->Dynamics(Vec({1.0, 0.5}), Vec({2.0}), 0.0, &xdot);
+  pendulum->Dynamics(*pendulum->MakeWorkspace(), Vec({1.0, 0.5}), Vec({2.0}), 0.0, &xdot);
   CHECK(xdot(0) == Approx(0.5));
   CHECK(xdot(1) == Approx(-9.81 * std::sin(1.0) - 0.3 * 0.5 + 2.0).epsilon(1e-14));
   CheckDerivatives(*pendulum, Vec({1.0, 0.5}), Vec({2.0}));
 
   auto pq = MakePlant("planar_quadrotor");
-  pq->Dynamics(Eigen::VectorXd::Zero(6), Vec({4.905, 4.905}), 0.0, &xdot);
+  pq->Dynamics(*pq->MakeWorkspace(), Eigen::VectorXd::Zero(6), Vec({4.905, 4.905}), 0.0, &xdot);
   CHECK(MaxAbs(xdot) < 1e-12);
   Eigen::VectorXd f;
   Eigen::MatrixXd A, B;
-  pq->Linearize(Eigen::VectorXd::Zero(6), Vec({4.905, 4.905}), 0.0, &f, &A, &B);
+  pq->Linearize(*pq->MakeWorkspace(), Eigen::VectorXd::Zero(6), Vec({4.905, 4.905}), 0.0, &f, &A,
+                &B);
   CHECK(A(0, 3) == 1.0);
   CHECK(A(3, 2) == Approx(-9.81));
   CHECK(B(4, 0) == 1.0);
@@ -278,12 +283,13 @@ TEST_CASE("AD sparsity: Jacobian structure and nonlinear variables cover every n
     Eigen::MatrixXd seen_j = Eigen::MatrixXd::Zero(nx, nv), seen_h = Eigen::MatrixXd::Zero(nv, nv);
     std::mt19937 rng(3);
     std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+    const auto ws = plant->MakeWorkspace();
     for (int trial = 0; trial < 20; ++trial) {
       Eigen::VectorXd x(nx), u(nu), mu(nx), f;
       for (int i = 0; i < nx; ++i) x(i) = uniform(rng), mu(i) = uniform(rng);
       for (int i = 0; i < nu; ++i) u(i) = 2.0 + uniform(rng);
       Eigen::MatrixXd jac, hess;
-      plant->WeightedHessian(x, u, 0.0, mu, &f, &jac, &hess);
+      plant->WeightedHessian(*ws, x, u, 0.0, mu, &f, &jac, &hess);
       seen_j += jac.cwiseAbs();
       seen_h += hess.cwiseAbs();
     }
@@ -354,8 +360,8 @@ struct TimeVaryingModel : TwoStateTestModel {
 // x0_sign > 0 / < 0 fixes the sign of x(0) for every point; 0 alternates it
 // (+, -, +, ...) so that a branch on x(0) splits every block of lanes.
 template <typename Model>
-long CheckBatchedHessians(const nmpc::AutoDiffPlant<Model>& plant, int count, std::mt19937* rng,
-                          bool distinct_times, int x0_sign = 1) {
+long CheckBatchedHessians(const nmpc::AutoDiffPlant<Model>& plant, nmpc::PlantWorkspace& ws,
+                          int count, std::mt19937* rng, bool distinct_times, int x0_sign = 1) {
   const std::vector<int>& S = plant.nonlinear_variables();
   const int nx = plant.num_states(), nu = plant.num_controls(), m = static_cast<int>(S.size());
   std::uniform_real_distribution<double> uniform(-1.0, 1.0);
@@ -369,14 +375,14 @@ long CheckBatchedHessians(const nmpc::AutoDiffPlant<Model>& plant, int count, st
     X(0, l) = sign * (0.1 + std::abs(X(0, l)));
     t[l] = distinct_times ? 0.1 * l : 0.3;
   }
-  const auto before = nmpc::AdKernels<Model>::ThreadLaneCounts();
-  plant.NonlinearWeightedHessians(X, u, t.data(), Mu, &W);
-  const auto after = nmpc::AdKernels<Model>::ThreadLaneCounts();
+  const auto before = plant.lane_counts(ws);
+  plant.NonlinearWeightedHessians(ws, X, u, t.data(), Mu, &W);
+  const auto after = plant.lane_counts(ws);
   REQUIRE(W.rows() == m);
   REQUIRE(W.cols() == count * m);
   for (int l = 0; l < count; ++l) {
     Eigen::MatrixXd full;
-    plant.WeightedHessianOnly(X.col(l), u, t[l], Mu.col(l), &full);
+    plant.WeightedHessianOnly(ws, X.col(l), u, t[l], Mu.col(l), &full);
     Eigen::MatrixXd expected(m, m);
     for (int a = 0; a < m; ++a)
       for (int b = 0; b < m; ++b) expected(a, b) = full(S[a], S[b]);
@@ -394,20 +400,23 @@ long ExpectedScalarPoints(int count) { return count % 8 == 1 ? 1 : 0; }
 template <typename Model>
 void CheckShippedModelLanes(std::mt19937* rng) {
   const nmpc::AutoDiffPlant<Model> plant;
+  const auto ws = plant.MakeWorkspace();
   INFO(Model::TypeName());
   for (int count : {1, 2, 3, 4, 5, 8, 9, 12, 16, 17}) {
     INFO("count " << count);
-    const long before = nmpc::AdKernels<Model>::ThreadLaneCounts().lane_blocks;
-    CHECK(CheckBatchedHessians(plant, count, rng, true) == ExpectedScalarPoints(count));
-    if (count > 1) CHECK(nmpc::AdKernels<Model>::ThreadLaneCounts().lane_blocks > before);
+    const long before = plant.lane_counts(*ws).lane_blocks;
+    CHECK(CheckBatchedHessians(plant, *ws, count, rng, true) == ExpectedScalarPoints(count));
+    if (count > 1) CHECK(plant.lane_counts(*ws).lane_blocks > before);
   }
 }
 
 // A Plant that forwards to an AutoDiffPlant but does not say its structure
-// (so Rk4Step takes one full Hessian per stage).
-class OpaquePlant final : public Plant {
+// (so Rk4Step takes one full Hessian per stage). A wrapper, for its
+// workspace (the inner plant's); NonlinearVariables asks the plant itself.
+class OpaquePlant final : public nmpc::PlantWrapper {
  public:
   explicit OpaquePlant(const Plant& inner) : inner_(inner) {}
+  const Plant& wrapped() const override { return inner_; }
   const std::string& type_name() const override { return inner_.type_name(); }
   int num_states() const override { return inner_.num_states(); }
   int num_controls() const override { return inner_.num_controls(); }
@@ -418,18 +427,25 @@ class OpaquePlant final : public Plant {
   const std::vector<std::string>& state_units() const override { return inner_.state_units(); }
   const std::vector<std::string>& control_units() const override { return inner_.control_units(); }
   std::vector<nmpc::ParameterInfo> parameters() const override { return inner_.parameters(); }
-  void Dynamics(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t,
-                Eigen::VectorXd* xdot) const override {
-    inner_.Dynamics(x, u, t, xdot);
+
+ protected:
+  static nmpc::PlantWorkspace& Inner(nmpc::PlantWorkspace& ws) {
+    return *static_cast<Workspace&>(ws).wrapped;
   }
-  void Linearize(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t, Eigen::VectorXd* f,
-                 Eigen::MatrixXd* fx, Eigen::MatrixXd* fu) const override {
-    inner_.Linearize(x, u, t, f, fx, fu);
+  void DoDynamics(nmpc::PlantWorkspace& ws, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                  double t, Eigen::VectorXd* xdot) const override {
+    inner_.Dynamics(Inner(ws), x, u, t, xdot);
   }
-  void WeightedHessian(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t,
-                       const Eigen::VectorXd& mu, Eigen::VectorXd* f, Eigen::MatrixXd* jacobian,
-                       Eigen::MatrixXd* hessian) const override {
-    inner_.WeightedHessian(x, u, t, mu, f, jacobian, hessian);
+  void DoLinearize(nmpc::PlantWorkspace& ws, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                   double t, Eigen::VectorXd* f, Eigen::MatrixXd* fx,
+                   Eigen::MatrixXd* fu) const override {
+    inner_.Linearize(Inner(ws), x, u, t, f, fx, fu);
+  }
+  void DoWeightedHessian(nmpc::PlantWorkspace& ws, const Eigen::VectorXd& x,
+                         const Eigen::VectorXd& u, double t, const Eigen::VectorXd& mu,
+                         Eigen::VectorXd* f, Eigen::MatrixXd* jacobian,
+                         Eigen::MatrixXd* hessian) const override {
+    inner_.WeightedHessian(Inner(ws), x, u, t, mu, f, jacobian, hessian);
   }
 
  private:
@@ -477,31 +493,46 @@ TEST_CASE("lane-batched stage Hessians equal the point-by-point kernel", "[model
 TEST_CASE("lane-batched Hessians fall back where lanes branch apart or t differs", "[models]") {
   std::mt19937 rng(5);
   const nmpc::AutoDiffPlant<BranchingModel> branching;
+  const auto ws = branching.MakeWorkspace();
   for (int count : {2, 4, 8, 9}) {
     INFO("count " << count);
     // x(0) of alternating sign: every block's lanes disagree at the branch
     // and all its points are redone one at a time.
-    CHECK(CheckBatchedHessians(branching, count, &rng, false, 0) == count);
+    CHECK(CheckBatchedHessians(branching, *ws, count, &rng, false, 0) == count);
     // One side of the branch for all: lanes.
-    CHECK(CheckBatchedHessians(branching, count, &rng, false, -1) == ExpectedScalarPoints(count));
-    CHECK(CheckBatchedHessians(branching, count, &rng, false, 1) == ExpectedScalarPoints(count));
+    CHECK(CheckBatchedHessians(branching, *ws, count, &rng, false, -1) ==
+          ExpectedScalarPoints(count));
+    CHECK(CheckBatchedHessians(branching, *ws, count, &rng, false, 1) ==
+          ExpectedScalarPoints(count));
   }
   {
-    nmpc::ad::lanes_diverged = false;
-    nmpc::ad::Lanes<2> a;
-    a[0] = -1.0;
-    a[1] = 1.0;
-    CHECK_FALSE(a > 0.0);  // lane 0's answer
-    CHECK(nmpc::ad::lanes_diverged);
-    nmpc::ad::lanes_diverged = false;
+    // The divergence flag is the recording's (the tape's), raised by a
+    // comparison whose lanes disagree and cleared with the tape.
+    using S = nmpc::ad::TapeScalar<1, nmpc::ad::Lanes<2>>;
+    nmpc::ad::HessianTape<1, nmpc::ad::Lanes<2>> tape;
+    tape.Clear();
+    nmpc::ad::Lanes<2> v;
+    v[0] = -1.0;
+    v[1] = 1.0;
+    const S a(v, tape.Leaf(0), &tape);
     CHECK(a < 2.0);
-    CHECK_FALSE(nmpc::ad::lanes_diverged);
+    CHECK_FALSE(tape.diverged());
+    CHECK_FALSE(a > 0.0);  // lane 0's answer
+    CHECK(tape.diverged());
+    tape.Clear();
+    CHECK_FALSE(tape.diverged());
+    CHECK_FALSE(S(nmpc::ad::Lanes<2>(1.0)) > 2.0);  // constants: every lane alike
+    bool flag = false;
+    CHECK_FALSE(nmpc::ad::Compare(v, nmpc::ad::Lanes<2>(0.0), std::greater<>(), &flag));
+    CHECK(flag);
   }
   const nmpc::AutoDiffPlant<TimeVaryingModel> time_varying;
+  const auto tv_ws = time_varying.MakeWorkspace();
   for (int count : {2, 4, 8, 9}) {
     INFO("count " << count);
-    CHECK(CheckBatchedHessians(time_varying, count, &rng, true) == count);  // t differs
-    CHECK(CheckBatchedHessians(time_varying, count, &rng, false) == ExpectedScalarPoints(count));
+    CHECK(CheckBatchedHessians(time_varying, *tv_ws, count, &rng, true) == count);  // t differs
+    CHECK(CheckBatchedHessians(time_varying, *tv_ws, count, &rng, false) ==
+          ExpectedScalarPoints(count));
   }
 }
 
@@ -517,10 +548,9 @@ TEST_CASE("RK4 step Hessian is the same from a plant that does not say its struc
   for (int i = 0; i < 12; ++i) x(i) = uniform(rng), lambda(i) = uniform(rng);
   for (int i = 0; i < 4; ++i) u(i) = 5.0 + uniform(rng);
   Eigen::MatrixXd A, B, H_direct, H_forwarded;
-  direct.Linearize(x, u, 0.0, &x_next, &A, &B);
-  direct.WeightedHessian(lambda, &H_direct);
-  forwarded.Linearize(x, u, 0.0, &x_next, &A, &B);
-  forwarded.WeightedHessian(lambda, &H_forwarded);
+  const auto ws = plant->MakeWorkspace(), opaque_ws = opaque.MakeWorkspace();
+  direct.WeightedHessian(*ws, x, u, 0.0, lambda, &H_direct);
+  forwarded.WeightedHessian(*opaque_ws, x, u, 0.0, lambda, &H_forwarded);
   REQUIRE(MaxAbs(H_direct) > 0.0);
   CHECK(MaxAbs(H_forwarded - H_direct) <= 1e-13 * MaxAbs(H_direct));
 }

@@ -72,12 +72,13 @@ struct LoopResult {
 // Closed loop over `samples` samples with an accurate ZOH plant.
 LoopResult RunLoop(NmpcController* controller, const nmpc::Plant& plant, int samples) {
   nmpc::Rk4Step truth(plant, controller->sample_period(), 40);
+  const auto ws = plant.MakeWorkspace();
   Eigen::VectorXd x = Eigen::Vector2d(1, 0), u, next;
   LoopResult r;
   for (int i = 0; i < samples; ++i) {
     const double t = i * controller->sample_period();
     controller->Compute(t, x, &u);
-    truth.Evaluate(x, u, t, &next);
+    truth.Evaluate(*ws, x, u, t, &next);
     x = next;
   }
   for (const nmpc::SolveRecord& s : *controller->solve_records()) {

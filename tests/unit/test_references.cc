@@ -76,7 +76,7 @@ TEST_CASE("the flat state satisfies the quadcopter equations", "[references]") {
       const double h = 1e-5;
       ref.State(t + h, &xp);
       ref.State(t - h, &xm);
-      plant->Dynamics(x, u, t, &f);
+      plant->Dynamics(*plant->MakeWorkspace(), x, u, t, &f);
       INFO("t = " << t);
       CHECK(MaxAbs((xp - xm) / (2 * h) - f) <= 1e-6);
     }

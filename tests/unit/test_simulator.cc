@@ -23,9 +23,10 @@ Eigen::VectorXd TightIntegration(const Plant& plant, Eigen::VectorXd x0, const E
                           double t0, double t1) {
   namespace odeint = boost::numeric::odeint;
   std::vector<double> s(x0.data(), x0.data() + x0.size());
+  const auto ws = plant.MakeWorkspace();
   auto rhs = [&](const std::vector<double>& y, std::vector<double>& dy, double t) {
     Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(y.data(), y.size()), f;
-    plant.Dynamics(x, u, t, &f);
+    plant.Dynamics(*ws, x, u, t, &f);
     for (int i = 0; i < f.size(); ++i) dy[i] = f(i);
   };
   odeint::integrate_adaptive(

@@ -434,15 +434,16 @@ TEST_CASE("Hermite-Simpson matches the spec's pendulum values", "[ocp]") {
 TEST_CASE("RK4 step derivatives match central differences", "[ocp]") {
   auto plant = MakePlant("quadcopter");
   nmpc::Rk4Step step(*plant, 0.1, 2);
+  const auto ws = plant->MakeWorkspace();
   Eigen::VectorXd x(12), u(4), lambda(12), next, next2;
   x << 0.1, -0.2, 0.3, 0.1, -0.2, 0.3, 0.5, -0.4, 0.3, 0.2, -0.1, 0.05;
   u << 4, 5, 6, 5.5;
   lambda << 0.3, -1, 0.5, 0.2, 0.7, -0.4, 1.1, -0.6, 0.25, 0.9, -0.8, 0.1;
   Eigen::MatrixXd A, B, H;
-  step.Linearize(x, u, 0.2, &next, &A, &B);
-  step.Evaluate(x, u, 0.2, &next2);
+  step.Linearize(*ws, x, u, 0.2, &next, &A, &B);
+  step.Evaluate(*ws, x, u, 0.2, &next2);
   CHECK(MaxAbs(next - next2) == 0.0);
-  step.WeightedHessian(lambda, &H);
+  step.WeightedHessian(*ws, x, u, 0.2, lambda, &H);
   const double h = 1e-5;
   Eigen::MatrixXd J(12, 16), H_fd(16, 16);
   J << A, B;
@@ -457,8 +458,8 @@ TEST_CASE("RK4 step derivatives match central differences", "[ocp]") {
     }
     Eigen::MatrixXd Ap, Bp, Am, Bm;
     Eigen::VectorXd np, nm;
-    step.Linearize(xp, up, 0.2, &np, &Ap, &Bp);
-    step.Linearize(xm, um, 0.2, &nm, &Am, &Bm);
+    step.Linearize(*ws, xp, up, 0.2, &np, &Ap, &Bp);
+    step.Linearize(*ws, xm, um, 0.2, &nm, &Am, &Bm);
     Eigen::MatrixXd Jp(12, 16), Jm(12, 16);
     Jp << Ap, Bp;
     Jm << Am, Bm;
@@ -467,6 +468,40 @@ TEST_CASE("RK4 step derivatives match central differences", "[ocp]") {
   }
   CHECK(MaxAbs(H - H_fd) / std::max(1.0, MaxAbs(H)) < 1e-7);
   CHECK(MaxAbs(H - H.transpose()) < 1e-12);
+}
+
+TEST_CASE("an RK4 step's results depend on its arguments only, not on the call order", "[ocp]") {
+  // WeightedHessian takes its point: after Linearize at another point (or at
+  // none) it is the Hessian at its own arguments, bit for bit what a fresh
+  // step gives there, with any workspace of the plant.
+  auto plant = MakePlant("quadcopter");
+  const auto ws = plant->MakeWorkspace(), other_ws = plant->MakeWorkspace();
+  Eigen::VectorXd x1 = Eigen::VectorXd::LinSpaced(12, -0.3, 0.4), x2 = x1.reverse();
+  const Eigen::VectorXd u1 = Eigen::VectorXd::LinSpaced(4, 4.0, 6.0), u2 = u1.reverse();
+  const Eigen::VectorXd lambda = Eigen::VectorXd::LinSpaced(12, 1.0, -1.0);
+  Eigen::VectorXd next;
+  Eigen::MatrixXd A, B, H_fresh1, H_fresh2, H;
+  {
+    nmpc::Rk4Step fresh(*plant, 0.1, 2);
+    fresh.WeightedHessian(*ws, x1, u1, 0.2, lambda, &H_fresh1);
+  }
+  {
+    nmpc::Rk4Step fresh(*plant, 0.1, 2);
+    fresh.WeightedHessian(*ws, x2, u2, 0.5, lambda, &H_fresh2);
+  }
+  REQUIRE(MaxAbs(H_fresh1 - H_fresh2) > 0.0);
+  nmpc::Rk4Step step(*plant, 0.1, 2);
+  step.Linearize(*ws, x1, u1, 0.2, &next, &A, &B);
+  step.WeightedHessian(*other_ws, x2, u2, 0.5, lambda, &H);  // not the linearised point
+  CHECK(H == H_fresh2);
+  step.WeightedHessian(*ws, x1, u1, 0.2, lambda, &H);
+  CHECK(H == H_fresh1);
+  step.Linearize(*ws, x2, u2, 0.5, &next, &A, &B);
+  step.WeightedHessian(*ws, x2, u2, 0.7, lambda, &H);  // another t0 is another point
+  nmpc::Rk4Step fresh(*plant, 0.1, 2);
+  Eigen::MatrixXd H_fresh3;
+  fresh.WeightedHessian(*ws, x2, u2, 0.7, lambda, &H_fresh3);
+  CHECK(H == H_fresh3);
 }
 
 TEST_CASE("RK4 step: fixed-size and dynamic-size arithmetic agree", "[ocp]") {
@@ -481,15 +516,16 @@ TEST_CASE("RK4 step: fixed-size and dynamic-size arithmetic agree", "[ocp]") {
     const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(nx, -0.4, 0.3);
     const Eigen::VectorXd u = Eigen::VectorXd::LinSpaced(nu, 1.0, 3.0);
     const Eigen::VectorXd lambda = Eigen::VectorXd::LinSpaced(nx, 0.7, -0.9);
+    const auto ws = plant->MakeWorkspace();
     Eigen::VectorXd n1, n2;
     Eigen::MatrixXd A1, B1, A2, B2, H1, H2;
-    fixed.Linearize(x, u, 0.3, &n1, &A1, &B1);
-    dynamic.Linearize(x, u, 0.3, &n2, &A2, &B2);
-    // An Evaluate at another point must not disturb the recorded point.
-    fixed.Evaluate(x * 2.0, u * 0.5, 0.0, &n2);
-    fixed.WeightedHessian(lambda, &H1);
-    dynamic.WeightedHessian(lambda, &H2);
-    dynamic.Linearize(x, u, 0.3, &n2, &A2, &B2);
+    fixed.Linearize(*ws, x, u, 0.3, &n1, &A1, &B1);
+    dynamic.Linearize(*ws, x, u, 0.3, &n2, &A2, &B2);
+    // An Evaluate at another point must not disturb the remembered stages.
+    fixed.Evaluate(*ws, x * 2.0, u * 0.5, 0.0, &n2);
+    fixed.WeightedHessian(*ws, x, u, 0.3, lambda, &H1);
+    dynamic.WeightedHessian(*ws, x, u, 0.3, lambda, &H2);
+    dynamic.Linearize(*ws, x, u, 0.3, &n2, &A2, &B2);
     const double scale = std::max(1.0, MaxAbs(H2));
     CHECK(MaxAbs(n1 - n2) <= 1e-14);
     CHECK(MaxAbs(A1 - A2) <= 1e-13);
@@ -661,11 +697,12 @@ TEST_CASE("zero-order-hold Hermite-Simpson is consistent with a held control", "
   Eigen::MatrixXd X(5, 2);
   Eigen::VectorXd x = Eigen::Vector2d(0.3, 0.0);
   nmpc::Rk4Step fine(*plant, p.dt, 50);
+  const auto ws = plant->MakeWorkspace();
   for (int k = 0; k <= 4; ++k) {
     X.row(k) = x.transpose();
     if (k < 4) {
       Eigen::VectorXd next;
-      fine.Evaluate(x, U.row(k).transpose(), k * p.dt, &next);
+      fine.Evaluate(*ws, x, U.row(k).transpose(), k * p.dt, &next);
       x = next;
     }
   }
@@ -865,9 +902,9 @@ TEST_CASE("evaluation callbacks do not allocate with worker threads", "[ocp][thr
       tr->JacobianValues(rc.z, jv);
       tr->HessianValues(rc.z, 1.0, rc.lambda, hv);
     };
-    // The worker sized its AD tapes when it started (Plant::PrepareThread),
-    // so even the first evaluation does not allocate (nor grow a tape while
-    // the calling thread waits).
+    // Every slot's plant workspace was made and sized by SetNumThreads, so
+    // even the first evaluation does not allocate (nor grow a tape on a
+    // worker while the calling thread waits).
     for (int round = 0; round < 2; ++round) {
       const long before = g_allocations.load();
       evaluate();
@@ -879,27 +916,40 @@ TEST_CASE("evaluation callbacks do not allocate with worker threads", "[ocp][thr
   }
 }
 
-TEST_CASE("interval workers run thread_init once on each worker before construction returns",
+TEST_CASE("interval workers give each running body its thread's slot, never shared",
           "[ocp][threads]") {
+  // body(i, slot): slot 0 is the calling thread; a slot runs one body at a
+  // time and always on the same thread (so a per-slot workspace is never
+  // used by two threads at once).
   for (int threads : {1, 2, 4}) {
+    nmpc::IntervalWorkers workers(threads);
+    std::vector<std::atomic<int>> busy(threads);
+    std::vector<std::thread::id> slot_thread(threads);
+    std::vector<std::atomic<bool>> seen(threads);
     std::mutex mutex;
-    std::set<std::thread::id> initialised;
-    int calls = 0;
-    nmpc::IntervalWorkers workers(threads, [&] {
-      std::lock_guard<std::mutex> lock(mutex);
-      initialised.insert(std::this_thread::get_id());
-      ++calls;
-    });
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      CHECK(calls == threads - 1);
-      CHECK(static_cast<int>(initialised.size()) == threads - 1);
-      CHECK(initialised.count(std::this_thread::get_id()) == 0);
-    }
-    std::vector<std::thread::id> owner(8);
-    workers.ForEach(8, [&](int i) { owner[i] = std::this_thread::get_id(); });
-    for (const std::thread::id& id : owner)
-      CHECK((id == std::this_thread::get_id() || initialised.count(id) == 1));
+    bool overlap = false, moved = false, out_of_range = false;
+    for (int repeat = 0; repeat < 20; ++repeat)
+      workers.ForEach(16, [&](int, int slot) {
+        if (slot < 0 || slot >= threads) {
+          std::lock_guard<std::mutex> lock(mutex);
+          out_of_range = true;
+          return;
+        }
+        if (busy[slot].fetch_add(1) != 0) overlap = true;
+        {
+          std::lock_guard<std::mutex> lock(mutex);
+          if (!seen[slot]) slot_thread[slot] = std::this_thread::get_id();
+          else if (slot_thread[slot] != std::this_thread::get_id()) moved = true;
+          seen[slot] = true;
+        }
+        std::this_thread::yield();
+        busy[slot].fetch_sub(1);
+      });
+    INFO("threads " << threads);
+    CHECK_FALSE(out_of_range);
+    CHECK_FALSE(overlap);
+    CHECK_FALSE(moved);
+    if (seen[0]) CHECK(slot_thread[0] == std::this_thread::get_id());
   }
 }
 

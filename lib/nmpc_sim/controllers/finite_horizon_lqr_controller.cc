@@ -72,6 +72,7 @@ FiniteHorizonLqrController::FiniteHorizonLqrController(std::shared_ptr<const Pla
                                                        const FiniteHorizonLqrOptions& options)
     : plant_(std::move(plant)), problem_(std::move(problem)), options_(options) {
   if (!plant_) throw std::invalid_argument("FiniteHorizonLqrController: plant is null");
+  workspace_ = plant_->MakeWorkspace();
   std::string error;
   if (!problem_.IsValid(&error))
     throw std::invalid_argument("FiniteHorizonLqrController: invalid problem: " + error);
@@ -106,7 +107,7 @@ void FiniteHorizonLqrController::Evaluate(double t, TimeData* d, bool left_limit
   if (desired && desired->has_control()) desired->Control(t, &d->ud); else d->ud = d->u0;
   if (d->xd.size() != nx_ || d->ud.size() != nu_)
     throw std::invalid_argument("FiniteHorizonLqrController: desired trajectory has wrong size");
-  plant_->Linearize(d->x0, d->u0, t, &d->f, &d->A, &d->B);
+  plant_->Linearize(*workspace_, d->x0, d->u0, t, &d->f, &d->A, &d->B);
   d->Q = CheckedMatrix(problem_.Q, t, nx_, nx_, "Q");
   d->R = CheckedMatrix(problem_.R, t, nu_, nu_, "R");
   d->N = CheckedMatrix(problem_.N, t, nx_, nu_, "N");

@@ -152,6 +152,9 @@ class FiniteHorizonLqrController final : public Controller {
   void Solve();
 
   std::shared_ptr<const Plant> plant_;
+  // The plant's, for Evaluate's linearisations (the controller is used by
+  // one thread at a time).
+  std::unique_ptr<PlantWorkspace> workspace_;
   FiniteHorizonLqrProblem problem_;
   FiniteHorizonLqrOptions options_;
   int nx_ = 0, nu_ = 0;

@@ -40,7 +40,8 @@ LqrController::LqrController(const Plant& plant, const Eigen::VectorXd& x_equili
     throw std::invalid_argument("LqrController: " + error);
   type_name_ = is_discrete() ? "discrete_lqr" : "lqr";
   Eigen::VectorXd f;
-  plant.Linearize(x_equilibrium_, u_equilibrium_, options_.linearization_time, &f, &A_, &B_);
+  plant.Linearize(*plant.MakeWorkspace(), x_equilibrium_, u_equilibrium_,
+                  options_.linearization_time, &f, &A_, &B_);
   const double mismatch = f.size() ? f.cwiseAbs().maxCoeff() : 0.0;
   if (mismatch > options_.equilibrium_tolerance)
     throw std::invalid_argument(fmt::format(

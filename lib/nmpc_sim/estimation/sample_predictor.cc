@@ -6,7 +6,11 @@
 namespace nmpc {
 
 SamplePredictor::SamplePredictor(const Plant& model, double dt, int num_substeps)
-    : model_(model), dt_(dt), nh_(num_substeps), nominal_(model, dt, num_substeps) {
+    : model_(model),
+      dt_(dt),
+      nh_(num_substeps),
+      workspace_(model.MakeWorkspace()),
+      nominal_(model, dt, num_substeps) {
   if (!(dt > 0) || !std::isfinite(dt)) throw std::invalid_argument("SamplePredictor: dt must be > 0");
   if (num_substeps < 1) throw std::invalid_argument("SamplePredictor: num_substeps must be >= 1");
 }
@@ -22,12 +26,12 @@ Rk4Step& SamplePredictor::StepFor(double h) {
 
 void SamplePredictor::Predict(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t,
                               double h, Eigen::VectorXd* x_next) {
-  StepFor(h).Evaluate(x, u, t, x_next);
+  StepFor(h).Evaluate(*workspace_, x, u, t, x_next);
 }
 
 void SamplePredictor::Linearize(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t,
                                 double h, Eigen::VectorXd* x_next, Eigen::MatrixXd* A) {
-  StepFor(h).Linearize(x, u, t, x_next, A, &B_);
+  StepFor(h).Linearize(*workspace_, x, u, t, x_next, A, &B_);
 }
 
 }  // namespace nmpc

@@ -13,7 +13,8 @@
 //
 // The sample length h is normally the controller's period dt; a shorter last
 // interval (t_end not on the grid) gets an Rk4Step of its own. Lengths within
-// 1e-9 dt of dt (round-off of decimal grid differences) use dt.
+// 1e-9 dt of dt (round-off of decimal grid differences) use dt. The
+// predictor owns the model's evaluation workspace its steps use.
 
 #include <memory>
 
@@ -46,6 +47,7 @@ class SamplePredictor {
   const Plant& model_;
   double dt_;
   int nh_;
+  std::unique_ptr<PlantWorkspace> workspace_;  ///< the model's, for both steps
   Rk4Step nominal_;
   std::unique_ptr<Rk4Step> other_;  ///< the last odd-length interval's step
   Eigen::MatrixXd B_;

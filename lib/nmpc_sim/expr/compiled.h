@@ -129,7 +129,8 @@ class CompiledEquations {
   /// Whether any output reads t (the expressions are time-varying).
   bool reads_time() const { return reads_time_; }
 
-  /// All storage of one evaluation; one per thread (not shared).
+  /// All storage of one evaluation; one per user (an EquationsPlant
+  /// workspace), used by one thread at a time.
   class Workspace {
    private:
     friend class CompiledEquations;

@@ -28,6 +28,14 @@
 //    ad::Lanes values (lanes.h) for up to 8 points: the tape's bookkeeping
 //    is shared and the per-lane arithmetic runs in vector instructions.
 //
+// Storage. The kernels are const: everything an evaluation writes (the
+// tapes and adjoints of the three value types, the lane counters) is in the
+// caller's Workspace, passed to every Hessian kernel (AutoDiffPlant's
+// PlantWorkspace holds one). PrepareWorkspace sizes its tapes for twice the
+// length of this model's recording (measured once, at construction), so
+// that evaluations do not allocate; results never depend on what a
+// workspace held before.
+//
 // Every elementary function's derivatives come from the one table
 // (expr/elementary.h, via elementary_ad.h). Timings: docs/performance.md
 // (bench/bench_plant_kernels.cc).
@@ -40,6 +48,7 @@
 #include <cstring>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -124,26 +133,59 @@ class AdKernels {
     for (int i = 0; i < kNv; ++i)
       if (!(nl >> i & 1)) order_[p++] = i;
     for (int q = 0; q < kNv; ++q) position_[order_[q]] = q;
-    PrepareThread(params);
+    // The length of one recording (at a fixed point), for PrepareWorkspace.
+    Workspace probe;
+    const Eigen::VectorXd x = Eigen::VectorXd::Constant(kNx, 0.3),
+                          u = Eigen::VectorXd::Constant(kNu, 0.3), mu = Eigen::VectorXd::Ones(kNx);
+    Eigen::VectorXd f;
+    Eigen::MatrixXd jacobian, hessian;
+    WeightedHessian(params, probe, x, u, 0.0, mu, &f, &jacobian, &hessian);
+    recording_length_ = probe.template Get<double>().tape.size();
   }
 
-  /// Sizes the calling thread's tapes (twice the length of one recording,
-  /// the lane tapes included) so that its Hessian kernels do not allocate:
-  /// one evaluation of each kernel at a fixed point, then a reserve. The
-  /// constructor does this for the constructing thread; a thread that skips
-  /// it grows its tapes on its first calls (and keeps their storage).
-  void PrepareThread(const Parameters& params) const {
-    Eigen::VectorXd x = Eigen::VectorXd::Constant(kNx, 0.3), u = Eigen::VectorXd::Constant(kNu, 0.3),
-                    mu = Eigen::VectorXd::Ones(kNx), f;
-    Eigen::MatrixXd jacobian, hessian;
-    WeightedHessian(params, x, u, 0.0, mu, &f, &jacobian, &hessian);
-    ReserveThreadTape<double>();
-    const Eigen::MatrixXd X = x.replicate(1, kLanes + kFewLanes),
-                          Mu = mu.replicate(1, kLanes + kFewLanes);
-    const std::array<double, kLanes + kFewLanes> t{};
-    NonlinearWeightedHessians(params, X, u, t.data(), Mu, &hessian);
-    ReserveThreadTape<ad::Lanes<kLanes>>();
-    ReserveThreadTape<ad::Lanes<kFewLanes>>();
+  /// How a workspace's NonlinearWeightedHessians calls were evaluated
+  /// (cumulative; for tests and benchmarks).
+  struct LaneCounts {
+    long lane_blocks = 0;    ///< blocks of points taped together on lanes
+    long scalar_points = 0;  ///< points evaluated one at a time
+  };
+
+  /// Points per lane recording (NonlinearWeightedHessians).
+  static constexpr int kLanes = 8;
+  /// Lanes for the last few points (an RK4 substep's 4 stages).
+  static constexpr int kFewLanes = 4;
+
+  /// What the Hessian kernels write: per value type (double, kLanes and
+  /// kFewLanes lanes) a tape and its adjoints, and the lane counters. Owned
+  /// by the caller and used by one thread at a time; the kernels' results
+  /// never depend on its earlier contents.
+  class Workspace {
+   public:
+    LaneCounts lane_counts;
+
+   private:
+    friend class AdKernels;
+    template <typename V>
+    struct Recording {
+      ad::HessianTape<kNv, V> tape;
+      std::vector<V> adjoint;
+    };
+    template <typename V>
+    Recording<V>& Get() {
+      return std::get<Recording<V>>(recordings_);
+    }
+    std::tuple<Recording<double>, Recording<ad::Lanes<kLanes>>, Recording<ad::Lanes<kFewLanes>>>
+        recordings_;
+  };
+
+  /// Sizes ws's tapes and adjoints for twice the length of this model's
+  /// recording (plus 64 nodes), all three value types, so that its Hessian
+  /// kernels do not allocate (a model that branches may record more on
+  /// some path: that tape then grows once and keeps its storage).
+  void PrepareWorkspace(Workspace* ws) const {
+    PrepareRecording<double>(ws);
+    PrepareRecording<ad::Lanes<kLanes>>(ws);
+    PrepareRecording<ad::Lanes<kFewLanes>>(ws);
   }
 
   /// Sorted indices into v = [x; u] of the variables f is nonlinear in.
@@ -176,7 +218,7 @@ class AdKernels {
   /// f, J = [fx fu] and Hess_v(mu' f): one taped forward pass (values and
   /// tangents), one reverse sweep of scalar adjoints, and a rank update per
   /// nonlinear node (tape_ad.h).
-  void WeightedHessian(const Parameters& params, const Eigen::VectorXd& x,
+  void WeightedHessian(const Parameters& params, Workspace& ws, const Eigen::VectorXd& x,
                        const Eigen::VectorXd& u, double t, const Eigen::VectorXd& mu,
                        Eigen::VectorXd* f, Eigen::MatrixXd* jacobian,
                        Eigen::MatrixXd* hessian) const {
@@ -186,36 +228,21 @@ class AdKernels {
     const double* xs[1] = {x.data()};
     const double* mus[1] = {mu.data()};
     double* out[1] = {hessian->data()};
-    TapedHessian<double, 1>(params, xs, u.data(), t, mus, out, f->data(), jacobian->data(), false);
+    TapedHessian<double, 1>(params, ws, xs, u.data(), t, mus, out, f->data(), jacobian->data(),
+                            false);
   }
 
   /// Hess_v(mu' f) alone: the tangents then span only the m nonlinear
   /// variables, not all nv.
-  void WeightedHessianOnly(const Parameters& params, const Eigen::VectorXd& x,
+  void WeightedHessianOnly(const Parameters& params, Workspace& ws, const Eigen::VectorXd& x,
                            const Eigen::VectorXd& u, double t, const Eigen::VectorXd& mu,
                            Eigen::MatrixXd* hessian) const {
     hessian->setZero(kNv, kNv);
     const double* xs[1] = {x.data()};
     const double* mus[1] = {mu.data()};
     double* out[1] = {hessian->data()};
-    TapedHessian<double, 1>(params, xs, u.data(), t, mus, out, nullptr, nullptr, false);
+    TapedHessian<double, 1>(params, ws, xs, u.data(), t, mus, out, nullptr, nullptr, false);
   }
-
-  /// How this thread's NonlinearWeightedHessians calls were evaluated
-  /// (cumulative; for tests and benchmarks).
-  struct LaneCounts {
-    long lane_blocks = 0;    ///< blocks of points taped together on lanes
-    long scalar_points = 0;  ///< points evaluated one at a time
-  };
-  static LaneCounts& ThreadLaneCounts() {
-    thread_local LaneCounts counts;
-    return counts;
-  }
-
-  /// Points per lane recording (NonlinearWeightedHessians).
-  static constexpr int kLanes = 8;
-  /// Lanes for the last few points (an RK4 substep's 4 stages).
-  static constexpr int kFewLanes = 4;
 
   /// Hess_S(mu_l' f)(x_l, u, t_l) over the nonlinear variables S for the
   /// points l < count = X.cols() that share the control u (the stages of
@@ -230,9 +257,10 @@ class AdKernels {
   /// to rounding (on this build the shipped plants' are bit-identical,
   /// tests/unit/test_models.cc). Lanes are used where the model is
   /// time-invariant (Model::kTimeInvariant) or the points share t; where a
-  /// comparison in Rhs answers differently between lanes
-  /// (ad::lanes_diverged) those points are evaluated one at a time.
-  void NonlinearWeightedHessians(const Parameters& params, const Eigen::MatrixXd& X,
+  /// comparison in Rhs answers differently between lanes (the tape's
+  /// divergence flag, lanes.h) those points are evaluated one at a time.
+  /// ws.lane_counts counts which way each point went.
+  void NonlinearWeightedHessians(const Parameters& params, Workspace& ws, const Eigen::MatrixXd& X,
                                  const Eigen::VectorXd& u, const double* t,
                                  const Eigen::MatrixXd& Mu, Eigen::MatrixXd* hessians) const {
     NMPC_DEMAND(X.rows() == kNx && Mu.rows() == kNx && Mu.cols() == X.cols() &&
@@ -243,11 +271,12 @@ class AdKernels {
     for (int first = 0; first < count;) {
       const int left = count - first;
       if (left > kFewLanes) {
-        first += LaneBlock<kLanes>(params, X, u, t, Mu, first, std::min(kLanes, left), hessians);
+        first +=
+            LaneBlock<kLanes>(params, ws, X, u, t, Mu, first, std::min(kLanes, left), hessians);
       } else if (left > 1) {
-        first += LaneBlock<kFewLanes>(params, X, u, t, Mu, first, left, hessians);
+        first += LaneBlock<kFewLanes>(params, ws, X, u, t, Mu, first, left, hessians);
       } else {
-        first += LaneBlock<1>(params, X, u, t, Mu, first, 1, hessians);
+        first += LaneBlock<1>(params, ws, X, u, t, Mu, first, 1, hessians);
       }
     }
   }
@@ -266,7 +295,8 @@ class AdKernels {
   // (lanes past c repeat the first point, with no output; L = 1: scalar).
   // Returns c.
   template <int L>
-  int LaneBlock(const Parameters& params, const Eigen::MatrixXd& X, const Eigen::VectorXd& u,
+  int LaneBlock(const Parameters& params, Workspace& ws, const Eigen::MatrixXd& X,
+                const Eigen::VectorXd& u,
                 const double* t, const Eigen::MatrixXd& Mu, int first, int c,
                 Eigen::MatrixXd* hessians) const {
     const int m = static_cast<int>(nonlinear_.size());
@@ -281,10 +311,10 @@ class AdKernels {
       out[l] = l < c ? hessians->data() + static_cast<std::size_t>(k) * m * m : nullptr;
       same_time = same_time && t[k] == t[first];
     }
-    LaneCounts& counts = ThreadLaneCounts();
+    LaneCounts& counts = ws.lane_counts;
     if constexpr (L > 1) {
       if ((kTimeInvariant || same_time) &&
-          TapedHessian<ad::Lanes<L>, L>(params, xs, u.data(), t[first], mus, out, nullptr,
+          TapedHessian<ad::Lanes<L>, L>(params, ws, xs, u.data(), t[first], mus, out, nullptr,
                                         nullptr, true)) {
         ++counts.lane_blocks;
         // A lane whose adjoint is zero where another's is not adds 0 * d;
@@ -296,8 +326,8 @@ class AdKernels {
           for (int e = 0; e < m * m; ++e) finite &= std::isfinite(h[e]);
           if (!finite) {
             ++counts.scalar_points;
-            TapedHessian<double, 1>(params, xs + l, u.data(), t[first + l], mus + l, out + l,
-                                    nullptr, nullptr, true);
+            TapedHessian<double, 1>(params, ws, xs + l, u.data(), t[first + l], mus + l,
+                                    out + l, nullptr, nullptr, true);
           }
         }
         return c;
@@ -305,8 +335,8 @@ class AdKernels {
     }
     counts.scalar_points += c;
     for (int l = 0; l < c; ++l)
-      TapedHessian<double, 1>(params, xs + l, u.data(), t[first + l], mus + l, out + l, nullptr,
-                              nullptr, true);
+      TapedHessian<double, 1>(params, ws, xs + l, u.data(), t[first + l], mus + l, out + l,
+                              nullptr, nullptr, true);
     return c;
   }
 
@@ -327,7 +357,8 @@ class AdKernels {
   }
 
   // The taped Hessian of mu' f for L points at once (V = ad::Lanes<L>) or
-  // one (V = double, L = 1): x and mu of point l at xs[l], mus[l]; its
+  // one (V = double, L = 1), recorded on ws's tape for V: x and mu of point
+  // l at xs[l], mus[l]; its
   // Hessian goes to out[l] (null: not wanted), column-major: over S (m x m,
   // every entry written) if `over_nonlinear`, else nv x nv with only the
   // S x S entries written (the rest zero on entry). f and jacobian
@@ -335,24 +366,22 @@ class AdKernels {
   // the tangents are m wide). Returns false, with nothing written, when the
   // lanes took different branches.
   template <typename V, int L>
-  bool TapedHessian(const Parameters& params, const double* const* xs, const double* u, double t,
-                    const double* const* mus, double* const* out, double* f, double* jacobian,
-                    bool over_nonlinear) const {
+  bool TapedHessian(const Parameters& params, Workspace& ws, const double* const* xs,
+                    const double* u, double t, const double* const* mus, double* const* out,
+                    double* f, double* jacobian, bool over_nonlinear) const {
     using S = ad::TapeScalar<kNv, V>;
-    ad::HessianTape<kNv, V>& tape = ThreadTape<V>();
-    std::vector<V>& adjoint = ThreadAdjoint<V>();
+    typename Workspace::template Recording<V>& recording = ws.template Get<V>();
+    ad::HessianTape<kNv, V>& tape = recording.tape;
+    std::vector<V>& adjoint = recording.adjoint;
     const int m = static_cast<int>(nonlinear_.size());
     tape.Clear(jacobian ? kNv : m);
-    S::tape = &tape;
-    ad::lanes_diverged = false;
     Eigen::Matrix<S, kNx, 1> xa;
     Eigen::Matrix<S, kNu, 1> ua;
-    for (int i = 0; i < kNx; ++i) xa(i) = S(Gather<V, L>(xs, i), tape.Leaf(position_[i]));
-    for (int j = 0; j < kNu; ++j) ua(j) = S(V(u[j]), tape.Leaf(position_[kNx + j]));
+    for (int i = 0; i < kNx; ++i) xa(i) = S(Gather<V, L>(xs, i), tape.Leaf(position_[i]), &tape);
+    for (int j = 0; j < kNu; ++j) ua(j) = S(V(u[j]), tape.Leaf(position_[kNx + j]), &tape);
     Eigen::Matrix<S, kNx, 1> out_f;
     Model::Rhs(params, xa, ua, t, &out_f);
-    S::tape = nullptr;
-    if (ad::lanes_diverged) return false;
+    if (tape.diverged()) return false;
     const int size = tape.size();
     if (static_cast<int>(adjoint.size()) < size) adjoint.resize(size);
     if (size > 0)  // V is double or an array of doubles
@@ -441,21 +470,14 @@ class AdKernels {
 
  private:
   template <typename V>
-  static void ReserveThreadTape() {
-    const int n = 2 * ThreadTape<V>().size() + 64;
-    ThreadTape<V>().Reserve(n);
-    ThreadAdjoint<V>().reserve(n);
+  void PrepareRecording(Workspace* ws) const {
+    const int n = 2 * recording_length_ + 64;
+    typename Workspace::template Recording<V>& recording = ws->template Get<V>();
+    recording.tape.Preallocate(n);
+    if (static_cast<int>(recording.adjoint.size()) < n) recording.adjoint.resize(n);
   }
-  template <typename V>
-  static ad::HessianTape<kNv, V>& ThreadTape() {
-    thread_local ad::HessianTape<kNv, V> tape;
-    return tape;
-  }
-  template <typename V>
-  static std::vector<V>& ThreadAdjoint() {
-    thread_local std::vector<V> adjoint;
-    return adjoint;
-  }
+
+  int recording_length_ = 0;  // tape nodes of one recording at the constructor's probe point
 
   std::vector<int> nonlinear_;
   bool branches_ = false;

@@ -23,9 +23,13 @@
 // fixed-size scalar types (gradient_scalar.h, tape_ad.h): the Jacobian by
 // forward mode, the Hessian of mu' f from a taped pass, a reverse sweep and
 // rank updates restricted to the variables f is nonlinear in (found exactly,
-// once, by a sparsity probe of Rhs). Nothing is allocated on the heap per
-// evaluation (the per-thread tape keeps its storage).
+// once, by a sparsity probe of Rhs). The plant holds only the model's
+// parameters and that structure; the tapes, adjoints and lane counters are
+// in its Workspace (one AdKernels<Model>::Workspace, sized by
+// MakeWorkspace), so nothing is allocated per evaluation and a Model needs
+// no workspace code of its own.
 
+#include <memory>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -66,37 +70,34 @@ class AutoDiffPlant final : public Plant, public PlantHessianStructure {
   const std::vector<std::string>& control_units() const override { return control_units_; }
   std::vector<ParameterInfo> parameters() const override { return Model::Describe(parameters_); }
 
-  void Dynamics(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t,
-                Eigen::VectorXd* xdot) const override {
-    NMPC_DEMAND(x.size() == kNx && u.size() == kNu);
-    Eigen::Matrix<double, kNx, 1> xs = x;
-    Eigen::Matrix<double, kNu, 1> us = u;
-    Eigen::Matrix<double, kNx, 1> out;
-    Model::Rhs(parameters_, xs, us, t, &out);
-    *xdot = out;
+  /// The plant's PlantWorkspace: the kernels' (on cache lines of its own, so
+  /// that workspaces used by different threads share none).
+  class alignas(64) Workspace final : public PlantWorkspace {
+   public:
+    typename AdKernels<Model>::Workspace kernels;
+  };
+
+  /// How ws's NonlinearWeightedHessians calls were evaluated (lanes or one
+  /// point at a time; cumulative, for tests and benchmarks).
+  const typename AdKernels<Model>::LaneCounts& lane_counts(const PlantWorkspace& ws) const {
+    return CheckedWorkspace<Workspace>(ws).kernels.lane_counts;
   }
 
-  void Linearize(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t,
-                 Eigen::VectorXd* f, Eigen::MatrixXd* fx,
-                 Eigen::MatrixXd* fu) const override {
-    NMPC_DEMAND(x.size() == kNx && u.size() == kNu);
-    kernels_.Linearize(parameters_, x, u, t, f, fx, fu);
+  /// The variables of v = [x; u] that f is nonlinear in (the only nonzero
+  /// rows/columns of WeightedHessian).
+  const std::vector<int>& nonlinear_variables() const override {
+    return kernels_.nonlinear_variables();
   }
-
-  void WeightedHessian(const Eigen::VectorXd& x, const Eigen::VectorXd& u,
-                       double t, const Eigen::VectorXd& mu, Eigen::VectorXd* f,
-                       Eigen::MatrixXd* jacobian,
-                       Eigen::MatrixXd* hessian) const override {
-    NMPC_DEMAND(x.size() == kNx && u.size() == kNu && mu.size() == kNx);
-    kernels_.WeightedHessian(parameters_, x, u, t, mu, f, jacobian, hessian);
+  const std::vector<std::vector<int>>& jacobian_structure() const override {
+    return kernels_.jacobian_structure();
   }
-
-  void WeightedHessianOnly(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t,
-                           const Eigen::VectorXd& mu, Eigen::MatrixXd* hessian) const override {
-    NMPC_DEMAND(x.size() == kNx && u.size() == kNu && mu.size() == kNx);
-    kernels_.WeightedHessianOnly(parameters_, x, u, t, mu, hessian);
+  void NonlinearWeightedHessians(PlantWorkspace& ws, const Eigen::MatrixXd& X,
+                                 const Eigen::VectorXd& u, const double* t,
+                                 const Eigen::MatrixXd& Mu,
+                                 Eigen::MatrixXd* hessians) const override {
+    kernels_.NonlinearWeightedHessians(parameters_, CheckedWorkspace<Workspace>(ws).kernels, X, u,
+                                       t, Mu, hessians);
   }
-  void PrepareThread() const override { kernels_.PrepareThread(parameters_); }
 
   double SingularityMargin(const Eigen::VectorXd& x) const override {
     if constexpr (HasSingularity<Model>::value) {
@@ -112,18 +113,40 @@ class AutoDiffPlant final : public Plant, public PlantHessianStructure {
     else return "";
   }
 
-  /// The variables of v = [x; u] that f is nonlinear in (the only nonzero
-  /// rows/columns of WeightedHessian).
-  const std::vector<int>& nonlinear_variables() const override {
-    return kernels_.nonlinear_variables();
+ protected:
+  std::unique_ptr<PlantWorkspace> DoMakeWorkspace() const override {
+    auto ws = std::make_unique<Workspace>();
+    kernels_.PrepareWorkspace(&ws->kernels);
+    return ws;
   }
-  const std::vector<std::vector<int>>& jacobian_structure() const override {
-    return kernels_.jacobian_structure();
+
+  void DoDynamics(PlantWorkspace& /*ws*/, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                  double t, Eigen::VectorXd* xdot) const override {
+    Eigen::Matrix<double, kNx, 1> xs = x;
+    Eigen::Matrix<double, kNu, 1> us = u;
+    Eigen::Matrix<double, kNx, 1> out;
+    Model::Rhs(parameters_, xs, us, t, &out);
+    *xdot = out;
   }
-  void NonlinearWeightedHessians(const Eigen::MatrixXd& X, const Eigen::VectorXd& u,
-                                 const double* t, const Eigen::MatrixXd& Mu,
-                                 Eigen::MatrixXd* hessians) const override {
-    kernels_.NonlinearWeightedHessians(parameters_, X, u, t, Mu, hessians);
+
+  void DoLinearize(PlantWorkspace& /*ws*/, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                   double t, Eigen::VectorXd* f, Eigen::MatrixXd* fx,
+                   Eigen::MatrixXd* fu) const override {
+    kernels_.Linearize(parameters_, x, u, t, f, fx, fu);  // forward mode: no tape
+  }
+
+  void DoWeightedHessian(PlantWorkspace& ws, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                         double t, const Eigen::VectorXd& mu, Eigen::VectorXd* f,
+                         Eigen::MatrixXd* jacobian, Eigen::MatrixXd* hessian) const override {
+    kernels_.WeightedHessian(parameters_, static_cast<Workspace&>(ws).kernels, x, u, t, mu, f,
+                             jacobian, hessian);
+  }
+
+  void DoWeightedHessianOnly(PlantWorkspace& ws, const Eigen::VectorXd& x,
+                             const Eigen::VectorXd& u, double t, const Eigen::VectorXd& mu,
+                             Eigen::MatrixXd* hessian) const override {
+    kernels_.WeightedHessianOnly(parameters_, static_cast<Workspace&>(ws).kernels, x, u, t, mu,
+                                 hessian);
   }
 
  private:

@@ -180,7 +180,6 @@ EquationsPlant::EquationsPlant(EquationsSpec spec) : spec_(std::move(spec)) {
   all_code_ = builder.instructions();
   compiled_ = std::make_shared<const expr::CompiledEquations>(all_code_, equation_roots_, nx,
                                                               num_controls());
-  PrepareThread();
 }
 
 std::vector<ParameterInfo> EquationsPlant::parameters() const {
@@ -194,87 +193,71 @@ std::vector<ParameterInfo> EquationsPlant::parameters() const {
   return out;
 }
 
-// The calling thread's storage for this program: up to 8 programs per
-// thread; a new one first drops the programs no plant holds any more, then
-// the least recently created (a thread that alternates between more than 8
-// live equation plants re-creates storage, i.e. allocates).
-struct EquationsPlant::ThreadState {
-  std::weak_ptr<const expr::CompiledEquations> program;  // owner-compared: no reuse
-  std::unique_ptr<expr::CompiledEquations::Workspace> workspace;
+// The program's registers and the Jacobian's scratch (on cache lines of
+// their own: workspaces used by different threads share none).
+struct alignas(64) EquationsPlant::Workspace final : PlantWorkspace {
+  std::unique_ptr<expr::CompiledEquations::Workspace> program;
   Eigen::MatrixXd jacobian;
 };
 
-EquationsPlant::ThreadState& EquationsPlant::Thread() const {
-  constexpr std::size_t kCached = 8;
-  thread_local std::vector<std::unique_ptr<ThreadState>> cache;
-  for (auto& entry : cache)
-    if (!entry->program.owner_before(compiled_) && !compiled_.owner_before(entry->program))
-      return *entry;
-  cache.erase(std::remove_if(cache.begin(), cache.end(),
-                             [](const auto& entry) { return entry->program.expired(); }),
-              cache.end());
-  if (cache.size() >= kCached) cache.erase(cache.begin());
-  auto entry = std::make_unique<ThreadState>();
-  entry->program = compiled_;
-  entry->workspace = compiled_->NewWorkspace();
-  entry->jacobian.resize(num_states(), num_variables());
-  cache.push_back(std::move(entry));
-  return *cache.back();
+std::unique_ptr<PlantWorkspace> EquationsPlant::DoMakeWorkspace() const {
+  auto ws = std::make_unique<Workspace>();
+  ws->program = compiled_->NewWorkspace();
+  ws->jacobian.resize(num_states(), num_variables());
+  return ws;
 }
 
-void EquationsPlant::PrepareThread() const { Thread(); }
-
-void EquationsPlant::Dynamics(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t,
-                              Eigen::VectorXd* xdot) const {
-  NMPC_DEMAND(x.size() == num_states() && u.size() == num_controls());
+void EquationsPlant::DoDynamics(PlantWorkspace& ws, const Eigen::VectorXd& x,
+                                const Eigen::VectorXd& u, double t, Eigen::VectorXd* xdot) const {
   xdot->resize(num_states());
-  compiled_->Evaluate(Thread().workspace.get(), x.data(), u.data(), t, xdot->data());
+  compiled_->Evaluate(static_cast<Workspace&>(ws).program.get(), x.data(), u.data(), t,
+                      xdot->data());
 }
 
-void EquationsPlant::Linearize(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t,
-                               Eigen::VectorXd* f, Eigen::MatrixXd* fx,
-                               Eigen::MatrixXd* fu) const {
-  NMPC_DEMAND(x.size() == num_states() && u.size() == num_controls());
-  ThreadState& ts = Thread();
+void EquationsPlant::DoLinearize(PlantWorkspace& ws, const Eigen::VectorXd& x,
+                                 const Eigen::VectorXd& u, double t, Eigen::VectorXd* f,
+                                 Eigen::MatrixXd* fx, Eigen::MatrixXd* fu) const {
+  Workspace& w = static_cast<Workspace&>(ws);
   const int nx = num_states(), nu = num_controls();
   f->resize(nx);
-  compiled_->Jacobian(ts.workspace.get(), x.data(), u.data(), t, f->data(), ts.jacobian.data());
-  *fx = ts.jacobian.leftCols(nx);
-  *fu = ts.jacobian.rightCols(nu);
+  compiled_->Jacobian(w.program.get(), x.data(), u.data(), t, f->data(), w.jacobian.data());
+  *fx = w.jacobian.leftCols(nx);
+  *fu = w.jacobian.rightCols(nu);
 }
 
-void EquationsPlant::WeightedHessian(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t,
-                                     const Eigen::VectorXd& mu, Eigen::VectorXd* f,
-                                     Eigen::MatrixXd* jacobian, Eigen::MatrixXd* hessian) const {
-  NMPC_DEMAND(x.size() == num_states() && u.size() == num_controls() && mu.size() == num_states());
+void EquationsPlant::DoWeightedHessian(PlantWorkspace& ws, const Eigen::VectorXd& x,
+                                       const Eigen::VectorXd& u, double t,
+                                       const Eigen::VectorXd& mu, Eigen::VectorXd* f,
+                                       Eigen::MatrixXd* jacobian, Eigen::MatrixXd* hessian) const {
   f->resize(num_states());
   jacobian->resize(num_states(), num_variables());
   hessian->setZero(num_variables(), num_variables());
-  compiled_->Hessian(Thread().workspace.get(), x.data(), u.data(), t, mu.data(), f->data(),
-                     jacobian->data(), hessian->data(), false);
+  compiled_->Hessian(static_cast<Workspace&>(ws).program.get(), x.data(), u.data(), t, mu.data(),
+                     f->data(), jacobian->data(), hessian->data(), false);
 }
 
-void EquationsPlant::WeightedHessianOnly(const Eigen::VectorXd& x, const Eigen::VectorXd& u,
-                                         double t, const Eigen::VectorXd& mu,
-                                         Eigen::MatrixXd* hessian) const {
-  NMPC_DEMAND(x.size() == num_states() && u.size() == num_controls() && mu.size() == num_states());
+void EquationsPlant::DoWeightedHessianOnly(PlantWorkspace& ws, const Eigen::VectorXd& x,
+                                           const Eigen::VectorXd& u, double t,
+                                           const Eigen::VectorXd& mu,
+                                           Eigen::MatrixXd* hessian) const {
   hessian->setZero(num_variables(), num_variables());
-  compiled_->Hessian(Thread().workspace.get(), x.data(), u.data(), t, mu.data(), nullptr, nullptr,
-                     hessian->data(), false);
+  compiled_->Hessian(static_cast<Workspace&>(ws).program.get(), x.data(), u.data(), t, mu.data(),
+                     nullptr, nullptr, hessian->data(), false);
 }
 
-void EquationsPlant::NonlinearWeightedHessians(const Eigen::MatrixXd& X, const Eigen::VectorXd& u,
-                                               const double* t, const Eigen::MatrixXd& Mu,
+void EquationsPlant::NonlinearWeightedHessians(PlantWorkspace& ws, const Eigen::MatrixXd& X,
+                                               const Eigen::VectorXd& u, const double* t,
+                                               const Eigen::MatrixXd& Mu,
                                                Eigen::MatrixXd* hessians) const {
   NMPC_DEMAND(X.rows() == num_states() && Mu.rows() == num_states() && Mu.cols() == X.cols() &&
                u.size() == num_controls() && (t != nullptr || X.cols() == 0));
   const int count = static_cast<int>(X.cols());
   const int m = static_cast<int>(nonlinear_variables().size());
   hessians->resize(m, count * m);
-  expr::CompiledEquations::Workspace* ws = Thread().workspace.get();
+  expr::CompiledEquations::Workspace* program = CheckedWorkspace<Workspace>(ws).program.get();
   for (int l = 0; l < count; ++l)
-    compiled_->Hessian(ws, X.col(l).data(), u.data(), t[l], Mu.col(l).data(), nullptr, nullptr,
-                       hessians->data() + static_cast<std::size_t>(l) * m * m, true);
+    compiled_->Hessian(program, X.col(l).data(), u.data(), t[l], Mu.col(l).data(), nullptr,
+                       nullptr, hessians->data() + static_cast<std::size_t>(l) * m * m, true);
 }
 
 std::optional<EquationsError> EquationsPlant::FindNonFinite(const Eigen::VectorXd& x,
@@ -305,7 +288,7 @@ std::optional<EquationsError> EquationsPlant::FindNonFinite(const Eigen::VectorX
   }
   Eigen::VectorXd f;
   Eigen::MatrixXd fx, fu;
-  Linearize(x, u, t, &f, &fx, &fu);
+  Linearize(*MakeWorkspace(), x, u, t, &f, &fx, &fu);
   for (int s : written)
     for (int j = 0; j < num_variables(); ++j) {
       const double d = j < nx ? fx(s, j) : fu(s, j - nx);

@@ -15,10 +15,11 @@
 // at switches and domain edges: expr/elementary.h). Whether f reads t is
 // detected from the expressions (time_invariant()), not declared.
 //
-// Evaluation storage is per thread (a small per-thread cache keyed by the
-// compiled program's ownership, never by an address that could be reused),
-// so the const methods may be called from several
-// threads at once and allocate only on a thread's first call.
+// The plant holds the compiled program (immutable, shared by its copies);
+// an evaluation's registers are in the caller's workspace (MakeWorkspace:
+// the program's Workspace, sized once), so the const methods may be called
+// from several threads at once, each with its own workspace, and do not
+// allocate.
 
 #include <memory>
 #include <optional>
@@ -99,30 +100,33 @@ class EquationsPlant final : public Plant, public PlantHessianStructure {
   /// the user's).
   std::vector<ParameterInfo> parameters() const override;
 
-  void Dynamics(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t,
-                Eigen::VectorXd* xdot) const override;
-  void Linearize(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t, Eigen::VectorXd* f,
-                 Eigen::MatrixXd* fx, Eigen::MatrixXd* fu) const override;
-  void WeightedHessian(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t,
-                       const Eigen::VectorXd& mu, Eigen::VectorXd* f, Eigen::MatrixXd* jacobian,
-                       Eigen::MatrixXd* hessian) const override;
-  void WeightedHessianOnly(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t,
-                           const Eigen::VectorXd& mu, Eigen::MatrixXd* hessian) const override;
-  void PrepareThread() const override;
-
   const std::vector<int>& nonlinear_variables() const override {
     return compiled_->nonlinear_variables();
   }
   const std::vector<std::vector<int>>& jacobian_structure() const override {
     return compiled_->jacobian_structure();
   }
-  void NonlinearWeightedHessians(const Eigen::MatrixXd& X, const Eigen::VectorXd& u,
-                                 const double* t, const Eigen::MatrixXd& Mu,
+  void NonlinearWeightedHessians(PlantWorkspace& ws, const Eigen::MatrixXd& X,
+                                 const Eigen::VectorXd& u, const double* t,
+                                 const Eigen::MatrixXd& Mu,
                                  Eigen::MatrixXd* hessians) const override;
 
+ protected:
+  std::unique_ptr<PlantWorkspace> DoMakeWorkspace() const override;
+  void DoDynamics(PlantWorkspace& ws, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                  double t, Eigen::VectorXd* xdot) const override;
+  void DoLinearize(PlantWorkspace& ws, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                   double t, Eigen::VectorXd* f, Eigen::MatrixXd* fx,
+                   Eigen::MatrixXd* fu) const override;
+  void DoWeightedHessian(PlantWorkspace& ws, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                         double t, const Eigen::VectorXd& mu, Eigen::VectorXd* f,
+                         Eigen::MatrixXd* jacobian, Eigen::MatrixXd* hessian) const override;
+  void DoWeightedHessianOnly(PlantWorkspace& ws, const Eigen::VectorXd& x,
+                             const Eigen::VectorXd& u, double t, const Eigen::VectorXd& mu,
+                             Eigen::MatrixXd* hessian) const override;
+
  private:
-  struct ThreadState;
-  ThreadState& Thread() const;
+  struct Workspace;
 
   EquationsSpec spec_;
   std::string type_name_ = kTypeName;

@@ -30,9 +30,11 @@ class PlantHessianStructure {
   /// u (the stages of one RK4 interval): column l of X and Mu and time t[l]
   /// give block l of `hessians`, the m x m matrix over S in the order of
   /// nonlinear_variables() (m = |S|; columns l m .. (l+1) m - 1 of an
-  /// m x count m matrix, count = X.cols()).
-  virtual void NonlinearWeightedHessians(const Eigen::MatrixXd& X, const Eigen::VectorXd& u,
-                                         const double* t, const Eigen::MatrixXd& Mu,
+  /// m x count m matrix, count = X.cols()). `ws` is the plant's own
+  /// (Plant::MakeWorkspace; checked).
+  virtual void NonlinearWeightedHessians(PlantWorkspace& ws, const Eigen::MatrixXd& X,
+                                         const Eigen::VectorXd& u, const double* t,
+                                         const Eigen::MatrixXd& Mu,
                                          Eigen::MatrixXd* hessians) const = 0;
 };
 

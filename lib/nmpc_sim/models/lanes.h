@@ -5,20 +5,19 @@
 // act lane by lane; the loops have a compile-time trip count, so the
 // compiler turns them into vector instructions.
 //
-// A comparison can only return one bool: it returns lane 0's answer and,
-// when another lane answers differently, raises the calling thread's
-// divergence flag. A model whose control flow depends on its values then
-// takes a different path in some lane; the kernel sees the flag and
-// evaluates those points one at a time instead, so a lane never silently
-// follows another lane's branch.
+// A comparison can only return one bool: Compare returns lane 0's answer
+// and, when another lane answers differently, raises the divergence flag it
+// is given (the recording's: HessianTape::diverged() in tape_ad.h, whose
+// TapeScalar comparisons pass it). A model whose control flow depends on its
+// values then takes a different path in some lane; the kernel sees the flag
+// and evaluates those points one at a time instead, so a lane never silently
+// follows another lane's branch. Lanes have no comparison operators of their
+// own: there is no flag without a recording.
 
 #include <cmath>
 
 namespace nmpc {
 namespace ad {
-
-/// Raised by a Lanes comparison whose lanes disagree (per thread).
-inline thread_local bool lanes_diverged = false;
 
 template <int L>
 struct Lanes {
@@ -97,30 +96,20 @@ NMPC_AD_LANES_BINARY(*)
 NMPC_AD_LANES_BINARY(/)
 #undef NMPC_AD_LANES_BINARY
 
-// Comparisons answer for lane 0 and flag disagreement (see the header).
-#define NMPC_AD_LANES_COMPARE(op)                                                         \
-  template <int L>                                                                        \
-  inline bool operator op(const Lanes<L>& a, const Lanes<L>& b) {                         \
-    const bool first = a.x[0] op b.x[0];                                                  \
-    for (int l = 1; l < L; ++l)                                                           \
-      if ((a.x[l] op b.x[l]) != first) lanes_diverged = true;                             \
-    return first;                                                                         \
-  }                                                                                       \
-  template <int L>                                                                        \
-  inline bool operator op(const Lanes<L>& a, double c) {                                  \
-    return a op Lanes<L>(c);                                                              \
-  }                                                                                       \
-  template <int L>                                                                        \
-  inline bool operator op(double c, const Lanes<L>& b) {                                  \
-    return Lanes<L>(c) op b;                                                              \
-  }
-NMPC_AD_LANES_COMPARE(<)
-NMPC_AD_LANES_COMPARE(>)
-NMPC_AD_LANES_COMPARE(<=)
-NMPC_AD_LANES_COMPARE(>=)
-NMPC_AD_LANES_COMPARE(==)
-NMPC_AD_LANES_COMPARE(!=)
-#undef NMPC_AD_LANES_COMPARE
+/// a op b: lane 0's answer; *diverged is set when another lane answers
+/// differently (left alone otherwise). For double, simply a op b.
+template <int L, typename Op>
+inline bool Compare(const Lanes<L>& a, const Lanes<L>& b, Op op, bool* diverged) {
+  const bool first = op(a.x[0], b.x[0]);
+  bool differ = false;
+  for (int l = 1; l < L; ++l) differ = differ || op(a.x[l], b.x[l]) != first;
+  if (differ) *diverged = true;
+  return first;
+}
+template <typename Op>
+inline bool Compare(double a, double b, Op op, bool* /*diverged*/) {
+  return op(a, b);
+}
 
 #define NMPC_AD_LANES_UNARY_FUNCTION(name)                                                \
   template <int L>                                                                        \

@@ -10,7 +10,9 @@
 // A registration carries the plant's name, a one-line description, its
 // default parameters (with their units and ranges) and a factory taking
 // parameter overrides. Singular sets come with the plant itself
-// (Plant::SingularityMargin), so the registry needs no per-plant code.
+// (Plant::SingularityMargin), and a compiled plant's evaluation workspace
+// with AutoDiffPlant (its tapes: autodiff_plant.h), so the registry and a
+// Model need no per-plant code for either.
 //
 // The equations plant (type "equations", models/equations_plant.h) is not
 // in this list: it is built from the scenario's own equations.

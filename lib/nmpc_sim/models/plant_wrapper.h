@@ -4,6 +4,12 @@
 // on the model itself rather than on f (the singular set of
 // models/plant_singularity.h, an equations plant's expression names) is
 // looked up on the innermost plant.
+//
+// A wrapper's workspace holds the wrapped plant's (made by it, passed to it)
+// and whatever scratch the wrapper needs itself (derive from
+// PlantWrapper::Workspace and override DoMakeWorkspace).
+
+#include <memory>
 
 #include "nmpc_sim/models/plant.h"
 
@@ -18,6 +24,20 @@ class PlantWrapper : public Plant {
     return wrapped().SingularityMargin(x);
   }
   std::string SingularityDescription() const override { return wrapped().SingularityDescription(); }
+
+  /// The wrapper's workspace: the wrapped plant's, and the wrapper's own
+  /// scratch in derived types.
+  class Workspace : public PlantWorkspace {
+   public:
+    explicit Workspace(std::unique_ptr<PlantWorkspace> wrapped_workspace)
+        : wrapped(std::move(wrapped_workspace)) {}
+    std::unique_ptr<PlantWorkspace> wrapped;  ///< for wrapped()'s evaluations
+  };
+
+ protected:
+  std::unique_ptr<PlantWorkspace> DoMakeWorkspace() const override {
+    return std::make_unique<Workspace>(wrapped().MakeWorkspace());
+  }
 };
 
 /// The innermost plant of a chain of wrappers (`plant` itself if it wraps none).

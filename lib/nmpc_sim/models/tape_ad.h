@@ -27,13 +27,18 @@
 // evaluation for L points at once: one node list, with values, partials and
 // tangents per lane.
 //
-// The tape is per thread (TapeScalar<N, V>::tape points at the active one)
-// and keeps its storage across calls; AdKernels sizes the constructing
-// thread's tapes up front, so evaluations there never allocate.
+// Every TapeScalar that is a node carries the tape it is recorded on (as
+// SparsityScalar carries its log), so a recording needs no global or
+// per-thread "current tape": the kernel makes the inputs on its tape and
+// every operation records on its arguments' one. A constant carries none.
+// The tape belongs to the caller's workspace (AdKernels::Workspace) and
+// keeps its storage across recordings; Preallocate sizes it up front, so
+// that recordings no longer than that never allocate.
 
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <type_traits>
 #include <vector>
 
@@ -82,22 +87,30 @@ class HessianTape {
   };
   using Tangent = std::array<V, N>;
 
-  /// Clears the tape; tangents are kept for the first `width` inputs only
-  /// (the rest are not maintained and must not be read), N by default. The
-  /// storage is kept: a recording no longer than an earlier one does not
-  /// allocate.
+  /// Clears the tape and its divergence flag; tangents are kept for the
+  /// first `width` inputs only (the rest are not maintained and must not be
+  /// read), N by default. The storage is kept: a recording no longer than an
+  /// earlier one (or than Preallocate's length) does not allocate.
   void Clear(int width = N) {
     size_ = 0;
+    diverged_ = false;
     width_ = width;
     width_mask_ = width >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << width) - 1;
   }
   int width() const { return width_; }
-  void Reserve(int n) {
-    nodes_.reserve(n);
-    tangents_.reserve(n);
-    written_.reserve(n);
+  /// Makes the first n slots (zeroed, as a recording of n nodes leaves
+  /// them), so that recordings of up to n nodes neither allocate nor touch
+  /// fresh memory. Changes no result (a slot's earlier contents never do).
+  void Preallocate(int n) {
+    while (static_cast<int>(nodes_.size()) < n) AddSlot();
   }
+  /// Slots made so far (the longest recording, or Preallocate's n).
+  int capacity() const { return static_cast<int>(nodes_.size()); }
   int size() const { return size_; }
+  /// Set (by the TapeScalar comparisons) when a comparison's lanes answered
+  /// differently during the current recording (lanes.h); never for double.
+  bool diverged() const { return diverged_; }
+  bool* diverged_flag() { return &diverged_; }
   const Node& node(int i) const { return nodes_[i]; }
   const Tangent& tangent(int i) const { return tangents_[i]; }
 
@@ -209,14 +222,16 @@ class HessianTape {
   // A new node's index; the slots are reused from earlier recordings (they
   // are grown here, zeroed, before any reference into them is taken).
   int Grow() {
-    if (size_ == static_cast<int>(nodes_.size())) {
-      nodes_.emplace_back();
-      tangents_.emplace_back();
-      for (V& entry : tangents_.back()) entry = 0.0;
-      written_.push_back(0);
-    }
+    if (size_ == static_cast<int>(nodes_.size())) AddSlot();
     return size_++;
   }
+  void AddSlot() {
+    nodes_.emplace_back();
+    tangents_.emplace_back();
+    for (V& entry : tangents_.back()) entry = 0.0;
+    written_.push_back(0);
+  }
+  bool diverged_ = false;
   int width_ = N;
   std::uint64_t width_mask_ = N >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << N) - 1;
   int size_ = 0;
@@ -227,19 +242,19 @@ class HessianTape {
 
 template <int N, typename V = double>
 struct TapeScalar {
+  using Tape = HessianTape<N, V>;
   V v = 0.0;
-  int i = -1;  ///< tape node; -1 for a constant
+  Tape* tape = nullptr;  ///< the tape node i is on; null for a constant
+  int i = -1;            ///< tape node; -1 for a constant
 
   TapeScalar() = default;
   TapeScalar(const V& value) : v(value) {}  // NOLINT: constants convert implicitly
-  TapeScalar(const V& value, int node) : v(value), i(node) {}
+  /// Node `node` of `t` (t non-null, node >= 0), or a constant (node < 0).
+  TapeScalar(const V& value, int node, Tape* t) : v(value), tape(node >= 0 ? t : nullptr), i(node) {}
   // With lanes, plain numbers convert as well (broadcast to every lane).
   template <typename D, std::enable_if_t<std::is_arithmetic<D>::value &&
                                              !std::is_same<V, double>::value, int> = 0>
   TapeScalar(D value) : v(static_cast<double>(value)) {}  // NOLINT
-
-  /// The tape operations record on (set by the kernel for its thread).
-  static inline thread_local HessianTape<N, V>* tape = nullptr;
 
   TapeScalar& operator+=(const TapeScalar& b) { return *this = *this + b; }
   TapeScalar& operator-=(const TapeScalar& b) { return *this = *this - b; }
@@ -257,7 +272,7 @@ template <int N, typename V>
 inline TapeScalar<N, V> Apply(const TapeScalar<N, V>& a, const NonDeduced<V>& value,
                               const NonDeduced<V>& d1, const NonDeduced<V>& d2) {
   if (a.i < 0) return TapeScalar<N, V>(value);
-  return TapeScalar<N, V>(value, TapeScalar<N, V>::tape->Unary(a.i, d1, d2));
+  return TapeScalar<N, V>(value, a.tape->Unary(a.i, d1, d2), a.tape);
 }
 // A binary function; constants fold into unary nodes.
 template <int N, typename V>
@@ -266,10 +281,9 @@ inline TapeScalar<N, V> Apply(const TapeScalar<N, V>& a, const TapeScalar<N, V>&
                               const NonDeduced<V>& db, const NonDeduced<V>& daa,
                               const NonDeduced<V>& dab, const NonDeduced<V>& dbb) {
   if (a.i < 0 && b.i < 0) return TapeScalar<N, V>(value);
-  HessianTape<N, V>& t = *TapeScalar<N, V>::tape;
-  if (b.i < 0) return TapeScalar<N, V>(value, t.Unary(a.i, da, daa));
-  if (a.i < 0) return TapeScalar<N, V>(value, t.Unary(b.i, db, dbb));
-  return TapeScalar<N, V>(value, t.Binary(a.i, b.i, da, db, daa, dab, dbb));
+  if (b.i < 0) return TapeScalar<N, V>(value, a.tape->Unary(a.i, da, daa), a.tape);
+  if (a.i < 0) return TapeScalar<N, V>(value, b.tape->Unary(b.i, db, dbb), b.tape);
+  return TapeScalar<N, V>(value, a.tape->Binary(a.i, b.i, da, db, daa, dab, dbb), a.tape);
 }
 
 // An affine function of one argument (slope d1), or of two (slopes da, db).
@@ -277,17 +291,16 @@ template <int N, typename V>
 inline TapeScalar<N, V> ApplyLinear(const TapeScalar<N, V>& a, const NonDeduced<V>& value,
                                     const NonDeduced<V>& d1) {
   if (a.i < 0) return TapeScalar<N, V>(value);
-  return TapeScalar<N, V>(value, TapeScalar<N, V>::tape->LinearUnary(a.i, d1));
+  return TapeScalar<N, V>(value, a.tape->LinearUnary(a.i, d1), a.tape);
 }
 template <int N, typename V>
 inline TapeScalar<N, V> ApplyLinear(const TapeScalar<N, V>& a, const TapeScalar<N, V>& b,
                                     const NonDeduced<V>& value, const NonDeduced<V>& da,
                                     const NonDeduced<V>& db) {
   if (a.i < 0 && b.i < 0) return TapeScalar<N, V>(value);
-  HessianTape<N, V>& t = *TapeScalar<N, V>::tape;
-  if (b.i < 0) return TapeScalar<N, V>(value, t.LinearUnary(a.i, da));
-  if (a.i < 0) return TapeScalar<N, V>(value, t.LinearUnary(b.i, db));
-  return TapeScalar<N, V>(value, t.LinearBinary(a.i, b.i, da, db));
+  if (b.i < 0) return TapeScalar<N, V>(value, a.tape->LinearUnary(a.i, da), a.tape);
+  if (a.i < 0) return TapeScalar<N, V>(value, b.tape->LinearUnary(b.i, db), b.tape);
+  return TapeScalar<N, V>(value, a.tape->LinearBinary(a.i, b.i, da, db), a.tape);
 }
 
 template <int N, typename V>
@@ -300,19 +313,19 @@ inline TapeScalar<N, V> operator-(const TapeScalar<N, V>& a) {
 }
 template <int N, typename V>
 inline TapeScalar<N, V> operator+(const TapeScalar<N, V>& a, const TapeScalar<N, V>& b) {
-  if (b.i < 0) return TapeScalar<N, V>(a.v + b.v, a.i);  // same derivatives as a
-  if (a.i < 0) return TapeScalar<N, V>(a.v + b.v, b.i);
+  if (b.i < 0) return TapeScalar<N, V>(a.v + b.v, a.i, a.tape);  // same derivatives as a
+  if (a.i < 0) return TapeScalar<N, V>(a.v + b.v, b.i, b.tape);
   return ApplyLinear(a, b, a.v + b.v, 1.0, 1.0);
 }
 template <int N, typename V>
 inline TapeScalar<N, V> operator-(const TapeScalar<N, V>& a, const TapeScalar<N, V>& b) {
-  if (b.i < 0) return TapeScalar<N, V>(a.v - b.v, a.i);
+  if (b.i < 0) return TapeScalar<N, V>(a.v - b.v, a.i, a.tape);
   return ApplyLinear(a, b, a.v - b.v, 1.0, -1.0);
 }
 template <int N, typename V>
 inline TapeScalar<N, V> operator*(const TapeScalar<N, V>& a, const TapeScalar<N, V>& b) {
   if (a.i < 0 || b.i < 0) return ApplyLinear(a, b, a.v * b.v, b.v, a.v);  // by a constant
-  return TapeScalar<N, V>(a.v * b.v, TapeScalar<N, V>::tape->Product(a.i, b.i, a.v, b.v));
+  return TapeScalar<N, V>(a.v * b.v, a.tape->Product(a.i, b.i, a.v, b.v), a.tape);
 }
 template <int N, typename V>
 inline TapeScalar<N, V> operator/(const TapeScalar<N, V>& a, const TapeScalar<N, V>& b) {
@@ -322,15 +335,15 @@ inline TapeScalar<N, V> operator/(const TapeScalar<N, V>& a, const TapeScalar<N,
 }
 template <int N, typename V>
 inline TapeScalar<N, V> operator+(const TapeScalar<N, V>& a, double c) {
-  return TapeScalar<N, V>(a.v + c, a.i);
+  return TapeScalar<N, V>(a.v + c, a.i, a.tape);
 }
 template <int N, typename V>
 inline TapeScalar<N, V> operator+(double c, const TapeScalar<N, V>& a) {
-  return TapeScalar<N, V>(c + a.v, a.i);
+  return TapeScalar<N, V>(c + a.v, a.i, a.tape);
 }
 template <int N, typename V>
 inline TapeScalar<N, V> operator-(const TapeScalar<N, V>& a, double c) {
-  return TapeScalar<N, V>(a.v - c, a.i);
+  return TapeScalar<N, V>(a.v - c, a.i, a.tape);
 }
 template <int N, typename V>
 inline TapeScalar<N, V> operator-(double c, const TapeScalar<N, V>& a) {
@@ -354,25 +367,35 @@ inline TapeScalar<N, V> operator/(double c, const TapeScalar<N, V>& a) {
   return Apply(a, q, -q * inv, 2.0 * q * inv * inv);
 }
 
-#define NMPC_AD_TAPE_COMPARE(op)                                                       \
+// Comparisons compare the values; with lanes, a disagreement between the
+// lanes raises the recording's divergence flag (lanes.h). Two constants
+// cannot disagree: every constant comes from doubles, broadcast to every
+// lane, so only operands on a tape can.
+template <int N, typename V, typename Op>
+inline bool CompareValues(const TapeScalar<N, V>& a, const TapeScalar<N, V>& b, Op op) {
+  HessianTape<N, V>* t = a.tape ? a.tape : b.tape;
+  bool constants_disagree = false;  // (not possible; see above)
+  return Compare(a.v, b.v, op, t ? t->diverged_flag() : &constants_disagree);
+}
+#define NMPC_AD_TAPE_COMPARE(op, functor)                                              \
   template <int N, typename V>                                                         \
   inline bool operator op(const TapeScalar<N, V>& a, const TapeScalar<N, V>& b) {      \
-    return a.v op b.v;                                                                 \
+    return CompareValues(a, b, functor());                                             \
   }                                                                                    \
   template <int N, typename V>                                                         \
   inline bool operator op(const TapeScalar<N, V>& a, double b) {                       \
-    return a.v op b;                                                                   \
+    return CompareValues(a, TapeScalar<N, V>(V(b)), functor());                        \
   }                                                                                    \
   template <int N, typename V>                                                         \
   inline bool operator op(double a, const TapeScalar<N, V>& b) {                       \
-    return a op b.v;                                                                   \
+    return CompareValues(TapeScalar<N, V>(V(a)), b, functor());                        \
   }
-NMPC_AD_TAPE_COMPARE(<)
-NMPC_AD_TAPE_COMPARE(>)
-NMPC_AD_TAPE_COMPARE(<=)
-NMPC_AD_TAPE_COMPARE(>=)
-NMPC_AD_TAPE_COMPARE(==)
-NMPC_AD_TAPE_COMPARE(!=)
+NMPC_AD_TAPE_COMPARE(<, std::less<>)
+NMPC_AD_TAPE_COMPARE(>, std::greater<>)
+NMPC_AD_TAPE_COMPARE(<=, std::less_equal<>)
+NMPC_AD_TAPE_COMPARE(>=, std::greater_equal<>)
+NMPC_AD_TAPE_COMPARE(==, std::equal_to<>)
+NMPC_AD_TAPE_COMPARE(!=, std::not_equal_to<>)
 #undef NMPC_AD_TAPE_COMPARE
 
 // The elementary functions, from the one table (elementary_ad.h).
@@ -396,7 +419,7 @@ NMPC_AD_BINARY_FUNCTIONS(NMPC_AD_TAPE_BINARY)
 /// abs(x) = x >= 0 ? x : -x (the table's convention: d abs(0) = +1).
 template <int N, typename V>
 inline TapeScalar<N, V> abs(const TapeScalar<N, V>& a) {
-  return a.v < 0.0 ? -a : a;
+  return a < 0.0 ? -a : a;
 }
 /// x^c for a constant c: 0 and 1 are identities, 2 a product (exact).
 template <int N, typename V>

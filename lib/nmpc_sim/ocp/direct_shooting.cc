@@ -152,16 +152,16 @@ void DirectShooting::Rollout(const ConstVectorRef& z) {
   xs_[0] = x0_;
   for (int k = 0; k < N_; ++k) {
     work_[k].u = z.segment(control_offset(k), nu_);
-    steps_[k]->Evaluate(xs_[k], work_[k].u, t0_ + k * dt_, &xs_[k + 1]);
+    steps_[k]->Evaluate(*workspaces_[0], xs_[k], work_[k].u, t0_ + k * dt_, &xs_[k + 1]);
   }
 }
 
 void DirectShooting::Linearize() {
   if (have_linearization_) return;
   have_linearization_ = true;
-  workers_->ForEach(N_, [this](int k) {
+  workers_->ForEach(N_, [this](int k, int slot) {
     IntervalWork& w = work_[k];
-    steps_[k]->Linearize(xs_[k], w.u, t0_ + k * dt_, &w.x_next, &w.A, &w.B);
+    steps_[k]->Linearize(*workspaces_[slot], xs_[k], w.u, t0_ + k * dt_, &w.x_next, &w.A, &w.B);
   });
 }
 
@@ -244,12 +244,12 @@ void DirectShooting::JacobianValues(const ConstVectorRef& z, VectorRef values) {
 
 // H_k = Hess(p_{k+1}' Phi_k) + 2 w blockdiag(Q [k > 0], R) (the k = 0 state
 // term is constant: Dx_0 = 0).
-void DirectShooting::IntervalHessian(int k, double sigma_f) {
+void DirectShooting::IntervalHessian(int k, double sigma_f, PlantWorkspace& ws) {
   IntervalWork& w = work_[k];
   if (p_[k + 1].isZero(0.0))
     w.H_step.setZero();
-  else
-    steps_[k]->WeightedHessian(p_[k + 1], &w.H_step);
+  else  // at the rollout's point, linearised already (Linearize)
+    steps_[k]->WeightedHessian(ws, xs_[k], w.u, t0_ + k * dt_, p_[k + 1], &w.H_step);
   if (k > 0) w.H_step.topLeftCorner(nx_, nx_) += (2.0 * sigma_f * StateStageWeight(k)) * Q_;
   w.H_step.bottomRightCorner(nu_, nu_) += (2.0 * sigma_f * ControlStageWeight()) * R_;
 }
@@ -273,7 +273,9 @@ void DirectShooting::HessianValues(const ConstVectorRef& z, double sigma_f,
     }
   }
   Adjoint(sigma_f, true);
-  workers_->ForEach(N_, [this, sigma_f](int k) { IntervalHessian(k, sigma_f); });
+  workers_->ForEach(N_, [this, sigma_f](int k, int slot) {
+    IntervalHessian(k, sigma_f, *workspaces_[slot]);
+  });
   if (path_) {
     for (const PathRows::Entry& e : path_->entries()) {
       const auto mu = lambda.segment(e.row0, e.count);

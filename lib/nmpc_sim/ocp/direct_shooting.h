@@ -95,7 +95,7 @@ class DirectShooting final : public Transcription {
   double Cost(const ConstVectorRef& z);
   void Adjoint(double scale, bool with_path);  // p_ from xs_ and the A_k (+ path_px_)
   void Sensitivities();                     // Dx_[k] from the A_k, B_k
-  void IntervalHessian(int k, double sigma_f);  // work_[k].H_step
+  void IntervalHessian(int k, double sigma_f, PlantWorkspace& ws);  // work_[k].H_step
 
   std::vector<std::unique_ptr<Rk4Step>> steps_;
   int hess_block_ = -1;

@@ -97,7 +97,7 @@ void DirectTranscription::Constraints(const ConstVectorRef& z, VectorRef c) {
   for (int k = 0; k < N_; ++k) {
     IntervalWork& w = work_[k];
     LoadInterval(z, k);
-    steps_[k]->Evaluate(w.x, w.u, t0_ + k * dt_, &w.x_next);
+    steps_[k]->Evaluate(*workspaces_[0], w.x, w.u, t0_ + k * dt_, &w.x_next);
     c.segment(defect_row0_ + k * nx_, nx_) = z.segment(state_offset(k + 1), nx_) - w.x_next;
   }
   if (terminal_row_ >= 0)
@@ -109,16 +109,17 @@ void DirectTranscription::JacobianValues(const ConstVectorRef& z, VectorRef valu
   values.setZero();
   double* v = values.data();
   if (jac_x0_ >= 0) jacobian_.Add(jac_x0_, identity_, -1.0, v);
-  workers_->ForEach(N_, [&](int k) { IntervalJacobian(z, k, v); });
+  workers_->ForEach(N_, [&](int k, int slot) { IntervalJacobian(z, k, *workspaces_[slot], v); });
   if (jac_terminal_ >= 0) jacobian_.Add(jac_terminal_, identity_, -1.0, v);
   KnotPathJacobian(z, v);
 }
 
 // Interval k's blocks are the defect rows c_{k+1}: no other interval's.
-void DirectTranscription::IntervalJacobian(const ConstVectorRef& z, int k, double* v) {
+void DirectTranscription::IntervalJacobian(const ConstVectorRef& z, int k, PlantWorkspace& ws,
+                                           double* v) {
   IntervalWork& w = work_[k];
   LoadInterval(z, k);
-  steps_[k]->Linearize(w.x, w.u, t0_ + k * dt_, &w.x_next, &w.A, &w.B);
+  steps_[k]->Linearize(ws, w.x, w.u, t0_ + k * dt_, &w.x_next, &w.A, &w.B);
   jacobian_.Add(jac_next_[k], identity_, 1.0, v);
   jacobian_.Add(jac_x_[k], w.A, -1.0, v);
   jacobian_.Add(jac_u_[k], w.B, -1.0, v);
@@ -133,7 +134,8 @@ void DirectTranscription::HessianValues(const ConstVectorRef& z, double sigma_f,
   for (int k = 0; k < N_; ++k)
     hessian_.Add(hess_control_[k], R_, 2.0 * sigma_f * ControlStageWeight(), v);
   // After the cost blocks, as each entry's additions must keep their order.
-  workers_->ForEach(N_, [&](int k) { IntervalHessian(z, lambda, k, v); });
+  workers_->ForEach(N_,
+                    [&](int k, int slot) { IntervalHessian(z, lambda, k, *workspaces_[slot], v); });
   RateHessian(sigma_f, v);
   SlackHessian(sigma_f, v);
   KnotPathHessian(z, lambda, v);
@@ -141,13 +143,12 @@ void DirectTranscription::HessianValues(const ConstVectorRef& z, double sigma_f,
 
 // Interval k's block is over (u_k, x_k): no other interval's variables.
 void DirectTranscription::IntervalHessian(const ConstVectorRef& z, const ConstVectorRef& lambda,
-                                          int k, double* v) {
+                                          int k, PlantWorkspace& ws, double* v) {
   IntervalWork& w = work_[k];
   w.lambda = lambda.segment(defect_row0_ + k * nx_, nx_);
   if (w.lambda.isZero(0.0)) return;
   LoadInterval(z, k);
-  steps_[k]->Linearize(w.x, w.u, t0_ + k * dt_, &w.x_next, &w.A, &w.B);
-  steps_[k]->WeightedHessian(w.lambda, &w.H_step);  // over [x_k; u_k]
+  steps_[k]->WeightedHessian(ws, w.x, w.u, t0_ + k * dt_, w.lambda, &w.H_step);  // over [x_k; u_k]
   // Reorder to the block's variable order [u_k; x_k].
   w.H_local.topLeftCorner(nu_, nu_) = w.H_step.bottomRightCorner(nu_, nu_);
   w.H_local.bottomRightCorner(nx_, nx_) = w.H_step.topLeftCorner(nx_, nx_);

@@ -58,8 +58,10 @@ class DirectTranscription : public Transcription {
     Eigen::MatrixXd A, B, H_step, H_local;
   };
   void LoadInterval(const ConstVectorRef& z, int k);  // work_[k].x, .u <- x_k, u_k
-  void IntervalJacobian(const ConstVectorRef& z, int k, double* values);
+  // Interval k's blocks, with the plant workspace of the running thread's slot.
+  void IntervalJacobian(const ConstVectorRef& z, int k, PlantWorkspace& ws, double* values);
   void IntervalHessian(const ConstVectorRef& z, const ConstVectorRef& lambda, int k,
+                       PlantWorkspace& ws,
                        double* values);
 
   std::vector<std::unique_ptr<Rk4Step>> steps_;

@@ -143,7 +143,7 @@ void HermiteSimpson::FirstOrder(const ConstVectorRef& z) {
   double t = 0.0;
   for (int p = 0; p < num_points_; ++p) {
     LoadPoint(z, p, &xp_, &up_, &t);
-    plant_.Linearize(xp_, up_, t, &fp_[p], &fxa_, &fua_);
+    plant_.Linearize(*workspaces_[0], xp_, up_, t, &fp_[p], &fxa_, &fua_);
     Jp_[p].leftCols(nx_) = fxa_;
     Jp_[p].rightCols(nu_) = fua_;
   }
@@ -152,7 +152,7 @@ void HermiteSimpson::FirstOrder(const ConstVectorRef& z) {
     fa_ = fp_[PointA(k)];
     fb_ = fp_[PointB(k)];
     Midpoint();
-    plant_.Linearize(xc_, uc_, tc_, &fmid_[k], &fxc_, &fuc_);
+    plant_.Linearize(*workspaces_[0], xc_, uc_, tc_, &fmid_[k], &fxc_, &fuc_);
     Jmid_[k].leftCols(nx_) = fxc_;
     Jmid_[k].rightCols(nu_) = fuc_;
   }
@@ -233,8 +233,8 @@ void HermiteSimpson::Constraints(const ConstVectorRef& z, VectorRef c) {
     for (const PathRows::Entry& e : path_->entries()) {
       if (!e.midpoint) continue;
       Load(z, e.knot);
-      plant_.Dynamics(xa_, ua_, ta_, &fa_);
-      plant_.Dynamics(xb_, ub_, tb_, &fb_);
+      plant_.Dynamics(*workspaces_[0], xa_, ua_, ta_, &fa_);
+      plant_.Dynamics(*workspaces_[0], xb_, ub_, tb_, &fb_);
       Midpoint();
       c.segment(path_row_offset() + e.row0, e.count) =
           path_->Evaluate(e, xc_.data(), uc_.data(), tc_);
@@ -242,10 +242,10 @@ void HermiteSimpson::Constraints(const ConstVectorRef& z, VectorRef c) {
   }
   for (int k = 0; k < N_; ++k) {
     Load(z, k);
-    plant_.Dynamics(xa_, ua_, ta_, &fa_);
-    plant_.Dynamics(xb_, ub_, tb_, &fb_);
+    plant_.Dynamics(*workspaces_[0], xa_, ua_, ta_, &fa_);
+    plant_.Dynamics(*workspaces_[0], xb_, ub_, tb_, &fb_);
     Midpoint();
-    plant_.Dynamics(xc_, uc_, tc_, &fc_);
+    plant_.Dynamics(*workspaces_[0], xc_, uc_, tc_, &fc_);
     c.segment(nx_ + k * nx_, nx_) = fc_ - xdc_;
   }
   if (terminal_x_row_ >= 0)
@@ -341,7 +341,7 @@ void HermiteSimpson::HessianValues(const ConstVectorRef& z, double sigma_f,
       fa_ = fp_[PointA(k)];
       fb_ = fp_[PointB(k)];
       Midpoint();
-      plant_.WeightedHessian(xc_, uc_, tc_, lam_, &fc_, &Jc_, &Wc_);
+      plant_.WeightedHessian(*workspaces_[0], xc_, uc_, tc_, lam_, &fc_, &Jc_, &Wc_);
       LoadEndJacobians(k);
       BuildLocalJacobians();
       for (int a = 0; a < m; ++a) {
@@ -360,7 +360,7 @@ void HermiteSimpson::HessianValues(const ConstVectorRef& z, double sigma_f,
       if (linear_ && side == 1 && k != N_ - 1) continue;
       if (mup_[p].isZero(0.0)) continue;
       LoadPoint(z, p, &xp_, &up_, &t);
-      plant_.WeightedHessian(xp_, up_, t, mup_[p], &fc_, &Ja_, &Wa_);
+      plant_.WeightedHessian(*workspaces_[0], xp_, up_, t, mup_[p], &fc_, &Ja_, &Wa_);
       const std::vector<int>& local = side == 0 ? ia_ : ib_;
       for (int a : nonlinear_)
         for (int b : nonlinear_) Hl_(local[a], local[b]) += Wa_(a, b);

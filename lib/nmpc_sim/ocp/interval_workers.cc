@@ -42,20 +42,13 @@ constexpr int WordEnd(std::uint64_t word) { return static_cast<int>(word & 0xfff
 
 }  // namespace
 
-IntervalWorkers::IntervalWorkers(int num_threads, const std::function<void()>& thread_init) {
+IntervalWorkers::IntervalWorkers(int num_threads) {
   if (num_threads < 1 || num_threads > kMaxThreads)
     throw std::invalid_argument("IntervalWorkers: num_threads must be in 1.." +
                                 std::to_string(kMaxThreads) + ", got " +
                                 std::to_string(num_threads));
   workers_.reserve(num_threads - 1);
-  std::atomic<int> ready{0};
-  for (int t = 1; t < num_threads; ++t)
-    workers_.emplace_back([this, t, &thread_init, &ready] {
-      if (thread_init) thread_init();
-      ready.fetch_add(1);  // thread_init and ready are not used after this
-      WorkerLoop(t);
-    });
-  while (ready.load() != num_threads - 1) std::this_thread::yield();
+  for (int t = 1; t < num_threads; ++t) workers_.emplace_back([this, t] { WorkerLoop(t); });
 }
 
 IntervalWorkers::~IntervalWorkers() {
@@ -87,12 +80,12 @@ int IntervalWorkers::RunJob(int thread_index, std::uint32_t generation,
       ++ran;
       if (failure) {
         try {
-          call_(body_, offset_ + index);
+          call_(body_, offset_ + index, thread_index);
         } catch (...) {
           if (!*failure) *failure = std::current_exception();
         }
       } else {
-        call_(body_, offset_ + index);
+        call_(body_, offset_ + index, thread_index);
       }
       w = word.load(std::memory_order_acquire);
     }

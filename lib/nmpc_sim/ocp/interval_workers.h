@@ -8,7 +8,12 @@
 // workers started once in the constructor and kept for the object's life
 // (a transcription is built once per controller, so a solve never starts a
 // thread). ForEach(count, body) calls body(i) once for every i in
-// [0, count) and returns when every call is done. Thread t owns the
+// [0, count) and returns when every call is done; a body that takes two
+// ints is called as body(i, slot), slot in [0, num_threads()) the running
+// thread's (0: the calling thread). One slot is never running two bodies at
+// once, so a caller keeps one evaluation workspace per slot (the plant's
+// PlantWorkspace, models/plant.h) and the body uses its slot's: workers hold
+// no state of their own. Thread t owns the
 // contiguous block [t count / T, (t+1) count / T) and runs it from the
 // front; a thread that has finished its own block takes the not yet
 // started indices of the other blocks from their backs. So an index
@@ -44,7 +49,6 @@
 #include <condition_variable>
 #include <cstdint>
 #include <exception>
-#include <functional>
 #include <mutex>
 #include <thread>
 #include <type_traits>
@@ -58,35 +62,35 @@ class IntervalWorkers {
   static constexpr int kMaxThreads = 64;
 
   /// num_threads in [1, kMaxThreads]; std::invalid_argument otherwise.
-  /// thread_init, if given, runs once on each worker as it starts, and the
-  /// constructor returns when every worker has run it: for per-thread
-  /// workspace such as AD tapes (Plant::PrepareThread), which a worker's
-  /// first ForEach would otherwise grow while the caller waits for it. It
-  /// must not throw.
-  explicit IntervalWorkers(int num_threads = 1,
-                           const std::function<void()>& thread_init = nullptr);
+  explicit IntervalWorkers(int num_threads = 1);
   ~IntervalWorkers();
   IntervalWorkers(const IntervalWorkers&) = delete;
   IntervalWorkers& operator=(const IntervalWorkers&) = delete;
 
   int num_threads() const { return static_cast<int>(workers_.size()) + 1; }
 
-  /// body(i) for i in [0, count) on num_threads() threads (see above).
+  /// body(i), or body(i, slot), for i in [0, count) on num_threads()
+  /// threads (see above).
   template <typename Body>
   void ForEach(int count, Body&& body) {
+    using B = std::remove_reference_t<Body>;
     if (workers_.empty() || count <= 1) {
-      for (int i = 0; i < count; ++i) body(i);
+      for (int i = 0; i < count; ++i) Run(body, i, 0);
       return;
     }
-    using B = std::remove_reference_t<Body>;
     for (int offset = 0; offset < count; offset += kMaxJobCount)
       Dispatch(offset, std::min(count - offset, kMaxJobCount),
                const_cast<void*>(static_cast<const void*>(&body)),
-               [](void* b, int i) { (*static_cast<B*>(b))(i); });
+               [](void* b, int i, int slot) { Run(*static_cast<B*>(b), i, slot); });
   }
 
  private:
-  using Call = void (*)(void* body, int index);
+  using Call = void (*)(void* body, int index, int slot);
+  template <typename B>
+  static void Run(B& body, int index, int slot) {
+    if constexpr (std::is_invocable_v<B&, int, int>) body(index, slot);
+    else body(index);
+  }
   // A job has at most kMaxJobCount indices (ForEach splits longer loops).
   static constexpr int kMaxJobCount = 0xffff;
   void Dispatch(int offset, int count, void* body, Call call);

@@ -2,6 +2,7 @@
 
 #include <vector>
 
+#include "nmpc_sim/common/checks.h"
 #include "nmpc_sim/models/hessian_structure.h"
 
 namespace nmpc {
@@ -10,11 +11,14 @@ class Rk4Step::Impl {
  public:
   virtual ~Impl() = default;
   virtual bool fixed_size() const = 0;
-  virtual void Evaluate(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t0,
-                        Eigen::VectorXd* x_next) = 0;
-  virtual void Linearize(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t0,
-                         Eigen::VectorXd* x_next, Eigen::MatrixXd* A, Eigen::MatrixXd* B) = 0;
-  virtual void WeightedHessian(const Eigen::VectorXd& lambda, Eigen::MatrixXd* hessian) = 0;
+  virtual void Evaluate(PlantWorkspace& ws, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                        double t0, Eigen::VectorXd* x_next) = 0;
+  virtual void Linearize(PlantWorkspace& ws, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                         double t0, Eigen::VectorXd* x_next, Eigen::MatrixXd* A,
+                         Eigen::MatrixXd* B) = 0;
+  virtual void WeightedHessian(PlantWorkspace& ws, const Eigen::VectorXd& x,
+                               const Eigen::VectorXd& u, double t0, const Eigen::VectorXd& lambda,
+                               Eigen::MatrixXd* hessian) = 0;
 };
 
 namespace {
@@ -93,28 +97,53 @@ class Rk4StepArithmetic final : public Rk4Step::Impl {
 
   bool fixed_size() const override { return NX != Eigen::Dynamic; }
 
-  void Evaluate(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t0,
+  void Evaluate(PlantWorkspace& ws, const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t0,
                 Eigen::VectorXd* x_next) override {
     // Uses its own scratch so that a recorded Linearize point stays valid.
     du_ = u;  // du_ is Evaluate's only (Linearize and WeightedHessian use u_)
     ev_.s = x;
     for (int i = 0; i < nh_; ++i) {
       const double ti = t0 + i * h_;
-      Dynamics(ev_.s, ti, &ev_.k[0]);
-      Dynamics(ev_.s + 0.5 * h_ * ev_.k[0], ti + 0.5 * h_, &ev_.k[1]);
-      Dynamics(ev_.s + 0.5 * h_ * ev_.k[1], ti + 0.5 * h_, &ev_.k[2]);
-      Dynamics(ev_.s + h_ * ev_.k[2], ti + h_, &ev_.k[3]);
+      Dynamics(ws, ev_.s, ti, &ev_.k[0]);
+      Dynamics(ws, ev_.s + 0.5 * h_ * ev_.k[0], ti + 0.5 * h_, &ev_.k[1]);
+      Dynamics(ws, ev_.s + 0.5 * h_ * ev_.k[1], ti + 0.5 * h_, &ev_.k[2]);
+      Dynamics(ws, ev_.s + h_ * ev_.k[2], ti + h_, &ev_.k[3]);
       ev_.s += (h_ / 6.0) * (ev_.k[0] + 2.0 * ev_.k[1] + 2.0 * ev_.k[2] + ev_.k[3]);
     }
     *x_next = ev_.s;
   }
 
-  void Linearize(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t0,
+  void Linearize(PlantWorkspace& ws, const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t0,
                  Eigen::VectorXd* x_next, Eigen::MatrixXd* A, Eigen::MatrixXd* B) override {
-    if (have_point_ && t0 == t0_point_ && x == x_point_ && u == u_) {
-      CopyOut(x_next, A, B);
-      return;
-    }
+    if (!AtPoint(x, u, t0)) Stages(ws, x, u, t0);
+    CopyOut(x_next, A, B);
+  }
+
+  void WeightedHessian(PlantWorkspace& ws, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                       double t0, const Eigen::VectorXd& lambda, Eigen::MatrixXd* hessian) override {
+    if (!AtPoint(x, u, t0)) Stages(ws, x, u, t0);
+    StageHessians(ws, lambda, hessian);
+  }
+
+ private:
+  struct Stage {
+    double t = 0.0;
+    VecX y;    // stage state input
+    MatXV Sy;  // dy/d(x, u)
+    VecX k;    // stage output f(y, u, t)
+    MatXX fx;
+    RowsXU fu;
+    MatXV K;   // dk/d(x, u)
+    VecX mu;   // adjoint of k
+  };
+
+  // The remembered stages are those of (x, u, t0).
+  bool AtPoint(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t0) const {
+    return have_point_ && t0 == t0_point_ && x == x_point_ && u == u_;
+  }
+
+  // The stages of (x, u, t0) with their derivatives, remembered with the point.
+  void Stages(PlantWorkspace& ws, const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t0) {
     have_point_ = false;
     u_ = u;
     x_point_ = x;
@@ -135,17 +164,17 @@ class Rk4StepArithmetic final : public Rk4Step::Impl {
           st[j].y = s_ + c[j] * st[j - 1].k;
           st[j].Sy = S_ + c[j] * st[j - 1].K;
         }
-        StageDerivatives(&st[j]);
+        StageDerivatives(ws, &st[j]);
       }
       s_ += (h_ / 6.0) * (st[0].k + 2.0 * st[1].k + 2.0 * st[2].k + st[3].k);
       S_ += (h_ / 6.0) * (st[0].K + 2.0 * st[1].K + 2.0 * st[2].K + st[3].K);
     }
     x_next_ = s_;
     have_point_ = true;
-    CopyOut(x_next, A, B);
   }
 
-  void WeightedHessian(const Eigen::VectorXd& lambda, Eigen::MatrixXd* hessian) override {
+  // Hess_v(lambda' Phi) from the remembered stages.
+  void StageHessians(PlantWorkspace& ws, const Eigen::VectorXd& lambda, Eigen::MatrixXd* hessian) {
     // Reverse sweep over the substeps; a_ is the adjoint of the substep's
     // output state s+ = s + h/6 (k1 + 2 k2 + 2 k3 + k4), with stage inputs
     // y2 = s + h/2 k1, y3 = s + h/2 k2, y4 = s + h k3. The adjoint of the
@@ -181,12 +210,13 @@ class Rk4StepArithmetic final : public Rk4Step::Impl {
         stage_t_[j] = stages_[j].t;
       }
       if (structure_) {
-        structure_->NonlinearWeightedHessians(stage_y_, u_, stage_t_.data(), stage_mu_, &stage_W_);
+        structure_->NonlinearWeightedHessians(ws, stage_y_, u_, stage_t_.data(), stage_mu_,
+                                              &stage_W_);
       } else {
         for (int j = 0; j < num_stages; ++j) {
           dy_ = stages_[j].y;
           dmu_ = stages_[j].mu;
-          plant_.WeightedHessianOnly(dy_, u_, stages_[j].t, dmu_, &dW_);
+          plant_.WeightedHessianOnly(ws, dy_, u_, stages_[j].t, dmu_, &dW_);
           stage_W_.middleCols(j * m, m) = dW_;
         }
       }
@@ -226,28 +256,16 @@ class Rk4StepArithmetic final : public Rk4Step::Impl {
     *hessian = H_;
   }
 
- private:
-  struct Stage {
-    double t = 0.0;
-    VecX y;    // stage state input
-    MatXV Sy;  // dy/d(x, u)
-    VecX k;    // stage output f(y, u, t)
-    MatXX fx;
-    RowsXU fu;
-    MatXV K;   // dk/d(x, u)
-    VecX mu;   // adjoint of k
-  };
-
   template <typename Derived>
-  void Dynamics(const Eigen::MatrixBase<Derived>& y, double t, VecX* k) {
+  void Dynamics(PlantWorkspace& ws, const Eigen::MatrixBase<Derived>& y, double t, VecX* k) {
     ey_ = y;
-    plant_.Dynamics(ey_, du_, t, &ef_);
+    plant_.Dynamics(ws, ey_, du_, t, &ef_);
     *k = ef_;
   }
 
-  void StageDerivatives(Stage* st) {
+  void StageDerivatives(PlantWorkspace& ws, Stage* st) {
     dy_ = st->y;
-    plant_.Linearize(dy_, u_, st->t, &df_, &dfx_, &dfu_);
+    plant_.Linearize(ws, dy_, u_, st->t, &df_, &dfx_, &dfu_);
     st->k = df_;
     st->fx = dfx_;
     st->fu = dfu_;
@@ -331,18 +349,24 @@ Rk4Step::~Rk4Step() = default;
 
 bool Rk4Step::fixed_size() const { return impl_->fixed_size(); }
 
-void Rk4Step::Evaluate(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t0,
-                       Eigen::VectorXd* x_next) {
-  impl_->Evaluate(x, u, t0, x_next);
+void Rk4Step::Evaluate(PlantWorkspace& ws, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                       double t0, Eigen::VectorXd* x_next) {
+  NMPC_DEMAND(x.size() == nx_ && u.size() == nu_);
+  impl_->Evaluate(ws, x, u, t0, x_next);
 }
 
-void Rk4Step::Linearize(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t0,
-                        Eigen::VectorXd* x_next, Eigen::MatrixXd* A, Eigen::MatrixXd* B) {
-  impl_->Linearize(x, u, t0, x_next, A, B);
+void Rk4Step::Linearize(PlantWorkspace& ws, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                        double t0, Eigen::VectorXd* x_next, Eigen::MatrixXd* A,
+                        Eigen::MatrixXd* B) {
+  NMPC_DEMAND(x.size() == nx_ && u.size() == nu_);
+  impl_->Linearize(ws, x, u, t0, x_next, A, B);
 }
 
-void Rk4Step::WeightedHessian(const Eigen::VectorXd& lambda, Eigen::MatrixXd* hessian) {
-  impl_->WeightedHessian(lambda, hessian);
+void Rk4Step::WeightedHessian(PlantWorkspace& ws, const Eigen::VectorXd& x,
+                              const Eigen::VectorXd& u, double t0, const Eigen::VectorXd& lambda,
+                              Eigen::MatrixXd* hessian) {
+  NMPC_DEMAND(x.size() == nx_ && u.size() == nu_ && lambda.size() == nx_);
+  impl_->WeightedHessian(ws, x, u, t0, lambda, hessian);
 }
 
 }  // namespace nmpc

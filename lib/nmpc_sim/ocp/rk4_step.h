@@ -34,12 +34,22 @@
 // for any other plant (the same template, instantiated with Eigen::Dynamic;
 // cf. the fixed block-size specialisations of Ceres' Schur eliminator).
 //
-// Linearize remembers its point: a second call at the same (x, u, t0) (Ipopt
-// evaluates the constraint Jacobian and then the Hessian at the same iterate)
-// returns the stored result without re-evaluating the plant.
+// Every result depends only on the arguments. The step keeps the stages of
+// the last point it linearised at (x, u, t0): Linearize or WeightedHessian
+// at that same point (Ipopt evaluates the constraint Jacobian and then the
+// Hessian at the same iterate) reuses them instead of re-evaluating the
+// plant, and at any other point linearises there first. So there is no
+// call order to keep; a Hessian never belongs to a point other than its
+// arguments.
 //
-// All workspace is allocated in the constructor; Evaluate, Linearize and
-// WeightedHessian do not allocate when their outputs are pre-sized.
+// Ownership. The step holds its stage storage (one step per horizon
+// interval); the plant's evaluation storage is the caller's PlantWorkspace
+// (models/plant.h), passed to every call: one per thread, not per step (a
+// transcription's thread slot, interval_workers.h), so that the tapes stay
+// in that thread's cache whichever intervals it runs. The stage storage is
+// allocated in the constructor; with a workspace made by the plant,
+// Evaluate, Linearize and WeightedHessian do not allocate when their
+// outputs are pre-sized.
 
 #include <memory>
 
@@ -69,19 +79,19 @@ class Rk4Step {
   /// True when this step runs on fixed-size matrices.
   bool fixed_size() const;
 
-  /// x_next = Phi(x, u, t0). Does not disturb the point recorded by Linearize.
-  void Evaluate(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t0,
+  /// x_next = Phi(x, u, t0). Does not disturb the remembered stages.
+  void Evaluate(PlantWorkspace& ws, const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t0,
                 Eigen::VectorXd* x_next);
 
-  /// Phi and its Jacobians A = dPhi/dx (nx x nx), B = dPhi/du (nx x nu).
-  /// Remembers the stage points for a following WeightedHessian call; a call
-  /// at the remembered point only copies the remembered results.
-  void Linearize(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t0,
-                 Eigen::VectorXd* x_next, Eigen::MatrixXd* A, Eigen::MatrixXd* B);
+  /// Phi and its Jacobians A = dPhi/dx (nx x nx), B = dPhi/du (nx x nu) at
+  /// (x, u, t0) (at the remembered point: copied from its stages).
+  void Linearize(PlantWorkspace& ws, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                 double t0, Eigen::VectorXd* x_next, Eigen::MatrixXd* A, Eigen::MatrixXd* B);
 
-  /// hessian = Hess_v(lambda' Phi) ((nx+nu) x (nx+nu)) at the point of the
-  /// most recent Linearize call.
-  void WeightedHessian(const Eigen::VectorXd& lambda, Eigen::MatrixXd* hessian);
+  /// hessian = Hess_v(lambda' Phi)(x, u, t0) ((nx+nu) x (nx+nu)), from the
+  /// stages of (x, u, t0) (the remembered ones when it is that point).
+  void WeightedHessian(PlantWorkspace& ws, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                       double t0, const Eigen::VectorXd& lambda, Eigen::MatrixXd* hessian);
 
   class Impl;  // the size-templated arithmetic (rk4_step.cc)
 

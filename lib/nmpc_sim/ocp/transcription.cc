@@ -29,10 +29,13 @@ const OptimalControlProblem& Validated(const OptimalControlProblem& problem) {
 
 void Transcription::SetNumThreads(int num_threads) {
   if (num_threads == workers_->num_threads()) return;
-  // The workers' AD tapes are sized before the first solve (a worker's first
-  // Hessian otherwise grows them, 1.3-2.1 ms on the quadcopter, while the
-  // calling thread waits for it).
-  workers_ = std::make_unique<IntervalWorkers>(num_threads, [this] { plant_.PrepareThread(); });
+  workers_ = std::make_unique<IntervalWorkers>(num_threads);
+  // Every slot's workspace is made (and sized) here, before the first solve:
+  // a worker growing its tapes in its first Hessian (1.3-2.1 ms on the
+  // quadcopter) would keep the calling thread waiting.
+  workspaces_.resize(num_threads);
+  for (auto& ws : workspaces_)
+    if (!ws) ws = plant_.MakeWorkspace();
 }
 
 Transcription::Transcription(const OptimalControlProblem& problem, int num_control_knots,
@@ -47,6 +50,7 @@ Transcription::Transcription(const OptimalControlProblem& problem, int num_contr
       workers_(std::make_unique<IntervalWorkers>(1)),
       num_control_knots_(num_control_knots),
       num_state_knots_(num_state_knots) {
+  workspaces_.push_back(plant_.MakeWorkspace());
   Q_ = 0.5 * (problem.Q + problem.Q.transpose());
   QN_ = 0.5 * (problem.QN + problem.QN.transpose());
   R_ = 0.5 * (problem.R + problem.R.transpose());

@@ -8,6 +8,10 @@
 // sparsity structures, all workspace preallocated, Crocoddyl-style) and is
 // then re-targeted at every sample with SetProblemData(t0, x0, X_ref, U_ref).
 // The evaluation callbacks (Objective ... HessianValues) do not allocate.
+// The plant's evaluation storage is the transcription's: one PlantWorkspace
+// per thread slot of its IntervalWorkers (slot 0 the calling thread's),
+// made on the calling thread when the slots are (SetNumThreads), so a
+// worker never sizes anything on its first call.
 //
 // Decision-variable layout (controls first, spec 3.2-3.4):
 //   z = [u_0, ..., u_{K_u - 1}, x_0, ..., x_{K_x - 1}, s_0, ..., s_{S-1}]
@@ -101,8 +105,8 @@ class Transcription {
   /// Hermite-Simpson, whose intervals share knots, evaluates on the calling
   /// thread); 1 (the default) evaluates on the calling thread only. Every
   /// result is bit-for-bit the same for any count (interval_workers.h).
-  /// Starts the worker threads (each sizes its plant workspace first,
-  /// Plant::PrepareThread): call it once, after construction. Throws
+  /// Starts the worker threads and makes a plant workspace for each (on the
+  /// calling thread): call it once, after construction. Throws
   /// std::invalid_argument outside 1..IntervalWorkers::kMaxThreads.
   void SetNumThreads(int num_threads);
   int num_threads() const { return workers_->num_threads(); }
@@ -205,6 +209,10 @@ class Transcription {
   SparsityPattern jacobian_{false};
   SparsityPattern hessian_{true};
   std::unique_ptr<IntervalWorkers> workers_;  // never null
+  /// The plant workspace of each of workers_' slots (interval_workers.h):
+  /// a ForEach body with slot s uses workspaces_[s]; code outside ForEach
+  /// runs on the calling thread and uses workspaces_[0].
+  std::vector<std::unique_ptr<PlantWorkspace>> workspaces_;
 
   double t0_ = 0.0;
   Eigen::VectorXd x0_;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -89,14 +90,16 @@ NominalTrajectory NominalTrajectory::FromCollocation(const Plant& plant,
         states.rows(), states.cols(), controls.rows(), controls.cols()));
   Eigen::MatrixXd derivatives(K, states.cols());
   Eigen::VectorXd f;
+  const std::unique_ptr<PlantWorkspace> ws = plant.MakeWorkspace();
   for (Eigen::Index k = 0; k < K; ++k) {
-    plant.Dynamics(states.row(k).transpose(), controls.row(k).transpose(), times(k), &f);
+    plant.Dynamics(*ws, states.row(k).transpose(), controls.row(k).transpose(), times(k), &f);
     derivatives.row(k) = f.transpose();
   }
   Eigen::MatrixXd left = derivatives;
   if (control == NominalControl::kZeroOrder) {
     for (Eigen::Index k = 1; k < K; ++k) {
-      plant.Dynamics(states.row(k).transpose(), controls.row(k - 1).transpose(), times(k), &f);
+      plant.Dynamics(*ws, states.row(k).transpose(), controls.row(k - 1).transpose(), times(k),
+                     &f);
       left.row(k) = f.transpose();
     }
   }

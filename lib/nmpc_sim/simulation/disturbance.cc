@@ -95,33 +95,51 @@ std::vector<double> DisturbedPlant::BreakTimes() const {
   return times;
 }
 
-void DisturbedPlant::Dynamics(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t,
-                              Eigen::VectorXd* xdot) const {
-  Eigen::VectorXd dx, du;
-  Offsets(t, &dx, &du);
-  if (has_control_disturbance_)
-    plant_->Dynamics(x, u + du, t, xdot);
-  else
-    plant_->Dynamics(x, u, t, xdot);
-  *xdot += dx;
+struct DisturbedPlant::Workspace final : PlantWrapper::Workspace {
+  using PlantWrapper::Workspace::Workspace;
+  Eigen::VectorXd dx, du, u;  // d_x(t), d_u(t), u + d_u(t)
+};
+
+std::unique_ptr<PlantWorkspace> DisturbedPlant::DoMakeWorkspace() const {
+  auto ws = std::make_unique<Workspace>(plant_->MakeWorkspace());
+  ws->dx.setZero(plant_->num_states());
+  ws->du.setZero(plant_->num_controls());
+  ws->u.setZero(plant_->num_controls());
+  return ws;
 }
 
-void DisturbedPlant::Linearize(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t,
-                               Eigen::VectorXd* f, Eigen::MatrixXd* fx,
-                               Eigen::MatrixXd* fu) const {
-  Eigen::VectorXd dx, du;
-  Offsets(t, &dx, &du);
-  plant_->Linearize(x, u + du, t, f, fx, fu);
-  *f += dx;
+void DisturbedPlant::DoDynamics(PlantWorkspace& ws, const Eigen::VectorXd& x,
+                                const Eigen::VectorXd& u, double t, Eigen::VectorXd* xdot) const {
+  Workspace& w = static_cast<Workspace&>(ws);
+  Offsets(t, &w.dx, &w.du);
+  if (has_control_disturbance_) {
+    w.u = u + w.du;
+    plant_->Dynamics(*w.wrapped, x, w.u, t, xdot);
+  } else {
+    plant_->Dynamics(*w.wrapped, x, u, t, xdot);
+  }
+  *xdot += w.dx;
 }
 
-void DisturbedPlant::WeightedHessian(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t,
-                                     const Eigen::VectorXd& mu, Eigen::VectorXd* f,
-                                     Eigen::MatrixXd* jacobian, Eigen::MatrixXd* hessian) const {
-  Eigen::VectorXd dx, du;
-  Offsets(t, &dx, &du);
-  plant_->WeightedHessian(x, u + du, t, mu, f, jacobian, hessian);
-  *f += dx;
+void DisturbedPlant::DoLinearize(PlantWorkspace& ws, const Eigen::VectorXd& x,
+                                 const Eigen::VectorXd& u, double t, Eigen::VectorXd* f,
+                                 Eigen::MatrixXd* fx, Eigen::MatrixXd* fu) const {
+  Workspace& w = static_cast<Workspace&>(ws);
+  Offsets(t, &w.dx, &w.du);
+  w.u = u + w.du;
+  plant_->Linearize(*w.wrapped, x, w.u, t, f, fx, fu);
+  *f += w.dx;
+}
+
+void DisturbedPlant::DoWeightedHessian(PlantWorkspace& ws, const Eigen::VectorXd& x,
+                                       const Eigen::VectorXd& u, double t,
+                                       const Eigen::VectorXd& mu, Eigen::VectorXd* f,
+                                       Eigen::MatrixXd* jacobian, Eigen::MatrixXd* hessian) const {
+  Workspace& w = static_cast<Workspace&>(ws);
+  Offsets(t, &w.dx, &w.du);
+  w.u = u + w.du;
+  plant_->WeightedHessian(*w.wrapped, x, w.u, t, mu, f, jacobian, hessian);
+  *f += w.dx;
 }
 
 }  // namespace nmpc

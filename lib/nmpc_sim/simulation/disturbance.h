@@ -101,16 +101,22 @@ class DisturbedPlant : public PlantWrapper {
   }
   std::vector<ParameterInfo> parameters() const override { return plant_->parameters(); }
 
-  void Dynamics(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t,
-                Eigen::VectorXd* xdot) const override;
-  void Linearize(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t,
-                 Eigen::VectorXd* f, Eigen::MatrixXd* fx, Eigen::MatrixXd* fu) const override;
-  void WeightedHessian(const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t,
-                       const Eigen::VectorXd& mu, Eigen::VectorXd* f, Eigen::MatrixXd* jacobian,
-                       Eigen::MatrixXd* hessian) const override;
-  void PrepareThread() const override { plant_->PrepareThread(); }
+
+ protected:
+  /// The wrapped plant's workspace, and the offsets d_x, d_u and the
+  /// disturbed control (so that an evaluation does not allocate).
+  std::unique_ptr<PlantWorkspace> DoMakeWorkspace() const override;
+  void DoDynamics(PlantWorkspace& ws, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                  double t, Eigen::VectorXd* xdot) const override;
+  void DoLinearize(PlantWorkspace& ws, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                   double t, Eigen::VectorXd* f, Eigen::MatrixXd* fx,
+                   Eigen::MatrixXd* fu) const override;
+  void DoWeightedHessian(PlantWorkspace& ws, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                         double t, const Eigen::VectorXd& mu, Eigen::VectorXd* f,
+                         Eigen::MatrixXd* jacobian, Eigen::MatrixXd* hessian) const override;
 
  private:
+  struct Workspace;
   std::shared_ptr<const Plant> plant_;
   std::vector<Disturbance> disturbances_;
   bool has_control_disturbance_ = false;

@@ -80,8 +80,11 @@ bool AllFinite(const Eigen::VectorXd& v) { return v.allFinite(); }
 
 class ClosedLoopRhs {
  public:
-  ClosedLoopRhs(const Plant& plant, Controller& controller, bool continuous)
-      : plant_(plant), controller_(controller), continuous_(continuous),
+  // `workspace`: the plant's, owned by the simulation (copies of this
+  // functor share it; they run one at a time).
+  ClosedLoopRhs(const Plant& plant, PlantWorkspace& workspace, Controller& controller,
+                bool continuous)
+      : plant_(plant), workspace_(workspace), controller_(controller), continuous_(continuous),
         x_(plant.num_states()), u_held_(Eigen::VectorXd::Zero(plant.num_controls())) {}
 
   void set_held_control(const Eigen::VectorXd& u) { u_held_ = u; }
@@ -103,7 +106,8 @@ class ClosedLoopRhs {
         throw std::runtime_error(fmt::format("non-finite control from the controller at t = {}", t));
       u = &u_cont_;
     }
-    plant_.Dynamics(x_, *u, plant_breaks_ && t >= segment_end_ ? below_end_ : t, &xdot_);
+    plant_.Dynamics(workspace_, x_, *u, plant_breaks_ && t >= segment_end_ ? below_end_ : t,
+                    &xdot_);
     if (!AllFinite(xdot_)) {
       std::string where;  // an equations plant names the expression
       if (const auto* equations = dynamic_cast<const EquationsPlant*>(&UnwrappedPlant(plant_)))
@@ -116,6 +120,7 @@ class ClosedLoopRhs {
 
  private:
   const Plant& plant_;
+  PlantWorkspace& workspace_;
   Controller& controller_;
   bool continuous_;
   bool plant_breaks_ = false;
@@ -148,7 +153,8 @@ SimulationResult Simulate(const Plant& plant, Controller& controller, const Eige
   const long max_steps =
       std::max(options.max_steps, 1000L * static_cast<long>(row_times.size()));
   controller.Reset();
-  ClosedLoopRhs rhs(plant, controller, continuous);
+  const std::unique_ptr<PlantWorkspace> workspace = plant.MakeWorkspace();
+  ClosedLoopRhs rhs(plant, *workspace, controller, continuous);
   using Stepper = odeint::runge_kutta_dopri5<State>;
   using Controlled = odeint::controlled_runge_kutta<Stepper>;
   Controlled stepper(odeint::default_error_checker<double, odeint::range_algebra,

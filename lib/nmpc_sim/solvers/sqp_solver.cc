@@ -139,8 +139,8 @@ SqpSolver::SqpSolver(Transcription* transcription, const Options& options)
   ul_ = Filled(p.u_lower, nu_, -kInf);
   uu_ = Filled(p.u_upper, nu_, kInf);
   const Plant& plant = *p.plant;
-  workers_ = std::make_unique<IntervalWorkers>(options_.num_threads,
-                                               [&plant] { plant.PrepareThread(); });
+  workers_ = std::make_unique<IntervalWorkers>(options_.num_threads);
+  for (int s = 0; s < options_.num_threads; ++s) workspaces_.push_back(plant.MakeWorkspace());
   for (int k = 0; k < N_; ++k) steps_.push_back(std::make_unique<Rk4Step>(plant, p.dt, p.nh));
   const int nv = nx_ + nu_;
   work_.resize(N_);
@@ -285,18 +285,19 @@ bool SqpSolver::Linearize() {
   const auto start = Clock::now();
   const bool exact = options_.hessian == Hessian::kExact;
   const double t0 = tr_->t0(), dt = tr_->dt();
-  workers_->ForEach(N_, [&](int k) {
+  workers_->ForEach(N_, [&](int k, int slot) {
     Interval& w = work_[k];
     w.x = z_.segment(tr_->state_offset(k), nx_);
     w.u = z_.segment(tr_->control_offset(k), nu_);
-    steps_[k]->Linearize(w.x, w.u, t0 + k * dt, &w.x_next, &qp_.A[k], &qp_.B[k]);
+    steps_[k]->Linearize(*workspaces_[slot], w.x, w.u, t0 + k * dt, &w.x_next, &qp_.A[k],
+                         &qp_.B[k]);
     w.finite = w.x_next.allFinite() && qp_.A[k].allFinite() && qp_.B[k].allFinite();
     if (exact && w.finite) {
       w.lambda = pi_[k];
       if (w.lambda.isZero(0.0)) {
         w.H.setZero();
       } else {
-        steps_[k]->WeightedHessian(w.lambda, &w.H);
+        steps_[k]->WeightedHessian(*workspaces_[slot], w.x, w.u, t0 + k * dt, w.lambda, &w.H);
         w.finite = w.H.allFinite();
       }
     }
@@ -423,15 +424,15 @@ double SqpSolver::Merit(const Eigen::VectorXd& z, double nu, double* objective, 
 
 // Phi at z into every interval's trial_next.
 namespace {
-template <class Steps, class Work, class Workers, class Tr>
+template <class Steps, class Work, class Workers, class Tr, class Workspaces>
 void EvaluateIntervals(const Eigen::VectorXd& z, Steps& steps, Work& work, Workers& workers,
-                       const Tr& tr, int N, int nx, int nu) {
+                       const Tr& tr, int N, int nx, int nu, Workspaces& workspaces) {
   const double t0 = tr.t0(), dt = tr.dt();
-  workers.ForEach(N, [&](int k) {
+  workers.ForEach(N, [&](int k, int slot) {
     auto& w = work[k];
     w.x = z.segment(tr.state_offset(k), nx);
     w.u = z.segment(tr.control_offset(k), nu);
-    steps[k]->Evaluate(w.x, w.u, t0 + k * dt, &w.trial_next);
+    steps[k]->Evaluate(*workspaces[slot], w.x, w.u, t0 + k * dt, &w.trial_next);
   });
 }
 }  // namespace
@@ -464,7 +465,7 @@ SqpSolver::Summary SqpSolver::Finish(Summary s, Status status, const char* messa
   s.has_iterate = z_.allFinite();
   if (s.has_iterate) {
     const auto start = Clock::now();
-    EvaluateIntervals(z_, steps_, work_, *workers_, *tr_, N_, nx_, nu_);
+    EvaluateIntervals(z_, steps_, work_, *workers_, *tr_, N_, nx_, nu_, workspaces_);
     eval_s_ += Seconds(start);
     double l1 = 0.0;
     Merit(z_, 0.0, &s.objective, &l1);
@@ -538,7 +539,7 @@ SqpSolver::Summary SqpSolver::Solve(const Eigen::VectorXd& z0, const IpoptSolver
     while (alpha >= options_.min_step) {
       z_trial_ = z_ + alpha * d_;
       const auto t_eval = Clock::now();
-      EvaluateIntervals(z_trial_, steps_, work_, *workers_, *tr_, N_, nx_, nu_);
+      EvaluateIntervals(z_trial_, steps_, work_, *workers_, *tr_, N_, nx_, nu_, workspaces_);
       eval_s_ += Seconds(t_eval);
       double J = 0.0, c = 0.0;
       const double phi = Merit(z_trial_, nu_merit_, &J, &c);

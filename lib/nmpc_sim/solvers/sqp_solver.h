@@ -190,6 +190,7 @@ class SqpSolver {
   Eigen::MatrixXd Q_, QN_, R_;            // symmetric parts
   Eigen::VectorXd xl_, xu_, ul_, uu_;     // +-inf where absent
   std::unique_ptr<IntervalWorkers> workers_;
+  std::vector<std::unique_ptr<PlantWorkspace>> workspaces_;  // one per workers_ slot
   std::vector<std::unique_ptr<Rk4Step>> steps_;
 
   // Per interval workspace.
