@@ -84,6 +84,7 @@ StagewiseQp MakeQuadQp(const StagewiseQpDims& d) {
                                           nmpc::QuadcopterParameters());
   const double dt = 0.1;
   nmpc::Rk4Step step(*plant, dt, 2);
+  const std::unique_ptr<nmpc::PlantWorkspace> ws = plant->MakeWorkspace();
   StagewiseQp qp(d);
   Eigen::VectorXd x, u, x_next, x_ref_next;
   Eigen::MatrixXd A, B;
@@ -97,7 +98,7 @@ StagewiseQp MakeQuadQp(const StagewiseQpDims& d) {
     reference.State(k * dt, &x);
     reference.Control(k * dt, &u);
     reference.State((k + 1) * dt, &x_ref_next);
-    step.Linearize(x, u, k * dt, &x_next, &A, &B);
+    step.Linearize(*ws, x, u, k * dt, &x_next, &A, &B);
     qp.A[k] = A;
     qp.B[k] = B;
     qp.b[k] = x_next - x_ref_next;  // the reference is not exactly an RK4 trajectory
