@@ -17,6 +17,7 @@ packages=(
   python3-matplotlib     # scripts/plot.py: PNG plots of results
   python3-numpy          # scripts/plot.py
   clang-14 libclang-rt-14-dev  # scripts/fuzz.sh: libFuzzer + ASan/UBSan runtimes (clang++-14)
+  clang-format-14 clang-tidy-14  # scripts/check_format.sh, scripts/check_tidy.sh (run-clang-tidy-14)
 )
 
 SUDO=""
