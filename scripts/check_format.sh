@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Checks that the C++ sources follow .clang-format (changes nothing):
 #   bash scripts/check_format.sh                 every .cc / .h under lib/ apps/ tests/ bench/ examples/ fuzz/
-#   bash scripts/check_format.sh --changed BASE  only those changed since git revision BASE (e.g. main)
+#   bash scripts/check_format.sh --changed BASE  only those this branch changed since it left BASE (e.g. main)
 # Fails (exit 1) listing each file clang-format would change; to fix one:
 # clang-format -i FILE.
 set -euo pipefail
@@ -12,7 +12,9 @@ dirs=(lib apps tests bench examples fuzz)
 pattern='\.(cc|h)$'
 if [ "${1:-}" = "--changed" ]; then
   base=${2:?"usage: check_format.sh --changed BASE"}
-  mapfile -t files < <(git diff --name-only --diff-filter=d "$base" -- "${dirs[@]}" | grep -E "$pattern" || true)
+  # Changed on this branch since it left BASE (committed or not), not what BASE did since.
+  fork=$(git merge-base "$base" HEAD)
+  mapfile -t files < <(git diff --name-only --diff-filter=d "$fork" -- "${dirs[@]}" | grep -E "$pattern" || true)
 else
   mapfile -t files < <(git ls-files -- "${dirs[@]}" | grep -E "$pattern" || true)
 fi

@@ -45,7 +45,7 @@ std::unique_ptr<Plant> MakeScenarioPlant(const PlantSpec& plant) {
 }
 
 std::string EquationsErrorPath(const EquationsError& error) {
-  const std::string section = "plant." + error.section();
+  std::string section = "plant." + error.section();
   if (error.key().empty()) return section;
   if (error.section() == "states" || error.section() == "controls")
     return section + "[" + std::to_string(error.index()) + "]";
