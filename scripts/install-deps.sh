@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config git
-  libeigen3-dev          # linear algebra and the AutoDiff module (exact derivatives)
+  libeigen3-dev          # linear algebra (its AutoDiff module only in bench/bench_plant_kernels.cc)
   libyaml-cpp-dev        # scenario files
   coinor-libipopt-dev    # the NLP solver (with MUMPS)
   libcli11-dev           # command line

@@ -53,7 +53,7 @@ bool CheckOverrideText(const ScenarioOverride& o, const std::string& file,
 // component may index into a list the scenario already holds: name[i] (or
 // name[i][j] for a list of lists); an index into a missing list, a value that
 // is not a list, or past its end is an issue, with the list's place in the file.
-void ApplyOverride(YAML::Node root, const ScenarioOverride& o, const std::string& file,
+void ApplyOverride(const YAML::Node& root, const ScenarioOverride& o, const std::string& file,
                    std::vector<ScenarioIssue>* issues) {
   auto fail = [&](const std::string& message) {
     issues->push_back({file, 0, 0, o.path, "--set: " + message});

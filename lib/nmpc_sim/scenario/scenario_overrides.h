@@ -20,7 +20,7 @@ namespace nmpc {
 /// is not a list, or past its end is an issue, with the list's place in the
 /// file. An empty value, a control character or ill-formed UTF-8 in the path
 /// or the value is an issue too (the tree is then left as it was).
-void ApplyOverride(YAML::Node root, const ScenarioOverride& o, const std::string& file,
+void ApplyOverride(const YAML::Node& root, const ScenarioOverride& o, const std::string& file,
                    std::vector<ScenarioIssue>* issues);
 
 }  // namespace nmpc

@@ -13,7 +13,7 @@
 // with the solver and reports whether Ipopt built and ran it. Loading the
 // HSL library is what Ipopt's first solve with it would do; the library
 // stays loaded, as it would then. Nothing is cached: each call probes
-// (about 2 ms for mumps).
+// (one solve of the two-variable problem).
 
 #include <string>
 
