@@ -175,6 +175,7 @@ class Checker {
     if (plant_known) {
       const auto defaults = DefaultPlantParameters(s_.plant.type);
       std::vector<std::string> names;
+      names.reserve(defaults.size());
       for (const auto& p : defaults) names.push_back(p.name);
       for (const auto& [name, value] : s_.plant.params) {
         if (std::find(names.begin(), names.end(), name) == names.end()) {
