@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config git
-  libeigen3-dev          # linear algebra and the AutoDiff module (exact derivatives)
+  libeigen3-dev          # linear algebra (its AutoDiff module only in bench/bench_plant_kernels.cc)
   libyaml-cpp-dev        # scenario files
   coinor-libipopt-dev    # the NLP solver (with MUMPS)
   libcli11-dev           # command line
@@ -17,6 +17,7 @@ packages=(
   python3-matplotlib     # scripts/plot.py: PNG plots of results
   python3-numpy          # scripts/plot.py
   clang-14 libclang-rt-14-dev  # scripts/fuzz.sh: libFuzzer + ASan/UBSan runtimes (clang++-14)
+  clang-format-14 clang-tidy-14  # scripts/check_format.sh, scripts/check_tidy.sh (run-clang-tidy-14)
 )
 
 SUDO=""
