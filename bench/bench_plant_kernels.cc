@@ -45,7 +45,8 @@ void NestedEigenHessian(const typename Model::Parameters& p, const Eigen::Vector
     s.derivatives().resize(kNv);
     for (int j = 0; j < kNv; ++j)
       s.derivatives()(j) = FirstOrder(i == j ? 1.0 : 0.0, Eigen::Matrix<double, kNv, 1>::Zero());
-    if (i < kNx) xa(i) = s; else ua(i - kNx) = s;
+    if (i < kNx) xa(i) = s;
+    else ua(i - kNx) = s;
   }
   Eigen::Matrix<SecondOrder, kNx, 1> out;
   Model::Rhs(p, xa, ua, 0.0, &out);
@@ -53,7 +54,10 @@ void NestedEigenHessian(const typename Model::Parameters& p, const Eigen::Vector
   hessian->setZero(kNv, kNv);
   for (int i = 0; i < kNx; ++i) {
     const auto& d = out(i).derivatives();
-    if (d.size() == 0) { jacobian->row(i).setZero(); continue; }
+    if (d.size() == 0) {
+      jacobian->row(i).setZero();
+      continue;
+    }
     for (int j = 0; j < kNv; ++j) {
       (*jacobian)(i, j) = d(j).value();
       const auto& dd = d(j).derivatives();
@@ -138,8 +142,10 @@ void BM_NonlinearWeightedHessians8(benchmark::State& state) {
     for (int a = 0; a < m; ++a)
       for (int b = 0; b < m; ++b) err = std::max(err, std::abs(W(a, l * m + b) - hess(S[a], S[b])));
   }
-  state.SetLabel("8 points per call (items/s = points/s); max |difference| to "
-                 "WeightedHessianOnly: " + Sci(err));
+  state.SetLabel(
+      "8 points per call (items/s = points/s); max |difference| to "
+      "WeightedHessianOnly: " +
+      Sci(err));
 }
 template <typename Model>
 void BM_WeightedHessianNestedEigen(benchmark::State& state) {

@@ -53,8 +53,8 @@ StagewiseQp MakeQp(const StagewiseQpDims& d) {
   Eigen::VectorXd x = qp.x0;
   for (int k = 0; k <= d.N; ++k) {
     if (k < d.N) {
-      qp.A[k] = Eigen::MatrixXd::Identity(d.nx, d.nx) +
-                Random(rng, d.nx, d.nx, 0.3 / std::sqrt(d.nx));
+      qp.A[k] =
+          Eigen::MatrixXd::Identity(d.nx, d.nx) + Random(rng, d.nx, d.nx, 0.3 / std::sqrt(d.nx));
       const double norm = Eigen::JacobiSVD<Eigen::MatrixXd>(qp.A[k]).singularValues()[0];
       if (norm > 1.0) qp.A[k] /= norm;
       qp.B[k] = Random(rng, d.nx, d.nu, 1.0);
@@ -102,7 +102,7 @@ StagewiseQp MakeQuadQp(const StagewiseQpDims& d) {
     qp.A[k] = A;
     qp.B[k] = B;
     qp.b[k] = x_next - x_ref_next;  // the reference is not exactly an RK4 trajectory
-    qp.lu[k] = -u;                    // 0 <= u + du <= 20
+    qp.lu[k] = -u;                  // 0 <= u + du <= 20
     qp.uu[k] = Eigen::VectorXd::Constant(d.nu, 20.0) - u;
   }
   // State order of the quadcopter: position, attitude, velocity, rates.
@@ -126,9 +126,9 @@ void Run(benchmark::State& state, const StagewiseQp& qp, const StagewiseQpDims& 
     benchmark::DoNotOptimize(sol.objective);
   }
   state.counters["ipm_iter"] = iterations;
-  state.counters["s_per_iter"] = benchmark::Counter(
-      static_cast<double>(iterations) * static_cast<double>(state.iterations()),
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["s_per_iter"] =
+      benchmark::Counter(static_cast<double>(iterations) * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 StagewiseQpDims QuadDims(const benchmark::State& state) {
@@ -152,10 +152,20 @@ void BM_StagewiseQpSolve(benchmark::State& state) {
 }
 
 BENCHMARK(BM_QuadTrackingQp)
-    ->Arg(10)->Arg(20)->Arg(40)->Arg(80)->Arg(160)->Arg(320)
+    ->Arg(10)
+    ->Arg(20)
+    ->Arg(40)
+    ->Arg(80)
+    ->Arg(160)
+    ->Arg(320)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_StagewiseQpSolve)
-    ->Arg(10)->Arg(20)->Arg(40)->Arg(80)->Arg(160)->Arg(320)
+    ->Arg(10)
+    ->Arg(20)
+    ->Arg(40)
+    ->Arg(80)
+    ->Arg(160)
+    ->Arg(320)
     ->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -62,10 +62,13 @@ struct Setup {
 };
 
 // Benchmark argument i: the i-th registered method.
-std::string Method(int64_t i) { return nmpc::TranscriptionMethodNames().at(static_cast<std::size_t>(i)); }
+std::string Method(int64_t i) {
+  return nmpc::TranscriptionMethodNames().at(static_cast<std::size_t>(i));
+}
 
 void Label(benchmark::State& state, const Setup& s) {
-  state.SetLabel(std::string(s.tr->method_name()) + " threads=" + std::to_string(s.tr->num_threads()) +
+  state.SetLabel(std::string(s.tr->method_name()) +
+                 " threads=" + std::to_string(s.tr->num_threads()) +
                  " n=" + std::to_string(s.tr->num_variables()) +
                  " m=" + std::to_string(s.tr->num_constraints()) +
                  " nnz_jac=" + std::to_string(s.tr->num_jacobian_nonzeros()) +
@@ -154,7 +157,6 @@ void BM_FirstSolveGuess(benchmark::State& state) {
   state.SetLabel(std::string(s.tr->method_name()) + (zeros ? " from zeros" : " from x0/u_ref") +
                  " " + summary.status);
 }
-
 
 }  // namespace
 

@@ -36,7 +36,8 @@ void LoadOnce(const std::string& yaml, const std::vector<nmpc::ScenarioOverride>
     try {
       (void)nmpc::LoadScenarioFromString(resolved, "fuzz.resolved.yaml");
     } catch (const nmpc::ScenarioError& e) {
-      std::fprintf(stderr, "accepted scenario's resolved form is rejected:\n%s\n--- resolved:\n%s\n",
+      std::fprintf(stderr,
+                   "accepted scenario's resolved form is rejected:\n%s\n--- resolved:\n%s\n",
                    e.what(), resolved.c_str());
       std::abort();
     }
@@ -52,9 +53,7 @@ void LoadOnce(const std::string& yaml, const std::vector<nmpc::ScenarioOverride>
   // Any other exception type propagates: libFuzzer reports it as a crash.
 }
 
-bool StartsWith(const std::string& s, const char* prefix) {
-  return s.rfind(prefix, 0) == 0;
-}
+bool StartsWith(const std::string& s, const char* prefix) { return s.rfind(prefix, 0) == 0; }
 
 }  // namespace
 

@@ -26,8 +26,7 @@
 namespace Ipopt {
 
 Number CpuTime() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 Number SysTime() { return 0.0; }

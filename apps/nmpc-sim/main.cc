@@ -5,13 +5,13 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
-#include <cstdlib>
 #include <cstdio>
-#include <fstream>
-#include <thread>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <csignal>
@@ -19,8 +19,8 @@
 #include <signal.h>
 #include <unistd.h>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include "nmpc_sim/models/plant_factory.h"
 #include "nmpc_sim/runner/run_scenario.h"
@@ -76,9 +76,8 @@ void CatchStopSignals() {
 
 int RunSweepCommand(const std::string& scenario_path, const std::vector<std::string>& grid_texts,
                     const std::vector<std::string>& sets, nmpc::SweepSampling sampling,
-                    const std::string& seed_text,
-                    const std::vector<std::string>& vary_texts, bool samples_given, bool seed_given,
-                    int jobs, bool jobs_given,
+                    const std::string& seed_text, const std::vector<std::string>& vary_texts,
+                    bool samples_given, bool seed_given, int jobs, bool jobs_given,
                     std::string output_dir, bool force, bool quiet, bool allow_degraded,
                     const std::string& emit_jobs, const std::string& collect_dir) {
   namespace fs = std::filesystem;
@@ -106,8 +105,9 @@ int RunSweepCommand(const std::string& scenario_path, const std::vector<std::str
       return kExitBadInput;
     }
     if (samples_given && sampling.samples <= 0) {
-      std::cerr << fmt::format("error: --samples {}: the number of random samples must be 1 or more\n",
-                               sampling.samples);
+      std::cerr << fmt::format(
+          "error: --samples {}: the number of random samples must be 1 or more\n",
+          sampling.samples);
       return kExitBadInput;
     }
     if (seed_given && !samples_given) {
@@ -121,8 +121,8 @@ int RunSweepCommand(const std::string& scenario_path, const std::vector<std::str
       if (seed_text.empty() || seed_text.size() > 20 ||
           seed_text.find_first_not_of("0123456789") != std::string::npos || errno == ERANGE ||
           end != seed_text.c_str() + seed_text.size()) {
-        std::cerr << fmt::format("error: --seed {}: expected an integer from 0 to 18446744073709551615\n",
-                                 seed_text);
+        std::cerr << fmt::format(
+            "error: --seed {}: expected an integer from 0 to 18446744073709551615\n", seed_text);
         return kExitBadInput;
       }
       sampling.seed = value;
@@ -131,20 +131,24 @@ int RunSweepCommand(const std::string& scenario_path, const std::vector<std::str
     for (const auto& g : grid_texts) grids.push_back(nmpc::ParseSweepGrid(g));
     for (const auto& v : vary_texts) sampling.varies.push_back(nmpc::ParseSweepVary(v));
     if (output_dir.empty())
-      output_dir = (fs::path("results") / (fs::path(scenario_path).stem().string() + "_sweep")).string();
+      output_dir =
+          (fs::path("results") / (fs::path(scenario_path).stem().string() + "_sweep")).string();
     const nmpc::SweepPlan plan =
         nmpc::MakeSweepPlan(scenario_path, output_dir, grids, ParseOverrides(sets), sampling);
     const std::string self = SelfExecutable("nmpc-sim");
     if (!emit_jobs.empty()) {
       nmpc::EmitSweepJobs(self, plan, force, emit_jobs);
-      const auto runnable = std::count_if(plan.points.begin(), plan.points.end(),
-                                          [](const nmpc::SweepPoint& p) { return p.invalid.empty(); });
+      const auto runnable =
+          std::count_if(plan.points.begin(), plan.points.end(),
+                        [](const nmpc::SweepPoint& p) { return p.invalid.empty(); });
       if (!quiet) {
-        std::cout << fmt::format("{} commands written to {}; afterwards: nmpc-sim sweep --collect {}\n",
-                                 runnable, emit_jobs, output_dir);
+        std::cout << fmt::format(
+            "{} commands written to {}; afterwards: nmpc-sim sweep --collect {}\n", runnable,
+            emit_jobs, output_dir);
         if (runnable < static_cast<long>(plan.points.size()))
-          std::cout << fmt::format("  {} drawn points are invalid and have no command (see {}/logs)\n",
-                                   plan.points.size() - runnable, output_dir);
+          std::cout << fmt::format(
+              "  {} drawn points are invalid and have no command (see {}/logs)\n",
+              plan.points.size() - runnable, output_dir);
       }
       return kExitOk;
     }
@@ -204,7 +208,8 @@ int main(int argc, char** argv) {
     cmd->add_option("scenario", scenario_path, "scenario YAML file")->required();
     cmd->add_option("--set", sets, "override a scenario key: key.path=value (YAML value)");
     if (writes) {
-      cmd->add_option("-o,--output", output_dir, "results directory (default results/<scenario stem>)");
+      cmd->add_option("-o,--output", output_dir,
+                      "results directory (default results/<scenario stem>)");
       cmd->add_flag("--force", force, "replace an existing non-empty results directory");
       cmd->add_flag("-q,--quiet", quiet, "print nothing but errors");
       cmd->add_flag("--allow-degraded", allow_degraded,
@@ -214,14 +219,16 @@ int main(int argc, char** argv) {
   };
   CLI::App* run = app.add_subcommand("run", "simulate a closed loop and write its results");
   add_common(run, true);
-  CLI::App* trajopt = app.add_subcommand("trajopt", "optimise a trajectory, replay it open loop and stabilized");
+  CLI::App* trajopt =
+      app.add_subcommand("trajopt", "optimise a trajectory, replay it open loop and stabilized");
   add_common(trajopt, true);
   CLI::App* validate = app.add_subcommand("validate", "check a scenario and report every error");
   add_common(validate, false);
   bool dump = false;
   validate->add_flag("--dump", dump, "print the resolved scenario (every default filled in)");
 
-  CLI::App* keys = app.add_subcommand("keys", "print every scenario key (type, default, meaning) as a Markdown table");
+  CLI::App* keys = app.add_subcommand(
+      "keys", "print every scenario key (type, default, meaning) as a Markdown table");
   CLI::App* sweep = app.add_subcommand(
       "sweep",
       "run the cartesian product of --grid values and/or --samples random draws of --vary keys, "
@@ -237,7 +244,8 @@ int main(int argc, char** argv) {
       "  @FILE              a YAML file holding a list, one value per element\n"
       "MONTE CARLO (--samples N --seed S --vary KEY=DIST, DIST normal(mean, std), uniform(a, b)\n"
       "or choice(v1, v2, ...)):\n"
-      "  sample i draws KEY from RandomStream(S, \"sample <i>: KEY\") and runs with a simulation.seed\n"
+      "  sample i draws KEY from RandomStream(S, \"sample <i>: KEY\") and runs with a "
+      "simulation.seed\n"
       "  derived from S and i (unless --set/--grid gives it); with --grid: grid x samples, the\n"
       "  same draws at every grid point. A distribution whose centre, (uniform) ends or (choice)\n"
       "  values are not valid is refused; a normal draw outside the valid range is an 'invalid'\n"
@@ -263,9 +271,10 @@ int main(int argc, char** argv) {
   std::string seed_text;
   CLI::Option* seed_option = sweep->add_option(
       "--seed", seed_text, "seed of the random samples, an integer 0 to 2^64 - 1 (default 1)");
-  sweep->add_option("--vary", varies,
-                    "KEY=normal(mean, std), KEY=uniform(a, b) or KEY=choice(v1, ...): draw KEY per sample "
-                    "(repeatable)");
+  sweep->add_option(
+      "--vary", varies,
+      "KEY=normal(mean, std), KEY=uniform(a, b) or KEY=choice(v1, ...): draw KEY per sample "
+      "(repeatable)");
   CLI::Option* jobs_option =
       sweep->add_option("-j,--jobs", jobs, "points run at once, 1 or more (default: all cores)");
   sweep->add_option("-o,--output", output_dir, "sweep directory (default results/<stem>_sweep)");
@@ -276,7 +285,8 @@ int main(int argc, char** argv) {
   sweep->add_option("--emit-jobs", emit_jobs,
                     "write one command line per point to this file instead of running "
                     "(for GNU parallel or a Slurm array); gather with --collect");
-  sweep->add_option("--collect", collect_dir, "gather the finished points of DIR into DIR/sweep.csv");
+  sweep->add_option("--collect", collect_dir,
+                    "gather the finished points of DIR into DIR/sweep.csv");
 
   try {
     app.parse(argc, argv);
@@ -291,8 +301,8 @@ int main(int argc, char** argv) {
   if (*sweep)
     return RunSweepCommand(scenario_path, grids, sets, sampling, seed_text, varies,
                            samples_option->count() > 0, seed_option->count() > 0, jobs,
-                           jobs_option->count() > 0, output_dir,
-                           force, quiet, allow_degraded, emit_jobs, collect_dir);
+                           jobs_option->count() > 0, output_dir, force, quiet, allow_degraded,
+                           emit_jobs, collect_dir);
 
   nmpc::Scenario scenario;
   const auto load_start = std::chrono::steady_clock::now();
@@ -314,7 +324,8 @@ int main(int argc, char** argv) {
 
   if (*run || *trajopt) {
     if (*run && !scenario.controller) {
-      std::cerr << "error: " << scenario_path << ": 'run' needs a controller section (use 'trajopt' for a trajopt scenario)\n";
+      std::cerr << "error: " << scenario_path
+                << ": 'run' needs a controller section (use 'trajopt' for a trajopt scenario)\n";
       return kExitBadInput;
     }
     if (*trajopt && !scenario.trajopt) {
@@ -334,7 +345,8 @@ int main(int argc, char** argv) {
         last = p.wall_s;
         const double span = p.t_end > p.t0 ? p.t_end - p.t0 : 1.0;
         const double eta = p.eta_s();
-        std::fprintf(stderr, "\r\033[K  t = %.3f / %.3f s (%3.0f%%)  solves %d  failures %d  ETA %s", p.t,
+        std::fprintf(stderr,
+                     "\r\033[K  t = %.3f / %.3f s (%3.0f%%)  solves %d  failures %d  ETA %s", p.t,
                      p.t_end, 100.0 * (p.t - p.t0) / span, p.solves, p.failures,
                      eta < 0.0 ? "--" : fmt::format("{:.1f} s", eta).c_str());
       };
@@ -345,9 +357,12 @@ int main(int argc, char** argv) {
       if (tty) std::fprintf(stderr, "\r\033[K");
       if (!quiet) std::cout << report.brief << "\n  results: " << report.output_dir << "\n";
       switch (report.status) {
-        case nmpc::RunStatus::kOk: return kExitOk;
-        case nmpc::RunStatus::kDegraded: return allow_degraded ? kExitOk : kExitDegraded;
-        case nmpc::RunStatus::kFailed: return kExitRunFailed;
+        case nmpc::RunStatus::kOk:
+          return kExitOk;
+        case nmpc::RunStatus::kDegraded:
+          return allow_degraded ? kExitOk : kExitDegraded;
+        case nmpc::RunStatus::kFailed:
+          return kExitRunFailed;
       }
       return kExitRunFailed;
     } catch (const std::exception& e) {

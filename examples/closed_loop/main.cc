@@ -24,8 +24,8 @@ int main() {
   nmpc::NmpcControllerOptions options;
   options.method = "direct_transcription";
   problem.nh = 2;
-  auto reference = std::make_shared<nmpc::ConstantReference>(
-      2, 1, Eigen::VectorXd::Zero(2), Eigen::VectorXd::Zero(1));
+  auto reference = std::make_shared<nmpc::ConstantReference>(2, 1, Eigen::VectorXd::Zero(2),
+                                                             Eigen::VectorXd::Zero(1));
   nmpc::NmpcController controller(problem, reference, options);
 
   nmpc::SimulatorOptions sim;

@@ -21,11 +21,11 @@
 #include "nmpc_sim/models/plant.h"
 
 struct BallAndBeamParameters {
-  double m = 0.05;     ///< kg, ball mass
-  double R = 0.01;     ///< m, ball radius
-  double Jb = 2e-6;    ///< kg m^2, ball inertia (2/5 m R^2)
-  double J = 0.02;     ///< kg m^2, beam inertia
-  double g = 9.81;     ///< m/s^2
+  double m = 0.05;   ///< kg, ball mass
+  double R = 0.01;   ///< m, ball radius
+  double Jb = 2e-6;  ///< kg m^2, ball inertia (2/5 m R^2)
+  double J = 0.02;   ///< kg m^2, beam inertia
+  double g = 9.81;   ///< m/s^2
 };
 
 struct BallAndBeamModel {

@@ -37,8 +37,10 @@ struct DuffingModel {
             nmpc::NonNegativeRange({"c", p.c, "N s/m", "viscous damping"})};
   }
   static bool Assign(const std::string& name, double v, Parameters* p) {
-    if (name == "m") p->m = v; else if (name == "k") p->k = v;
-    else if (name == "beta") p->beta = v; else if (name == "c") p->c = v;
+    if (name == "m") p->m = v;
+    else if (name == "k") p->k = v;
+    else if (name == "beta") p->beta = v;
+    else if (name == "c") p->c = v;
     else return false;
     return true;
   }

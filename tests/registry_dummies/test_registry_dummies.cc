@@ -18,6 +18,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "../unit/test_support.h"
 #include "dummy_plant.h"
 #include "dummy_transcription.h"
 #include "nmpc_sim/models/plant_factory.h"
@@ -26,13 +27,18 @@
 #include "nmpc_sim/runner/run_scenario.h"
 #include "nmpc_sim/runner/run_trajopt.h"
 #include "nmpc_sim/scenario/scenario_io.h"
-#include "../unit/test_support.h"
 
 namespace {
 
 // The two registration lines.
-const bool kPlantRegistered = (nmpc::RegisterPlant(nmpc::CompiledPlant<dummies::DuffingModel>("dummy: forced Duffing oscillator")), true);
-const bool kMethodRegistered = (nmpc::RegisterTranscription(nmpc::TranscriptionClass<dummies::RenamedDirectTranscription>("dummy: direct transcription renamed", dummies::RenamedDirectTranscription::Capabilities())), true);
+const bool kPlantRegistered = (nmpc::RegisterPlant(nmpc::CompiledPlant<dummies::DuffingModel>(
+                                   "dummy: forced Duffing oscillator")),
+                               true);
+const bool kMethodRegistered =
+    (nmpc::RegisterTranscription(nmpc::TranscriptionClass<dummies::RenamedDirectTranscription>(
+         "dummy: direct transcription renamed",
+         dummies::RenamedDirectTranscription::Capabilities())),
+     true);
 
 namespace fs = std::filesystem;
 const fs::path kSource = NMPC_SIM_SOURCE_DIR;
@@ -101,8 +107,10 @@ TEST_CASE("the dummies are registered and documented by nmpc-sim keys", "[dummie
     CHECK(keys.find(std::string("| dummy_duffing | `") + p + "` |") != std::string::npos);
 }
 
-TEST_CASE("the factory builds the dummy transcription and enforces its registration's "
-          "capabilities, not its class's", "[dummies]") {
+TEST_CASE(
+    "the factory builds the dummy transcription and enforces its registration's "
+    "capabilities, not its class's",
+    "[dummies]") {
   auto plant = nmpc::MakePlant("dummy_duffing", {{"beta", 0.5}});
   CHECK(plant->type_name() == "dummy_duffing");
   nmpc::OptimalControlProblem p;
@@ -128,17 +136,20 @@ TEST_CASE("the factory builds the dummy transcription and enforces its registrat
   CHECK(nmpc::MethodsWith(&nmpc::TranscriptionCapabilities::state_bounds).find("dummy_direct") !=
         std::string::npos);
   // A second registration under a taken name is refused.
-  CHECK_THROWS_WITH(nmpc::RegisterTranscription(nmpc::TranscriptionClass<dummies::RenamedDirectTranscription>("again", {})),
+  CHECK_THROWS_WITH(nmpc::RegisterTranscription(
+                        nmpc::TranscriptionClass<dummies::RenamedDirectTranscription>("again", {})),
                     Catch::Contains("registered already"));
 }
 
 TEST_CASE("the scenario path validates the dummy transcription by its registration", "[dummies]") {
   const std::string dt = (kSource / "scenarios/pendulum_nmpc_dt.yaml").string();
   CHECK(ScenarioErrors(dt, {"controller.method=dummy_direct"}).empty());
-  const std::string threads = ScenarioErrors(dt, {"controller.method=dummy_direct", "controller.threads=2"});
+  const std::string threads =
+      ScenarioErrors(dt, {"controller.method=dummy_direct", "controller.threads=2"});
   CHECK(threads.find("controller.threads") != std::string::npos);
   CHECK(threads.find("dummy_direct evaluates on one thread") != std::string::npos);
-  const std::string sqp = ScenarioErrors(dt, {"controller.method=dummy_direct", "controller.solver=sqp"});
+  const std::string sqp =
+      ScenarioErrors(dt, {"controller.method=dummy_direct", "controller.solver=sqp"});
   CHECK(sqp.find("found method dummy_direct") != std::string::npos);
   const std::string bounds =
       ScenarioErrors(dt, {"controller.method=dummy_direct", "controller.initial_state=bounds"});
@@ -148,7 +159,8 @@ TEST_CASE("the scenario path validates the dummy transcription by its registrati
 TEST_CASE("the dummy transcription closes the loop as the method it renames", "[dummies]") {
   const std::string path = (kSource / "scenarios/pendulum_nmpc_dt.yaml").string();
   const nmpc::Scenario dt = nmpc::LoadScenario(path);
-  const nmpc::Scenario dummy = nmpc::LoadScenario(path, {nmpc::ParseOverride("controller.method=dummy_direct")});
+  const nmpc::Scenario dummy =
+      nmpc::LoadScenario(path, {nmpc::ParseOverride("controller.method=dummy_direct")});
   const fs::path a = nmpc_test::FreshDir("nmpc_sim_dummies_", "dt");
   const fs::path b = nmpc_test::FreshDir("nmpc_sim_dummies_", "dummy");
   const nmpc::RunReport ra = nmpc::RunScenario(dt, {a.string(), false, {}});

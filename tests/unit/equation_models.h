@@ -52,7 +52,7 @@ inline nmpc::EquationsSpec Acrobot() {
   nmpc::EquationsSpec s;
   s.states = {"q1", "q2", "dq1", "dq2"};
   s.controls = {"tau"};
-  s.params = {{"m1", 1.0}, {"m2", 1.0}, {"l1", 1.0},  {"lc1", 0.5},
+  s.params = {{"m1", 1.0},  {"m2", 1.0},   {"l1", 1.0},  {"lc1", 0.5},
               {"lc2", 1.0}, {"I1", 0.333}, {"I2", 1.33}, {"g", 9.81}};
   s.defines = {
       {"c2", "cos(q2)"},
@@ -63,8 +63,9 @@ inline nmpc::EquationsSpec Acrobot() {
       {"m11", "I1 + I2 + m2 * l1 * l1 + 2 * a * c2"},
       {"m12", "I2 + a * c2"},
       {"m22", "I2"},
-      {"h1", "-m1 * g * lc1 * s1 - m2 * g * (l1 * s1 + lc2 * s12) - "
-             "(-2 * a * s2 * dq2 * dq1 - a * s2 * dq2 * dq2)"},
+      {"h1",
+       "-m1 * g * lc1 * s1 - m2 * g * (l1 * s1 + lc2 * s12) - "
+       "(-2 * a * s2 * dq2 * dq1 - a * s2 * dq2 * dq2)"},
       {"h2", "-m2 * g * lc2 * s12 + tau - a * s2 * dq1 * dq1"},
       {"det", "m11 * m22 - m12 * m12"},
   };
@@ -79,8 +80,8 @@ inline nmpc::EquationsSpec Quadcopter() {
   nmpc::EquationsSpec s;
   s.states = {"x", "y", "z", "phi", "theta", "psi", "dx", "dy", "dz", "dphi", "dtheta", "dpsi"};
   s.controls = {"u1", "u2", "u3", "u4"};
-  s.params = {{"Ixx", 1.0}, {"Iyy", 1.0}, {"Izz", 2.0},     {"k", 1.0},
-              {"b", 0.5},   {"l", 1.0 / 3}, {"m", 2.0}, {"g", 9.81}};
+  s.params = {{"Ixx", 1.0}, {"Iyy", 1.0},   {"Izz", 2.0}, {"k", 1.0},
+              {"b", 0.5},   {"l", 1.0 / 3}, {"m", 2.0},   {"g", 9.81}};
   s.defines = {
       {"cphi", "cos(phi)"},
       {"sphi", "sin(phi)"},

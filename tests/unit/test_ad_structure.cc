@@ -75,32 +75,70 @@ struct OneFunctionModel : TestModelBase {
   template <typename T>
   static void Rhs(const Parameters& p, const Eigen::Matrix<T, 2, 1>& x,
                   const Eigen::Matrix<T, 1, 1>& u, double, Eigen::Matrix<T, 2, 1>* xdot) {
-    using std::abs, std::acos, std::asin, std::atan, std::atan2, std::cos, std::cosh,
-        std::exp, std::hypot, std::log, std::max, std::min, std::pow, std::sin, std::sinh,
-        std::sqrt, std::tan, std::tanh;
+    using std::abs, std::acos, std::asin, std::atan, std::atan2, std::cos, std::cosh, std::exp,
+        std::hypot, std::log, std::max, std::min, std::pow, std::sin, std::sinh, std::sqrt,
+        std::tan, std::tanh;
     const T& a = x(0);
     const T& b = x(1);
     T r;
     switch (p.function) {
-      case 0: r = sin(a); break;
-      case 1: r = cos(a); break;
-      case 2: r = tan(a); break;
-      case 3: r = asin(a); break;
-      case 4: r = acos(a); break;
-      case 5: r = atan(a); break;
-      case 6: r = sinh(a); break;
-      case 7: r = cosh(a); break;
-      case 8: r = tanh(a); break;
-      case 9: r = exp(a); break;
-      case 10: r = log(a); break;
-      case 11: r = sqrt(a); break;
-      case 12: r = abs(a); break;
-      case 13: r = atan2(a, b); break;
-      case 14: r = pow(a, b); break;
-      case 15: r = hypot(a, b); break;
-      case 16: r = min(a, b); break;
-      case 17: r = max(a, b); break;
-      default: r = pow(a, p.exponent); break;  // 18: x^c
+      case 0:
+        r = sin(a);
+        break;
+      case 1:
+        r = cos(a);
+        break;
+      case 2:
+        r = tan(a);
+        break;
+      case 3:
+        r = asin(a);
+        break;
+      case 4:
+        r = acos(a);
+        break;
+      case 5:
+        r = atan(a);
+        break;
+      case 6:
+        r = sinh(a);
+        break;
+      case 7:
+        r = cosh(a);
+        break;
+      case 8:
+        r = tanh(a);
+        break;
+      case 9:
+        r = exp(a);
+        break;
+      case 10:
+        r = log(a);
+        break;
+      case 11:
+        r = sqrt(a);
+        break;
+      case 12:
+        r = abs(a);
+        break;
+      case 13:
+        r = atan2(a, b);
+        break;
+      case 14:
+        r = pow(a, b);
+        break;
+      case 15:
+        r = hypot(a, b);
+        break;
+      case 16:
+        r = min(a, b);
+        break;
+      case 17:
+        r = max(a, b);
+        break;
+      default:
+        r = pow(a, p.exponent);
+        break;  // 18: x^c
     }
     (*xdot)(0) = r;
     (*xdot)(1) = u(0);
@@ -110,7 +148,7 @@ struct OneFunctionModel : TestModelBase {
 // The table's answer for function `f` at (a, b) (b unused by the unary ones).
 nmpc::expr::Binary Table(int f, double a, double b, double exponent) {
   using namespace nmpc::expr;
-  Unary (*const unary[])(double) = {SinD, CosD, TanD,  AsinD, AcosD, AtanD, SinhD,
+  Unary (*const unary[])(double) = {SinD,  CosD,  TanD, AsinD, AcosD, AtanD, SinhD,
                                     CoshD, TanhD, ExpD, LogD,  SqrtD, AbsD};
   if (f <= 12) {
     const Unary r = unary[f](a);
@@ -182,7 +220,8 @@ TEST_CASE("a branch the structure probe never takes still has its derivatives", 
 TEST_CASE("built-in plants keep their sparse structure (they do not branch)", "[models][ad]") {
   // A false branch detection would make every structure dense.
   const nmpc::AutoDiffPlant<nmpc::QuadcopterModel> quadcopter;
-  CHECK(nmpc::NonlinearVariables(quadcopter).size() == 10);  // of 16: phi theta psi, p q r, 4 rotors
+  CHECK(nmpc::NonlinearVariables(quadcopter).size() ==
+        10);  // of 16: phi theta psi, p q r, 4 rotors
   const nmpc::AutoDiffPlant<nmpc::PendulumModel> pendulum;
   CHECK(nmpc::NonlinearVariables(pendulum) == std::vector<int>{0});  // sin(theta) only
   const nmpc::AutoDiffPlant<nmpc::PlanarQuadrotorModel> planar;
@@ -190,8 +229,9 @@ TEST_CASE("built-in plants keep their sparse structure (they do not branch)", "[
 }
 
 TEST_CASE("a model that declares kTimeInvariant but reads t is refused", "[models][ad]") {
-  CHECK_THROWS_WITH(nmpc::AutoDiffPlant<LyingTimeInvariantModel>(),
-                    Catch::Contains("declares kTimeInvariant but its right-hand side changes with t"));
+  CHECK_THROWS_WITH(
+      nmpc::AutoDiffPlant<LyingTimeInvariantModel>(),
+      Catch::Contains("declares kTimeInvariant but its right-hand side changes with t"));
 }
 
 TEST_CASE("every elementary function on every AD type is the table's, edges included",
@@ -202,21 +242,67 @@ TEST_CASE("every elementary function on every AD type is the table's, edges incl
     double exponent = 2.0;
   };
   const std::vector<Case> cases = {
-      {0, 0.0, 0}, {0, 0.7, 0}, {0, -2.0, 0}, {1, 0.0, 0}, {1, 2.5, 0}, {2, 0.0, 0}, {2, 1.2, 0},
-      {3, 0.0, 0}, {3, 0.5, 0}, {3, 1.0, 0}, {3, -1.0, 0}, {4, 0.3, 0}, {4, 1.0, 0}, {4, -1.0, 0},
-      {5, 0.0, 0}, {5, 3.0, 0}, {6, 0.0, 0}, {6, 1.5, 0}, {7, 0.0, 0}, {7, -1.5, 0}, {8, 0.0, 0},
-      {8, 2.0, 0}, {9, 0.0, 0}, {9, -3.0, 0}, {10, 1.0, 0}, {10, 0.3, 0}, {10, 0.0, 0},
-      {11, 4.0, 0}, {11, 0.0, 0}, {12, 0.0, 0}, {12, -2.0, 0}, {12, 3.0, 0},
+      {0, 0.0, 0},
+      {0, 0.7, 0},
+      {0, -2.0, 0},
+      {1, 0.0, 0},
+      {1, 2.5, 0},
+      {2, 0.0, 0},
+      {2, 1.2, 0},
+      {3, 0.0, 0},
+      {3, 0.5, 0},
+      {3, 1.0, 0},
+      {3, -1.0, 0},
+      {4, 0.3, 0},
+      {4, 1.0, 0},
+      {4, -1.0, 0},
+      {5, 0.0, 0},
+      {5, 3.0, 0},
+      {6, 0.0, 0},
+      {6, 1.5, 0},
+      {7, 0.0, 0},
+      {7, -1.5, 0},
+      {8, 0.0, 0},
+      {8, 2.0, 0},
+      {9, 0.0, 0},
+      {9, -3.0, 0},
+      {10, 1.0, 0},
+      {10, 0.3, 0},
+      {10, 0.0, 0},
+      {11, 4.0, 0},
+      {11, 0.0, 0},
+      {12, 0.0, 0},
+      {12, -2.0, 0},
+      {12, 3.0, 0},
       // atan2(y, x) on both axes (never atan(y / x)), in every quadrant, at 0.
-      {13, 0.0, 1.0}, {13, 1.0, 0.0}, {13, 0.0, -1.0}, {13, -1.0, 0.0}, {13, 0.3, -0.8},
+      {13, 0.0, 1.0},
+      {13, 1.0, 0.0},
+      {13, 0.0, -1.0},
+      {13, -1.0, 0.0},
+      {13, 0.3, -0.8},
       {13, 0.0, 0.0},
-      {14, 2.0, 1.5}, {14, 0.5, -2.0}, {14, -1.0, 2.0}, {14, 0.0, 3.0},
-      {15, 3.0, 4.0}, {15, 0.0, 2.0}, {15, 0.0, 0.0},
-      {16, 1.0, 2.0}, {16, 2.0, 1.0}, {16, 1.0, 1.0}, {17, 1.0, 2.0}, {17, 2.0, 1.0}, {17, 1.0, 1.0},
-      {18, 0.0, 0, 0.5}, {18, 0.0, 0, 3.0}, {18, 2.0, 0, -1.0}, {18, -1.0, 0, 2.5},
-      {18, 0.0, 0, 2.0}, {18, -3.0, 0, 2.0}};
+      {14, 2.0, 1.5},
+      {14, 0.5, -2.0},
+      {14, -1.0, 2.0},
+      {14, 0.0, 3.0},
+      {15, 3.0, 4.0},
+      {15, 0.0, 2.0},
+      {15, 0.0, 0.0},
+      {16, 1.0, 2.0},
+      {16, 2.0, 1.0},
+      {16, 1.0, 1.0},
+      {17, 1.0, 2.0},
+      {17, 2.0, 1.0},
+      {17, 1.0, 1.0},
+      {18, 0.0, 0, 0.5},
+      {18, 0.0, 0, 3.0},
+      {18, 2.0, 0, -1.0},
+      {18, -1.0, 0, 2.5},
+      {18, 0.0, 0, 2.0},
+      {18, -3.0, 0, 2.0}};
   for (const Case& c : cases) {
-    INFO("function " << c.function << " at (" << c.a << ", " << c.b << "), exponent " << c.exponent);
+    INFO("function " << c.function << " at (" << c.a << ", " << c.b << "), exponent "
+                     << c.exponent);
     OneFunctionModel::Parameters p;
     p.function = c.function;
     p.exponent = c.exponent;

@@ -4,17 +4,17 @@
 #include <catch2/catch.hpp>
 
 #include "nmpc_sim/controllers/finite_horizon_lqr_controller.h"
+#include "nmpc_sim/controllers/lqr_controller.h"
 #include "nmpc_sim/controllers/nmpc_controller.h"
-#include "nmpc_sim/ocp/transcription_registry.h"
 #include "nmpc_sim/ocp/optimal_control_problem.h"
+#include "nmpc_sim/ocp/transcription_registry.h"
+#include "nmpc_sim/runner/controllers/nmpc_entry.h"
+#include "nmpc_sim/scenario/controller_registry.h"
 #include "nmpc_sim/scenario/scenario.h"
 #include "nmpc_sim/simulation/sampled_loop.h"
 #include "nmpc_sim/simulation/simulator.h"
 #include "nmpc_sim/solvers/ipopt_solver.h"
 #include "nmpc_sim/solvers/sqp_solver.h"
-#include "nmpc_sim/controllers/lqr_controller.h"
-#include "nmpc_sim/runner/controllers/nmpc_entry.h"
-#include "nmpc_sim/scenario/controller_registry.h"
 
 TEST_CASE("scenario defaults equal the library's defaults for every shared knob", "[defaults]") {
   const nmpc::NmpcSpec spec;

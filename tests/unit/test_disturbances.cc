@@ -2,13 +2,13 @@
 // cases of the double integrator, the exact timing of a step, the random
 // signal's statistics and its determinism under simulation.seed, and the
 // scenario keys end to end.
+#include <unistd.h>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <sstream>
-#include <unistd.h>
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
@@ -26,8 +26,8 @@ using namespace nmpc;
 namespace fs = std::filesystem;
 
 namespace {
-using nmpc_test::RunBinary;
 using nmpc_test::ReadText;
+using nmpc_test::RunBinary;
 
 // p' = v, v' = u: a disturbance a on v (or on u) gives v = a t, p = a t^2 / 2.
 std::shared_ptr<const Plant> DoubleIntegrator() {
@@ -72,9 +72,9 @@ SimulationResult Run(const DisturbedPlant& plant, Controller& controller, double
   return Simulate(plant, controller, Eigen::VectorXd::Zero(2), o);
 }
 
-
-fs::path FreshDir(const std::string& name) { return nmpc_test::FreshDir("nmpc_sim_disturb_", name); }
-
+fs::path FreshDir(const std::string& name) {
+  return nmpc_test::FreshDir("nmpc_sim_disturb_", name);
+}
 
 fs::path WriteScenario(const std::string& name, const std::string& text) {
   const fs::path p = FreshDir(name + "_yaml");
@@ -101,8 +101,8 @@ std::string DoubleIntegratorScenario(const std::string& disturbances, int seed =
 TEST_CASE("disturbance: a constant acceleration on v integrates to a t^2 / 2", "[disturbance]") {
   const double a = 0.7;
   for (const auto target : {Disturbance::Target::kState, Disturbance::Target::kControl}) {
-    Disturbance d = Make(target, target == Disturbance::Target::kState ? 1 : 0,
-                         Disturbance::Kind::kConstant);
+    Disturbance d =
+        Make(target, target == Disturbance::Target::kState ? 1 : 0, Disturbance::Kind::kConstant);
     d.value = a;
     const DisturbedPlant plant(DoubleIntegrator(), {d});
     ConstantController zero(Eigen::VectorXd::Zero(1));
@@ -134,10 +134,8 @@ TEST_CASE("disturbance: a step lands exactly at its time, between controller sam
   for (double dt : {0.1, 0.0}) {
     INFO("controller period " << dt);
     std::unique_ptr<Controller> c;
-    if (dt > 0)
-      c = std::make_unique<ZeroSampled>(dt);
-    else
-      c = std::make_unique<ConstantController>(Eigen::VectorXd::Zero(1));
+    if (dt > 0) c = std::make_unique<ZeroSampled>(dt);
+    else c = std::make_unique<ConstantController>(Eigen::VectorXd::Zero(1));
     const SimulationResult r = Run(plant, *c, 1.0);
     REQUIRE(r.ok);
     CHECK(std::abs(r.states.back()(1) - value * (1 - at)) < 1e-13);
@@ -231,7 +229,8 @@ TEST_CASE("disturbance: scenario keys: dist_ columns, summary, seeded determinis
   CHECK(summary["disturbances"][1]["target"] == "control");
   // The resolved scenario keeps the disturbances and reruns byte-identically.
   const fs::path rerun = FreshDir("rerun");
-  REQUIRE(RunBinary("run " + (o1 / "scenario.resolved.yaml").string() + " -o " + rerun.string()) == 0);
+  REQUIRE(RunBinary("run " + (o1 / "scenario.resolved.yaml").string() + " -o " + rerun.string()) ==
+          0);
   CHECK(ReadText(rerun / "trajectory.csv") == t1);
   // Without disturbances there are no dist_ columns and no summary entry.
   const fs::path none = WriteScenario("none", DoubleIntegratorScenario(""));
@@ -241,14 +240,16 @@ TEST_CASE("disturbance: scenario keys: dist_ columns, summary, seeded determinis
   CHECK_FALSE(nlohmann::json::parse(ReadText(on / "summary.json")).contains("disturbances"));
 }
 
-TEST_CASE("disturbance: a scenario's constant disturbance by state index matches the analytic drift",
-          "[disturbance][e2e]") {
+TEST_CASE(
+    "disturbance: a scenario's constant disturbance by state index matches the analytic drift",
+    "[disturbance][e2e]") {
   // Constant control zero, 0.5 m/s^2 on state 1 (v): p(1) = 0.25, v(1) = 0.5.
-  const fs::path s = WriteScenario(
-      "index", "name: di\nplant:\n  type: equations\n  states: [p, v]\n  controls: [u]\n"
-               "  equations: {p: v, v: u}\n  x0: [0, 0]\ncontroller: {type: constant, u: 0}\n"
-               "disturbances:\n  - {on: 1, kind: constant, value: 0.5}\n"
-               "simulation: {t_end: 1.0}\n");
+  const fs::path s =
+      WriteScenario("index",
+                    "name: di\nplant:\n  type: equations\n  states: [p, v]\n  controls: [u]\n"
+                    "  equations: {p: v, v: u}\n  x0: [0, 0]\ncontroller: {type: constant, u: 0}\n"
+                    "disturbances:\n  - {on: 1, kind: constant, value: 0.5}\n"
+                    "simulation: {t_end: 1.0}\n");
   const fs::path out = FreshDir("index_out");
   REQUIRE(RunBinary("run " + s.string() + " -o " + out.string()) == 0);
   const nlohmann::json summary = nlohmann::json::parse(ReadText(out / "summary.json"));
@@ -256,16 +257,18 @@ TEST_CASE("disturbance: a scenario's constant disturbance by state index matches
   CHECK(summary["final_state"]["v"].get<double>() == Approx(0.5).margin(1e-12));
 }
 
-TEST_CASE("study: the lemniscate with the controller's mass 10 % off and a wind gust tracks worse "
-          "than the ideal loop, every solve converged",
-          "[disturbance][e2e][nmpc]") {
+TEST_CASE(
+    "study: the lemniscate with the controller's mass 10 % off and a wind gust tracks worse "
+    "than the ideal loop, every solve converged",
+    "[disturbance][e2e][nmpc]") {
   const fs::path scenarios = fs::path(NMPC_SIM_SOURCE_DIR) / "scenarios";
   for (const std::string method : {"dt", "hs"}) {
     INFO(method);
     const fs::path ideal = FreshDir("ideal_" + method), study = FreshDir("mismatch_" + method);
     REQUIRE(RunBinary("run " + (scenarios / ("quad_lemniscate_" + method + ".yaml")).string() +
                       " -o " + ideal.string()) == 0);
-    REQUIRE(RunBinary("run " + (scenarios / ("quad_lemniscate_mismatch_" + method + ".yaml")).string() +
+    REQUIRE(RunBinary("run " +
+                      (scenarios / ("quad_lemniscate_mismatch_" + method + ".yaml")).string() +
                       " -o " + study.string()) == 0);
     const auto a = nlohmann::json::parse(ReadText(ideal / "summary.json"));
     const auto b = nlohmann::json::parse(ReadText(study / "summary.json"));
@@ -295,8 +298,9 @@ TEST_CASE("study: the lemniscate with the controller's mass 10 % off and a wind 
   }
 }
 
-TEST_CASE("disturbance: the controller's model never sees it: the first plan is the undisturbed one",
-          "[disturbance][e2e][nmpc]") {
+TEST_CASE(
+    "disturbance: the controller's model never sees it: the first plan is the undisturbed one",
+    "[disturbance][e2e][nmpc]") {
   // The first solve sees only x0 and the model: its plan is byte-identical
   // with and without a disturbance on the plant; the plans after it differ
   // (the plant drifted from what the model predicted).
@@ -305,7 +309,8 @@ TEST_CASE("disturbance: the controller's model never sees it: the first plan is 
   const fs::path plain = FreshDir("plans_plain"), pushed = FreshDir("plans_pushed");
   REQUIRE(RunBinary("run " + scenario + " -o " + plain.string() + " --set output.plans=true") == 0);
   REQUIRE(RunBinary("run " + scenario + " -o " + pushed.string() +
-                    " --set output.plans=true --set 'disturbances=[{on: omega, kind: constant, value: 0.5}]'") == 0);
+                    " --set output.plans=true --set 'disturbances=[{on: omega, kind: constant, "
+                    "value: 0.5}]'") == 0);
   std::istringstream a(ReadText(plain / "plans.csv")), b(ReadText(pushed / "plans.csv"));
   int first = 0, later_differ = 0;
   for (std::string la, lb; std::getline(a, la) && std::getline(b, lb);) {

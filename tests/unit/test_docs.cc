@@ -37,7 +37,8 @@ TEST_CASE("docs/scenarios.md lists exactly the keys the parser accepts", "[docs]
 TEST_CASE("every example in docs/scenarios.md validates", "[docs]") {
   const std::string doc = ReadDoc();
   int examples = 0;
-  for (size_t pos = doc.find("```yaml\n"); pos != std::string::npos; pos = doc.find("```yaml\n", pos)) {
+  for (size_t pos = doc.find("```yaml\n"); pos != std::string::npos;
+       pos = doc.find("```yaml\n", pos)) {
     const size_t start = pos + 8, stop = doc.find("```", start);
     REQUIRE(stop != std::string::npos);
     const std::string example = doc.substr(start, stop - start);
@@ -49,7 +50,10 @@ TEST_CASE("every example in docs/scenarios.md validates", "[docs]") {
   CHECK(examples >= 3);
 }
 
-TEST_CASE("the README names every shipped scenario and plant, and points at nothing outside the repository", "[docs]") {
+TEST_CASE(
+    "the README names every shipped scenario and plant, and points at nothing outside the "
+    "repository",
+    "[docs]") {
   namespace fs = std::filesystem;
   const fs::path root(NMPC_SIM_SOURCE_DIR);
   std::ifstream in(root / "README.md");

@@ -1,8 +1,8 @@
 // End to end: the nmpc-sim binary on shipped scenarios.
+#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -18,16 +18,13 @@
 namespace fs = std::filesystem;
 
 namespace {
-using nmpc_test::RunBinary;
-using nmpc_test::ReadText;
 using nmpc_test::Csv;
 using nmpc_test::ReadCsv;
+using nmpc_test::ReadText;
+using nmpc_test::RunBinary;
 const fs::path kSource = NMPC_SIM_SOURCE_DIR;
 
-
 fs::path FreshDir(const std::string& name) { return nmpc_test::FreshDir("nmpc_sim_e2e_", name); }
-
-
 
 }  // namespace
 
@@ -70,7 +67,8 @@ TEST_CASE("e2e: flatness feed-forward stays within 1e-3 m of the lemniscate", "[
   double worst = 0.0;
   for (const auto& row : csv.rows)
     for (const char* n : {"x", "y", "z"})
-      worst = std::max(worst, std::abs(row[csv.column(n)] - row[csv.column(std::string("ref_") + n)]));
+      worst =
+          std::max(worst, std::abs(row[csv.column(n)] - row[csv.column(std::string("ref_") + n)]));
   CHECK(worst < 1e-3);
   CHECK(csv.rows.back()[0] == 2.5);
 }
@@ -99,7 +97,8 @@ TEST_CASE("e2e: bad scenarios exit 2 and create nothing", "[e2e]") {
   CHECK(RunBinary("--version") == 0);
 }
 
-TEST_CASE("e2e: an existing results directory needs --force, and runs are byte-identical", "[e2e]") {
+TEST_CASE("e2e: an existing results directory needs --force, and runs are byte-identical",
+          "[e2e]") {
   const fs::path out = FreshDir("force");
   const std::string scenario = (kSource / "scenarios/quad_lemniscate_feedforward.yaml").string();
   REQUIRE(RunBinary("run " + scenario + " -o " + out.string()) == 0);
@@ -110,7 +109,8 @@ TEST_CASE("e2e: an existing results directory needs --force, and runs are byte-i
   CHECK(RunBinary("run " + scenario + " -o -") == 2);
   // nothing but the results: no staging folders left beside them
   for (const auto& e : fs::directory_iterator(out.parent_path()))
-    CHECK(e.path().filename().string().find(out.filename().string() + ".staging") == std::string::npos);
+    CHECK(e.path().filename().string().find(out.filename().string() + ".staging") ==
+          std::string::npos);
 }
 
 TEST_CASE("e2e: quadcopter NMPC tracks the lemniscate with every solve succeeding", "[e2e][nmpc]") {
@@ -184,10 +184,10 @@ TEST_CASE("e2e: controller.threads leaves the quadcopter closed loop byte-identi
         (kSource / (std::string("scenarios/quad_lemniscate_") + method + ".yaml")).string();
     const fs::path one = FreshDir(std::string("threads1_") + method),
                    two = FreshDir(std::string("threads2_") + method);
-    REQUIRE(RunBinary("run " + scenario + " -o " + one.string() + " -q --set controller.threads=1") ==
-            0);
-    REQUIRE(RunBinary("run " + scenario + " -o " + two.string() + " -q --set controller.threads=2") ==
-            0);
+    REQUIRE(RunBinary("run " + scenario + " -o " + one.string() +
+                      " -q --set controller.threads=1") == 0);
+    REQUIRE(RunBinary("run " + scenario + " -o " + two.string() +
+                      " -q --set controller.threads=2") == 0);
     INFO(method);
     CHECK(ReadText(one / "trajectory.csv") == ReadText(two / "trajectory.csv"));
     const auto summary = nlohmann::json::parse(ReadText(two / "summary.json"));
@@ -258,11 +258,13 @@ TEST_CASE("e2e: scenario.resolved.yaml reruns byte-identically from another dire
             "simulation: {t_end: 2}\n";
   }
   const fs::path first = FreshDir("resolved_first"), second = FreshDir("resolved_second");
-  REQUIRE(RunBinary("run " + (dir / "pendulum_table.yaml").string() + " -o " + first.string()) == 0);
+  REQUIRE(RunBinary("run " + (dir / "pendulum_table.yaml").string() + " -o " + first.string()) ==
+          0);
 
   const std::string resolved = ReadText(first / "scenario.resolved.yaml");
   INFO(resolved);
-  CHECK_THAT(resolved, Catch::Contains((fs::absolute(dir) / "tables" / "ref.csv").lexically_normal().string()));
+  CHECK_THAT(resolved, Catch::Contains(
+                           (fs::absolute(dir) / "tables" / "ref.csv").lexically_normal().string()));
   for (const char* p : {"m:", "g:", "L:", "b: 0.1"}) CHECK_THAT(resolved, Catch::Contains(p));
 
   // Rerun the copy from an unrelated working directory.
@@ -323,14 +325,16 @@ TEST_CASE("e2e: scenario.resolved.yaml reruns byte-identically from another dire
   }
 }
 
-TEST_CASE("e2e: the quadcopter's position RMSE is in metres and the planar quadrotor's too", "[e2e]") {
+TEST_CASE("e2e: the quadcopter's position RMSE is in metres and the planar quadrotor's too",
+          "[e2e]") {
   const fs::path out = FreshDir("rmse_units");
-  REQUIRE(RunBinary("run " + (kSource / "scenarios/quad_lemniscate_feedforward.yaml").string() + " -o " +
-                    out.string()) == 0);
+  REQUIRE(RunBinary("run " + (kSource / "scenarios/quad_lemniscate_feedforward.yaml").string() +
+                    " -o " + out.string()) == 0);
   const nlohmann::json s = nlohmann::json::parse(ReadText(out / "summary.json"));
   REQUIRE(s["tracking_rmse"].contains("position"));
   CHECK(s["tracking_rmse_units"]["position"] == "m");
-  const double x = s["tracking_rmse"]["x"], y = s["tracking_rmse"]["y"], z = s["tracking_rmse"]["z"];
+  const double x = s["tracking_rmse"]["x"], y = s["tracking_rmse"]["y"],
+               z = s["tracking_rmse"]["z"];
   CHECK(s["tracking_rmse"]["position"].get<double>() == Approx(std::sqrt(x * x + y * y + z * z)));
 }
 
@@ -353,9 +357,8 @@ TEST_CASE("e2e: planar quadrotor trajopt replays what each method planned", "[e2
        {"hermite_simpson", "direct_transcription", "direct_shooting", "hs_zero_order"}) {
     INFO(method);
     const fs::path out = FreshDir("pq_trajopt_" + method);
-    const std::string set = method == "hs_zero_order"
-                                ? "--set trajopt.control_hold=zero_order"
-                                : "--set trajopt.method=" + method;
+    const std::string set = method == "hs_zero_order" ? "--set trajopt.control_hold=zero_order"
+                                                      : "--set trajopt.method=" + method;
     REQUIRE(RunBinary("trajopt " + scenario.string() + " " + set + " -o " + out.string()) == 0);
     const auto summary = nlohmann::json::parse(ReadText(out / "summary.json"));
     CHECK(summary["status"] == "ok");
@@ -390,13 +393,14 @@ TEST_CASE("e2e: trajopt status: failed plan, degraded replay, saturation recorde
   const std::string scenario = (kSource / "scenarios/planar_quadrotor_trajopt.yaml").string();
   // A plan stopped by its iteration limit: failed, exit 1.
   const fs::path failed = FreshDir("pq_trajopt_failed");
-  CHECK(RunBinary("trajopt " + scenario + " --set trajopt.ipopt.max_iter=2 -o " + failed.string()) ==
-        1);
+  CHECK(RunBinary("trajopt " + scenario + " --set trajopt.ipopt.max_iter=2 -o " +
+                  failed.string()) == 1);
   CHECK(nlohmann::json::parse(ReadText(failed / "summary.json"))["status"] == "failed");
   // A coarse plan riding a velocity bound dx <= 0.8: the plan succeeds, but
   // between the knots the stabilized replay leaves the bound, and its LQR
   // saturates on the way: degraded, exit 3 (0 with --allow-degraded).
-  const std::string degrade = " --set trajopt.N=10 --set 'trajopt.x_upper=[.inf,.inf,.inf,0.8,.inf,.inf]'";
+  const std::string degrade =
+      " --set trajopt.N=10 --set 'trajopt.x_upper=[.inf,.inf,.inf,0.8,.inf,.inf]'";
   const fs::path degraded = FreshDir("pq_trajopt_degraded");
   CHECK(RunBinary("trajopt " + scenario + degrade + " -o " + degraded.string()) == 3);
   const auto summary = nlohmann::json::parse(ReadText(degraded / "summary.json"));
@@ -418,14 +422,15 @@ TEST_CASE("e2e: trajopt status: failed plan, degraded replay, saturation recorde
     }
   CHECK(at_bound >= saturation["saturated_samples"].get<int>());
   const fs::path allowed = FreshDir("pq_trajopt_allowed");
-  CHECK(RunBinary("trajopt " + scenario + degrade + " --allow-degraded -o " + allowed.string()) == 0);
+  CHECK(RunBinary("trajopt " + scenario + degrade + " --allow-degraded -o " + allowed.string()) ==
+        0);
 }
 
 TEST_CASE("e2e: an LQR with u_lower / u_upper saturates and records it", "[e2e][lqr]") {
   const fs::path out = FreshDir("lqr_saturated");
   REQUIRE(RunBinary("run " + (kSource / "scenarios/planar_quadrotor_lqr_continuous.yaml").string() +
-                    " --set controller.u_lower=-10 --set controller.u_upper=10 -o " + out.string()) ==
-          0);
+                    " --set controller.u_lower=-10 --set controller.u_upper=10 -o " +
+                    out.string()) == 0);
   const auto summary = nlohmann::json::parse(ReadText(out / "summary.json"));
   const auto& saturation = summary["saturation"];
   CHECK(saturation["saturated_samples"].get<int>() > 0);
@@ -439,7 +444,8 @@ TEST_CASE("e2e: an LQR with u_lower / u_upper saturates and records it", "[e2e][
     }
   // The unclipped law asks for u1 = -21.2 at t = 0; clipped, it still returns to hover.
   CHECK(saturation["max_excess"]["u1"].get<double>() > 10.0);
-  for (const auto& [name, value] : summary["final_state"].items()) CHECK(std::abs(value.get<double>()) < 1e-3);
+  for (const auto& [name, value] : summary["final_state"].items())
+    CHECK(std::abs(value.get<double>()) < 1e-3);
   // An unclipped LQR records no saturation.
   const fs::path plain = FreshDir("lqr_plain");
   REQUIRE(RunBinary("run " + (kSource / "scenarios/planar_quadrotor_lqr_continuous.yaml").string() +
@@ -470,7 +476,10 @@ TEST_CASE("e2e: a direct-transcription plan and its open-loop replay differ by R
   CHECK(gap[1] / gap[2] < 25.0);
 }
 
-TEST_CASE("e2e: controller.model: a mismatched model is what the controller believes, recorded beside the plant", "[e2e]") {
+TEST_CASE(
+    "e2e: controller.model: a mismatched model is what the controller believes, recorded beside "
+    "the plant",
+    "[e2e]") {
   const std::string scenario = (kSource / "scenarios/quad_lemniscate_hs.yaml").string();
   const fs::path nominal = FreshDir("model_nominal"), heavy = FreshDir("model_heavy");
   REQUIRE(RunBinary("run " + scenario + " -o " + nominal.string()) == 0);
@@ -491,24 +500,33 @@ TEST_CASE("e2e: controller.model: a mismatched model is what the controller beli
   const double ua = ta.rows[0][ta.column("ref_u1")], ub = tb.rows[0][tb.column("ref_u1")];
   CHECK(ub > 1.1 * ua);  // thrust scales with m; the torque terms do not
   CHECK(ub < 1.3 * ua);
-  CHECK(b["tracking_rmse"]["position"].get<double>() > 2 * a["tracking_rmse"]["position"].get<double>());
+  CHECK(b["tracking_rmse"]["position"].get<double>() >
+        2 * a["tracking_rmse"]["position"].get<double>());
   CHECK(b["tracking_rmse"]["position"].get<double>() < 1.0);
   // The resolved scenario keeps the model and reruns to the same trajectory.
   CHECK_THAT(ReadText(heavy / "scenario.resolved.yaml"), Catch::Contains("model:"));
 }
 
-TEST_CASE("e2e: controller.model of another type: the pendulum as equations controls the built-in pendulum", "[e2e]") {
+TEST_CASE(
+    "e2e: controller.model of another type: the pendulum as equations controls the built-in "
+    "pendulum",
+    "[e2e]") {
   const fs::path plain = FreshDir("model_equations_plain"), eq = FreshDir("model_equations_eq");
-  REQUIRE(RunBinary("run " + (kSource / "scenarios/pendulum_nmpc_dt.yaml").string() + " -o " + plain.string()) == 0);
-  REQUIRE(RunBinary("run " + (kSource / "scenarios/pendulum_nmpc_dt.yaml").string() + " -o " + eq.string() +
-                    " --set 'controller.model={type: equations, states: [theta, omega], controls: [tau], "
-                    "params: {m: 1, g: 9.81, L: 1, b: 0}, equations: {theta: omega, "
-                    "omega: \"-(g / L) * sin(theta) - b / (m * L * L) * omega + tau / (m * L * L)\"}}'") == 0);
+  REQUIRE(RunBinary("run " + (kSource / "scenarios/pendulum_nmpc_dt.yaml").string() + " -o " +
+                    plain.string()) == 0);
+  REQUIRE(
+      RunBinary(
+          "run " + (kSource / "scenarios/pendulum_nmpc_dt.yaml").string() + " -o " + eq.string() +
+          " --set 'controller.model={type: equations, states: [theta, omega], controls: [tau], "
+          "params: {m: 1, g: 9.81, L: 1, b: 0}, equations: {theta: omega, "
+          "omega: \"-(g / L) * sin(theta) - b / (m * L * L) * omega + tau / (m * L * L)\"}}'") ==
+      0);
   const Csv a = ReadCsv(plain / "trajectory.csv"), b = ReadCsv(eq / "trajectory.csv");
   REQUIRE(a.rows.size() == b.rows.size());
   double worst = 0;
   for (size_t i = 0; i < a.rows.size(); ++i)
-    for (size_t j = 0; j < a.rows[i].size(); ++j) worst = std::max(worst, std::abs(a.rows[i][j] - b.rows[i][j]));
+    for (size_t j = 0; j < a.rows[i].size(); ++j)
+      worst = std::max(worst, std::abs(a.rows[i][j] - b.rows[i][j]));
   CHECK(worst < 1e-9);
   const nlohmann::json s = nlohmann::json::parse(ReadText(eq / "summary.json"));
   CHECK(s["plant"] == "pendulum");

@@ -70,7 +70,8 @@ void CheckAgainstDifferences(const Plant& plant, const Eigen::VectorXd& x, const
 
 // Every derivative entry that is nonzero somewhere is structural, and the
 // Hessian vanishes outside the nonlinear variables.
-void CheckStructureCovers(const Plant& plant, const Eigen::MatrixXd& jac, const Eigen::MatrixXd& hess) {
+void CheckStructureCovers(const Plant& plant, const Eigen::MatrixXd& jac,
+                          const Eigen::MatrixXd& hess) {
   const auto structure = nmpc::JacobianStructure(plant);
   const auto nonlinear = nmpc::NonlinearVariables(plant);
   for (int i = 0; i < jac.rows(); ++i)
@@ -102,12 +103,15 @@ EquationsSpec KitchenSink() {
   s.params = {{"k", 0.7}};
   s.defines = {{"r", "hypot(a, b)"}, {"ang", "atan2(b, a)"}};
   s.equations = {
-      {"a", "sin(a) * cos(b) + tan(0.3 * c) - asin(0.2 * u) + acos(0.1 * w) + atan(a * b) + "
-            "sinh(0.5 * c) * cosh(0.2 * a) + tanh(u * w)"},
-      {"b", "exp(0.1 * a * c) + log(1 + a^2) + sqrt(2 + b) + abs(c - 0.1) + min(a, u) * "
-            "max(b, w) + pow(1.5 + a^2, b) + r * ang - k * t * u"},
-      {"c", "if(a > b && !(c >= 1) || u == 7, a * c / (2 + b^2), -c^3 + w^-2) + 2^u + "
-            "(a - b) / (c + 5) + x2(c)"},
+      {"a",
+       "sin(a) * cos(b) + tan(0.3 * c) - asin(0.2 * u) + acos(0.1 * w) + atan(a * b) + "
+       "sinh(0.5 * c) * cosh(0.2 * a) + tanh(u * w)"},
+      {"b",
+       "exp(0.1 * a * c) + log(1 + a^2) + sqrt(2 + b) + abs(c - 0.1) + min(a, u) * "
+       "max(b, w) + pow(1.5 + a^2, b) + r * ang - k * t * u"},
+      {"c",
+       "if(a > b && !(c >= 1) || u == 7, a * c / (2 + b^2), -c^3 + w^-2) + 2^u + "
+       "(a - b) / (c + 5) + x2(c)"},
   };
   return s;
 }
@@ -271,8 +275,8 @@ TEST_CASE("the Van der Pol example of the issue", "[expr]") {
   CHECK(plant.parameters()[0].value == 1.5);
   CHECK(plant.parameters()[0].Admits(-1e300));
   CHECK_FALSE(plant.parameters()[0].Admits(INFINITY));
-  CheckAgainstDifferences(plant, Eigen::Vector2d(0.7, -0.4), Eigen::VectorXd::Constant(1, 0.2),
-                          0.0, Eigen::Vector2d(0.9, -1.3));
+  CheckAgainstDifferences(plant, Eigen::Vector2d(0.7, -0.4), Eigen::VectorXd::Constant(1, 0.2), 0.0,
+                          Eigen::Vector2d(0.9, -1.3));
   // -x^2 is -(x^2), and ^ is right-associative.
   EquationsSpec s;
   s.states = {"x"};
@@ -405,9 +409,9 @@ TEST_CASE("FindNonFinite names the first expression that is not finite at a poin
   Eigen::VectorXd f;
   Eigen::MatrixXd fx, fu;
   plant.Linearize(*plant.MakeWorkspace(), Eigen::Vector2d(0.0, 1.0), u, 0.0, &f, &fx, &fu);
-  CHECK(fx(0, 0) == INFINITY);  // p's equation: reported, not replaced
-  CHECK(fx(0, 1) == 1.0);       // the finite partial beside it stays exact
-  CHECK(fx.row(1).isZero(0.0)); // v's equation is unaffected
+  CHECK(fx(0, 0) == INFINITY);   // p's equation: reported, not replaced
+  CHECK(fx(0, 1) == 1.0);        // the finite partial beside it stays exact
+  CHECK(fx.row(1).isZero(0.0));  // v's equation is unaffected
 }
 
 TEST_CASE("equation plants' workspaces never mix programs", "[expr]") {
@@ -447,7 +451,8 @@ TEST_CASE("equation plants' workspaces never mix programs", "[expr]") {
     EquationsSpec s;
     s.states = {"a"};
     if (k % 2) s.states.push_back("b");
-    for (const std::string& name : s.states) s.equations.push_back({name, "a * " + std::to_string(k)});
+    for (const std::string& name : s.states)
+      s.equations.push_back({name, "a * " + std::to_string(k)});
     auto plant = std::make_unique<EquationsPlant>(s);
     const Eigen::VectorXd x = Eigen::VectorXd::Constant(plant->num_states(), 1.0);
     Eigen::VectorXd f;
@@ -465,10 +470,12 @@ TEST_CASE("equation plants' workspaces never mix programs", "[expr]") {
 TEST_CASE("random token strings either compile or fail with a located EquationsError", "[expr]") {
   // Tokens of the grammar and a few that are not; every outcome must be a
   // plant or an EquationsError whose column lies inside the expression.
-  const std::vector<std::string> tokens = {
-      "p", "v", "u", "mu", "t", "pi", "damp", "1", "2.5", ".5", "1e3", "1e", "+", "-", "*", "/",
-      "^", "(", ")", ",", "<", "<=", ">", ">=", "==", "!=", "&&", "||", "!", "if", "sin", "atan2",
-      "pow", "min", "hypot", "sqrt", "q", "=", "&", "$", " "};
+  const std::vector<std::string> tokens = {"p",    "v",   "u",   "mu",    "t",   "pi",  "damp",
+                                           "1",    "2.5", ".5",  "1e3",   "1e",  "+",   "-",
+                                           "*",    "/",   "^",   "(",     ")",   ",",   "<",
+                                           "<=",   ">",   ">=",  "==",    "!=",  "&&",  "||",
+                                           "!",    "if",  "sin", "atan2", "pow", "min", "hypot",
+                                           "sqrt", "q",   "=",   "&",     "$",   " "};
   std::mt19937 rng(123);
   int compiled = 0, rejected = 0;
   for (int trial = 0; trial < 4000; ++trial) {

@@ -2,9 +2,9 @@
 // their params, the resolved scenario, and the closed loop / trajectory
 // optimisation of scenarios/equations/*.yaml against the built-in plants'
 // runs of the same scenarios.
+#include <unistd.h>
 #include <cmath>
 #include <filesystem>
-#include <unistd.h>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -43,7 +43,9 @@ simulation: {t_end: 1}
 using nmpc_test::Csv;
 using nmpc_test::ReadCsv;
 
-fs::path FreshDir(const std::string& name) { return nmpc_test::FreshDir("nmpc_sim_equations_", name); }
+fs::path FreshDir(const std::string& name) {
+  return nmpc_test::FreshDir("nmpc_sim_equations_", name);
+}
 
 // Same columns, same rows, every number within `tolerance` (relative to 1).
 void CheckSameCsv(const fs::path& a, const fs::path& b, double tolerance) {
@@ -56,8 +58,8 @@ void CheckSameCsv(const fs::path& a, const fs::path& b, double tolerance) {
   for (std::size_t r = 0; r < x.rows.size(); ++r) {
     REQUIRE(x.rows[r].size() == y.rows[r].size());
     for (std::size_t c = 0; c < x.rows[r].size(); ++c) {
-      const double d = std::abs(x.rows[r][c] - y.rows[r][c]) /
-                       std::max(1.0, std::abs(x.rows[r][c]));
+      const double d =
+          std::abs(x.rows[r][c] - y.rows[r][c]) / std::max(1.0, std::abs(x.rows[r][c]));
       if (!(d <= worst)) worst = d;  // NaN counts as a mismatch
     }
   }
@@ -66,7 +68,8 @@ void CheckSameCsv(const fs::path& a, const fs::path& b, double tolerance) {
 
 }  // namespace
 
-TEST_CASE("an equations plant is read from a scenario, params overridable with --set", "[scenario][expr]") {
+TEST_CASE("an equations plant is read from a scenario, params overridable with --set",
+          "[scenario][expr]") {
   const nmpc::Scenario s = nmpc::LoadScenarioFromString(kVanDerPol, "vdp.yaml");
   CHECK(s.plant.states == std::vector<std::string>{"p", "v"});
   REQUIRE(s.plant.equations.size() == 2);
@@ -80,11 +83,11 @@ TEST_CASE("an equations plant is read from a scenario, params overridable with -
   plant->Dynamics(*plant->MakeWorkspace(), Eigen::Vector2d(2.0, 1.0),
                   Eigen::VectorXd::Constant(1, 0.0), 0.0, &f);
   CHECK(f(1) == 1.5 * (1 - 4.0) - 2.0);
-  const nmpc::Scenario changed =
-      nmpc::LoadScenarioFromString(kVanDerPol, "vdp.yaml", {nmpc::ParseOverride("plant.params.mu=2")});
+  const nmpc::Scenario changed = nmpc::LoadScenarioFromString(
+      kVanDerPol, "vdp.yaml", {nmpc::ParseOverride("plant.params.mu=2")});
   auto plant2 = nmpc::BuildPlant(changed);
   plant2->Dynamics(*plant2->MakeWorkspace(), Eigen::Vector2d(2.0, 1.0),
-                        Eigen::VectorXd::Constant(1, 0.0), 0.0, &f);
+                   Eigen::VectorXd::Constant(1, 0.0), 0.0, &f);
   CHECK(f(1) == 2.0 * (1 - 4.0) - 2.0);
   REQUIRE(plant2->parameters().size() == 1);
   CHECK(plant2->parameters()[0].value == 2.0);
@@ -106,8 +109,10 @@ TEST_CASE("an equations plant is read from a scenario, params overridable with -
                     Catch::Contains("plant.x0: expected 2 numbers"));
 }
 
-TEST_CASE("the resolved scenario of an equations plant reads back to the same plant", "[scenario][expr]") {
-  const nmpc::Scenario s = nmpc::LoadScenario((kSource / "scenarios/equations/acrobot.yaml").string());
+TEST_CASE("the resolved scenario of an equations plant reads back to the same plant",
+          "[scenario][expr]") {
+  const nmpc::Scenario s =
+      nmpc::LoadScenario((kSource / "scenarios/equations/acrobot.yaml").string());
   const std::string text = nmpc::WriteScenarioYaml(s);
   const nmpc::Scenario again = nmpc::LoadScenarioFromString(text, "resolved.yaml");
   REQUIRE(again.plant.define.size() == s.plant.define.size());
@@ -204,7 +209,8 @@ TEST_CASE("the equations quadcopter runs the built-in quadcopter's NMPC closed l
   fs::remove_all(b);
 }
 
-TEST_CASE("every scenarios/equations file validates and is an equations plant", "[scenario][expr]") {
+TEST_CASE("every scenarios/equations file validates and is an equations plant",
+          "[scenario][expr]") {
   int files = 0;
   for (const auto& entry : fs::directory_iterator(kSource / "scenarios/equations")) {
     if (entry.path().extension() != ".yaml") continue;

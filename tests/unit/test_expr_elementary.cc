@@ -64,8 +64,7 @@ void CheckBinary(const FunctionInfo& f, double a, double b, bool in_table = true
   const double k = 1e-4;
   const double daa_values = (at(k, 0).v - 2 * r.v + at(-k, 0).v) / (k * k);
   const double dbb_values = (at(0, k).v - 2 * r.v + at(0, -k).v) / (k * k);
-  const double dab_values =
-      (at(k, k).v - at(k, -k).v - at(-k, k).v + at(-k, -k).v) / (4 * k * k);
+  const double dab_values = (at(k, k).v - at(k, -k).v - at(-k, k).v + at(-k, -k).v) / (4 * k * k);
   CHECK(RelErr(r.daa, daa_values) < 1e-4);
   CHECK(RelErr(r.dbb, dbb_values) < 1e-4);
   CHECK(RelErr(r.dab, dab_values) < 1e-4);
@@ -74,9 +73,9 @@ void CheckBinary(const FunctionInfo& f, double a, double b, bool in_table = true
 }  // namespace
 
 TEST_CASE("the elementary table lists every function of the grammar once", "[expr]") {
-  const std::set<std::string> expected = {"sin",  "cos",  "tan", "asin", "acos", "atan",
-                                          "sinh", "cosh", "tanh", "exp", "log",  "sqrt",
-                                          "abs",  "atan2", "pow", "hypot", "min", "max"};
+  const std::set<std::string> expected = {"sin",  "cos",   "tan",  "asin",  "acos", "atan",
+                                          "sinh", "cosh",  "tanh", "exp",   "log",  "sqrt",
+                                          "abs",  "atan2", "pow",  "hypot", "min",  "max"};
   std::set<std::string> names;
   for (int i = 0; i < kNumFunctions; ++i) {
     const FunctionInfo& f = FunctionTable()[i];

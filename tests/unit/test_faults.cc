@@ -22,9 +22,9 @@
 #include <nlohmann/json.hpp>
 
 #include "nmpc_sim/io/result_writers.h"
+#include "nmpc_sim/models/plant_factory.h"
 #include "nmpc_sim/runner/run_scenario.h"
 #include "nmpc_sim/scenario/scenario_io.h"
-#include "nmpc_sim/models/plant_factory.h"
 #include "nmpc_sim/simulation/simulator.h"
 #include "test_support.h"
 
@@ -50,7 +50,8 @@ int CountOf(const std::string& text, const std::string& what) {
 
 // `prefix` goes before the binary (e.g. "timeout 60 ").
 Outcome Run(const std::string& args, const std::string& prefix = "") {
-  const fs::path log = fs::temp_directory_path() / ("nmpc_sim_faults_log_" + std::to_string(::getpid()));
+  const fs::path log =
+      fs::temp_directory_path() / ("nmpc_sim_faults_log_" + std::to_string(::getpid()));
   const std::string cmd =
       prefix + std::string(NMPC_SIM_BINARY) + " " + args + " > " + log.string() + " 2>&1";
   const int status = std::system(cmd.c_str());
@@ -74,7 +75,6 @@ fs::path WriteScenario(const std::string& name, const std::string& yaml) {
   std::ofstream(p) << yaml;
   return p;
 }
-
 
 struct Table {
   std::vector<std::string> header;
@@ -116,14 +116,16 @@ json CheckCompleteRun(const fs::path& out) {
     REQUIRE(fs::exists(out / f));
   }
   for (const auto& e : fs::directory_iterator(out.parent_path()))
-    CHECK(e.path().filename().string().find(out.filename().string() + ".staging") == std::string::npos);
+    CHECK(e.path().filename().string().find(out.filename().string() + ".staging") ==
+          std::string::npos);
   const json summary = json::parse(ReadText(out / "summary.json"));
   const Table trajectory = ParseCsvStrict(ReadText(out / "trajectory.csv"));
   CHECK(trajectory.header.front() == "t");
   CHECK(summary["rows"].get<size_t>() == trajectory.rows.size());
   if (!trajectory.rows.empty())
     CHECK(trajectory.rows.back()[0] == Approx(summary["t_reached"].get<double>()));
-  for (size_t i = 1; i < trajectory.rows.size(); ++i) CHECK(trajectory.rows[i][0] > trajectory.rows[i - 1][0]);
+  for (size_t i = 1; i < trajectory.rows.size(); ++i)
+    CHECK(trajectory.rows[i][0] > trajectory.rows[i - 1][0]);
   if (fs::exists(out / "solves.csv")) {
     const std::string solves = ReadText(out / "solves.csv");
     CHECK(solves.back() == '\n');
@@ -147,12 +149,15 @@ json CheckFailedRun(const Outcome& o, const fs::path& out, const std::string& fr
   return summary;
 }
 
-std::string Scenario(const std::string& name) { return (kSource / "scenarios" / (name + ".yaml")).string(); }
+std::string Scenario(const std::string& name) {
+  return (kSource / "scenarios" / (name + ".yaml")).string();
+}
 
 // A sampled controller whose output turns non-finite at t >= t_bad.
 class BadOutputController final : public nmpc::Controller {
  public:
-  BadOutputController(int nu, double t_bad, double bad, double dt) : nu_(nu), t_bad_(t_bad), bad_(bad), dt_(dt) {}
+  BadOutputController(int nu, double t_bad, double bad, double dt)
+      : nu_(nu), t_bad_(t_bad), bad_(bad), dt_(dt) {}
   const std::string& type_name() const override {
     static const std::string n = "bad_output";
     return n;
@@ -219,8 +224,8 @@ class BlowUpPlant final : public nmpc::Plant {
   }
 };
 
-void CheckLibraryFailure(const nmpc::SimulationResult& r, const nmpc::Plant& plant, const std::string& fragment,
-                         double t_lo, double t_hi) {
+void CheckLibraryFailure(const nmpc::SimulationResult& r, const nmpc::Plant& plant,
+                         const std::string& fragment, double t_lo, double t_hi) {
   INFO(r.message);
   CHECK(!r.ok);
   CHECK_THAT(r.message, Catch::Contains(fragment));
@@ -241,12 +246,14 @@ void CheckLibraryFailure(const nmpc::SimulationResult& r, const nmpc::Plant& pla
 
 // ------------------------------------------------------------------ library
 
-TEST_CASE("faults: NaN and Inf in a sampled controller's output end the run at that sample", "[faults]") {
+TEST_CASE("faults: NaN and Inf in a sampled controller's output end the run at that sample",
+          "[faults]") {
   auto plant = nmpc::MakePlant("pendulum");
   nmpc::SimulatorOptions o;
   o.t_end = 1.0;
-  for (double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
-                     -std::numeric_limits<double>::infinity()}) {
+  for (double bad :
+       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+        -std::numeric_limits<double>::infinity()}) {
     INFO("bad value " << bad);
     BadOutputController c(plant->num_controls(), 0.5, bad, 0.1);
     const auto r = nmpc::Simulate(*plant, c, Eigen::VectorXd::Zero(plant->num_states()), o);
@@ -271,8 +278,10 @@ TEST_CASE("faults: the integrator's step size collapsing is a fault, not a hang"
   nmpc::SimulatorOptions o;
   o.t_end = 2.0;
   const auto start = std::chrono::steady_clock::now();
-  const auto r = nmpc::Simulate(plant, c, Eigen::VectorXd::Constant(1, 1.0), o);  // blows up at t = 1
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const auto r =
+      nmpc::Simulate(plant, c, Eigen::VectorXd::Constant(1, 1.0), o);  // blows up at t = 1
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   INFO(r.message);
   CHECK(!r.ok);
   CHECK((r.message.find("step size collapsed") != std::string::npos ||
@@ -298,7 +307,9 @@ TEST_CASE("faults: the wall-time budget stops a slow run between rows", "[faults
 
 // ------------------------------------------------------------------ binary
 
-TEST_CASE("faults: Ipopt time-out on every solve is recorded, counted and reported degraded (exit 3)", "[faults][nmpc]") {
+TEST_CASE(
+    "faults: Ipopt time-out on every solve is recorded, counted and reported degraded (exit 3)",
+    "[faults][nmpc]") {
   const fs::path out = FreshDir("cpu_time");
   const Outcome o = Run("run " + Scenario("quad_lemniscate_hs") + " -o " + out.string() +
                         " --set controller.ipopt.max_cpu_time=1e-9");
@@ -320,11 +331,15 @@ TEST_CASE("faults: Ipopt time-out on every solve is recorded, counted and report
   CHECK_THAT(o.output, Catch::Contains("26 failed"));
 }
 
-TEST_CASE("faults: max_iter 1 in a closed loop: every failure recorded, the run completes degraded (exit 3)", "[faults][nmpc]") {
+TEST_CASE(
+    "faults: max_iter 1 in a closed loop: every failure recorded, the run completes degraded (exit "
+    "3)",
+    "[faults][nmpc]") {
   for (const char* method : {"quad_lemniscate_hs", "quad_lemniscate_dt", "pendulum_nmpc_ds"}) {
     INFO(method);
     const fs::path out = FreshDir(std::string("max_iter_") + method);
-    const Outcome o = Run("run " + Scenario(method) + " -o " + out.string() + " --set controller.ipopt.max_iter=1");
+    const Outcome o = Run("run " + Scenario(method) + " -o " + out.string() +
+                          " --set controller.ipopt.max_iter=1");
     INFO(o.output);
     REQUIRE(o.exit_code == 3);
     const json s = CheckCompleteRun(out);
@@ -337,7 +352,8 @@ TEST_CASE("faults: max_iter 1 in a closed loop: every failure recorded, the run 
   }
 }
 
-TEST_CASE("faults: --allow-degraded exits 0 on a degraded run but still reports it", "[faults][nmpc]") {
+TEST_CASE("faults: --allow-degraded exits 0 on a degraded run but still reports it",
+          "[faults][nmpc]") {
   const fs::path out = FreshDir("allow_degraded");
   const Outcome o = Run("run " + Scenario("pendulum_nmpc_ds") + " -o " + out.string() +
                         " --set controller.ipopt.max_iter=1 --allow-degraded");
@@ -348,7 +364,8 @@ TEST_CASE("faults: --allow-degraded exits 0 on a degraded run but still reports 
   CHECK_THAT(o.output, Catch::Contains("DEGRADED"));
 }
 
-TEST_CASE("faults: a plant that leaves the scenario's state bounds makes the run degraded", "[faults][nmpc]") {
+TEST_CASE("faults: a plant that leaves the scenario's state bounds makes the run degraded",
+          "[faults][nmpc]") {
   // The pendulum NMPC bounds the angle; a free swing from 3 rad under u = 0 is
   // not possible with NMPC, so tighten the bounds below the initial state's
   // swing instead: the run starts inside and the closed loop leaves them.
@@ -365,7 +382,8 @@ TEST_CASE("faults: a plant that leaves the scenario's state bounds makes the run
   CHECK_THAT(o.output, Catch::Contains("state bounds left"));
 }
 
-TEST_CASE("faults: the run's wall-time budget ends an NMPC run with exit 1 and complete files", "[faults][nmpc]") {
+TEST_CASE("faults: the run's wall-time budget ends an NMPC run with exit 1 and complete files",
+          "[faults][nmpc]") {
   const fs::path out = FreshDir("wall_budget");
   const Outcome o = Run("run " + Scenario("quad_lemniscate_hs") + " -o " + out.string() +
                         " --set simulation.t_end=60 --set simulation.wall_time_budget=0.2");
@@ -374,40 +392,51 @@ TEST_CASE("faults: the run's wall-time budget ends an NMPC run with exit 1 and c
   CHECK(s["solves"]["count"] == s["samples"]);
 }
 
-TEST_CASE("faults: a quadcopter pitched through theta = pi/2 is a singular configuration (exit 1)", "[faults]") {
+TEST_CASE("faults: a quadcopter pitched through theta = pi/2 is a singular configuration (exit 1)",
+          "[faults]") {
   // Equal rotor speeds leave the pitch rate constant: theta(t) = 1.5 + t
   // reaches pi/2 at t = 0.0708.
-  for (const char* x0 : {"[0, 0, 0, 0, 1.5, 0, 0, 0, 0, 0, 1, 0]", "[1, 2, 3, 0, 1.5, 0.7, 0.1, 0, 0, 0, 1, 0]"}) {
+  for (const char* x0 :
+       {"[0, 0, 0, 0, 1.5, 0, 0, 0, 0, 0, 1, 0]", "[1, 2, 3, 0, 1.5, 0.7, 0.1, 0, 0, 0, 1, 0]"}) {
     INFO(x0);
     const fs::path out = FreshDir("quad_pitch");
-    const fs::path scenario = WriteScenario("quad_pitch", std::string("name: quad_pitch\n") +
-                                                              "plant: {type: quadcopter, x0: " + x0 + "}\n"
-                                                              "controller: {type: constant, u: 4.905}\n"
-                                                              "simulation: {t_end: 2}\n");
-    const json s = CheckFailedRun(Run("run " + scenario.string() + " -o " + out.string()), out, "pitch theta");
+    const fs::path scenario = WriteScenario(
+        "quad_pitch", std::string("name: quad_pitch\n") + "plant: {type: quadcopter, x0: " + x0 +
+                          "}\n"
+                          "controller: {type: constant, u: 4.905}\n"
+                          "simulation: {t_end: 2}\n");
+    const json s =
+        CheckFailedRun(Run("run " + scenario.string() + " -o " + out.string()), out, "pitch theta");
     CHECK_THAT(s["message"].get<std::string>(), Catch::Contains("singular configuration"));
     CHECK(s["failure_time"].get<double>() > 0.07);
     CHECK(s["failure_time"].get<double>() < 0.1);
   }
   const fs::path out = FreshDir("quad_pitch_x0");
-  const fs::path scenario = WriteScenario("quad_pitch_x0", "name: quad_pitch_x0\n"
-                                                           "plant: {type: quadcopter, x0: [0, 0, 0, 0, 1.5707963267948966, 0, 0, 0, 0, 0, 0, 0]}\n"
-                                                           "controller: {type: constant, u: 4.905}\n"
-                                                           "simulation: {t_end: 1}\n");
-  const json s = CheckFailedRun(Run("run " + scenario.string() + " -o " + out.string()), out, "pitch theta");
+  const fs::path scenario = WriteScenario(
+      "quad_pitch_x0",
+      "name: quad_pitch_x0\n"
+      "plant: {type: quadcopter, x0: [0, 0, 0, 0, 1.5707963267948966, 0, 0, 0, 0, 0, 0, 0]}\n"
+      "controller: {type: constant, u: 4.905}\n"
+      "simulation: {t_end: 1}\n");
+  const json s =
+      CheckFailedRun(Run("run " + scenario.string() + " -o " + out.string()), out, "pitch theta");
   CHECK(s["failure_time"] == 0.0);
 }
 
-TEST_CASE("faults: flatness thrust -> 0 (a hover reference with g = 0) ends the run (exit 1)", "[faults]") {
+TEST_CASE("faults: flatness thrust -> 0 (a hover reference with g = 0) ends the run (exit 1)",
+          "[faults]") {
   for (const char* x0 : {"[0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0]", "reference"}) {
     INFO(x0);
     const fs::path out = FreshDir("flat_thrust");
-    const fs::path scenario = WriteScenario("flat_thrust", std::string("name: flat_thrust\n") +
-                                                               "plant: {type: quadcopter, params: {g: 0}, x0: " + x0 + "}\n"
-                                                               "reference: {type: flatness, trajectory: {type: hover, point: [0, 0, 1, 0]}}\n"
-                                                               "controller: {type: open_loop}\n"
-                                                               "simulation: {t_end: 1}\n");
-    const json s = CheckFailedRun(Run("run " + scenario.string() + " -o " + out.string()), out, "flatness map singular");
+    const fs::path scenario = WriteScenario(
+        "flat_thrust",
+        std::string("name: flat_thrust\n") + "plant: {type: quadcopter, params: {g: 0}, x0: " + x0 +
+            "}\n"
+            "reference: {type: flatness, trajectory: {type: hover, point: [0, 0, 1, 0]}}\n"
+            "controller: {type: open_loop}\n"
+            "simulation: {t_end: 1}\n");
+    const json s = CheckFailedRun(Run("run " + scenario.string() + " -o " + out.string()), out,
+                                  "flatness map singular");
     CHECK(s["failure_time"] == 0.0);
   }
   // The NMPC along the same reference: the failure is reported, not thrown.
@@ -423,26 +452,33 @@ TEST_CASE("faults: the acrobot with a singular mass matrix ends the run (exit 1)
   // det M = I2 (I1 + m2 l1^2) - (m2 l1 lc2 cos q2)^2 = 0.0101 - cos^2 q2 with
   // I1 = I2 = 0.01, m2 = l1 = lc2 = 1, zero at q2 = acos(sqrt(0.0101)).
   const fs::path out = FreshDir("acrobot_singular");
-  const fs::path scenario = WriteScenario("acrobot_singular", "name: acrobot_singular\n"
-                                                              "plant: {type: acrobot, params: {I1: 0.01, I2: 0.01, lc2: 1}, x0: [0.1, 1.4701276241320298, 0, 0]}\n"
-                                                              "controller: {type: constant, u: 0}\n"
-                                                              "simulation: {t_end: 2}\n");
-  const json s = CheckFailedRun(Run("run " + scenario.string() + " -o " + out.string()), out, "mass matrix");
+  const fs::path scenario = WriteScenario("acrobot_singular",
+                                          "name: acrobot_singular\n"
+                                          "plant: {type: acrobot, params: {I1: 0.01, I2: 0.01, "
+                                          "lc2: 1}, x0: [0.1, 1.4701276241320298, 0, 0]}\n"
+                                          "controller: {type: constant, u: 0}\n"
+                                          "simulation: {t_end: 2}\n");
+  const json s =
+      CheckFailedRun(Run("run " + scenario.string() + " -o " + out.string()), out, "mass matrix");
   CHECK(s["failure_time"] == 0.0);
   // The same plant from q2 = pi/2 (det M = 0.0101 > 0) swings into the singular set mid-run.
   const fs::path out2 = FreshDir("acrobot_singular_mid");
-  const fs::path scenario2 = WriteScenario("acrobot_singular_mid", "name: acrobot_singular_mid\n"
-                                                                   "plant: {type: acrobot, params: {I1: 0.01, I2: 0.01, lc2: 1}, x0: [0.1, 1.5707963267948966, 0, 0]}\n"
-                                                                   "controller: {type: constant, u: 0}\n"
-                                                                   "simulation: {t_end: 2}\n");
-  const json s2 = CheckFailedRun(Run("run " + scenario2.string() + " -o " + out2.string()), out2, "");
+  const fs::path scenario2 = WriteScenario("acrobot_singular_mid",
+                                           "name: acrobot_singular_mid\n"
+                                           "plant: {type: acrobot, params: {I1: 0.01, I2: 0.01, "
+                                           "lc2: 1}, x0: [0.1, 1.5707963267948966, 0, 0]}\n"
+                                           "controller: {type: constant, u: 0}\n"
+                                           "simulation: {t_end: 2}\n");
+  const json s2 =
+      CheckFailedRun(Run("run " + scenario2.string() + " -o " + out2.string()), out2, "");
   CHECK(s2["failure_time"].get<double>() > 0.0);
   CHECK(s2["failure_time"].get<double>() < 2.0);
 }
 
 // ------------------------------------------------------------ output safety
 
-TEST_CASE("output safety: '-o -', '.', '..' and '/' are refused clearly with nothing written", "[faults][output]") {
+TEST_CASE("output safety: '-o -', '.', '..' and '/' are refused clearly with nothing written",
+          "[faults][output]") {
   const std::string scenario = Scenario("acrobot_free_swing");
   for (const char* target : {"-", ".", "..", "/", "results/.."}) {
     INFO(target);
@@ -453,7 +489,8 @@ TEST_CASE("output safety: '-o -', '.', '..' and '/' are refused clearly with not
   }
 }
 
-TEST_CASE("output safety: --force replaces a results folder as a whole, and only a results folder", "[faults][output]") {
+TEST_CASE("output safety: --force replaces a results folder as a whole, and only a results folder",
+          "[faults][output]") {
   const std::string scenario = Scenario("acrobot_free_swing");
   const fs::path parent = FreshDir("force_parent");
   const fs::path out = parent / "out";
@@ -479,20 +516,23 @@ TEST_CASE("output safety: --force replaces a results folder as a whole, and only
   CHECK(!fs::exists(out / "stale.csv"));
   CheckCompleteRun(out);
   std::vector<std::string> entries;
-  for (const auto& e : fs::directory_iterator(parent)) entries.push_back(e.path().filename().string());
+  for (const auto& e : fs::directory_iterator(parent))
+    entries.push_back(e.path().filename().string());
   CHECK(entries == std::vector<std::string>{"out"});
   // Every file a run writes is inside the chosen folder.
   for (const auto& e : fs::recursive_directory_iterator(parent))
     if (e.path() != out) CHECK(e.path().parent_path() == out);
 }
 
-TEST_CASE("output safety: --force never replaces a folder holding the working directory", "[faults][output]") {
+TEST_CASE("output safety: --force never replaces a folder holding the working directory",
+          "[faults][output]") {
   const fs::path parent = FreshDir("force_cwd");
   const fs::path out = parent / "res";
   REQUIRE(Run("run " + Scenario("acrobot_free_swing") + " -o " + out.string()).exit_code == 0);
   fs::create_directories(out / "sub");
   const std::string cmd = "cd " + (out / "sub").string() + " && " + NMPC_SIM_BINARY + " run " +
-                          Scenario("acrobot_free_swing") + " -o " + out.string() + " --force > /dev/null 2>&1";
+                          Scenario("acrobot_free_swing") + " -o " + out.string() +
+                          " --force > /dev/null 2>&1";
   const int status = std::system(cmd.c_str());
   CHECK(WEXITSTATUS(status) == 2);
   CHECK(fs::exists(out / "sub"));
@@ -502,13 +542,16 @@ TEST_CASE("output safety: --force never replaces a folder holding the working di
 TEST_CASE("output safety: a failed run writes its files atomically too", "[faults][output]") {
   const fs::path parent = FreshDir("failed_atomic");
   const fs::path out = parent / "out";
-  const fs::path scenario = WriteScenario("failed_atomic", "name: failed_atomic\n"
-                                                           "plant: {type: acrobot, params: {I1: 0.01, I2: 0.01, lc2: 1}, x0: [0.1, 1.4701276241320298, 0, 0]}\n"
-                                                           "controller: {type: constant, u: 0}\n"
-                                                           "simulation: {t_end: 2}\n");
+  const fs::path scenario = WriteScenario("failed_atomic",
+                                          "name: failed_atomic\n"
+                                          "plant: {type: acrobot, params: {I1: 0.01, I2: 0.01, "
+                                          "lc2: 1}, x0: [0.1, 1.4701276241320298, 0, 0]}\n"
+                                          "controller: {type: constant, u: 0}\n"
+                                          "simulation: {t_end: 2}\n");
   CheckFailedRun(Run("run " + scenario.string() + " -o " + out.string()), out, "mass matrix");
   std::vector<std::string> entries;
-  for (const auto& e : fs::directory_iterator(parent)) entries.push_back(e.path().filename().string());
+  for (const auto& e : fs::directory_iterator(parent))
+    entries.push_back(e.path().filename().string());
   CHECK(entries == std::vector<std::string>{"out"});
 }
 
@@ -543,7 +586,8 @@ TEST_CASE("faults: run progress counts solves and failures and ends with ETA 0",
   fs::remove_all(out);
 }
 
-TEST_CASE("faults: non-finite dynamics never reach the linear solver: the run ends, recorded", "[faults][nmpc][nonfinite]") {
+TEST_CASE("faults: non-finite dynamics never reach the linear solver: the run ends, recorded",
+          "[faults][nmpc][nonfinite]") {
   // Each of these once drove MUMPS into an endless loop or a segfault. Every
   // Ipopt evaluation callback now reports a non-finite value to Ipopt, so the
   // solves fail (recorded) and the run ends with complete files; `timeout`
@@ -561,7 +605,8 @@ TEST_CASE("faults: non-finite dynamics never reach the linear solver: the run en
     INFO(scenario << " --set " << set);
     const fs::path out = FreshDir("nonfinite_" + scenario);
     const Outcome o = Run("run " + Scenario(scenario) + " -o " + out.string() + " --set " + set +
-                          " --set simulation.t_end=0.5", "timeout 300 ");
+                              " --set simulation.t_end=0.5",
+                          "timeout 300 ");
     INFO(o.output);
     CHECK(o.exit_code != 124);
     // 0 or 1 (or a "completed, degraded" code), never 2 (input) or a signal.
@@ -574,7 +619,8 @@ TEST_CASE("faults: non-finite dynamics never reach the linear solver: the run en
   }
 }
 
-TEST_CASE("faults: max_cpu_time is per solve: a limit above every solve's time fails none", "[faults][nmpc][limits]") {
+TEST_CASE("faults: max_cpu_time is per solve: a limit above every solve's time fails none",
+          "[faults][nmpc][limits]") {
   // Ipopt's own max_cpu_time counts from the first solve of the reused
   // application, so once the run's total passed the limit every later solve
   // failed. The limit here is 5 times the longest solve of an unlimited run
@@ -583,7 +629,9 @@ TEST_CASE("faults: max_cpu_time is per solve: a limit above every solve's time f
   // most of them, a per-solve one none.
   const std::string extra = " --set simulation.t_end=10 --set controller.threads=1";
   const fs::path free_out = FreshDir("cpu_time_unlimited");
-  REQUIRE(Run("run " + Scenario("quad_lemniscate_dt") + " -o " + free_out.string() + extra).exit_code == 0);
+  REQUIRE(
+      Run("run " + Scenario("quad_lemniscate_dt") + " -o " + free_out.string() + extra).exit_code ==
+      0);
   const json free_run = CheckCompleteRun(free_out);
   const double longest = free_run["solves"]["solve_wall_s"]["max"].get<double>();
   const double total = free_run["solves"]["solve_wall_s"]["total"].get<double>();
@@ -599,7 +647,10 @@ TEST_CASE("faults: max_cpu_time is per solve: a limit above every solve's time f
   CHECK(s["solves"]["failures"].get<int>() == 0);
 }
 
-TEST_CASE("faults: controller.max_solve_time stops each solve and on_failure use_iterate applies feasible iterates", "[faults][nmpc][limits][on_failure]") {
+TEST_CASE(
+    "faults: controller.max_solve_time stops each solve and on_failure use_iterate applies "
+    "feasible iterates",
+    "[faults][nmpc][limits][on_failure]") {
   const fs::path out = FreshDir("max_solve_time");
   const Outcome o = Run("run " + Scenario("quad_lemniscate_hs") + " -o " + out.string() +
                         " --set controller.max_solve_time=1e-9");
@@ -609,9 +660,9 @@ TEST_CASE("faults: controller.max_solve_time stops each solve and on_failure use
   CHECK(s["solves"]["iterates_used"] == 0);
   const std::string solves = ReadText(out / "solves.csv");
   CHECK_THAT(solves, Catch::Contains("Maximum_WallTime_Exceeded"));
-  CHECK_THAT(solves, Catch::StartsWith(
-      "t,status,iterations,objective,constraint_violation,solve_wall_s,eval_wall_s,used_iterate,"
-      "start,prepare_wall_s,feedback_wall_s,qp_iterations\n"));
+  CHECK_THAT(solves, Catch::StartsWith("t,status,iterations,objective,constraint_violation,solve_"
+                                       "wall_s,eval_wall_s,used_iterate,"
+                                       "start,prepare_wall_s,feedback_wall_s,qp_iterations\n"));
   // Each solve after the first starts from the previous one's iterate (all
   // were stopped by the limit before their first iteration), never cold.
   CHECK(std::count(solves.begin(), solves.end(), '\n') == 27);
@@ -622,8 +673,9 @@ TEST_CASE("faults: controller.max_solve_time stops each solve and on_failure use
   // max_iter 2 on direct shooting (no constraint rows, iterates inside the
   // bounds): every iterate is feasible and applied.
   const fs::path out2 = FreshDir("use_iterate");
-  const Outcome o2 = Run("run " + Scenario("quad_lemniscate_ds") + " -o " + out2.string() +
-                         " --set controller.ipopt.max_iter=2 --set controller.on_failure=use_iterate");
+  const Outcome o2 =
+      Run("run " + Scenario("quad_lemniscate_ds") + " -o " + out2.string() +
+          " --set controller.ipopt.max_iter=2 --set controller.on_failure=use_iterate");
   INFO(o2.output);
   const json s2 = CheckCompleteRun(out2);
   CHECK(s2["solves"]["failures"].get<int>() >= 1);

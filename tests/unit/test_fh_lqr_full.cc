@@ -3,13 +3,13 @@
 // Q(t), R(t), each against an independent computation: the closed-form
 // (Hamiltonian exponential) Riccati solution, and a dense discrete-time LQ
 // solution by dynamic programming on a fine grid.
+#include <unistd.h>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <sstream>
-#include <unistd.h>
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
@@ -26,8 +26,8 @@ using Eigen::VectorXd;
 namespace fs = std::filesystem;
 
 namespace {
-using nmpc_test::RunBinary;
 using nmpc_test::ReadText;
+using nmpc_test::RunBinary;
 
 double MaxAbs(const MatrixXd& M) { return M.cwiseAbs().maxCoeff(); }
 
@@ -59,13 +59,12 @@ class Desired final : public Reference {
   void Control(double t, VectorXd* u) const override { *u = VectorXd::Constant(1, 0.5 * t); }
 };
 
-
 fs::path FreshDir(const std::string& name) { return nmpc_test::FreshDir("nmpc_sim_fhlqr_", name); }
-
 
 }  // namespace
 
-TEST_CASE("FH-LQR with a cross weight N matches the closed-form Riccati solution", "[lqr][fh_lqr]") {
+TEST_CASE("FH-LQR with a cross weight N matches the closed-form Riccati solution",
+          "[lqr][fh_lqr]") {
   // -dS/dt = Q + SA + A'S - (SB + N) R^-1 (B'S + N') is, with
   // At = A - B R^-1 N' and Qt = Q - N R^-1 N', the N-free equation in (At, Qt):
   // S(t) = Y X^-1, [X; Y](t) = exp(H (t - tf)) [I; Qf], H = [At -B R^-1 B'; -Qt -At'].
@@ -120,8 +119,10 @@ TEST_CASE("FH-LQR with a cross weight N matches the closed-form Riccati solution
   CHECK(MaxAbs(long_horizon.Gain(0.0) - care.K) < 1e-7);
 }
 
-TEST_CASE("FH-LQR with desired xd(t), ud(t), N and time-varying Q(t), R(t) matches a discrete LQ solution",
-          "[lqr][fh_lqr]") {
+TEST_CASE(
+    "FH-LQR with desired xd(t), ud(t), N and time-varying Q(t), R(t) matches a discrete LQ "
+    "solution",
+    "[lqr][fh_lqr]") {
   const auto plant = DoubleIntegrator();
   const double T = 2.0;
   MatrixXd N(2, 1), Qf(2, 2);
@@ -132,7 +133,9 @@ TEST_CASE("FH-LQR with desired xd(t), ud(t), N and time-varying Q(t), R(t) match
     M << 1 + t, 0.2, 0.2, 0.5;
     return M;
   };
-  const TimeVaryingMatrix R = [](double t) { return MatrixXd::Constant(1, 1, 0.2 + 0.1 * std::sin(t)); };
+  const TimeVaryingMatrix R = [](double t) {
+    return MatrixXd::Constant(1, 1, 0.2 + 0.1 * std::sin(t));
+  };
   const auto desired = std::make_shared<Desired>();
   FiniteHorizonLqrProblem problem;
   problem.t0 = 0.0;
@@ -181,7 +184,8 @@ TEST_CASE("FH-LQR with desired xd(t), ud(t), N and time-varying Q(t), R(t) match
   INFO("S(0) " << S << "\nP_0 " << P << "\ns(0) " << s.transpose() << "\np_0 " << p.transpose());
   CHECK(MaxAbs(S - P) < 2e-3 * MaxAbs(P));
   CHECK((s - p).cwiseAbs().maxCoeff() < 2e-3 * p.cwiseAbs().maxCoeff());
-  for (const VectorXd& x : {VectorXd(VectorXd::Zero(2)), VectorXd((VectorXd(2) << 0.7, -0.3).finished())}) {
+  for (const VectorXd& x :
+       {VectorXd(VectorXd::Zero(2)), VectorXd((VectorXd(2) << 0.7, -0.3).finished())}) {
     VectorXd u;
     fh.Compute(0.0, x, &u);
     const VectorXd u_discrete = -G.inverse() * (Hx * x + g);
@@ -202,7 +206,8 @@ TEST_CASE("finite_horizon_lqr scenario: N, desired_file and weights_file", "[lqr
   // position weight that grows towards the end (weights_file) and a cross term.
   const fs::path dir = FreshDir("scenario");
   fs::create_directories(dir);
-  std::ofstream(dir / "desired.csv") << "t,x,y,theta,dx,dy,dtheta\n0,1,0.5,0,0,0,0\n10,1,0.5,0,0,0,0\n";
+  std::ofstream(dir / "desired.csv")
+      << "t,x,y,theta,dx,dy,dtheta\n0,1,0.5,0,0,0,0\n10,1,0.5,0,0,0,0\n";
   std::ofstream(dir / "weights.csv") << "t,Q_x,Q_y,R_u1\n0,10,10,0.1\n10,40,40,0.2\n";
   const std::string base =
       "name: fh\n"
@@ -234,6 +239,7 @@ TEST_CASE("finite_horizon_lqr scenario: N, desired_file and weights_file", "[lqr
   CHECK(resolved.find("desired_file") != std::string::npos);
   CHECK(resolved.find("weights_file") != std::string::npos);
   const fs::path rerun = dir / "rerun_out";
-  REQUIRE(RunBinary("run " + (full / "scenario.resolved.yaml").string() + " -o " + rerun.string()) == 0);
+  REQUIRE(RunBinary("run " + (full / "scenario.resolved.yaml").string() + " -o " +
+                    rerun.string()) == 0);
   CHECK(ReadText(rerun / "trajectory.csv") == ReadText(full / "trajectory.csv"));
 }

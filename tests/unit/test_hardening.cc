@@ -36,7 +36,8 @@ const std::string kPendulum =
     "simulation: {t_end: 1.0}\n";
 
 // The message of the ScenarioError that loading throws ("" if accepted).
-std::string Rejection(const std::string& yaml, const std::vector<ScenarioOverride>& overrides = {}) {
+std::string Rejection(const std::string& yaml,
+                      const std::vector<ScenarioOverride>& overrides = {}) {
   try {
     LoadScenarioFromString(yaml, "mem.yaml", overrides);
   } catch (const ScenarioError& e) {
@@ -47,8 +48,8 @@ std::string Rejection(const std::string& yaml, const std::vector<ScenarioOverrid
 }
 
 fs::path FreshDir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("nmpc_sim_harden_" + name + "_" +
-                                                  std::to_string(::getpid()));
+  const fs::path p =
+      fs::temp_directory_path() / ("nmpc_sim_harden_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(p);
   fs::create_directories(p);
   return p;
@@ -69,19 +70,19 @@ pid_t DeadPid() {
 
 }  // namespace
 
-TEST_CASE("hardening: a 200,000-row weight matrix is refused before it is allocated",
-          "[harden]") {
+TEST_CASE("hardening: a 200,000-row weight matrix is refused before it is allocated", "[harden]") {
   std::string rows = "[";
   for (int i = 0; i < 200000; ++i) rows += i ? ",[0]" : "[0]";
   rows += "]";
-  const std::string yaml = "name: x\nplant: {type: pendulum, x0: [1.0, 0.0]}\n"
-                           "controller:\n  type: lqr\n  R: 1\n  Q: " + rows +
-                           "\nsimulation: {t_end: 1.0}\n";
+  const std::string yaml =
+      "name: x\nplant: {type: pendulum, x0: [1.0, 0.0]}\n"
+      "controller:\n  type: lqr\n  R: 1\n  Q: " +
+      rows + "\nsimulation: {t_end: 1.0}\n";
   std::string message;
   REQUIRE_NOTHROW(message = Rejection(yaml));  // never std::bad_alloc
-  CHECK_THAT(message, Catch::Contains(
-                          "mem.yaml:6:6: controller.Q: expected a list of at most 1000 items, "
-                          "found 200000"));
+  CHECK_THAT(message,
+             Catch::Contains("mem.yaml:6:6: controller.Q: expected a list of at most 1000 items, "
+                             "found 200000"));
 }
 
 TEST_CASE("hardening: a list longer than the limit is refused with its size", "[harden]") {
@@ -96,9 +97,9 @@ TEST_CASE("hardening: a list longer than the limit is refused with its size", "[
 
 TEST_CASE("hardening: a scenario larger than 1 MiB is refused unread", "[harden]") {
   const std::string yaml = kPendulum + "# " + std::string(ScenarioLimits::kMaxFileBytes, 'x');
-  CHECK_THAT(Rejection(yaml), Catch::Contains("mem.yaml: (file): the scenario has " +
-                                              std::to_string(yaml.size()) +
-                                              " bytes, more than the limit of 1 MiB"));
+  CHECK_THAT(Rejection(yaml),
+             Catch::Contains("mem.yaml: (file): the scenario has " + std::to_string(yaml.size()) +
+                             " bytes, more than the limit of 1 MiB"));
 }
 
 TEST_CASE("hardening: a megabyte-long key is named in a short message, without a suggestion",
@@ -112,9 +113,12 @@ TEST_CASE("hardening: a megabyte-long key is named in a short message, without a
   for (const std::string& yaml :
        {head + "controller: {type: constant, u: 0}\nsimulation:\n  t_end: 1.0\n  ? " + key +
             "\n  : 1\n",
-        head + "controller:\n  type: nmpc\n  method: direct_shooting\n  Q: 1\n  R: 1\n"
-               "  ipopt:\n    options:\n      ? " + key + "\n      : 1\nsimulation: {t_end: 1.0}\n",
-        "name: x\nplant: {type: " + key + ", x0: [1.0, 0.0]}\n"
+        head +
+            "controller:\n  type: nmpc\n  method: direct_shooting\n  Q: 1\n  R: 1\n"
+            "  ipopt:\n    options:\n      ? " +
+            key + "\n      : 1\nsimulation: {t_end: 1.0}\n",
+        "name: x\nplant: {type: " + key +
+            ", x0: [1.0, 0.0]}\n"
             "controller: {type: constant, u: 0}\nsimulation: {t_end: 1.0}\n"}) {
     const std::string message = Rejection(yaml);
     INFO(message.substr(0, 300));
@@ -164,7 +168,8 @@ TEST_CASE("hardening: duplicate keys are found in overridden files too, and good
                              "line 5, column 10)"));
   // Multi-byte UTF-8, tabs and a multi-line description are text, not errors.
   const std::string good =
-      "name: \"Gr\xc3\xb6\xc3\x9f" "e \xe2\x9c\x93 \xf0\x9f\x98\x80\"\n"
+      "name: \"Gr\xc3\xb6\xc3\x9f"
+      "e \xe2\x9c\x93 \xf0\x9f\x98\x80\"\n"
       "description: \"line one\\nline two\\tcolumn\"\n" +
       kPendulum.substr(kPendulum.find('\n') + 1);
   CHECK(Rejection(good).empty());
@@ -179,10 +184,12 @@ TEST_CASE("hardening: a FIFO, a device or a directory is never read as a table o
   REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
   // Opening a FIFO for reading blocks until a writer comes: the check must
   // come before the open.
-  CHECK_THROWS_WITH(ReadCsvTable(fifo.string()),
-                    Catch::Contains("table.csv: expected a regular file, found a FIFO (named pipe)"));
-  CHECK_THROWS_WITH(ReadCsvTable("/dev/zero"),
-                    Catch::Contains("/dev/zero: expected a regular file, found a character device"));
+  CHECK_THROWS_WITH(
+      ReadCsvTable(fifo.string()),
+      Catch::Contains("table.csv: expected a regular file, found a FIFO (named pipe)"));
+  CHECK_THROWS_WITH(
+      ReadCsvTable("/dev/zero"),
+      Catch::Contains("/dev/zero: expected a regular file, found a character device"));
   CHECK_THROWS_WITH(ReadCsvTable(dir.string()),
                     Catch::Contains("expected a regular file, found a directory"));
   try {
@@ -223,9 +230,11 @@ TEST_CASE("hardening: a table with a repeated, unnamed or missing column is refu
   // A reference table with one of the two state columns: refused by the
   // validator (and never read as an uninitialised column).
   WriteText(dir / "half.csv", "t,theta\n0,1\n10,1\n");
-  const std::string yaml = "name: x\nplant: {type: pendulum, x0: [1.0, 0.0]}\n"
-                           "reference: {type: table, file: " + (dir / "half.csv").string() +
-                           "}\ncontroller: {type: constant, u: 0}\nsimulation: {t_end: 1.0}\n";
+  const std::string yaml =
+      "name: x\nplant: {type: pendulum, x0: [1.0, 0.0]}\n"
+      "reference: {type: table, file: " +
+      (dir / "half.csv").string() +
+      "}\ncontroller: {type: constant, u: 0}\nsimulation: {t_end: 1.0}\n";
   CHECK_THAT(Rejection(yaml), Catch::Contains("expected all 2 state columns or none, found 1"));
   fs::remove_all(dir);
 }
@@ -248,7 +257,8 @@ std::string Host() {
   return name;
 }
 
-TEST_CASE("hardening: staging folders of killed runs are removed by the next run", "[harden][output]") {
+TEST_CASE("hardening: staging folders of killed runs are removed by the next run",
+          "[harden][output]") {
   const fs::path dir = FreshDir("stale");
   const pid_t dead = DeadPid();
   const std::string host = Host();
@@ -275,16 +285,18 @@ TEST_CASE("hardening: staging folders of killed runs are removed by the next run
   fs::remove_all(dir);
 }
 
-TEST_CASE("hardening: previous results moved aside by a killed --force run are moved back, never "
-          "deleted",
-          "[harden][output]") {
+TEST_CASE(
+    "hardening: previous results moved aside by a killed --force run are moved back, never "
+    "deleted",
+    "[harden][output]") {
   const fs::path dir = FreshDir("old");
   const pid_t dead = DeadPid();
   const std::string stem = ".res.staging-" + Host() + "-" + std::to_string(dead);
   // Killed between its two renames: the target is gone, the previous
   // results are in <staging>.old, the new ones in <staging>.
   fs::create_directory(dir / (stem + ".old"));
-  WriteText(dir / (stem + ".old") / "summary.json", "{\"nmpc_sim_version\": \"0\", \"status\": \"ok\", \"previous\": true}");
+  WriteText(dir / (stem + ".old") / "summary.json",
+            "{\"nmpc_sim_version\": \"0\", \"status\": \"ok\", \"previous\": true}");
   fs::create_directory(dir / stem);
   WriteText(dir / stem / "summary.json", "{}");
   // The next run without --force: the previous results are back in place,
@@ -315,10 +327,10 @@ namespace {
 
 // Runs the nmpc-sim binary (bounded by `timeout`); the exit code and output.
 std::pair<int, std::string> RunCli(const std::string& args) {
-  const fs::path log = fs::temp_directory_path() /
-                       ("nmpc_sim_harden_cli_" + std::to_string(::getpid()) + ".log");
-  const std::string cmd = "timeout 300 " + std::string(NMPC_SIM_BINARY) + " " + args + " > " +
-                          log.string() + " 2>&1";
+  const fs::path log =
+      fs::temp_directory_path() / ("nmpc_sim_harden_cli_" + std::to_string(::getpid()) + ".log");
+  const std::string cmd =
+      "timeout 300 " + std::string(NMPC_SIM_BINARY) + " " + args + " > " + log.string() + " 2>&1";
   const int status = std::system(cmd.c_str());
   std::ifstream in(log);
   std::stringstream ss;
@@ -329,14 +341,16 @@ std::pair<int, std::string> RunCli(const std::string& args) {
 
 }  // namespace
 
-TEST_CASE("hardening: dynamics that overflow end the run with its failed solve recorded, not in "
-          "the linear solver",
-          "[harden][nmpc]") {
+TEST_CASE(
+    "hardening: dynamics that overflow end the run with its failed solve recorded, not in "
+    "the linear solver",
+    "[harden][nmpc]") {
   // L = 1e-300 m is inside the parameter range but g / L overflows: every
   // evaluation is Inf. Before the callbacks checked their outputs, MUMPS
   // looped on it forever.
   const fs::path dir = FreshDir("overflow");
-  const std::string scenario = std::string(NMPC_SIM_SOURCE_DIR) + "/scenarios/pendulum_nmpc_dt.yaml";
+  const std::string scenario =
+      std::string(NMPC_SIM_SOURCE_DIR) + "/scenarios/pendulum_nmpc_dt.yaml";
   const auto [code, output] =
       RunCli("run " + scenario + " --set plant.params.L=1e-300 -q -o " + (dir / "out").string());
   INFO(output);
@@ -355,12 +369,13 @@ TEST_CASE("hardening: sweep -j 0 or -1 is refused, nothing written", "[harden]")
   const fs::path dir = FreshDir("jobs");
   WriteText(dir / "s.yaml", kPendulum);
   for (const std::string j : {"0", "-1"}) {
-    const auto [code, output] = RunCli("sweep " + (dir / "s.yaml").string() +
-                                       " --grid simulation.t_end=0.1,0.2 -q -j " + j + " -o " +
-                                       (dir / "sweep").string());
+    const auto [code, output] =
+        RunCli("sweep " + (dir / "s.yaml").string() + " --grid simulation.t_end=0.1,0.2 -q -j " +
+               j + " -o " + (dir / "sweep").string());
     INFO(output);
     CHECK(code == 2);
-    CHECK_THAT(output, Catch::Contains("-j " + j + ": the number of points run at once must be 1 or more"));
+    CHECK_THAT(output,
+               Catch::Contains("-j " + j + ": the number of points run at once must be 1 or more"));
     CHECK(!fs::exists(dir / "sweep"));
   }
   fs::remove_all(dir);

@@ -243,7 +243,8 @@ TEST_CASE("Ipopt max_cpu_time limits each solve, not the application's total", "
   }
 }
 
-TEST_CASE("Ipopt time limits stop a solve with their own status and keep the iterate", "[ipopt][limits]") {
+TEST_CASE("Ipopt time limits stop a solve with their own status and keep the iterate",
+          "[ipopt][limits]") {
   auto plant = MakePlant("pendulum");
   auto tr = MakeTranscription("direct_transcription", PendulumProblem(*plant, true));
   tr->SetProblemData(0.0, Eigen::Vector2d(1, 0), Eigen::MatrixXd::Zero(6, 2),
@@ -331,8 +332,9 @@ TEST_CASE("the library leaves Ipopt's clock alone", "[ipopt][clock]") {
   CHECK(ipopt <= after + 0.02);
 }
 
-TEST_CASE("Ipopt is never handed NaN or Inf: a callback that produces one reports an evaluation error",
-          "[ipopt][harden]") {
+TEST_CASE(
+    "Ipopt is never handed NaN or Inf: a callback that produces one reports an evaluation error",
+    "[ipopt][harden]") {
   // A pendulum with a massless bob (built around the factory's range check):
   // omega' = tau / (m L^2) is Inf or NaN at every point, in the constraints,
   // their Jacobian and the Lagrangian's Hessian.
@@ -341,7 +343,8 @@ TEST_CASE("Ipopt is never handed NaN or Inf: a callback that produces one report
     nmpc::PendulumParameters p;
     p.m = mass;
     const nmpc::AutoDiffPlant<nmpc::PendulumModel> plant(p);
-    for (const std::string method : {"direct_transcription", "direct_shooting", "hermite_simpson"}) {
+    for (const std::string method :
+         {"direct_transcription", "direct_shooting", "hermite_simpson"}) {
       INFO(method);
       auto tr = MakeTranscription(method, PendulumProblem(plant, false));
       IpoptSolver solver(tr.get(), IpoptSolver::Options());

@@ -33,9 +33,9 @@ using nmpc::FiniteHorizonLqrController;
 using nmpc::FiniteHorizonLqrOptions;
 using nmpc::FiniteHorizonLqrProblem;
 using nmpc::LqrController;
-using nmpc::NominalControl;
 using nmpc::LqrControllerOptions;
 using nmpc::MakePlant;
+using nmpc::NominalControl;
 using nmpc::NominalInterpolation;
 using nmpc::NominalTrajectory;
 using nmpc::Plant;
@@ -53,9 +53,7 @@ double MaxAbs(const MatrixXd& m) { return m.size() ? m.cwiseAbs().maxCoeff() : 0
 // The spec's section 7.2 test setup.
 const double kPi = 3.14159265358979323846;
 VectorXd QuadrotorUeq() { return Vec({4.905, 4.905}); }
-MatrixXd QuadrotorQ() {
-  return Vec({10.0, 10.0, 10.0, 1.0, 1.0, 0.5 / (2.0 * kPi)}).asDiagonal();
-}
+MatrixXd QuadrotorQ() { return Vec({10.0, 10.0, 10.0, 1.0, 1.0, 0.5 / (2.0 * kPi)}).asDiagonal(); }
 MatrixXd QuadrotorR() {
   MatrixXd R(2, 2);
   R << 0.1, 0.05, 0.05, 0.1;
@@ -66,12 +64,14 @@ VectorXd QuadrotorX0() { return Vec({1.5, 1.5, kPi / 4.0, 0.5, 0.5, 0.5}); }
 // The spec's section 10 CARE gain.
 MatrixXd SpecGain() {
   MatrixXd K(2, 6);
-  K << -10, 5.773502691896, 39.780889960471, -9.544775106079, 3.017753473236, 8.964237537928,
-      10, 5.773502691896, -39.780889960471, 9.544775106079, 3.017753473236, -8.964237537928;
+  K << -10, 5.773502691896, 39.780889960471, -9.544775106079, 3.017753473236, 8.964237537928, 10,
+      5.773502691896, -39.780889960471, 9.544775106079, 3.017753473236, -8.964237537928;
   return K;
 }
 
-std::vector<double> ToStd(const VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+std::vector<double> ToStd(const VectorXd& v) {
+  return std::vector<double>(v.data(), v.data() + v.size());
+}
 VectorXd FromStd(const std::vector<double>& v) {
   return Eigen::Map<const VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
@@ -95,8 +95,8 @@ VectorXd SimulateClosedLoop(const Plant& plant, Controller& controller, const Ve
   };
   auto integrate = [&](double a, double b) {
     odeint::integrate_adaptive(
-        odeint::make_controlled(1e-8, 1e-6, odeint::runge_kutta_dopri5<std::vector<double>>()),
-        rhs, x, a, b, 1e-4);
+        odeint::make_controlled(1e-8, 1e-6, odeint::runge_kutta_dopri5<std::vector<double>>()), rhs,
+        x, a, b, 1e-4);
   };
   if (dt == 0.0) {
     integrate(t0, t_end);
@@ -125,15 +125,9 @@ std::vector<std::complex<double>> SortedEigenvalues(const MatrixXd& M) {
 // A small unstable, coupled test system with a cross term.
 void CoupledSystem(MatrixXd* A, MatrixXd* B, MatrixXd* Q, MatrixXd* R, MatrixXd* N) {
   A->resize(4, 4);
-  *A << 0.2, 1.0, 0.0, -0.3,
-        -1.0, 0.1, 0.5, 0.0,
-        0.3, 0.0, 0.4, 1.2,
-        0.0, -0.7, 0.2, -0.5;
+  *A << 0.2, 1.0, 0.0, -0.3, -1.0, 0.1, 0.5, 0.0, 0.3, 0.0, 0.4, 1.2, 0.0, -0.7, 0.2, -0.5;
   B->resize(4, 2);
-  *B << 1.0, 0.0,
-        0.0, 0.3,
-        0.5, 1.0,
-        0.0, -0.4;
+  *B << 1.0, 0.0, 0.0, 0.3, 0.5, 1.0, 0.0, -0.4;
   *Q = Vec({2.0, 1.0, 3.0, 0.5}).asDiagonal();
   R->resize(2, 2);
   *R << 1.0, 0.2, 0.2, 0.5;
@@ -159,8 +153,8 @@ TEST_CASE("CARE gain of the planar quadrotor matches the spec", "[lqr]") {
 
   const double gain_error = MaxAbs(lqr.K() - SpecGain());
   const double residual = lqr.riccati_solution().residual;
-  const double residual_check = nmpc::ContinuousRiccatiResidual(
-      lqr.A(), lqr.B(), QuadrotorQ(), QuadrotorR(), MatrixXd(), lqr.S());
+  const double residual_check = nmpc::ContinuousRiccatiResidual(lqr.A(), lqr.B(), QuadrotorQ(),
+                                                                QuadrotorR(), MatrixXd(), lqr.S());
   INFO("K error " << gain_error << ", relative residual " << residual << " (recomputed "
                   << residual_check << "), iterations " << lqr.riccati_solution().iterations
                   << ", refinement steps " << lqr.riccati_solution().refinement_steps);
@@ -173,9 +167,9 @@ TEST_CASE("CARE gain of the planar quadrotor matches the spec", "[lqr]") {
   // Closed-loop eigenvalues -3.0178 +- 1.5621i, -2.6064 +- 1.1308i,
   // -1.8758 +- 2.9386i (spec section 10, 4-5 digits).
   const auto eig = SortedEigenvalues(lqr.A() - lqr.B() * lqr.K());
-  const std::vector<std::complex<double>> expected = {
-      {-3.0178, -1.5621}, {-3.0178, 1.5621}, {-2.6064, -1.1308},
-      {-2.6064, 1.1308},  {-1.8758, -2.9386}, {-1.8758, 2.9386}};
+  const std::vector<std::complex<double>> expected = {{-3.0178, -1.5621}, {-3.0178, 1.5621},
+                                                      {-2.6064, -1.1308}, {-2.6064, 1.1308},
+                                                      {-1.8758, -2.9386}, {-1.8758, 2.9386}};
   REQUIRE(eig.size() == 6);
   for (int i = 0; i < 6; ++i) {
     INFO("eigenvalue " << i << ": " << eig[i] << " vs " << expected[i]);
@@ -202,7 +196,8 @@ TEST_CASE("CARE with a cross term satisfies its Riccati equation", "[lqr]") {
   CHECK(MaxAbs(plain.S - sol.S) > 1e-3);
   // Residual of the raw equation, unnormalized, as an independent check.
   const MatrixXd SB_N = sol.S * B + N;
-  const MatrixXd res = A.transpose() * sol.S + sol.S * A - SB_N * R.inverse() * SB_N.transpose() + Q;
+  const MatrixXd res =
+      A.transpose() * sol.S + sol.S * A - SB_N * R.inverse() * SB_N.transpose() + Q;
   CHECK(MaxAbs(res) < 1e-11 * std::max(1.0, MaxAbs(sol.S)));
 }
 
@@ -236,7 +231,8 @@ TEST_CASE("DARE solutions satisfy their Riccati equation", "[lqr]") {
     MatrixXd P = Q;
     for (int k = 0; k < 5000; ++k) {
       const MatrixXd L = Ad.transpose() * P * Bd;
-      P = Q + Ad.transpose() * P * Ad - L * (R + Bd.transpose() * P * Bd).ldlt().solve(L.transpose());
+      P = Q + Ad.transpose() * P * Ad -
+          L * (R + Bd.transpose() * P * Bd).ldlt().solve(L.transpose());
       P = 0.5 * (P + P.transpose());
     }
     CHECK(MaxAbs(P - S) / MaxAbs(S) < 1e-9);
@@ -250,9 +246,8 @@ TEST_CASE("DARE solutions satisfy their Riccati equation", "[lqr]") {
     INFO("relative residual " << sol.residual << ", iterations " << sol.iterations);
     CHECK(sol.residual <= 1e-9);
     CHECK(nmpc::DiscreteRiccatiResidual(Ad, Bd, Q, R, N, sol.S) <= 1e-9);
-    const MatrixXd K = (R + Bd.transpose() * sol.S * Bd)
-                           .ldlt()
-                           .solve(Bd.transpose() * sol.S * Ad + N.transpose());
+    const MatrixXd K =
+        (R + Bd.transpose() * sol.S * Bd).ldlt().solve(Bd.transpose() * sol.S * Ad + N.transpose());
     CHECK(MaxAbs(sol.K - K) < 1e-10 * std::max(1.0, MaxAbs(K)));
     CHECK((Ad - Bd * sol.K).eigenvalues().cwiseAbs().maxCoeff() < 1.0);
   }
@@ -292,9 +287,9 @@ TEST_CASE("Riccati solvers reject bad problems with clear errors", "[lqr]") {
   CHECK(nmpc::RiccatiOptions().IsValid(nullptr));
   // An LQR about a point that is not an equilibrium.
   auto plant = MakePlant("planar_quadrotor");
-  CHECK_THROWS_AS(LqrController(*plant, VectorXd::Zero(6), Vec({1.0, 1.0}), QuadrotorQ(),
-                                QuadrotorR()),
-                  std::invalid_argument);
+  CHECK_THROWS_AS(
+      LqrController(*plant, VectorXd::Zero(6), Vec({1.0, 1.0}), QuadrotorQ(), QuadrotorR()),
+      std::invalid_argument);
 }
 
 TEST_CASE("ZOH discretization matches a tight numerical integration", "[lqr]") {
@@ -471,8 +466,8 @@ TEST_CASE("time-invariant FH-LQR converges to the CARE solution", "[lqr]") {
   FiniteHorizonLqrProblem problem;
   problem.t0 = 0.0;
   problem.tf = 20.0;
-  problem.nominal = std::make_shared<NominalTrajectory>(
-      Vec({0.0}), MatrixXd::Zero(1, 6), QuadrotorUeq().transpose());
+  problem.nominal = std::make_shared<NominalTrajectory>(Vec({0.0}), MatrixXd::Zero(1, 6),
+                                                        QuadrotorUeq().transpose());
   problem.Q = FiniteHorizonLqrProblem::Constant(QuadrotorQ());
   problem.R = FiniteHorizonLqrProblem::Constant(QuadrotorR());
   problem.Qf = QuadrotorQ();
@@ -510,8 +505,8 @@ TEST_CASE("time-invariant FH-LQR converges to the CARE solution", "[lqr]") {
     // Translation invariance: tracking xd = [1, -0.5, 0, ...] about the
     // origin nominal is the CARE law u = u_eq - K (x - xd) far from tf.
     const VectorXd xd = Vec({1.0, -0.5, 0.0, 0.0, 0.0, 0.0});
-    problem.desired = std::make_shared<NominalTrajectory>(Vec({0.0}), xd.transpose(),
-                                                          QuadrotorUeq().transpose());
+    problem.desired =
+        std::make_shared<NominalTrajectory>(Vec({0.0}), xd.transpose(), QuadrotorUeq().transpose());
     FiniteHorizonLqrOptions options;
     options.relative_tolerance = options.absolute_tolerance = 1e-10;
     FiniteHorizonLqrController fh(plant, problem, options);
@@ -537,8 +532,8 @@ TEST_CASE("FH-LQR S(t) matches the closed-form Riccati solution", "[lqr]") {
   FiniteHorizonLqrProblem problem;
   problem.t0 = 0.0;
   problem.tf = 2.0;
-  problem.nominal = std::make_shared<NominalTrajectory>(
-      Vec({0.0}), MatrixXd::Zero(1, 6), QuadrotorUeq().transpose());
+  problem.nominal = std::make_shared<NominalTrajectory>(Vec({0.0}), MatrixXd::Zero(1, 6),
+                                                        QuadrotorUeq().transpose());
   problem.Q = FiniteHorizonLqrProblem::Constant(QuadrotorQ());
   problem.R = FiniteHorizonLqrProblem::Constant(QuadrotorR());
   problem.Qf = Qf;
@@ -614,10 +609,9 @@ TEST_CASE("FH-LQR stabilizes a time-varying acrobot trajectory", "[lqr]") {
   // From the nominal's own start, the closed loop stays on it.
   const VectorXd x_end_exact = SimulateClosedLoop(*acrobot, fh, states.row(0).transpose(), 0.0, tf);
   const double tracking = MaxAbs(x_end_exact - nominal_end);
-  INFO("deviation at tf: closed loop " << closed_deviation << " ("
-                                       << (x_end - nominal_end).transpose() << "), open loop "
-                                       << open_deviation
-                                       << ", unperturbed closed loop " << tracking);
+  INFO("deviation at tf: closed loop "
+       << closed_deviation << " (" << (x_end - nominal_end).transpose() << "), open loop "
+       << open_deviation << ", unperturbed closed loop " << tracking);
   // A linear nominal through the same knots has a discontinuous x0dot, hence
   // c(t): the integration breaks at the knots (default) and agrees with
   // stepping across them.
@@ -646,10 +640,10 @@ TEST_CASE("FH-LQR stabilizes a time-varying acrobot trajectory", "[lqr]") {
   }
   const double error_breaks = std::max(S_err1 / S_scale, s_err1 / s_scale);
   const double error_no_breaks = std::max(S_err2 / S_scale, s_err2 / s_scale);
-  INFO("linear nominal: with breaks " << with_breaks.num_accepted_steps() << " accepted / "
-       << with_breaks.num_rejected_steps() << " rejected, error " << error_breaks
-       << "; without " << without_breaks.num_accepted_steps() << " / "
-       << without_breaks.num_rejected_steps() << ", error " << error_no_breaks);
+  INFO("linear nominal: with breaks "
+       << with_breaks.num_accepted_steps() << " accepted / " << with_breaks.num_rejected_steps()
+       << " rejected, error " << error_breaks << "; without " << without_breaks.num_accepted_steps()
+       << " / " << without_breaks.num_rejected_steps() << ", error " << error_no_breaks);
   CHECK(error_breaks < 1e-3);
   CHECK(error_no_breaks < 1e-2);
   CHECK(with_breaks.num_rejected_steps() <= without_breaks.num_rejected_steps());
@@ -681,8 +675,8 @@ TEST_CASE("planar quadrotor closed loops reach the origin (spec 7.2)", "[lqr]") 
     FiniteHorizonLqrProblem problem;
     problem.t0 = 0.0;
     problem.tf = 10.0;
-    problem.nominal = std::make_shared<NominalTrajectory>(
-        Vec({0.0}), MatrixXd::Zero(1, 6), QuadrotorUeq().transpose());
+    problem.nominal = std::make_shared<NominalTrajectory>(Vec({0.0}), MatrixXd::Zero(1, 6),
+                                                          QuadrotorUeq().transpose());
     problem.Q = FiniteHorizonLqrProblem::Constant(QuadrotorQ());
     problem.R = FiniteHorizonLqrProblem::Constant(QuadrotorR());
     problem.N = FiniteHorizonLqrProblem::Constant(MatrixXd::Zero(6, 2));
@@ -710,14 +704,14 @@ TEST_CASE("the project simulator agrees on the LQR closed loops", "[lqr]") {
   LqrController dlqr(*plant, VectorXd::Zero(6), QuadrotorUeq(), QuadrotorQ(), QuadrotorR(),
                      MatrixXd(), discrete_options);
   for (LqrController* controller : {&lqr, &dlqr}) {
-    const nmpc::SimulationResult result = nmpc::Simulate(*plant, *controller, QuadrotorX0(), options);
+    const nmpc::SimulationResult result =
+        nmpc::Simulate(*plant, *controller, QuadrotorX0(), options);
     INFO(controller->type_name() << ": " << result.message);
     REQUIRE(result.ok);
     REQUIRE(!result.states.empty());
     CHECK(result.times.back() == 10.0);
     const VectorXd local = SimulateClosedLoop(*plant, *controller, QuadrotorX0(), 0.0, 10.0);
-    INFO("||x(10)||_inf = " << MaxAbs(result.states.back()) << ", local loop "
-                            << MaxAbs(local));
+    INFO("||x(10)||_inf = " << MaxAbs(result.states.back()) << ", local loop " << MaxAbs(local));
     CHECK(MaxAbs(result.states.back()) < 1e-4);
     CHECK(MaxAbs(result.states.back() - local) < 1e-6);
   }
@@ -768,10 +762,10 @@ TEST_CASE("nominal trajectory: a zero-order-hold control is held over each inter
   cubic.Evaluate(0.1, nullptr, &xdot, &u);
   CHECK(MaxAbs(xdot - f_right) < 1e-14);
   CHECK(u(0) == -0.5);
-  CHECK_THROWS_AS(NominalTrajectory(times, states, controls, NominalInterpolation::kCubic,
-                                    MatrixXd::Zero(3, 1), NominalControl::kZeroOrder,
-                                    MatrixXd::Zero(2, 1)),
-                  std::invalid_argument);
+  CHECK_THROWS_AS(
+      NominalTrajectory(times, states, controls, NominalInterpolation::kCubic, MatrixXd::Zero(3, 1),
+                        NominalControl::kZeroOrder, MatrixXd::Zero(2, 1)),
+      std::invalid_argument);
 }
 
 TEST_CASE("LQR controllers clip their law to u_lower / u_upper", "[lqr]") {
@@ -806,9 +800,9 @@ TEST_CASE("LQR controllers clip their law to u_lower / u_upper", "[lqr]") {
   problem.tf = 2.0;
   MatrixXd controls(3, 2);
   controls << QuadrotorUeq().transpose(), QuadrotorUeq().transpose(), QuadrotorUeq().transpose();
-  problem.nominal = std::make_shared<NominalTrajectory>(
-      Vec({0.0, 1.0, 2.0}), MatrixXd::Zero(3, 6), controls, NominalInterpolation::kLinear,
-      MatrixXd(), NominalControl::kZeroOrder);
+  problem.nominal = std::make_shared<NominalTrajectory>(Vec({0.0, 1.0, 2.0}), MatrixXd::Zero(3, 6),
+                                                        controls, NominalInterpolation::kLinear,
+                                                        MatrixXd(), NominalControl::kZeroOrder);
   problem.Q = FiniteHorizonLqrProblem::Constant(QuadrotorQ());
   problem.R = FiniteHorizonLqrProblem::Constant(QuadrotorR());
   problem.Qf = QuadrotorQ();

@@ -12,8 +12,8 @@
 
 #include "equation_models.h"
 #include "nmpc_sim/models/acrobot.h"
-#include "nmpc_sim/models/equations_plant.h"
 #include "nmpc_sim/models/autodiff_plant.h"
+#include "nmpc_sim/models/equations_plant.h"
 #include "nmpc_sim/models/hessian_structure.h"
 #include "nmpc_sim/models/lanes.h"
 #include "nmpc_sim/models/pendulum.h"
@@ -24,9 +24,9 @@
 #include "nmpc_sim/models/quadcopter.h"
 #include "nmpc_sim/models/tape_ad.h"
 #include "nmpc_sim/ocp/rk4_step.h"
+#include "nmpc_sim/runner/controllers/nmpc_entry.h"
 #include "nmpc_sim/scenario/scenario_io.h"
 #include "nmpc_sim/scenario/scenario_plant.h"
-#include "nmpc_sim/runner/controllers/nmpc_entry.h"
 
 using nmpc::MakePlant;
 using nmpc::Plant;
@@ -136,8 +136,9 @@ TEST_CASE("acrobot right-hand side matches the spec", "[models]") {
   spec_class.I2 = -1.0068;
   spec_class.g = 9.81;
   auto class_defaults = std::make_shared<nmpc::AutoDiffPlant<nmpc::AcrobotModel>>(spec_class);
-  CHECK_THROWS_WITH(MakePlant("acrobot", {{"I1", -4.7443}}),
-                    Catch::Contains("parameter I1 (inertia of link 1 about the shoulder) must be > 0"));
+  CHECK_THROWS_WITH(
+      MakePlant("acrobot", {{"I1", -4.7443}}),
+      Catch::Contains("parameter I1 (inertia of link 1 about the shoulder) must be > 0"));
   class_defaults->Dynamics(*class_defaults->MakeWorkspace(), x, u, 0.0, &xdot);
   CHECK(MaxAbs(xdot - Vec({0.5, -0.4, 2.856264057369, -2.232116392021})) < 1e-10);
 
@@ -247,7 +248,8 @@ TEST_CASE("every registered plant's derivatives match central differences", "[mo
   }
 }
 
-TEST_CASE("every plant names its states and controls with one unit each, and ranges its parameters", "[models]") {
+TEST_CASE("every plant names its states and controls with one unit each, and ranges its parameters",
+          "[models]") {
   for (const std::string& type : nmpc::PlantTypeNames()) {
     INFO(type);
     auto plant = MakePlant(type);
@@ -274,7 +276,8 @@ TEST_CASE("unknown plants and parameters are rejected", "[models]") {
   CHECK_THROWS_AS(MakePlant("pendulum", {{"mass", 1.0}}), std::invalid_argument);
 }
 
-TEST_CASE("AD sparsity: Jacobian structure and nonlinear variables cover every nonzero", "[models]") {
+TEST_CASE("AD sparsity: Jacobian structure and nonlinear variables cover every nonzero",
+          "[models]") {
   for (const std::string& type : nmpc::PlantTypeNames()) {
     INFO(type);
     auto plant = MakePlant(type);
@@ -423,9 +426,7 @@ class OpaquePlant final : public nmpc::PlantWrapper {
   int num_states() const override { return inner_.num_states(); }
   int num_controls() const override { return inner_.num_controls(); }
   const std::vector<std::string>& state_names() const override { return inner_.state_names(); }
-  const std::vector<std::string>& control_names() const override {
-    return inner_.control_names();
-  }
+  const std::vector<std::string>& control_names() const override { return inner_.control_names(); }
   const std::vector<std::string>& state_units() const override { return inner_.state_units(); }
   const std::vector<std::string>& control_units() const override { return inner_.control_units(); }
   std::vector<nmpc::ParameterInfo> parameters() const override { return inner_.parameters(); }
@@ -469,7 +470,7 @@ TEST_CASE("a reused tape slot reads zero outside its new node's support", "[mode
     const int y2 = tape.Leaf(2), y3 = tape.Leaf(3);  // slots 0, 1 now inputs 2, 3
     (void)x2;
     const int n = tape.LinearBinary(y2, y3, 5.0, 7.0);  // slot 2 reused: support {2, 3}
-    const int m = tape.Product(y2, n, 1.5, 2.5);         // slot 3 reused: support {2, 3}
+    const int m = tape.Product(y2, n, 1.5, 2.5);        // slot 3 reused: support {2, 3}
     for (int slot : {y2, y3, n, m}) {
       const auto& t = tape.tangent(slot);
       for (int i = 0; i < width; ++i)
@@ -538,8 +539,7 @@ TEST_CASE("lane-batched Hessians fall back where lanes branch apart or t differs
   }
 }
 
-TEST_CASE("RK4 step Hessian is the same from a plant that does not say its structure",
-          "[models]") {
+TEST_CASE("RK4 step Hessian is the same from a plant that does not say its structure", "[models]") {
   auto plant = MakePlant("quadcopter");
   const OpaquePlant opaque(*plant);
   REQUIRE(nmpc::NonlinearVariables(opaque).size() == 16);  // every variable

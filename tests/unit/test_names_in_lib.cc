@@ -80,7 +80,8 @@ struct Allowed {
 // dispatch their registry replaces), per file, with their exact count.
 const std::vector<Allowed> kAllowed = {
     {"equations", "scenario/scenario_serialize.h", 1, "the key plant.equations"},
-    {"equations", "scenario/scenario_validate.cc", 1, "the keys of plant (the equations plant's keys)"},
+    {"equations", "scenario/scenario_validate.cc", 1,
+     "the keys of plant (the equations plant's keys)"},
     {"constant", "scenario/scenario_serialize.h", 6,
      "reference type, trajopt guess type and disturbance kind: choice lists and their variants"},
     {"constant", "scenario/scenario_validate.cc", 2, "reference type and trajopt guess type"},
@@ -90,7 +91,6 @@ const std::vector<Allowed> kAllowed = {
     {"open_loop", "scenario/scenario_serialize.h", 1, "the key replay.open_loop"},
     {"lqr", "scenario/scenario_serialize.h", 1, "the key replay.lqr (the trajopt replay's LQR)"},
 };
-
 
 // The files a name may appear in freely: its own and its registry's.
 std::set<std::string> OwnFiles(const std::string& kind, const std::string& name) {
@@ -102,15 +102,17 @@ std::set<std::string> OwnFiles(const std::string& kind, const std::string& name)
   if (kind == "method")
     return {"ocp/" + name + ".h", "ocp/" + name + ".cc", "ocp/transcription_registry.h",
             "ocp/transcription_registry.cc"};
-  return {"controllers/" + name + "_controller.h", "controllers/" + name + "_controller.cc",
+  return {"controllers/" + name + "_controller.h",   "controllers/" + name + "_controller.cc",
           "runner/controllers/" + name + "_entry.h", "runner/controllers/" + name + "_entry.cc",
-          "scenario/controller_registry.h", "scenario/controller_registry.cc"};
+          "scenario/controller_registry.h",          "scenario/controller_registry.cc"};
 }
 
 }  // namespace
 
-TEST_CASE("no plant, method or controller name is a string literal in lib/ outside its files "
-          "and registry", "[registry]") {
+TEST_CASE(
+    "no plant, method or controller name is a string literal in lib/ outside its files "
+    "and registry",
+    "[registry]") {
   const fs::path lib = fs::path(NMPC_SIM_SOURCE_DIR) / "lib" / "nmpc_sim";
   std::map<std::string, std::vector<std::string>> literals;  // file -> literals
   for (const auto& entry : fs::recursive_directory_iterator(lib)) {
@@ -160,6 +162,7 @@ TEST_CASE("no plant, method or controller name is a string literal in lib/ outsi
 
 TEST_CASE("the names test's lexer reads literals, not comments", "[registry]") {
   const std::vector<std::string> lits = StringLiterals(
-      "// \"in_a_comment\"\n/* \"block\" */ f(\"a\", 'x', '\"', 1'000, \"b\\\"c\", R\"d(raw\")d\");");
+      "// \"in_a_comment\"\n/* \"block\" */ f(\"a\", 'x', '\"', 1'000, \"b\\\"c\", "
+      "R\"d(raw\")d\");");
   CHECK(lits == std::vector<std::string>{"a", "b\\\"c", "raw\""});
 }

@@ -1,7 +1,7 @@
 // NmpcController::Compute on the pendulum with a constant (zero) reference:
 // closed loop by a fine RK4 plant, warm starts, recorded failures.
-#include <limits>
 #include <cmath>
+#include <limits>
 
 #include <catch2/catch.hpp>
 
@@ -152,10 +152,9 @@ TEST_CASE("NMPC warm start reduces Ipopt iterations", "[nmpc]") {
     const LoopResult rw = RunLoop(&warm, *plant, 20);
     const auto& c = *cold.solve_records();
     const auto& w = *warm.solve_records();
-    INFO(method
-         << ": total iterations over 20 samples, zeros " << rc.total_iterations << ", shift "
-         << rw.total_iterations << "; first solve zeros " << c[0].iterations
-         << ", x0/u_ref guess " << w[0].iterations);
+    INFO(method << ": total iterations over 20 samples, zeros " << rc.total_iterations << ", shift "
+                << rw.total_iterations << "; first solve zeros " << c[0].iterations
+                << ", x0/u_ref guess " << w[0].iterations);
     CHECK(rw.total_iterations < rc.total_iterations);
     // Same closed loop (both converge to tol 1e-7).
     CHECK((rw.final_state - rc.final_state).norm() < 1e-5);
@@ -228,7 +227,8 @@ TEST_CASE("NMPC works without reference parts", "[nmpc]") {
   CHECK_THROWS_AS(NmpcController(PendulumProblem(*plant), bad, options), std::invalid_argument);
 }
 
-TEST_CASE("NMPC after a failed solve starts the next from the shifted plan, not cold", "[nmpc][on_failure]") {
+TEST_CASE("NMPC after a failed solve starts the next from the shifted plan, not cold",
+          "[nmpc][on_failure]") {
   auto plant = MakePlant("pendulum");
   NmpcControllerOptions options;
   options.record_plans = true;
@@ -259,7 +259,8 @@ TEST_CASE("NMPC after a failed solve starts the next from the shifted plan, not 
   CHECK(X.block(1, 0, N - 2, 2).norm() > 0.1);  // not zeros
 }
 
-TEST_CASE("NMPC on_failure use_iterate applies a feasible iterate and warm-starts from it", "[nmpc][on_failure]") {
+TEST_CASE("NMPC on_failure use_iterate applies a feasible iterate and warm-starts from it",
+          "[nmpc][on_failure]") {
   auto plant = MakePlant("pendulum");
   // Direct shooting has no constraint rows; with max_iter 1 every solve
   // stops at Maximum_Iterations_Exceeded with an iterate inside the bounds.
@@ -275,7 +276,7 @@ TEST_CASE("NMPC on_failure use_iterate applies a feasible iterate and warm-start
     if (use_iterate) options.on_failure = NmpcControllerOptions::OnFailure::kUseIterate;
     NmpcController controller(p, ZeroReference(), options);
     // Extract is not const (direct shooting simulates into work buffers).
-  auto& tr = const_cast<nmpc::Transcription&>(controller.transcription());
+    auto& tr = const_cast<nmpc::Transcription&>(controller.transcription());
     Eigen::VectorXd u0, u1;
     controller.Compute(0.0, Eigen::Vector2d(1, 0), &u0);
     const nmpc::SolveRecord first = controller.solve_records()->back();
@@ -300,7 +301,8 @@ TEST_CASE("NMPC on_failure use_iterate applies a feasible iterate and warm-start
   }
 }
 
-TEST_CASE("NMPC on_failure use_iterate falls back when the iterate is infeasible", "[nmpc][on_failure]") {
+TEST_CASE("NMPC on_failure use_iterate falls back when the iterate is infeasible",
+          "[nmpc][on_failure]") {
   auto plant = MakePlant("pendulum");
   // max_iter 0: the iterate is the starting point (x repeated, defects of a
   // moving pendulum), not feasible to 1e-6; a tolerance of 1e9 accepts it.
@@ -327,7 +329,8 @@ TEST_CASE("NMPC on_failure use_iterate falls back when the iterate is infeasible
   CHECK_THAT(error, Catch::Contains("iterate_tolerance"));
 }
 
-TEST_CASE("NMPC after a solve stopped by a limit starts the next from its iterate", "[nmpc][on_failure]") {
+TEST_CASE("NMPC after a solve stopped by a limit starts the next from its iterate",
+          "[nmpc][on_failure]") {
   // max_iter 1, on_failure fallback: the first solve starts cold, stops at
   // the limit with an infeasible iterate (not applied); the second starts
   // from that iterate shifted one sample, with its multipliers.

@@ -15,14 +15,14 @@
 #include <catch2/catch.hpp>
 
 #include "nmpc_sim/models/plant_factory.h"
-#include "nmpc_sim/ocp/transcription_registry.h"
 #include "nmpc_sim/ocp/path_constraints.h"
+#include "nmpc_sim/ocp/transcription_registry.h"
+#include "nmpc_sim/runner/controllers/nmpc_entry.h"
 #include "nmpc_sim/runner/run_scenario.h"
 #include "nmpc_sim/runner/run_trajopt.h"
 #include "nmpc_sim/runner/solver_options.h"
 #include "nmpc_sim/scenario/scenario_io.h"
 #include "nmpc_sim/solvers/ipopt_solver.h"
-#include "nmpc_sim/runner/controllers/nmpc_entry.h"
 #include "test_support.h"
 
 namespace fs = std::filesystem;
@@ -146,16 +146,18 @@ TEST_CASE("a soft path constraint survives an infeasible instant that fails the 
 TEST_CASE("R_du reduces the control increments of the NMPC closed loop", "[path][scenario]") {
   for (const char* method : {"direct_transcription", "direct_shooting", "hermite_simpson"}) {
     INFO(method);
-    nmpc::Scenario s =
-        nmpc::LoadScenario((kSource / "scenarios/pendulum_nmpc_dt.yaml").string());
+    nmpc::Scenario s = nmpc::LoadScenario((kSource / "scenarios/pendulum_nmpc_dt.yaml").string());
     s.controller->As<nmpc::NmpcSpec>().method = method;
     s.simulation.t_end = 2.0;
     if (std::string(method) == "direct_shooting") {
-      s.controller->As<nmpc::NmpcSpec>().x_bounds_soft = nmpc::SoftSpec{1000.0, "l1"};  // DS: soft state bounds
+      s.controller->As<nmpc::NmpcSpec>().x_bounds_soft =
+          nmpc::SoftSpec{1000.0, "l1"};  // DS: soft state bounds
     }
     double increments[2];
     for (int with = 0; with < 2; ++with) {
-      if (with) s.controller->As<nmpc::NmpcSpec>().R_du = s.controller->As<nmpc::NmpcSpec>().R;  // 0.1, as R
+      if (with)
+        s.controller->As<nmpc::NmpcSpec>().R_du =
+            s.controller->As<nmpc::NmpcSpec>().R;  // 0.1, as R
       if (with) s.controller->As<nmpc::NmpcSpec>().R_du.values *= 50.0;
       const fs::path dir = FreshDir(std::string("rdu_") + method + std::to_string(with));
       REQUIRE(nmpc::RunScenario(s, {dir.string(), false, {}}).ok);
@@ -207,7 +209,7 @@ TEST_CASE("x_bounds_soft turns the state bounds into soft path rows", "[path]") 
   nmpc::OptimalControlProblem soft = nmpc::MakeOptimalControlProblem(n, *plant, n.dt);
   REQUIRE(soft.path_constraints);
   CHECK(soft.path_constraints->size() == 2);  // theta and omega, both bounded both ways
-  CHECK(soft.x_lower.size() == 0);  // no variable bounds: the rows impose them
+  CHECK(soft.x_lower.size() == 0);            // no variable bounds: the rows impose them
   CHECK(soft.x_upper.size() == 0);
   auto tr = nmpc::MakeTranscription("direct_transcription", soft);
   // Knots 1..N, two rows each, two l1 slacks per row (lower and upper).

@@ -14,11 +14,11 @@
 
 #include "nmpc_sim/models/plant_factory.h"
 #include "nmpc_sim/ocp/path_constraints.h"
+#include "nmpc_sim/runner/controllers/nmpc_entry.h"
 #include "nmpc_sim/runner/run_scenario.h"
 #include "nmpc_sim/runner/run_status.h"
 #include "nmpc_sim/runner/run_trajopt.h"
 #include "nmpc_sim/scenario/scenario_io.h"
-#include "nmpc_sim/runner/controllers/nmpc_entry.h"
 #include "test_support.h"
 
 namespace fs = std::filesystem;
@@ -40,8 +40,9 @@ double LargestShortfall(const nmpc_test::Csv& csv, double lower, G g) {
 
 }  // namespace
 
-TEST_CASE("the obstacle plan's path constraint report: the plan keeps out, the replays are measured",
-          "[path][scenario]") {
+TEST_CASE(
+    "the obstacle plan's path constraint report: the plan keeps out, the replays are measured",
+    "[path][scenario]") {
   const nmpc::Scenario s =
       nmpc::LoadScenario((kSource / "scenarios/planar_quadrotor_obstacle.yaml").string());
   const fs::path dir = nmpc_test::FreshDir("nmpc_sim_pviol_", "obstacle");
@@ -155,7 +156,8 @@ TEST_CASE("CheckPathConstraintRows: which rows each constraint is read on, soft 
                                           Eigen::VectorXd::Constant(1, -2.0),
                                           Eigen::VectorXd::Constant(1, -3.0)};
   nmpc::Degradation d;
-  const nlohmann::ordered_json j = nmpc::CheckPathConstraintRows(c, t, x, u, {true, false, true}, &d);
+  const nlohmann::ordered_json j =
+      nmpc::CheckPathConstraintRows(c, t, x, u, {true, false, true}, &d);
   REQUIRE(j.size() == 3);
   CHECK(j[0]["max_violation"].get<double>() == Approx(0.5));
   CHECK(j[0]["first_violation_time"].get<double>() == 0.1);

@@ -37,7 +37,8 @@ void CheckPhases(const nlohmann::json& s) {
 
 }  // namespace
 
-TEST_CASE("timings: nmpc-sim run reports load, setup, simulate, solves, results", "[timings][e2e]") {
+TEST_CASE("timings: nmpc-sim run reports load, setup, simulate, solves, results",
+          "[timings][e2e]") {
   const fs::path out = nmpc_test::FreshDir("nmpc_sim_timings_", "cli");
   REQUIRE(nmpc_test::RunBinary("run " + (kSource / "scenarios/pendulum_nmpc_dt.yaml").string() +
                                " -o " + out.string() + " -q") == 0);
@@ -56,7 +57,8 @@ TEST_CASE("timings: load_s is left out when the caller did not measure it", "[ti
   options.output_dir = nmpc_test::FreshDir("nmpc_sim_timings_", "lib").string();
   const nmpc::RunReport report = nmpc::RunScenario(scenario, options);
   REQUIRE(report.ok);
-  const auto s = nlohmann::json::parse(nmpc_test::ReadText(fs::path(options.output_dir) / "summary.json"));
+  const auto s =
+      nlohmann::json::parse(nmpc_test::ReadText(fs::path(options.output_dir) / "summary.json"));
   CheckPhases(s);
   CHECK_FALSE(s["timings"].contains("load_s"));
   fs::remove_all(options.output_dir);

@@ -83,7 +83,8 @@ TEST_CASE("sampled loop: measurement noise has the declared standard deviation a
   o.noise_std = (Eigen::VectorXd(2) << 0.01, 0.2).finished();
   o.seed = 7;
   SampledLoop loop(std::make_unique<LawController>(0.01, 1, PendulumPd()), *plant, o);
-  const SimulationResult r = Simulate(*plant, loop, (Eigen::VectorXd(2) << 0.5, 0.0).finished(), sim);
+  const SimulationResult r =
+      Simulate(*plant, loop, (Eigen::VectorXd(2) << 0.5, 0.0).finished(), sim);
   REQUIRE(r.ok);
   REQUIRE(loop.samples().size() == r.times.size());
   REQUIRE(r.times.size() >= 2000);
@@ -114,7 +115,8 @@ TEST_CASE("sampled loop: a slower measurement rate measures every n-th sample an
   SampledLoopOptions o = LoopOptions(sim, 2);
   o.measurement_every = 3;
   SampledLoop loop(std::make_unique<LawController>(0.1, 1, PendulumPd()), *plant, o);
-  const SimulationResult r = Simulate(*plant, loop, (Eigen::VectorXd(2) << 0.5, 0.0).finished(), sim);
+  const SimulationResult r =
+      Simulate(*plant, loop, (Eigen::VectorXd(2) << 0.5, 0.0).finished(), sim);
   REQUIRE(r.ok);
   REQUIRE(loop.samples().size() == 11);
   for (size_t k = 0; k < loop.samples().size(); ++k) {
@@ -251,9 +253,10 @@ TEST_CASE("EKF: its Jacobian is the exact derivative of its prediction", "[sampl
   CHECK((ekf.covariance() - A.col(3) * A.col(3).transpose()).cwiseAbs().maxCoeff() <= 1e-14);
 }
 
-TEST_CASE("sampled loop: a one-sample delay applies at t_k+1 the command computed from the "
-          "state predicted for t_k+1",
-          "[sampled_loop][delay]") {
+TEST_CASE(
+    "sampled loop: a one-sample delay applies at t_k+1 the command computed from the "
+    "state predicted for t_k+1",
+    "[sampled_loop][delay]") {
   auto plant = MakePlant("pendulum");
   const SimulatorOptions sim = Options(1.0);
   SampledLoopOptions o = LoopOptions(sim, 2);
@@ -277,8 +280,8 @@ TEST_CASE("sampled loop: a one-sample delay applies at t_k+1 the command compute
     // The call made during sample k-1 is for t_k, from the model's prediction.
     CHECK(calls[k].t == r.times[k]);
     Eigen::VectorXd predicted;
-    predictor.Predict(r.states[k - 1], r.controls[k - 1], r.times[k - 1], r.times[k] - r.times[k - 1],
-                      &predicted);
+    predictor.Predict(r.states[k - 1], r.controls[k - 1], r.times[k - 1],
+                      r.times[k] - r.times[k - 1], &predicted);
     CHECK((calls[k].x - predicted).cwiseAbs().maxCoeff() <= 1e-15);
     CHECK(r.controls[k] == PendulumPd()(r.times[k], calls[k].x));
     // The model is the plant: the prediction is the true state to RK4 accuracy.
@@ -298,8 +301,8 @@ TEST_CASE("sampled loop: the rate limit moves the applied control by at most rat
   SampledLoop loop(std::make_unique<LawController>(0.1, 1, step), *plant, o);
   const SimulationResult r = Simulate(*plant, loop, Eigen::VectorXd::Zero(2), sim);
   REQUIRE(r.ok);
-  const std::vector<double> expected = {0, 0, 0, 0, 0, 0.4, 0.8, 1.2, 1.6, 2.0, 2.0, 2.0, 2.0,
-                                        2.0, 2.0, 1.6, 1.2, 0.8, 0.4, 0.0, -0.4};
+  const std::vector<double> expected = {0,   0,   0,   0,   0,   0.4, 0.8, 1.2, 1.6, 2.0, 2.0,
+                                        2.0, 2.0, 2.0, 2.0, 1.6, 1.2, 0.8, 0.4, 0.0, -0.4};
   REQUIRE(r.controls.size() == expected.size());
   int limited = 0;
   for (size_t k = 0; k < expected.size(); ++k) {
@@ -307,5 +310,6 @@ TEST_CASE("sampled loop: the rate limit moves the applied control by at most rat
     CHECK(r.controls[k](0) == Approx(expected[k]).margin(1e-12));
     limited += loop.samples()[k].rate_limited;
   }
-  CHECK(limited == 4 + 6);  // the ramp up (4 samples before 2.0) and the ramp down (6 of 7, -0.4 short of -1)
+  CHECK(limited ==
+        4 + 6);  // the ramp up (4 samples before 2.0) and the ramp down (6 of 7, -0.4 short of -1)
 }

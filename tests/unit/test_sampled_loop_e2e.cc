@@ -1,12 +1,12 @@
 // End to end: measurement, EKF, delay and rate limits through the nmpc-sim
 // binary (trajectory.csv's meas_/est_ columns, summary.json's sampled_loop),
 // and the shipped studies quad_lemniscate_ekf and quad_lemniscate_delay.
+#include <unistd.h>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
@@ -15,15 +15,15 @@
 namespace fs = std::filesystem;
 
 namespace {
-using nmpc_test::RunBinary;
-using nmpc_test::ReadText;
 using nmpc_test::Csv;
 using nmpc_test::ReadCsv;
+using nmpc_test::ReadText;
+using nmpc_test::RunBinary;
 const fs::path kSource = NMPC_SIM_SOURCE_DIR;
 
-
-fs::path FreshDir(const std::string& name) { return nmpc_test::FreshDir("nmpc_sim_loop_e2e_", name); }
-
+fs::path FreshDir(const std::string& name) {
+  return nmpc_test::FreshDir("nmpc_sim_loop_e2e_", name);
+}
 
 fs::path WriteScenario(const std::string& name, const std::string& text) {
   const fs::path dir = FreshDir("scenario_" + name);
@@ -32,8 +32,6 @@ fs::path WriteScenario(const std::string& name, const std::string& text) {
   std::ofstream(p) << text;
   return p;
 }
-
-
 
 // A pendulum under a sampled (discrete) LQR about the bottom.
 std::string PendulumLqr(const std::string& extra, double dt = 0.01, double t_end = 15.0,
@@ -57,7 +55,8 @@ TEST_CASE("e2e: trajectory.csv's measurements deviate from the truth by the decl
   REQUIRE(RunBinary("run " + scenario.string() + " -o " + out.string()) == 0);
   const Csv csv = ReadCsv(out / "trajectory.csv");
   REQUIRE(csv.rows.size() == 1501);  // every row a sample: >= 1000 measurements
-  for (const auto& [state, declared] : {std::pair<std::string, double>{"theta", 0.02}, {"omega", 0.1}}) {
+  for (const auto& [state, declared] :
+       {std::pair<std::string, double>{"theta", 0.02}, {"omega", 0.1}}) {
     const int truth = csv.column(state), meas = csv.column("meas_" + state);
     REQUIRE(truth >= 0);
     REQUIRE(meas >= 0);
@@ -88,7 +87,8 @@ TEST_CASE("e2e: the same seed gives byte-identical results, another seed differe
   const fs::path a = FreshDir("seed_a"), b = FreshDir("seed_b"), c = FreshDir("seed_c");
   REQUIRE(RunBinary("run " + clean.string() + " -o " + a.string()) == 0);
   REQUIRE(RunBinary("run " + clean.string() + " -o " + b.string()) == 0);
-  REQUIRE(RunBinary("run " + clean.string() + " -o " + c.string() + " --set simulation.seed=4") == 0);
+  REQUIRE(RunBinary("run " + clean.string() + " -o " + c.string() + " --set simulation.seed=4") ==
+          0);
   const std::string ta = ReadText(a / "trajectory.csv");
   CHECK(ta.find("meas_theta") != std::string::npos);
   CHECK(ta.find("est_omega") != std::string::npos);
@@ -107,8 +107,9 @@ TEST_CASE("e2e: the EKF with every state measured exactly reproduces the true st
   // estimate (x0 here is not the plant's) and with the model's RK4
   // prediction in between. est_<state> must equal <state> at every sample.
   const fs::path scenario = WriteScenario(
-      "exact", PendulumLqr("estimator: {type: ekf, process_std: 0.01, P0_std: 0.1, x0: [0.2, -1]}\n",
-                           0.05, 5.0));
+      "exact",
+      PendulumLqr("estimator: {type: ekf, process_std: 0.01, P0_std: 0.1, x0: [0.2, -1]}\n", 0.05,
+                  5.0));
   const fs::path out = FreshDir("exact");
   REQUIRE(RunBinary("run " + scenario.string() + " -o " + out.string()) == 0);
   const Csv csv = ReadCsv(out / "trajectory.csv");
@@ -134,7 +135,8 @@ TEST_CASE("e2e: an exact full measurement leaves the closed loop byte-identical"
   const std::string scenario = (kSource / "scenarios/pendulum_nmpc_dt.yaml").string();
   const fs::path a = FreshDir("plain"), b = FreshDir("wrapped");
   REQUIRE(RunBinary("run " + scenario + " -o " + a.string()) == 0);
-  REQUIRE(RunBinary("run " + scenario + " -o " + b.string() + " --set measurement.noise_std=0") == 0);
+  REQUIRE(RunBinary("run " + scenario + " -o " + b.string() + " --set measurement.noise_std=0") ==
+          0);
   const Csv plain = ReadCsv(a / "trajectory.csv"), wrapped = ReadCsv(b / "trajectory.csv");
   REQUIRE(plain.rows.size() == wrapped.rows.size());
   REQUIRE(wrapped.header.size() == plain.header.size() + 2);  // + meas_theta, meas_omega
@@ -146,8 +148,7 @@ TEST_CASE("e2e: an exact full measurement leaves the closed loop byte-identical"
 TEST_CASE("e2e: the rate limit is counted in summary.json", "[e2e][sampled_loop][rate]") {
   // The LQR's first control is applied at once; after it the law asks for
   // changes of up to about 6 N m/s, more than the 2 N m/s allowed.
-  const fs::path scenario =
-      WriteScenario("rate", PendulumLqr("", 0.01, 3.0, ", u_rate_max: 2"));
+  const fs::path scenario = WriteScenario("rate", PendulumLqr("", 0.01, 3.0, ", u_rate_max: 2"));
   const fs::path out = FreshDir("rate");
   REQUIRE(RunBinary("run " + scenario.string() + " -o " + out.string()) == 0);
   const auto summary = nlohmann::json::parse(ReadText(out / "summary.json"));
@@ -228,7 +229,8 @@ TEST_CASE("e2e: with an exact model the delayed loop's prediction makes it the i
   const fs::path d0 = FreshDir("exact_delay0"), d1 = FreshDir("exact_delay1");
   REQUIRE(RunBinary("run " + scenario + " -o " + d0.string() +
                     " --set controller.delay=0 --set controller.model.params.m=2") == 0);
-  REQUIRE(RunBinary("run " + scenario + " -o " + d1.string() + " --set controller.model.params.m=2") == 0);
+  REQUIRE(RunBinary("run " + scenario + " -o " + d1.string() +
+                    " --set controller.model.params.m=2") == 0);
   const Csv a = ReadCsv(d0 / "trajectory.csv"), b = ReadCsv(d1 / "trajectory.csv");
   REQUIRE(a.rows.size() == b.rows.size());
   double worst = 0;
@@ -240,11 +242,11 @@ TEST_CASE("e2e: with an exact model the delayed loop's prediction makes it the i
 
 TEST_CASE("e2e: between samples meas_ is nan and est_ holds the latest sample's estimate",
           "[e2e][sampled_loop][ekf]") {
-  const fs::path scenario = WriteScenario(
-      "grid", PendulumLqr("measurement: {states: [theta], noise_std: 0.01}\n"
-                          "estimator: {process_std: [0.001, 0.01], P0_std: 0.1}\n"
-                          "output: {dt: 0.025}\n",
-                          0.1, 1.0));
+  const fs::path scenario =
+      WriteScenario("grid", PendulumLqr("measurement: {states: [theta], noise_std: 0.01}\n"
+                                        "estimator: {process_std: [0.001, 0.01], P0_std: 0.1}\n"
+                                        "output: {dt: 0.025}\n",
+                                        0.1, 1.0));
   const fs::path out = FreshDir("grid");
   REQUIRE(RunBinary("run " + scenario.string() + " -o " + out.string()) == 0);
   const Csv csv = ReadCsv(out / "trajectory.csv");

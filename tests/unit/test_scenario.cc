@@ -9,8 +9,8 @@
 
 #include <catch2/catch.hpp>
 
-#include "nmpc_sim/scenario/scenario_io.h"
 #include "nmpc_sim/runner/controllers/lqr_entry.h"
+#include "nmpc_sim/scenario/scenario_io.h"
 
 using namespace nmpc;
 namespace fs = std::filesystem;
@@ -74,7 +74,9 @@ TEST_CASE("messages carry file, line:column and key path", "[scenario]") {
     REQUIRE(e.issues().size() == 2);  // every error, not only the first
     std::vector<std::string> lines;
     for (const auto& i : e.issues()) lines.push_back(i.ToString());
-    CHECK_THAT(e.what(), Catch::Contains("mem.yaml:8:3: simulation.rtoll: unknown key 'rtoll' (did you mean 'rtol'?)"));
+    CHECK_THAT(e.what(),
+               Catch::Contains(
+                   "mem.yaml:8:3: simulation.rtoll: unknown key 'rtoll' (did you mean 'rtol'?)"));
     CHECK_THAT(e.what(), Catch::Contains("mem.yaml:4:7: plant.x0: expected 2 numbers"));
   }
 }
@@ -91,10 +93,11 @@ TEST_CASE("defaults are filled in and the resolved scenario reads back identical
   }
 }
 
-TEST_CASE("command-line overrides (--set) reach any key and are validated like the file", "[scenario]") {
+TEST_CASE("command-line overrides (--set) reach any key and are validated like the file",
+          "[scenario]") {
   const std::string path = (kSource / "scenarios/acrobot_free_swing.yaml").string();
-  Scenario s = LoadScenario(path, {ParseOverride("simulation.t_end=1.5"),
-                                   ParseOverride("plant.params.m1=2.0")});
+  Scenario s = LoadScenario(
+      path, {ParseOverride("simulation.t_end=1.5"), ParseOverride("plant.params.m1=2.0")});
   CHECK(s.simulation.t_end == 1.5);
   CHECK(s.plant.params.at("m1") == 2.0);
   CHECK_THROWS_AS(LoadScenario(path, {ParseOverride("simulation.t_end=-1")}), ScenarioError);
@@ -142,20 +145,23 @@ TEST_CASE("issues about --set keys point at the command line", "[scenario]") {
 TEST_CASE("LQR control bounds: scalar or per control, lower <= upper; not in replay.lqr",
           "[scenario]") {
   const std::string lqr = (kSource / "scenarios/planar_quadrotor_lqr_continuous.yaml").string();
-  Scenario s = LoadScenario(lqr, {ParseOverride("controller.u_lower=0"),
-                                  ParseOverride("controller.u_upper=[6, 7]")});
+  Scenario s = LoadScenario(
+      lqr, {ParseOverride("controller.u_lower=0"), ParseOverride("controller.u_upper=[6, 7]")});
   CHECK(s.controller->As<LqrSpec>().u_lower.Resolve(2, 0.0) == Eigen::Vector2d(0.0, 0.0));
   CHECK(s.controller->As<LqrSpec>().u_upper.Resolve(2, 0.0) == Eigen::Vector2d(6.0, 7.0));
-  CHECK_THROWS_WITH(LoadScenario(lqr, {ParseOverride("controller.u_lower=8"),
-                                       ParseOverride("controller.u_upper=6")}),
-                    Catch::Contains("controller.u_lower: lower bound 8 is above the upper bound 6"));
+  CHECK_THROWS_WITH(
+      LoadScenario(lqr,
+                   {ParseOverride("controller.u_lower=8"), ParseOverride("controller.u_upper=6")}),
+      Catch::Contains("controller.u_lower: lower bound 8 is above the upper bound 6"));
   CHECK_THROWS_WITH(LoadScenario(lqr, {ParseOverride("controller.u_upper=[1, 2, 3]")}),
                     Catch::Contains("controller.u_upper: expected a scalar or 2 numbers"));
   const std::string fh = (kSource / "scenarios/planar_quadrotor_lqr_finite_horizon.yaml").string();
   CHECK_THROWS_WITH(LoadScenario(fh, {ParseOverride("controller.u_lower=[0, 9]"),
                                       ParseOverride("controller.u_upper=[8, 8]")}),
                     Catch::Contains("lower bound 9 is above the upper bound 8 (component 1)"));
-  CHECK(LoadScenario(fh, {ParseOverride("controller.u_upper=8")}).controller->As<FiniteHorizonLqrSpec>().u_upper.is_set);
+  CHECK(LoadScenario(fh, {ParseOverride("controller.u_upper=8")})
+            .controller->As<FiniteHorizonLqrSpec>()
+            .u_upper.is_set);
   const std::string trajopt = (kSource / "scenarios/planar_quadrotor_trajopt.yaml").string();
   CHECK_THROWS_WITH(LoadScenario(trajopt, {ParseOverride("replay.lqr.u_upper=8")}),
                     Catch::Contains("the replay's LQR is clipped to trajopt.u_upper"));

@@ -6,9 +6,9 @@
 
 #include <catch2/catch.hpp>
 
-#include "nmpc_sim/scenario/scenario_io.h"
 #include "nmpc_sim/runner/controllers/lqr_entry.h"
 #include "nmpc_sim/runner/controllers/nmpc_entry.h"
+#include "nmpc_sim/scenario/scenario_io.h"
 
 namespace {
 
@@ -30,9 +30,10 @@ TEST_CASE("a vector by name reads as the same vector by position", "[scenario]")
                "  u_upper: [5]\n"),
       "list.yaml");
   const nmpc::Scenario by_name = nmpc::LoadScenarioFromString(
-      Pendulum("{omega: -0.5, theta: 1.0}",
-               "  Q: {theta: 10}\n  R: {tau: 0.1}\n  x_lower: {omega: -8}\n  x_upper: {theta: 3.2}\n"
-               "  u_upper: {tau: 5}\n"),
+      Pendulum(
+          "{omega: -0.5, theta: 1.0}",
+          "  Q: {theta: 10}\n  R: {tau: 0.1}\n  x_lower: {omega: -8}\n  x_upper: {theta: 3.2}\n"
+          "  u_upper: {tau: 5}\n"),
       "map.yaml");
   // The resolved scenarios are the same text: positions, defaults filled in.
   CHECK(nmpc::WriteScenarioYaml(by_name) == nmpc::WriteScenarioYaml(by_position));
@@ -76,9 +77,10 @@ TEST_CASE("trajopt goals, LQR equilibria and replay weights take names of an equ
       "name: e\nplant:\n  type: equations\n  states: [p, v]\n  controls: [u]\n"
       "  equations: {p: v, v: u}\n  x0: {p: 0, v: 0}\n";
   const nmpc::Scenario t = nmpc::LoadScenarioFromString(
-      plant + "trajopt:\n  tf: 1\n  Q: 0\n  R: {u: 0.1}\n  x_goal: {p: 1}\n  u_lower: {u: -2}\n"
-              "  state_guess: {type: constant, value: {v: 0.5, p: 0.25}}\n"
-              "replay:\n  lqr: {Q: {p: 10, v: 1}, R: 1}\n",
+      plant +
+          "trajopt:\n  tf: 1\n  Q: 0\n  R: {u: 0.1}\n  x_goal: {p: 1}\n  u_lower: {u: -2}\n"
+          "  state_guess: {type: constant, value: {v: 0.5, p: 0.25}}\n"
+          "replay:\n  lqr: {Q: {p: 10, v: 1}, R: 1}\n",
       "t.yaml");
   CHECK(t.trajopt->x_goal.values(0) == 1.0);
   CHECK(t.trajopt->x_goal.values(1) == 0.0);
@@ -87,8 +89,9 @@ TEST_CASE("trajopt goals, LQR equilibria and replay weights take names of an equ
   CHECK(t.trajopt->state_guess.value.values(1) == 0.5);
   CHECK(t.replay.lqr.Q.values(0, 0) == 10.0);
   const nmpc::Scenario l = nmpc::LoadScenarioFromString(
-      plant + "controller:\n  type: lqr\n  x_eq: {p: 2}\n  Q: {p: 1, v: 1}\n  R: 1\n"
-              "simulation: {t_end: 1}\n",
+      plant +
+          "controller:\n  type: lqr\n  x_eq: {p: 2}\n  Q: {p: 1, v: 1}\n  R: 1\n"
+          "simulation: {t_end: 1}\n",
       "l.yaml");
   CHECK(l.controller->As<nmpc::LqrSpec>().x_eq.values(0) == 2.0);
   CHECK(l.controller->As<nmpc::LqrSpec>().x_eq.values(1) == 0.0);

@@ -20,7 +20,7 @@ namespace {
 
 // An independent integration: Odeint's Cash-Karp 5(4) at 1e-12, constant u.
 Eigen::VectorXd TightIntegration(const Plant& plant, Eigen::VectorXd x0, const Eigen::VectorXd& u,
-                          double t0, double t1) {
+                                 double t0, double t1) {
   namespace odeint = boost::numeric::odeint;
   std::vector<double> s(x0.data(), x0.data() + x0.size());
   const auto ws = plant.MakeWorkspace();
@@ -200,9 +200,9 @@ TEST_CASE("open loop on a zero-order-hold nominal holds each knot's control", "[
   const Eigen::VectorXd times = (Eigen::VectorXd(4) << 0.0, 0.1, 0.2, 0.3).finished();
   Eigen::MatrixXd states = Eigen::MatrixXd::Zero(4, 6), controls(4, 2);
   controls << 6, 6, 3, 3, 5, 5, 5, 5;
-  auto nominal = std::make_shared<NominalTrajectory>(times, states, controls,
-                                                     NominalInterpolation::kLinear,
-                                                     Eigen::MatrixXd(), NominalControl::kZeroOrder);
+  auto nominal =
+      std::make_shared<NominalTrajectory>(times, states, controls, NominalInterpolation::kLinear,
+                                          Eigen::MatrixXd(), NominalControl::kZeroOrder);
   OpenLoopController open_loop(nominal);
   CHECK(open_loop.break_times().size() == 4);
   SimulatorOptions options;
@@ -238,7 +238,8 @@ TEST_CASE("time grids are exact decimals where t0 and dt are", "[simulator]") {
   CHECK(3 * 0.1 != 0.3);  // what the naive grid gets wrong
   CHECK(g(3) == 0.3);
   CHECK(g(7) == 0.7);
-  for (long k = 0; k <= 1000; ++k) CHECK(g(k) == std::stod(std::to_string(k / 10) + "." + std::to_string(k % 10)));
+  for (long k = 0; k <= 1000; ++k)
+    CHECK(g(k) == std::stod(std::to_string(k / 10) + "." + std::to_string(k % 10)));
   const TimeGrid shifted(0.3, 0.05);
   CHECK(shifted(1) == 0.35);
   CHECK(shifted(4) == 0.5);

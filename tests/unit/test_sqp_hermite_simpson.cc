@@ -103,7 +103,8 @@ TEST_CASE("sqp hermite_simpson: the solution satisfies the NLP's KKT conditions 
         CHECK(s.kkt_residual <= o.tol);
         CHECK(IndependentKkt(tr, sqp.solution(), sqp.multipliers()) <= 1e-7);
         if (!terminal)
-          CHECK(sqp.multipliers().bound_lower.maxCoeff() + sqp.multipliers().bound_upper.maxCoeff() >
+          CHECK(sqp.multipliers().bound_lower.maxCoeff() +
+                    sqp.multipliers().bound_upper.maxCoeff() >
                 1e-3);
         CHECK(s.objective == Approx(tr.Objective(sqp.solution())).epsilon(1e-12));
 
@@ -114,7 +115,8 @@ TEST_CASE("sqp hermite_simpson: the solution satisfies the NLP's KKT conditions 
         REQUIRE(is.success);
         CHECK((ipopt.solution() - sqp.solution()).lpNorm<Eigen::Infinity>() <= 1e-6);
         CHECK((ipopt.multipliers().constraints - sqp.multipliers().constraints)
-                  .lpNorm<Eigen::Infinity>() <= 1e-4 * (1.0 + ipopt.multipliers().constraints.lpNorm<Eigen::Infinity>()));
+                  .lpNorm<Eigen::Infinity>() <=
+              1e-4 * (1.0 + ipopt.multipliers().constraints.lpNorm<Eigen::Infinity>()));
         // Ipopt warm-started from SQP's primal-dual point stops at once.
         const auto warm = ipopt.Solve(sqp.solution(), &sqp.multipliers());
         CHECK(warm.success);
@@ -170,7 +172,8 @@ TEST_CASE("sqp hermite_simpson: statuses and refusals", "[sqp][hermite_simpson]"
   SECTION("the rate weight is refused") {
     p.R_du = Eigen::MatrixXd::Identity(1, 1);
     nmpc::HermiteSimpson tr(p);
-    CHECK_THROWS_WITH(SqpSolver(&tr, SqpSolver::Options()), Catch::Contains("R_du is not supported"));
+    CHECK_THROWS_WITH(SqpSolver(&tr, SqpSolver::Options()),
+                      Catch::Contains("R_du is not supported"));
   }
 }
 
@@ -201,14 +204,15 @@ TEST_CASE("sqp hermite_simpson: trajopt.solver sqp reaches Ipopt's optimum (plan
   const double reference = ipopt["solve"]["objective"].get<double>();
   for (const char* hessian : {"exact", "gauss_newton"}) {
     INFO(hessian);
-    const auto [report, sqp] =
-        Trajopt(file, {"trajopt.solver=sqp", std::string("trajopt.sqp.hessian=") + hessian}, hessian);
+    const auto [report, sqp] = Trajopt(
+        file, {"trajopt.solver=sqp", std::string("trajopt.sqp.hessian=") + hessian}, hessian);
     INFO(sqp.dump(2));
     REQUIRE(report.ok);
     CHECK(sqp["solve"]["status"] == "Solve_Succeeded");
     CHECK(sqp["solve"]["solver"] == "sqp");
     CHECK(sqp["solve"]["qp_iterations"].get<int>() > 0);
-    CHECK(std::abs(sqp["solve"]["objective"].get<double>() - reference) <= 1e-6 * std::abs(reference));
+    CHECK(std::abs(sqp["solve"]["objective"].get<double>() - reference) <=
+          1e-6 * std::abs(reference));
   }
 }
 
@@ -222,7 +226,8 @@ TEST_CASE("sqp hermite_simpson: a failed trajopt solve is reported as failed (ac
           "[sqp][hermite_simpson][trajopt][e2e]") {
   WARN("sqp: the acrobot swing-up does not converge with trajopt.solver sqp (known limitation)");
   const fs::path file = kSource / "scenarios/acrobot_swingup.yaml";
-  const auto [report, sqp] = Trajopt(file, {"trajopt.solver=sqp", "trajopt.sqp.hessian=exact"}, "sqp");
+  const auto [report, sqp] =
+      Trajopt(file, {"trajopt.solver=sqp", "trajopt.sqp.hessian=exact"}, "sqp");
   if (report.ok) {
     WARN("the acrobot SQP trajopt now converges: extend this test to compare with Ipopt");
     return;
@@ -230,6 +235,7 @@ TEST_CASE("sqp hermite_simpson: a failed trajopt solve is reported as failed (ac
   CHECK(sqp["solve"]["success"] == false);
   CHECK(sqp["solve"]["status"] != "Solve_Succeeded");
   CHECK_FALSE(sqp["solve"]["message"].get<std::string>().empty());
-  CHECK(sqp["message"].get<std::string>().find("trajectory optimisation failed") != std::string::npos);
+  CHECK(sqp["message"].get<std::string>().find("trajectory optimisation failed") !=
+        std::string::npos);
   CHECK(report.status == nmpc::RunStatus::kFailed);
 }

@@ -6,13 +6,13 @@
 //  * the SQP solution satisfies the NLP's KKT conditions, checked here from
 //    the transcription's own gradient, sparse Jacobian and constraints;
 //  * statuses: iteration limit, infeasible bounds, non-finite guess.
+#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
-#include <unistd.h>
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
@@ -97,8 +97,8 @@ double MaxControlDifference(const LoopResult& a, const LoopResult& b,
     const int c = a.trajectory.column(name);
     REQUIRE(c >= 0);
     for (size_t i = 0; i < a.trajectory.rows.size(); ++i)
-      d = std::max(d, std::abs(std::stod(a.trajectory.rows[i][c]) -
-                               std::stod(b.trajectory.rows[i][c])));
+      d = std::max(
+          d, std::abs(std::stod(a.trajectory.rows[i][c]) - std::stod(b.trajectory.rows[i][c])));
   }
   return d;
 }
@@ -117,9 +117,10 @@ bool IsSqpMethodNmpc(const fs::path& file) {
 
 }  // namespace
 
-TEST_CASE("sqp: reproduces Ipopt on every shipped direct-transcription and Hermite-Simpson "
-          "NMPC scenario",
-          "[sqp][e2e]") {
+TEST_CASE(
+    "sqp: reproduces Ipopt on every shipped direct-transcription and Hermite-Simpson "
+    "NMPC scenario",
+    "[sqp][e2e]") {
   int scenarios = 0;
   for (const auto& entry : fs::directory_iterator(kSource / "scenarios")) {
     if (entry.path().extension() != ".yaml" || !IsSqpMethodNmpc(entry.path())) continue;
@@ -151,10 +152,11 @@ TEST_CASE("sqp: reproduces Ipopt on every shipped direct-transcription and Hermi
     const LoopResult ipopt = RunLoop(entry.path(), {"controller.solver=ipopt"}, "ipopt");
     for (const char* hessian : {"gauss_newton", "exact"}) {
       INFO(hessian);
-      const LoopResult sqp = RunLoop(
-          entry.path(), {"controller.solver=sqp", std::string("controller.sqp.hessian=") + hessian,
-                         "controller.sqp.rti=false"},
-          hessian);
+      const LoopResult sqp =
+          RunLoop(entry.path(),
+                  {"controller.solver=sqp", std::string("controller.sqp.hessian=") + hessian,
+                   "controller.sqp.rti=false"},
+                  hessian);
       CHECK(sqp.summary["solves"]["failures"] == 0);
       CHECK(sqp.summary["solves"]["count"] == ipopt.summary["solves"]["count"]);
       CHECK(MaxControlDifference(ipopt, sqp, plant->control_names()) <= 1e-5);
@@ -180,8 +182,8 @@ TEST_CASE("sqp: reproduces Ipopt on every shipped direct-transcription and Hermi
 
 TEST_CASE("sqp: RTI keeps the quadcopter loop's RMSE within 10 % of the converged SQP",
           "[sqp][rti][e2e]") {
-  const std::string name = GENERATE(as<std::string>{}, "quad_lemniscate_dt_rti.yaml",
-                                             "quad_lemniscate_hs_rti.yaml");
+  const std::string name =
+      GENERATE(as<std::string>{}, "quad_lemniscate_dt_rti.yaml", "quad_lemniscate_hs_rti.yaml");
   INFO(name);
   const fs::path rti_file = kSource / "scenarios" / name;
   const LoopResult converged = RunLoop(rti_file, {"controller.sqp.rti=false"}, "converged");
@@ -283,7 +285,10 @@ TEST_CASE("sqp: the solution satisfies the NLP's KKT conditions (checked from th
         CHECK(s.kkt_residual <= o.tol);
         CHECK(IndependentKkt(tr, sqp.solution(), sqp.multipliers()) <= 1e-7);
         // Some bound is active, so the check covers the bound multipliers.
-        if (!terminal) CHECK(sqp.multipliers().bound_lower.maxCoeff() + sqp.multipliers().bound_upper.maxCoeff() > 1e-3);
+        if (!terminal)
+          CHECK(sqp.multipliers().bound_lower.maxCoeff() +
+                    sqp.multipliers().bound_upper.maxCoeff() >
+                1e-3);
         CHECK(s.objective == Approx(tr.Objective(sqp.solution())).epsilon(1e-12));
       }
     }
@@ -358,8 +363,8 @@ TEST_CASE("sqp: failed solves feed the controller's failure and fallback handlin
   // max_iter 1 from the reference guess never converges to 1e-8: every solve
   // fails with the iteration limit, is counted, and the next one starts from
   // its iterate (shifted), as with Ipopt.
-  std::vector<nmpc::ScenarioOverride> overrides = {
-      nmpc::ParseOverride("controller.sqp.max_iter=1"), nmpc::ParseOverride("controller.sqp.tol=1e-14")};
+  std::vector<nmpc::ScenarioOverride> overrides = {nmpc::ParseOverride("controller.sqp.max_iter=1"),
+                                                   nmpc::ParseOverride("controller.sqp.tol=1e-14")};
   const nmpc::Scenario scenario =
       nmpc::LoadScenario((kSource / "scenarios/quad_lemniscate_dt_sqp.yaml").string(), overrides);
   nmpc::RunOptions options;

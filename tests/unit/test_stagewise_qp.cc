@@ -63,7 +63,8 @@ StagewiseQp RandomQp(const StagewiseQpDims& d, unsigned seed) {
   StagewiseQp qp(d);
   const int nv = d.nx + d.nu;
   for (int k = 0; k < d.N; ++k) {
-    qp.A[k] = Eigen::MatrixXd::Identity(d.nx, d.nx) + Random(rng, d.nx, d.nx, 0.3 / std::sqrt(d.nx));
+    qp.A[k] =
+        Eigen::MatrixXd::Identity(d.nx, d.nx) + Random(rng, d.nx, d.nx, 0.3 / std::sqrt(d.nx));
     const double norm = Eigen::JacobiSVD<Eigen::MatrixXd>(qp.A[k]).singularValues()[0];
     if (norm > 1.0) qp.A[k] /= norm;  // non-expansive: trajectories stay O(1)
     qp.B[k] = Random(rng, d.nx, d.nu);
@@ -186,8 +187,7 @@ double KktViolation(const StagewiseQp& qp, const StagewiseQpDims& d, const Stage
     if (k > 0 || !d.x0_fixed) bounds(s.x[k], qp.lx[k], qp.ux[k], s.lam_lx[k], s.lam_ux[k]);
     bounds(s.u[k], qp.lu[k], qp.uu[k], s.lam_lu[k], s.lam_uu[k]);
   }
-  upd(MaxAbs(qp.Q[d.N] * s.x[d.N] + qp.q[d.N] - s.pi[d.N - 1] - s.lam_lx[d.N] +
-             s.lam_ux[d.N]));
+  upd(MaxAbs(qp.Q[d.N] * s.x[d.N] + qp.q[d.N] - s.pi[d.N - 1] - s.lam_lx[d.N] + s.lam_ux[d.N]));
   bounds(s.x[d.N], qp.lx[d.N], qp.ux[d.N], s.lam_lx[d.N], s.lam_ux[d.N]);
   if (d.x0_fixed) upd(MaxAbs(s.x[0] - qp.x0));
   return worst;
@@ -248,9 +248,11 @@ Eigen::VectorXd BruteForce(const StagewiseQp& qp, const StagewiseQpDims& d, doub
 }  // namespace
 
 TEST_CASE("stagewise QP without bounds matches a dense KKT solve", "[qp]") {
-  struct Size { int nx, nu, N; };
-  for (const Size sz : {Size{1, 1, 1}, Size{2, 1, 3}, Size{3, 2, 8}, Size{5, 3, 15},
-                        Size{12, 4, 10}}) {
+  struct Size {
+    int nx, nu, N;
+  };
+  for (const Size sz :
+       {Size{1, 1, 1}, Size{2, 1, 3}, Size{3, 2, 8}, Size{5, 3, 15}, Size{12, 4, 10}}) {
     for (const bool fixed : {true, false}) {
       StagewiseQpDims d;
       d.nx = sz.nx;
@@ -276,7 +278,8 @@ TEST_CASE("stagewise QP without bounds matches a dense KKT solve", "[qp]") {
       if (fixed)
         CHECK(MaxAbs(sol.lambda_x0 - zy.segment(D.H.rows() + d.N * d.nx, d.nx)) <=
               1e-9 * std::max(1.0, MaxAbs(zy)));
-      CHECK(std::abs(sol.objective - Objective(D, z)) <= 1e-9 * std::max(1.0, std::abs(sol.objective)));
+      CHECK(std::abs(sol.objective - Objective(D, z)) <=
+            1e-9 * std::max(1.0, std::abs(sol.objective)));
       CHECK(sol.iterations <= 3);  // a Newton step on an equality QP is exact
     }
   }
@@ -300,7 +303,8 @@ TEST_CASE("stagewise QP with a singular Hessian block matches a dense KKT solve"
   CHECK(MaxAbs(Stack(sol, D) - z) <= 1e-9 * std::max(1.0, MaxAbs(z)));
 }
 
-TEST_CASE("stagewise QP with active control bounds matches a brute-force active-set search", "[qp]") {
+TEST_CASE("stagewise QP with active control bounds matches a brute-force active-set search",
+          "[qp]") {
   for (unsigned seed : {1u, 2u, 3u, 4u, 5u, 6u}) {
     StagewiseQpDims d;
     d.nx = 2;
@@ -325,13 +329,16 @@ TEST_CASE("stagewise QP with active control bounds matches a brute-force active-
     CHECK(KktViolation(qp, d, sol) <= 1e-7);
     int active = 0;
     for (int k = 0; k < d.N; ++k)
-      active += std::abs(z[D.Ui(k)] - qp.lu[k][0]) < 1e-9 || std::abs(z[D.Ui(k)] - qp.uu[k][0]) < 1e-9;
+      active +=
+          std::abs(z[D.Ui(k)] - qp.lu[k][0]) < 1e-9 || std::abs(z[D.Ui(k)] - qp.uu[k][0]) < 1e-9;
     if (seed == 1u) CHECK(active > 0);  // the test exercises active bounds
   }
 }
 
 TEST_CASE("stagewise QP with state and control bounds satisfies the KKT conditions", "[qp]") {
-  struct Size { int nx, nu, N; };
+  struct Size {
+    int nx, nu, N;
+  };
   for (const Size sz : {Size{2, 1, 4}, Size{4, 2, 10}, Size{12, 4, 20}, Size{6, 3, 40}}) {
     for (const bool fixed : {true, false}) {
       StagewiseQpDims d;
@@ -360,8 +367,8 @@ TEST_CASE("stagewise QP with state and control bounds satisfies the KKT conditio
       StagewiseQpSolution sol(d);
       INFO("nx " << d.nx << " nu " << d.nu << " N " << d.N << " x0_fixed " << fixed);
       const Status st = solver.Solve(qp, &sol);
-      INFO(nmpc::ToString(st) << ": " << sol.message << " after " << sol.iterations
-                              << " kkt " << sol.kkt_residual);
+      INFO(nmpc::ToString(st) << ": " << sol.message << " after " << sol.iterations << " kkt "
+                              << sol.kkt_residual);
       REQUIRE(st == Status::kConverged);
       CHECK(sol.iterations < 50);
       CHECK(KktViolation(qp, d, sol) <= 1e-7);
@@ -370,8 +377,7 @@ TEST_CASE("stagewise QP with state and control bounds satisfies the KKT conditio
       StagewiseQpSolution warm(d);
       for (auto& x : warm.x) x.setConstant(50.0);
       for (auto& u : warm.u) u.setConstant(-50.0);
-      REQUIRE(solver.Solve(qp, &warm, StagewiseQpSolver::WarmStart::kPrimal) ==
-              Status::kConverged);
+      REQUIRE(solver.Solve(qp, &warm, StagewiseQpSolver::WarmStart::kPrimal) == Status::kConverged);
       CHECK(KktViolation(qp, d, warm) <= 1e-7);
       double diff = 0.0;
       for (int k = 0; k <= d.N; ++k) diff = std::max(diff, MaxAbs(warm.x[k] - sol.x[k]));
@@ -509,7 +515,8 @@ TEST_CASE("stagewise QP Solve allocates nothing after construction", "[qp]") {
 }
 #endif
 
-TEST_CASE("stagewise QP general constraints give the solution of the same bounds as boxes", "[qp]") {
+TEST_CASE("stagewise QP general constraints give the solution of the same bounds as boxes",
+          "[qp]") {
   // The bounds of u_k and x_N written once as boxes and once as general rows
   // (D = I, C_N = I): the same QP, so the same solution and multipliers.
   StagewiseQpDims box;
@@ -621,7 +628,9 @@ void AddBounds(StagewiseQp* qp, const StagewiseQpDims& d) {
 
 TEST_CASE("random stagewise QPs with active bounds match a dense KKT solve on their active set",
           "[qp]") {
-  struct Size { int nx, nu, N; };
+  struct Size {
+    int nx, nu, N;
+  };
   int tried = 0;
   for (const Size sz : {Size{2, 1, 6}, Size{4, 2, 10}, Size{12, 4, 10}, Size{5, 3, 20}}) {
     for (const unsigned seed : {1u, 2u, 3u}) {

@@ -28,8 +28,7 @@ inline int RunBinary(const std::string& args) {
 /// <tmp>/<prefix><name>_<pid>, removed if it exists (not created). Per
 /// process: other checkouts may run the suite at the same time.
 inline fs::path FreshDir(const std::string& prefix, const std::string& name) {
-  const fs::path p =
-      fs::temp_directory_path() / (prefix + name + "_" + std::to_string(::getpid()));
+  const fs::path p = fs::temp_directory_path() / (prefix + name + "_" + std::to_string(::getpid()));
   fs::remove_all(p);
   return p;
 }

@@ -8,8 +8,8 @@
 #include <map>
 #include <sstream>
 
-#include <signal.h>
 #include <pwd.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
@@ -28,8 +28,8 @@ const std::string kAcrobot = (kSource / "scenarios/acrobot_free_swing.yaml").str
 
 fs::path FreshDir(const std::string& name) {
   // Per process: test cases may run at once (ctest -j, other checkouts).
-  fs::path p = fs::temp_directory_path() /
-               ("nmpc_sim_sweep_" + std::to_string(::getpid()) + "_" + name);
+  fs::path p =
+      fs::temp_directory_path() / ("nmpc_sim_sweep_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(p);
   fs::create_directories(p);
   return fs::canonical(p);
@@ -71,8 +71,9 @@ struct Outcome {
 Outcome Sim(const std::string& args, const fs::path& cwd, const std::string& home = "") {
   const fs::path log =
       fs::temp_directory_path() / ("nmpc_sim_sweep_output_" + std::to_string(::getpid()) + ".txt");
-  const std::string cmd = "cd '" + cwd.string() + "' && " + (home.empty() ? "" : "HOME='" + home + "' ") +
-                          NMPC_SIM_BINARY + " " + args + " > '" + log.string() + "' 2>&1";
+  const std::string cmd = "cd '" + cwd.string() + "' && " +
+                          (home.empty() ? "" : "HOME='" + home + "' ") + NMPC_SIM_BINARY + " " +
+                          args + " > '" + log.string() + "' 2>&1";
   const int status = std::system(cmd.c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ReadText(log)};
 }
@@ -127,33 +128,41 @@ TEST_CASE("sweep grid: comma lists, semicolon lists of vectors, flow lists and @
 TEST_CASE("sweep grid: ranges are start:step:stop, inclusive, in exact decimals", "[sweep]") {
   CHECK(nmpc::ParseSweepGrid("controller.N=5:5:40").values ==
         Values{"5", "10", "15", "20", "25", "30", "35", "40"});
-  CHECK(nmpc::ParseSweepGrid("a.b=0.1:0.1:0.5").values == Values{"0.1", "0.2", "0.3", "0.4", "0.5"});
+  CHECK(nmpc::ParseSweepGrid("a.b=0.1:0.1:0.5").values ==
+        Values{"0.1", "0.2", "0.3", "0.4", "0.5"});
   CHECK(nmpc::ParseSweepGrid("a.b=0.5:0.25:1").values == Values{"0.5", "0.75", "1.0"});
   CHECK(nmpc::ParseSweepGrid("a.b=1:-0.5:0").values == Values{"1.0", "0.5", "0.0"});
   CHECK(nmpc::ParseSweepGrid("a.b=-0.3:0.1:0").values == Values{"-0.3", "-0.2", "-0.1", "0.0"});
   CHECK(nmpc::ParseSweepGrid("a.b=1e-3:1e-3:3e-3").values == Values{"0.001", "0.002", "0.003"});
-  CHECK(nmpc::ParseSweepGrid("a.b=5:5:42").values.back() == "40");  // stop included only when reached
+  CHECK(nmpc::ParseSweepGrid("a.b=5:5:42").values.back() ==
+        "40");  // stop included only when reached
   CHECK(nmpc::ParseSweepGrid("a.b=3:1:3").values == Values{"3"});
   CHECK_THROWS_WITH(nmpc::ParseSweepGrid("a.b=1:0:5"), Catch::Contains("must not be 0"));
   CHECK_THROWS_WITH(nmpc::ParseSweepGrid("a.b=1:-1:5"), Catch::Contains("points away"));
   CHECK_THROWS_WITH(nmpc::ParseSweepGrid("a.b=0:1:10000"), Catch::Contains("10001 values"));
   CHECK(nmpc::ParseSweepGrid("a.b=1:1:10000").values.size() == 10000);
   CHECK_THROWS_WITH(nmpc::ParseSweepGrid("a.b=0:x:1"), Catch::Contains("three numbers"));
-  CHECK_THROWS_WITH(nmpc::ParseSweepGrid("a.b=1e100:1:2e100"),
-                    Catch::StartsWith("--grid a.b=1e100:1:2e100: ") && Catch::Contains("too many digits"));
-  CHECK_THROWS_WITH(nmpc::ParseSweepGrid("a.b=0:1e-30:1"),
-                    Catch::StartsWith("--grid a.b=0:1e-30:1: ") && Catch::Contains("too many digits"));
+  CHECK_THROWS_WITH(
+      nmpc::ParseSweepGrid("a.b=1e100:1:2e100"),
+      Catch::StartsWith("--grid a.b=1e100:1:2e100: ") && Catch::Contains("too many digits"));
+  CHECK_THROWS_WITH(
+      nmpc::ParseSweepGrid("a.b=0:1e-30:1"),
+      Catch::StartsWith("--grid a.b=0:1e-30:1: ") && Catch::Contains("too many digits"));
 }
 
 TEST_CASE("sweep grid: malformed values are errors naming the argument", "[sweep]") {
-  CHECK_THROWS_WITH(nmpc::ParseSweepGrid("plant.x0=[1,0],[0.5,0]"), Catch::Contains("separated by ';'"));
-  CHECK_THROWS_WITH(nmpc::ParseSweepGrid("plant.x0=[1,0] ,[0.5,0]"), Catch::Contains("separated by ';'"));
-  CHECK_THROWS_WITH(nmpc::ParseSweepGrid("plant.x0=['a]',0],[0.5,0]"), Catch::Contains("separated by ';'"));
+  CHECK_THROWS_WITH(nmpc::ParseSweepGrid("plant.x0=[1,0],[0.5,0]"),
+                    Catch::Contains("separated by ';'"));
+  CHECK_THROWS_WITH(nmpc::ParseSweepGrid("plant.x0=[1,0] ,[0.5,0]"),
+                    Catch::Contains("separated by ';'"));
+  CHECK_THROWS_WITH(nmpc::ParseSweepGrid("plant.x0=['a]',0],[0.5,0]"),
+                    Catch::Contains("separated by ';'"));
   CHECK(nmpc::ParseSweepGrid("plant.x0=['a]', 'b'] ").values == Values{"'a]'", "'b'"});
   CHECK_THROWS_WITH(nmpc::ParseSweepGrid("controller.N=5,,10"), Catch::Contains("empty value"));
   CHECK_THROWS_WITH(nmpc::ParseSweepGrid("controller.N=5;"), Catch::Contains("empty value"));
   CHECK_THROWS_WITH(nmpc::ParseSweepGrid("controller.N=[]"), Catch::Contains("empty list"));
-  CHECK_THROWS_WITH(nmpc::ParseSweepGrid("controller.N=[5, 10"), Catch::Contains("controller.N=[5, 10"));
+  CHECK_THROWS_WITH(nmpc::ParseSweepGrid("controller.N=[5, 10"),
+                    Catch::Contains("controller.N=[5, 10"));
   CHECK_THROWS_WITH(nmpc::ParseSweepGrid("controller.N=@/nonexistent/v.yaml"),
                     Catch::Contains("not a readable file"));
   const fs::path dir = FreshDir("grid_file_bad");
@@ -174,18 +183,24 @@ TEST_CASE("sweep grid: an empty --set value is an error", "[sweep]") {
 
 TEST_CASE("sweep: the same key in two grids, or in a grid and a --set, is an error", "[sweep]") {
   using nmpc::ParseSweepGrid;
-  CHECK_THROWS_WITH(nmpc::MakeSweepPlan(kAcrobot, "unused", {ParseSweepGrid("simulation.t_end=1,2"),
-                                                             ParseSweepGrid("simulation.t_end=3")}, {}),
-                    Catch::Contains("sweep the same key"));
-  CHECK_THROWS_WITH(nmpc::MakeSweepPlan(kAcrobot, "unused", {ParseSweepGrid("plant.x0=[[0,0,0,0]]"),
-                                                             ParseSweepGrid("plant.x0[1]=0.1")}, {}),
-                    Catch::Contains("sweep the same key"));
-  CHECK_THROWS_WITH(nmpc::MakeSweepPlan(kAcrobot, "unused", {ParseSweepGrid("simulation.t_end=1,2")},
-                                        {nmpc::ParseOverride("simulation.t_end=3")}),
-                    Catch::Contains("set the same key"));
+  CHECK_THROWS_WITH(
+      nmpc::MakeSweepPlan(
+          kAcrobot, "unused",
+          {ParseSweepGrid("simulation.t_end=1,2"), ParseSweepGrid("simulation.t_end=3")}, {}),
+      Catch::Contains("sweep the same key"));
+  CHECK_THROWS_WITH(
+      nmpc::MakeSweepPlan(
+          kAcrobot, "unused",
+          {ParseSweepGrid("plant.x0=[[0,0,0,0]]"), ParseSweepGrid("plant.x0[1]=0.1")}, {}),
+      Catch::Contains("sweep the same key"));
+  CHECK_THROWS_WITH(
+      nmpc::MakeSweepPlan(kAcrobot, "unused", {ParseSweepGrid("simulation.t_end=1,2")},
+                          {nmpc::ParseOverride("simulation.t_end=3")}),
+      Catch::Contains("set the same key"));
   // Different keys that share a prefix are fine.
   CHECK(nmpc::MakeSweepPlan(kAcrobot, "unused", {ParseSweepGrid("plant.x0[0]=0.1,0.2")},
-                            {nmpc::ParseOverride("plant.x0[1]=0.3")}).points.size() == 2);
+                            {nmpc::ParseOverride("plant.x0[1]=0.3")})
+            .points.size() == 2);
 }
 
 // --------------------------------------------------------------- element paths
@@ -204,11 +219,14 @@ TEST_CASE("overrides: plant.x0[i] sets one element, with located errors", "[swee
     return std::string("accepted");
   };
   const std::string range = message("plant.x0[4]=1");
-  CHECK_THAT(range, Catch::Contains("index [4] is out of range: 'plant.x0' (line 7:7) has 4 elements"));
+  CHECK_THAT(range,
+             Catch::Contains("index [4] is out of range: 'plant.x0' (line 7:7) has 4 elements"));
   CHECK_THAT(range, Catch::Contains("(from --set plant.x0[4]=1)"));
-  CHECK_THAT(message("plant.params[0]=1"), Catch::Contains("'plant.params' is not a list (line 6:11)"));
+  CHECK_THAT(message("plant.params[0]=1"),
+             Catch::Contains("'plant.params' is not a list (line 6:11)"));
   CHECK_THAT(message("plant.x0[0][1]=1"), Catch::Contains("'plant.x0[0]' is not a list"));
-  CHECK_THAT(message("controller.Q[0]=1"), Catch::Contains("'controller.Q' is not set in the scenario"));
+  CHECK_THAT(message("controller.Q[0]=1"),
+             Catch::Contains("'controller.Q' is not set in the scenario"));
   CHECK_THAT(message("plant.x0[a]=1"), Catch::Contains("malformed key path"));
   CHECK_THAT(message("plant.x0[0=1"), Catch::Contains("malformed key path"));
   CHECK_THAT(message("plant.x0[0]=abc"), Catch::Contains("from --set plant.x0[0]=abc"));
@@ -216,12 +234,14 @@ TEST_CASE("overrides: plant.x0[i] sets one element, with located errors", "[swee
 
 // -------------------------------------------------------------- output safety
 
-TEST_CASE("sweep --force: never a folder nmpc-sim did not write, and it is left untouched", "[sweep]") {
+TEST_CASE("sweep --force: never a folder nmpc-sim did not write, and it is left untouched",
+          "[sweep]") {
   const fs::path root = FreshDir("force_foreign");
   const fs::path dir = root / "mine";
   WriteText(dir / "thesis.tex", "\\section{Results}\n");
   WriteText(dir / "data" / "raw.csv", "1,2,3\n");
-  WriteText(dir / "summary.json", "{\"nmpc_sim_version\": \"0\", \"status\": \"ok\"}\n");  // a run's, not a sweep's
+  WriteText(dir / "summary.json",
+            "{\"nmpc_sim_version\": \"0\", \"status\": \"ok\"}\n");  // a run's, not a sweep's
   const auto before = Snapshot(dir);
   const std::string sweep = "sweep " + kAcrobot + " --grid simulation.t_end=0.1 -q -o mine --force";
   Outcome o = Sim(sweep, root);
@@ -242,7 +262,8 @@ TEST_CASE("sweep --force: never a folder nmpc-sim did not write, and it is left 
   CHECK(Snapshot(dir) == before2);
 }
 
-TEST_CASE("sweep --force: never '.', '..', '/', the home directory or one holding the cwd", "[sweep]") {
+TEST_CASE("sweep --force: never '.', '..', '/', the home directory or one holding the cwd",
+          "[sweep]") {
   const fs::path root = FreshDir("force_guard");
   const fs::path work = root / "home" / "work";
   // Each folder holds a sweep.json that looks like ours: only the guard stops --force.
@@ -293,15 +314,15 @@ TEST_CASE("sweep --force: never '.', '..', '/', the home directory or one holdin
   if (const passwd* pw = getpwuid(getuid()); pw && pw->pw_dir && fs::is_directory(pw->pw_dir)) {
     const std::string cmd = "cd '" + elsewhere.string() + "' && env -u HOME " + NMPC_SIM_BINARY +
                             " sweep " + kAcrobot + " --grid simulation.t_end=0.1 -q --force -o '" +
-                            pw->pw_dir + "' > '" + (elsewhere / "nohome.txt").string() +
-                            "' 2>&1";
+                            pw->pw_dir + "' > '" + (elsewhere / "nohome.txt").string() + "' 2>&1";
     const int status = std::system(cmd.c_str());
     CHECK(WEXITSTATUS(status) == 2);
     CHECK_THAT(ReadText(elsewhere / "nohome.txt"), Catch::Contains("home directory"));
   }
   // The run's --force follows the same rule (one implementation).
   WriteText(work / "summary.json", "{\"nmpc_sim_version\": \"0\", \"status\": \"ok\"}\n");
-  const Outcome run = Sim("run " + kAcrobot + " -q --force -o '" + work.string() + "'", elsewhere, work.string());
+  const Outcome run =
+      Sim("run " + kAcrobot + " -q --force -o '" + work.string() + "'", elsewhere, work.string());
   CHECK(run.exit_code == 2);
   CHECK_THAT(run.output, Catch::Contains("is the home directory"));
   CHECK(fs::exists(work / "precious.txt"));
@@ -310,7 +331,8 @@ TEST_CASE("sweep --force: never '.', '..', '/', the home directory or one holdin
 TEST_CASE("sweep --force replaces a previous sweep directory as a whole", "[sweep][e2e]") {
   const fs::path root = FreshDir("force_replace");
   const std::string sweep =
-      "sweep " + kAcrobot + " --set simulation.t_end=0.2 --grid 'plant.x0[0]=0.1,0.2' -q -j 2 -o out";
+      "sweep " + kAcrobot +
+      " --set simulation.t_end=0.2 --grid 'plant.x0[0]=0.1,0.2' -q -j 2 -o out";
   REQUIRE(Sim(sweep, root).exit_code == 0);
   REQUIRE(fs::exists(root / "out" / "sweep.json"));
   WriteText(root / "out" / "stale.txt", "from before\n");
@@ -334,8 +356,9 @@ TEST_CASE("sweep --force replaces a previous sweep directory as a whole", "[swee
   // Each point ran with its element set.
   const std::string resolved = ReadText(root / "out" / "p001_x0_0_-0.2" / "scenario.resolved.yaml");
   CHECK_THAT(resolved, Catch::Contains("0.2"));
-  CHECK(Entries(root / "out") == std::vector<std::string>{"logs", "p000_x0_0_-0.1", "p001_x0_0_-0.2",
-                                                          "sweep.csv", "sweep.json"});
+  CHECK(Entries(root / "out") == std::vector<std::string>{"logs", "p000_x0_0_-0.1",
+                                                          "p001_x0_0_-0.2", "sweep.csv",
+                                                          "sweep.json"});
 }
 
 // ------------------------------------------------------------------ rejection
@@ -349,7 +372,8 @@ TEST_CASE("sweep: a rejected command exits 2 and leaves nothing behind", "[sweep
       {"-o out --grid simulation.t_end=-1 --grid output.dt=0.1",
        "(from --grid simulation.t_end=-1, value -1)"},
       {"-o out --grid 'simulation..t_end=1'", "--grid simulation..t_end=1: malformed key path"},
-      {"-o out --grid 'plant.x0=[1,0],[0.5,0]'", "--grid plant.x0=[1,0],[0.5,0]: values that are lists"},
+      {"-o out --grid 'plant.x0=[1,0],[0.5,0]'",
+       "--grid plant.x0=[1,0],[0.5,0]: values that are lists"},
       {"-o out --grid simulation.t_end=1 -j 0", "-j 0"},
       {"-o out --grid simulation.t_end=1 -j -3", "-j -3"},
       {"-o out --grid simulation.t_end=1 --grid simulation.t_end=2", "sweep the same key"},
@@ -370,13 +394,15 @@ TEST_CASE("sweep: a rejected command exits 2 and leaves nothing behind", "[sweep
 
 // -------------------------------------------------------- emit-jobs, collect
 
-TEST_CASE("sweep --emit-jobs: commands that work from any directory, then --collect", "[sweep][e2e]") {
+TEST_CASE("sweep --emit-jobs: commands that work from any directory, then --collect",
+          "[sweep][e2e]") {
   const fs::path root = FreshDir("emit");
   fs::copy_file(kAcrobot, root / "acro.yaml");
   const fs::path other = FreshDir("emit_elsewhere");
-  Outcome o = Sim("sweep acro.yaml --set simulation.t_end=0.2 --grid simulation.t_end=0.1,0.2 -q "
-                  "-o sw --emit-jobs jobs.txt",
-                  root);
+  Outcome o =
+      Sim("sweep acro.yaml --set simulation.t_end=0.2 --grid simulation.t_end=0.1,0.2 -q "
+          "-o sw --emit-jobs jobs.txt",
+          root);
   REQUIRE(o.exit_code == 2);  // simulation.t_end in a grid and a --set
   CHECK(Entries(root) == std::vector<std::string>{"acro.yaml"});
   o = Sim("sweep acro.yaml --grid simulation.t_end=0.1,0.2 -q -o sw --emit-jobs jobs.txt", root);
@@ -395,8 +421,9 @@ TEST_CASE("sweep --emit-jobs: commands that work from any directory, then --coll
   const std::string jobs = ReadText(root / "jobs.txt");
   CHECK(jobs.find(root.string() + "/acro.yaml") != std::string::npos);
   CHECK(jobs.find(root.string() + "/sw/p000_t_end-0.1") != std::string::npos);
-  const int status = std::system(("cd '" + other.string() + "' && sh '" + (root / "jobs.txt").string() +
-                                  "' > /dev/null 2>&1").c_str());
+  const int status = std::system(
+      ("cd '" + other.string() + "' && sh '" + (root / "jobs.txt").string() + "' > /dev/null 2>&1")
+          .c_str());
   CHECK(WEXITSTATUS(status) == 0);
   CHECK(Entries(other).empty());
   o = Sim("sweep --collect '" + (root / "sw").string() + "'", other);
@@ -421,7 +448,8 @@ TEST_CASE("sweep --emit-jobs: commands that work from any directory, then --coll
 TEST_CASE("sweep --emit-jobs never overwrites a file nmpc-sim did not write", "[sweep]") {
   const fs::path root = FreshDir("emit_overwrite");
   WriteText(root / "notes.txt", "my notes\n");
-  const std::string emit = "sweep " + kAcrobot + " --grid simulation.t_end=0.1 -q --emit-jobs notes.txt -o sw";
+  const std::string emit =
+      "sweep " + kAcrobot + " --grid simulation.t_end=0.1 -q --emit-jobs notes.txt -o sw";
   Outcome o = Sim(emit, root);
   CHECK(o.exit_code == 2);
   CHECK_THAT(o.output, Catch::Contains("exists"));
@@ -430,8 +458,10 @@ TEST_CASE("sweep --emit-jobs never overwrites a file nmpc-sim did not write", "[
   CHECK_THAT(o.output, Catch::Contains("not a jobs file nmpc-sim wrote"));
   CHECK(ReadText(root / "notes.txt") == "my notes\n");
   CHECK(Entries(root) == std::vector<std::string>{"notes.txt"});
-  // Its own jobs file (and sweep directory) it replaces with --force; inside the sweep directory too.
-  const std::string own = "sweep " + kAcrobot + " --grid simulation.t_end=0.1 -q --emit-jobs sw/jobs.txt -o sw";
+  // Its own jobs file (and sweep directory) it replaces with --force; inside the sweep directory
+  // too.
+  const std::string own =
+      "sweep " + kAcrobot + " --grid simulation.t_end=0.1 -q --emit-jobs sw/jobs.txt -o sw";
   REQUIRE(Sim(own, root).exit_code == 0);
   CHECK(Sim(own, root).exit_code == 2);
   REQUIRE(Sim(own + " --force", root).exit_code == 0);
@@ -467,8 +497,12 @@ TEST_CASE("sweep status: ok, degraded and failed per point decide the exit code"
   };
   auto plan = [&](const std::vector<std::string>& labels) {
     std::string points;
-    for (const auto& l : labels) points += std::string(points.empty() ? "" : ",") + "{\"label\": \"" + l + "\", \"values\": [\"" + l + "\"]}";
-    WriteText(dir / "sweep.json", "{\"scenario\": \"s.yaml\", \"grids\": [{\"path\": \"k\"}], \"points\": [" + points + "]}\n");
+    for (const auto& l : labels)
+      points += std::string(points.empty() ? "" : ",") + "{\"label\": \"" + l +
+                "\", \"values\": [\"" + l + "\"]}";
+    WriteText(dir / "sweep.json",
+              "{\"scenario\": \"s.yaml\", \"grids\": [{\"path\": \"k\"}], \"points\": [" + points +
+                  "]}\n");
   };
   point("a", "ok", "0");
   point("b", "degraded", "3");
@@ -503,9 +537,11 @@ TEST_CASE("output marker: MarkerProblem checks the file's content, not only its 
   const fs::path dir = FreshDir("marker");
   CHECK(nmpc::MarkerProblem(dir.string(), nmpc::SweepMarker()) == "no sweep.json");
   WriteText(dir / "sweep.json", "not json");
-  CHECK_THAT(nmpc::MarkerProblem(dir.string(), nmpc::SweepMarker()), Catch::Contains("not a JSON object"));
+  CHECK_THAT(nmpc::MarkerProblem(dir.string(), nmpc::SweepMarker()),
+             Catch::Contains("not a JSON object"));
   WriteText(dir / "sweep.json", "{\"scenario\": 1, \"grids\": []}");
-  CHECK_THAT(nmpc::MarkerProblem(dir.string(), nmpc::SweepMarker()), Catch::Contains("no 'points'"));
+  CHECK_THAT(nmpc::MarkerProblem(dir.string(), nmpc::SweepMarker()),
+             Catch::Contains("no 'points'"));
   WriteText(dir / "sweep.json", kOurSweepJson);
   CHECK(nmpc::MarkerProblem(dir.string(), nmpc::SweepMarker()).empty());
   CHECK(nmpc::MarkerProblem(dir.string(), nmpc::ResultsMarker()) == "no summary.json");
@@ -514,9 +550,10 @@ TEST_CASE("output marker: MarkerProblem checks the file's content, not only its 
 TEST_CASE("sweep.csv: position RMSE in metres only with a position, one rmse_ column per state",
           "[sweep]") {
   const fs::path dir = FreshDir("csv_columns");
-  WriteText(dir / "sweep.json",
-            "{\"scenario\": \"s.yaml\", \"grids\": [{\"path\": \"k\"}], \"points\": ["
-            "{\"label\": \"quad\", \"values\": [\"1\"]}, {\"label\": \"pend\", \"values\": [\"2\"]}]}\n");
+  WriteText(
+      dir / "sweep.json",
+      "{\"scenario\": \"s.yaml\", \"grids\": [{\"path\": \"k\"}], \"points\": ["
+      "{\"label\": \"quad\", \"values\": [\"1\"]}, {\"label\": \"pend\", \"values\": [\"2\"]}]}\n");
   WriteText(dir / "quad" / "summary.json",
             R"({"status": "degraded", "samples": 26, "t_reached": 2.5,
                 "degradation": {"failed_solves": 2, "first_failed_solve_t": 0.1, "fallbacks": 1,
@@ -538,12 +575,14 @@ TEST_CASE("sweep.csv: position RMSE in metres only with a position, one rmse_ co
   const nmpc::SweepTally t = nmpc::CollectSweep(dir.string());
   CHECK(nmpc::SweepExitCode(t) == 3);
   CHECK(nmpc::SweepExitCode(t, /*allow_degraded=*/true) == 0);
-  const std::string header = ReadText(dir / "sweep.csv").substr(0, ReadText(dir / "sweep.csv").find('\n'));
-  CHECK(header ==
-        "point,k,status,exit_code,samples,t_reached,solves,failures,first_failed_solve_t,fallbacks,"
-        "first_fallback_t,state_bound_violation_rows,first_state_bound_violation_t,solve_median_s,"
-        "solve_p95_s,solve_max_s,solve_total_s,iterations_mean,position_rmse_m,rmse_x,rmse_y,rmse_z,"
-        "rmse_theta,rmse_omega,wall_s");
+  const std::string header =
+      ReadText(dir / "sweep.csv").substr(0, ReadText(dir / "sweep.csv").find('\n'));
+  CHECK(
+      header ==
+      "point,k,status,exit_code,samples,t_reached,solves,failures,first_failed_solve_t,fallbacks,"
+      "first_fallback_t,state_bound_violation_rows,first_state_bound_violation_t,solve_median_s,"
+      "solve_p95_s,solve_max_s,solve_total_s,iterations_mean,position_rmse_m,rmse_x,rmse_y,rmse_z,"
+      "rmse_theta,rmse_omega,wall_s");
   const auto rows = ReadCsv(dir / "sweep.csv");
   REQUIRE(rows.size() == 2);
   const auto& quad = rows[0];
@@ -571,21 +610,25 @@ TEST_CASE("sweep.csv: position RMSE in metres only with a position, one rmse_ co
   std::ifstream in(dir / "sweep.json");
   const auto j = nlohmann::json::parse(in);
   CHECK(j["status"] == "degraded");
-  CHECK(j["counts"] == nlohmann::json{{"points", 2}, {"ok", 1}, {"degraded", 1}, {"failed", 0}, {"missing", 0}});
+  CHECK(j["counts"] ==
+        nlohmann::json{{"points", 2}, {"ok", 1}, {"degraded", 1}, {"failed", 0}, {"missing", 0}});
   CHECK(j["points"][0]["status"] == "degraded");
   CHECK(j["points"][0]["exit_code"] == 3);
   CHECK(j["points"][1]["status"] == "ok");
   CHECK(j["points"][1]["exit_code"].is_null());
   CHECK(j["rmse_units"] == nlohmann::json{{"rmse_theta", "rad"}, {"rmse_omega", "rad/s"}});
   CHECK(j["scenario"] == "s.yaml");  // the plan is kept
-  CHECK(Entries(dir) == std::vector<std::string>{"logs", "pend", "quad", "sweep.csv", "sweep.json"});
+  CHECK(Entries(dir) ==
+        std::vector<std::string>{"logs", "pend", "quad", "sweep.csv", "sweep.json"});
 }
 
-TEST_CASE("sweep: a degraded point makes the sweep exit 3, 0 with --allow-degraded", "[sweep][e2e]") {
+TEST_CASE("sweep: a degraded point makes the sweep exit 3, 0 with --allow-degraded",
+          "[sweep][e2e]") {
   const fs::path root = FreshDir("degraded");
   const std::string pendulum = (kSource / "scenarios/pendulum_nmpc_dt.yaml").string();
   // One Ipopt iteration cannot converge: every solve fails and falls back.
-  const std::string sweep = "sweep " + pendulum + " --grid controller.ipopt.max_iter=1,100 -j 1 -o sw";
+  const std::string sweep =
+      "sweep " + pendulum + " --grid controller.ipopt.max_iter=1,100 -j 1 -o sw";
   Outcome o = Sim(sweep, root);
   INFO(o.output);
   CHECK(o.exit_code == 3);
@@ -617,7 +660,8 @@ TEST_CASE("run -o LINK: a symbolic link is never replaced, even to an empty fold
   fs::create_symlink(root / "mine", root / "link");
   for (const std::string& flags : {"", " --force"}) {
     INFO(flags);
-    const Outcome o = Sim("run " + kAcrobot + " -q --set simulation.t_end=0.1 -o link" + flags, root);
+    const Outcome o =
+        Sim("run " + kAcrobot + " -q --set simulation.t_end=0.1 -o link" + flags, root);
     INFO(o.output);
     CHECK(o.exit_code == 2);
     CHECK_THAT(o.output, Catch::Contains("is a symbolic link"));
@@ -635,32 +679,39 @@ TEST_CASE("run --force: a summary.json nmpc-sim did not write is no licence", "[
   const Outcome o = Sim("run " + kAcrobot + " -q --set simulation.t_end=0.1 --force -o mine", root);
   INFO(o.output);
   CHECK(o.exit_code == 2);
-  CHECK_THAT(o.output, Catch::Contains("summary.json is not one nmpc-sim wrote (it has no 'nmpc_sim_version')"));
+  CHECK_THAT(
+      o.output,
+      Catch::Contains("summary.json is not one nmpc-sim wrote (it has no 'nmpc_sim_version')"));
   CHECK(Snapshot(root / "mine") == before);
   CHECK(Entries(root) == std::vector<std::string>{"mine"});
   // One nmpc-sim wrote is replaced as a whole.
   fs::remove_all(root / "mine");
   REQUIRE(Sim("run " + kAcrobot + " -q --set simulation.t_end=0.1 -o mine", root).exit_code == 0);
   WriteText(root / "mine" / "stale.txt", "old\n");
-  CHECK(Sim("run " + kAcrobot + " -q --set simulation.t_end=0.1 --force -o mine", root).exit_code == 0);
+  CHECK(Sim("run " + kAcrobot + " -q --set simulation.t_end=0.1 --force -o mine", root).exit_code ==
+        0);
   CHECK(!fs::exists(root / "mine" / "stale.txt"));
   CHECK(fs::exists(root / "mine" / "summary.json"));
   CHECK(Entries(root) == std::vector<std::string>{"mine"});
 }
 
-TEST_CASE("sweep: a folder that appears at -o while the points run is not replaced, and the results are kept",
-          "[sweep]") {
+TEST_CASE(
+    "sweep: a folder that appears at -o while the points run is not replaced, and the results are "
+    "kept",
+    "[sweep]") {
   const fs::path root = FreshDir("appeared");
   const fs::path out = root / "out";
   // A stand-in for nmpc-sim run: writes its summary into -o (argument 6 of
   // run SCENARIO -q --force -o DIR) and, meanwhile, someone creates the
   // sweep's target folder.
   const fs::path fake = root / "fake-nmpc-sim";
-  WriteText(fake, "#!/bin/sh\nmkdir -p \"$6\" && echo '{\"status\": \"ok\"}' > \"$6/summary.json\"\n"
-                  "mkdir -p '" + out.string() + "' && echo mine > '" + out.string() + "/user.txt'\n");
+  WriteText(fake,
+            "#!/bin/sh\nmkdir -p \"$6\" && echo '{\"status\": \"ok\"}' > \"$6/summary.json\"\n"
+            "mkdir -p '" +
+                out.string() + "' && echo mine > '" + out.string() + "/user.txt'\n");
   fs::permissions(fake, fs::perms::owner_all);
-  const nmpc::SweepPlan plan = nmpc::MakeSweepPlan(kAcrobot, out.string(),
-                                                   {nmpc::ParseSweepGrid("simulation.t_end=0.1,0.2")}, {});
+  const nmpc::SweepPlan plan = nmpc::MakeSweepPlan(
+      kAcrobot, out.string(), {nmpc::ParseSweepGrid("simulation.t_end=0.1,0.2")}, {});
   std::string message;
   try {
     nmpc::RunSweep(fake.string(), plan, 1, /*force=*/false);
@@ -690,7 +741,8 @@ TEST_CASE("sweep --force never replaces a sweep directory holding its own scenar
   WriteText(root / "out" / "values.yaml", "- 0.1\n- 0.2\n");
   const auto before = Snapshot(root / "out");
   for (const std::string& args :
-       {"sweep out/acro.yaml" + grid + " --force", "sweep out/acro.yaml" + grid + " --force --emit-jobs j.txt",
+       {"sweep out/acro.yaml" + grid + " --force",
+        "sweep out/acro.yaml" + grid + " --force --emit-jobs j.txt",
         "sweep " + kAcrobot + " --grid plant.x0[1]=@out/values.yaml -q -o out --force"}) {
     INFO(args);
     const Outcome o = Sim(args, root);
@@ -721,16 +773,18 @@ TEST_CASE("sweep: interrupted, it ends its points and leaves the previous sweep 
   const fs::path fake = root / "fake-nmpc-sim";
   WriteText(fake, "#!/bin/sh\nwhile :; do kill -USR1 $PPID; sleep 0.1; done\n");
   fs::permissions(fake, fs::perms::owner_all);
-  struct sigaction action {}, previous {};
+  struct sigaction action {
+  }, previous{};
   action.sa_handler = OnTestStop;
   sigemptyset(&action.sa_mask);
   sigaction(SIGUSR1, &action, &previous);
   g_test_stop = 0;
-  const nmpc::SweepPlan plan = nmpc::MakeSweepPlan(kAcrobot, out.string(),
-                                                   {nmpc::ParseSweepGrid("simulation.t_end=0.1,0.2,0.3")}, {});
+  const nmpc::SweepPlan plan = nmpc::MakeSweepPlan(
+      kAcrobot, out.string(), {nmpc::ParseSweepGrid("simulation.t_end=0.1,0.2,0.3")}, {});
   std::string message;
   try {
-    nmpc::RunSweep(fake.string(), plan, 2, /*force=*/true, nullptr, [] { return g_test_stop != 0; });
+    nmpc::RunSweep(fake.string(), plan, 2, /*force=*/true, nullptr,
+                   [] { return g_test_stop != 0; });
   } catch (const nmpc::SweepInterrupted& e) {
     message = e.what();
   }

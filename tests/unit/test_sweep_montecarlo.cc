@@ -55,8 +55,8 @@ struct Outcome {
 
 Outcome Sim(const std::string& args, const fs::path& cwd) {
   const fs::path log = cwd / "nmpc_sim_output.txt";
-  const std::string cmd =
-      "cd '" + cwd.string() + "' && " + NMPC_SIM_BINARY + " " + args + " > '" + log.string() + "' 2>&1";
+  const std::string cmd = "cd '" + cwd.string() + "' && " + NMPC_SIM_BINARY + " " + args + " > '" +
+                          log.string() + "' 2>&1";
   const int status = std::system(cmd.c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ReadText(log)};
 }
@@ -117,7 +117,8 @@ double Type7(std::vector<double> v, double p) {
 
 // ------------------------------------------------------------------ parser
 
-TEST_CASE("sweep --vary: normal(mean, std) and uniform(a, b) over a key path", "[sweep][montecarlo]") {
+TEST_CASE("sweep --vary: normal(mean, std) and uniform(a, b) over a key path",
+          "[sweep][montecarlo]") {
   const nmpc::SweepVary n = nmpc::ParseSweepVary("plant.params.m=normal(2,0.1)");
   CHECK(n.path == "plant.params.m");
   CHECK(n.kind == nmpc::SweepVary::Kind::kNormal);
@@ -142,7 +143,8 @@ TEST_CASE("sweep --vary: normal(mean, std) and uniform(a, b) over a key path", "
   CHECK_NOTHROW(nmpc::ParseSweepVary("a.b=uniform(1, 1)"));
 }
 
-TEST_CASE("sweep --vary: malformed distributions are errors naming the argument", "[sweep][montecarlo]") {
+TEST_CASE("sweep --vary: malformed distributions are errors naming the argument",
+          "[sweep][montecarlo]") {
   auto message = [](const std::string& text) {
     try {
       nmpc::ParseSweepVary(text);
@@ -155,9 +157,12 @@ TEST_CASE("sweep --vary: malformed distributions are errors naming the argument"
         "--vary 'plant.params.m=normal(2)': expected normal(mean, std), found 1 argument");
   CHECK(message("plant.params.m=uniform(1,2,3)") ==
         "--vary 'plant.params.m=uniform(1,2,3)': expected uniform(a, b), found 3 arguments");
-  CHECK(message("a.b=normal()") == "--vary 'a.b=normal()': expected normal(mean, std), found 0 arguments");
-  CHECK(message("a.b=normal(2,-0.1)") == "--vary 'a.b=normal(2,-0.1)': the standard deviation -0.1 must be >= 0");
-  CHECK(message("a.b=uniform(1,0)") == "--vary 'a.b=uniform(1,0)': uniform(a, b) needs b >= a, found a = 1, b = 0");
+  CHECK(message("a.b=normal()") ==
+        "--vary 'a.b=normal()': expected normal(mean, std), found 0 arguments");
+  CHECK(message("a.b=normal(2,-0.1)") ==
+        "--vary 'a.b=normal(2,-0.1)': the standard deviation -0.1 must be >= 0");
+  CHECK(message("a.b=uniform(1,0)") ==
+        "--vary 'a.b=uniform(1,0)': uniform(a, b) needs b >= a, found a = 1, b = 0");
   CHECK(message("a.b=gauss(1,2)") ==
         "--vary 'a.b=gauss(1,2)': unknown distribution 'gauss' (expected KEY=normal(mean, std), "
         "KEY=uniform(a, b) or KEY=choice(v1, v2, ...))");
@@ -165,12 +170,14 @@ TEST_CASE("sweep --vary: malformed distributions are errors naming the argument"
         "--vary 'a.b=choice()': expected choice(v1, v2, ...) with 1 to 10000 values, found 0");
   CHECK(message("a.b=choice(1,,2)") ==
         "--vary 'a.b=choice(1,,2)': expected choice(v1, v2, ...) with finite numbers, found ''");
-  CHECK(message("a.b=normal(1,x)") == "--vary 'a.b=normal(1,x)': expected normal(mean, std) with finite numbers, found 'x'");
+  CHECK(message("a.b=normal(1,x)") ==
+        "--vary 'a.b=normal(1,x)': expected normal(mean, std) with finite numbers, found 'x'");
   CHECK_THAT(message("a.b=normal(nan,1)"), Contains("with finite numbers, found 'nan'"));
   CHECK_THAT(message("a.b=normal(1e999,1)"), Contains("with finite numbers, found '1e999'"));
   CHECK_THAT(message("a.b=normal(0x10,1)"), Contains("found '0x10'"));
-  CHECK_THAT(message("a.b=normal(1,2"),
-             Contains("expected KEY=normal(mean, std), KEY=uniform(a, b) or KEY=choice(v1, v2, ...)"));
+  CHECK_THAT(
+      message("a.b=normal(1,2"),
+      Contains("expected KEY=normal(mean, std), KEY=uniform(a, b) or KEY=choice(v1, v2, ...)"));
   CHECK_THAT(message("a.b"), Contains("--vary 'a.b': expected KEY="));
   CHECK_THAT(message("=normal(1,2)"), Contains("expected KEY="));
   CHECK_THAT(message("a..b=normal(1,2)"), Contains("malformed key path 'a..b'"));
@@ -183,7 +190,8 @@ TEST_CASE("sweep --vary draws: per (seed, sample, key), inside their range, with
   const nmpc::SweepVary n = nmpc::ParseSweepVary("plant.params.m=normal(2,0.1)");
   const nmpc::SweepVary u = nmpc::ParseSweepVary("plant.x0[0]=uniform(-0.5,0.5)");
   // The stream is the documented one.
-  CHECK(nmpc::DrawSweepValue(n, 1, 7) == nmpc::RandomStream(1, "sample 7: plant.params.m").Normal(2, 0.1));
+  CHECK(nmpc::DrawSweepValue(n, 1, 7) ==
+        nmpc::RandomStream(1, "sample 7: plant.params.m").Normal(2, 0.1));
   CHECK(nmpc::DrawSweepValue(u, 1, 7) ==
         nmpc::RandomStream(1, "sample 7: plant.x0[0]").Uniform(-0.5, 0.5));
   CHECK(nmpc::SampleSeed(1, 7) ==
@@ -223,7 +231,8 @@ TEST_CASE("sweep --vary draws: per (seed, sample, key), inside their range, with
   std::map<double, int> counts;
   for (int i = 0; i < 3000; ++i) ++counts[nmpc::DrawSweepValue(c, 1, i)];
   CHECK(counts.size() == 3);
-  for (double v : {1.0, 2.0, 4.0}) CHECK(std::abs(counts[v] - 1000) < 4 * std::sqrt(3000 * (1.0 / 3) * (2.0 / 3)));
+  for (double v : {1.0, 2.0, 4.0})
+    CHECK(std::abs(counts[v] - 1000) < 4 * std::sqrt(3000 * (1.0 / 3) * (2.0 / 3)));
   CHECK(nmpc::DrawSweepValue(c, 1, 9) ==
         c.choices[static_cast<size_t>(3 * nmpc::RandomStream(1, "sample 9: a.b").Uniform())]);
   // Degenerate distributions: the constant.
@@ -231,7 +240,8 @@ TEST_CASE("sweep --vary draws: per (seed, sample, key), inside their range, with
   CHECK(nmpc::DrawSweepValue(nmpc::ParseSweepVary("a.b=uniform(3,3)"), 1, 0) == 3.0);
 }
 
-TEST_CASE("ExactDecimal: the shortest text that reads back as the same double", "[sweep][montecarlo]") {
+TEST_CASE("ExactDecimal: the shortest text that reads back as the same double",
+          "[sweep][montecarlo]") {
   for (double v : {0.1, 1.0 / 3.0, 2.0, -0.5, 1e-7, 123456789.123, 1.9561456735053504}) {
     const std::string t = nmpc::ExactDecimal(v);
     CHECK(std::strtod(t.c_str(), nullptr) == v);
@@ -306,8 +316,8 @@ TEST_CASE("sweep plan: samples, grid x samples, derived seeds", "[sweep][monteca
     CHECK(both.points[3 + i].values == std::vector<std::string>{"2"});
   }
   // A seed the user gives is not replaced.
-  const nmpc::SweepPlan fixed =
-      nmpc::MakeSweepPlan(kAcrobot, "unused", {}, {nmpc::ParseOverride("simulation.seed=9")}, sampling);
+  const nmpc::SweepPlan fixed = nmpc::MakeSweepPlan(
+      kAcrobot, "unused", {}, {nmpc::ParseOverride("simulation.seed=9")}, sampling);
   CHECK(fixed.points[0].seed.empty());
   CHECK(nmpc::LoadScenario(kAcrobot, fixed.points[0].overrides).simulation.seed == 9);
   // The order of the --vary options does not change the draws.
@@ -341,21 +351,27 @@ TEST_CASE("sweep plan: refused samplings, with the argument named", "[sweep][mon
         "--vary 'plant.params.m1=normal(1,0.1)' needs --samples N (how many points to draw)");
   CHECK_THAT(plan_message({"plant.params.m1=normal(1,0.1)", "plant.params.m1=uniform(1,2)"}, 2),
              Contains("vary the same key"));
-  CHECK_THAT(plan_message({"plant.x0[0]=normal(0,0.1)"}, 2, {"plant.x0=[[0,0,0,0]]"}),
-             Contains("--vary 'plant.x0[0]=normal(0,0.1)' and --grid plant.x0=[[0,0,0,0]] set the same key"));
+  CHECK_THAT(
+      plan_message({"plant.x0[0]=normal(0,0.1)"}, 2, {"plant.x0=[[0,0,0,0]]"}),
+      Contains(
+          "--vary 'plant.x0[0]=normal(0,0.1)' and --grid plant.x0=[[0,0,0,0]] set the same key"));
   CHECK_THAT(plan_message({"plant.params.m1=normal(1,0.1)"}, 2, {}, {"plant.params.m1=2"}),
              Contains("and --set plant.params.m1=2 set the same key"));
-  CHECK_THAT(plan_message({"simulation.seed=uniform(0,9)"}, 2), Contains("simulation.seed is derived"));
+  CHECK_THAT(plan_message({"simulation.seed=uniform(0,9)"}, 2),
+             Contains("simulation.seed is derived"));
   CHECK_THAT(plan_message({}, 100001), Contains("--samples 100001: expected 1 to 100000"));
-  CHECK_THAT(plan_message({}, 60000, {"simulation.t_end=1,2"}), Contains("more than 100000 sweep points"));
+  CHECK_THAT(plan_message({}, 60000, {"simulation.t_end=1,2"}),
+             Contains("more than 100000 sweep points"));
   // The centre or a uniform's end outside the valid range: refused up front.
   CHECK_THAT(plan_message({"plant.params.m1=uniform(-1,2)"}, 2),
              Contains("plant.params.m1:") && Contains("found -1") &&
                  Contains("(from --vary 'plant.params.m1=uniform(-1,2)', its low end -1"));
   CHECK_THAT(plan_message({"plant.params.m1=normal(-1,0.1)"}, 2), Contains("its centre -1"));
   // ... also when the issue is another key's (output rows at t_end = 15000 s, dt 0.01 s).
-  CHECK_THAT(plan_message({"simulation.t_end=uniform(1,15000)"}, 2),
-             Contains("output.dt") && Contains("[with --vary 'simulation.t_end=uniform(1,15000)' at its high end 15000"));
+  CHECK_THAT(
+      plan_message({"simulation.t_end=uniform(1,15000)"}, 2),
+      Contains("output.dt") &&
+          Contains("[with --vary 'simulation.t_end=uniform(1,15000)' at its high end 15000"));
   // An integer key cannot take real draws.
   nmpc::SweepSampling n_sampling;
   n_sampling.samples = 2;
@@ -386,7 +402,8 @@ TEST_CASE("sweep plan: a normal draw outside the valid range is an invalid point
     CHECK(p.invalid.empty() == (m > 0));
     if (!p.invalid.empty()) {
       ++invalid;
-      CHECK_THAT(p.invalid, Contains("plant.params.m1") && Contains("drawn by --vary 'plant.params.m1=normal(0.1,0.1)'"));
+      CHECK_THAT(p.invalid, Contains("plant.params.m1") &&
+                                Contains("drawn by --vary 'plant.params.m1=normal(0.1,0.1)'"));
     }
   }
   CHECK(invalid > 0);
@@ -411,8 +428,8 @@ TEST_CASE("sweep --samples: sweep.csv's drawn values, -j 1 = -j 2, sweep.json's 
   REQUIRE(csv.rows.size() == 6);
   REQUIRE(csv.header.size() >= 6);
   CHECK(std::vector<std::string>(csv.header.begin(), csv.header.begin() + 6) ==
-        std::vector<std::string>{"point", "sample", "plant.params.m", "plant.x0[0]", "simulation.seed",
-                                 "status"});
+        std::vector<std::string>{"point", "sample", "plant.params.m", "plant.x0[0]",
+                                 "simulation.seed", "status"});
   std::set<std::string> seeds;
   for (size_t r = 0; r < 6; ++r) {
     CHECK(csv.at(r, "point") == "p00" + std::to_string(r));
@@ -420,14 +437,15 @@ TEST_CASE("sweep --samples: sweep.csv's drawn values, -j 1 = -j 2, sweep.json's 
     CHECK(csv.at(r, "status") == "ok");
     // The drawn values: exactly the documented streams' numbers, in range.
     const std::string m = csv.at(r, "plant.params.m"), x = csv.at(r, "plant.x0[0]");
-    CHECK(std::strtod(m.c_str(), nullptr) == nmpc::RandomStream(1, "sample " + std::to_string(r) +
-                                                                       ": plant.params.m").Normal(2, 0.1));
+    CHECK(std::strtod(m.c_str(), nullptr) ==
+          nmpc::RandomStream(1, "sample " + std::to_string(r) + ": plant.params.m").Normal(2, 0.1));
     CHECK(std::abs(std::strtod(m.c_str(), nullptr) - 2.0) < 0.5);  // 5 sigma
     const double xv = std::strtod(x.c_str(), nullptr);
     CHECK((xv >= 1.5 && xv < 2.5));
     seeds.insert(csv.at(r, "simulation.seed"));
     // Each point ran with its drawn values and seed.
-    const std::string resolved = ReadText(root / "j1" / csv.at(r, "point") / "scenario.resolved.yaml");
+    const std::string resolved =
+        ReadText(root / "j1" / csv.at(r, "point") / "scenario.resolved.yaml");
     CHECK_THAT(resolved, Contains(m));
     CHECK_THAT(resolved, Contains(x));
     CHECK_THAT(resolved, Contains("seed: " + csv.at(r, "simulation.seed")));
@@ -436,9 +454,11 @@ TEST_CASE("sweep --samples: sweep.csv's drawn values, -j 1 = -j 2, sweep.json's 
   // -j 1 and -j 2: the same table but for the wall-clock columns.
   CHECK(WithoutTimings(csv) == WithoutTimings(ReadCsv(root / "j2" / "sweep.csv")));
   // The trajectories themselves do not depend on -j.
-  CHECK(ReadText(root / "j1" / "p003" / "trajectory.csv") == ReadText(root / "j2" / "p003" / "trajectory.csv"));
+  CHECK(ReadText(root / "j1" / "p003" / "trajectory.csv") ==
+        ReadText(root / "j2" / "p003" / "trajectory.csv"));
   // Different points, different trajectories.
-  CHECK(ReadText(root / "j1" / "p003" / "trajectory.csv") != ReadText(root / "j1" / "p004" / "trajectory.csv"));
+  CHECK(ReadText(root / "j1" / "p003" / "trajectory.csv") !=
+        ReadText(root / "j1" / "p004" / "trajectory.csv"));
 
   // sweep.json: the sampling, and statistics recomputed from sweep.csv.
   std::ifstream in(root / "j1" / "sweep.json");
@@ -451,8 +471,8 @@ TEST_CASE("sweep --samples: sweep.csv's drawn values, -j 1 = -j 2, sweep.json's 
   CHECK(st["points"] == 6);
   CHECK(st["failed"] == 0);
   CHECK(st["failure_rate"] == 0.0);
-  for (const std::string col : {"position_rmse_m", "rmse_z", "solve_median_s", "solve_max_s",
-                                "solve_total_s", "wall_s"}) {
+  for (const std::string col :
+       {"position_rmse_m", "rmse_z", "solve_median_s", "solve_max_s", "solve_total_s", "wall_s"}) {
     INFO(col);
     std::vector<double> v;
     for (size_t r = 0; r < 6; ++r) v.push_back(std::strtod(csv.at(r, col).c_str(), nullptr));
@@ -543,7 +563,8 @@ TEST_CASE("sweep --samples: bad sampling options exit 2 and write nothing", "[sw
         "--vary 'plant.params.m1=normal(1)': expected normal(mean, std), found 1 argument");
   check("--samples 2 --vary 'plant.params.m1=uniform(-1,3)'", "its low end -1");
   check("--samples 2 --seed -1", "--seed -1: expected an integer from 0 to 18446744073709551615");
-  check("--samples 2 --seed 18446744073709551616", "--seed 18446744073709551616: expected an integer");
+  check("--samples 2 --seed 18446744073709551616",
+        "--seed 18446744073709551616: expected an integer");
   check("--samples 2 --seed 1.5", "--seed 1.5: expected an integer");
   const Outcome c = Sim("sweep --collect out --samples 3", root);
   CHECK(c.exit_code == 2);
@@ -562,8 +583,8 @@ TEST_CASE("sweep --grid x --samples: the same draws per grid point, statistics p
   const Csv csv = ReadCsv(root / "out" / "sweep.csv");
   REQUIRE(csv.rows.size() == 4);
   CHECK(std::vector<std::string>(csv.header.begin(), csv.header.begin() + 6) ==
-        std::vector<std::string>{"point", "simulation.t_end", "sample", "plant.x0[0]", "simulation.seed",
-                                 "status"});
+        std::vector<std::string>{"point", "simulation.t_end", "sample", "plant.x0[0]",
+                                 "simulation.seed", "status"});
   CHECK(csv.at(0, "point") == "p000_t_end-0.1_s000");
   CHECK(csv.at(3, "point") == "p003_t_end-0.2_s001");
   for (size_t r = 0; r < 2; ++r) {

@@ -26,8 +26,9 @@ using nmpc_test::RunBinary;
 const fs::path kSource = NMPC_SIM_SOURCE_DIR;
 constexpr double kPi = 3.141592653589793;
 
-
-fs::path FreshDir(const std::string& name) { return nmpc_test::FreshDir("nmpc_sim_systems_", name); }
+fs::path FreshDir(const std::string& name) {
+  return nmpc_test::FreshDir("nmpc_sim_systems_", name);
+}
 
 // A CSV by column name: column(name)[row].
 struct Table {
@@ -88,9 +89,10 @@ void CheckReplayFigures(const nlohmann::json& replay, const Table& csv, const Ta
 
 }  // namespace
 
-TEST_CASE("e2e: the cart-pole swings up by trajopt within its cart and force bounds, and the "
-          "stabilized replay holds it upright",
-          "[e2e][systems]") {
+TEST_CASE(
+    "e2e: the cart-pole swings up by trajopt within its cart and force bounds, and the "
+    "stabilized replay holds it upright",
+    "[e2e][systems]") {
   const fs::path out = FreshDir("cartpole_swingup");
   REQUIRE(RunBinary("trajopt " + Scenario("cartpole_swingup") + " -o " + out.string()) == 0);
   const nlohmann::json summary = ReadJson(out / "summary.json");
@@ -137,7 +139,8 @@ TEST_CASE("e2e: NMPC swings the cart-pole up from hanging and balances it at the
   CHECK(traj["theta"].front() == 0.0);
   double worst_after_2s = 0.0;
   for (std::size_t i = 0; i < traj.rows; ++i)
-    if (traj["t"][i] >= 2.0) worst_after_2s = std::max(worst_after_2s, std::abs(traj["theta"][i] - kPi));
+    if (traj["t"][i] >= 2.0)
+      worst_after_2s = std::max(worst_after_2s, std::abs(traj["theta"][i] - kPi));
   CHECK(worst_after_2s < 0.05);
   CHECK(std::abs(traj["x"].back()) < 0.02);
   CHECK(MaxAbs(traj["x"]) <= 1.0);
@@ -175,8 +178,7 @@ TEST_CASE("e2e: the car parks at the curb with its state bounds held at every kn
   const double position_error = std::hypot(replay["x"].back() - 6.0, replay["y"].back());
   CHECK(position_error < 0.02);
   CHECK(std::abs(replay["psi"].back()) < 0.01);
-  CHECK(stabilized["goal_position_error_m"].get<double>() ==
-        Approx(position_error).margin(1e-12));
+  CHECK(stabilized["goal_position_error_m"].get<double>() == Approx(position_error).margin(1e-12));
   CHECK(summary["degradation"]["state_bound_violation_rows"].get<int>() == 0);
   const double min_psi = Min(plan["psi"]);
   fs::remove_all(out);

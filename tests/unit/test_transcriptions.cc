@@ -1,12 +1,12 @@
 // Transcriptions: the spec's pendulum values (section 10), and exact sparse
 // derivatives against central differences of the NLP's own functions on the
 // pendulum and the quadcopter.
-#include <limits>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <mutex>
 #include <new>
 #include <random>
@@ -24,9 +24,9 @@
 #include "nmpc_sim/ocp/direct_transcription.h"
 #include "nmpc_sim/ocp/hermite_simpson.h"
 #include "nmpc_sim/ocp/interval_workers.h"
-#include "nmpc_sim/ocp/transcription_registry.h"
 #include "nmpc_sim/ocp/path_constraints.h"
 #include "nmpc_sim/ocp/rk4_step.h"
+#include "nmpc_sim/ocp/transcription_registry.h"
 
 // Counting global allocator: lets a test assert that the evaluation
 // callbacks never touch the heap.
@@ -211,8 +211,10 @@ void CheckDerivatives(Transcription* tr, const Eigen::VectorXd& z, double sigma,
     zm = z;
     zp(j) += h2;
     zm(j) -= h2;
-    const Eigen::VectorXd lp = sigma * Gradient(tr, zp) + DenseJacobian(tr, zp).transpose() * lambda;
-    const Eigen::VectorXd lm = sigma * Gradient(tr, zm) + DenseJacobian(tr, zm).transpose() * lambda;
+    const Eigen::VectorXd lp =
+        sigma * Gradient(tr, zp) + DenseJacobian(tr, zp).transpose() * lambda;
+    const Eigen::VectorXd lm =
+        sigma * Gradient(tr, zm) + DenseJacobian(tr, zm).transpose() * lambda;
     H_fd.col(j) = (lp - lm) / (2 * h2);
   }
   const double g_err = MaxAbs(g - g_fd) / std::max(1.0, MaxAbs(g));
@@ -244,7 +246,8 @@ RandomCase Randomize(Transcription* tr, const Eigen::VectorXd& x_center,
     return m;
   };
   Eigen::MatrixXd X_ref = rnd(N + 1, nx).rowwise() + x_center.transpose();
-  Eigen::MatrixXd U_ref = rnd(tr->num_control_reference_rows(), nu).rowwise() + u_center.transpose();
+  Eigen::MatrixXd U_ref =
+      rnd(tr->num_control_reference_rows(), nu).rowwise() + u_center.transpose();
   Eigen::VectorXd x0 = x_center + rnd(nx, 1);
   tr->SetProblemData(0.37, x0, X_ref, U_ref);
   Eigen::MatrixXd X = rnd(N + 1, nx).rowwise() + x_center.transpose();
@@ -350,11 +353,11 @@ TEST_CASE("direct transcription matches the spec's pendulum values", "[ocp]") {
 
   z = tr.MakeGuess(Z2States(), Z2Controls(5));
   CHECK(std::abs(tr.Objective(z) - 7.125) <= 1e-12);
-  RequireClose(Constraints(&tr, z),
-               {0, 0, -0.061398958995, 0.568525134936, -0.046955268402, 0.45534146213,
-                -0.032934539129, 0.333423391815, -0.019297205516, 0.203636899599,
-                -0.005999655632, 0.066929559716},
-               1e-9);
+  RequireClose(
+      Constraints(&tr, z),
+      {0, 0, -0.061398958995, 0.568525134936, -0.046955268402, 0.45534146213, -0.032934539129,
+       0.333423391815, -0.019297205516, 0.203636899599, -0.005999655632, 0.066929559716},
+      1e-9);
 }
 
 TEST_CASE("direct transcription with x_0 fixed by bounds drops the x_0 rows", "[ocp]") {
@@ -557,8 +560,8 @@ TEST_CASE("transcription derivatives match finite differences", "[ocp]") {
       {MakePlant("pendulum"), Eigen::Vector2d(0.5, -0.3), Eigen::VectorXd::Constant(1, 0.5), 0.8},
       {MakePlant("quadcopter"), Eigen::VectorXd::Zero(12), Eigen::VectorXd::Constant(4, 4.905),
        0.3},
-      {MakePlant("acrobot"), Eigen::Vector4d(0.3, -0.2, 0.1, 0.4), Eigen::VectorXd::Constant(1, 0.5),
-       0.5},
+      {MakePlant("acrobot"), Eigen::Vector4d(0.3, -0.2, 0.1, 0.4),
+       Eigen::VectorXd::Constant(1, 0.5), 0.5},
       {MakePlant("planar_quadrotor"), Eigen::VectorXd::Zero(6), Eigen::Vector2d(4.905, 4.905), 0.3},
       {std::make_shared<nmpc::AutoDiffPlant<UnicycleTestModel>>(), Eigen::Vector3d(0.3, -0.2, 0.4),
        Eigen::Vector2d(1.0, 0.5), 0.6},
@@ -631,8 +634,10 @@ std::shared_ptr<const nmpc::PathConstraints> TestPathConstraints(const Plant& pl
 }
 }  // namespace
 
-TEST_CASE("transcription derivatives with path constraints, slacks and R_du match finite "
-          "differences", "[ocp][path]") {
+TEST_CASE(
+    "transcription derivatives with path constraints, slacks and R_du match finite "
+    "differences",
+    "[ocp][path]") {
   const std::vector<std::string> methods = {"direct_transcription", "direct_shooting",
                                             "hermite_simpson"};
   struct PlantCase {
@@ -731,34 +736,35 @@ TEST_CASE("warm-start shift drops the first knot and repeats the last", "[ocp]")
 
 TEST_CASE("evaluation callbacks do not allocate", "[ocp]") {
   const std::shared_ptr<const Plant> plants[] = {
-      MakePlant("quadcopter"), std::make_shared<nmpc::EquationsPlant>(equation_models::Quadcopter())};
+      MakePlant("quadcopter"),
+      std::make_shared<nmpc::EquationsPlant>(equation_models::Quadcopter())};
   for (const auto& plant : plants)
-  for (const std::string& method : nmpc::TranscriptionMethodNames())
-  for (int path = 0; path < 2; ++path) {
-    INFO(plant->type_name() << (path ? " with path constraints and R_du" : ""));
-    OptimalControlProblem p = RandomWeights(*plant, 3);
-    p.N = 10;
-    if (path) {
-      p.path_constraints = TestPathConstraints(*plant, method == "hermite_simpson");
-      p.R_du = Eigen::MatrixXd::Identity(4, 4);
-    }
-    auto tr = MakeTranscription(method, p);
-    if (path) tr->SetPreviousControl(Eigen::VectorXd::Constant(4, 4.9));
-    RandomCase rc = Randomize(tr.get(), Eigen::VectorXd::Zero(12), Eigen::VectorXd::Constant(4, 4.9),
-                              0.2, 5);
-    Eigen::VectorXd g(tr->num_variables()), c(tr->num_constraints()),
-        jv(tr->num_jacobian_nonzeros()), hv(tr->num_hessian_nonzeros());
-    const long before = g_allocations.load();
-    double J = tr->Objective(rc.z);
-    tr->Gradient(rc.z, g);
-    tr->Constraints(rc.z, c);
-    tr->JacobianValues(rc.z, jv);
-    tr->HessianValues(rc.z, 1.0, rc.lambda, hv);
-    const long after = g_allocations.load();
-    INFO(method << " allocations: " << (after - before));
-    CHECK(after == before);
-    CHECK(std::isfinite(J));
-  }
+    for (const std::string& method : nmpc::TranscriptionMethodNames())
+      for (int path = 0; path < 2; ++path) {
+        INFO(plant->type_name() << (path ? " with path constraints and R_du" : ""));
+        OptimalControlProblem p = RandomWeights(*plant, 3);
+        p.N = 10;
+        if (path) {
+          p.path_constraints = TestPathConstraints(*plant, method == "hermite_simpson");
+          p.R_du = Eigen::MatrixXd::Identity(4, 4);
+        }
+        auto tr = MakeTranscription(method, p);
+        if (path) tr->SetPreviousControl(Eigen::VectorXd::Constant(4, 4.9));
+        RandomCase rc = Randomize(tr.get(), Eigen::VectorXd::Zero(12),
+                                  Eigen::VectorXd::Constant(4, 4.9), 0.2, 5);
+        Eigen::VectorXd g(tr->num_variables()), c(tr->num_constraints()),
+            jv(tr->num_jacobian_nonzeros()), hv(tr->num_hessian_nonzeros());
+        const long before = g_allocations.load();
+        double J = tr->Objective(rc.z);
+        tr->Gradient(rc.z, g);
+        tr->Constraints(rc.z, c);
+        tr->JacobianValues(rc.z, jv);
+        tr->HessianValues(rc.z, 1.0, rc.lambda, hv);
+        const long after = g_allocations.load();
+        INFO(method << " allocations: " << (after - before));
+        CHECK(after == before);
+        CHECK(std::isfinite(J));
+      }
 }
 
 TEST_CASE("interval workers run every index once, and the caller takes a late worker's share",
@@ -824,96 +830,101 @@ TEST_CASE("interval workers run every index once, and the caller takes a late wo
   const std::thread::id caller = std::this_thread::get_id();
   std::atomic<int> ran{0};
   std::atomic<bool> caller_ran{false};
-  CHECK_THROWS_AS(two.ForEach(4, [&](int) {
-                    ++ran;
-                    if (std::this_thread::get_id() == caller) {
-                      caller_ran = true;
-                      throw std::runtime_error("x");
-                    }
-                    YieldUntil([&] { return caller_ran.load(); });
-                  }),
+  CHECK_THROWS_AS(two.ForEach(4,
+                              [&](int) {
+                                ++ran;
+                                if (std::this_thread::get_id() == caller) {
+                                  caller_ran = true;
+                                  throw std::runtime_error("x");
+                                }
+                                YieldUntil([&] { return caller_ran.load(); });
+                              }),
                   std::runtime_error);
   CHECK(ran.load() == 4);
   std::atomic<int> after{0};  // indices may run on either thread
-  two.ForEach(4, [&](int i) { if (i < 2) ++after; });  // and the workers stay usable
+  two.ForEach(4, [&](int i) {
+    if (i < 2) ++after;
+  });  // and the workers stay usable
   CHECK(after.load() == 2);
 }
 
-TEST_CASE("transcription values are bit-for-bit the same for any thread count",
-          "[ocp][threads]") {
+TEST_CASE("transcription values are bit-for-bit the same for any thread count", "[ocp][threads]") {
   const std::shared_ptr<const Plant> plants[] = {
-      MakePlant("quadcopter"), std::make_shared<nmpc::EquationsPlant>(equation_models::Quadcopter())};
+      MakePlant("quadcopter"),
+      std::make_shared<nmpc::EquationsPlant>(equation_models::Quadcopter())};
   for (const auto& plant : plants)
-  for (const std::string& method : nmpc::TranscriptionMethodNames()) {
-    INFO(plant->type_name());
-    OptimalControlProblem p = RandomWeights(*plant, 7);
-    p.N = 7;  // uneven blocks
-    std::vector<Eigen::VectorXd> reference;
-    for (int threads : {1, 2, 3}) {
-      auto tr = MakeTranscription(method, p);
-      tr->SetNumThreads(threads);
-      CHECK(tr->num_threads() == threads);
-      std::vector<Eigen::VectorXd> out;
-      for (int trial = 0; trial < 3; ++trial) {
-        RandomCase rc = Randomize(tr.get(), Eigen::VectorXd::Zero(12),
-                                  Eigen::VectorXd::Constant(4, 4.9), 0.3, 40 + trial);
-        Eigen::VectorXd g(tr->num_variables()), c(tr->num_constraints()),
-            jv(tr->num_jacobian_nonzeros()), hv(tr->num_hessian_nonzeros());
-        tr->Gradient(rc.z, g);
-        tr->Constraints(rc.z, c);
-        tr->JacobianValues(rc.z, jv);
-        tr->HessianValues(rc.z, rc.sigma, rc.lambda, hv);
-        out.push_back(Eigen::VectorXd::Constant(1, tr->Objective(rc.z)));
-        out.insert(out.end(), {g, c, jv, hv});
-      }
-      if (threads == 1) {
-        reference = out;
-        continue;
-      }
-      INFO(method << " with " << threads << " threads");
-      REQUIRE(out.size() == reference.size());
-      for (std::size_t i = 0; i < out.size(); ++i) {
-        REQUIRE(out[i].size() == reference[i].size());
-        if (out[i].size() == 0) continue;  // DS has no constraints (and memcmp no null pointers)
-        CHECK(std::memcmp(out[i].data(), reference[i].data(), sizeof(double) * out[i].size()) == 0);
+    for (const std::string& method : nmpc::TranscriptionMethodNames()) {
+      INFO(plant->type_name());
+      OptimalControlProblem p = RandomWeights(*plant, 7);
+      p.N = 7;  // uneven blocks
+      std::vector<Eigen::VectorXd> reference;
+      for (int threads : {1, 2, 3}) {
+        auto tr = MakeTranscription(method, p);
+        tr->SetNumThreads(threads);
+        CHECK(tr->num_threads() == threads);
+        std::vector<Eigen::VectorXd> out;
+        for (int trial = 0; trial < 3; ++trial) {
+          RandomCase rc = Randomize(tr.get(), Eigen::VectorXd::Zero(12),
+                                    Eigen::VectorXd::Constant(4, 4.9), 0.3, 40 + trial);
+          Eigen::VectorXd g(tr->num_variables()), c(tr->num_constraints()),
+              jv(tr->num_jacobian_nonzeros()), hv(tr->num_hessian_nonzeros());
+          tr->Gradient(rc.z, g);
+          tr->Constraints(rc.z, c);
+          tr->JacobianValues(rc.z, jv);
+          tr->HessianValues(rc.z, rc.sigma, rc.lambda, hv);
+          out.push_back(Eigen::VectorXd::Constant(1, tr->Objective(rc.z)));
+          out.insert(out.end(), {g, c, jv, hv});
+        }
+        if (threads == 1) {
+          reference = out;
+          continue;
+        }
+        INFO(method << " with " << threads << " threads");
+        REQUIRE(out.size() == reference.size());
+        for (std::size_t i = 0; i < out.size(); ++i) {
+          REQUIRE(out[i].size() == reference[i].size());
+          if (out[i].size() == 0) continue;  // DS has no constraints (and memcmp no null pointers)
+          CHECK(std::memcmp(out[i].data(), reference[i].data(), sizeof(double) * out[i].size()) ==
+                0);
+        }
       }
     }
-  }
 }
 
 TEST_CASE("evaluation callbacks do not allocate with worker threads", "[ocp][threads]") {
   const std::shared_ptr<const Plant> plants[] = {
-      MakePlant("quadcopter"), std::make_shared<nmpc::EquationsPlant>(equation_models::Quadcopter())};
+      MakePlant("quadcopter"),
+      std::make_shared<nmpc::EquationsPlant>(equation_models::Quadcopter())};
   for (const auto& plant : plants)
-  for (const std::string& method : {"direct_transcription", "direct_shooting"}) {
-    INFO(plant->type_name());
-    OptimalControlProblem p = RandomWeights(*plant, 3);
-    p.N = 10;
-    auto tr = MakeTranscription(method, p);
-    tr->SetNumThreads(2);
-    RandomCase rc = Randomize(tr.get(), Eigen::VectorXd::Zero(12), Eigen::VectorXd::Constant(4, 4.9),
-                              0.2, 5);
-    Eigen::VectorXd g(tr->num_variables()), c(tr->num_constraints()),
-        jv(tr->num_jacobian_nonzeros()), hv(tr->num_hessian_nonzeros());
-    auto evaluate = [&] {
-      tr->Objective(rc.z);
-      tr->Gradient(rc.z, g);
-      tr->Constraints(rc.z, c);
-      tr->JacobianValues(rc.z, jv);
-      tr->HessianValues(rc.z, 1.0, rc.lambda, hv);
-    };
-    // Every slot's plant workspace was made and sized by SetNumThreads, so
-    // even the first evaluation does not allocate (nor grow a tape on a
-    // worker while the calling thread waits).
-    for (int round = 0; round < 2; ++round) {
-      const long before = g_allocations.load();
-      evaluate();
-      const long after = g_allocations.load();
-      INFO(method << " round " << round << " allocations: " << (after - before));
-      CHECK(after == before);
-      rc.z *= 1.01;
+    for (const std::string& method : {"direct_transcription", "direct_shooting"}) {
+      INFO(plant->type_name());
+      OptimalControlProblem p = RandomWeights(*plant, 3);
+      p.N = 10;
+      auto tr = MakeTranscription(method, p);
+      tr->SetNumThreads(2);
+      RandomCase rc =
+          Randomize(tr.get(), Eigen::VectorXd::Zero(12), Eigen::VectorXd::Constant(4, 4.9), 0.2, 5);
+      Eigen::VectorXd g(tr->num_variables()), c(tr->num_constraints()),
+          jv(tr->num_jacobian_nonzeros()), hv(tr->num_hessian_nonzeros());
+      auto evaluate = [&] {
+        tr->Objective(rc.z);
+        tr->Gradient(rc.z, g);
+        tr->Constraints(rc.z, c);
+        tr->JacobianValues(rc.z, jv);
+        tr->HessianValues(rc.z, 1.0, rc.lambda, hv);
+      };
+      // Every slot's plant workspace was made and sized by SetNumThreads, so
+      // even the first evaluation does not allocate (nor grow a tape on a
+      // worker while the calling thread waits).
+      for (int round = 0; round < 2; ++round) {
+        const long before = g_allocations.load();
+        evaluate();
+        const long after = g_allocations.load();
+        INFO(method << " round " << round << " allocations: " << (after - before));
+        CHECK(after == before);
+        rc.z *= 1.01;
+      }
     }
-  }
 }
 
 TEST_CASE("interval workers give each running body its thread's slot, never shared",

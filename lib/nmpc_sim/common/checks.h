@@ -26,12 +26,12 @@ namespace internal {
 }  // namespace internal
 }  // namespace nmpc
 
-#define NMPC_DEMAND(condition)                                                  \
-  do {                                                                          \
+#define NMPC_DEMAND(condition)                                                        \
+  do {                                                                                \
     if (!(condition)) ::nmpc::internal::DemandFailed(#condition, __FILE__, __LINE__); \
   } while (0)
 
-#define NMPC_THROW_UNLESS(condition, message)                         \
-  do {                                                                \
+#define NMPC_THROW_UNLESS(condition, message)                            \
+  do {                                                                   \
     if (!(condition)) throw std::invalid_argument(std::string(message)); \
   } while (0)

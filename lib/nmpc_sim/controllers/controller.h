@@ -32,11 +32,11 @@ namespace nmpc {
 
 /// One optimisation solve inside a controller.
 struct SolveRecord {
-  double t = 0.0;                    ///< sample time of the solve, s
-  std::string status;                ///< solver status, e.g. "Solve_Succeeded"
-  bool success = false;              ///< Solve_Succeeded or Solved_To_Acceptable_Level
-  bool fallback_used = false;        ///< the applied control came from the fallback
-  bool used_iterate = false;         ///< a failed solve's feasible iterate was applied
+  double t = 0.0;              ///< sample time of the solve, s
+  std::string status;          ///< solver status, e.g. "Solve_Succeeded"
+  bool success = false;        ///< Solve_Succeeded or Solved_To_Acceptable_Level
+  bool fallback_used = false;  ///< the applied control came from the fallback
+  bool used_iterate = false;   ///< a failed solve's feasible iterate was applied
   /// What the solve started from: "cold" (the cold guess, no multipliers),
   /// "zeros" (warm_start: none), "plan" (the last applied plan, shifted),
   /// "iterate" (a limit-stopped solve's last iterate, shifted); empty for
@@ -45,21 +45,21 @@ struct SolveRecord {
   int iterations = 0;
   double objective = 0.0;
   double constraint_violation = 0.0;
-  double solve_wall_s = 0.0;         ///< wall time of the whole solve
-  double eval_wall_s = 0.0;          ///< wall time inside our derivative callbacks
+  double solve_wall_s = 0.0;  ///< wall time of the whole solve
+  double eval_wall_s = 0.0;   ///< wall time inside our derivative callbacks
   /// SQP with real-time iterations: the preparation (linearisation before
   /// the state is known) and feedback (one QP) phases; 0 otherwise.
   double prepare_wall_s = 0.0;
   double feedback_wall_s = 0.0;
-  int qp_iterations = 0;             ///< SQP: interior-point iterations over all QPs; 0 for Ipopt
+  int qp_iterations = 0;  ///< SQP: interior-point iterations over all QPs; 0 for Ipopt
 };
 
 /// The predicted trajectory of one solve (for plans.csv).
 struct PlanRecord {
   double t_solve = 0.0;
-  Eigen::VectorXd times;             ///< knot times, size K
-  Eigen::MatrixXd states;            ///< K x nx (rows beyond the predicted states are NaN)
-  Eigen::MatrixXd controls;          ///< K x nu (NaN where the method has no control)
+  Eigen::VectorXd times;     ///< knot times, size K
+  Eigen::MatrixXd states;    ///< K x nx (rows beyond the predicted states are NaN)
+  Eigen::MatrixXd controls;  ///< K x nu (NaN where the method has no control)
 };
 
 class Controller {

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <fmt/format.h>
 #include <Eigen/Cholesky>
 #include <boost/numeric/odeint.hpp>
-#include <fmt/format.h>
 
 namespace nmpc {
 
@@ -56,9 +56,9 @@ Eigen::MatrixXd CheckedMatrix(const TimeVaryingMatrix& function, double t, Eigen
                               Eigen::Index cols, const char* name) {
   Eigen::MatrixXd M = function(t);
   if (M.rows() != rows || M.cols() != cols)
-    throw std::invalid_argument(fmt::format(
-        "FiniteHorizonLqrController: {}(t = {}) must be {} x {}, got {} x {}", name, t, rows,
-        cols, M.rows(), M.cols()));
+    throw std::invalid_argument(
+        fmt::format("FiniteHorizonLqrController: {}(t = {}) must be {} x {}, got {} x {}", name, t,
+                    rows, cols, M.rows(), M.cols()));
   if (!M.allFinite())
     throw std::invalid_argument(
         fmt::format("FiniteHorizonLqrController: {}(t = {}) is not finite", name, t));
@@ -83,12 +83,13 @@ FiniteHorizonLqrController::FiniteHorizonLqrController(std::shared_ptr<const Pla
   if (problem_.nominal->num_states() != nx_ || problem_.nominal->num_controls() != nu_)
     throw std::invalid_argument(fmt::format(
         "FiniteHorizonLqrController: the nominal has {} states and {} controls, the {} plant "
-        "{} and {}", problem_.nominal->num_states(), problem_.nominal->num_controls(),
-        plant_->type_name(), nx_, nu_));
+        "{} and {}",
+        problem_.nominal->num_states(), problem_.nominal->num_controls(), plant_->type_name(), nx_,
+        nu_));
   if (problem_.Qf.rows() != nx_ || problem_.Qf.cols() != nx_)
-    throw std::invalid_argument(fmt::format(
-        "FiniteHorizonLqrController: Qf must be {} x {}, got {} x {}", nx_, nx_,
-        problem_.Qf.rows(), problem_.Qf.cols()));
+    throw std::invalid_argument(
+        fmt::format("FiniteHorizonLqrController: Qf must be {} x {}, got {} x {}", nx_, nx_,
+                    problem_.Qf.rows(), problem_.Qf.cols()));
   if (!problem_.N) problem_.N = FiniteHorizonLqrProblem::Constant(Eigen::MatrixXd::Zero(nx_, nu_));
   if (!problem_.u_bounds.IsValid(nu_, &error))
     throw std::invalid_argument("FiniteHorizonLqrController: " + error);
@@ -103,8 +104,10 @@ const std::string& FiniteHorizonLqrController::type_name() const {
 void FiniteHorizonLqrController::Evaluate(double t, TimeData* d, bool left_limit) const {
   problem_.nominal->Evaluate(t, &d->x0, &d->x0dot, &d->u0, left_limit);
   const Reference* desired = problem_.desired.get();
-  if (desired && desired->has_state()) desired->State(t, &d->xd); else d->xd = d->x0;
-  if (desired && desired->has_control()) desired->Control(t, &d->ud); else d->ud = d->u0;
+  if (desired && desired->has_state()) desired->State(t, &d->xd);
+  else d->xd = d->x0;
+  if (desired && desired->has_control()) desired->Control(t, &d->ud);
+  else d->ud = d->u0;
   if (d->xd.size() != nx_ || d->ud.size() != nu_)
     throw std::invalid_argument("FiniteHorizonLqrController: desired trajectory has wrong size");
   plant_->Linearize(*workspace_, d->x0, d->u0, t, &d->f, &d->A, &d->B);
@@ -182,7 +185,8 @@ void FiniteHorizonLqrController::Solve() {
     if (++attempts > options_.max_steps)
       throw std::runtime_error(fmt::format(
           "FiniteHorizonLqrController: the Riccati integration exceeded max_steps = {} at "
-          "t = {}", options_.max_steps, -tau));
+          "t = {}",
+          options_.max_steps, -tau));
     while (stops[next_stop] <= tau) ++next_stop;
     const double stop = stops[next_stop];
     const double remaining = stop - tau;
@@ -226,7 +230,8 @@ void FiniteHorizonLqrController::Solve() {
       if (h < min_step)
         throw std::runtime_error(fmt::format(
             "FiniteHorizonLqrController: the Riccati integration step collapsed to {:.3g} at "
-            "t = {}", h, -tau));
+            "t = {}",
+            h, -tau));
     }
   }
 }
@@ -292,8 +297,8 @@ void FiniteHorizonLqrController::Compute(double t, const Eigen::VectorXd& x, Eig
 void FiniteHorizonLqrController::ComputeUnclipped(double t, const Eigen::VectorXd& x,
                                                   Eigen::VectorXd* u) {
   if (x.size() != nx_)
-    throw std::runtime_error(fmt::format("finite_horizon_lqr: state has size {}, expected {}",
-                                         x.size(), nx_));
+    throw std::runtime_error(
+        fmt::format("finite_horizon_lqr: state has size {}, expected {}", x.size(), nx_));
   if (!x.allFinite()) throw std::runtime_error("finite_horizon_lqr: non-finite state");
   TimeData d;
   Evaluate(t, &d);

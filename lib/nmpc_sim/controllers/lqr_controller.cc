@@ -32,8 +32,8 @@ LqrController::LqrController(const Plant& plant, const Eigen::VectorXd& x_equili
   const int nx = plant.num_states(), nu = plant.num_controls();
   if (x_equilibrium_.size() != nx || u_equilibrium_.size() != nu)
     throw std::invalid_argument(fmt::format(
-        "LqrController: the equilibrium must have {} states and {} controls, got {} and {}",
-        nx, nu, x_equilibrium_.size(), u_equilibrium_.size()));
+        "LqrController: the equilibrium must have {} states and {} controls, got {} and {}", nx, nu,
+        x_equilibrium_.size(), u_equilibrium_.size()));
   if (!x_equilibrium_.allFinite() || !u_equilibrium_.allFinite())
     throw std::invalid_argument("LqrController: the equilibrium must be finite");
   if (!options_.u_bounds.IsValid(nu, &error))
@@ -44,14 +44,14 @@ LqrController::LqrController(const Plant& plant, const Eigen::VectorXd& x_equili
                   options_.linearization_time, &f, &A_, &B_);
   const double mismatch = f.size() ? f.cwiseAbs().maxCoeff() : 0.0;
   if (mismatch > options_.equilibrium_tolerance)
-    throw std::invalid_argument(fmt::format(
-        "LqrController: (x_eq, u_eq) is not an equilibrium of the {} plant: "
-        "||f(x_eq, u_eq)||_inf = {:.6g} > equilibrium_tolerance {:.3g}",
-        plant.type_name(), mismatch, options_.equilibrium_tolerance));
+    throw std::invalid_argument(
+        fmt::format("LqrController: (x_eq, u_eq) is not an equilibrium of the {} plant: "
+                    "||f(x_eq, u_eq)||_inf = {:.6g} > equilibrium_tolerance {:.3g}",
+                    plant.type_name(), mismatch, options_.equilibrium_tolerance));
   if (is_discrete()) {
     DiscretizeZeroOrderHold(A_, B_, options_.sample_period, &A_discrete_, &B_discrete_);
-    solution_ = SolveDiscreteAlgebraicRiccatiEquation(A_discrete_, B_discrete_, Q, R, N,
-                                                      options_.riccati);
+    solution_ =
+        SolveDiscreteAlgebraicRiccatiEquation(A_discrete_, B_discrete_, Q, R, N, options_.riccati);
   } else {
     solution_ = SolveContinuousAlgebraicRiccatiEquation(A_, B_, Q, R, N, options_.riccati);
   }
@@ -62,11 +62,10 @@ void LqrController::Compute(double t, const Eigen::VectorXd& x, Eigen::VectorXd*
   options_.u_bounds.Clip(u);
 }
 
-void LqrController::ComputeUnclipped(double /*t*/, const Eigen::VectorXd& x,
-                                     Eigen::VectorXd* u) {
+void LqrController::ComputeUnclipped(double /*t*/, const Eigen::VectorXd& x, Eigen::VectorXd* u) {
   if (x.size() != x_equilibrium_.size())
-    throw std::runtime_error(fmt::format("{}: state has size {}, expected {}", type_name_,
-                                         x.size(), x_equilibrium_.size()));
+    throw std::runtime_error(fmt::format("{}: state has size {}, expected {}", type_name_, x.size(),
+                                         x_equilibrium_.size()));
   if (!x.allFinite()) throw std::runtime_error(type_name_ + ": non-finite state");
   *u = u_equilibrium_ - solution_.K * (x - x_equilibrium_);
 }

@@ -24,7 +24,8 @@ bool NmpcControllerOptions::IsValid(std::string* error) const {
     return false;
   }
   if (!(iterate_tolerance > 0.0) || !std::isfinite(iterate_tolerance)) {
-    if (error) *error = fmt::format("iterate_tolerance must be positive, got {}", iterate_tolerance);
+    if (error)
+      *error = fmt::format("iterate_tolerance must be positive, got {}", iterate_tolerance);
     return false;
   }
   std::string message;
@@ -104,11 +105,11 @@ NmpcController::NmpcController(const OptimalControlProblem& problem,
   const int nx = transcription_->num_states(), nu = transcription_->num_controls();
   if (reference_) {
     if (reference_->has_state() && reference_->num_states() != nx)
-      throw std::invalid_argument(fmt::format(
-          "NMPC reference has {} states, the plant {}", reference_->num_states(), nx));
+      throw std::invalid_argument(
+          fmt::format("NMPC reference has {} states, the plant {}", reference_->num_states(), nx));
     if (reference_->has_control() && reference_->num_controls() != nu)
-      throw std::invalid_argument(fmt::format(
-          "NMPC reference has {} controls, the plant {}", reference_->num_controls(), nu));
+      throw std::invalid_argument(fmt::format("NMPC reference has {} controls, the plant {}",
+                                              reference_->num_controls(), nu));
   }
   if (options_.solver == NmpcControllerOptions::Solver::kSqp) {
     SqpSolver::Options sqp = options_.sqp;
@@ -173,14 +174,11 @@ void NmpcController::Compute(double t, const Eigen::VectorXd& x, Eigen::VectorXd
 
   const double dt = tr.dt();
   const int control_rows = tr.num_control_reference_rows();
-  if (reference_ && reference_->has_state())
-    SampleStates(*reference_, t, dt, N, &X_ref_);
-  else
-    X_ref_.setZero(N + 1, nx);
+  if (reference_ && reference_->has_state()) SampleStates(*reference_, t, dt, N, &X_ref_);
+  else X_ref_.setZero(N + 1, nx);
   if (reference_ && reference_->has_control())
     SampleControls(*reference_, t, dt, control_rows - 1, &U_ref_);
-  else
-    U_ref_.setZero(control_rows, nu);
+  else U_ref_.setZero(control_rows, nu);
   tr.SetProblemData(t, x, X_ref_, U_ref_);
   tr.SetPreviousControl(last_u_);
   tr.VariableBounds(&z_lower_, &z_upper_);  // x_0 may be fixed by bounds to x
@@ -196,7 +194,8 @@ void NmpcController::Compute(double t, const Eigen::VectorXd& x, Eigen::VectorXd
   } else if (have_iterate_start_ || have_plan_) {
     const bool from_iterate = have_iterate_start_;
     const Eigen::VectorXd& from = from_iterate ? iterate_z_ : plan_z_;
-    const IpoptSolver::Multipliers& from_mult = from_iterate ? iterate_multipliers_ : plan_multipliers_;
+    const IpoptSolver::Multipliers& from_mult =
+        from_iterate ? iterate_multipliers_ : plan_multipliers_;
     start = from_iterate ? "iterate" : "plan";
     z0 = tr.Shift(from);
     // (RTI prepares at the plan's predicted x_0: the measured state enters
@@ -210,8 +209,9 @@ void NmpcController::Compute(double t, const Eigen::VectorXd& x, Eigen::VectorXd
       z0.segment(tr.state_offset(tr.num_state_knots() - 1), nx) = X_ref_.row(N).transpose();
     if (reference_ && reference_->has_control()) {
       const int last = tr.num_control_knots() - 1;
-      z0.segment(tr.control_offset(last), nu) = Clamp(tr.MakeGuess(
-          Eigen::MatrixXd::Zero(tr.num_state_knots(), nx), U_ref_)).segment(tr.control_offset(last), nu);
+      z0.segment(tr.control_offset(last), nu) =
+          Clamp(tr.MakeGuess(Eigen::MatrixXd::Zero(tr.num_state_knots(), nx), U_ref_))
+              .segment(tr.control_offset(last), nu);
     }
     warm.bound_lower = tr.Shift(from_mult.bound_lower);
     warm.bound_upper = tr.Shift(from_mult.bound_upper);

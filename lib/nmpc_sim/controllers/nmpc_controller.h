@@ -77,8 +77,8 @@
 #include <Eigen/Core>
 
 #include "nmpc_sim/controllers/controller.h"
-#include "nmpc_sim/ocp/transcription_registry.h"
 #include "nmpc_sim/ocp/optimal_control_problem.h"
+#include "nmpc_sim/ocp/transcription_registry.h"
 #include "nmpc_sim/references/reference.h"
 #include "nmpc_sim/solvers/ipopt_solver.h"
 #include "nmpc_sim/solvers/sqp_solver.h"
@@ -129,21 +129,22 @@ struct NmpcControllerOptions {
 
 /// "shift" / "none".
 const char* WarmStartName(NmpcControllerOptions::WarmStart warm_start);
-[[nodiscard]] bool ParseWarmStart(const std::string& name, NmpcControllerOptions::WarmStart* warm_start);
+[[nodiscard]] bool ParseWarmStart(const std::string& name,
+                                  NmpcControllerOptions::WarmStart* warm_start);
 /// "ipopt" / "sqp".
 const char* SolverName(NmpcControllerOptions::Solver solver);
 [[nodiscard]] bool ParseSolver(const std::string& name, NmpcControllerOptions::Solver* solver);
 /// "fallback" / "use_iterate".
 const char* OnFailureName(NmpcControllerOptions::OnFailure on_failure);
-[[nodiscard]] bool ParseOnFailure(const std::string& name, NmpcControllerOptions::OnFailure* on_failure);
+[[nodiscard]] bool ParseOnFailure(const std::string& name,
+                                  NmpcControllerOptions::OnFailure* on_failure);
 
 class NmpcController final : public Controller {
  public:
   /// `problem.plant` (the controller's model) must outlive the controller.
   /// `reference` may be null (zero references). Throws std::invalid_argument
   /// for an invalid problem, options or reference dimensions.
-  NmpcController(const OptimalControlProblem& problem,
-                 std::shared_ptr<const Reference> reference,
+  NmpcController(const OptimalControlProblem& problem, std::shared_ptr<const Reference> reference,
                  const NmpcControllerOptions& options = NmpcControllerOptions());
 
   /// controller.type of a scenario (runner/controllers/nmpc_entry.cc).

@@ -2,8 +2,8 @@
 
 #include <stdexcept>
 
-#include <Eigen/Cholesky>
 #include <fmt/format.h>
+#include <Eigen/Cholesky>
 
 namespace nmpc {
 
@@ -15,9 +15,11 @@ ExtendedKalmanFilter::ExtendedKalmanFilter(SamplePredictor* predictor, EkfOption
   if (options_.process_std.size() != nx)
     throw std::invalid_argument("ExtendedKalmanFilter: process_std needs one value per state");
   if (options_.noise_std.size() != m)
-    throw std::invalid_argument("ExtendedKalmanFilter: noise_std needs one value per measured state");
+    throw std::invalid_argument(
+        "ExtendedKalmanFilter: noise_std needs one value per measured state");
   for (int i : options_.measured)
-    if (i < 0 || i >= nx) throw std::invalid_argument("ExtendedKalmanFilter: measured state out of range");
+    if (i < 0 || i >= nx)
+      throw std::invalid_argument("ExtendedKalmanFilter: measured state out of range");
   Q_ = options_.process_std.array().square().matrix().asDiagonal();
   R_ = options_.noise_std.array().square().matrix().asDiagonal();
   x_.setZero(nx);

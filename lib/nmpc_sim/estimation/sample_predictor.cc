@@ -11,7 +11,8 @@ SamplePredictor::SamplePredictor(const Plant& model, double dt, int num_substeps
       nh_(num_substeps),
       workspace_(model.MakeWorkspace()),
       nominal_(model, dt, num_substeps) {
-  if (!(dt > 0) || !std::isfinite(dt)) throw std::invalid_argument("SamplePredictor: dt must be > 0");
+  if (!(dt > 0) || !std::isfinite(dt))
+    throw std::invalid_argument("SamplePredictor: dt must be > 0");
   if (num_substeps < 1) throw std::invalid_argument("SamplePredictor: num_substeps must be >= 1");
 }
 

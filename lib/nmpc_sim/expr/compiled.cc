@@ -25,8 +25,8 @@ bool DifferentiableA(unsigned char op) {
          op == kOpDiv || op == kOpPowConst;
 }
 bool DifferentiableB(unsigned char op) {
-  return (IsFunction(op) && !IsUnaryFunction(op)) || op == kOpAdd || op == kOpSub ||
-         op == kOpMul || op == kOpDiv || op == kOpSelect;
+  return (IsFunction(op) && !IsUnaryFunction(op)) || op == kOpAdd || op == kOpSub || op == kOpMul ||
+         op == kOpDiv || op == kOpSelect;
 }
 bool DifferentiableC(unsigned char op) { return op == kOpSelect; }
 
@@ -43,25 +43,44 @@ double EvaluateInstruction(const Instruction& in, const double* values, const do
   const double a = in.a >= 0 ? values[in.a] : 0.0;
   const double b = in.b >= 0 ? values[in.b] : 0.0;
   switch (in.op) {
-    case kOpConst: return in.k;
-    case kOpState: return x[static_cast<int>(in.k)];
-    case kOpControl: return u[static_cast<int>(in.k)];
-    case kOpTime: return t;
-    case kOpNeg: return -a;
-    case kOpAdd: return a + b;
-    case kOpSub: return a - b;
-    case kOpMul: return a * b;
-    case kOpDiv: return a / b;
-    case kOpPowConst: return PowConstValue(a, in.k);
-    case kOpLess: return a < b ? 1.0 : 0.0;
-    case kOpLessEq: return a <= b ? 1.0 : 0.0;
-    case kOpEqual: return a == b ? 1.0 : 0.0;
-    case kOpNotEqual: return a != b ? 1.0 : 0.0;
-    case kOpAnd: return a != 0.0 && b != 0.0 ? 1.0 : 0.0;
-    case kOpOr: return a != 0.0 || b != 0.0 ? 1.0 : 0.0;
-    case kOpNot: return a == 0.0 ? 1.0 : 0.0;
-    case kOpSelect: return a != 0.0 ? b : values[in.c];
-    default: break;
+    case kOpConst:
+      return in.k;
+    case kOpState:
+      return x[static_cast<int>(in.k)];
+    case kOpControl:
+      return u[static_cast<int>(in.k)];
+    case kOpTime:
+      return t;
+    case kOpNeg:
+      return -a;
+    case kOpAdd:
+      return a + b;
+    case kOpSub:
+      return a - b;
+    case kOpMul:
+      return a * b;
+    case kOpDiv:
+      return a / b;
+    case kOpPowConst:
+      return PowConstValue(a, in.k);
+    case kOpLess:
+      return a < b ? 1.0 : 0.0;
+    case kOpLessEq:
+      return a <= b ? 1.0 : 0.0;
+    case kOpEqual:
+      return a == b ? 1.0 : 0.0;
+    case kOpNotEqual:
+      return a != b ? 1.0 : 0.0;
+    case kOpAnd:
+      return a != 0.0 && b != 0.0 ? 1.0 : 0.0;
+    case kOpOr:
+      return a != 0.0 || b != 0.0 ? 1.0 : 0.0;
+    case kOpNot:
+      return a == 0.0 ? 1.0 : 0.0;
+    case kOpSelect:
+      return a != 0.0 ? b : values[in.c];
+    default:
+      break;
   }
   if (IsUnaryFunction(in.op)) return UnaryValue(Function(in.op), a);
   return BinaryValue(Function(in.op), a, b);
@@ -114,16 +133,32 @@ int ProgramBuilder::Lower(const Expression& e, const std::vector<int>& names) {
     const int c = n.c >= 0 ? id[static_cast<std::size_t>(n.c)] : -1;
     int r = -1;
     switch (n.kind) {
-      case Node::Kind::kNumber: r = Constant(n.number); break;
-      case Node::Kind::kName: r = names.at(static_cast<std::size_t>(n.name)); break;
-      case Node::Kind::kNegate: r = Emit(kOpNeg, a); break;
+      case Node::Kind::kNumber:
+        r = Constant(n.number);
+        break;
+      case Node::Kind::kName:
+        r = names.at(static_cast<std::size_t>(n.name));
+        break;
+      case Node::Kind::kNegate:
+        r = Emit(kOpNeg, a);
+        break;
       case Node::Kind::kBinary:
         switch (n.op[0]) {
-          case '+': r = Emit(kOpAdd, a, b); break;
-          case '-': r = Emit(kOpSub, a, b); break;
-          case '*': r = Emit(kOpMul, a, b); break;
-          case '/': r = Emit(kOpDiv, a, b); break;
-          default: r = pow_of(a, b); break;  // '^'
+          case '+':
+            r = Emit(kOpAdd, a, b);
+            break;
+          case '-':
+            r = Emit(kOpSub, a, b);
+            break;
+          case '*':
+            r = Emit(kOpMul, a, b);
+            break;
+          case '/':
+            r = Emit(kOpDiv, a, b);
+            break;
+          default:
+            r = pow_of(a, b);
+            break;  // '^'
         }
         break;
       case Node::Kind::kCompare: {
@@ -136,14 +171,22 @@ int ProgramBuilder::Lower(const Expression& e, const std::vector<int>& names) {
         else r = Emit(kOpNotEqual, a, b);
         break;
       }
-      case Node::Kind::kAnd: r = Emit(kOpAnd, a, b); break;
-      case Node::Kind::kOr: r = Emit(kOpOr, a, b); break;
-      case Node::Kind::kNot: r = Emit(kOpNot, a); break;
+      case Node::Kind::kAnd:
+        r = Emit(kOpAnd, a, b);
+        break;
+      case Node::Kind::kOr:
+        r = Emit(kOpOr, a, b);
+        break;
+      case Node::Kind::kNot:
+        r = Emit(kOpNot, a);
+        break;
       case Node::Kind::kCall:
         if (n.function == Function::kPow) r = pow_of(a, b);
         else r = Emit(static_cast<unsigned char>(n.function), a, b);
         break;
-      case Node::Kind::kIf: r = Emit(kOpSelect, a, b, c); break;
+      case Node::Kind::kIf:
+        r = Emit(kOpSelect, a, b, c);
+        break;
     }
     id[i] = r;
   }
@@ -228,9 +271,11 @@ CompiledEquations::CompiledEquations(const std::vector<Instruction>& code,
       c.curvature = a && b ? kCurveAB : a ? kCurveA : kCurveB;
     }
     if (curved_a)
-      for (int j : support[static_cast<std::size_t>(c.in.a)]) nonlinear[static_cast<std::size_t>(j)] = 1;
+      for (int j : support[static_cast<std::size_t>(c.in.a)])
+        nonlinear[static_cast<std::size_t>(j)] = 1;
     if (curved_b)
-      for (int j : support[static_cast<std::size_t>(c.in.b)]) nonlinear[static_cast<std::size_t>(j)] = 1;
+      for (int j : support[static_cast<std::size_t>(c.in.b)])
+        nonlinear[static_cast<std::size_t>(j)] = 1;
   }
   for (int j = 0; j < nv_; ++j)
     if (nonlinear[static_cast<std::size_t>(j)]) nonlinear_.push_back(j);
@@ -250,11 +295,13 @@ CompiledEquations::CompiledEquations(const std::vector<Instruction>& code,
   for (int i = 0; i < n; ++i) {
     Code& c = code_[static_cast<std::size_t>(i)];
     std::vector<int> s;
-    for (int j : support[static_cast<std::size_t>(i)]) s.push_back(position_[static_cast<std::size_t>(j)]);
+    for (int j : support[static_cast<std::size_t>(i)])
+      s.push_back(position_[static_cast<std::size_t>(j)]);
     std::sort(s.begin(), s.end());
     c.support_begin = static_cast<int>(support_.size());
     c.support_count = static_cast<int>(s.size());
-    c.support_nonlinear = static_cast<int>(std::count_if(s.begin(), s.end(), [&](int p) { return p < m; }));
+    c.support_nonlinear =
+        static_cast<int>(std::count_if(s.begin(), s.end(), [&](int p) { return p < m; }));
     auto in_support = [&](int operand, int p) {
       if (operand < 0) return false;
       for (int j : support[static_cast<std::size_t>(operand)])
@@ -303,28 +350,29 @@ void CompiledEquations::Evaluate(Workspace* ws, const double* x, const double* u
                                  double* f) const {
   double* values = ws->values.data();
   const int n = static_cast<int>(code_.size());
-  for (int i = 0; i < n; ++i) values[i] = EvaluateInstruction(code_[static_cast<std::size_t>(i)].in, values, x, u, t);
+  for (int i = 0; i < n; ++i)
+    values[i] = EvaluateInstruction(code_[static_cast<std::size_t>(i)].in, values, x, u, t);
   for (std::size_t i = 0; i < outputs_.size(); ++i) f[i] = values[outputs_[i]];
 }
 
-#define NMPC_EXPR_UNARY(FN, D)                         \
-  case static_cast<unsigned char>(Function::FN): {     \
-    const Unary r = D(va);                             \
-    v = r.v;                                           \
-    p.da = r.d;                                        \
-    p.daa = r.dd;                                      \
-    break;                                             \
+#define NMPC_EXPR_UNARY(FN, D)                     \
+  case static_cast<unsigned char>(Function::FN): { \
+    const Unary r = D(va);                         \
+    v = r.v;                                       \
+    p.da = r.d;                                    \
+    p.daa = r.dd;                                  \
+    break;                                         \
   }
-#define NMPC_EXPR_BINARY(FN, D)                        \
-  case static_cast<unsigned char>(Function::FN): {     \
-    const Binary r = D(va, vb);                        \
-    v = r.v;                                           \
-    p.da = r.da;                                       \
-    p.db = r.db;                                       \
-    p.daa = r.daa;                                     \
-    p.dab = r.dab;                                     \
-    p.dbb = r.dbb;                                     \
-    break;                                             \
+#define NMPC_EXPR_BINARY(FN, D)                    \
+  case static_cast<unsigned char>(Function::FN): { \
+    const Binary r = D(va, vb);                    \
+    v = r.v;                                       \
+    p.da = r.da;                                   \
+    p.db = r.db;                                   \
+    p.daa = r.daa;                                 \
+    p.dab = r.dab;                                 \
+    p.dbb = r.dbb;                                 \
+    break;                                         \
   }
 
 void CompiledEquations::Forward(Workspace* ws, const double* x, const double* u, double t,
@@ -346,10 +394,26 @@ void CompiledEquations::Forward(Workspace* ws, const double* x, const double* u,
     Workspace::Partials& p = ws->partials[static_cast<std::size_t>(i)];
     double v = 0.0;
     switch (in.op) {
-      case kOpNeg: v = -va; p.da = -1.0; break;
-      case kOpAdd: v = va + vb; p.da = 1.0; p.db = 1.0; break;
-      case kOpSub: v = va - vb; p.da = 1.0; p.db = -1.0; break;
-      case kOpMul: v = va * vb; p.da = vb; p.db = va; p.dab = 1.0; break;
+      case kOpNeg:
+        v = -va;
+        p.da = -1.0;
+        break;
+      case kOpAdd:
+        v = va + vb;
+        p.da = 1.0;
+        p.db = 1.0;
+        break;
+      case kOpSub:
+        v = va - vb;
+        p.da = 1.0;
+        p.db = -1.0;
+        break;
+      case kOpMul:
+        v = va * vb;
+        p.da = vb;
+        p.db = va;
+        p.dab = 1.0;
+        break;
       case kOpDiv: {
         const Binary r = DivideD(va, vb);
         v = r.v;
@@ -367,26 +431,30 @@ void CompiledEquations::Forward(Workspace* ws, const double* x, const double* u,
         p.daa = r.dd;
         break;
       }
-      case kOpSelect: v = va != 0.0 ? vb : values[in.c]; break;
-      NMPC_EXPR_UNARY(kSin, SinD)
-      NMPC_EXPR_UNARY(kCos, CosD)
-      NMPC_EXPR_UNARY(kTan, TanD)
-      NMPC_EXPR_UNARY(kAsin, AsinD)
-      NMPC_EXPR_UNARY(kAcos, AcosD)
-      NMPC_EXPR_UNARY(kAtan, AtanD)
-      NMPC_EXPR_UNARY(kSinh, SinhD)
-      NMPC_EXPR_UNARY(kCosh, CoshD)
-      NMPC_EXPR_UNARY(kTanh, TanhD)
-      NMPC_EXPR_UNARY(kExp, ExpD)
-      NMPC_EXPR_UNARY(kLog, LogD)
-      NMPC_EXPR_UNARY(kSqrt, SqrtD)
-      NMPC_EXPR_UNARY(kAbs, AbsD)
-      NMPC_EXPR_BINARY(kAtan2, Atan2D)
-      NMPC_EXPR_BINARY(kPow, PowD)
-      NMPC_EXPR_BINARY(kHypot, HypotD)
-      NMPC_EXPR_BINARY(kMin, MinD)
-      NMPC_EXPR_BINARY(kMax, MaxD)
-      default: v = EvaluateInstruction(in, values, x, u, t); break;
+      case kOpSelect:
+        v = va != 0.0 ? vb : values[in.c];
+        break;
+        NMPC_EXPR_UNARY(kSin, SinD)
+        NMPC_EXPR_UNARY(kCos, CosD)
+        NMPC_EXPR_UNARY(kTan, TanD)
+        NMPC_EXPR_UNARY(kAsin, AsinD)
+        NMPC_EXPR_UNARY(kAcos, AcosD)
+        NMPC_EXPR_UNARY(kAtan, AtanD)
+        NMPC_EXPR_UNARY(kSinh, SinhD)
+        NMPC_EXPR_UNARY(kCosh, CoshD)
+        NMPC_EXPR_UNARY(kTanh, TanhD)
+        NMPC_EXPR_UNARY(kExp, ExpD)
+        NMPC_EXPR_UNARY(kLog, LogD)
+        NMPC_EXPR_UNARY(kSqrt, SqrtD)
+        NMPC_EXPR_UNARY(kAbs, AbsD)
+        NMPC_EXPR_BINARY(kAtan2, Atan2D)
+        NMPC_EXPR_BINARY(kPow, PowD)
+        NMPC_EXPR_BINARY(kHypot, HypotD)
+        NMPC_EXPR_BINARY(kMin, MinD)
+        NMPC_EXPR_BINARY(kMax, MaxD)
+      default:
+        v = EvaluateInstruction(in, values, x, u, t);
+        break;
     }
     values[i] = v;
     double* T = tangents + static_cast<std::size_t>(i) * nv;
@@ -426,7 +494,8 @@ void CompiledEquations::Forward(Workspace* ws, const double* x, const double* u,
         for (int k = 0; k < count; ++k) T[s[k]] = tc[s[k]];
         break;
       }
-      default: break;
+      default:
+        break;
     }
   }
 }
@@ -492,8 +561,7 @@ void CompiledEquations::Reverse(Workspace* ws, const double* mu) const {
           for (int k = 0; k < count; ++k)
             for (int l = 0; l <= k; ++l) {
               const int r = s[k], q = s[l];
-              const bool ra = in_ab[k] & 1, rb = in_ab[k] & 2, qa = in_ab[l] & 1,
-                         qb = in_ab[l] & 2;
+              const bool ra = in_ab[k] & 1, rb = in_ab[k] & 2, qa = in_ab[l] & 1, qb = in_ab[l] & 2;
               double d = 0.0;
               if (ra && qa) d += caa * ta[r] * ta[q];
               if (ra && qb) d += cab * ta[r] * tb[q];
@@ -504,7 +572,8 @@ void CompiledEquations::Reverse(Workspace* ws, const double* mu) const {
         }
         break;
       }
-      default: break;
+      default:
+        break;
     }
   }
 }

@@ -156,7 +156,13 @@ class CompiledEquations {
                double* f, double* jacobian, double* hessian, bool over_nonlinear) const;
 
  private:
-  enum TangentKind : unsigned char { kTangentNone, kTangentA, kTangentB, kTangentAB, kTangentSelect };
+  enum TangentKind : unsigned char {
+    kTangentNone,
+    kTangentA,
+    kTangentB,
+    kTangentAB,
+    kTangentSelect
+  };
   enum CurvatureKind : unsigned char { kCurveNone, kCurveProduct, kCurveA, kCurveB, kCurveAB };
   struct Code {
     Instruction in;

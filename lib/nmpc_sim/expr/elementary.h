@@ -120,14 +120,14 @@ inline Binary DivideD(double a, double b) {
 }
 inline Binary Atan2D(double y, double x) {
   const double r2 = x * x + y * y, i = 1.0 / r2, i2 = i * i;
-  return {std::atan2(y, x), x * i, -y * i, -2.0 * x * y * i2, (y * y - x * x) * i2,
-          2.0 * x * y * i2};
+  return {std::atan2(y, x),     x * i,           -y * i, -2.0 * x * y * i2,
+          (y * y - x * x) * i2, 2.0 * x * y * i2};
 }
 inline Binary PowD(double a, double b) {
   const double v = std::pow(a, b), l = std::log(a);  // l is NaN for a < 0, -Inf at 0
   const double pa = std::pow(a, b - 1.0);
   const double lb = a > 0.0 ? l : NAN;
-  return {v, b * pa, v * lb, b * (b - 1.0) * std::pow(a, b - 2.0), pa * (1.0 + b * lb),
+  return {v,          b * pa, v * lb, b * (b - 1.0) * std::pow(a, b - 2.0), pa * (1.0 + b * lb),
           v * lb * lb};
 }
 inline Binary HypotD(double a, double b) {
@@ -145,8 +145,24 @@ inline Binary MaxD(double a, double b) {
 
 /// The functions an expression can call (`if` is the conditional, separate).
 enum class Function : unsigned char {
-  kSin, kCos, kTan, kAsin, kAcos, kAtan, kSinh, kCosh, kTanh, kExp, kLog, kSqrt, kAbs,
-  kAtan2, kPow, kHypot, kMin, kMax,
+  kSin,
+  kCos,
+  kTan,
+  kAsin,
+  kAcos,
+  kAtan,
+  kSinh,
+  kCosh,
+  kTanh,
+  kExp,
+  kLog,
+  kSqrt,
+  kAbs,
+  kAtan2,
+  kPow,
+  kHypot,
+  kMin,
+  kMax,
 };
 constexpr int kNumFunctions = 18;
 
@@ -197,30 +213,50 @@ inline const FunctionInfo* FindFunction(std::string_view name) {
 /// The value alone (bit for bit the `v` of the derivative functions).
 inline double UnaryValue(Function f, double x) {
   switch (f) {
-    case Function::kSin: return std::sin(x);
-    case Function::kCos: return std::cos(x);
-    case Function::kTan: return std::tan(x);
-    case Function::kAsin: return std::asin(x);
-    case Function::kAcos: return std::acos(x);
-    case Function::kAtan: return std::atan(x);
-    case Function::kSinh: return std::sinh(x);
-    case Function::kCosh: return std::cosh(x);
-    case Function::kTanh: return std::tanh(x);
-    case Function::kExp: return std::exp(x);
-    case Function::kLog: return std::log(x);
-    case Function::kSqrt: return std::sqrt(x);
-    case Function::kAbs: return std::abs(x);
-    default: return NAN;
+    case Function::kSin:
+      return std::sin(x);
+    case Function::kCos:
+      return std::cos(x);
+    case Function::kTan:
+      return std::tan(x);
+    case Function::kAsin:
+      return std::asin(x);
+    case Function::kAcos:
+      return std::acos(x);
+    case Function::kAtan:
+      return std::atan(x);
+    case Function::kSinh:
+      return std::sinh(x);
+    case Function::kCosh:
+      return std::cosh(x);
+    case Function::kTanh:
+      return std::tanh(x);
+    case Function::kExp:
+      return std::exp(x);
+    case Function::kLog:
+      return std::log(x);
+    case Function::kSqrt:
+      return std::sqrt(x);
+    case Function::kAbs:
+      return std::abs(x);
+    default:
+      return NAN;
   }
 }
 inline double BinaryValue(Function f, double a, double b) {
   switch (f) {
-    case Function::kAtan2: return std::atan2(a, b);
-    case Function::kPow: return std::pow(a, b);
-    case Function::kHypot: return std::hypot(a, b);
-    case Function::kMin: return a <= b ? a : b;
-    case Function::kMax: return a >= b ? a : b;
-    default: return NAN;
+    case Function::kAtan2:
+      return std::atan2(a, b);
+    case Function::kPow:
+      return std::pow(a, b);
+    case Function::kHypot:
+      return std::hypot(a, b);
+    case Function::kMin:
+      return a <= b ? a : b;
+    case Function::kMax:
+      return a >= b ? a : b;
+    default:
+      return NAN;
   }
 }
 

@@ -22,8 +22,8 @@ int EditDistance(std::string_view a, std::string_view b) {
   for (int j = 0; j <= m; ++j) d[0][j] = j;
   for (int i = 1; i <= n; ++i)
     for (int j = 1; j <= m; ++j) {
-      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1,
-                          d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      d[i][j] = std::min(
+          {d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
       if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
         d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
     }
@@ -65,10 +65,14 @@ bool IsDigit(char c) { return c >= '0' && c <= '9'; }
 
 std::string Describe(const Token& t) {
   switch (t.kind) {
-    case Token::Kind::kEnd: return "the end of the expression";
-    case Token::Kind::kNumber: return "number " + std::string(t.text);
-    case Token::Kind::kName: return "name '" + std::string(t.text) + "'";
-    case Token::Kind::kOperator: return "'" + std::string(t.text) + "'";
+    case Token::Kind::kEnd:
+      return "the end of the expression";
+    case Token::Kind::kNumber:
+      return "number " + std::string(t.text);
+    case Token::Kind::kName:
+      return "name '" + std::string(t.text) + "'";
+    case Token::Kind::kOperator:
+      return "'" + std::string(t.text) + "'";
   }
   return "?";
 }
@@ -82,7 +86,8 @@ class Parser {
       throw ParseError(kMaxLength + 1, "expression longer than " + std::to_string(kMaxLength) +
                                            " characters (" + std::to_string(text_.size()) + ")");
     for (std::size_t i = 0; i < text_.size(); ++i)
-      if (text_[i] == '\0') throw ParseError(static_cast<int>(i) + 1, "NUL character in expression");
+      if (text_[i] == '\0')
+        throw ParseError(static_cast<int>(i) + 1, "NUL character in expression");
     Next();
     if (token_.kind == Token::Kind::kEnd) throw ParseError(1, "empty expression: expected a value");
     const int root = ParseOr();
@@ -92,9 +97,8 @@ class Parser {
           token_.text == "(")
         hint = " (write '*' for a product)";
       if (token_.text == ")") hint = " (unbalanced parenthesis)";
-      throw ParseError(token_.column,
-                       "expected an operator or the end of the expression, found " +
-                           Describe(token_) + hint);
+      throw ParseError(token_.column, "expected an operator or the end of the expression, found " +
+                                          Describe(token_) + hint);
     }
     RequireNumber(root);
     out_.root = root;
@@ -128,9 +132,8 @@ class Parser {
       }
       token_.kind = Token::Kind::kNumber;
       token_.text = text_.substr(start, pos_ - start);
-      const auto result =
-          std::from_chars(token_.text.data(), token_.text.data() + token_.text.size(),
-                          token_.number);
+      const auto result = std::from_chars(token_.text.data(),
+                                          token_.text.data() + token_.text.size(), token_.number);
       if (result.ec != std::errc() || !std::isfinite(token_.number))
         throw ParseError(token_.column, "number " + std::string(token_.text) + " is out of range");
       return;
@@ -189,13 +192,14 @@ class Parser {
   void RequireCondition(int i, const char* where) const {
     if (!At(i).condition)
       throw ParseError(At(i).column, std::string("expected a condition (a comparison such as "
-                                                 "x > 0) ") + where + ", found a number");
+                                                 "x > 0) ") +
+                                         where + ", found a number");
   }
   struct DepthGuard {
     DepthGuard(Parser* p, int column) : parser(p) {
       if (++parser->depth_ > kMaxDepth)
-        throw ParseError(column, "expression nested deeper than " + std::to_string(kMaxDepth) +
-                                     " levels");
+        throw ParseError(column,
+                         "expression nested deeper than " + std::to_string(kMaxDepth) + " levels");
     }
     ~DepthGuard() { --parser->depth_; }
     Parser* parser;
@@ -336,8 +340,7 @@ class Parser {
       const int inner = ParseOr();
       if (!Is(")"))
         throw ParseError(token_.column, "expected ')' to close the '(' at column " +
-                                            std::to_string(column) + ", found " +
-                                            Describe(token_));
+                                            std::to_string(column) + ", found " + Describe(token_));
       Next();
       return inner;
     }
@@ -369,8 +372,9 @@ class Parser {
         return Add(n);
       }
       if (function || is_if)
-        throw ParseError(name.column, "'" + text + "' is a function: expected '(' after it, found " +
-                                          Describe(token_));
+        throw ParseError(
+            name.column,
+            "'" + text + "' is a function: expected '(' after it, found " + Describe(token_));
       std::string message = "unknown name '" + text + "'";
       std::string explanation = scope_.explain_unknown ? scope_.explain_unknown(text) : "";
       if (!explanation.empty()) {
@@ -389,8 +393,10 @@ class Parser {
       std::string message = "unknown function '" + text + "'";
       const std::string close = ClosestName(text, FunctionNames());
       if (!close.empty()) message += " (did you mean '" + close + "'?)";
-      else message += " (the functions: if, sin, cos, tan, asin, acos, atan, atan2, sinh, cosh, "
-                      "tanh, exp, log, sqrt, abs, min, max, pow, hypot)";
+      else
+        message +=
+            " (the functions: if, sin, cos, tan, asin, acos, atan, atan2, sinh, cosh, "
+            "tanh, exp, log, sqrt, abs, min, max, pow, hypot)";
       throw ParseError(name.column, message);
     }
     DepthGuard guard(this, token_.column);
@@ -407,10 +413,9 @@ class Parser {
           continue;
         }
         if (!Is(")"))
-          throw ParseError(token_.column,
-                           "expected ',' or ')' in the arguments of '" + text +
-                               "' (opened at column " + std::to_string(open_column) +
-                               "), found " + Describe(token_));
+          throw ParseError(token_.column, "expected ',' or ')' in the arguments of '" + text +
+                                              "' (opened at column " + std::to_string(open_column) +
+                                              "), found " + Describe(token_));
         break;
       }
     }

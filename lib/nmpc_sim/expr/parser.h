@@ -77,11 +77,11 @@ struct Node {
     kIf,       ///< if(a, b, c)
   };
   Kind kind = Kind::kNumber;
-  bool condition = false;  ///< a true/false value (not a number)
-  int column = 1;          ///< 1-based column of the node's token
-  double number = 0.0;     ///< kNumber
-  int name = -1;           ///< kName
-  char op[3] = {0, 0, 0};  ///< kBinary, kCompare
+  bool condition = false;              ///< a true/false value (not a number)
+  int column = 1;                      ///< 1-based column of the node's token
+  double number = 0.0;                 ///< kNumber
+  int name = -1;                       ///< kName
+  char op[3] = {0, 0, 0};              ///< kBinary, kCompare
   Function function = Function::kSin;  ///< kCall
   int a = -1, b = -1, c = -1;          ///< operands (indices into nodes)
 };
@@ -107,8 +107,8 @@ Expression Parse(std::string_view text, const Scope& scope);
 /// characters on, and less than the name's length); empty otherwise.
 std::string ClosestName(const std::string& name, const std::vector<std::string>& candidates);
 
-/// Edit distance (optimal string alignment: an adjacent swap counts 1), or a large number when either string is longer
-/// than 64 characters (bounded work).
+/// Edit distance (optimal string alignment: an adjacent swap counts 1), or a large number when
+/// either string is longer than 64 characters (bounded work).
 int EditDistance(std::string_view a, std::string_view b);
 
 }  // namespace expr

@@ -27,7 +27,6 @@ bool IsSameOrAncestor(const fs::path& a, const fs::path& b) {
   return std::mismatch(a.begin(), a.end(), b.begin(), b.end()).first == a.end();
 }
 
-
 // This host's name, as staging folders carry it (a folder shared over NFS
 // may hold the staging folder of a live run on another host, whose process
 // id means nothing here).
@@ -84,15 +83,18 @@ void RemoveStaleStaging(const fs::path& parent, const std::string& name) {
 
 }  // namespace
 
-OutputMarker ResultsMarker() { return {"summary.json", {"nmpc_sim_version", "status"}, "results folder"}; }
+OutputMarker ResultsMarker() {
+  return {"summary.json", {"nmpc_sim_version", "status"}, "results folder"};
+}
 
-OutputMarker SweepMarker() { return {"sweep.json", {"scenario", "grids", "points"}, "sweep directory"}; }
+OutputMarker SweepMarker() {
+  return {"sweep.json", {"scenario", "grids", "points"}, "sweep directory"};
+}
 
 std::string MarkerProblem(const std::string& dir, const OutputMarker& marker) {
   const fs::path file = fs::path(dir) / marker.file;
   std::error_code ec;
-  if (!fs::is_regular_file(fs::symlink_status(file, ec)))
-    return "no " + marker.file;
+  if (!fs::is_regular_file(fs::symlink_status(file, ec))) return "no " + marker.file;
   if (fs::file_size(file, ec) > (256u << 20))  // nmpc-sim's are far smaller
     return marker.file + " is not one nmpc-sim wrote (larger than 256 MiB)";
   std::ifstream in(file, std::ios::binary);
@@ -109,7 +111,8 @@ void CheckReplaceable(const std::string& dir, const OutputMarker& marker) {
   const std::string quoted = "'" + dir + "'";
   if (fs::is_symlink(fs::symlink_status(dir, ec)))
     throw std::runtime_error(quoted + " is a symbolic link; --force replaces only a " +
-                             marker.kind + " itself: remove the link yourself or choose another -o");
+                             marker.kind +
+                             " itself: remove the link yourself or choose another -o");
   const fs::path target = fs::canonical(dir, ec);
   if (ec) throw std::runtime_error("cannot resolve " + quoted + ": " + ec.message());
   if (target == target.root_path())
@@ -143,8 +146,9 @@ AtomicOutputDirectory::AtomicOutputDirectory(std::string target, bool force, Out
                              "' is not allowed: results are files in a directory (give -o DIR)");
   if (std::any_of(target_.begin(), target_.end(),
                   [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; }))
-    throw std::runtime_error("output directory is not allowed: its name holds a control character "
-                             "(a newline?)");
+    throw std::runtime_error(
+        "output directory is not allowed: its name holds a control character "
+        "(a newline?)");
   fs::path t = fs::path(target_).lexically_normal();
   if (t.filename().empty()) t = t.parent_path();
   // The target must name a folder of its own: never ".", "..", or "/",
@@ -175,14 +179,15 @@ AtomicOutputDirectory::AtomicOutputDirectory(std::string target, bool force, Out
   fs::create_directories(parent, ec);
   if (ec) throw std::runtime_error("cannot create '" + parent.string() + "': " + ec.message());
   // A fresh name: never delete something that happens to be there already.
-  const std::string base = (parent / ("." + t.filename().string() + ".staging-" + HostName() +
-                                      "-" + std::to_string(::getpid()))).string();
+  const std::string base = (parent / ("." + t.filename().string() + ".staging-" + HostName() + "-" +
+                                      std::to_string(::getpid())))
+                               .string();
   for (int n = 0; staging_.empty(); ++n) {
     const std::string candidate = n == 0 ? base : base + "-" + std::to_string(n);
     if (fs::create_directory(candidate, ec)) staging_ = candidate;
     else if (ec || n > 100)
-      throw std::runtime_error("cannot create '" + candidate + "': " +
-                               (ec ? ec.message() : std::string("it exists")));
+      throw std::runtime_error("cannot create '" + candidate +
+                               "': " + (ec ? ec.message() : std::string("it exists")));
   }
   target_ = t.string();
 }
@@ -214,8 +219,9 @@ void AtomicOutputDirectory::Commit() {
                                "' appeared meanwhile and is not a directory; nothing replaced");
     if (!fs::is_empty(target_, ec)) {
       if (!force_)
-        throw std::runtime_error("output directory '" + target_ +
-                                 "' appeared meanwhile and is not empty (use --force to replace it)");
+        throw std::runtime_error(
+            "output directory '" + target_ +
+            "' appeared meanwhile and is not empty (use --force to replace it)");
       CheckReplaceable(target_, marker_);
     }
     // Replace as a whole: move the old folder aside, move the new one in.

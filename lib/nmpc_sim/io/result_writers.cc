@@ -43,8 +43,10 @@ std::string TrajectoryCsv(const Plant& plant, const Reference* reference,
   for (size_t i = 0; i < result.times.size(); ++i) {
     const double t = result.times[i];
     out += FormatNumber(t);
-    for (Eigen::Index j = 0; j < result.states[i].size(); ++j) out += "," + FormatNumber(result.states[i](j));
-    for (Eigen::Index j = 0; j < result.controls[i].size(); ++j) out += "," + FormatNumber(result.controls[i](j));
+    for (Eigen::Index j = 0; j < result.states[i].size(); ++j)
+      out += "," + FormatNumber(result.states[i](j));
+    for (Eigen::Index j = 0; j < result.controls[i].size(); ++j)
+      out += "," + FormatNumber(result.controls[i](j));
     if (with_ref) append_reference(&Reference::State, plant.num_states(), t);
     if (with_ref_u) append_reference(&Reference::Control, plant.num_controls(), t);
     for (const auto& column : extra)
@@ -59,12 +61,11 @@ std::string SolvesCsv(const std::vector<SolveRecord>& solves) {
       "t,status,iterations,objective,constraint_violation,solve_wall_s,eval_wall_s,used_iterate,"
       "start,prepare_wall_s,feedback_wall_s,qp_iterations\n";
   for (const auto& s : solves)
-    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", FormatNumber(s.t), s.status,
-                       s.iterations, FormatNumber(s.objective),
-                       FormatNumber(s.constraint_violation), FormatNumber(s.solve_wall_s),
-                       FormatNumber(s.eval_wall_s), s.used_iterate ? 1 : 0, s.start,
-                       FormatNumber(s.prepare_wall_s), FormatNumber(s.feedback_wall_s),
-                       s.qp_iterations);
+    out += fmt::format(
+        "{},{},{},{},{},{},{},{},{},{},{},{}\n", FormatNumber(s.t), s.status, s.iterations,
+        FormatNumber(s.objective), FormatNumber(s.constraint_violation),
+        FormatNumber(s.solve_wall_s), FormatNumber(s.eval_wall_s), s.used_iterate ? 1 : 0, s.start,
+        FormatNumber(s.prepare_wall_s), FormatNumber(s.feedback_wall_s), s.qp_iterations);
   return out;
 }
 

@@ -5,11 +5,11 @@
 #include <limits>
 #include <stdexcept>
 
+#include <fmt/format.h>
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/QR>
-#include <fmt/format.h>
 #include <unsupported/Eigen/MatrixFunctions>
 
 namespace nmpc {
@@ -31,20 +31,20 @@ MatrixXd CheckRiccatiData(const char* which, const MatrixXd& A, const MatrixXd& 
     throw std::invalid_argument(fmt::format("{}: invalid RiccatiOptions: {}", which, error));
   const Eigen::Index n = A.rows(), m = B.cols();
   if (A.cols() != n || n == 0)
-    throw std::invalid_argument(fmt::format("{}: A must be square and non-empty, got {}x{}",
-                                            which, A.rows(), A.cols()));
+    throw std::invalid_argument(
+        fmt::format("{}: A must be square and non-empty, got {}x{}", which, A.rows(), A.cols()));
   if (B.rows() != n)
     throw std::invalid_argument(fmt::format("{}: B must have {} rows, got {}", which, n, B.rows()));
   if (Q.rows() != n || Q.cols() != n)
-    throw std::invalid_argument(fmt::format("{}: Q must be {}x{}, got {}x{}", which, n, n,
-                                            Q.rows(), Q.cols()));
+    throw std::invalid_argument(
+        fmt::format("{}: Q must be {}x{}, got {}x{}", which, n, n, Q.rows(), Q.cols()));
   if (R.rows() != m || R.cols() != m)
-    throw std::invalid_argument(fmt::format("{}: R must be {}x{}, got {}x{}", which, m, m,
-                                            R.rows(), R.cols()));
+    throw std::invalid_argument(
+        fmt::format("{}: R must be {}x{}, got {}x{}", which, m, m, R.rows(), R.cols()));
   MatrixXd N_full = N.size() == 0 ? MatrixXd::Zero(n, m) : N;
   if (N_full.rows() != n || N_full.cols() != m)
-    throw std::invalid_argument(fmt::format("{}: N must be {}x{} (or empty), got {}x{}", which,
-                                            n, m, N.rows(), N.cols()));
+    throw std::invalid_argument(
+        fmt::format("{}: N must be {}x{} (or empty), got {}x{}", which, n, m, N.rows(), N.cols()));
   if (!A.allFinite() || !B.allFinite() || !Q.allFinite() || !R.allFinite() || !N_full.allFinite())
     throw std::invalid_argument(fmt::format("{}: A, B, Q, R and N must be finite", which));
   auto check_symmetric = [&](const MatrixXd& M, const char* name) {
@@ -117,8 +117,8 @@ MatrixXd ContinuousGain(const MatrixXd& B, const MatrixXd& R, const MatrixXd& N,
   return Symmetrized(R).llt().solve(B.transpose() * S + N.transpose());
 }
 
-MatrixXd DiscreteGain(const MatrixXd& A, const MatrixXd& B, const MatrixXd& R,
-                      const MatrixXd& N, const MatrixXd& S) {
+MatrixXd DiscreteGain(const MatrixXd& A, const MatrixXd& B, const MatrixXd& R, const MatrixXd& N,
+                      const MatrixXd& S) {
   const MatrixXd M = Symmetrized(R + B.transpose() * S * B);
   return M.ldlt().solve(B.transpose() * S * A + N.transpose());
 }
@@ -151,27 +151,31 @@ double RelativeNorm(const MatrixXd& residual, double denominator) {
 void CheckSolution(const char* which, const RiccatiSolution& solution, const MatrixXd& A,
                    const MatrixXd& B, bool discrete, const RiccatiOptions& options) {
   if (!solution.S.allFinite() || !solution.K.allFinite())
-    throw std::runtime_error(fmt::format(
-        "{}: no stabilizing solution (non-finite result; is (A, B) stabilizable and "
-        "(Q, A) detectable?)", which));
+    throw std::runtime_error(
+        fmt::format("{}: no stabilizing solution (non-finite result; is (A, B) stabilizable and "
+                    "(Q, A) detectable?)",
+                    which));
   const Eigen::VectorXcd eig = (A - B * solution.K).eigenvalues();
   if (discrete) {
     const double radius = eig.cwiseAbs().maxCoeff();
     if (!(radius < 1.0))
       throw std::runtime_error(fmt::format(
           "{}: no stabilizing solution: the closed loop A - BK has spectral radius {:.6g} "
-          ">= 1 (is (A, B) stabilizable and (Q, A) detectable?)", which, radius));
+          ">= 1 (is (A, B) stabilizable and (Q, A) detectable?)",
+          which, radius));
   } else {
     const double abscissa = eig.real().maxCoeff();
     if (!(abscissa < 0.0))
       throw std::runtime_error(fmt::format(
           "{}: no stabilizing solution: the closed loop A - BK has an eigenvalue with real "
-          "part {:.6g} >= 0 (is (A, B) stabilizable and (Q, A) detectable?)", which, abscissa));
+          "part {:.6g} >= 0 (is (A, B) stabilizable and (Q, A) detectable?)",
+          which, abscissa));
   }
   if (!(solution.residual <= options.max_residual))
-    throw std::runtime_error(fmt::format(
-        "{}: the solution's relative residual {:.3g} exceeds max_residual {:.3g} "
-        "(ill-conditioned problem?)", which, solution.residual, options.max_residual));
+    throw std::runtime_error(
+        fmt::format("{}: the solution's relative residual {:.3g} exceeds max_residual {:.3g} "
+                    "(ill-conditioned problem?)",
+                    which, solution.residual, options.max_residual));
 }
 
 }  // namespace
@@ -236,7 +240,8 @@ RiccatiSolution SolveContinuousAlgebraicRiccatiEquation(const MatrixXd& A, const
           "CARE: no stabilizing solution: the Hamiltonian matrix has eigenvalues on (or "
           "numerically at) the imaginary axis (reciprocal condition {:.3g} in the sign "
           "iteration); (A, B) must be stabilizable and (Q~, A~) detectable, with no "
-          "uncontrollable or unobservable modes on the imaginary axis", rcond));
+          "uncontrollable or unobservable modes on the imaginary axis",
+          rcond));
     const MatrixXd Zinv = lu.inverse();
     double c = 1.0;
     if (scaling) {
@@ -254,19 +259,18 @@ RiccatiSolution SolveContinuousAlgebraicRiccatiEquation(const MatrixXd& A, const
     // Scaling only helps far from convergence; switch it off once the
     // relative change is small so that the quadratic phase is pure Newton.
     if (change <= 1e-2 * norm_next) scaling = false;
-    if (!scaling && change <= std::sqrt(options.tolerance * norm_next / norm_inv))
-      converged = true;
+    if (!scaling && change <= std::sqrt(options.tolerance * norm_next / norm_inv)) converged = true;
     // Stagnation in the unscaled (Newton) phase means rounding errors
     // dominate: Z is as accurate as it gets (the Newton refinement below and
     // the residual check take it from there).
-    if (!scaling && change >= 0.5 * previous_change && change <= 1e-6 * norm_next)
-      converged = true;
+    if (!scaling && change >= 0.5 * previous_change && change <= 1e-6 * norm_next) converged = true;
     previous_change = scaling ? std::numeric_limits<double>::infinity() : change;
   }
   if (!converged)
     throw std::runtime_error(fmt::format(
         "CARE: the matrix sign iteration did not converge in {} iterations (no stabilizing "
-        "solution, or an ill-conditioned Hamiltonian)", options.max_iterations));
+        "solution, or an ill-conditioned Hamiltonian)",
+        options.max_iterations));
 
   // ker(W + I) = range [I; S]:  [W12; W22 + I] S = -[W11 + I; W21].
   MatrixXd lhs(2 * n, n), rhs(2 * n, n);
@@ -331,8 +335,8 @@ RiccatiSolution SolveDiscreteAlgebraicRiccatiEquation(const MatrixXd& A, const M
           "iteration (reciprocal condition {:.3g}); (A, B) must be stabilizable and (Q~, A~) "
           "detectable, with no uncontrollable or unobservable modes on the unit circle",
           rcond));
-    const MatrixXd WinvA = lu.solve(Ak);          // W^-1 A_k
-    const MatrixXd WinvG = lu.solve(Gk);          // W^-1 G_k
+    const MatrixXd WinvA = lu.solve(Ak);  // W^-1 A_k
+    const MatrixXd WinvG = lu.solve(Gk);  // W^-1 G_k
     const MatrixXd H_next = Symmetrized(Hk + Ak.transpose() * Hk * WinvA);
     const MatrixXd G_next = Symmetrized(Gk + Ak * WinvG * Ak.transpose());
     const MatrixXd A_next = Ak * WinvA;
@@ -348,7 +352,8 @@ RiccatiSolution SolveDiscreteAlgebraicRiccatiEquation(const MatrixXd& A, const M
   if (!converged)
     throw std::runtime_error(fmt::format(
         "DARE: the doubling iteration did not converge in {} iterations (no stabilizing "
-        "solution: is (A, B) stabilizable and (Q, A) detectable?)", options.max_iterations));
+        "solution: is (A, B) stabilizable and (Q, A) detectable?)",
+        options.max_iterations));
   solution.S = Hk;
   solution.K = DiscreteGain(A, B, Rs, N_full, solution.S);
 
@@ -381,7 +386,8 @@ void DiscretizeZeroOrderHold(const MatrixXd& A, const MatrixXd& B, double dt, Ma
   if (A.cols() != n || B.rows() != n)
     throw std::invalid_argument(fmt::format(
         "DiscretizeZeroOrderHold: A must be square and B have as many rows; got A {}x{}, "
-        "B {}x{}", A.rows(), A.cols(), B.rows(), B.cols()));
+        "B {}x{}",
+        A.rows(), A.cols(), B.rows(), B.cols()));
   if (!(dt > 0.0) || !std::isfinite(dt))
     throw std::invalid_argument(
         fmt::format("DiscretizeZeroOrderHold: dt must be finite and > 0, got {}", dt));

@@ -67,11 +67,11 @@ struct RiccatiOptions {
 };
 
 struct RiccatiSolution {
-  Eigen::MatrixXd S;          ///< the stabilizing solution, symmetric n x n
-  Eigen::MatrixXd K;          ///< the optimal gain, u = -K x, m x n
-  double residual = 0.0;      ///< relative residual, see *RiccatiResidual
-  int iterations = 0;         ///< sign-function / doubling iterations
-  int refinement_steps = 0;   ///< accepted Newton refinement steps
+  Eigen::MatrixXd S;         ///< the stabilizing solution, symmetric n x n
+  Eigen::MatrixXd K;         ///< the optimal gain, u = -K x, m x n
+  double residual = 0.0;     ///< relative residual, see *RiccatiResidual
+  int iterations = 0;        ///< sign-function / doubling iterations
+  int refinement_steps = 0;  ///< accepted Newton refinement steps
 };
 
 /// Solves the CARE above. N may be empty (= 0). Throws std::invalid_argument
@@ -104,7 +104,7 @@ double DiscreteRiccatiResidual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& 
 
 /// Zero-order-hold discretization of xdot = Ax + Bu with sample period dt > 0:
 /// x_{k+1} = Ad x_k + Bd u_k (exact for u held constant over each period).
-void DiscretizeZeroOrderHold(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                             double dt, Eigen::MatrixXd* Ad, Eigen::MatrixXd* Bd);
+void DiscretizeZeroOrderHold(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double dt,
+                             Eigen::MatrixXd* Ad, Eigen::MatrixXd* Bd);
 
 }  // namespace nmpc

@@ -27,14 +27,14 @@
 namespace nmpc {
 
 struct AcrobotParameters {
-  double m1 = 1.0;     ///< kg
-  double m2 = 1.0;     ///< kg
-  double l1 = 1.0;     ///< m
-  double lc1 = 0.5;    ///< m, pivot to centre of mass of link 1
-  double lc2 = 1.0;    ///< m, elbow to centre of mass of link 2
-  double I1 = 0.333;   ///< kg m^2, link 1 about the shoulder
-  double I2 = 1.33;    ///< kg m^2, link 2 about the elbow
-  double g = 9.81;     ///< m/s^2
+  double m1 = 1.0;    ///< kg
+  double m2 = 1.0;    ///< kg
+  double l1 = 1.0;    ///< m
+  double lc1 = 0.5;   ///< m, pivot to centre of mass of link 1
+  double lc2 = 1.0;   ///< m, elbow to centre of mass of link 2
+  double I1 = 0.333;  ///< kg m^2, link 1 about the shoulder
+  double I2 = 1.33;   ///< kg m^2, link 2 about the elbow
+  double g = 9.81;    ///< m/s^2
 };
 
 struct AcrobotModel {
@@ -58,10 +58,14 @@ struct AcrobotModel {
             NonNegativeRange({"g", p.g, "m/s^2", "gravitational acceleration"})};
   }
   static bool Assign(const std::string& name, double v, Parameters* p) {
-    if (name == "m1") p->m1 = v; else if (name == "m2") p->m2 = v;
-    else if (name == "l1") p->l1 = v; else if (name == "lc1") p->lc1 = v;
-    else if (name == "lc2") p->lc2 = v; else if (name == "I1") p->I1 = v;
-    else if (name == "I2") p->I2 = v; else if (name == "g") p->g = v;
+    if (name == "m1") p->m1 = v;
+    else if (name == "m2") p->m2 = v;
+    else if (name == "l1") p->l1 = v;
+    else if (name == "lc1") p->lc1 = v;
+    else if (name == "lc2") p->lc2 = v;
+    else if (name == "I1") p->I1 = v;
+    else if (name == "I2") p->I2 = v;
+    else if (name == "g") p->g = v;
     else return false;
     return true;
   }
@@ -83,8 +87,7 @@ struct AcrobotModel {
 
   template <typename T>
   static void Rhs(const Parameters& p, const Eigen::Matrix<T, 4, 1>& s,
-                  const Eigen::Matrix<T, 1, 1>& u, double /*t*/,
-                  Eigen::Matrix<T, 4, 1>* xdot) {
+                  const Eigen::Matrix<T, 1, 1>& u, double /*t*/, Eigen::Matrix<T, 4, 1>* xdot) {
     using std::cos;
     using std::sin;
     const T& q1 = s(0);

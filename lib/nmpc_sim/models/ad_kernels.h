@@ -263,8 +263,8 @@ class AdKernels {
   void NonlinearWeightedHessians(const Parameters& params, Workspace& ws, const Eigen::MatrixXd& X,
                                  const Eigen::VectorXd& u, const double* t,
                                  const Eigen::MatrixXd& Mu, Eigen::MatrixXd* hessians) const {
-    NMPC_DEMAND(X.rows() == kNx && Mu.rows() == kNx && Mu.cols() == X.cols() &&
-                 u.size() == kNu && (t != nullptr || X.cols() == 0));
+    NMPC_DEMAND(X.rows() == kNx && Mu.rows() == kNx && Mu.cols() == X.cols() && u.size() == kNu &&
+                (t != nullptr || X.cols() == 0));
     const int count = static_cast<int>(X.cols());
     const int m = static_cast<int>(nonlinear_.size());
     hessians->resize(m, count * m);  // every entry is written
@@ -281,7 +281,6 @@ class AdKernels {
     }
   }
 
-
  private:
   template <typename M, typename = void>
   struct TimeInvariant : std::false_type {};
@@ -296,9 +295,8 @@ class AdKernels {
   // Returns c.
   template <int L>
   int LaneBlock(const Parameters& params, Workspace& ws, const Eigen::MatrixXd& X,
-                const Eigen::VectorXd& u,
-                const double* t, const Eigen::MatrixXd& Mu, int first, int c,
-                Eigen::MatrixXd* hessians) const {
+                const Eigen::VectorXd& u, const double* t, const Eigen::MatrixXd& Mu, int first,
+                int c, Eigen::MatrixXd* hessians) const {
     const int m = static_cast<int>(nonlinear_.size());
     const double* xs[L];
     const double* mus[L];
@@ -326,8 +324,8 @@ class AdKernels {
           for (int e = 0; e < m * m; ++e) finite &= std::isfinite(h[e]);
           if (!finite) {
             ++counts.scalar_points;
-            TapedHessian<double, 1>(params, ws, xs + l, u.data(), t[first + l], mus + l,
-                                    out + l, nullptr, nullptr, true);
+            TapedHessian<double, 1>(params, ws, xs + l, u.data(), t[first + l], mus + l, out + l,
+                                    nullptr, nullptr, true);
           }
         }
         return c;
@@ -335,8 +333,8 @@ class AdKernels {
     }
     counts.scalar_points += c;
     for (int l = 0; l < c; ++l)
-      TapedHessian<double, 1>(params, ws, xs + l, u.data(), t[first + l], mus + l, out + l,
-                              nullptr, nullptr, true);
+      TapedHessian<double, 1>(params, ws, xs + l, u.data(), t[first + l], mus + l, out + l, nullptr,
+                              nullptr, true);
     return c;
   }
 
@@ -410,9 +408,8 @@ class AdKernels {
       if (node.a >= 0) adjoint[node.a] += node.da * abar;
       if (node.b >= 0) adjoint[node.b] += node.db * abar;
       using Node = typename ad::HessianTape<kNv, V>::Node;
-      if (node.kind == Node::kLinear ||
-          (node.kind == Node::kCurved && ad::AllZero(node.daa) && ad::AllZero(node.dab) &&
-           ad::AllZero(node.dbb)))
+      if (node.kind == Node::kLinear || (node.kind == Node::kCurved && ad::AllZero(node.daa) &&
+                                         ad::AllZero(node.dab) && ad::AllZero(node.dbb)))
         continue;
       int c = 0;
       for (std::uint64_t bits = node.support & nonlinear_mask; bits != 0; bits &= bits - 1)

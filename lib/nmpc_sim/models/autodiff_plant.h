@@ -12,10 +12,9 @@
 //   static void Assign(const std::string& name, double value, Parameters*);
 //   static constexpr bool kTimeInvariant = true;  // optional: Rhs ignores t (checked)
 //   // optional, where the equations are singular (Plant::SingularityMargin):
-//   static double SingularityMargin(const Parameters&, const Eigen::Matrix<double, kNumStates, 1>&);
-//   static const char* SingularityDescription();
-//   template <typename T>
-//   static void Rhs(const Parameters&, const Eigen::Matrix<T, kNumStates, 1>& x,
+//   static double SingularityMargin(const Parameters&, const Eigen::Matrix<double, kNumStates,
+//   1>&); static const char* SingularityDescription(); template <typename T> static void Rhs(const
+//   Parameters&, const Eigen::Matrix<T, kNumStates, 1>& x,
 //                   const Eigen::Matrix<T, kNumControls, 1>& u, double t,
 //                   Eigen::Matrix<T, kNumStates, 1>* xdot);
 //
@@ -142,8 +141,8 @@ class AutoDiffPlant final : public Plant, public PlantHessianStructure {
                              jacobian, hessian);
   }
 
-  void DoWeightedHessianOnly(PlantWorkspace& ws, const Eigen::VectorXd& x,
-                             const Eigen::VectorXd& u, double t, const Eigen::VectorXd& mu,
+  void DoWeightedHessianOnly(PlantWorkspace& ws, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                             double t, const Eigen::VectorXd& mu,
                              Eigen::MatrixXd* hessian) const override {
     kernels_.WeightedHessianOnly(parameters_, static_cast<Workspace&>(ws).kernels, x, u, t, mu,
                                  hessian);

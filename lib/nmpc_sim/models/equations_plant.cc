@@ -49,12 +49,12 @@ EquationsPlant::EquationsPlant(EquationsSpec spec) : spec_(std::move(spec)) {
     const std::string section = kSection[kind];
     if (!IsIdentifier(name))
       throw EquationsError(section, index, name, 0,
-                           "'" + name + "' is not a valid name (a letter or '_', then letters, "
-                           "digits or '_')");
+                           "'" + name +
+                               "' is not a valid name (a letter or '_', then letters, "
+                               "digits or '_')");
     const std::string what = kind == kDefine ? "a define" : "a name";
     if (name == "t")
-      throw EquationsError(section, index, name, 0,
-                           what + " cannot be 't': it shadows the time t");
+      throw EquationsError(section, index, name, 0, what + " cannot be 't': it shadows the time t");
     if (name == "pi")
       throw EquationsError(section, index, name, 0,
                            what + " cannot be 'pi': it shadows the constant pi");
@@ -148,8 +148,9 @@ EquationsPlant::EquationsPlant(EquationsSpec spec) : spec_(std::move(spec)) {
     }
     const int state = found->second.second;
     if (equation_roots_[static_cast<std::size_t>(state)] >= 0)
-      throw EquationsError("equations", index, name, 0,
-                           "a second equation for state '" + name + "' (each state has exactly one)");
+      throw EquationsError(
+          "equations", index, name, 0,
+          "a second equation for state '" + name + "' (each state has exactly one)");
     try {
       const expr::Expression e = expr::Parse(text, scope);
       equation_roots_[static_cast<std::size_t>(state)] = builder.Lower(e, values);
@@ -250,14 +251,14 @@ void EquationsPlant::NonlinearWeightedHessians(PlantWorkspace& ws, const Eigen::
                                                const Eigen::MatrixXd& Mu,
                                                Eigen::MatrixXd* hessians) const {
   NMPC_DEMAND(X.rows() == num_states() && Mu.rows() == num_states() && Mu.cols() == X.cols() &&
-               u.size() == num_controls() && (t != nullptr || X.cols() == 0));
+              u.size() == num_controls() && (t != nullptr || X.cols() == 0));
   const int count = static_cast<int>(X.cols());
   const int m = static_cast<int>(nonlinear_variables().size());
   hessians->resize(m, count * m);
   expr::CompiledEquations::Workspace* program = CheckedWorkspace<Workspace>(ws).program.get();
   for (int l = 0; l < count; ++l)
-    compiled_->Hessian(program, X.col(l).data(), u.data(), t[l], Mu.col(l).data(), nullptr,
-                       nullptr, hessians->data() + static_cast<std::size_t>(l) * m * m, true);
+    compiled_->Hessian(program, X.col(l).data(), u.data(), t[l], Mu.col(l).data(), nullptr, nullptr,
+                       hessians->data() + static_cast<std::size_t>(l) * m * m, true);
 }
 
 std::optional<EquationsError> EquationsPlant::FindNonFinite(const Eigen::VectorXd& x,
@@ -267,7 +268,9 @@ std::optional<EquationsError> EquationsPlant::FindNonFinite(const Eigen::VectorX
   std::vector<double> values(all_code_.size());
   for (std::size_t i = 0; i < all_code_.size(); ++i)
     values[i] = expr::EvaluateInstruction(all_code_[i], values.data(), x.data(), u.data(), t);
-  auto shown = [](double v) { return std::isnan(v) ? std::string("NaN") : v > 0 ? "+Inf" : "-Inf"; };
+  auto shown = [](double v) {
+    return std::isnan(v) ? std::string("NaN") : v > 0 ? "+Inf" : "-Inf";
+  };
   for (std::size_t i = 0; i < define_roots_.size(); ++i) {
     const double v = values[static_cast<std::size_t>(define_roots_[i])];
     if (!std::isfinite(v))
@@ -277,7 +280,8 @@ std::optional<EquationsError> EquationsPlant::FindNonFinite(const Eigen::VectorX
   }
   const int nx = num_states();
   std::vector<int> written(spec_.equations.size(), -1);
-  for (int s = 0; s < nx; ++s) written[static_cast<std::size_t>(equation_entry_[static_cast<std::size_t>(s)])] = s;
+  for (int s = 0; s < nx; ++s)
+    written[static_cast<std::size_t>(equation_entry_[static_cast<std::size_t>(s)])] = s;
   for (int s : written) {
     const double v = values[static_cast<std::size_t>(equation_roots_[static_cast<std::size_t>(s)])];
     if (!std::isfinite(v))

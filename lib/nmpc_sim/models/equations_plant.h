@@ -37,8 +37,8 @@ namespace nmpc {
 struct EquationsSpec {
   std::vector<std::string> states;
   std::vector<std::string> controls;
-  std::vector<std::pair<std::string, double>> params;        ///< in order
-  std::vector<std::pair<std::string, std::string>> defines;  ///< name -> expression, in order
+  std::vector<std::pair<std::string, double>> params;          ///< in order
+  std::vector<std::pair<std::string, std::string>> defines;    ///< name -> expression, in order
   std::vector<std::pair<std::string, std::string>> equations;  ///< state -> expression
   /// Units of the states and controls, in their order; empty means "1" for
   /// each (dimensionless or not stated).
@@ -52,8 +52,7 @@ struct EquationsSpec {
 /// otherwise).
 class EquationsError : public std::invalid_argument {
  public:
-  EquationsError(std::string section, int index, std::string key, int column,
-                 std::string message);
+  EquationsError(std::string section, int index, std::string key, int column, std::string message);
   const std::string& section() const { return section_; }
   int index() const { return index_; }
   const std::string& key() const { return key_; }
@@ -113,16 +112,15 @@ class EquationsPlant final : public Plant, public PlantHessianStructure {
 
  protected:
   std::unique_ptr<PlantWorkspace> DoMakeWorkspace() const override;
-  void DoDynamics(PlantWorkspace& ws, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
-                  double t, Eigen::VectorXd* xdot) const override;
-  void DoLinearize(PlantWorkspace& ws, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
-                   double t, Eigen::VectorXd* f, Eigen::MatrixXd* fx,
-                   Eigen::MatrixXd* fu) const override;
+  void DoDynamics(PlantWorkspace& ws, const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t,
+                  Eigen::VectorXd* xdot) const override;
+  void DoLinearize(PlantWorkspace& ws, const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t,
+                   Eigen::VectorXd* f, Eigen::MatrixXd* fx, Eigen::MatrixXd* fu) const override;
   void DoWeightedHessian(PlantWorkspace& ws, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
                          double t, const Eigen::VectorXd& mu, Eigen::VectorXd* f,
                          Eigen::MatrixXd* jacobian, Eigen::MatrixXd* hessian) const override;
-  void DoWeightedHessianOnly(PlantWorkspace& ws, const Eigen::VectorXd& x,
-                             const Eigen::VectorXd& u, double t, const Eigen::VectorXd& mu,
+  void DoWeightedHessianOnly(PlantWorkspace& ws, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                             double t, const Eigen::VectorXd& mu,
                              Eigen::MatrixXd* hessian) const override;
 
  private:

@@ -142,18 +142,18 @@ struct GradientScalar {
   }
 };
 
-#define NMPC_AD_GRADIENT_COMPARE(op)                                                  \
-  template <int N>                                                                    \
-  inline bool operator op(const GradientScalar<N>& a, const GradientScalar<N>& b) {   \
-    return a.v op b.v;                                                                \
-  }                                                                                   \
-  template <int N>                                                                    \
-  inline bool operator op(const GradientScalar<N>& a, double b) {                     \
-    return a.v op b;                                                                  \
-  }                                                                                   \
-  template <int N>                                                                    \
-  inline bool operator op(double a, const GradientScalar<N>& b) {                     \
-    return a op b.v;                                                                  \
+#define NMPC_AD_GRADIENT_COMPARE(op)                                                \
+  template <int N>                                                                  \
+  inline bool operator op(const GradientScalar<N>& a, const GradientScalar<N>& b) { \
+    return a.v op b.v;                                                              \
+  }                                                                                 \
+  template <int N>                                                                  \
+  inline bool operator op(const GradientScalar<N>& a, double b) {                   \
+    return a.v op b;                                                                \
+  }                                                                                 \
+  template <int N>                                                                  \
+  inline bool operator op(double a, const GradientScalar<N>& b) {                   \
+    return a op b.v;                                                                \
   }
 NMPC_AD_GRADIENT_COMPARE(<)
 NMPC_AD_GRADIENT_COMPARE(>)
@@ -163,11 +163,11 @@ NMPC_AD_GRADIENT_COMPARE(==)
 NMPC_AD_GRADIENT_COMPARE(!=)
 #undef NMPC_AD_GRADIENT_COMPARE
 
-#define NMPC_AD_GRADIENT_UNARY(name, entry)                                        \
-  template <int N>                                                                 \
-  inline GradientScalar<N> name(const GradientScalar<N>& a) {                      \
-    const expr::Unary r = expr::entry(a.v);                                        \
-    return GradientScalar<N>::Chain(a, r.v, r.d);                                  \
+#define NMPC_AD_GRADIENT_UNARY(name, entry)                   \
+  template <int N>                                            \
+  inline GradientScalar<N> name(const GradientScalar<N>& a) { \
+    const expr::Unary r = expr::entry(a.v);                   \
+    return GradientScalar<N>::Chain(a, r.v, r.d);             \
   }
 NMPC_AD_UNARY_FUNCTIONS(NMPC_AD_GRADIENT_UNARY)
 #undef NMPC_AD_GRADIENT_UNARY
@@ -216,6 +216,12 @@ struct NumTraits<nmpc::ad::GradientScalar<N>> : NumTraits<double> {
   using NonInteger = nmpc::ad::GradientScalar<N>;
   using Nested = nmpc::ad::GradientScalar<N>;
   using Literal = double;
-  enum { IsComplex = 0, RequireInitialization = 1, ReadCost = N + 1, AddCost = N + 1, MulCost = 3 * N };
+  enum {
+    IsComplex = 0,
+    RequireInitialization = 1,
+    ReadCost = N + 1,
+    AddCost = N + 1,
+    MulCost = 3 * N
+  };
 };
 }  // namespace Eigen

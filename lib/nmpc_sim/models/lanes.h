@@ -71,24 +71,24 @@ template <int L>
 inline Lanes<L> operator-(const Lanes<L>& a) {
   return Lanes<L>::Map(a, [](double p) { return -p; });
 }
-#define NMPC_AD_LANES_BINARY(op)                                                          \
-  template <int L>                                                                        \
-  inline Lanes<L> operator op(const Lanes<L>& a, const Lanes<L>& b) {                     \
-    Lanes<L> r;                                                                           \
-    for (int l = 0; l < L; ++l) r.x[l] = a.x[l] op b.x[l];                                \
-    return r;                                                                             \
-  }                                                                                       \
-  template <int L>                                                                        \
-  inline Lanes<L> operator op(const Lanes<L>& a, double c) {                              \
-    Lanes<L> r;                                                                           \
-    for (int l = 0; l < L; ++l) r.x[l] = a.x[l] op c;                                     \
-    return r;                                                                             \
-  }                                                                                       \
-  template <int L>                                                                        \
-  inline Lanes<L> operator op(double c, const Lanes<L>& b) {                              \
-    Lanes<L> r;                                                                           \
-    for (int l = 0; l < L; ++l) r.x[l] = c op b.x[l];                                     \
-    return r;                                                                             \
+#define NMPC_AD_LANES_BINARY(op)                                      \
+  template <int L>                                                    \
+  inline Lanes<L> operator op(const Lanes<L>& a, const Lanes<L>& b) { \
+    Lanes<L> r;                                                       \
+    for (int l = 0; l < L; ++l) r.x[l] = a.x[l] op b.x[l];            \
+    return r;                                                         \
+  }                                                                   \
+  template <int L>                                                    \
+  inline Lanes<L> operator op(const Lanes<L>& a, double c) {          \
+    Lanes<L> r;                                                       \
+    for (int l = 0; l < L; ++l) r.x[l] = a.x[l] op c;                 \
+    return r;                                                         \
+  }                                                                   \
+  template <int L>                                                    \
+  inline Lanes<L> operator op(double c, const Lanes<L>& b) {          \
+    Lanes<L> r;                                                       \
+    for (int l = 0; l < L; ++l) r.x[l] = c op b.x[l];                 \
+    return r;                                                         \
   }
 NMPC_AD_LANES_BINARY(+)
 NMPC_AD_LANES_BINARY(-)
@@ -111,10 +111,10 @@ inline bool Compare(double a, double b, Op op, bool* /*diverged*/) {
   return op(a, b);
 }
 
-#define NMPC_AD_LANES_UNARY_FUNCTION(name)                                                \
-  template <int L>                                                                        \
-  inline Lanes<L> name(const Lanes<L>& a) {                                               \
-    return Lanes<L>::Map(a, [](double p) { return std::name(p); });                       \
+#define NMPC_AD_LANES_UNARY_FUNCTION(name)                          \
+  template <int L>                                                  \
+  inline Lanes<L> name(const Lanes<L>& a) {                         \
+    return Lanes<L>::Map(a, [](double p) { return std::name(p); }); \
   }
 NMPC_AD_LANES_UNARY_FUNCTION(sin)
 NMPC_AD_LANES_UNARY_FUNCTION(cos)

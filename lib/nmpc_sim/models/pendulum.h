@@ -37,15 +37,16 @@ struct PendulumModel {
             NonNegativeRange({"b", p.b, "N m s", "viscous damping"})};
   }
   static bool Assign(const std::string& name, double v, Parameters* p) {
-    if (name == "m") p->m = v; else if (name == "g") p->g = v;
-    else if (name == "L") p->L = v; else if (name == "b") p->b = v;
+    if (name == "m") p->m = v;
+    else if (name == "g") p->g = v;
+    else if (name == "L") p->L = v;
+    else if (name == "b") p->b = v;
     else return false;
     return true;
   }
   template <typename T>
   static void Rhs(const Parameters& p, const Eigen::Matrix<T, 2, 1>& s,
-                  const Eigen::Matrix<T, 1, 1>& u, double /*t*/,
-                  Eigen::Matrix<T, 2, 1>* xdot) {
+                  const Eigen::Matrix<T, 1, 1>& u, double /*t*/, Eigen::Matrix<T, 2, 1>* xdot) {
     using std::sin;
     const double mL2 = p.m * p.L * p.L;
     (*xdot)(0) = s(1);

@@ -26,9 +26,7 @@ struct PlanarQuadrotorModel {
   static constexpr bool kTimeInvariant = true;  ///< Rhs does not read t
   using Parameters = PlanarQuadrotorParameters;
   static const char* TypeName() { return "planar_quadrotor"; }
-  static std::vector<std::string> StateNames() {
-    return {"x", "y", "theta", "dx", "dy", "dtheta"};
-  }
+  static std::vector<std::string> StateNames() { return {"x", "y", "theta", "dx", "dy", "dtheta"}; }
   static std::vector<std::string> ControlNames() { return {"u1", "u2"}; }
   static std::vector<std::string> StateUnits() { return {"m", "m", "rad", "m/s", "m/s", "rad/s"}; }
   static std::vector<std::string> ControlUnits() { return {"N", "N"}; }  // rotor thrusts
@@ -39,15 +37,16 @@ struct PlanarQuadrotorModel {
             NonNegativeRange({"g", p.g, "m/s^2", "gravitational acceleration"})};
   }
   static bool Assign(const std::string& name, double v, Parameters* p) {
-    if (name == "m") p->m = v; else if (name == "I_B") p->I_B = v;
-    else if (name == "r") p->r = v; else if (name == "g") p->g = v;
+    if (name == "m") p->m = v;
+    else if (name == "I_B") p->I_B = v;
+    else if (name == "r") p->r = v;
+    else if (name == "g") p->g = v;
     else return false;
     return true;
   }
   template <typename T>
   static void Rhs(const Parameters& p, const Eigen::Matrix<T, 6, 1>& s,
-                  const Eigen::Matrix<T, 2, 1>& u, double /*t*/,
-                  Eigen::Matrix<T, 6, 1>* xdot) {
+                  const Eigen::Matrix<T, 2, 1>& u, double /*t*/, Eigen::Matrix<T, 6, 1>* xdot) {
     using std::cos;
     using std::sin;
     const T thrust = u(0) + u(1);

@@ -165,7 +165,6 @@ class Plant {
   /// What SingularityMargin measures, for messages ("" without one).
   virtual std::string SingularityDescription() const { return ""; }
 
-
  protected:
   Plant() = default;
   Plant(const Plant&) = default;  // a copy accepts the original's workspaces

@@ -19,7 +19,8 @@ struct Registry {
   std::deque<PlantRegistration> plants;
   Registry() {
     // The built-in plants, in documentation order: one line each.
-    plants.push_back(CompiledPlant<QuadcopterModel>("quadcopter, Euler angles (ZYX), squared rotor speeds as controls"));
+    plants.push_back(CompiledPlant<QuadcopterModel>(
+        "quadcopter, Euler angles (ZYX), squared rotor speeds as controls"));
     plants.push_back(CompiledPlant<AcrobotModel>("acrobot: two links, torque at the elbow only"));
     plants.push_back(CompiledPlant<PendulumModel>("damped pendulum with a torque"));
     plants.push_back(CompiledPlant<PlanarQuadrotorModel>("planar quadrotor, two rotor thrusts"));

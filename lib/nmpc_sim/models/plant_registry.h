@@ -50,13 +50,13 @@ PlantRegistration CompiledPlant(std::string description) {
     typename Model::Parameters p;
     for (const auto& [name, value] : overrides)
       if (!Model::Assign(name, value, &p))
-        throw std::invalid_argument(fmt::format("unknown parameter '{}' for plant '{}'", name,
-                                                Model::TypeName()));
+        throw std::invalid_argument(
+            fmt::format("unknown parameter '{}' for plant '{}'", name, Model::TypeName()));
     for (const ParameterInfo& info : Model::Describe(p))
       if (!info.Admits(info.value))
-        throw std::invalid_argument(fmt::format("plant '{}': parameter {} ({}) must be {}, found {}",
-                                                Model::TypeName(), info.name, info.description,
-                                                info.RangeText(), info.value));
+        throw std::invalid_argument(
+            fmt::format("plant '{}': parameter {} ({}) must be {}, found {}", Model::TypeName(),
+                        info.name, info.description, info.RangeText(), info.value));
     return std::make_unique<AutoDiffPlant<Model>>(p);
   };
   return r;

@@ -24,14 +24,14 @@
 namespace nmpc {
 
 struct QuadcopterParameters {
-  double Ixx = 1.0;     ///< kg m^2
-  double Iyy = 1.0;     ///< kg m^2
-  double Izz = 2.0;     ///< kg m^2
-  double k = 1.0;       ///< thrust coefficient, N s^2
-  double b = 0.5;       ///< drag-torque coefficient, N m s^2
-  double l = 1.0 / 3;   ///< arm length, m
-  double m = 2.0;       ///< mass, kg
-  double g = 9.81;      ///< gravity, m/s^2
+  double Ixx = 1.0;    ///< kg m^2
+  double Iyy = 1.0;    ///< kg m^2
+  double Izz = 2.0;    ///< kg m^2
+  double k = 1.0;      ///< thrust coefficient, N s^2
+  double b = 0.5;      ///< drag-torque coefficient, N m s^2
+  double l = 1.0 / 3;  ///< arm length, m
+  double m = 2.0;      ///< mass, kg
+  double g = 9.81;     ///< gravity, m/s^2
 };
 
 struct QuadcopterModel {
@@ -41,15 +41,16 @@ struct QuadcopterModel {
   using Parameters = QuadcopterParameters;
   static const char* TypeName() { return "quadcopter"; }
   static std::vector<std::string> StateNames() {
-    return {"x", "y", "z", "phi", "theta", "psi",
-            "dx", "dy", "dz", "dphi", "dtheta", "dpsi"};
+    return {"x", "y", "z", "phi", "theta", "psi", "dx", "dy", "dz", "dphi", "dtheta", "dpsi"};
   }
   static std::vector<std::string> ControlNames() { return {"u1", "u2", "u3", "u4"}; }
   static std::vector<std::string> StateUnits() {
     return {"m", "m", "m", "rad", "rad", "rad", "m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s"};
   }
   /// u_i is the squared rotor speed omega_i^2.
-  static std::vector<std::string> ControlUnits() { return {"rad^2/s^2", "rad^2/s^2", "rad^2/s^2", "rad^2/s^2"}; }
+  static std::vector<std::string> ControlUnits() {
+    return {"rad^2/s^2", "rad^2/s^2", "rad^2/s^2", "rad^2/s^2"};
+  }
   static std::vector<ParameterInfo> Describe(const Parameters& p) {
     return {PositiveRange({"Ixx", p.Ixx, "kg m^2", "moment of inertia about body x"}),
             PositiveRange({"Iyy", p.Iyy, "kg m^2", "moment of inertia about body y"}),
@@ -61,10 +62,14 @@ struct QuadcopterModel {
             NonNegativeRange({"g", p.g, "m/s^2", "gravitational acceleration"})};
   }
   static bool Assign(const std::string& name, double v, Parameters* p) {
-    if (name == "Ixx") p->Ixx = v; else if (name == "Iyy") p->Iyy = v;
-    else if (name == "Izz") p->Izz = v; else if (name == "k") p->k = v;
-    else if (name == "b") p->b = v; else if (name == "l") p->l = v;
-    else if (name == "m") p->m = v; else if (name == "g") p->g = v;
+    if (name == "Ixx") p->Ixx = v;
+    else if (name == "Iyy") p->Iyy = v;
+    else if (name == "Izz") p->Izz = v;
+    else if (name == "k") p->k = v;
+    else if (name == "b") p->b = v;
+    else if (name == "l") p->l = v;
+    else if (name == "m") p->m = v;
+    else if (name == "g") p->g = v;
     else return false;
     return true;
   }
@@ -79,8 +84,7 @@ struct QuadcopterModel {
 
   template <typename T>
   static void Rhs(const Parameters& p, const Eigen::Matrix<T, 12, 1>& s,
-                  const Eigen::Matrix<T, 4, 1>& u, double /*t*/,
-                  Eigen::Matrix<T, 12, 1>* xdot) {
+                  const Eigen::Matrix<T, 4, 1>& u, double /*t*/, Eigen::Matrix<T, 12, 1>* xdot) {
     using std::cos;
     using std::sin;
     const T& phi = s(3);

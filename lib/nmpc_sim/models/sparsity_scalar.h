@@ -35,8 +35,8 @@ struct SparsityLog {
 
 struct SparsityScalar {
   double v = 0.0;
-  std::uint64_t dep = 0;  ///< variables this value depends on
-  std::uint64_t nl = 0;   ///< variables with possibly nonzero second derivatives
+  std::uint64_t dep = 0;       ///< variables this value depends on
+  std::uint64_t nl = 0;        ///< variables with possibly nonzero second derivatives
   SparsityLog* log = nullptr;  ///< the probe's log (inherited by results)
 
   SparsityScalar() = default;
@@ -93,10 +93,18 @@ inline SparsityScalar operator*(const SparsityScalar& a, const SparsityScalar& b
 inline SparsityScalar operator/(const SparsityScalar& a, const SparsityScalar& b) {
   return Result(a, b, a.v / b.v, a.nl | b.nl | b.dep | (b.dep ? a.dep : 0));
 }
-inline SparsityScalar& SparsityScalar::operator+=(const SparsityScalar& b) { return *this = *this + b; }
-inline SparsityScalar& SparsityScalar::operator-=(const SparsityScalar& b) { return *this = *this - b; }
-inline SparsityScalar& SparsityScalar::operator*=(const SparsityScalar& b) { return *this = *this * b; }
-inline SparsityScalar& SparsityScalar::operator/=(const SparsityScalar& b) { return *this = *this / b; }
+inline SparsityScalar& SparsityScalar::operator+=(const SparsityScalar& b) {
+  return *this = *this + b;
+}
+inline SparsityScalar& SparsityScalar::operator-=(const SparsityScalar& b) {
+  return *this = *this - b;
+}
+inline SparsityScalar& SparsityScalar::operator*=(const SparsityScalar& b) {
+  return *this = *this * b;
+}
+inline SparsityScalar& SparsityScalar::operator/=(const SparsityScalar& b) {
+  return *this = *this / b;
+}
 
 /// Logs a comparison's operands when they depend on an input.
 inline bool Compared(const SparsityScalar& a, const SparsityScalar& b, bool answer) {

@@ -44,8 +44,8 @@
 
 #include <Eigen/Core>
 
-#include "nmpc_sim/models/lanes.h"
 #include "nmpc_sim/models/elementary_ad.h"
+#include "nmpc_sim/models/lanes.h"
 
 namespace nmpc {
 namespace ad {
@@ -77,13 +77,13 @@ class HessianTape {
   // The fields every node uses come first (with lanes, an affine or product
   // node then touches only the leading cache lines).
   struct Node {
-    int a = -1, b = -1;                  // argument nodes (-1: none)
-    std::uint64_t support = 0;           // inputs the node depends on (bit i: input i)
+    int a = -1, b = -1;         // argument nodes (-1: none)
+    std::uint64_t support = 0;  // inputs the node depends on (bit i: input i)
     /// kLinear: affine (no second partials); kProduct: a * b (daa = dbb = 0,
     /// dab = 1, not stored); kCurved: second partials daa, dab, dbb.
     enum Kind : std::uint8_t { kLinear, kProduct, kCurved } kind = kLinear;
-    V da = 0, db = 0;                    // first partials
-    V daa = 0, dab = 0, dbb = 0;         // second partials: written (and read) only for kCurved
+    V da = 0, db = 0;             // first partials
+    V daa = 0, dab = 0, dbb = 0;  // second partials: written (and read) only for kCurved
   };
   using Tangent = std::array<V, N>;
 
@@ -250,10 +250,12 @@ struct TapeScalar {
   TapeScalar() = default;
   TapeScalar(const V& value) : v(value) {}  // NOLINT: constants convert implicitly
   /// Node `node` of `t` (t non-null, node >= 0), or a constant (node < 0).
-  TapeScalar(const V& value, int node, Tape* t) : v(value), tape(node >= 0 ? t : nullptr), i(node) {}
+  TapeScalar(const V& value, int node, Tape* t)
+      : v(value), tape(node >= 0 ? t : nullptr), i(node) {}
   // With lanes, plain numbers convert as well (broadcast to every lane).
-  template <typename D, std::enable_if_t<std::is_arithmetic<D>::value &&
-                                             !std::is_same<V, double>::value, int> = 0>
+  template <
+      typename D,
+      std::enable_if_t<std::is_arithmetic<D>::value && !std::is_same<V, double>::value, int> = 0>
   TapeScalar(D value) : v(static_cast<double>(value)) {}  // NOLINT
 
   TapeScalar& operator+=(const TapeScalar& b) { return *this = *this + b; }
@@ -377,18 +379,18 @@ inline bool CompareValues(const TapeScalar<N, V>& a, const TapeScalar<N, V>& b, 
   bool constants_disagree = false;  // (not possible; see above)
   return Compare(a.v, b.v, op, t ? t->diverged_flag() : &constants_disagree);
 }
-#define NMPC_AD_TAPE_COMPARE(op, functor)                                              \
-  template <int N, typename V>                                                         \
-  inline bool operator op(const TapeScalar<N, V>& a, const TapeScalar<N, V>& b) {      \
-    return CompareValues(a, b, functor());                                             \
-  }                                                                                    \
-  template <int N, typename V>                                                         \
-  inline bool operator op(const TapeScalar<N, V>& a, double b) {                       \
-    return CompareValues(a, TapeScalar<N, V>(V(b)), functor());                        \
-  }                                                                                    \
-  template <int N, typename V>                                                         \
-  inline bool operator op(double a, const TapeScalar<N, V>& b) {                       \
-    return CompareValues(TapeScalar<N, V>(V(a)), b, functor());                        \
+#define NMPC_AD_TAPE_COMPARE(op, functor)                                         \
+  template <int N, typename V>                                                    \
+  inline bool operator op(const TapeScalar<N, V>& a, const TapeScalar<N, V>& b) { \
+    return CompareValues(a, b, functor());                                        \
+  }                                                                               \
+  template <int N, typename V>                                                    \
+  inline bool operator op(const TapeScalar<N, V>& a, double b) {                  \
+    return CompareValues(a, TapeScalar<N, V>(V(b)), functor());                   \
+  }                                                                               \
+  template <int N, typename V>                                                    \
+  inline bool operator op(double a, const TapeScalar<N, V>& b) {                  \
+    return CompareValues(TapeScalar<N, V>(V(a)), b, functor());                   \
   }
 NMPC_AD_TAPE_COMPARE(<, std::less<>)
 NMPC_AD_TAPE_COMPARE(>, std::greater<>)
@@ -399,19 +401,19 @@ NMPC_AD_TAPE_COMPARE(!=, std::not_equal_to<>)
 #undef NMPC_AD_TAPE_COMPARE
 
 // The elementary functions, from the one table (elementary_ad.h).
-#define NMPC_AD_TAPE_UNARY(name, entry)                                            \
-  template <int N, typename V>                                                     \
-  inline TapeScalar<N, V> name(const TapeScalar<N, V>& a) {                        \
-    const auto r = TabulateUnary(a.v, [](double x) { return expr::entry(x); });    \
-    return Apply(a, r.v, r.d, r.dd);                                               \
+#define NMPC_AD_TAPE_UNARY(name, entry)                                         \
+  template <int N, typename V>                                                  \
+  inline TapeScalar<N, V> name(const TapeScalar<N, V>& a) {                     \
+    const auto r = TabulateUnary(a.v, [](double x) { return expr::entry(x); }); \
+    return Apply(a, r.v, r.d, r.dd);                                            \
   }
 NMPC_AD_UNARY_FUNCTIONS(NMPC_AD_TAPE_UNARY)
 #undef NMPC_AD_TAPE_UNARY
-#define NMPC_AD_TAPE_BINARY(name, entry)                                                      \
-  template <int N, typename V>                                                                \
-  inline TapeScalar<N, V> name(const TapeScalar<N, V>& a, const TapeScalar<N, V>& b) {        \
+#define NMPC_AD_TAPE_BINARY(name, entry)                                                           \
+  template <int N, typename V>                                                                     \
+  inline TapeScalar<N, V> name(const TapeScalar<N, V>& a, const TapeScalar<N, V>& b) {             \
     const auto r = TabulateBinary(a.v, b.v, [](double x, double y) { return expr::entry(x, y); }); \
-    return Apply(a, b, r.v, r.da, r.db, r.daa, r.dab, r.dbb);                                 \
+    return Apply(a, b, r.v, r.da, r.db, r.daa, r.dab, r.dbb);                                      \
   }
 NMPC_AD_BINARY_FUNCTIONS(NMPC_AD_TAPE_BINARY)
 #undef NMPC_AD_TAPE_BINARY

@@ -20,7 +20,8 @@ class DirectShooting::HessianRecursion {
 // NX, NU: compile-time sizes, or Eigen::Dynamic for both.
 template <int NX, int NU>
 class DirectShooting::HessianRecursionArithmetic final : public DirectShooting::HessianRecursion {
-  static constexpr int NV = (NX == Eigen::Dynamic || NU == Eigen::Dynamic) ? Eigen::Dynamic : NX + NU;
+  static constexpr int NV =
+      (NX == Eigen::Dynamic || NU == Eigen::Dynamic) ? Eigen::Dynamic : NX + NU;
   using MatXX = Eigen::Matrix<double, NX, NX>;
   using MatXU = Eigen::Matrix<double, NX, NU>;
   using MatXV = Eigen::Matrix<double, NX, NV>;
@@ -76,10 +77,8 @@ class DirectShooting::HessianRecursionArithmetic final : public DirectShooting::
   // for dynamic sizes (a larger plant).
   template <typename L, typename R>
   static auto Product(const L& l, const R& r) {
-    if constexpr (NX == Eigen::Dynamic)
-      return l * r;
-    else
-      return l.lazyProduct(r);
+    if constexpr (NX == Eigen::Dynamic) return l * r;
+    else return l.lazyProduct(r);
   }
 
   int N_, nx_, nu_;
@@ -91,7 +90,7 @@ class DirectShooting::HessianRecursionArithmetic final : public DirectShooting::
 };
 
 std::unique_ptr<DirectShooting::HessianRecursion> DirectShooting::MakeRecursion(int N, int nx,
-                                                                                 int nu) {
+                                                                                int nu) {
   if (nx == 12 && nu == 4) return std::make_unique<HessianRecursionArithmetic<12, 4>>(N, nx, nu);
   if (nx == 6 && nu == 2) return std::make_unique<HessianRecursionArithmetic<6, 2>>(N, nx, nu);
   if (nx == 4 && nu == 1) return std::make_unique<HessianRecursionArithmetic<4, 1>>(N, nx, nu);
@@ -246,8 +245,7 @@ void DirectShooting::JacobianValues(const ConstVectorRef& z, VectorRef values) {
 // term is constant: Dx_0 = 0).
 void DirectShooting::IntervalHessian(int k, double sigma_f, PlantWorkspace& ws) {
   IntervalWork& w = work_[k];
-  if (p_[k + 1].isZero(0.0))
-    w.H_step.setZero();
+  if (p_[k + 1].isZero(0.0)) w.H_step.setZero();
   else  // at the rollout's point, linearised already (Linearize)
     steps_[k]->WeightedHessian(ws, xs_[k], w.u, t0_ + k * dt_, p_[k + 1], &w.H_step);
   if (k > 0) w.H_step.topLeftCorner(nx_, nx_) += (2.0 * sigma_f * StateStageWeight(k)) * Q_;
@@ -255,8 +253,7 @@ void DirectShooting::IntervalHessian(int k, double sigma_f, PlantWorkspace& ws) 
 }
 
 void DirectShooting::HessianValues(const ConstVectorRef& z, double sigma_f,
-                                   const ConstVectorRef& lambda,
-                                   VectorRef values) {
+                                   const ConstVectorRef& lambda, VectorRef values) {
   Rollout(z);
   Linearize();  // usually done already, by the gradient at this iterate
   GN_ = (2.0 * sigma_f) * QN_;
@@ -273,9 +270,8 @@ void DirectShooting::HessianValues(const ConstVectorRef& z, double sigma_f,
     }
   }
   Adjoint(sigma_f, true);
-  workers_->ForEach(N_, [this, sigma_f](int k, int slot) {
-    IntervalHessian(k, sigma_f, *workspaces_[slot]);
-  });
+  workers_->ForEach(
+      N_, [this, sigma_f](int k, int slot) { IntervalHessian(k, sigma_f, *workspaces_[slot]); });
   if (path_) {
     for (const PathRows::Entry& e : path_->entries()) {
       const auto mu = lambda.segment(e.row0, e.count);
@@ -283,10 +279,8 @@ void DirectShooting::HessianValues(const ConstVectorRef& z, double sigma_f,
       const double* u = path_->reads_control(e) ? z.data() + control_offset(e.knot) : nullptr;
       const Eigen::MatrixXd& Hg =
           path_->Hessian(e, xs_[e.knot].data(), u, KnotTime(e.knot), mu.data());
-      if (e.knot < N_)
-        work_[e.knot].H_step += Hg;
-      else
-        GN_ += Hg.topLeftCorner(nx_, nx_);
+      if (e.knot < N_) work_[e.knot].H_step += Hg;
+      else GN_ += Hg.topLeftCorner(nx_, nx_);
     }
   }
   recursion_->Compute(work_, GN_, &H_);

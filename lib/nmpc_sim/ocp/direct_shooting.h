@@ -90,11 +90,11 @@ class DirectShooting final : public Transcription {
   template <int NX, int NU>
   class HessianRecursionArithmetic;
   static std::unique_ptr<HessianRecursion> MakeRecursion(int N, int nx, int nu);
-  void Rollout(const ConstVectorRef& z);    // xs_ and work_[k].u (remembers z, t0, x0)
-  void Linearize();                         // work_[k].A, .B at the rolled-out xs_ (once per rollout)
+  void Rollout(const ConstVectorRef& z);  // xs_ and work_[k].u (remembers z, t0, x0)
+  void Linearize();                       // work_[k].A, .B at the rolled-out xs_ (once per rollout)
   double Cost(const ConstVectorRef& z);
   void Adjoint(double scale, bool with_path);  // p_ from xs_ and the A_k (+ path_px_)
-  void Sensitivities();                     // Dx_[k] from the A_k, B_k
+  void Sensitivities();                        // Dx_[k] from the A_k, B_k
   void IntervalHessian(int k, double sigma_f, PlantWorkspace& ws);  // work_[k].H_step
 
   std::vector<std::unique_ptr<Rk4Step>> steps_;

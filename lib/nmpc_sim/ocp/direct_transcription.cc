@@ -27,7 +27,8 @@ DirectTranscription::DirectTranscription(const OptimalControlProblem& problem)
   }
   if (problem.terminal_state_constraint) {
     terminal_row_ = rows;
-    jac_terminal_ = jacobian_.AddBlock(IndexRange(rows, nx_), IndexRange(state_offset(N_), nx_), diag);
+    jac_terminal_ =
+        jacobian_.AddBlock(IndexRange(rows, nx_), IndexRange(state_offset(N_), nx_), diag);
     rows += nx_;
   }
   RegisterSlackBlocks(rows);
@@ -157,7 +158,8 @@ void DirectTranscription::IntervalHessian(const ConstVectorRef& z, const ConstVe
   hessian_.Add(hess_interval_[k], w.H_local, -1.0, v);
 }
 
-Eigen::VectorXd DirectTranscription::ShiftConstraintMultipliers(const Eigen::VectorXd& lambda) const {
+Eigen::VectorXd DirectTranscription::ShiftConstraintMultipliers(
+    const Eigen::VectorXd& lambda) const {
   Eigen::VectorXd out = lambda;
   if (x0_by_bounds_) {  // rows k = 0..N-1 are the defects c_{k+1}
     for (int k = 0; k + 1 < N_; ++k) out.segment(k * nx_, nx_) = lambda.segment((k + 1) * nx_, nx_);

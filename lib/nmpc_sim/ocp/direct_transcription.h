@@ -61,8 +61,7 @@ class DirectTranscription : public Transcription {
   // Interval k's blocks, with the plant workspace of the running thread's slot.
   void IntervalJacobian(const ConstVectorRef& z, int k, PlantWorkspace& ws, double* values);
   void IntervalHessian(const ConstVectorRef& z, const ConstVectorRef& lambda, int k,
-                       PlantWorkspace& ws,
-                       double* values);
+                       PlantWorkspace& ws, double* values);
 
   std::vector<std::unique_ptr<Rk4Step>> steps_;
   bool x0_by_bounds_ = false;

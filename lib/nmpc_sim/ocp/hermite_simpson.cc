@@ -29,7 +29,7 @@ HermiteSimpson::HermiteSimpson(const OptimalControlProblem& problem)
   rows += nx_;
   for (int k = 0; k < N_; ++k) {
     std::vector<int> vars = IndexRange(state_offset(k), 2 * nx_);  // x_k, x_{k+1} are adjacent
-    const int nuk = linear_ ? 2 * nu_ : nu_;                        // u_k (, u_{k+1}) adjacent
+    const int nuk = linear_ ? 2 * nu_ : nu_;                       // u_k (, u_{k+1}) adjacent
     const std::vector<int> us = IndexRange(control_offset(k), nuk);
     vars.insert(vars.end(), us.begin(), us.end());
     jac_defect_.push_back(jacobian_.AddBlock(IndexRange(rows, nx_), vars));
@@ -74,8 +74,7 @@ HermiteSimpson::HermiteSimpson(const OptimalControlProblem& problem)
   RegisterRateBlocks();
   FinalizeStructures(rows);
 
-  for (Eigen::VectorXd* v : {&xa_, &xb_, &xc_, &xdc_, &fa_, &fb_, &fc_, &we_, &lam_, &mua_,
-                             &mub_})
+  for (Eigen::VectorXd* v : {&xa_, &xb_, &xc_, &xdc_, &fa_, &fb_, &fc_, &we_, &lam_, &mua_, &mub_})
     v->setZero(nx_);
   for (Eigen::VectorXd* v : {&ua_, &ub_, &uc_}) v->setZero(nu_);
   for (Eigen::MatrixXd* m : {&fxa_, &fxb_, &fxc_}) m->setZero(nx_, nx_);

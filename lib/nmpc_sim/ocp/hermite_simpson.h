@@ -103,11 +103,11 @@ class HermiteSimpson final : public Transcription {
   int terminal_x_row_ = -1, terminal_u_row_ = -1;
   int jac_x0_ = -1, jac_terminal_x_ = -1, jac_terminal_u_ = -1;
   std::vector<int> jac_defect_, hess_interval_, hess_state_, hess_control_;
-  std::vector<int> ia_, ib_;  // local indices of the end points' (x, u)
+  std::vector<int> ia_, ib_;    // local indices of the end points' (x, u)
   std::vector<int> nonlinear_;  // plant variables (indices into [x; u]) f is nonlinear in
   double ta_ = 0, tb_ = 0, tc_ = 0;
-  Eigen::VectorXd xa_, xb_, ua_, ub_, uc_, xc_, xdc_, fa_, fb_, fc_, we_, lam_, mua_,
-      mub_, xp_, up_;
+  Eigen::VectorXd xa_, xb_, ua_, ub_, uc_, xc_, xdc_, fa_, fb_, fc_, we_, lam_, mua_, mub_, xp_,
+      up_;
   Eigen::MatrixXd fxa_, fua_, fxb_, fub_, fxc_, fuc_, Ja_, Jb_, Jc_, Wa_, Wb_, Wc_;
   Eigen::MatrixXd Dyc_, Dxdc_, Ddef_, Hl_, T_, identity_x_, identity_u_, Ws_, Ds_;
   // First-order cache (FirstOrder): per point and per interval's midpoint.
@@ -118,8 +118,8 @@ class HermiteSimpson final : public Transcription {
   std::vector<Eigen::VectorXd> fp_, fmid_, mup_;
   std::vector<Eigen::MatrixXd> Jp_, Jmid_;
   // Path constraints at the midpoints.
-  std::vector<int> jac_path_mid_;          // per path entry (-1 for knot entries)
-  std::vector<Eigen::VectorXd> path_w_;    // per interval: g_x' mu of its midpoint rows
+  std::vector<int> jac_path_mid_;        // per path entry (-1 for knot entries)
+  std::vector<Eigen::VectorXd> path_w_;  // per interval: g_x' mu of its midpoint rows
   Eigen::MatrixXd path_local_, path_T_, path_Hl_;
 };
 

@@ -129,7 +129,8 @@ void IntervalWorkers::Dispatch(int offset, int count, void* body, Call call) {
   call_ = call;
   finished_.store(0, std::memory_order_relaxed);
   const int threads = num_threads();
-  const auto generation = static_cast<std::uint32_t>(generation_.load(std::memory_order_relaxed) + 1);
+  const auto generation =
+      static_cast<std::uint32_t>(generation_.load(std::memory_order_relaxed) + 1);
   for (int t = 0; t < threads; ++t) {
     const int begin = static_cast<int>(static_cast<long long>(t) * count / threads);
     const int end = static_cast<int>(static_cast<long long>(t + 1) * count / threads);

@@ -105,9 +105,9 @@ class IntervalWorkers {
   std::mutex mutex_;
   std::condition_variable wake_;
   std::atomic<std::uint64_t> generation_{0};  // one increment per job
-  std::atomic<int> finished_{0};               // indices of the current job done
-  std::atomic<int> sleeping_{0};               // workers waiting on wake_
-  bool stop_ = false;                          // guarded by mutex_
+  std::atomic<int> finished_{0};              // indices of the current job done
+  std::atomic<int> sleeping_{0};              // workers waiting on wake_
+  bool stop_ = false;                         // guarded by mutex_
   // Per thread: its block's word, generation (bits 32-63), next index from
   // the front (16-31), end (0-15); a cache line each.
   struct alignas(64) Block {

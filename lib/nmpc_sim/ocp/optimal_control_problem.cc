@@ -51,8 +51,8 @@ bool OptimalControlProblem::IsValid(std::string* error) const {
   if (!CheckWeight(QN, nx, "QN", error)) return false;
   if (!CheckWeight(R, nu, "R", error)) return false;
   if (R_du.size() != 0 && !CheckWeight(R_du, nu, "R_du", error)) return false;
-  if (path_constraints && (path_constraints->num_states() != nx ||
-                           path_constraints->num_controls() != nu))
+  if (path_constraints &&
+      (path_constraints->num_states() != nx || path_constraints->num_controls() != nu))
     return Fail(error, "path_constraints were compiled for a plant of another size");
   if (!CheckBounds(x_lower, x_upper, nx, "x", error)) return false;
   if (!CheckBounds(u_lower, u_upper, nu, "u", error)) return false;

@@ -105,11 +105,13 @@ struct OptimalControlProblem {
 /// "constraint" / "bounds".
 const char* InitialStateName(OptimalControlProblem::InitialState form);
 /// Parses "constraint" or "bounds"; returns false for anything else.
-[[nodiscard]] bool ParseInitialState(const std::string& name, OptimalControlProblem::InitialState* form);
+[[nodiscard]] bool ParseInitialState(const std::string& name,
+                                     OptimalControlProblem::InitialState* form);
 
 /// "linear" / "zero_order".
 const char* ControlHoldName(OptimalControlProblem::ControlHold hold);
 /// Parses "linear" or "zero_order"; returns false for anything else.
-[[nodiscard]] bool ParseControlHold(const std::string& name, OptimalControlProblem::ControlHold* hold);
+[[nodiscard]] bool ParseControlHold(const std::string& name,
+                                    OptimalControlProblem::ControlHold* hold);
 
 }  // namespace nmpc

@@ -58,18 +58,22 @@ PathConstraints::PathConstraints(std::vector<PathConstraintSpec> specs, const Pl
     if (std::isnan(s.lower) || std::isnan(s.upper))
       throw PathConstraintError(i, std::isnan(s.lower) ? "lower" : "upper", 0, "a bound is NaN");
     if (s.lower == -INFINITY && s.upper == INFINITY)
-      throw PathConstraintError(i, "lower", 0, "give lower, upper or both (neither constrains nothing)");
+      throw PathConstraintError(i, "lower", 0,
+                                "give lower, upper or both (neither constrains nothing)");
     if (s.lower > s.upper)
-      throw PathConstraintError(i, "lower", 0, fmt::format("lower {} is above upper {}", s.lower, s.upper));
-    if (s.lower == INFINITY) throw PathConstraintError(i, "lower", 0, "a lower bound of +inf admits nothing");
+      throw PathConstraintError(i, "lower", 0,
+                                fmt::format("lower {} is above upper {}", s.lower, s.upper));
+    if (s.lower == INFINITY)
+      throw PathConstraintError(i, "lower", 0, "a lower bound of +inf admits nothing");
     if (s.upper == -INFINITY)
       throw PathConstraintError(i, "upper", 0, "an upper bound of -inf admits nothing");
     if (s.soft && !(s.weight > 0.0 && std::isfinite(s.weight)))
-      throw PathConstraintError(i, "soft.weight", 0,
-                                fmt::format("soft weight must be finite and > 0, got {}", s.weight));
+      throw PathConstraintError(
+          i, "soft.weight", 0, fmt::format("soft weight must be finite and > 0, got {}", s.weight));
     if (s.state_index >= 0) {
       if (s.state_index >= nx_)
-        throw PathConstraintError(i, "expr", 0, fmt::format("state index {} out of range", s.state_index));
+        throw PathConstraintError(i, "expr", 0,
+                                  fmt::format("state index {} out of range", s.state_index));
       roots.push_back(values[static_cast<std::size_t>(s.state_index)]);
       continue;
     }
@@ -103,8 +107,8 @@ PathConstraints::PathConstraints(std::vector<PathConstraintSpec> specs, const Pl
         outputs.push_back(roots[static_cast<std::size_t>(i)]);
       }
     if (!outputs.empty())
-      programs_[group] =
-          std::make_shared<const expr::CompiledEquations>(builder.instructions(), outputs, nx_, nu_);
+      programs_[group] = std::make_shared<const expr::CompiledEquations>(builder.instructions(),
+                                                                         outputs, nx_, nu_);
   }
   reads_control_ = reads_control;
 }

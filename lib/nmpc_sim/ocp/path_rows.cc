@@ -6,8 +6,7 @@
 
 namespace nmpc {
 
-PathRows::PathRows(const PathConstraints& constraints, int N, int num_control_knots,
-                   bool midpoints)
+PathRows::PathRows(const PathConstraints& constraints, int N, int num_control_knots, bool midpoints)
     : constraints_(constraints),
       nx_(constraints.num_states()),
       nu_(constraints.num_controls()),
@@ -49,7 +48,8 @@ PathRows::PathRows(const PathConstraints& constraints, int N, int num_control_kn
   // Shift: the same constraint at the next knot where it is imposed.
   std::map<std::pair<int, int>, int> row_of;  // (constraint, knot) -> row
   for (int r = 0; r < num_rows_; ++r)
-    row_of[{row_constraint_[static_cast<std::size_t>(r)], row_knot_[static_cast<std::size_t>(r)]}] = r;
+    row_of[{row_constraint_[static_cast<std::size_t>(r)], row_knot_[static_cast<std::size_t>(r)]}] =
+        r;
   shift_row_.resize(static_cast<std::size_t>(num_rows_));
   for (int r = 0; r < num_rows_; ++r) {
     const auto it = row_of.find(
@@ -60,7 +60,8 @@ PathRows::PathRows(const PathConstraints& constraints, int N, int num_control_kn
   for (int j = 0; j < num_slacks(); ++j) slack_of[{slacks_[j].row, slacks_[j].sign}] = j;
   shift_slack_.resize(slacks_.size());
   for (int j = 0; j < num_slacks(); ++j) {
-    const auto it = slack_of.find({shift_row_[static_cast<std::size_t>(slacks_[j].row)], slacks_[j].sign});
+    const auto it =
+        slack_of.find({shift_row_[static_cast<std::size_t>(slacks_[j].row)], slacks_[j].sign});
     shift_slack_[static_cast<std::size_t>(j)] = it == slack_of.end() ? j : it->second;
   }
   for (int group = 0; group < kGroups; ++group) {
@@ -70,7 +71,8 @@ PathRows::PathRows(const PathConstraints& constraints, int N, int num_control_kn
     hessian_mask_[group].setConstant(nv_, nv_, false);
     if (!p) continue;
     for (int i = 0; i < count; ++i)
-      for (int v : p->jacobian_structure()[static_cast<std::size_t>(i)]) jacobian_mask_[group](i, v) = true;
+      for (int v : p->jacobian_structure()[static_cast<std::size_t>(i)])
+        jacobian_mask_[group](i, v) = true;
     for (int a : p->nonlinear_variables())
       for (int b : p->nonlinear_variables()) hessian_mask_[group](a, b) = true;
     workspace_[group] = p->NewWorkspace();
@@ -123,13 +125,13 @@ const Eigen::MatrixXd& PathRows::Jacobian(const Entry& e, const double* x, const
   return J;
 }
 
-const Eigen::MatrixXd& PathRows::Hessian(const Entry& e, const double* x, const double* u,
-                                         double t, const double* mu) {
+const Eigen::MatrixXd& PathRows::Hessian(const Entry& e, const double* x, const double* u, double t,
+                                         const double* mu) {
   if (PathConstraints::IsStateGroup(e.group)) u = zero_u_.data();
   H_.setZero();
   if (HasCurvature(e.group))
-    constraints_.program(e.group)->Hessian(workspace_[e.group].get(), x, u, t, mu, nullptr,
-                                           nullptr, H_.data(), false);
+    constraints_.program(e.group)->Hessian(workspace_[e.group].get(), x, u, t, mu, nullptr, nullptr,
+                                           H_.data(), false);
   return H_;
 }
 

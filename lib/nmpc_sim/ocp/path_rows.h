@@ -6,11 +6,11 @@
 // the state-only group (knots 1..N) before the control group (knots
 // 0..K_u-1); then, with midpoints, the midpoint entries of intervals
 // k = 0..N-1 (their groups: the constraints with at_midpoints). An entry's
-// rows are its group's constraints in program order, consecutive. Slacks (soft constraints only) are numbered per row in row
-// order: penalty l1 gives one slack >= 0 per finite bound (sign +1 for the
-// lower bound: g + s >= lower; sign -1 for the upper: g - s <= upper), l2
-// one free slack with sign +1. A row is  lower <= g + sum_j sign_j s_j <= upper.
-// Cost: weight * s (l1) or weight * s^2 (l2) per slack.
+// rows are its group's constraints in program order, consecutive. Slacks (soft constraints only)
+// are numbered per row in row order: penalty l1 gives one slack >= 0 per finite bound (sign +1 for
+// the lower bound: g + s >= lower; sign -1 for the upper: g - s <= upper), l2 one free slack with
+// sign +1. A row is  lower <= g + sum_j sign_j s_j <= upper. Cost: weight * s (l1) or weight * s^2
+// (l2) per slack.
 //
 // Evaluation uses one workspace per program (not thread-safe: the
 // transcriptions evaluate path rows on the calling thread) and does not
@@ -32,8 +32,8 @@ class PathRows {
     bool midpoint = false;  ///< the midpoint of interval `knot`
   };
   struct Slack {
-    int row = 0;         ///< local row (0-based among the path rows)
-    double sign = 1.0;   ///< +1 or -1 in the row
+    int row = 0;        ///< local row (0-based among the path rows)
+    double sign = 1.0;  ///< +1 or -1 in the row
     double weight = 0.0;
     bool l2 = false;
   };
@@ -97,7 +97,8 @@ class PathRows {
   std::vector<Slack> slacks_;
   std::vector<int> row_constraint_, row_knot_, shift_row_, shift_slack_;
   static constexpr int kGroups = PathConstraints::kNumGroups;
-  Eigen::Array<bool, Eigen::Dynamic, Eigen::Dynamic> jacobian_mask_[kGroups], hessian_mask_[kGroups];
+  Eigen::Array<bool, Eigen::Dynamic, Eigen::Dynamic> jacobian_mask_[kGroups],
+      hessian_mask_[kGroups];
   std::unique_ptr<expr::CompiledEquations::Workspace> workspace_[kGroups];
   Eigen::VectorXd zero_u_;
   Eigen::VectorXd g_[kGroups];

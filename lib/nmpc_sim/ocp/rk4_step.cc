@@ -26,7 +26,8 @@ namespace {
 // NX, NU: compile-time sizes, or Eigen::Dynamic for both.
 template <int NX, int NU>
 class Rk4StepArithmetic final : public Rk4Step::Impl {
-  static constexpr int NV = (NX == Eigen::Dynamic || NU == Eigen::Dynamic) ? Eigen::Dynamic : NX + NU;
+  static constexpr int NV =
+      (NX == Eigen::Dynamic || NU == Eigen::Dynamic) ? Eigen::Dynamic : NX + NU;
   using VecX = Eigen::Matrix<double, NX, 1>;
   using MatXX = Eigen::Matrix<double, NX, NX>;
   using MatXU = Eigen::Matrix<double, NX, NU>;
@@ -120,7 +121,8 @@ class Rk4StepArithmetic final : public Rk4Step::Impl {
   }
 
   void WeightedHessian(PlantWorkspace& ws, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
-                       double t0, const Eigen::VectorXd& lambda, Eigen::MatrixXd* hessian) override {
+                       double t0, const Eigen::VectorXd& lambda,
+                       Eigen::MatrixXd* hessian) override {
     if (!AtPoint(x, u, t0)) Stages(ws, x, u, t0);
     StageHessians(ws, lambda, hessian);
   }
@@ -133,8 +135,8 @@ class Rk4StepArithmetic final : public Rk4Step::Impl {
     VecX k;    // stage output f(y, u, t)
     MatXX fx;
     RowsXU fu;
-    MatXV K;   // dk/d(x, u)
-    VecX mu;   // adjoint of k
+    MatXV K;  // dk/d(x, u)
+    VecX mu;  // adjoint of k
   };
 
   // The remembered stages are those of (x, u, t0).
@@ -294,10 +296,10 @@ class Rk4StepArithmetic final : public Rk4Step::Impl {
   const Plant& plant_;
   int nx_, nu_, nv_, nh_;
   double h_;
-  std::vector<int> nonlinear_;  // S, indices into v = [x; u]
-  const PlantHessianStructure* structure_;  // null: S is every variable
+  std::vector<int> nonlinear_;                  // S, indices into v = [x; u]
+  const PlantHessianStructure* structure_;      // null: S is every variable
   std::vector<std::vector<int>> fx_structure_;  // per row: fx's nonzero columns
-  bool have_point_ = false;     // Linearize's point (x_point_, u_, t0_point_) is valid
+  bool have_point_ = false;  // Linearize's point (x_point_, u_, t0_point_) is valid
   double t0_point_ = 0.0;
   Eigen::VectorXd x_point_, u_;
   std::vector<Stage> stages_;  // 4 per substep
@@ -308,7 +310,7 @@ class Rk4StepArithmetic final : public Rk4Step::Impl {
     VecX s, k[4];
   } ev_;
   MatXV S_;
-  int mx_ = 0;  // the states among the nonlinear variables (the first mx_ of them)
+  int mx_ = 0;     // the states among the nonlinear variables (the first mx_ of them)
   RowsXV Jx_, T_;  // Sy's rows for the nonlinear states; Wxx Jx + Wxu E_u
   MatVV H_;
   // The plant's dynamic-size interface.

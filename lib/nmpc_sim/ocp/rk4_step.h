@@ -85,8 +85,8 @@ class Rk4Step {
 
   /// Phi and its Jacobians A = dPhi/dx (nx x nx), B = dPhi/du (nx x nu) at
   /// (x, u, t0) (at the remembered point: copied from its stages).
-  void Linearize(PlantWorkspace& ws, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
-                 double t0, Eigen::VectorXd* x_next, Eigen::MatrixXd* A, Eigen::MatrixXd* B);
+  void Linearize(PlantWorkspace& ws, const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t0,
+                 Eigen::VectorXd* x_next, Eigen::MatrixXd* A, Eigen::MatrixXd* B);
 
   /// hessian = Hess_v(lambda' Phi)(x, u, t0) ((nx+nu) x (nx+nu)), from the
   /// stages of (x, u, t0) (the remembered ones when it is that point).

@@ -140,8 +140,8 @@ void Transcription::ConstraintBounds(Eigen::VectorXd* lower, Eigen::VectorXd* up
 
 void Transcription::SetPreviousControl(const Eigen::VectorXd& u_previous) {
   if (u_previous.size() != 0 && u_previous.size() != nu_)
-    throw std::invalid_argument(fmt::format("the previous control must have {} entries (or none), got {}",
-                                            nu_, u_previous.size()));
+    throw std::invalid_argument(fmt::format(
+        "the previous control must have {} entries (or none), got {}", nu_, u_previous.size()));
   if (u_previous.size() != 0 && !u_previous.allFinite())
     throw std::invalid_argument("the previous control is not finite");
   u_previous_ = u_previous;
@@ -314,7 +314,8 @@ void Transcription::AddRateHessianDense(double sigma_f, Eigen::MatrixXd* H) cons
     H->block(control_offset(k - 1), control_offset(k - 1), 2 * nu_, 2 * nu_) += scale * rate_block_;
 }
 
-void Transcription::ShiftPathMultipliers(const Eigen::VectorXd& lambda, Eigen::VectorXd* out) const {
+void Transcription::ShiftPathMultipliers(const Eigen::VectorXd& lambda,
+                                         Eigen::VectorXd* out) const {
   if (!path_) return;
   for (int r = 0; r < path_->num_rows(); ++r)
     (*out)(path_row0_ + r) = lambda(path_row0_ + path_->ShiftSourceRow(r));
@@ -325,8 +326,8 @@ void Transcription::SetProblemData(double t0, const Eigen::VectorXd& x0,
   if (x0.size() != nx_)
     throw std::invalid_argument(fmt::format("x0 must have {} entries, got {}", nx_, x0.size()));
   if (X_ref.rows() != N_ + 1 || X_ref.cols() != nx_)
-    throw std::invalid_argument(fmt::format("X_ref must be {}x{}, got {}x{}", N_ + 1, nx_,
-                                            X_ref.rows(), X_ref.cols()));
+    throw std::invalid_argument(
+        fmt::format("X_ref must be {}x{}, got {}x{}", N_ + 1, nx_, X_ref.rows(), X_ref.cols()));
   if (U_ref.rows() != num_control_knots_ || U_ref.cols() != nu_)
     throw std::invalid_argument(fmt::format("U_ref must be {}x{}, got {}x{}", num_control_knots_,
                                             nu_, U_ref.rows(), U_ref.cols()));
@@ -346,8 +347,7 @@ Eigen::VectorXd Transcription::MakeGuess(const Eigen::MatrixXd& X, const Eigen::
   Eigen::VectorXd z(num_variables_);
   for (int k = 0; k < num_control_knots_; ++k)
     z.segment(control_offset(k), nu_) = U.row(k).transpose();
-  for (int k = 0; k < num_state_knots_; ++k)
-    z.segment(state_offset(k), nx_) = X.row(k).transpose();
+  for (int k = 0; k < num_state_knots_; ++k) z.segment(state_offset(k), nx_) = X.row(k).transpose();
   z.tail(num_slacks()).setZero();
   return z;
 }

@@ -147,8 +147,8 @@ class Transcription {
   /// Validates `problem` (throws std::invalid_argument).
   /// midpoint_rows: the path rows include the constraints' midpoint
   /// entries (Hermite-Simpson evaluates them itself).
-  Transcription(const OptimalControlProblem& problem, int num_control_knots,
-                int num_state_knots, bool midpoint_rows = false);
+  Transcription(const OptimalControlProblem& problem, int num_control_knots, int num_state_knots,
+                bool midpoint_rows = false);
   /// Derived constructors call this after registering their blocks.
   void FinalizeStructures(int num_constraints);
 
@@ -204,7 +204,7 @@ class Transcription {
   Eigen::VectorXd z_lower_, z_upper_;
   std::unique_ptr<PathRows> path_;  // null without path constraints
   int path_row0_ = 0;
-  Eigen::MatrixXd R_du_;   // symmetric part; empty without
+  Eigen::MatrixXd R_du_;        // symmetric part; empty without
   Eigen::VectorXd u_previous_;  // empty: unknown
   SparsityPattern jacobian_{false};
   SparsityPattern hessian_{true};

@@ -2,9 +2,9 @@
 // What a transcription method supports: one value per method, held by its
 // registration (transcription_registry.h; the built-in methods' values are
 // the registrations in transcription_registry.cc, the one place the table is
-// written; `nmpc-sim keys` and docs/scenarios.md print it from there). The scenario reader (which keys a method takes), the validator,
-// the factory and the transcriptions' own constructors all ask it, so they
-// cannot disagree.
+// written; `nmpc-sim keys` and docs/scenarios.md print it from there). The scenario reader (which
+// keys a method takes), the validator, the factory and the transcriptions' own constructors all ask
+// it, so they cannot disagree.
 
 namespace nmpc {
 

@@ -69,9 +69,15 @@ struct Registry {
   std::deque<TranscriptionRegistration> methods;
   Registry() {
     // The built-in methods, in documentation order: one line each.
-    methods.push_back(TranscriptionClass<DirectTranscription>("multiple shooting: states and controls at the knots, RK4 defects between", DirectTranscriptionCapabilities()));
-    methods.push_back(TranscriptionClass<DirectShooting>("single shooting: controls only, states rolled out by RK4", DirectShootingCapabilities()));
-    methods.push_back(TranscriptionClass<HermiteSimpson>("compressed Hermite-Simpson collocation: states and controls at the knots, cubic states between", HermiteSimpsonCapabilities()));
+    methods.push_back(TranscriptionClass<DirectTranscription>(
+        "multiple shooting: states and controls at the knots, RK4 defects between",
+        DirectTranscriptionCapabilities()));
+    methods.push_back(TranscriptionClass<DirectShooting>(
+        "single shooting: controls only, states rolled out by RK4", DirectShootingCapabilities()));
+    methods.push_back(
+        TranscriptionClass<HermiteSimpson>("compressed Hermite-Simpson collocation: states and "
+                                           "controls at the knots, cubic states between",
+                                           HermiteSimpsonCapabilities()));
   }
 };
 
@@ -152,8 +158,9 @@ std::string TranscriptionTableMarkdown() {
       {&TranscriptionCapabilities::linear_controls, "controls linear in time"},
       {&TranscriptionCapabilities::sqp, "solver: sqp"},
   };
-  std::string out = "\nTranscription methods (`controller.method`, `trajopt.method`) and what each "
-                    "supports:\n\n| method | description |";
+  std::string out =
+      "\nTranscription methods (`controller.method`, `trajopt.method`) and what each "
+      "supports:\n\n| method | description |";
   std::string rule = "|---|---|";
   for (const auto& column : columns) {
     out += fmt::format(" {} |", column.second);
@@ -209,8 +216,8 @@ std::unique_ptr<Transcription> MakeTranscription(const std::string& method,
     const std::vector<std::string> all = TranscriptionMethodNames();
     for (std::size_t i = 0; i < all.size(); ++i)
       names += (i == 0 ? "" : i + 1 == all.size() ? " or " : ", ") + all[i];
-    throw std::invalid_argument("unknown transcription method '" + method + "' (expected " +
-                                names + ")");
+    throw std::invalid_argument("unknown transcription method '" + method + "' (expected " + names +
+                                ")");
   }
   std::unique_ptr<Transcription> transcription = m->make(problem);
   RequireSupported(m->capabilities, m->name, problem);

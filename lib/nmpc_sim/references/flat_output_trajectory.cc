@@ -20,8 +20,8 @@ class Lemniscate final : public FlatOutputTrajectory {
     for (int n = 0; n <= 4; ++n) {
       // y = (a/2) sin(2 w t) = (a/2) cos(2 w t - pi/2)
       out.derivatives[n] << CosDerivative(o_.amplitude, w_, 0.0, t, n),
-          CosDerivative(0.5 * o_.amplitude, 2.0 * w_, -kHalfPi, t, n),
-          n == 0 ? o_.altitude : 0.0, 0.0;
+          CosDerivative(0.5 * o_.amplitude, 2.0 * w_, -kHalfPi, t, n), n == 0 ? o_.altitude : 0.0,
+          0.0;
     }
     return out;
   }

@@ -36,9 +36,9 @@ struct LemniscateOptions {
 };
 
 struct CircleOptions {
-  double radius = 1.0;     ///< m
-  double omega = 1.0;      ///< rad/s
-  double altitude = 0.0;   ///< m
+  double radius = 1.0;    ///< m
+  double omega = 1.0;     ///< rad/s
+  double altitude = 0.0;  ///< m
 };
 
 struct HoverOptions {

@@ -43,15 +43,15 @@ NominalTrajectory::NominalTrajectory(const Eigen::VectorXd& times, const Eigen::
   for (Eigen::Index k = 0; k + 1 < K; ++k)
     if (!(times_(k + 1) > times_(k)))
       throw std::invalid_argument(fmt::format(
-          "NominalTrajectory: knot times must be strictly increasing (t[{}] = {} >= t[{}] = {})",
-          k, times_(k), k + 1, times_(k + 1)));
+          "NominalTrajectory: knot times must be strictly increasing (t[{}] = {} >= t[{}] = {})", k,
+          times_(k), k + 1, times_(k + 1)));
   if (states_.rows() != K || states_.cols() == 0)
-    throw std::invalid_argument(fmt::format(
-        "NominalTrajectory: states must be {} x nx with nx > 0, got {} x {}", K, states_.rows(),
-        states_.cols()));
+    throw std::invalid_argument(
+        fmt::format("NominalTrajectory: states must be {} x nx with nx > 0, got {} x {}", K,
+                    states_.rows(), states_.cols()));
   if (controls_.rows() != K && !(controls_.size() == 0 && controls_.cols() == 0))
-    throw std::invalid_argument(fmt::format(
-        "NominalTrajectory: controls must have {} rows, got {}", K, controls_.rows()));
+    throw std::invalid_argument(
+        fmt::format("NominalTrajectory: controls must have {} rows, got {}", K, controls_.rows()));
   if (controls_.size() == 0) controls_.resize(K, controls_.cols());
   if (!states_.allFinite() || !controls_.allFinite())
     throw std::invalid_argument("NominalTrajectory: non-finite state or control");
@@ -59,8 +59,9 @@ NominalTrajectory::NominalTrajectory(const Eigen::VectorXd& times, const Eigen::
     if (state_derivatives_.rows() != K || state_derivatives_.cols() != states_.cols())
       throw std::invalid_argument(fmt::format(
           "NominalTrajectory: {} interpolation needs state derivatives of size {} x {}, got "
-          "{} x {}", NominalInterpolationName(interpolation_), K, states_.cols(),
-          state_derivatives_.rows(), state_derivatives_.cols()));
+          "{} x {}",
+          NominalInterpolationName(interpolation_), K, states_.cols(), state_derivatives_.rows(),
+          state_derivatives_.cols()));
     if (!state_derivatives_.allFinite())
       throw std::invalid_argument("NominalTrajectory: non-finite state derivative");
   }
@@ -86,8 +87,9 @@ NominalTrajectory NominalTrajectory::FromCollocation(const Plant& plant,
       controls.cols() != plant.num_controls())
     throw std::invalid_argument(fmt::format(
         "NominalTrajectory::FromCollocation: expected {} knots of {} states and {} controls, "
-        "got states {} x {}, controls {} x {}", K, plant.num_states(), plant.num_controls(),
-        states.rows(), states.cols(), controls.rows(), controls.cols()));
+        "got states {} x {}, controls {} x {}",
+        K, plant.num_states(), plant.num_controls(), states.rows(), states.cols(), controls.rows(),
+        controls.cols()));
   Eigen::MatrixXd derivatives(K, states.cols());
   Eigen::VectorXd f;
   const std::unique_ptr<PlantWorkspace> ws = plant.MakeWorkspace();
@@ -98,8 +100,7 @@ NominalTrajectory NominalTrajectory::FromCollocation(const Plant& plant,
   Eigen::MatrixXd left = derivatives;
   if (control == NominalControl::kZeroOrder) {
     for (Eigen::Index k = 1; k < K; ++k) {
-      plant.Dynamics(*ws, states.row(k).transpose(), controls.row(k - 1).transpose(), times(k),
-                     &f);
+      plant.Dynamics(*ws, states.row(k).transpose(), controls.row(k - 1).transpose(), times(k), &f);
       left.row(k) = f.transpose();
     }
   }
@@ -158,8 +159,8 @@ void NominalTrajectory::Evaluate(double t, Eigen::VectorXd* x, Eigen::VectorXd* 
   if (x) {
     const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s;
     const double h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
-    *x = (h00 * states_.row(k) + (h * h10) * state_derivatives_.row(k) +
-          h01 * states_.row(k + 1) + (h * h11) * left_state_derivatives_.row(k + 1))
+    *x = (h00 * states_.row(k) + (h * h10) * state_derivatives_.row(k) + h01 * states_.row(k + 1) +
+          (h * h11) * left_state_derivatives_.row(k + 1))
              .transpose();
   }
   if (xdot) {

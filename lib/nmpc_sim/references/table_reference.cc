@@ -30,7 +30,10 @@ void InterpolateRows(const Eigen::VectorXd& times, const Eigen::MatrixXd& values
 
 TableReference::TableReference(int nx, int nu, Eigen::VectorXd times, Eigen::MatrixXd states,
                                Eigen::MatrixXd controls)
-    : nx_(nx), nu_(nu), times_(std::move(times)), states_(std::move(states)),
+    : nx_(nx),
+      nu_(nu),
+      times_(std::move(times)),
+      states_(std::move(states)),
       controls_(std::move(controls)) {}
 
 void TableReference::State(double t, Eigen::VectorXd* x) const {
@@ -123,8 +126,9 @@ CsvTable ReadCsvTable(const std::string& path) {
   }
   if (table.header.empty()) throw std::runtime_error(path + ": empty file (expected a header)");
   const Eigen::Index cols = static_cast<Eigen::Index>(table.header.size());
-  table.rows = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic,
-                                              Eigen::RowMajor>>(values.data(), num_rows, cols);
+  table.rows =
+      Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+          values.data(), num_rows, cols);
   return table;
 }
 

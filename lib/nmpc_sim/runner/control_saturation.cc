@@ -13,8 +13,9 @@ nlohmann::ordered_json Saturation::ToJson() const {
   nlohmann::ordered_json j;
   j["samples"] = samples;
   j["saturated_samples"] = saturated_samples;
-  j["first_saturated_t"] =
-      std::isnan(first_saturated_t) ? nlohmann::ordered_json() : nlohmann::ordered_json(first_saturated_t);
+  j["first_saturated_t"] = std::isnan(first_saturated_t)
+                               ? nlohmann::ordered_json()
+                               : nlohmann::ordered_json(first_saturated_t);
   nlohmann::ordered_json excess = nlohmann::ordered_json::object();
   for (const auto& [name, value] : max_excess) excess[name] = value;
   j["max_excess"] = excess;
@@ -23,8 +24,8 @@ nlohmann::ordered_json Saturation::ToJson() const {
 
 std::string Saturation::Brief() const {
   if (saturated_samples == 0) return fmt::format("control never saturated ({} samples)", samples);
-  return fmt::format("control saturated at {} of {} samples (first at t = {} s)",
-                     saturated_samples, samples, FormatNumber(first_saturated_t));
+  return fmt::format("control saturated at {} of {} samples (first at t = {} s)", saturated_samples,
+                     samples, FormatNumber(first_saturated_t));
 }
 
 bool CountSaturation(Controller& controller, const std::vector<std::string>& control_names,

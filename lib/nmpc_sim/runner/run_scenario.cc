@@ -16,8 +16,8 @@
 #include "nmpc_sim/runner/scenario_objects.h"
 #include "nmpc_sim/runner/solver_options.h"
 #include "nmpc_sim/scenario/controller_registry.h"
-#include "nmpc_sim/scenario/scenario_resolve.h"
 #include "nmpc_sim/scenario/scenario_io.h"
+#include "nmpc_sim/scenario/scenario_resolve.h"
 #include "nmpc_sim/simulation/disturbance.h"
 #include "nmpc_sim/simulation/simulator.h"
 
@@ -28,7 +28,8 @@ using DisturbanceColumnList = std::vector<std::pair<std::string, std::vector<dou
 
 /// dist_<name>: the total disturbance on each disturbed state and control at
 /// every row (states first, then controls, in the plant's order).
-DisturbanceColumnList DisturbanceColumns(const DisturbedPlant& plant, const SimulationResult& result) {
+DisturbanceColumnList DisturbanceColumns(const DisturbedPlant& plant,
+                                         const SimulationResult& result) {
   const int nx = plant.num_states(), nu = plant.num_controls();
   std::vector<bool> on(nx + nu, false);
   for (const Disturbance& d : plant.disturbances())
@@ -37,7 +38,8 @@ DisturbanceColumnList DisturbanceColumns(const DisturbedPlant& plant, const Simu
   std::vector<int> which;
   for (int i = 0; i < nx + nu; ++i) {
     if (!on[i]) continue;
-    columns.push_back({"dist_" + (i < nx ? plant.state_names()[i] : plant.control_names()[i - nx]), {}});
+    columns.push_back(
+        {"dist_" + (i < nx ? plant.state_names()[i] : plant.control_names()[i - nx]), {}});
     which.push_back(i);
   }
   Eigen::VectorXd dx, du;
@@ -123,10 +125,12 @@ RunReport RunScenario(const Scenario& scenario, const RunOptions& options) {
         p.t_end = sim_options.t_end;
         if (const std::vector<SolveRecord>* records = controller->solve_records()) {
           if (records->size() < counted) counted = 0, p.failures = 0;  // the controller was reset
-          for (; counted < records->size(); ++counted) p.failures += (*records)[counted].success ? 0 : 1;
+          for (; counted < records->size(); ++counted)
+            p.failures += (*records)[counted].success ? 0 : 1;
           p.solves = static_cast<int>(records->size());
         }
-        p.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - sim_start).count();
+        p.wall_s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - sim_start).count();
         options.progress(p);
       };
     }
@@ -152,7 +156,8 @@ RunReport RunScenario(const Scenario& scenario, const RunOptions& options) {
     }
   }
   if (disturbed)
-    for (auto& column : DisturbanceColumns(*disturbed, result)) extra_columns.push_back(std::move(column));
+    for (auto& column : DisturbanceColumns(*disturbed, result))
+      extra_columns.push_back(std::move(column));
   out.WriteFile("trajectory.csv", TrajectoryCsv(*plant, reference.get(), result, extra_columns));
   nlohmann::ordered_json summary;
   summary["nmpc_sim_version"] = NMPC_SIM_VERSION;
@@ -192,8 +197,8 @@ RunReport RunScenario(const Scenario& scenario, const RunOptions& options) {
     std::vector<PathConstraintSpec> specs;
     for (const ConstraintSpec& c : checked) specs.push_back(ToPathConstraintSpec(c));
     const PathConstraints constraints(specs, *model);
-    path_constraints_json = CheckPathConstraintRows(constraints, result.times, result.states,
-                                                    result.controls, result.is_sample, &degradation);
+    path_constraints_json = CheckPathConstraintRows(
+        constraints, result.times, result.states, result.controls, result.is_sample, &degradation);
   }
   const RunStatus status = ClassifyRun(result.ok, degradation);
   summary["status"] = RunStatusName(status);
@@ -214,11 +219,13 @@ RunReport RunScenario(const Scenario& scenario, const RunOptions& options) {
   summary["t_reached"] = result.times.empty() ? sim_options.t0 : result.times.back();
   summary["samples"] = result.num_samples;
   summary["rows"] = result.times.size();
-  summary["integrator"] = {{"steps", result.num_steps}, {"rejected_steps", result.num_rejected_steps}};
+  summary["integrator"] = {{"steps", result.num_steps},
+                           {"rejected_steps", result.num_rejected_steps}};
   summary["simulation_wall_s"] = result.wall_s;
   summary["wall_s"] = wall_s;
   summary["real_time_factor"] =
-      result.wall_s > 0 ? (summary["t_reached"].get<double>() - sim_options.t0) / result.wall_s : 0.0;
+      result.wall_s > 0 ? (summary["t_reached"].get<double>() - sim_options.t0) / result.wall_s
+                        : 0.0;
   if (!result.states.empty())
     summary["final_state"] = NamedVector(plant->state_names(), result.states.back());
   nlohmann::ordered_json solves_json;
@@ -227,7 +234,8 @@ RunReport RunScenario(const Scenario& scenario, const RunOptions& options) {
     summary["solves"] = solves_json;
     out.WriteFile("solves.csv", SolvesCsv(*solves));
   }
-  if (const auto* plans = controller ? controller->plan_records() : nullptr) out.WriteFile("plans.csv", PlansCsv(*plant, *plans));
+  if (const auto* plans = controller ? controller->plan_records() : nullptr)
+    out.WriteFile("plans.csv", PlansCsv(*plant, *plans));
   std::map<std::string, double> rmse;
   if (reference) {
     rmse = TrackingRmse(*plant, *reference, result);

@@ -11,9 +11,12 @@ namespace nmpc {
 
 const char* RunStatusName(RunStatus status) {
   switch (status) {
-    case RunStatus::kOk: return "ok";
-    case RunStatus::kDegraded: return "degraded";
-    case RunStatus::kFailed: return "failed";
+    case RunStatus::kOk:
+      return "ok";
+    case RunStatus::kDegraded:
+      return "degraded";
+    case RunStatus::kFailed:
+      return "failed";
   }
   return "failed";
 }
@@ -153,7 +156,8 @@ nlohmann::ordered_json CheckPathConstraintRows(const PathConstraints& constraint
       worst[static_cast<std::size_t>(i)] = std::max(worst[static_cast<std::size_t>(i)], e);
       const double bound = g(i) < spec.lower ? spec.lower : spec.upper;
       if (!(e > kBoundTolerance * (1.0 + std::abs(bound)))) continue;
-      if (std::isnan(first[static_cast<std::size_t>(i)])) first[static_cast<std::size_t>(i)] = times[row];
+      if (std::isnan(first[static_cast<std::size_t>(i)]))
+        first[static_cast<std::size_t>(i)] = times[row];
       if (!spec.soft) hard_row = true;
     }
     if (hard_row && d->path_constraint_violation_rows++ == 0)

@@ -39,11 +39,11 @@ inline constexpr double kBoundTolerance = 1e-6;
 struct Degradation {
   static constexpr double kNever = std::numeric_limits<double>::quiet_NaN();
 
-  int solves = 0;                       ///< solves recorded
-  int failed_solves = 0;                ///< solves that did not succeed
-  double first_failed_solve_t = kNever; ///< s
-  int fallbacks = 0;                    ///< samples whose control came from the fallback
-  double first_fallback_t = kNever;     ///< s
+  int solves = 0;                        ///< solves recorded
+  int failed_solves = 0;                 ///< solves that did not succeed
+  double first_failed_solve_t = kNever;  ///< s
+  int fallbacks = 0;                     ///< samples whose control came from the fallback
+  double first_fallback_t = kNever;      ///< s
   /// Failed solves whose feasible last iterate was applied (on_failure:
   /// use_iterate); each is also one of failed_solves, none is a fallback.
   int iterates_used = 0;

@@ -85,9 +85,11 @@ nlohmann::ordered_json PlantParametersJson(const Plant& plant) {
   return j;
 }
 
-nlohmann::ordered_json NamedVector(const std::vector<std::string>& names, const Eigen::VectorXd& v) {
+nlohmann::ordered_json NamedVector(const std::vector<std::string>& names,
+                                   const Eigen::VectorXd& v) {
   nlohmann::ordered_json j = nlohmann::ordered_json::object();
-  for (size_t i = 0; i < names.size() && static_cast<Eigen::Index>(i) < v.size(); ++i) j[names[i]] = v(i);
+  for (size_t i = 0; i < names.size() && static_cast<Eigen::Index>(i) < v.size(); ++i)
+    j[names[i]] = v(i);
   return j;
 }
 

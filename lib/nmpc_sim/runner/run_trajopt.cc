@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <limits>
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -11,10 +11,10 @@
 #include "nmpc_sim/controllers/open_loop_controller.h"
 #include "nmpc_sim/io/atomic_output.h"
 #include "nmpc_sim/io/result_writers.h"
-#include "nmpc_sim/runner/control_saturation.h"
 #include "nmpc_sim/ocp/transcription_registry.h"
 #include "nmpc_sim/references/nominal_trajectory.h"
 #include "nmpc_sim/references/table_reference.h"
+#include "nmpc_sim/runner/control_saturation.h"
 #include "nmpc_sim/runner/run_summary.h"
 #include "nmpc_sim/runner/scenario_objects.h"
 #include "nmpc_sim/runner/solver_options.h"
@@ -32,9 +32,9 @@ namespace {
 using Json = nlohmann::ordered_json;
 
 // Rows of a guess at the knot times (K x n).
-Eigen::MatrixXd GuessRows(const Scenario& scenario, const GuessSpec& g, const Eigen::VectorXd& times,
-                          int n, const Eigen::VectorXd& start, const Eigen::VectorXd& goal,
-                          const std::vector<std::string>& names) {
+Eigen::MatrixXd GuessRows(const Scenario& scenario, const GuessSpec& g,
+                          const Eigen::VectorXd& times, int n, const Eigen::VectorXd& start,
+                          const Eigen::VectorXd& goal, const std::vector<std::string>& names) {
   const Eigen::Index K = times.size();
   Eigen::MatrixXd rows = Eigen::MatrixXd::Zero(K, n);
   const double t0 = times(0), t1 = times(K - 1);
@@ -62,7 +62,8 @@ Eigen::MatrixXd GuessRows(const Scenario& scenario, const GuessSpec& g, const Ei
       int col = -1;
       for (size_t c = 0; c < table.header.size(); ++c)
         if (table.header[c] == names[j]) col = static_cast<int>(c);
-      if (col < 0) throw std::invalid_argument("guess table " + g.file + " has no column " + names[j]);
+      if (col < 0)
+        throw std::invalid_argument("guess table " + g.file + " has no column " + names[j]);
       values.col(j) = table.rows.col(col);
     }
     for (Eigen::Index k = 0; k < K; ++k) {
@@ -203,7 +204,8 @@ RunReport RunTrajopt(const Scenario& scenario, const RunOptions& options) {
   if (reference && reference->has_control()) {
     SampleControls(*reference, t0, problem.dt, control_rows - 1, &U_ref);
   }
-  if (spec.x_goal.is_set || !(reference && reference->has_state())) X_ref.row(spec.N) = x_goal.transpose();
+  if (spec.x_goal.is_set || !(reference && reference->has_state()))
+    X_ref.row(spec.N) = x_goal.transpose();
   if (spec.u_goal.is_set || !(reference && reference->has_control()))
     U_ref.row(control_rows - 1) = u_goal.transpose();
   transcription->SetProblemData(t0, x0, X_ref, U_ref);
@@ -271,9 +273,11 @@ RunReport RunTrajopt(const Scenario& scenario, const RunOptions& options) {
   if (qp_iterations >= 0) summary["solve"]["qp_iterations"] = qp_iterations;
   if (!sqp_message.empty()) summary["solve"]["message"] = sqp_message;
   if (spec.terminal_state_constraint)
-    summary["solve"]["terminal_state_error"] = (X.row(spec.N).transpose() - x_goal).cwiseAbs().maxCoeff();
+    summary["solve"]["terminal_state_error"] =
+        (X.row(spec.N).transpose() - x_goal).cwiseAbs().maxCoeff();
   if (spec.terminal_control_constraint)
-    summary["solve"]["terminal_control_error"] = (U.row(spec.N).transpose() - u_goal).cwiseAbs().maxCoeff();
+    summary["solve"]["terminal_control_error"] =
+        (U.row(spec.N).transpose() - u_goal).cwiseAbs().maxCoeff();
   out.WriteFile("plan.csv", PlanCsv(*plant, knot_times, X, U));
 
   // Replays.
@@ -291,11 +295,11 @@ RunReport RunTrajopt(const Scenario& scenario, const RunOptions& options) {
   // shooting hold u_k over [t_k, t_k+1) (their RK4 intervals), and so does
   // Hermite-Simpson with control_hold: zero_order; Hermite-Simpson's default
   // interpolates linearly. The replays and the LQR's nominal use it.
-  const NominalControl control =
-      CapabilitiesOf(spec.method) && CapabilitiesOf(spec.method)->linear_controls &&
-              spec.control_hold != "zero_order"
-          ? NominalControl::kLinear
-          : NominalControl::kZeroOrder;
+  const NominalControl control = CapabilitiesOf(spec.method) &&
+                                         CapabilitiesOf(spec.method)->linear_controls &&
+                                         spec.control_hold != "zero_order"
+                                     ? NominalControl::kLinear
+                                     : NominalControl::kZeroOrder;
   summary["control_parameterisation"] = NominalControlName(control);
   const NominalInterpolation interpolation =
       ParseNominalInterpolation(scenario.replay.lqr.nominal_interpolation);
@@ -335,7 +339,8 @@ RunReport RunTrajopt(const Scenario& scenario, const RunOptions& options) {
       us.push_back(U.row(k).transpose());
       with_control.push_back(k < plan_control_rows);
     }
-    summary["path_constraints"] = CheckPathConstraintRows(*path, times, xs, us, with_control, &degradation);
+    summary["path_constraints"] =
+        CheckPathConstraintRows(*path, times, xs, us, with_control, &degradation);
   }
   auto replay_path = [&](const SimulationResult& r, Json* replay) {
     if (!path) return;
@@ -386,8 +391,11 @@ RunReport RunTrajopt(const Scenario& scenario, const RunOptions& options) {
   summary["status"] = RunStatusName(status);
   summary["degradation"] = degradation.ToJson();
   if (!solve.success) summary["message"] = "trajectory optimisation failed: " + solve.status;
-  else if (!replays_ok) summary["message"] = "the stabilized replay failed: " + replays["stabilized"].value("message", "");
-  summary["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  else if (!replays_ok)
+    summary["message"] =
+        "the stabilized replay failed: " + replays["stabilized"].value("message", "");
+  summary["wall_s"] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   out.WriteFile("summary.json", summary.dump(2) + "\n");
   out.WriteFile("scenario.resolved.yaml", WriteScenarioYaml(ResolvedForRerun(scenario)));
   out.Commit();
@@ -397,12 +405,12 @@ RunReport RunTrajopt(const Scenario& scenario, const RunOptions& options) {
   report.status = status;
   report.output_dir = out.target();
   report.message = summary.value("message", "");
-  report.brief = fmt::format("{}: {}{} ({} iterations, {:.1f} ms){}", scenario.name,
-                             status == RunStatus::kOk         ? ""
-                             : status == RunStatus::kDegraded ? "DEGRADED, "
-                                                              : "FAILED, ",
-                             solve.status, solve.iterations, 1e3 * solve.solve_wall_s,
-                             brief_replays);
+  report.brief =
+      fmt::format("{}: {}{} ({} iterations, {:.1f} ms){}", scenario.name,
+                  status == RunStatus::kOk         ? ""
+                  : status == RunStatus::kDegraded ? "DEGRADED, "
+                                                   : "FAILED, ",
+                  solve.status, solve.iterations, 1e3 * solve.solve_wall_s, brief_replays);
   if (degradation.any()) report.brief += " — " + degradation.Brief();
   return report;
 }

@@ -35,7 +35,8 @@ namespace nmpc {
 /// state (the EKF's default initial estimate).
 SampledLoopOptions MakeSampledLoopOptions(const Scenario& scenario, const Plant& model,
                                           const Eigen::VectorXd& x0,
-                                          const SimulatorOptions& sim_options, double sample_period);
+                                          const SimulatorOptions& sim_options,
+                                          double sample_period);
 
 /// `controller` wrapped in a SampledLoop when the scenario asks for one;
 /// otherwise returned unchanged. `model` must outlive the result.

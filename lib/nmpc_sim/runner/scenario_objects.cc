@@ -5,13 +5,13 @@
 #include <stdexcept>
 
 #include "nmpc_sim/controllers/finite_horizon_lqr_controller.h"
-#include "nmpc_sim/runner/solver_options.h"
 #include "nmpc_sim/models/autodiff_plant.h"
 #include "nmpc_sim/models/plant_factory.h"
 #include "nmpc_sim/models/quadcopter.h"
 #include "nmpc_sim/references/constant_reference.h"
 #include "nmpc_sim/references/flatness_reference.h"
 #include "nmpc_sim/references/table_reference.h"
+#include "nmpc_sim/runner/solver_options.h"
 #include "nmpc_sim/scenario/controller_registry.h"
 #include "nmpc_sim/scenario/scenario_plant.h"
 #include "nmpc_sim/scenario/scenario_validate.h"
@@ -31,8 +31,8 @@ std::shared_ptr<const DisturbedPlant> BuildDisturbedPlant(const Scenario& scenar
     const DisturbanceSpec& spec = scenario.disturbances[i];
     Disturbance d;
     if (!FindDisturbanceTarget(spec.on, plant->state_names(), plant->control_names(), &d))
-      throw std::invalid_argument("disturbances[" + std::to_string(i) + "].on: no state or control '" +
-                                  spec.on + "'");
+      throw std::invalid_argument("disturbances[" + std::to_string(i) +
+                                  "].on: no state or control '" + spec.on + "'");
     d.value = spec.value;
     d.at = spec.at;
     d.amplitude = spec.amplitude;
@@ -115,7 +115,8 @@ std::shared_ptr<const Reference> MakeTableReference(const std::string& file, con
       }
   }
   if ((found_states != 0 && found_states != nx) || (found_controls != 0 && found_controls != nu))
-    throw std::invalid_argument(file + ": expected all state columns or none and all control "
+    throw std::invalid_argument(file +
+                                ": expected all state columns or none and all control "
                                 "columns or none");
   return std::make_shared<TableReference>(nx, nu, table.rows.col(0),
                                           found_states ? states : Eigen::MatrixXd(),
@@ -129,8 +130,7 @@ double Interpolate(const Eigen::VectorXd& times, const Eigen::VectorXd& values, 
   const Eigen::Index K = times.size();
   if (K == 1 || !(t > times(0))) return values(0);
   if (t >= times(K - 1)) return values(K - 1);
-  const Eigen::Index k =
-      std::upper_bound(times.data(), times.data() + K, t) - times.data() - 1;
+  const Eigen::Index k = std::upper_bound(times.data(), times.data() + K, t) - times.data() - 1;
   const double r = (t - times(k)) / (times(k + 1) - times(k));
   return (1 - r) * values(k) + r * values(k + 1);
 }
@@ -244,7 +244,8 @@ std::unique_ptr<Controller> MakeFiniteHorizonLqr(std::shared_ptr<const Plant> pl
   FiniteHorizonLqrOptions options;
   options.relative_tolerance = spec.rtol;
   options.absolute_tolerance = spec.atol;
-  return std::make_unique<FiniteHorizonLqrController>(std::move(plant), std::move(problem), options);
+  return std::make_unique<FiniteHorizonLqrController>(std::move(plant), std::move(problem),
+                                                      options);
 }
 
 std::unique_ptr<Controller> BuildController(const Scenario& scenario, const Plant& plant,

@@ -1,10 +1,10 @@
 #pragma once
 // Scenario Ipopt and OCP sections -> library option structs.
 
-#include <stdexcept>
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <stdexcept>
 #include <vector>
 
 #include "nmpc_sim/ocp/optimal_control_problem.h"
@@ -81,7 +81,8 @@ OptimalControlProblem MakeOptimalControlProblem(const Spec& spec, const Plant& p
   problem.R = spec.R.Resolve(nu);
   if (spec.R_du.is_set) problem.R_du = spec.R_du.Resolve(nu);
   const std::vector<PathConstraintSpec> path = MakePathConstraintSpecs(spec, nx);
-  if (!path.empty()) problem.path_constraints = std::make_shared<const PathConstraints>(path, plant);
+  if (!path.empty())
+    problem.path_constraints = std::make_shared<const PathConstraints>(path, plant);
   if (!spec.x_bounds_soft) {  // soft bounds are path constraints instead
     problem.x_lower = spec.x_lower.Resolve(nx, -std::numeric_limits<double>::infinity());
     problem.x_upper = spec.x_upper.Resolve(nx, std::numeric_limits<double>::infinity());

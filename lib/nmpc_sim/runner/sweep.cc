@@ -20,8 +20,8 @@
 #include <unistd.h>
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
+#include <nlohmann/json.hpp>
 
 #include "nmpc_sim/io/atomic_output.h"
 #include "nmpc_sim/io/result_writers.h"
@@ -112,7 +112,8 @@ std::vector<std::string> ValuesOfSequence(const YAML::Node& seq, const std::stri
                                               element.Mark().column + 1));
     out.push_back(FlowText(element));
   }
-  if (out.empty()) throw std::invalid_argument("--grid " + argument + ": " + where + ": empty list");
+  if (out.empty())
+    throw std::invalid_argument("--grid " + argument + ": " + where + ": empty list");
   return out;
 }
 
@@ -130,7 +131,8 @@ std::optional<Decimal> ParseDecimal(const std::string& text) {
   std::string digits;
   int scale = 0;
   bool integer = true, any = false;
-  for (; i < text.size() && std::isdigit(static_cast<unsigned char>(text[i])); ++i) digits += text[i], any = true;
+  for (; i < text.size() && std::isdigit(static_cast<unsigned char>(text[i])); ++i)
+    digits += text[i], any = true;
   if (i < text.size() && text[i] == '.') {
     integer = false;
     for (++i; i < text.size() && std::isdigit(static_cast<unsigned char>(text[i])); ++i)
@@ -143,7 +145,8 @@ std::optional<Decimal> ParseDecimal(const std::string& text) {
     bool neg_exp = false;
     if (i < text.size() && (text[i] == '+' || text[i] == '-')) neg_exp = text[i++] == '-';
     std::string exp;
-    for (; i < text.size() && std::isdigit(static_cast<unsigned char>(text[i])); ++i) exp += text[i];
+    for (; i < text.size() && std::isdigit(static_cast<unsigned char>(text[i])); ++i)
+      exp += text[i];
     if (exp.empty() || exp.size() > 3) return std::nullopt;
     scale += neg_exp ? std::stoi(exp) : -std::stoi(exp);
   }
@@ -165,7 +168,8 @@ std::optional<Decimal> ParseDecimal(const std::string& text) {
 long long Rescale(const Decimal& d, int scale, const std::string& what) {
   __int128 m = d.mantissa;
   for (int s = d.scale; s < scale; ++s) m *= 10;
-  if (m > std::numeric_limits<long long>::max() / 4 || m < -std::numeric_limits<long long>::max() / 4)
+  if (m > std::numeric_limits<long long>::max() / 4 ||
+      m < -std::numeric_limits<long long>::max() / 4)
     throw std::invalid_argument(what + ": too many digits for an exact range");
   return static_cast<long long>(m);
 }
@@ -216,7 +220,9 @@ bool Overlap(const std::string& a, const std::string& b) {
   return a == b || inside(a, b) || inside(b, a);
 }
 
-std::string Absolute(const std::string& path) { return fs::absolute(path).lexically_normal().string(); }
+std::string Absolute(const std::string& path) {
+  return fs::absolute(path).lexically_normal().string();
+}
 
 Json PlanJson(const SweepPlan& plan) {
   Json j;
@@ -230,17 +236,20 @@ Json PlanJson(const SweepPlan& plan) {
   if (plan.sampling.samples > 0) {
     Json varies = Json::array();
     for (const auto& v : plan.sampling.varies)
-      varies.push_back({{"path", v.path}, {"argument", v.argument}, {"distribution", v.DistributionText()}});
+      varies.push_back(
+          {{"path", v.path}, {"argument", v.argument}, {"distribution", v.DistributionText()}});
     const bool derived = std::any_of(plan.points.begin(), plan.points.end(),
                                      [](const SweepPoint& p) { return !p.seed.empty(); });
-    j["sampling"] = {{"samples", plan.sampling.samples},
-                     {"seed", plan.sampling.seed},
-                     {"varies", varies},
-                     {"draws", "sample i of KEY: the first number of RandomStream(seed, \"sample <i>: "
-                               "<KEY>\")"},
-                     {"simulation_seed", derived ? "derived: the top 31 bits of the first output of "
-                                                   "RandomStream(seed, \"sample <i>: simulation.seed\")"
-                                                 : "given by --set or --grid"}};
+    j["sampling"] = {
+        {"samples", plan.sampling.samples},
+        {"seed", plan.sampling.seed},
+        {"varies", varies},
+        {"draws",
+         "sample i of KEY: the first number of RandomStream(seed, \"sample <i>: "
+         "<KEY>\")"},
+        {"simulation_seed", derived ? "derived: the top 31 bits of the first output of "
+                                      "RandomStream(seed, \"sample <i>: simulation.seed\")"
+                                    : "given by --set or --grid"}};
   }
   j["points"] = Json::array();
   for (const auto& p : plan.points) {
@@ -257,7 +266,9 @@ Json PlanJson(const SweepPlan& plan) {
 }
 
 // "ok", "degraded" or "failed" from an exit code.
-std::string ClassOfExitCode(int code) { return code == 0 ? "ok" : code == 3 ? "degraded" : "failed"; }
+std::string ClassOfExitCode(int code) {
+  return code == 0 ? "ok" : code == 3 ? "degraded" : "failed";
+}
 
 int Rank(const std::string& cls) { return cls == "ok" ? 0 : cls == "degraded" ? 1 : 2; }
 
@@ -319,7 +330,8 @@ void CheckInputsOutside(const SweepPlan& plan) {
     const fs::path f = fs::weakly_canonical(fs::absolute(file), ec);
     if (!ec && std::mismatch(dir.begin(), dir.end(), f.begin(), f.end()).first == dir.end())
       throw std::invalid_argument(what + " '" + file + "' lies inside the sweep directory '" +
-                                  plan.output_dir + "', which the sweep replaces: move it out first");
+                                  plan.output_dir +
+                                  "', which the sweep replaces: move it out first");
   };
   check(plan.scenario_path, "the scenario");
   for (const auto& g : plan.grids)
@@ -364,8 +376,8 @@ std::vector<std::string> ExpandRange(const std::string& start, const std::string
     throw std::invalid_argument(what + ": the step " + step + " points away from the stop " + stop);
   const unsigned long long count = static_cast<unsigned long long>((m1 - m0) / dm) + 1;
   if (count > max_points)
-    throw std::invalid_argument(
-        fmt::format("{}: the range has {} values, more than the limit of {}", what, count, max_points));
+    throw std::invalid_argument(fmt::format(
+        "{}: the range has {} values, more than the limit of {}", what, count, max_points));
   std::vector<std::string> out;
   for (unsigned long long k = 0; k < count; ++k)
     out.push_back(DecimalText(m0 + static_cast<long long>(k) * dm, scale, integer));
@@ -377,15 +389,18 @@ namespace {
 SweepGrid ParseSweepGridUnchecked(const std::string& text) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
-    throw std::invalid_argument("--grid expects key.path=VALUES (v1,v2,... or start:step:stop or "
-                                "@file.yaml), found '" + text + "'");
+    throw std::invalid_argument(
+        "--grid expects key.path=VALUES (v1,v2,... or start:step:stop or "
+        "@file.yaml), found '" +
+        text + "'");
   SweepGrid g;
   g.argument = text;
   // The key path follows --set's rules.
   try {
     g.path = ParseOverride(text.substr(0, eq) + "=0").path;
   } catch (const std::invalid_argument&) {
-    throw std::invalid_argument("--grid " + text + ": malformed key path '" + text.substr(0, eq) + "'");
+    throw std::invalid_argument("--grid " + text + ": malformed key path '" + text.substr(0, eq) +
+                                "'");
   }
   const std::string values = text.substr(eq + 1);
   if (values.front() == '@') {
@@ -394,14 +409,14 @@ SweepGrid ParseSweepGridUnchecked(const std::string& text) {
     if (!fs::is_regular_file(file, ec))
       throw std::invalid_argument("--grid " + text + ": '" + file + "' is not a readable file");
     if (fs::file_size(file, ec) > kMaxGridFileBytes)
-      throw std::invalid_argument(fmt::format("--grid {}: '{}' is larger than {} bytes", text, file,
-                                              kMaxGridFileBytes));
+      throw std::invalid_argument(
+          fmt::format("--grid {}: '{}' is larger than {} bytes", text, file, kMaxGridFileBytes));
     YAML::Node root;
     try {
       root = YAML::LoadFile(file);
     } catch (const YAML::Exception& e) {
-      throw std::invalid_argument(fmt::format("--grid {}: {}:{}:{}: {}", text, file, e.mark.line + 1,
-                                              e.mark.column + 1, e.msg));
+      throw std::invalid_argument(fmt::format("--grid {}: {}:{}:{}: {}", text, file,
+                                              e.mark.line + 1, e.mark.column + 1, e.msg));
     }
     if (!root.IsSequence())
       throw std::invalid_argument("--grid " + text + ": " + file +
@@ -466,7 +481,8 @@ struct Origin {
 };
 
 std::vector<ScenarioIssue> Attributed(std::vector<ScenarioIssue> issues,
-                                      const std::vector<Origin>& origins, const std::string& suffix) {
+                                      const std::vector<Origin>& origins,
+                                      const std::string& suffix) {
   for (auto& i : issues) {
     for (const auto& o : origins) {
       const std::string from = "(from --set " + o.path + "=" + o.value + ")";
@@ -515,7 +531,8 @@ SweepPlan MakeSweepPlan(const std::string& scenario_path, const std::string& out
   if (grids.empty() && !sampled)
     throw std::invalid_argument("a sweep needs at least one --grid, or --samples");
   if (sampling.samples < 0 || sampling.samples > 100000)
-    throw std::invalid_argument(fmt::format("--samples {}: expected 1 to 100000", sampling.samples));
+    throw std::invalid_argument(
+        fmt::format("--samples {}: expected 1 to 100000", sampling.samples));
   for (size_t a = 0; a < grids.size(); ++a) {
     for (size_t b = a + 1; b < grids.size(); ++b)
       if (Overlap(grids[a].path, grids[b].path))
@@ -531,7 +548,8 @@ SweepPlan MakeSweepPlan(const std::string& scenario_path, const std::string& out
     const SweepVary& v = sampling.varies[a];
     const std::string arg = "--vary '" + v.argument + "'";
     if (Overlap(v.path, kSeedKey))
-      throw std::invalid_argument(arg + ": simulation.seed is derived per sample from --seed; "
+      throw std::invalid_argument(arg +
+                                  ": simulation.seed is derived per sample from --seed; "
                                   "fix it for every point with --set simulation.seed=N instead");
     for (size_t b = a + 1; b < sampling.varies.size(); ++b)
       if (Overlap(v.path, sampling.varies[b].path))
@@ -542,7 +560,8 @@ SweepPlan MakeSweepPlan(const std::string& scenario_path, const std::string& out
         throw std::invalid_argument(arg + " and --grid " + g.argument + " set the same key");
     for (const auto& o : base_overrides)
       if (Overlap(v.path, o.path))
-        throw std::invalid_argument(arg + " and --set " + o.path + "=" + o.value + " set the same key");
+        throw std::invalid_argument(arg + " and --set " + o.path + "=" + o.value +
+                                    " set the same key");
   }
   // The seed is derived unless the user gives it.
   bool seed_given = false;
@@ -559,8 +578,9 @@ SweepPlan MakeSweepPlan(const std::string& scenario_path, const std::string& out
   }
   const size_t per_grid_point = sampled ? static_cast<size_t>(sampling.samples) : 1;
   if (grid_points * per_grid_point > 100000)
-    throw std::invalid_argument(fmt::format(
-        "{} grid points x {} samples make more than 100000 sweep points", grid_points, per_grid_point));
+    throw std::invalid_argument(
+        fmt::format("{} grid points x {} samples make more than 100000 sweep points", grid_points,
+                    per_grid_point));
 
   std::vector<size_t> index(grids.size(), 0);
   for (size_t p = 0; p < grid_points; ++p) {
@@ -596,7 +616,8 @@ SweepPlan MakeSweepPlan(const std::string& scenario_path, const std::string& out
           from.push_back({v.path, text,
                           "from --vary '" + v.argument + "', " +
                               (k == which ? what : CentreWord(v)) + " " + text +
-                              ": a distribution's centre, a uniform's ends and every choice must be valid values"});
+                              ": a distribution's centre, a uniform's ends and every choice must "
+                              "be valid values"});
         }
         if (derive_seed) o.push_back({kSeedKey, std::to_string(SampleSeed(sampling.seed, 0))});
         if (auto issues = IssuesOf(scenario_path, o); !issues.empty()) {
@@ -605,12 +626,14 @@ SweepPlan MakeSweepPlan(const std::string& scenario_path, const std::string& out
           // values of the distributions it was found at.
           std::string tried;
           for (size_t k = 0; k < sampling.varies.size(); ++k)
-            tried += std::string(tried.empty() ? "" : ", ") + "--vary '" + sampling.varies[k].argument +
-                     "' at " + (k == which ? what : CentreWord(sampling.varies[k])) + " " +
+            tried += std::string(tried.empty() ? "" : ", ") + "--vary '" +
+                     sampling.varies[k].argument + "' at " +
+                     (k == which ? what : CentreWord(sampling.varies[k])) + " " +
                      ExactDecimal(k == which ? value : sampling.varies[k].Centre());
           for (auto& i : issues) {
             if (i.message.find("from --vary") == std::string::npos)
-              i.message += " [with " + tried + "; a distribution's centre, a uniform's ends "
+              i.message += " [with " + tried +
+                           "; a distribution's centre, a uniform's ends "
                            "and every choice must be valid values]";
             if (!grids.empty()) i.message += " [grid point " + grid_point_label + "]";
           }
@@ -630,8 +653,8 @@ SweepPlan MakeSweepPlan(const std::string& scenario_path, const std::string& out
         for (const auto& issue : IssuesOf(scenario_path, o))
           if (issue.path == sampling.varies[k].path &&
               issue.message.find("expected an integer") != std::string::npos)
-            throw std::invalid_argument("--vary '" + sampling.varies[k].argument + "': " +
-                                        sampling.varies[k].path +
+            throw std::invalid_argument("--vary '" + sampling.varies[k].argument +
+                                        "': " + sampling.varies[k].path +
                                         " takes integers, and normal/uniform draw real numbers: "
                                         "use choice(...) or --grid instead");
       }
@@ -647,9 +670,9 @@ SweepPlan MakeSweepPlan(const std::string& scenario_path, const std::string& out
       for (size_t i = 0; i < per_grid_point; ++i) {
         SweepPoint point = base;
         point.sample = static_cast<int>(i);
-        point.label = grids.empty() ? fmt::format("p{:03d}", i)
-                                    : fmt::format("p{:03d}{}_s{:03d}", p * per_grid_point + i,
-                                                  grid_label, i);
+        point.label = grids.empty()
+                          ? fmt::format("p{:03d}", i)
+                          : fmt::format("p{:03d}{}_s{:03d}", p * per_grid_point + i, grid_label, i);
         std::vector<Origin> from = origins;
         for (const auto& v : sampling.varies) {
           const std::string text = ExactDecimal(DrawSweepValue(v, sampling.seed, i));
@@ -682,8 +705,13 @@ SweepPlan MakeSweepPlan(const std::string& scenario_path, const std::string& out
 std::vector<std::string> PointCommand(const std::string& executable, const SweepPlan& plan,
                                       const SweepPoint& point, const std::string& root) {
   // --force: a rerun of an emitted job replaces that point's own results.
-  std::vector<std::string> argv = {Absolute(executable), "run", Absolute(plan.scenario_path),
-                                   "-q", "--force", "-o", Absolute((fs::path(root) / point.label).string())};
+  std::vector<std::string> argv = {Absolute(executable),
+                                   "run",
+                                   Absolute(plan.scenario_path),
+                                   "-q",
+                                   "--force",
+                                   "-o",
+                                   Absolute((fs::path(root) / point.label).string())};
   for (const auto& o : point.overrides) {
     argv.push_back("--set");
     argv.push_back(o.path + "=" + o.value);
@@ -707,7 +735,8 @@ std::string ShellJoin(const std::vector<std::string>& argv) {
     if (!out.empty()) out += ' ';
     bool plain = !a.empty();
     for (char c : a)
-      if (!(std::isalnum(static_cast<unsigned char>(c)) || std::string("-_./=:,+").find(c) != std::string::npos))
+      if (!(std::isalnum(static_cast<unsigned char>(c)) ||
+            std::string("-_./=:,+").find(c) != std::string::npos))
         plain = false;
     if (plain) {
       out += a;
@@ -773,14 +802,16 @@ SweepTally RunSweep(const std::string& executable, const SweepPlan& plan, int jo
       posix_spawn_file_actions_t actions;
       posix_spawn_file_actions_init(&actions);
       const std::string log = (logs / (point.label + ".log")).string();
-      posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                       0644);
       posix_spawn_file_actions_adddup2(&actions, 1, 2);
       pid_t pid = 0;
       const int rc = posix_spawn(&pid, argv_s[0].c_str(), &actions, nullptr, argv.data(), environ);
       posix_spawn_file_actions_destroy(&actions);
       if (rc != 0) {
         for (const auto& [child, unused] : running) WaitFor(child);
-        throw std::runtime_error(fmt::format("cannot start '{}': {}", executable, std::strerror(rc)));
+        throw std::runtime_error(
+            fmt::format("cannot start '{}': {}", executable, std::strerror(rc)));
       }
       running[pid] = next++;
     }
@@ -817,7 +848,8 @@ void EmitSweepJobs(const std::string& executable, const SweepPlan& plan, bool fo
                    const std::string& jobs_file) {
   std::error_code ec;
   const fs::path jobs = fs::absolute(jobs_file).lexically_normal();
-  if (jobs_file.empty() || jobs.filename().empty() || jobs.filename() == "." || jobs.filename() == "..")
+  if (jobs_file.empty() || jobs.filename().empty() || jobs.filename() == "." ||
+      jobs.filename() == "..")
     throw std::invalid_argument("--emit-jobs '" + jobs_file + "': name a file");
   if (fs::exists(fs::symlink_status(jobs, ec))) {
     if (!force)
@@ -831,7 +863,9 @@ void EmitSweepJobs(const std::string& executable, const SweepPlan& plan, bool fo
   const fs::path dir = fs::weakly_canonical(fs::absolute(plan.output_dir), ec);
   const fs::path jobs_parent = fs::weakly_canonical(jobs.parent_path(), ec);
   const bool inside = jobs_parent == dir;
-  if (!inside && std::mismatch(dir.begin(), dir.end(), jobs_parent.begin(), jobs_parent.end()).first == dir.end())
+  if (!inside &&
+      std::mismatch(dir.begin(), dir.end(), jobs_parent.begin(), jobs_parent.end()).first ==
+          dir.end())
     throw std::invalid_argument("--emit-jobs '" + jobs_file +
                                 "': put the jobs file in the sweep directory itself or outside it");
   const std::string name = jobs.filename().string();
@@ -965,9 +999,11 @@ SweepTally CollectSweep(const std::string& output_dir) {
   auto damaged = [&](const std::string& why) {
     return std::runtime_error("'" + (dir / "sweep.json").string() + "' is damaged: " + why);
   };
-  if (!plan["grids"].is_array() || !plan["points"].is_array()) throw damaged("no grids or points list");
+  if (!plan["grids"].is_array() || !plan["points"].is_array())
+    throw damaged("no grids or points list");
   for (const auto& g : plan["grids"])
-    if (!g.is_object() || !g.contains("path") || !g["path"].is_string()) throw damaged("a grid has no path");
+    if (!g.is_object() || !g.contains("path") || !g["path"].is_string())
+      throw damaged("a grid has no path");
   // Sampling: the varied keys, and whether the seed is derived.
   const bool sampled = plan.contains("sampling");
   std::vector<std::string> varied;
@@ -1003,8 +1039,9 @@ SweepTally CollectSweep(const std::string& output_dir) {
   auto text_of = [](const Json& v) { return v.is_string() ? v.get<std::string>() : v.dump(); };
   SweepTally tally;
   for (const auto& p : plan["points"]) {
-    if (!p.is_object() || !p.contains("label") || !p["label"].is_string() || !p.contains("values") ||
-        !p["values"].is_array() || p["values"].size() != plan["grids"].size())
+    if (!p.is_object() || !p.contains("label") || !p["label"].is_string() ||
+        !p.contains("values") || !p["values"].is_array() ||
+        p["values"].size() != plan["grids"].size())
       throw damaged("a point has no label or the wrong number of values");
     Row row;
     row.label = p["label"];
@@ -1040,7 +1077,8 @@ SweepTally CollectSweep(const std::string& output_dir) {
       const Json& st = row.summary["status"];
       const std::string status = st.is_string() ? st.get<std::string>() : "";
       row.cls = status == "ok" || status == "degraded" ? status : "failed";
-      if (row.code && Rank(ClassOfExitCode(*row.code)) > Rank(row.cls)) row.cls = ClassOfExitCode(*row.code);
+      if (row.code && Rank(ClassOfExitCode(*row.code)) > Rank(row.cls))
+        row.cls = ClassOfExitCode(*row.code);
       Count(&tally, row.cls);
       if (row.summary["final_state"].is_object())
         for (const auto& [k, v] : row.summary["final_state"].items()) add_state(k);
@@ -1070,11 +1108,11 @@ SweepTally CollectSweep(const std::string& output_dir) {
     for (const auto& v : varied) header.push_back(v);
     if (seed_column) header.push_back("simulation.seed");
   }
-  for (const char* h : {"status", "exit_code", "samples", "t_reached", "solves", "failures",
-                        "first_failed_solve_t", "fallbacks", "first_fallback_t",
-                        "state_bound_violation_rows", "first_state_bound_violation_t",
-                        "solve_median_s", "solve_p95_s", "solve_max_s", "solve_total_s",
-                        "iterations_mean", "position_rmse_m"})
+  for (const char* h :
+       {"status", "exit_code", "samples", "t_reached", "solves", "failures", "first_failed_solve_t",
+        "fallbacks", "first_fallback_t", "state_bound_violation_rows",
+        "first_state_bound_violation_t", "solve_median_s", "solve_p95_s", "solve_max_s",
+        "solve_total_s", "iterations_mean", "position_rmse_m"})
     header.push_back(h);
   for (const auto& name : states) header.push_back("rmse_" + name);
   header.push_back("wall_s");
@@ -1082,7 +1120,8 @@ SweepTally CollectSweep(const std::string& output_dir) {
   std::vector<std::string> classes;
   // Position RMSE in metres only where the plant has a position (the run
   // writes tracking_rmse.position then); never a mean over mixed units.
-  const bool position_is_state = std::find(states.begin(), states.end(), "position") != states.end();
+  const bool position_is_state =
+      std::find(states.begin(), states.end(), "position") != states.end();
   for (const Row& r : rows) {
     const Json& s = r.summary;
     std::vector<std::string> c = {r.label};
@@ -1137,8 +1176,11 @@ SweepTally CollectSweep(const std::string& output_dir) {
     if (units.contains(name)) rmse_units["rmse_" + name] = units[name];
   plan["rmse_units"] = rmse_units;
   plan["status"] = tally.failed > 0 ? "failed" : tally.degraded > 0 ? "degraded" : "ok";
-  plan["counts"] = {{"points", tally.points}, {"ok", tally.ok},       {"degraded", tally.degraded},
-                    {"failed", tally.failed}, {"missing", tally.missing}};
+  plan["counts"] = {{"points", tally.points},
+                    {"ok", tally.ok},
+                    {"degraded", tally.degraded},
+                    {"failed", tally.failed},
+                    {"missing", tally.missing}};
   if (sampled) {
     plan["counts"]["invalid"] = tally.invalid;
     std::vector<size_t> all(rows.size());

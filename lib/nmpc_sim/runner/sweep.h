@@ -85,13 +85,13 @@ struct SweepSampling {
 };
 
 struct SweepPoint {
-  std::string label;                         ///< directory name, e.g. p003_N-20
-  std::vector<std::string> values;           ///< one per grid, in grid order
-  std::vector<ScenarioOverride> overrides;   ///< base --set, grid values, drawn values, seed
-  int sample = -1;                           ///< the sample index, -1 without sampling
-  std::vector<std::string> drawn;            ///< one per --vary, exact decimal text
-  std::string seed;                          ///< the derived simulation.seed, empty if not derived
-  std::string invalid;                       ///< a drawn point's validation message; not run
+  std::string label;                        ///< directory name, e.g. p003_N-20
+  std::vector<std::string> values;          ///< one per grid, in grid order
+  std::vector<ScenarioOverride> overrides;  ///< base --set, grid values, drawn values, seed
+  int sample = -1;                          ///< the sample index, -1 without sampling
+  std::vector<std::string> drawn;           ///< one per --vary, exact decimal text
+  std::string seed;                         ///< the derived simulation.seed, empty if not derived
+  std::string invalid;                      ///< a drawn point's validation message; not run
 };
 
 struct SweepPlan {

@@ -49,8 +49,7 @@ SweepVary ParseSweepVary(const std::string& text) {
   const std::string expected =
       "expected KEY=normal(mean, std), KEY=uniform(a, b) or KEY=choice(v1, v2, ...)";
   const auto eq = text.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw std::invalid_argument(where + ": " + expected);
+  if (eq == std::string::npos || eq == 0) throw std::invalid_argument(where + ": " + expected);
   SweepVary v;
   v.argument = text;
   try {  // the key path follows --set's rules
@@ -80,7 +79,8 @@ SweepVary ParseSweepVary(const std::string& text) {
   std::vector<std::string> args;
   for (std::string::size_type begin = 0;;) {
     const auto comma = inner.find(',', begin);
-    args.push_back(Trim(inner.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin)));
+    args.push_back(
+        Trim(inner.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin)));
     if (comma == std::string::npos) break;
     begin = comma + 1;
   }

@@ -35,12 +35,12 @@ namespace nmpc {
 
 struct SweepVary {
   enum class Kind { kNormal, kUniform, kChoice };
-  std::string path;      ///< the key path, as ParseOverride reads it
+  std::string path;  ///< the key path, as ParseOverride reads it
   Kind kind = Kind::kNormal;
-  double p1 = 0.0;       ///< normal: mean; uniform: a
-  double p2 = 0.0;       ///< normal: std;  uniform: b
+  double p1 = 0.0;              ///< normal: mean; uniform: a
+  double p2 = 0.0;              ///< normal: std;  uniform: b
   std::vector<double> choices;  ///< choice: the listed values
-  std::string argument;  ///< the --vary argument as given, for messages
+  std::string argument;         ///< the --vary argument as given, for messages
 
   /// The value at the distribution's centre: the mean, (a + b) / 2, or the
   /// first listed value.

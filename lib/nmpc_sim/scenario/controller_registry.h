@@ -69,8 +69,8 @@ struct ControllerRegistration {
   /// Path constraints checked along the closed loop (summary.json).
   std::function<std::vector<ConstraintSpec>(const AnySpec&)> path_constraints;
 
-  std::function<AnySpec()> make_spec;                       ///< the defaults
-  std::function<void(SpecArchive*, AnySpec*)> serialize;    ///< the own keys
+  std::function<AnySpec()> make_spec;                     ///< the defaults
+  std::function<void(SpecArchive*, AnySpec*)> serialize;  ///< the own keys
   std::function<void(AnySpec*, NamedVectors*)> resolve_names;
   /// Makes every file the spec names absolute (a resolved scenario re-runs elsewhere).
   std::function<void(AnySpec*, const AbsolutePathFn&)> absolute_files;
@@ -167,23 +167,19 @@ ControllerRegistration ControllerType<Spec>::Erase() const {
   const std::string n = name;
   if (sample_period)
     r.sample_period = [f = sample_period, n](const AnySpec& s) { return f(Get<Spec>(s, n)); };
-  if (qualifier)
-    r.qualifier = [f = qualifier, n](const AnySpec& s) { return f(Get<Spec>(s, n)); };
+  if (qualifier) r.qualifier = [f = qualifier, n](const AnySpec& s) { return f(Get<Spec>(s, n)); };
   if (method) r.method = [f = method, n](const AnySpec& s) { return f(Get<Spec>(s, n)); };
   if (state_bounds)
     r.state_bounds = [f = state_bounds, n](const AnySpec& s, int nx, Eigen::VectorXd* lo,
                                            Eigen::VectorXd* hi) { f(Get<Spec>(s, n), nx, lo, hi); };
   if (path_constraints)
-    r.path_constraints = [f = path_constraints, n](const AnySpec& s) {
-      return f(Get<Spec>(s, n));
-    };
+    r.path_constraints = [f = path_constraints, n](const AnySpec& s) { return f(Get<Spec>(s, n)); };
   r.make_spec = [] {
     AnySpec s;
     s.emplace<Spec>();
     return s;
   };
-  if (serialize)
-    r.serialize = [f = serialize](SpecArchive* a, AnySpec* s) { f(a, &Get<Spec>(s)); };
+  if (serialize) r.serialize = [f = serialize](SpecArchive* a, AnySpec* s) { f(a, &Get<Spec>(s)); };
   if (resolve_names)
     r.resolve_names = [f = resolve_names](AnySpec* s, NamedVectors* v) { f(&Get<Spec>(s), v); };
   if (absolute_files)

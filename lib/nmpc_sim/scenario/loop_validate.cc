@@ -63,14 +63,15 @@ void CheckSampledLoopKeys(const Scenario& s, const std::vector<std::string>& nam
   if (!SampledLoopRequested(s)) return;
   const int nx = static_cast<int>(names.size());
   // Where the request is written: the first of the keys that asks for it.
-  const std::string asked = s.measurement               ? "measurement"
-                            : s.estimator               ? "estimator"
+  const std::string asked = s.measurement                              ? "measurement"
+                            : s.estimator                              ? "estimator"
                             : s.controller && s.controller->delay != 0 ? "controller.delay"
                                                                        : "controller.u_rate_max";
   const double dt = ControllerSamplePeriod(s);
   if (s.trajopt && !s.controller) {
-    error(asked, "applies to a run's sampled controller; a trajopt has none (its replays see "
-                 "the exact state); remove it");
+    error(asked,
+          "applies to a run's sampled controller; a trajopt has none (its replays see "
+          "the exact state); remove it");
     return;
   }
   const bool sampled_type = s.controller && IsSampled(*s.controller);
@@ -90,9 +91,8 @@ void CheckSampledLoopKeys(const Scenario& s, const std::vector<std::string>& nam
               fmt::format("expected a scalar or {} numbers (one per control), found {}", nu,
                           c.u_rate_max.values.size()));
       else if (!(c.u_rate_max.values.array() > 0).all())
-        error("controller.u_rate_max",
-              fmt::format("expected rates > 0 (.inf = none), found {}",
-                          c.u_rate_max.values.minCoeff()));
+        error("controller.u_rate_max", fmt::format("expected rates > 0 (.inf = none), found {}",
+                                                   c.u_rate_max.values.minCoeff()));
     }
   }
   if (nx == 0) return;
@@ -132,16 +132,17 @@ void CheckSampledLoopKeys(const Scenario& s, const std::vector<std::string>& nam
       } else if (!m.noise_std.values.allFinite() || !(m.noise_std.values.array() >= 0).all()) {
         error("measurement.noise_std",
               fmt::format("expected finite standard deviations >= 0, found {}",
-                          !m.noise_std.values.allFinite() ? "an infinite value"
-                                                          : fmt::format("{}", m.noise_std.values.minCoeff())));
+                          !m.noise_std.values.allFinite()
+                              ? "an infinite value"
+                              : fmt::format("{}", m.noise_std.values.minCoeff())));
         measured_ok = false;
       } else if (n == 1 || n == nm) {
         noise = m.noise_std.Resolve(nm, 0.0);
       }
     }
     if (!(m.rate >= 0) || !std::isfinite(m.rate)) {
-      error("measurement.rate", fmt::format("expected a finite rate >= 0 (0 = every sample), found {}",
-                                            m.rate));
+      error("measurement.rate",
+            fmt::format("expected a finite rate >= 0 (0 = every sample), found {}", m.rate));
     } else if (m.rate > 0 && dt > 0 && MeasurementEvery(m.rate, dt) == 0) {
       error("measurement.rate",
             fmt::format("expected a rate whose period 1/rate is an integer multiple of the "
@@ -159,16 +160,18 @@ void CheckSampledLoopKeys(const Scenario& s, const std::vector<std::string>& nam
   if (e.type == "none" && nm < nx) {
     std::vector<std::string> left;
     for (int i = 0; i < nx; ++i)
-      if (std::find(measured.begin(), measured.end(), i) == measured.end()) left.push_back(names[i]);
+      if (std::find(measured.begin(), measured.end(), i) == measured.end())
+        left.push_back(names[i]);
     error("estimator.type",
           fmt::format("none: the controller needs the whole state, but measurement.states leaves "
                       "out {} (use ekf, or measure every state)",
                       List(left)));
   }
   if (!ekf) {
-    for (const auto& [key, v] : {std::pair<const char*, const VectorSpec*>{"process_std", &e.process_std},
-                                 {"P0_std", &e.P0_std},
-                                 {"x0", &e.x0}})
+    for (const auto& [key, v] :
+         {std::pair<const char*, const VectorSpec*>{"process_std", &e.process_std},
+          {"P0_std", &e.P0_std},
+          {"x0", &e.x0}})
       if (v->is_set)
         error(std::string("estimator.") + key,
               "not used: there is no EKF (estimator.type resolves to none: every state is "

@@ -134,12 +134,18 @@ class Documenter {
     return "map name: expression";
   }
   static std::string Default(double v) { return ScenarioNumberText(v); }
-  static std::string Default(const std::optional<double>& v) { return v ? ScenarioNumberText(*v) : "none"; }
+  static std::string Default(const std::optional<double>& v) {
+    return v ? ScenarioNumberText(*v) : "none";
+  }
   static std::string Default(int v) { return std::to_string(v); }
   static std::string Default(bool v) { return v ? "true" : "false"; }
   static std::string Default(const std::string& v) { return v.empty() ? "\"\"" : v; }
-  static std::string Default(const VectorSpec& v) { return v.is_set ? ScenarioValueText(v) : "unset"; }
-  static std::string Default(const MatrixSpec& m) { return m.is_set ? ScenarioValueText(m) : "unset"; }
+  static std::string Default(const VectorSpec& v) {
+    return v.is_set ? ScenarioValueText(v) : "unset";
+  }
+  static std::string Default(const MatrixSpec& m) {
+    return m.is_set ? ScenarioValueText(m) : "unset";
+  }
   template <class T>
   static std::string Default(const T&) {
     return "empty";
@@ -187,7 +193,8 @@ std::string ScenarioKeysMarkdown() {
       "controls [unit] |\n|---|---|---|\n";
   for (const auto& type : PlantTypeNames()) {
     const auto plant = MakePlant(type);
-    const auto list = [](const std::vector<std::string>& names, const std::vector<std::string>& units) {
+    const auto list = [](const std::vector<std::string>& names,
+                         const std::vector<std::string>& units) {
       std::string text;
       for (size_t i = 0; i < names.size(); ++i)
         text += fmt::format("{}`{}` [{}]", i ? ", " : "", names[i], units[i]);

@@ -17,10 +17,10 @@ namespace nmpc {
 /// One problem found in a scenario, located in its file.
 struct ScenarioIssue {
   std::string file;
-  int line = 0;       ///< 1-based; 0 if unknown
-  int column = 0;     ///< 1-based
-  std::string path;   ///< key path, e.g. controller.Q
-  std::string message;  ///< "expected ..., found ..."
+  int line = 0;                  ///< 1-based; 0 if unknown
+  int column = 0;                ///< 1-based
+  std::string path;              ///< key path, e.g. controller.Q
+  std::string message;           ///< "expected ..., found ..."
   std::string ToString() const;  ///< file:line:column: path: message
 };
 
@@ -55,8 +55,8 @@ std::string WriteScenarioYaml(const Scenario& scenario);
 
 /// One documented key of the format.
 struct ScenarioKeyDoc {
-  std::string path;        ///< e.g. controller[type=nmpc].N
-  std::string type;        ///< number, integer, bool, string, one of ..., vector, matrix, ...
+  std::string path;  ///< e.g. controller[type=nmpc].N
+  std::string type;  ///< number, integer, bool, string, one of ..., vector, matrix, ...
   std::string default_value;
   std::string doc;
   bool required = false;

@@ -106,8 +106,8 @@ class Resolver {
           Error(entry, fmt::format("'{}' is a {}, not a {}: this key takes one value per {} ({})",
                                    e.name, other_what, what, what, List(names)));
         else
-          Error(entry, fmt::format("unknown {} '{}'{}; expected one of {}", what,
-                                   ShownText(e.name), DidYouMean(e.name, names), List(names)));
+          Error(entry, fmt::format("unknown {} '{}'{}; expected one of {}", what, ShownText(e.name),
+                                   DidYouMean(e.name, names), List(names)));
         continue;
       }
       const std::size_t i = static_cast<std::size_t>(it - names.begin());
@@ -120,10 +120,10 @@ class Resolver {
         if (!seen[i]) missing.push_back("'" + names[i] + "'");
       if (!missing.empty()) {
         ok = false;
-        Error(path, fmt::format("missing {}{} {}: this key has no default, so a map names "
-                                "every {} ({})",
-                                what, missing.size() == 1 ? "" : "s", List(missing), what,
-                                List(names)));
+        Error(path,
+              fmt::format("missing {}{} {}: this key has no default, so a map names "
+                          "every {} ({})",
+                          what, missing.size() == 1 ? "" : "s", List(missing), what, List(names)));
       }
     }
     return ok;

@@ -71,7 +71,8 @@ void ApplyOverride(const YAML::Node& root, const ScenarioOverride& o, const std:
     step.key = k.substr(0, open);
     for (auto pos = open; pos != std::string::npos && pos < k.size();) {
       const auto close = k.find(']', pos);
-      const std::string digits = close == std::string::npos ? "" : k.substr(pos + 1, close - pos - 1);
+      const std::string digits =
+          close == std::string::npos ? "" : k.substr(pos + 1, close - pos - 1);
       if (k[pos] != '[' || digits.empty() || digits.size() > 9 ||
           !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; })) {
         fail(fmt::format("malformed key path '{}': expected name or name[index] (index 0, 1, ...)",
@@ -91,13 +92,14 @@ void ApplyOverride(const YAML::Node& root, const ScenarioOverride& o, const std:
   try {
     value = YAML::Load(o.value);
   } catch (const YAML::Exception&) {
-    issues->push_back(
-        {file, 0, 0, o.path, fmt::format("--set value '{}' is not valid YAML", ShownText(o.value))});
+    issues->push_back({file, 0, 0, o.path,
+                       fmt::format("--set value '{}' is not valid YAML", ShownText(o.value))});
     return;
   }
   auto where = [](const YAML::Node& n) {
-    return n.Mark().is_null() ? std::string()
-                              : fmt::format(" (line {}:{})", n.Mark().line + 1, n.Mark().column + 1);
+    return n.Mark().is_null()
+               ? std::string()
+               : fmt::format(" (line {}:{})", n.Mark().line + 1, n.Mark().column + 1);
   };
   // Handles, never reassigned: assigning one yaml-cpp node to another would
   // rewrite the tree.
@@ -129,9 +131,10 @@ void ApplyOverride(const YAML::Node& root, const ScenarioOverride& o, const std:
       continue;
     }
     if (!next || next.IsNull()) {
-      fail(fmt::format("'{}' is not set in the scenario, so it has no element [{}]; set the whole "
-                       "list instead (--set {}=[...])",
-                       walked, step.indices.front(), walked));
+      fail(
+          fmt::format("'{}' is not set in the scenario, so it has no element [{}]; set the whole "
+                      "list instead (--set {}=[...])",
+                      walked, step.indices.front(), walked));
       return;
     }
     chain.push_back(next);
@@ -139,7 +142,8 @@ void ApplyOverride(const YAML::Node& root, const ScenarioOverride& o, const std:
       const YAML::Node seq = chain.back();
       const std::size_t index = step.indices[j];
       if (!seq.IsSequence()) {
-        fail(fmt::format("'{}' is not a list{}, so it has no element [{}]", walked, where(seq), index));
+        fail(fmt::format("'{}' is not a list{}, so it has no element [{}]", walked, where(seq),
+                         index));
         return;
       }
       if (index >= seq.size()) {

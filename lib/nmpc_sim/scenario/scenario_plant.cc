@@ -40,7 +40,8 @@ EquationsSpec ToEquationsSpec(const PlantSpec& plant) {
 }
 
 std::unique_ptr<Plant> MakeScenarioPlant(const PlantSpec& plant) {
-  if (IsEquationsPlantType(plant.type)) return std::make_unique<EquationsPlant>(ToEquationsSpec(plant));
+  if (IsEquationsPlantType(plant.type))
+    return std::make_unique<EquationsPlant>(ToEquationsSpec(plant));
   return MakePlant(plant.type, plant.params);
 }
 

@@ -339,7 +339,8 @@ class Reader {
     try {
       const long long value = n.as<long long>();
       if (value > std::numeric_limits<int>::max() || value < std::numeric_limits<int>::min()) {
-        Error(n, path, fmt::format("expected an integer in range, found '{}'", ShownText(n.Scalar())));
+        Error(n, path,
+              fmt::format("expected an integer in range, found '{}'", ShownText(n.Scalar())));
         return;
       }
       *v = static_cast<int>(value);
@@ -428,8 +429,8 @@ class Reader {
     out->clear();
     for (const auto& kv : n) {
       if (!kv.first.IsScalar()) {
-        Error(kv.first, path, fmt::format("expected a state or control name, found {}",
-                                          Describe(kv.first)));
+        Error(kv.first, path,
+              fmt::format("expected a state or control name, found {}", Describe(kv.first)));
         ok = false;
         continue;
       }
@@ -547,10 +548,8 @@ class Reader {
     v->clear();
     for (size_t i = 0; i < n.size(); ++i) {
       Eigen::VectorXd row;
-      if (ParseList(n[i], fmt::format("{}[{}]", path, i), false, &row))
-        v->push_back(row);
-      else
-        v->push_back(Eigen::VectorXd());
+      if (ParseList(n[i], fmt::format("{}[{}]", path, i), false, &row)) v->push_back(row);
+      else v->push_back(Eigen::VectorXd());
     }
   }
   void Parse(const YAML::Node& n, const std::string& path, std::map<std::string, double>* m) {
@@ -690,8 +689,8 @@ Scenario LoadScenarioFromString(const std::string& yaml, const std::string& file
   for (auto& issue : issues) {
     if (issue.path.size() > 256) issue.path = ShownText(issue.path);
     if (issue.message.size() > 1024)
-      issue.message = issue.message.substr(0, 512) +
-                      fmt::format("... ({} bytes)", issue.message.size());
+      issue.message =
+          issue.message.substr(0, 512) + fmt::format("... ({} bytes)", issue.message.size());
   }
   if (issues.size() > ScenarioLimits::kMaxIssues) {
     const size_t more = issues.size() - ScenarioLimits::kMaxIssues;

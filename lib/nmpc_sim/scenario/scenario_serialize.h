@@ -60,22 +60,28 @@ template <class A, class F>
 void IfSupported(A* a, const std::string& method, bool TranscriptionCapabilities::*capability,
                  const char* key, const char* why, F&& field) {
   const TranscriptionCapabilities* c = CapabilitiesOf(method);
-  if (a->documenting() || c == nullptr || c->*capability)
-    field();
-  else
-    a->NotApplicable(key, method + " " + why);
+  if (a->documenting() || c == nullptr || c->*capability) field();
+  else a->NotApplicable(key, method + " " + why);
 }
 
 template <class A>
-void SerializeBoundsAndWeights(A* a, MatrixSpec* Q, MatrixSpec* QN, MatrixSpec* R,
-                               VectorSpec* xl, VectorSpec* xu, VectorSpec* ul, VectorSpec* uu) {
-  a->Field("Q", Q, "stage state weight: scalar (times I), diagonal list, {state: weight} (diagonal, unnamed 0), or rows", true);
+void SerializeBoundsAndWeights(A* a, MatrixSpec* Q, MatrixSpec* QN, MatrixSpec* R, VectorSpec* xl,
+                               VectorSpec* xu, VectorSpec* ul, VectorSpec* uu) {
+  a->Field("Q", Q,
+           "stage state weight: scalar (times I), diagonal list, {state: weight} (diagonal, "
+           "unnamed 0), or rows",
+           true);
   a->Field("QN", QN, "terminal state weight (default: Q)");
   a->Field("R", R, "control weight: scalar, diagonal list, {control: weight}, or rows", true);
-  a->Field("x_lower", xl, "state lower bounds: scalar, per state, or {state: bound} (unnamed: none); -.inf = none");
-  a->Field("x_upper", xu, "state upper bounds: scalar, per state, or {state: bound} (unnamed: none); .inf = none");
-  a->Field("u_lower", ul, "control lower bounds: scalar, per control, or {control: bound} (unnamed: none)");
-  a->Field("u_upper", uu, "control upper bounds: scalar, per control, or {control: bound} (unnamed: none)");
+  a->Field(
+      "x_lower", xl,
+      "state lower bounds: scalar, per state, or {state: bound} (unnamed: none); -.inf = none");
+  a->Field("x_upper", xu,
+           "state upper bounds: scalar, per state, or {state: bound} (unnamed: none); .inf = none");
+  a->Field("u_lower", ul,
+           "control lower bounds: scalar, per control, or {control: bound} (unnamed: none)");
+  a->Field("u_upper", uu,
+           "control upper bounds: scalar, per control, or {control: bound} (unnamed: none)");
 }
 
 /// R_du, the path constraints and the soft state bounds (controller and
@@ -139,10 +145,12 @@ void SerializeFhLqr(A* a, FiniteHorizonLqrSpec* s, bool bounds) {
              "CSV: a t column, then Q_<state> and/or R_<control> columns: time-varying "
              "diagonal entries of Q(t), R(t), linear between rows, held beyond them (the "
              "others keep Q's and R's)");
-    a->Field("u_lower", &s->u_lower,
-             "the control is clipped to these: scalar, per control, or {control: bound} (default none)");
-    a->Field("u_upper", &s->u_upper,
-             "the control is clipped to these: scalar, per control, or {control: bound} (default none)");
+    a->Field(
+        "u_lower", &s->u_lower,
+        "the control is clipped to these: scalar, per control, or {control: bound} (default none)");
+    a->Field(
+        "u_upper", &s->u_upper,
+        "the control is clipped to these: scalar, per control, or {control: bound} (default none)");
   } else {
     a->NotApplicable("desired_file", "the replay's LQR tracks the plan");
     a->NotApplicable("weights_file", "the replay's LQR has constant weights");
@@ -160,7 +168,9 @@ void SerializeGuess(A* a, GuessSpec* s) {
       a->Field("times", &s->times, "waypoint times [s], increasing", true);
       a->Field("values", &s->values, "one vector per waypoint time", true);
     } else if (v == "constant") {
-      a->Field("value", &s->value, "the constant guess: scalar, vector, or {name: value} naming every state (control)", true);
+      a->Field("value", &s->value,
+               "the constant guess: scalar, vector, or {name: value} naming every state (control)",
+               true);
     } else if (v == "table") {
       a->Field("file", &s->file, "CSV with a t column and named columns", true);
     }
@@ -172,8 +182,7 @@ void SerializeGuess(A* a, GuessSpec* s) {
 /// plant's type, with `params` as overrides of the plant's).
 template <class A>
 void SerializePlantModel(A* a, PlantSpec* p, bool is_plant) {
-  a->Choice("type", &p->type,
-            ScenarioPlantTypes(),
+  a->Choice("type", &p->type, ScenarioPlantTypes(),
             is_plant ? "plant model (equations: the right-hand side written in the scenario)"
                      : "model type (default: the plant's, with params as overrides)",
             is_plant);
@@ -181,7 +190,10 @@ void SerializePlantModel(A* a, PlantSpec* p, bool is_plant) {
            "parameter overrides {name: value}; see docs for names (equations: the constants "
            "the expressions use)");
   if (is_plant)
-    a->Field("x0", &p->x0, "initial state: a vector, {state: value} naming every state, or 'reference' for x_ref(t0)", true);
+    a->Field(
+        "x0", &p->x0,
+        "initial state: a vector, {state: value} naming every state, or 'reference' for x_ref(t0)",
+        true);
   for (const std::string& v : a->Variants(p->type)) {
     if (!IsEquationsPlantType(v)) continue;
     a->Field("states", &p->states, "state names, in order", true);
@@ -217,34 +229,39 @@ void SerializeLoopTiming(A* a, ControllerSpec* c) {
 /// (simulation/sampled_loop.h, estimation/ekf.h).
 template <class A>
 void SerializeMeasurement(A* a, Scenario* s) {
-  a->OptionalSection("measurement",
-                     "what a sampled controller measures (default: every state, exactly, at "
-                     "every sample)",
-                     &s->measurement, [&](MeasurementSpec* m) {
-    a->Field("states", &m->states, "the measured states by name, in order (default: every state)");
-    a->Field("noise_std", &m->noise_std,
-             "standard deviation of the Gaussian noise added to each measured state (seeded by "
-             "simulation.seed): scalar or one per measured state, >= 0 (default 0) [state units]");
-    a->Field("rate", &m->rate,
-             "measurements per second; 1/rate must be an integer multiple of the controller's "
-             "sample period; 0 = every sample [Hz]");
-  });
-  a->OptionalSection("estimator",
-                     "the state estimate the controller uses (default type auto)",
-                     &s->estimator, [&](EstimatorSpec* e) {
-    a->Choice("type", &e->type, {"auto", "ekf", "none"},
-              "auto: the extended Kalman filter when measurement.states leaves out a state, "
-              "else none (the controller uses the measurement); ekf: always filter");
-    a->Field("process_std", &e->process_std,
-             "EKF (required): standard deviation of the model's error per sample, Q = "
-             "diag(process_std^2): scalar or per state [state units]");
-    a->Field("P0_std", &e->P0_std,
-             "EKF: standard deviation of the initial estimate's error, P0 = diag(P0_std^2): "
-             "scalar or per state (default 0) [state units]");
-    a->Field("x0", &e->x0, "EKF: the initial estimate: scalar or per state (default the plant's x0)");
-    a->Field("rk4_steps", &e->rk4_steps,
-             "RK4 substeps of each one-sample model prediction (the EKF's and controller.delay's)");
-  });
+  a->OptionalSection(
+      "measurement",
+      "what a sampled controller measures (default: every state, exactly, at "
+      "every sample)",
+      &s->measurement, [&](MeasurementSpec* m) {
+        a->Field("states", &m->states,
+                 "the measured states by name, in order (default: every state)");
+        a->Field(
+            "noise_std", &m->noise_std,
+            "standard deviation of the Gaussian noise added to each measured state (seeded by "
+            "simulation.seed): scalar or one per measured state, >= 0 (default 0) [state units]");
+        a->Field("rate", &m->rate,
+                 "measurements per second; 1/rate must be an integer multiple of the controller's "
+                 "sample period; 0 = every sample [Hz]");
+      });
+  a->OptionalSection(
+      "estimator", "the state estimate the controller uses (default type auto)", &s->estimator,
+      [&](EstimatorSpec* e) {
+        a->Choice("type", &e->type, {"auto", "ekf", "none"},
+                  "auto: the extended Kalman filter when measurement.states leaves out a state, "
+                  "else none (the controller uses the measurement); ekf: always filter");
+        a->Field("process_std", &e->process_std,
+                 "EKF (required): standard deviation of the model's error per sample, Q = "
+                 "diag(process_std^2): scalar or per state [state units]");
+        a->Field("P0_std", &e->P0_std,
+                 "EKF: standard deviation of the initial estimate's error, P0 = diag(P0_std^2): "
+                 "scalar or per state (default 0) [state units]");
+        a->Field("x0", &e->x0,
+                 "EKF: the initial estimate: scalar or per state (default the plant's x0)");
+        a->Field(
+            "rk4_steps", &e->rk4_steps,
+            "RK4 substeps of each one-sample model prediction (the EKF's and controller.delay's)");
+      });
 }
 
 /// The keys of the controller's type (its registration,
@@ -273,9 +290,7 @@ template <class A>
 void Serialize(A* a, Scenario* s) {
   a->Field("name", &s->name, "scenario name (used in reports)", true);
   a->Field("description", &s->description, "free text");
-  a->Section("plant", "the simulated plant", [&] {
-    SerializePlantModel(a, &s->plant, true);
-  });
+  a->Section("plant", "the simulated plant", [&] { SerializePlantModel(a, &s->plant, true); });
   a->Section("reference", "the reference trajectory (x_ref, u_ref)", [&] {
     ReferenceSpec& r = s->reference;
     a->Choice("type", &r.type, {"none", "flatness", "constant", "table"},
@@ -300,8 +315,10 @@ void Serialize(A* a, Scenario* s) {
           }
         });
       } else if (v == "constant") {
-        a->Field("state", &r.state, "x_ref: scalar, vector, or {state: value} (unnamed 0); omit for none");
-        a->Field("control", &r.control, "u_ref: scalar, vector, or {control: value} (unnamed 0); omit for none");
+        a->Field("state", &r.state,
+                 "x_ref: scalar, vector, or {state: value} (unnamed 0); omit for none");
+        a->Field("control", &r.control,
+                 "u_ref: scalar, vector, or {control: value} (unnamed 0); omit for none");
       } else if (v == "table") {
         a->Field("file", &r.file, "CSV: a t column, then state and/or control names", true);
       }
@@ -309,97 +326,101 @@ void Serialize(A* a, Scenario* s) {
   });
   a->OptionalSection("controller", "the controller (nmpc-sim run)", &s->controller,
                      [&](ControllerSpec* c) {
-    a->Choice("type", &c->type, ControllerTypeNames(), "controller kind", true);
-    SerializeControllerKeys(a, c);
-  });
+                       a->Choice("type", &c->type, ControllerTypeNames(), "controller kind", true);
+                       SerializeControllerKeys(a, c);
+                     });
   SerializeMeasurement(a, s);
-  a->OptionalSection("trajopt", "a trajectory optimisation (nmpc-sim trajopt)", &s->trajopt,
-                     [&](TrajoptSpec* t) {
-    a->Choice("method", &t->method, TranscriptionMethodNames(),
-              "transcription");
-    a->Field("N", &t->N, "intervals");
-    a->Field("tf", &t->tf, "duration of the plan [s]", true);
-    IfSupported(a, t->method, &TranscriptionCapabilities::rk4_substeps, "nh",
-                "has no RK4 substeps", [&] {
-      a->Field("nh", &t->nh, "RK4 substeps per interval (direct_transcription, direct_shooting)");
+  a->OptionalSection(
+      "trajopt", "a trajectory optimisation (nmpc-sim trajopt)", &s->trajopt, [&](TrajoptSpec* t) {
+        a->Choice("method", &t->method, TranscriptionMethodNames(), "transcription");
+        a->Field("N", &t->N, "intervals");
+        a->Field("tf", &t->tf, "duration of the plan [s]", true);
+        IfSupported(a, t->method, &TranscriptionCapabilities::rk4_substeps, "nh",
+                    "has no RK4 substeps", [&] {
+                      a->Field("nh", &t->nh,
+                               "RK4 substeps per interval (direct_transcription, direct_shooting)");
+                    });
+        SerializeBoundsAndWeights(a, &t->Q, &t->QN, &t->R, &t->x_lower, &t->x_upper, &t->u_lower,
+                                  &t->u_upper);
+        SerializeRateAndPathConstraints(a, &t->R_du, &t->constraints, &t->x_bounds_soft, false);
+        a->Field("x_goal", &t->x_goal,
+                 "reference state at the last knot: vector or {state: value} (default 0)");
+        a->Field("u_goal", &t->u_goal,
+                 "reference control at the last knot: vector or {control: value} (default 0)");
+        IfSupported(a, t->method, &TranscriptionCapabilities::terminal_state_constraint,
+                    "terminal_state_constraint", "has no terminal state constraint (use QN)", [&] {
+                      a->Field("terminal_state_constraint", &t->terminal_state_constraint,
+                               "impose x_N = x_goal");
+                    });
+        IfSupported(a, t->method, &TranscriptionCapabilities::terminal_control_constraint,
+                    "terminal_control_constraint", "has no control at the last knot", [&] {
+                      a->Field("terminal_control_constraint", &t->terminal_control_constraint,
+                               "impose u_N = u_goal (hermite_simpson)");
+                    });
+        a->Section("cost", "cost convention", [&] {
+          a->Field("dt_weighted", &t->dt_weighted, "false: plain sum; true: weighted by dt");
+        });
+        IfSupported(a, t->method, &TranscriptionCapabilities::control_hold_option, "control_hold",
+                    "holds each control over its interval (control_hold is hermite_simpson's)",
+                    [&] {
+                      a->Choice("control_hold", &t->control_hold, {"linear", "zero_order"},
+                                "hermite_simpson control between knots");
+                    });
+        a->Section("state_guess", "initial guess of the states",
+                   [&] { SerializeGuess(a, &t->state_guess); });
+        a->Section("control_guess", "initial guess of the controls",
+                   [&] { SerializeGuess(a, &t->control_guess); });
+        a->Choice("solver", &t->solver, {"ipopt", "sqp"},
+                  "NLP solver: ipopt (every method) or sqp (direct_transcription, hermite_simpson: "
+                  "SQP on the stagewise interior-point QP; rti does not apply)");
+        if (a->documenting() || t->solver != "ipopt")
+          a->Section("sqp", "SQP options (solver: sqp)", [&] { SerializeSqp(a, &t->sqp); });
+        else a->NotApplicable("sqp", "solver ipopt has no sqp options (set solver: sqp)");
+        if (a->documenting() || t->solver != "sqp")
+          a->Section("ipopt", "Ipopt options", [&] { SerializeIpopt(a, &t->ipopt); });
+        else a->NotApplicable("ipopt", "solver sqp does not run Ipopt");
+      });
+  if (a->documenting() || s->trajopt)
+    a->Section("replay", "replays of a trajopt plan", [&] {
+      a->Field("open_loop", &s->replay.open_loop, "replay the planned controls open loop");
+      a->Field("stabilized", &s->replay.stabilized,
+               "replay under a finite-horizon LQR, clipped to trajopt.u_lower / u_upper");
+      a->Field("t_end", &s->replay.t_end, "end of the replays [s]; 0 = the plan's end");
+      a->Section("lqr", "the stabilizing finite-horizon LQR",
+                 [&] { SerializeFhLqr(a, &s->replay.lqr, false); });
     });
-    SerializeBoundsAndWeights(a, &t->Q, &t->QN, &t->R, &t->x_lower, &t->x_upper, &t->u_lower,
-                              &t->u_upper);
-    SerializeRateAndPathConstraints(a, &t->R_du, &t->constraints, &t->x_bounds_soft, false);
-    a->Field("x_goal", &t->x_goal, "reference state at the last knot: vector or {state: value} (default 0)");
-    a->Field("u_goal", &t->u_goal, "reference control at the last knot: vector or {control: value} (default 0)");
-    IfSupported(a, t->method, &TranscriptionCapabilities::terminal_state_constraint,
-                "terminal_state_constraint", "has no terminal state constraint (use QN)", [&] {
-      a->Field("terminal_state_constraint", &t->terminal_state_constraint, "impose x_N = x_goal");
-    });
-    IfSupported(a, t->method, &TranscriptionCapabilities::terminal_control_constraint,
-                "terminal_control_constraint", "has no control at the last knot", [&] {
-      a->Field("terminal_control_constraint", &t->terminal_control_constraint,
-               "impose u_N = u_goal (hermite_simpson)");
-    });
-    a->Section("cost", "cost convention", [&] {
-      a->Field("dt_weighted", &t->dt_weighted, "false: plain sum; true: weighted by dt");
-    });
-    IfSupported(a, t->method, &TranscriptionCapabilities::control_hold_option, "control_hold",
-                "holds each control over its interval (control_hold is hermite_simpson's)", [&] {
-      a->Choice("control_hold", &t->control_hold, {"linear", "zero_order"},
-                "hermite_simpson control between knots");
-    });
-    a->Section("state_guess", "initial guess of the states", [&] { SerializeGuess(a, &t->state_guess); });
-    a->Section("control_guess", "initial guess of the controls",
-               [&] { SerializeGuess(a, &t->control_guess); });
-    a->Choice("solver", &t->solver, {"ipopt", "sqp"},
-              "NLP solver: ipopt (every method) or sqp (direct_transcription, hermite_simpson: "
-              "SQP on the stagewise interior-point QP; rti does not apply)");
-    if (a->documenting() || t->solver != "ipopt")
-      a->Section("sqp", "SQP options (solver: sqp)", [&] { SerializeSqp(a, &t->sqp); });
-    else
-      a->NotApplicable("sqp", "solver ipopt has no sqp options (set solver: sqp)");
-    if (a->documenting() || t->solver != "sqp")
-      a->Section("ipopt", "Ipopt options", [&] { SerializeIpopt(a, &t->ipopt); });
-    else
-      a->NotApplicable("ipopt", "solver sqp does not run Ipopt");
-  });
-  if (a->documenting() || s->trajopt) a->Section("replay", "replays of a trajopt plan", [&] {
-    a->Field("open_loop", &s->replay.open_loop, "replay the planned controls open loop");
-    a->Field("stabilized", &s->replay.stabilized,
-             "replay under a finite-horizon LQR, clipped to trajopt.u_lower / u_upper");
-    a->Field("t_end", &s->replay.t_end, "end of the replays [s]; 0 = the plan's end");
-    a->Section("lqr", "the stabilizing finite-horizon LQR", [&] {
-      SerializeFhLqr(a, &s->replay.lqr, false);
-    });
-  });
   a->List("disturbances",
           "disturbances acting on the simulated plant, never on the controller's model "
           "(nmpc-sim run); each adds to d/dt of a state (in the state's units per second: "
           "on a velocity an acceleration, i.e. force / mass) or to a control the plant "
           "receives (in its units)",
           &s->disturbances, [&](DisturbanceSpec* d) {
-    a->Field("on", &d->on, "the state or control it acts on: a name, or a state's index", true);
-    a->Choice("kind", &d->kind, {"constant", "step", "sinusoid", "random"},
-              "constant | step (value from `at` on) | sinusoid | random (band-limited, "
-              "seeded by simulation.seed)",
-              true);
-    for (const std::string& v : a->Variants(d->kind)) {
-      if (v == "constant") {
-        a->Field("value", &d->value, "the constant value", true);
-      } else if (v == "step") {
-        a->Field("value", &d->value, "the value from `at` on (0 before)", true);
-        a->Field("at", &d->at, "the time of the step [s]", true);
-      } else if (v == "sinusoid") {
-        a->Field("amplitude", &d->amplitude, "amplitude: amplitude sin(2 pi frequency t + phase)",
-                 true);
-        a->Field("frequency", &d->frequency, "frequency [Hz], >= 0", true);
-        a->Field("phase", &d->phase, "phase at t = 0 [rad]");
-      } else if (v == "random") {
-        a->Field("std", &d->std, "standard deviation, >= 0", true);
-        a->Field("bandwidth", &d->bandwidth,
-                 "highest frequency [Hz], > 0: a sum of 64 seeded random-phase sinusoids, "
-                 "one in each of 64 equal bands of (0, bandwidth]",
-                 true);
-      }
-    }
-  });
+            a->Field("on", &d->on, "the state or control it acts on: a name, or a state's index",
+                     true);
+            a->Choice("kind", &d->kind, {"constant", "step", "sinusoid", "random"},
+                      "constant | step (value from `at` on) | sinusoid | random (band-limited, "
+                      "seeded by simulation.seed)",
+                      true);
+            for (const std::string& v : a->Variants(d->kind)) {
+              if (v == "constant") {
+                a->Field("value", &d->value, "the constant value", true);
+              } else if (v == "step") {
+                a->Field("value", &d->value, "the value from `at` on (0 before)", true);
+                a->Field("at", &d->at, "the time of the step [s]", true);
+              } else if (v == "sinusoid") {
+                a->Field("amplitude", &d->amplitude,
+                         "amplitude: amplitude sin(2 pi frequency t + phase)", true);
+                a->Field("frequency", &d->frequency, "frequency [Hz], >= 0", true);
+                a->Field("phase", &d->phase, "phase at t = 0 [rad]");
+              } else if (v == "random") {
+                a->Field("std", &d->std, "standard deviation, >= 0", true);
+                a->Field("bandwidth", &d->bandwidth,
+                         "highest frequency [Hz], > 0: a sum of 64 seeded random-phase sinusoids, "
+                         "one in each of 64 equal bands of (0, bandwidth]",
+                         true);
+              }
+            }
+          });
   a->Section("simulation", "closed-loop simulation", [&] {
     a->Field("t0", &s->simulation.t0, "start time [s]");
     a->Field("t_end", &s->simulation.t_end, "end time [s] (trajopt: default the plan's end)");

@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <optional>
 
-#include <Eigen/Eigenvalues>
 #include <fmt/format.h>
+#include <Eigen/Eigenvalues>
 
 #include "nmpc_sim/models/plant_factory.h"
 #include "nmpc_sim/ocp/interval_workers.h"
@@ -105,13 +105,16 @@ class Checker {
       Error(path, "expected a symmetric matrix, found an asymmetric one");
       return;
     }
-    const double lambda_min = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M).eigenvalues().minCoeff();
+    const double lambda_min =
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M).eigenvalues().minCoeff();
     if (definite && !(lambda_min > 1e-12 * scale))
       Error(path, fmt::format("expected a symmetric positive definite matrix, found smallest "
-                              "eigenvalue {:.6g}", lambda_min));
+                              "eigenvalue {:.6g}",
+                              lambda_min));
     else if (!definite && lambda_min < -1e-12 * scale)
       Error(path, fmt::format("expected a symmetric positive semidefinite matrix, found smallest "
-                              "eigenvalue {:.6g}", lambda_min));
+                              "eigenvalue {:.6g}",
+                              lambda_min));
   }
 
   // A tolerance below 1e-14 is under the rounding error of the numbers it
@@ -139,13 +142,15 @@ class Checker {
 
   void Ipopt(const std::string& path, const IpoptSpec& o) {
     Tolerance(path + ".tol", o.tol);
-    if (o.max_iter < 0) Error(path + ".max_iter", fmt::format("expected >= 0, found {}", o.max_iter));
+    if (o.max_iter < 0)
+      Error(path + ".max_iter", fmt::format("expected >= 0, found {}", o.max_iter));
     Positive(path + ".max_cpu_time", o.max_cpu_time);
     if (o.print_level < 0 || o.print_level > 12)
       Error(path + ".print_level", fmt::format("expected 0..12, found {}", o.print_level));
     if (o.mu_strategy != "adaptive" && o.mu_strategy != "monotone")
-      Error(path + ".mu_strategy", fmt::format("expected adaptive | monotone, found '{}'{}",
-                                                o.mu_strategy, DidYouMean(o.mu_strategy, {"adaptive", "monotone"})));
+      Error(path + ".mu_strategy",
+            fmt::format("expected adaptive | monotone, found '{}'{}", o.mu_strategy,
+                        DidYouMean(o.mu_strategy, {"adaptive", "monotone"})));
     // Everything else Ipopt checks itself, through its option registry.
     std::string message;
     bool registry_ok = true;  // the linear solver's name passed the registry
@@ -173,8 +178,7 @@ class Checker {
 
   void Run() {
     const auto& types = PlantTypeNames();
-    const bool plant_known =
-        std::find(types.begin(), types.end(), s_.plant.type) != types.end();
+    const bool plant_known = std::find(types.begin(), types.end(), s_.plant.type) != types.end();
     if (plant_known) {
       const auto defaults = DefaultPlantParameters(s_.plant.type);
       std::vector<std::string> names;
@@ -184,8 +188,9 @@ class Checker {
         if (std::find(names.begin(), names.end(), name) == names.end()) {
           std::string list;
           for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-          Error("plant.params." + name, fmt::format("unknown parameter '{}' for plant '{}'{}; expected one of {}",
-                                                    ShownText(name), s_.plant.type, DidYouMean(name, names), list));
+          Error("plant.params." + name,
+                fmt::format("unknown parameter '{}' for plant '{}'{}; expected one of {}",
+                            ShownText(name), s_.plant.type, DidYouMean(name, names), list));
         }
       }
       for (const auto& info : DefaultPlantParameters(s_.plant.type)) {
@@ -213,16 +218,16 @@ class Checker {
                                     s_.plant.type, s_.plant.x0.values.size()));
     CheckReference();
     if (s_.plant.x0.from_reference && !reference_has_state_)
-      Error("plant.x0", "x0: reference needs a reference with a state part (reference.type "
-                        "flatness, table with state columns, or constant with state)");
+      Error("plant.x0",
+            "x0: reference needs a reference with a state part (reference.type "
+            "flatness, table with state columns, or constant with state)");
     if (s_.controller) CheckController(*s_.controller);
     if (s_.controller && s_.controller->model) CheckControllerModel();
     CheckDisturbances();
     if (s_.trajopt) CheckTrajopt(*s_.trajopt);
-    CheckSampledLoopKeys(s_, state_names_, nu_, ScenarioLimits::kMaxSubsteps,
-                         [&](const std::string& path, const std::string& message) {
-                           Error(path, message);
-                         });
+    CheckSampledLoopKeys(
+        s_, state_names_, nu_, ScenarioLimits::kMaxSubsteps,
+        [&](const std::string& path, const std::string& message) { Error(path, message); });
     if (s_.controller && s_.trajopt)
       Error("trajopt", "a scenario has either a controller (run) or a trajopt section, not both");
     if (!s_.controller && !s_.trajopt)
@@ -268,8 +273,9 @@ class Checker {
   void CheckDisturbances() {
     if (s_.disturbances.empty()) return;
     if (s_.trajopt) {
-      Error("disturbances", "disturbances act on a run's plant (nmpc-sim run); a trajopt "
-                            "scenario has none: remove them");
+      Error("disturbances",
+            "disturbances act on a run's plant (nmpc-sim run); a trajopt "
+            "scenario has none: remove them");
       return;
     }
     std::vector<std::string> targets = state_names_;
@@ -281,11 +287,11 @@ class Checker {
       const std::string path = fmt::format("disturbances[{}]", i);
       Disturbance target;
       if (!d.on.empty() && !FindDisturbanceTarget(d.on, state_names_, control_names_, &target)) {
-        const bool digits = std::all_of(d.on.begin(), d.on.end(),
-                                        [](char c) { return c >= '0' && c <= '9'; });
+        const bool digits =
+            std::all_of(d.on.begin(), d.on.end(), [](char c) { return c >= '0' && c <= '9'; });
         if (digits)
-          Error(path + ".on", fmt::format("expected a state index 0 to {}, found {}", nx_ - 1,
-                                          ShownText(d.on)));
+          Error(path + ".on",
+                fmt::format("expected a state index 0 to {}, found {}", nx_ - 1, ShownText(d.on)));
         else
           Error(path + ".on", fmt::format("unknown state or control '{}'{}; expected one of {} "
                                           "(or a state index)",
@@ -296,7 +302,8 @@ class Checker {
       if (d.kind == "random") {
         if (d.std < 0) Error(path + ".std", fmt::format("expected a std >= 0, found {}", d.std));
         if (!(d.bandwidth > 0))
-          Error(path + ".bandwidth", fmt::format("expected a bandwidth > 0, found {}", d.bandwidth));
+          Error(path + ".bandwidth",
+                fmt::format("expected a bandwidth > 0, found {}", d.bandwidth));
       }
     }
   }
@@ -335,13 +342,16 @@ class Checker {
   void CheckSimulation() {
     const SimulationSpec& sim = s_.simulation;
     if (!s_.trajopt && !(sim.t_end > sim.t0))
-      Error("simulation.t_end", fmt::format("expected t_end > t0 = {}, found {}", sim.t0, sim.t_end));
+      Error("simulation.t_end",
+            fmt::format("expected t_end > t0 = {}, found {}", sim.t0, sim.t_end));
     Tolerance("simulation.rtol", sim.rtol);
     Tolerance("simulation.atol", sim.atol);
     CheckTimeWindow();
-    if (sim.max_step < 0) Error("simulation.max_step", fmt::format("expected >= 0, found {}", sim.max_step));
+    if (sim.max_step < 0)
+      Error("simulation.max_step", fmt::format("expected >= 0, found {}", sim.max_step));
     if (sim.wall_time_budget < 0)
-      Error("simulation.wall_time_budget", fmt::format("expected >= 0, found {}", sim.wall_time_budget));
+      Error("simulation.wall_time_budget",
+            fmt::format("expected >= 0, found {}", sim.wall_time_budget));
     if (sim.seed < 0) Error("simulation.seed", fmt::format("expected >= 0, found {}", sim.seed));
     if (s_.output.dt < 0) Error("output.dt", fmt::format("expected >= 0, found {}", s_.output.dt));
     CheckRows();
@@ -364,7 +374,7 @@ class Checker {
   double SimulatedSpan() const {
     const SimulationSpec& sim = s_.simulation;
     if (!s_.trajopt) return sim.t_end - sim.t0;
-    const double t_end = s_.replay.t_end > 0 ? s_.replay.t_end
+    const double t_end = s_.replay.t_end > 0  ? s_.replay.t_end
                          : sim.t_end > sim.t0 ? sim.t_end
                                               : sim.t0 + s_.trajopt->tf;
     return t_end - sim.t0;
@@ -476,8 +486,8 @@ class Checker {
                                DidYouMean(table.header[c], known)));
     for (const auto& name : names)
       if (std::find(table.header.begin(), table.header.end(), name) == table.header.end())
-        Error(key, fmt::format("{}: no column '{}' (a {} guess needs one per {})", path, name,
-                               what, what));
+        Error(key, fmt::format("{}: no column '{}' (a {} guess needs one per {})", path, name, what,
+                               what));
   }
 
   void CheckReference() {
@@ -485,8 +495,9 @@ class Checker {
     if (r.type == "flatness") {
       reference_has_state_ = reference_has_control_ = true;
       if (!FlatnessReferenceSupports(s_.plant.type))
-        Error("reference.type", fmt::format("the flatness reference needs plant.type {}, found '{}'",
-                                            FlatnessPlantType(), s_.plant.type));
+        Error("reference.type",
+              fmt::format("the flatness reference needs plant.type {}, found '{}'",
+                          FlatnessPlantType(), s_.plant.type));
       const FlatTrajectorySpec& f = r.trajectory;
       if (f.type == "lemniscate") {
         if (f.tfac == 0) Error("reference.trajectory.tfac", "expected a non-zero number, found 0");
@@ -513,26 +524,33 @@ class Checker {
         if (table.rows.rows() < 1) Error("reference.file", fmt::format("{}: no data rows", path));
         for (Eigen::Index i = 1; i < table.rows.rows(); ++i)
           if (!(table.rows(i, 0) > table.rows(i - 1, 0))) {
-            Error("reference.file", fmt::format("{}: times must increase strictly (data row {})", path, i + 1));
+            Error("reference.file",
+                  fmt::format("{}: times must increase strictly (data row {})", path, i + 1));
             break;
           }
         int states = 0, controls = 0;
         for (size_t c = 1; c < table.header.size(); ++c) {
           const std::string& name = table.header[c];
-          const bool is_state = std::find(state_names_.begin(), state_names_.end(), name) != state_names_.end();
-          const bool is_control = std::find(control_names_.begin(), control_names_.end(), name) != control_names_.end();
+          const bool is_state =
+              std::find(state_names_.begin(), state_names_.end(), name) != state_names_.end();
+          const bool is_control =
+              std::find(control_names_.begin(), control_names_.end(), name) != control_names_.end();
           states += is_state;
           controls += is_control;
           if (!is_state && !is_control) {
             std::vector<std::string> all = state_names_;
             all.insert(all.end(), control_names_.begin(), control_names_.end());
-            Error("reference.file", fmt::format("{}: unknown column '{}'{}", path, name, DidYouMean(name, all)));
+            Error("reference.file",
+                  fmt::format("{}: unknown column '{}'{}", path, name, DidYouMean(name, all)));
           }
         }
         if (states != 0 && states != nx_)
-          Error("reference.file", fmt::format("{}: expected all {} state columns or none, found {}", path, nx_, states));
+          Error("reference.file", fmt::format("{}: expected all {} state columns or none, found {}",
+                                              path, nx_, states));
         if (controls != 0 && controls != nu_)
-          Error("reference.file", fmt::format("{}: expected all {} control columns or none, found {}", path, nu_, controls));
+          Error("reference.file",
+                fmt::format("{}: expected all {} control columns or none, found {}", path, nu_,
+                            controls));
         reference_has_state_ = states == nx_;
         reference_has_control_ = controls == nu_;
         table_end_ = table.rows.rows() ? table.rows(table.rows.rows() - 1, 0) : 0.0;
@@ -596,22 +614,24 @@ class Checker {
         // not known here, and such a constraint is not checked).
         const Eigen::VectorXd& x0 = s_.plant.x0.values;
         const bool state_only = reference_has_control_;
-        if (!s_.plant.x0.from_reference && x0.size() == model->num_states() &&
-            x0.allFinite() && !(state_only && compiled.reads_control(0))) {
+        if (!s_.plant.x0.from_reference && x0.size() == model->num_states() && x0.allFinite() &&
+            !(state_only && compiled.reads_control(0))) {
           const double g = compiled.Values(x0, Eigen::VectorXd(), s_.simulation.t0, state_only)(0);
           if (!std::isfinite(g))
             Error(item + ".expr",
                   fmt::format("'{}' is not finite at the initial point (x0, t0 = {}{}): {}", c.expr,
                               s_.simulation.t0, compiled.reads_control(0) ? ", u = 0" : "",
-                              std::isnan(g) ? "nan" : g > 0 ? "inf" : "-inf"));
+                              std::isnan(g) ? "nan"
+                              : g > 0       ? "inf"
+                                            : "-inf"));
         }
       } catch (const PathConstraintError& e) {
         std::string field = e.field();
         if (field == "lower" && !c.lower) field = "";
         Error(field.empty() ? item : item + "." + field,
-              e.column() > 0 ? fmt::format("column {} of the expression: {}", e.column(),
-                                           e.message())
-                             : e.message());
+              e.column() > 0
+                  ? fmt::format("column {} of the expression: {}", e.column(), e.message())
+                  : e.message());
       }
     }
   }
@@ -621,9 +641,13 @@ class Checker {
     const TranscriptionCapabilities* c = CapabilitiesOf(method);
     if (c == nullptr || c->state_bounds) return;
     if (lower.is_set)
-      Error(path + ".x_lower", method + " has no state variables, so no state bounds; x_bounds_soft imposes them as soft constraints on the rolled-out states");
+      Error(path + ".x_lower", method +
+                                   " has no state variables, so no state bounds; x_bounds_soft "
+                                   "imposes them as soft constraints on the rolled-out states");
     if (upper.is_set)
-      Error(path + ".x_upper", method + " has no state variables, so no state bounds; x_bounds_soft imposes them as soft constraints on the rolled-out states");
+      Error(path + ".x_upper", method +
+                                   " has no state variables, so no state bounds; x_bounds_soft "
+                                   "imposes them as soft constraints on the rolled-out states");
   }
 
   void CheckFhLqr(const std::string& path, const FiniteHorizonLqrSpec& l) {
@@ -642,13 +666,15 @@ class Checker {
     bool sizes_ok = true;
     if (!l.N.empty()) {
       if (static_cast<int>(l.N.size()) != nx_) {
-        Error(path + ".N", fmt::format("expected {} rows (one per state), found {}", nx_, l.N.size()));
+        Error(path + ".N",
+              fmt::format("expected {} rows (one per state), found {}", nx_, l.N.size()));
         sizes_ok = false;
       } else {
         for (int i = 0; i < nx_; ++i) {
           if (l.N[i].size() != nu_) {
-            Error(fmt::format("{}.N[{}]", path, i),
-                  fmt::format("expected {} numbers (one per control), found {}", nu_, l.N[i].size()));
+            Error(
+                fmt::format("{}.N[{}]", path, i),
+                fmt::format("expected {} numbers (one per control), found {}", nu_, l.N[i].size()));
             sizes_ok = false;
           } else {
             N.row(i) = l.N[i].transpose();
@@ -662,7 +688,8 @@ class Checker {
     if (!sizes_ok || !weight_ok(l.Q, nx_) || !weight_ok(l.R, nu_)) return;
     const Eigen::MatrixXd Q = l.Q.Resolve(nx_), R = l.R.Resolve(nu_);
     std::vector<std::pair<Eigen::MatrixXd, Eigen::MatrixXd>> weights{{Q, R}};
-    if (!l.weights_file.empty()) CheckWeightsTable(path + ".weights_file", l.weights_file, Q, R, &weights);
+    if (!l.weights_file.empty())
+      CheckWeightsTable(path + ".weights_file", l.weights_file, Q, R, &weights);
     if (!l.desired_file.empty()) CheckDesiredTable(path + ".desired_file", l.desired_file);
     if (l.N.empty()) return;
     for (const auto& [Qt, Rt] : weights) {
@@ -720,8 +747,11 @@ class Checker {
     for (size_t c = 1; c < table->header.size(); ++c) {
       const std::string& name = table->header[c];
       if (std::find(state_names_.begin(), state_names_.end(), name) != state_names_.end()) ++states;
-      else if (std::find(control_names_.begin(), control_names_.end(), name) != control_names_.end()) ++controls;
-      else Error(key, fmt::format("{}: unknown column '{}'{}", path, name, DidYouMean(name, known)));
+      else if (std::find(control_names_.begin(), control_names_.end(), name) !=
+               control_names_.end())
+        ++controls;
+      else
+        Error(key, fmt::format("{}: unknown column '{}'{}", path, name, DidYouMean(name, known)));
     }
     if ((states != 0 && states != nx_) || (controls != 0 && controls != nu_) ||
         states + controls == 0)
@@ -751,14 +781,19 @@ class Checker {
         return;
       }
       const int i = static_cast<int>(it - known.begin());
-      if (i < nx_) q.push_back({i, c}); else r.push_back({i - nx_, c});
+      if (i < nx_) q.push_back({i, c});
+      else r.push_back({i - nx_, c});
     }
     for (Eigen::Index k = 0; k < table->rows.rows(); ++k) {
       Eigen::MatrixXd Qk = Q, Rk = R;
       for (const auto& [i, c] : q) Qk(i, i) = table->rows(k, c);
       for (const auto& [j, c] : r) Rk(j, j) = table->rows(k, c);
-      const double lq = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (Qk + Qk.transpose())).eigenvalues().minCoeff();
-      const double lr = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (Rk + Rk.transpose())).eigenvalues().minCoeff();
+      const double lq = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (Qk + Qk.transpose()))
+                            .eigenvalues()
+                            .minCoeff();
+      const double lr = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (Rk + Rk.transpose()))
+                            .eigenvalues()
+                            .minCoeff();
       if (lq < -1e-12 * std::max(1.0, Qk.cwiseAbs().maxCoeff()) ||
           !(lr > 1e-12 * std::max(1.0, Rk.cwiseAbs().maxCoeff()))) {
         Error(key, fmt::format("{}: data row {} (t = {}): expected Q positive semidefinite and R "
@@ -783,12 +818,13 @@ class Checker {
       for (size_t i = 0; i < g.values.size(); ++i)
         if (g.values[i].size() != n)
           Error(fmt::format("{}.values[{}]", path, i),
-                fmt::format("expected {} numbers (one per {}), found {}", n, what, g.values[i].size()));
+                fmt::format("expected {} numbers (one per {}), found {}", n, what,
+                            g.values[i].size()));
     } else if (g.type == "constant") {
       FiniteVector(path + ".value", g.value, n, what);
     } else if (g.type == "table") {
-      CheckGuessTable(path + ".file", g.file, std::string(what) == "state" ? state_names_ : control_names_,
-                      what);
+      CheckGuessTable(path + ".file", g.file,
+                      std::string(what) == "state" ? state_names_ : control_names_, what);
     }
   }
 
@@ -805,8 +841,8 @@ class Checker {
     FiniteVector("trajopt.u_goal", t.u_goal, nu_, "control");
     if (!t.x_bounds_soft) StateBoundsSupported("trajopt", t.method, t.x_lower, t.x_upper);
     Weight("trajopt.R_du", t.R_du, nu_, false, false);
-    CheckPathConstraints("trajopt", t.method, t.constraints, t.x_bounds_soft, t.x_lower,
-                         t.x_upper, false);
+    CheckPathConstraints("trajopt", t.method, t.constraints, t.x_bounds_soft, t.x_lower, t.x_upper,
+                         false);
     CheckGuess("trajopt.state_guess", t.state_guess, nx_, "state");
     CheckGuess("trajopt.control_guess", t.control_guess, nu_, "control");
     if (t.state_guess.type == "line" && !t.x_goal.is_set)
@@ -827,14 +863,16 @@ class Checker {
         Error("trajopt.R_du",
               "the control-rate weight is not supported by solver sqp; use solver: ipopt");
       if (t.sqp.rti)
-        Error("trajopt.sqp.rti", "real-time iterations are a controller's; a trajopt converges "
-                                 "(set rti: false)");
+        Error("trajopt.sqp.rti",
+              "real-time iterations are a controller's; a trajopt converges "
+              "(set rti: false)");
       PositiveInt("trajopt.sqp.max_iter", t.sqp.max_iter, 100000);
       PositiveInt("trajopt.sqp.qp_max_iter", t.sqp.qp_max_iter, 100000);
       if (!(t.sqp.tol > 0) || !std::isfinite(t.sqp.tol))
         Error("trajopt.sqp.tol", fmt::format("expected a finite number > 0, found {}", t.sqp.tol));
       if (!(t.sqp.qp_tol > 0) || !std::isfinite(t.sqp.qp_tol))
-        Error("trajopt.sqp.qp_tol", fmt::format("expected a finite number > 0, found {}", t.sqp.qp_tol));
+        Error("trajopt.sqp.qp_tol",
+              fmt::format("expected a finite number > 0, found {}", t.sqp.qp_tol));
     } else {
       Ipopt("trajopt.ipopt", t.ipopt);
     }
@@ -904,9 +942,8 @@ class CheckerControllerChecks final : public ControllerChecks {
                     const char* what) override {
     c_->FiniteVector(path, v, n, what);
   }
-  void Bounds(const std::string& lower_path, const VectorSpec& lower,
-              const std::string& upper_path, const VectorSpec& upper, int n,
-              const char* what) override {
+  void Bounds(const std::string& lower_path, const VectorSpec& lower, const std::string& upper_path,
+              const VectorSpec& upper, int n, const char* what) override {
     c_->Bounds(lower_path, lower, upper_path, upper, n, what);
   }
   void Weight(const std::string& path, const MatrixSpec& m, int n, bool definite,
@@ -928,8 +965,7 @@ class CheckerControllerChecks final : public ControllerChecks {
                        const VectorSpec& x_upper) override {
     c_->CheckPathConstraints(section, method, list, x_soft, x_lower, x_upper, true);
   }
-  void HorizonCost(const std::string& section, const std::string& method, int N,
-                   int nh) override {
+  void HorizonCost(const std::string& section, const std::string& method, int N, int nh) override {
     c_->CheckHorizonCost(section, method, N, nh);
   }
   double NlpVariables(const std::string& method, int N) const override {

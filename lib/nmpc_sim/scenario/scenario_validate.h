@@ -38,18 +38,18 @@ inline void LocateIssue(const ScenarioMarks& marks, const std::string& path, Sce
 /// "Limits").
 struct ScenarioLimits {
   static constexpr std::size_t kMaxFileBytes = std::size_t{1} << 20;  ///< scenario file: 1 MiB
-  static constexpr long kMaxListLength = 100000;  ///< items of any list (x0, times, values, ...)
+  static constexpr long kMaxListLength = 100000;     ///< items of any list (x0, times, values, ...)
   static constexpr long kMaxMatrixDimension = 1000;  ///< rows of a weight matrix or diagonal
-  static constexpr int kMaxHorizon = 10000;           ///< N of controller and trajopt
-  static constexpr int kMaxSubsteps = 1000;           ///< nh
-  static constexpr double kMaxHorizonSteps = 1e6;     ///< N x nh: RK4 steps of one evaluation
-  static constexpr double kMaxNlpVariables = 1e6;     ///< variables of one NLP
-  static constexpr double kMaxRows = 1e6;             ///< controller samples; trajectory rows
-  static constexpr double kMaxPlanRows = 1e6;         ///< plans.csv rows: samples x (N + 1)
+  static constexpr int kMaxHorizon = 10000;          ///< N of controller and trajopt
+  static constexpr int kMaxSubsteps = 1000;          ///< nh
+  static constexpr double kMaxHorizonSteps = 1e6;    ///< N x nh: RK4 steps of one evaluation
+  static constexpr double kMaxNlpVariables = 1e6;    ///< variables of one NLP
+  static constexpr double kMaxRows = 1e6;            ///< controller samples; trajectory rows
+  static constexpr double kMaxPlanRows = 1e6;        ///< plans.csv rows: samples x (N + 1)
   static constexpr double kMaxClosedLoopVariables = 1e8;  ///< samples x NLP variables
-  static constexpr double kMaxIntegratorSteps = 1e7;  ///< (t_end - t0) / max_step
-  static constexpr std::size_t kMaxIssues = 100;      ///< errors listed (then "N more")
-  static constexpr double kMinTolerance = 1e-14;      ///< rtol, atol, tol in [min, max)
+  static constexpr double kMaxIntegratorSteps = 1e7;      ///< (t_end - t0) / max_step
+  static constexpr std::size_t kMaxIssues = 100;          ///< errors listed (then "N more")
+  static constexpr double kMinTolerance = 1e-14;          ///< rtol, atol, tol in [min, max)
   static constexpr double kMaxTolerance = 1.0;
 };
 

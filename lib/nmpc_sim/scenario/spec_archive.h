@@ -33,18 +33,18 @@ namespace nmpc {
 // alias: a macro argument holds no comma).
 using SpecNumberMap = std::map<std::string, double>;
 using SpecTextMap = std::map<std::string, std::string>;
-#define NMPC_SPEC_ARCHIVE_TYPES(X)      \
-  X(double)                             \
-  X(int)                                \
-  X(bool)                               \
-  X(std::string)                        \
-  X(std::optional<double>)              \
-  X(VectorSpec)                         \
-  X(MatrixSpec)                         \
-  X(std::vector<double>)                \
-  X(std::vector<Eigen::VectorXd>)       \
-  X(std::vector<std::string>)           \
-  X(SpecNumberMap)                      \
+#define NMPC_SPEC_ARCHIVE_TYPES(X) \
+  X(double)                        \
+  X(int)                           \
+  X(bool)                          \
+  X(std::string)                   \
+  X(std::optional<double>)         \
+  X(VectorSpec)                    \
+  X(MatrixSpec)                    \
+  X(std::vector<double>)           \
+  X(std::vector<Eigen::VectorXd>)  \
+  X(std::vector<std::string>)      \
+  X(SpecNumberMap)                 \
   X(SpecTextMap)
 
 class SpecArchive {
@@ -105,9 +105,9 @@ class SpecArchiveOf final : public SpecArchive {
  public:
   explicit SpecArchiveOf(A* a) : a_(a) {}
   bool documenting() const override { return a_->documenting(); }
-#define NMPC_SPEC_ARCHIVE_FIELD(T)                                                \
+#define NMPC_SPEC_ARCHIVE_FIELD(T)                                                 \
   void Field(const char* key, T* value, const char* doc, bool required) override { \
-    a_->Field(key, value, doc, required);                                         \
+    a_->Field(key, value, doc, required);                                          \
   }
   NMPC_SPEC_ARCHIVE_TYPES(NMPC_SPEC_ARCHIVE_FIELD)
 #undef NMPC_SPEC_ARCHIVE_FIELD

@@ -57,8 +57,7 @@ double Disturbance::Value(double t) const {
       double sum = 0.0;
       for (size_t k = 0; k < frequencies.size(); ++k)
         sum += std::sin(kTwoPi * frequencies[k] * t + phases[k]);
-      return frequencies.empty() ? 0.0
-                                 : std * std::sqrt(2.0 / frequencies.size()) * sum;
+      return frequencies.empty() ? 0.0 : std * std::sqrt(2.0 / frequencies.size()) * sum;
     }
   }
   return 0.0;
@@ -69,8 +68,8 @@ DisturbedPlant::DisturbedPlant(std::shared_ptr<const Plant> plant,
     : plant_(std::move(plant)), disturbances_(std::move(disturbances)) {
   if (!plant_) throw std::invalid_argument("DisturbedPlant: no plant");
   for (const Disturbance& d : disturbances_) {
-    const int n = d.target == Disturbance::Target::kState ? plant_->num_states()
-                                                          : plant_->num_controls();
+    const int n =
+        d.target == Disturbance::Target::kState ? plant_->num_states() : plant_->num_controls();
     if (d.index < 0 || d.index >= n)
       throw std::invalid_argument("DisturbedPlant: a disturbance's index is out of range");
     if (d.kind == Disturbance::Kind::kRandom && d.frequencies.empty())

@@ -49,15 +49,15 @@ struct Disturbance {
   enum class Target { kState, kControl };
   enum class Kind { kConstant, kStep, kSinusoid, kRandom };
   Target target = Target::kState;
-  int index = 0;            ///< of the state or control
+  int index = 0;  ///< of the state or control
   Kind kind = Kind::kConstant;
-  double value = 0.0;       ///< constant, step
-  double at = 0.0;          ///< step: s
-  double amplitude = 0.0;   ///< sinusoid
-  double frequency = 0.0;   ///< sinusoid: Hz
-  double phase = 0.0;       ///< sinusoid: rad
-  double std = 0.0;         ///< random
-  double bandwidth = 0.0;   ///< random: Hz
+  double value = 0.0;      ///< constant, step
+  double at = 0.0;         ///< step: s
+  double amplitude = 0.0;  ///< sinusoid
+  double frequency = 0.0;  ///< sinusoid: Hz
+  double phase = 0.0;      ///< sinusoid: rad
+  double std = 0.0;        ///< random
+  double bandwidth = 0.0;  ///< random: Hz
   /// random: the drawn components (MakeRandomComponents).
   std::vector<double> frequencies, phases;
 
@@ -92,25 +92,19 @@ class DisturbedPlant : public PlantWrapper {
   int num_states() const override { return plant_->num_states(); }
   int num_controls() const override { return plant_->num_controls(); }
   const std::vector<std::string>& state_names() const override { return plant_->state_names(); }
-  const std::vector<std::string>& control_names() const override {
-    return plant_->control_names();
-  }
+  const std::vector<std::string>& control_names() const override { return plant_->control_names(); }
   const std::vector<std::string>& state_units() const override { return plant_->state_units(); }
-  const std::vector<std::string>& control_units() const override {
-    return plant_->control_units();
-  }
+  const std::vector<std::string>& control_units() const override { return plant_->control_units(); }
   std::vector<ParameterInfo> parameters() const override { return plant_->parameters(); }
-
 
  protected:
   /// The wrapped plant's workspace, and the offsets d_x, d_u and the
   /// disturbed control (so that an evaluation does not allocate).
   std::unique_ptr<PlantWorkspace> DoMakeWorkspace() const override;
-  void DoDynamics(PlantWorkspace& ws, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
-                  double t, Eigen::VectorXd* xdot) const override;
-  void DoLinearize(PlantWorkspace& ws, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
-                   double t, Eigen::VectorXd* f, Eigen::MatrixXd* fx,
-                   Eigen::MatrixXd* fu) const override;
+  void DoDynamics(PlantWorkspace& ws, const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t,
+                  Eigen::VectorXd* xdot) const override;
+  void DoLinearize(PlantWorkspace& ws, const Eigen::VectorXd& x, const Eigen::VectorXd& u, double t,
+                   Eigen::VectorXd* f, Eigen::MatrixXd* fx, Eigen::MatrixXd* fu) const override;
   void DoWeightedHessian(PlantWorkspace& ws, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
                          double t, const Eigen::VectorXd& mu, Eigen::VectorXd* f,
                          Eigen::MatrixXd* jacobian, Eigen::MatrixXd* hessian) const override;

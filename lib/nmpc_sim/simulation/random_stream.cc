@@ -32,9 +32,7 @@ RandomStream::RandomStream(std::uint64_t seed, std::string_view name) {
 
 std::uint64_t RandomStream::NextBits() { return SplitMix64(&state_); }
 
-double RandomStream::Uniform() {
-  return static_cast<double>(NextBits() >> 11) * 0x1.0p-53;
-}
+double RandomStream::Uniform() { return static_cast<double>(NextBits() >> 11) * 0x1.0p-53; }
 
 double RandomStream::Normal() {
   if (has_spare_) {

@@ -16,7 +16,8 @@ SampledLoop::SampledLoop(std::unique_ptr<Controller> controller, const Plant& mo
     : inner_(std::move(controller)),
       model_(model),
       options_(std::move(options)),
-      predictor_(model, inner_ && inner_->sample_period() > 0 ? inner_->sample_period() : 1.0, std::max(1, options_.rk4_steps)) {
+      predictor_(model, inner_ && inner_->sample_period() > 0 ? inner_->sample_period() : 1.0,
+                 std::max(1, options_.rk4_steps)) {
   if (!inner_) throw std::invalid_argument("SampledLoop: no controller");
   const double dt = inner_->sample_period();
   if (!(dt > 0)) throw std::invalid_argument("SampledLoop: the controller must be sampled");
@@ -46,9 +47,11 @@ SampledLoop::SampledLoop(std::unique_ptr<Controller> controller, const Plant& mo
   if (options_.ekf) {
     if (options_.process_std.size() != nx || options_.x0_estimate.size() != nx ||
         options_.P0_std.size() != nx)
-      throw std::invalid_argument("SampledLoop: process_std, x0_estimate and P0_std need one "
-                                  "value per state");
-    ekf_.emplace(&predictor_, EkfOptions{options_.measured, options_.process_std, options_.noise_std});
+      throw std::invalid_argument(
+          "SampledLoop: process_std, x0_estimate and P0_std need one "
+          "value per state");
+    ekf_.emplace(&predictor_,
+                 EkfOptions{options_.measured, options_.process_std, options_.noise_std});
   }
   std::vector<bool> is_sample;
   const std::vector<double> rows =
@@ -79,8 +82,8 @@ void SampledLoop::Compute(double t, const Eigen::VectorXd& x, Eigen::VectorXd* u
   const size_t k = samples_.size();
   const double dt = inner_->sample_period();
   if (k >= sample_times_.size() || std::abs(t - sample_times_[k]) > 1e-9 * dt)
-    throw std::logic_error(fmt::format("SampledLoop: called at t = {}, expected sample {} of {}",
-                                       t, k, sample_times_.size()));
+    throw std::logic_error(fmt::format("SampledLoop: called at t = {}, expected sample {} of {}", t,
+                                       k, sample_times_.size()));
   const int nx = model_.num_states();
   if (x.size() != nx) throw std::invalid_argument("SampledLoop: the state has the wrong size");
   LoopSample s;

@@ -62,27 +62,27 @@ struct SampledLoopOptions {
   /// The simulator's sample times come from RowTimes(t0, t_end, dt,
   /// output_dt): the same arguments here give the same times.
   double t0 = 0.0, t_end = 1.0, output_dt = 0.0;
-  std::vector<int> measured;        ///< indices of the measured states, in order (all: 0..nx-1)
-  Eigen::VectorXd noise_std;        ///< per measured state (size of measured)
-  int measurement_every = 1;        ///< samples per measurement (>= 1)
-  std::uint64_t seed = 0;           ///< simulation.seed
-  bool ekf = false;                 ///< estimate with the EKF
-  Eigen::VectorXd process_std;      ///< EKF: per state
-  Eigen::VectorXd x0_estimate;      ///< EKF: initial estimate (per state)
-  Eigen::VectorXd P0_std;           ///< EKF: P0 = diag(P0_std^2)
-  int delay = 0;                    ///< 0 | 1 sample
-  Eigen::VectorXd u_rate_max;       ///< per control, units/s (+inf: none); empty: none
-  int rk4_steps = 10;               ///< substeps of every one-sample model prediction
+  std::vector<int> measured;    ///< indices of the measured states, in order (all: 0..nx-1)
+  Eigen::VectorXd noise_std;    ///< per measured state (size of measured)
+  int measurement_every = 1;    ///< samples per measurement (>= 1)
+  std::uint64_t seed = 0;       ///< simulation.seed
+  bool ekf = false;             ///< estimate with the EKF
+  Eigen::VectorXd process_std;  ///< EKF: per state
+  Eigen::VectorXd x0_estimate;  ///< EKF: initial estimate (per state)
+  Eigen::VectorXd P0_std;       ///< EKF: P0 = diag(P0_std^2)
+  int delay = 0;                ///< 0 | 1 sample
+  Eigen::VectorXd u_rate_max;   ///< per control, units/s (+inf: none); empty: none
+  int rk4_steps = 10;           ///< substeps of every one-sample model prediction
 };
 
 /// One controller sample, as the loop saw it.
 struct LoopSample {
   double t = 0.0;
-  bool measured = false;            ///< a measurement was taken at t
-  Eigen::VectorXd y;                ///< the measurement (measured states), if taken
-  Eigen::VectorXd estimate;         ///< x^_k given to / used by the controller at t
-  Eigen::VectorXd command;          ///< c_k
-  Eigen::VectorXd applied;          ///< u_k
+  bool measured = false;     ///< a measurement was taken at t
+  Eigen::VectorXd y;         ///< the measurement (measured states), if taken
+  Eigen::VectorXd estimate;  ///< x^_k given to / used by the controller at t
+  Eigen::VectorXd command;   ///< c_k
+  Eigen::VectorXd applied;   ///< u_k
   bool rate_limited = false;
   std::vector<bool> rate_limited_controls;
   /// The controller call that produced c_k: its time and state (for the

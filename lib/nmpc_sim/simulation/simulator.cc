@@ -6,8 +6,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include <boost/numeric/odeint.hpp>
 #include <fmt/format.h>
+#include <boost/numeric/odeint.hpp>
 
 #include "nmpc_sim/models/equations_plant.h"
 #include "nmpc_sim/models/plant_singularity.h"
@@ -53,8 +53,8 @@ std::vector<double> RowTimes(double t0, double t_end, double sample_dt, double o
   rows.push_back({t_end, sample_dt > 0});  // the final sample at t_end (spec 5.2)
   std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.t < b.t; });
   const double span = t_end - t0;
-  const double merge = 1e-9 * std::min({span, sample_dt > 0 ? sample_dt : span,
-                                        output_dt > 0 ? output_dt : span});
+  const double merge =
+      1e-9 * std::min({span, sample_dt > 0 ? sample_dt : span, output_dt > 0 ? output_dt : span});
   std::vector<double> times;
   is_sample->clear();
   for (const Row& r : rows) {
@@ -84,8 +84,12 @@ class ClosedLoopRhs {
   // functor share it; they run one at a time).
   ClosedLoopRhs(const Plant& plant, PlantWorkspace& workspace, Controller& controller,
                 bool continuous)
-      : plant_(plant), workspace_(workspace), controller_(controller), continuous_(continuous),
-        x_(plant.num_states()), u_held_(Eigen::VectorXd::Zero(plant.num_controls())) {}
+      : plant_(plant),
+        workspace_(workspace),
+        controller_(controller),
+        continuous_(continuous),
+        x_(plant.num_states()),
+        u_held_(Eigen::VectorXd::Zero(plant.num_controls())) {}
 
   void set_held_control(const Eigen::VectorXd& u) { u_held_ = u; }
   /// The plant has breaks of its own: read it below a break, too.
@@ -103,7 +107,8 @@ class ClosedLoopRhs {
     if (continuous_) {
       controller_.Compute(t >= segment_end_ ? below_end_ : t, x_, &u_cont_);
       if (!AllFinite(u_cont_))
-        throw std::runtime_error(fmt::format("non-finite control from the controller at t = {}", t));
+        throw std::runtime_error(
+            fmt::format("non-finite control from the controller at t = {}", t));
       u = &u_cont_;
     }
     plant_.Dynamics(workspace_, x_, *u, plant_breaks_ && t >= segment_end_ ? below_end_ : t,
@@ -150,16 +155,15 @@ SimulationResult Simulate(const Plant& plant, Controller& controller, const Eige
   const std::vector<double> row_times =
       RowTimes(options.t0, options.t_end, sample_dt, output_dt, &is_sample);
 
-  const long max_steps =
-      std::max(options.max_steps, 1000L * static_cast<long>(row_times.size()));
+  const long max_steps = std::max(options.max_steps, 1000L * static_cast<long>(row_times.size()));
   controller.Reset();
   const std::unique_ptr<PlantWorkspace> workspace = plant.MakeWorkspace();
   ClosedLoopRhs rhs(plant, *workspace, controller, continuous);
   using Stepper = odeint::runge_kutta_dopri5<State>;
   using Controlled = odeint::controlled_runge_kutta<Stepper>;
-  Controlled stepper(odeint::default_error_checker<double, odeint::range_algebra,
-                                                    odeint::default_operations>(
-      options.atol, options.rtol, 1.0, 0.0));
+  Controlled stepper(
+      odeint::default_error_checker<double, odeint::range_algebra, odeint::default_operations>(
+          options.atol, options.rtol, 1.0, 0.0));
 
   State s(x0.data(), x0.data() + x0.size());
   Eigen::VectorXd x = x0;
@@ -239,8 +243,8 @@ SimulationResult Simulate(const Plant& plant, Controller& controller, const Eige
           throw std::runtime_error(
               fmt::format("integrator step size collapsed ({:.3g} s) at t = {}", h, t_before));
         if (result.num_steps + result.num_rejected_steps > max_steps)
-          throw std::runtime_error(fmt::format("integrator exceeded {} steps at t = {}",
-                                               max_steps, t));
+          throw std::runtime_error(
+              fmt::format("integrator exceeded {} steps at t = {}", max_steps, t));
         for (double v : s)
           if (!std::isfinite(v))
             throw std::runtime_error(fmt::format("non-finite plant state at t = {}", t));
@@ -265,7 +269,8 @@ SimulationResult Simulate(const Plant& plant, Controller& controller, const Eige
       }
       if (!has_control) throw std::logic_error("no control before the first row");
       if (!AllFinite(u))
-        throw std::runtime_error(fmt::format("non-finite control from the controller at t = {}", t_row));
+        throw std::runtime_error(
+            fmt::format("non-finite control from the controller at t = {}", t_row));
       result.times.push_back(t_row);
       result.states.push_back(x);
       result.controls.push_back(u);

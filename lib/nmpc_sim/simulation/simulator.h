@@ -44,17 +44,17 @@
 namespace nmpc {
 
 struct SimulatorOptions {
-  double t0 = 0.0;                 ///< s
-  double t_end = 1.0;              ///< s, > t0
-  double rtol = 1e-6;              ///< relative tolerance of the integrator
-  double atol = 1e-8;              ///< absolute tolerance of the integrator
-  double output_dt = 0.0;          ///< s; 0 records only controller samples
+  double t0 = 0.0;         ///< s
+  double t_end = 1.0;      ///< s, > t0
+  double rtol = 1e-6;      ///< relative tolerance of the integrator
+  double atol = 1e-8;      ///< absolute tolerance of the integrator
+  double output_dt = 0.0;  ///< s; 0 records only controller samples
   double max_step = std::numeric_limits<double>::infinity();  ///< s, integrator step cap
   /// Accepted + rejected steps over the whole run, but at least 1000 per
   /// row: a run whose dynamics demand more (a tumbling or exploding plant)
   /// ends as a fault in about a second instead of minutes.
   long max_steps = 1000000;
-  double wall_time_budget_s = 0.0; ///< 0 = unlimited; checked between rows
+  double wall_time_budget_s = 0.0;  ///< 0 = unlimited; checked between rows
   /// Times (s) where the plant's right-hand side jumps (a step
   /// disturbance); empty: none (and the plant is read at the step's own times).
   std::vector<double> plant_break_times;
@@ -65,12 +65,12 @@ struct SimulationResult {
   std::vector<double> times;
   std::vector<Eigen::VectorXd> states;
   std::vector<Eigen::VectorXd> controls;
-  std::vector<bool> is_sample;     ///< row is a controller sample
+  std::vector<bool> is_sample;  ///< row is a controller sample
   bool ok = true;
-  std::string message;             ///< empty when ok
+  std::string message;  ///< empty when ok
   double failure_time = std::numeric_limits<double>::quiet_NaN();
-  int num_samples = 0;             ///< controller evaluations at sample times
-  long num_steps = 0;              ///< accepted integrator steps
+  int num_samples = 0;  ///< controller evaluations at sample times
+  long num_steps = 0;   ///< accepted integrator steps
   long num_rejected_steps = 0;
   double wall_s = 0.0;
 };

@@ -68,7 +68,8 @@ CollocationSqp::CollocationSqp(Transcription* transcription, const Options& opti
     s.a = (r - nx_) % nx_;
     s.b = Local(jc[i], s.k);
     if (s.b < 0)
-      throw std::invalid_argument("CollocationSqp: a defect depends on a variable outside its interval");
+      throw std::invalid_argument(
+          "CollocationSqp: a defect depends on a variable outside its interval");
   }
   const std::vector<int>& hr = tr_->hessian_rows();
   const std::vector<int>& hc = tr_->hessian_cols();
@@ -167,7 +168,8 @@ int CollocationSqp::Local(int col, int k) const {
 void CollocationSqp::Load(const Eigen::VectorXd& z0, const IpoptSolver::Multipliers* warm,
                           bool pin_x0) {
   if (z0.size() != n_)
-    throw std::invalid_argument(fmt::format("SqpSolver: z0 has {} entries, expected {}", z0.size(), n_));
+    throw std::invalid_argument(
+        fmt::format("SqpSolver: z0 has {} entries, expected {}", z0.size(), n_));
   Eigen::VectorXd lower, upper;
   tr_->VariableBounds(&lower, &upper);
   zl_ = lower;
@@ -218,14 +220,16 @@ bool CollocationSqp::Linearize() {
           if (v == 0.0) continue;
           int count = 0;
           for (const int k : {knot - 1, knot})
-            if (k >= 0 && k < N_ && Local(col_of(knot, a), k) >= 0 && Local(col_of(knot, b), k) >= 0)
+            if (k >= 0 && k < N_ && Local(col_of(knot, a), k) >= 0 &&
+                Local(col_of(knot, b), k) >= 0)
               ++count;
           if (count == 0) {
             terminal_cost_(a, b) += v;  // only knot N can be in no interval
             continue;
           }
           for (const int k : {knot - 1, knot})
-            if (k >= 0 && k < N_ && Local(col_of(knot, a), k) >= 0 && Local(col_of(knot, b), k) >= 0)
+            if (k >= 0 && k < N_ && Local(col_of(knot, a), k) >= 0 &&
+                Local(col_of(knot, b), k) >= 0)
               cost_piece_[k](Local(col_of(knot, a), k), Local(col_of(knot, b), k)) += v / count;
         }
     have_cost_ = true;
@@ -285,7 +289,8 @@ bool CollocationSqp::BuildQp() {
         failure_ = "Hessian regularisation failed";
         return false;
       }
-      P_.noalias() = eig_.eigenvectors() * eig_.eigenvalues().cwiseMax(options_.hessian_floor).asDiagonal();
+      P_.noalias() =
+          eig_.eigenvectors() * eig_.eigenvalues().cwiseMax(options_.hessian_floor).asDiagonal();
       H.noalias() = P_ * eig_.eigenvectors().transpose();
     }
     HT_.noalias() = H * T_;
@@ -351,12 +356,14 @@ void CollocationSqp::ReadQpSolution() {
   }
   const int J = N_ + 1;
   if (term_x_row_ >= 0) {
-    lambda_qp_.segment(term_x_row_, nx_) = qp_sol_.lam_lx[J].head(nx_) - qp_sol_.lam_ux[J].head(nx_);
+    lambda_qp_.segment(term_x_row_, nx_) =
+        qp_sol_.lam_lx[J].head(nx_) - qp_sol_.lam_ux[J].head(nx_);
     zl_qp_.segment(tr_->state_offset(N_), nx_).setZero();
     zu_qp_.segment(tr_->state_offset(N_), nx_).setZero();
   }
   if (term_u_row_ >= 0) {
-    lambda_qp_.segment(term_u_row_, nu_) = qp_sol_.lam_lx[J].tail(nu_) - qp_sol_.lam_ux[J].tail(nu_);
+    lambda_qp_.segment(term_u_row_, nu_) =
+        qp_sol_.lam_lx[J].tail(nu_) - qp_sol_.lam_ux[J].tail(nu_);
     zl_qp_.segment(tr_->control_offset(N_), nu_).setZero();
     zu_qp_.segment(tr_->control_offset(N_), nu_).setZero();
   }
@@ -382,7 +389,8 @@ double CollocationSqp::KktResidual() {
   return r;
 }
 
-double CollocationSqp::Evaluate(const Eigen::VectorXd& z, double nu, double* objective, double* l1) {
+double CollocationSqp::Evaluate(const Eigen::VectorXd& z, double nu, double* objective,
+                                double* l1) {
   const auto start = Clock::now();
   *objective = tr_->Objective(z);
   tr_->Constraints(z, c_trial_);
@@ -426,7 +434,8 @@ CollocationSqp::Summary CollocationSqp::Solve(const Eigen::VectorXd& z0,
   Load(z0, warm, true);
   nu_merit_ = 0.0;
   while (true) {
-    if (!Linearize()) return done(Status::kInvalidInput, "a model value or derivative is not finite");
+    if (!Linearize())
+      return done(Status::kInvalidInput, "a model value or derivative is not finite");
     s.kkt_residual = KktResidual();
     if (s.kkt_residual <= options_.tol) return done(Status::kConverged, "");
     if (s.iterations >= options_.max_iter) return done(Status::kMaxIterations, "iteration limit");

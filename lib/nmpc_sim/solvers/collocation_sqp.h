@@ -101,16 +101,16 @@ class CollocationSqp {
   int term_x_row_ = -1, term_u_row_ = -1;
   Eigen::VectorXd zl_, zu_;
   // Sparse structure maps.
-  std::vector<Slot> jac_slot_;       // per Jacobian nonzero: defect k, row, local column
-  std::vector<Slot> hess_slot_[2];   // per Hessian nonzero, per parity: interval, local a, b
-  std::vector<Slot> cost_slot_;      // per Hessian nonzero: knot, index in [x; u] (a, b)
+  std::vector<Slot> jac_slot_;      // per Jacobian nonzero: defect k, row, local column
+  std::vector<Slot> hess_slot_[2];  // per Hessian nonzero, per parity: interval, local a, b
+  std::vector<Slot> cost_slot_;     // per Hessian nonzero: knot, index in [x; u] (a, b)
   bool have_cost_ = false;
-  std::vector<Eigen::MatrixXd> cost_;  // per knot (nx+nu)^2: the cost Hessian
+  std::vector<Eigen::MatrixXd> cost_;        // per knot (nx+nu)^2: the cost Hessian
   std::vector<Eigen::MatrixXd> cost_piece_;  // per interval nl^2: its cost share
-  std::vector<Eigen::MatrixXd> piece_;  // per interval nl^2: H_k
-  std::vector<Eigen::MatrixXd> Ddef_;   // per interval nx x nl
-  std::vector<Eigen::MatrixXd> AB_;     // per interval nx x nl: -Db^-1 [Da 0 Dua Dub]
-  std::vector<Eigen::VectorXd> bk_;     // per interval: -Db^-1 d_k
+  std::vector<Eigen::MatrixXd> piece_;       // per interval nl^2: H_k
+  std::vector<Eigen::MatrixXd> Ddef_;        // per interval nx x nl
+  std::vector<Eigen::MatrixXd> AB_;          // per interval nx x nl: -Db^-1 [Da 0 Dua Dub]
+  std::vector<Eigen::VectorXd> bk_;          // per interval: -Db^-1 d_k
   std::vector<Eigen::PartialPivLU<Eigen::MatrixXd>> lu_;
   Eigen::MatrixXd T_, HT_, block_, terminal_cost_, P_;
   Eigen::VectorXd lv_, hv_, lin_, pi1_, y_, st_;

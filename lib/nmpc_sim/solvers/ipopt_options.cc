@@ -7,8 +7,8 @@
 #include <mutex>
 #include <type_traits>
 
-#include <IpIpoptApplication.hpp>
 #include <fmt/format.h>
+#include <IpIpoptApplication.hpp>
 
 namespace nmpc {
 
@@ -42,8 +42,9 @@ bool SetIpoptOption(Ipopt::IpoptApplication* app, const std::string& name,
     return false;
   }
   const Ipopt::RegisteredOptionType type = reg->Type();
-  const char* type_name =
-      type == Ipopt::OT_Number ? "number" : type == Ipopt::OT_Integer ? "integer" : "string";
+  const char* type_name = type == Ipopt::OT_Number    ? "number"
+                          : type == Ipopt::OT_Integer ? "integer"
+                                                      : "string";
   auto bad = [&](const std::string& shown) {
     *error = fmt::format("invalid value {} for Ipopt option '{}' ({})", shown, name, type_name);
     return false;
@@ -108,8 +109,7 @@ std::mutex registry_mutex;
 
 }  // namespace
 
-bool CheckIpoptOption(const std::string& name, const IpoptOptionValue& value,
-                      std::string* error) {
+bool CheckIpoptOption(const std::string& name, const IpoptOptionValue& value, std::string* error) {
   std::lock_guard<std::mutex> lock(registry_mutex);
   Ipopt::IpoptApplication* app = RegistryApplication();
   std::string message;

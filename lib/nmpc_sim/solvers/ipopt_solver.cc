@@ -7,10 +7,10 @@
 #include <cstdlib>
 #include <stdexcept>
 
+#include <fmt/format.h>
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
-#include <fmt/format.h>
 
 #include "nmpc_sim/solvers/linear_solver_probe.h"
 
@@ -47,25 +47,44 @@ double CpuLimit(const IpoptSolver::Options& o) {
 
 const char* StatusName(Ipopt::ApplicationReturnStatus s) {
   switch (s) {
-    case Ipopt::Solve_Succeeded: return "Solve_Succeeded";
-    case Ipopt::Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
-    case Ipopt::Infeasible_Problem_Detected: return "Infeasible_Problem_Detected";
-    case Ipopt::Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
-    case Ipopt::Diverging_Iterates: return "Diverging_Iterates";
-    case Ipopt::User_Requested_Stop: return "User_Requested_Stop";
-    case Ipopt::Feasible_Point_Found: return "Feasible_Point_Found";
-    case Ipopt::Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
-    case Ipopt::Restoration_Failed: return "Restoration_Failed";
-    case Ipopt::Error_In_Step_Computation: return "Error_In_Step_Computation";
-    case Ipopt::Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
-    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
-    case Ipopt::Invalid_Problem_Definition: return "Invalid_Problem_Definition";
-    case Ipopt::Invalid_Option: return "Invalid_Option";
-    case Ipopt::Invalid_Number_Detected: return "Invalid_Number_Detected";
-    case Ipopt::Unrecoverable_Exception: return "Unrecoverable_Exception";
-    case Ipopt::NonIpopt_Exception_Thrown: return "NonIpopt_Exception_Thrown";
-    case Ipopt::Insufficient_Memory: return "Insufficient_Memory";
-    case Ipopt::Internal_Error: return "Internal_Error";
+    case Ipopt::Solve_Succeeded:
+      return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level:
+      return "Solved_To_Acceptable_Level";
+    case Ipopt::Infeasible_Problem_Detected:
+      return "Infeasible_Problem_Detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+      return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates:
+      return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop:
+      return "User_Requested_Stop";
+    case Ipopt::Feasible_Point_Found:
+      return "Feasible_Point_Found";
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return "Maximum_Iterations_Exceeded";
+    case Ipopt::Restoration_Failed:
+      return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation:
+      return "Error_In_Step_Computation";
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom:
+      return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::Invalid_Problem_Definition:
+      return "Invalid_Problem_Definition";
+    case Ipopt::Invalid_Option:
+      return "Invalid_Option";
+    case Ipopt::Invalid_Number_Detected:
+      return "Invalid_Number_Detected";
+    case Ipopt::Unrecoverable_Exception:
+      return "Unrecoverable_Exception";
+    case Ipopt::NonIpopt_Exception_Thrown:
+      return "NonIpopt_Exception_Thrown";
+    case Ipopt::Insufficient_Memory:
+      return "Insufficient_Memory";
+    case Ipopt::Internal_Error:
+      return "Internal_Error";
   }
   return "Unknown_Status";
 }
@@ -95,8 +114,7 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> MakeApplication(const IpoptSolver::Opti
   for (const auto& [name, value] : o.options) {
     if (!SetIpoptOption(GetRawPtr(app), name, value, error)) return nullptr;
     // Checked by Ipopt's registry above, applied per solve by us instead.
-    if (name == "max_cpu_time" && !SetIpoptOption(GetRawPtr(app), name, 1e6, error))
-      return nullptr;
+    if (name == "max_cpu_time" && !SetIpoptOption(GetRawPtr(app), name, 1e6, error)) return nullptr;
   }
   return app;
 }
@@ -121,7 +139,8 @@ bool IpoptSolver::Options::IsValid(std::string* error) const {
     // The registry accepts every solver Ipopt knows by name; the probe tells
     // whether this build can load the one the solves will use.
     const auto it = options.find("linear_solver");
-    const auto* named = it == options.end() ? &linear_solver : std::get_if<std::string>(&it->second);
+    const auto* named =
+        it == options.end() ? &linear_solver : std::get_if<std::string>(&it->second);
     if (named) LinearSolverLoads(*named, &message);
   }
   if (message.empty()) return true;
@@ -130,13 +149,14 @@ bool IpoptSolver::Options::IsValid(std::string* error) const {
 }
 
 std::string IpoptSolver::Summary::BriefReport() const {
-  return fmt::format("Ipopt {}: {} iterations, objective {:.9g}, max constraint violation {:.3g}, "
-                     "{:.3f} ms ({:.3f} ms in callbacks){}{}",
-                     status, iterations, objective, constraint_violation, 1e3 * solve_wall_s,
-                     1e3 * eval_wall_s, warm_started ? ", warm start" : "",
-                     nonfinite_evaluations > 0
-                         ? fmt::format(", {} non-finite evaluations refused", nonfinite_evaluations)
-                         : std::string());
+  return fmt::format(
+      "Ipopt {}: {} iterations, objective {:.9g}, max constraint violation {:.3g}, "
+      "{:.3f} ms ({:.3f} ms in callbacks){}{}",
+      status, iterations, objective, constraint_violation, 1e3 * solve_wall_s, 1e3 * eval_wall_s,
+      warm_started ? ", warm start" : "",
+      nonfinite_evaluations > 0
+          ? fmt::format(", {} non-finite evaluations refused", nonfinite_evaluations)
+          : std::string());
 }
 
 namespace {
@@ -359,8 +379,8 @@ IpoptSolver::Summary IpoptSolver::Solve(const Eigen::VectorXd& z0, const Multipl
   Summary summary;
   const int n = transcription_->num_variables(), m = transcription_->num_constraints();
   if (z0.size() != n)
-    throw std::invalid_argument(fmt::format("IpoptSolver: z0 has {} entries, expected {}",
-                                            z0.size(), n));
+    throw std::invalid_argument(
+        fmt::format("IpoptSolver: z0 has {} entries, expected {}", z0.size(), n));
   if (warm && (warm->bound_lower.size() != n || warm->bound_upper.size() != n ||
                warm->constraints.size() != m))
     throw std::invalid_argument("IpoptSolver: warm-start multipliers have the wrong sizes");

@@ -45,7 +45,6 @@
 
 namespace nmpc {
 
-
 class IpoptSolver {
  public:
   struct Options {

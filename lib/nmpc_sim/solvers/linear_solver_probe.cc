@@ -1,9 +1,9 @@
 #include "nmpc_sim/solvers/linear_solver_probe.h"
 
 #include <HSLLoader.h>
+#include <fmt/format.h>
 #include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
-#include <fmt/format.h>
 
 namespace nmpc {
 namespace {
@@ -23,8 +23,7 @@ class ProbeTnlp final : public Ipopt::TNLP {
     index_style = C_STYLE;
     return true;
   }
-  bool get_bounds_info(Index, Number* x_l, Number* x_u, Index, Number* g_l,
-                       Number* g_u) override {
+  bool get_bounds_info(Index, Number* x_l, Number* x_u, Index, Number* g_l, Number* g_u) override {
     x_l[0] = x_l[1] = -1e20;
     x_u[0] = x_u[1] = 1e20;
     g_l[0] = g_u[0] = 1.0;
@@ -121,7 +120,8 @@ bool Loads(const std::string& name, std::string* why) {
   if (status == Ipopt::Solve_Succeeded) return true;
   *why = status == Ipopt::Invalid_Option
              ? std::string("a trial solve with it ends with Invalid_Option")
-             : fmt::format("a trial solve with it ends with Ipopt status {}", static_cast<int>(status));
+             : fmt::format("a trial solve with it ends with Ipopt status {}",
+                           static_cast<int>(status));
   return false;
 }
 

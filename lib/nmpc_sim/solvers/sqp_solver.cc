@@ -9,8 +9,8 @@
 
 #include <fmt/format.h>
 
-#include "nmpc_sim/ocp/transcription_registry.h"
 #include "nmpc_sim/ocp/hermite_simpson.h"
+#include "nmpc_sim/ocp/transcription_registry.h"
 #include "nmpc_sim/solvers/collocation_sqp.h"
 
 namespace nmpc {
@@ -36,7 +36,8 @@ bool ProjectFixed(Eigen::MatrixXd* block, double floor) {
   const Eigen::Matrix<double, n, n> H = *block;
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, n, n>> es(H);
   if (es.info() != Eigen::Success) return false;
-  const Eigen::Matrix<double, n, n> VL = es.eigenvectors() * es.eigenvalues().cwiseMax(floor).asDiagonal();
+  const Eigen::Matrix<double, n, n> VL =
+      es.eigenvectors() * es.eigenvalues().cwiseMax(floor).asDiagonal();
   block->noalias() = VL * es.eigenvectors().transpose();
   return true;
 }
@@ -44,11 +45,16 @@ bool ProjectFixed(Eigen::MatrixXd* block, double floor) {
 bool ProjectEigenvalues(Eigen::MatrixXd* block, double floor,
                         Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>* eig, Eigen::MatrixXd* tmp) {
   switch (block->rows()) {
-    case 3: return ProjectFixed<3>(block, floor);
-    case 5: return ProjectFixed<5>(block, floor);
-    case 8: return ProjectFixed<8>(block, floor);
-    case 16: return ProjectFixed<16>(block, floor);
-    default: break;
+    case 3:
+      return ProjectFixed<3>(block, floor);
+    case 5:
+      return ProjectFixed<5>(block, floor);
+    case 8:
+      return ProjectFixed<8>(block, floor);
+    case 16:
+      return ProjectFixed<16>(block, floor);
+    default:
+      break;
   }
   eig->compute(*block);
   if (eig->info() != Eigen::Success) return false;
@@ -65,13 +71,15 @@ bool SqpSolver::Options::IsValid(std::string* error) const {
     return false;
   };
   if (max_iter < 1) return fail(fmt::format("max_iter must be >= 1, got {}", max_iter));
-  if (!(tol > 0.0) || !std::isfinite(tol)) return fail(fmt::format("tol must be positive, got {}", tol));
+  if (!(tol > 0.0) || !std::isfinite(tol))
+    return fail(fmt::format("tol must be positive, got {}", tol));
   if (!(qp_tol > 0.0) || !std::isfinite(qp_tol))
     return fail(fmt::format("qp_tol must be positive, got {}", qp_tol));
   if (qp_max_iter < 1) return fail(fmt::format("qp_max_iter must be >= 1, got {}", qp_max_iter));
   if (!(max_wall_time >= 0.0) || !std::isfinite(max_wall_time))
     return fail(fmt::format("max_wall_time must be >= 0, got {}", max_wall_time));
-  if (!(armijo > 0.0 && armijo < 0.5)) return fail(fmt::format("armijo must be in (0, 0.5), got {}", armijo));
+  if (!(armijo > 0.0 && armijo < 0.5))
+    return fail(fmt::format("armijo must be in (0, 0.5), got {}", armijo));
   if (!(min_step > 0.0 && min_step < 1.0))
     return fail(fmt::format("min_step must be in (0, 1), got {}", min_step));
   if (!(hessian_floor > 0.0) || !std::isfinite(hessian_floor))
@@ -84,15 +92,24 @@ bool SqpSolver::Options::IsValid(std::string* error) const {
 
 const char* ToString(SqpSolver::Status status) {
   switch (status) {
-    case SqpSolver::Status::kNotSolved: return "Not_Solved";
-    case SqpSolver::Status::kConverged: return "Solve_Succeeded";
-    case SqpSolver::Status::kMaxIterations: return "Maximum_Iterations_Exceeded";
-    case SqpSolver::Status::kMaxWallTime: return "Maximum_WallTime_Exceeded";
-    case SqpSolver::Status::kRtiStep: return "RTI_Step";
-    case SqpSolver::Status::kQpInfeasible: return "Infeasible_QP";
-    case SqpSolver::Status::kQpFailure: return "QP_Failure";
-    case SqpSolver::Status::kLineSearchFailure: return "Line_Search_Failure";
-    case SqpSolver::Status::kInvalidInput: return "Invalid_Input";
+    case SqpSolver::Status::kNotSolved:
+      return "Not_Solved";
+    case SqpSolver::Status::kConverged:
+      return "Solve_Succeeded";
+    case SqpSolver::Status::kMaxIterations:
+      return "Maximum_Iterations_Exceeded";
+    case SqpSolver::Status::kMaxWallTime:
+      return "Maximum_WallTime_Exceeded";
+    case SqpSolver::Status::kRtiStep:
+      return "RTI_Step";
+    case SqpSolver::Status::kQpInfeasible:
+      return "Infeasible_QP";
+    case SqpSolver::Status::kQpFailure:
+      return "QP_Failure";
+    case SqpSolver::Status::kLineSearchFailure:
+      return "Line_Search_Failure";
+    case SqpSolver::Status::kInvalidInput:
+      return "Invalid_Input";
   }
   return "Unknown";
 }
@@ -122,10 +139,12 @@ SqpSolver::SqpSolver(Transcription* transcription, const Options& options)
   // Not (yet) in the stagewise QP: path-constraint rows and their slacks,
   // and the rate penalty (it couples u_k with u_{k-1}).
   if (p.path_constraints)
-    throw std::invalid_argument("SqpSolver: path constraints (and soft state bounds) are not "
-                                "supported; use Ipopt");
+    throw std::invalid_argument(
+        "SqpSolver: path constraints (and soft state bounds) are not "
+        "supported; use Ipopt");
   if (p.R_du.size() > 0 && !p.R_du.isZero(0.0))
-    throw std::invalid_argument("SqpSolver: the control-rate weight R_du is not supported; use Ipopt");
+    throw std::invalid_argument(
+        "SqpSolver: the control-rate weight R_du is not supported; use Ipopt");
   if (dynamic_cast<HermiteSimpson*>(tr_)) {
     collocation_ = std::make_unique<CollocationSqp>(tr_, options_);
     return;
@@ -213,8 +232,8 @@ const IpoptSolver::Multipliers& SqpSolver::multipliers() const {
 
 void SqpSolver::Load(const Eigen::VectorXd& z0, const IpoptSolver::Multipliers* warm, bool pin_x0) {
   if (z0.size() != tr_->num_variables())
-    throw std::invalid_argument(fmt::format("SqpSolver: z0 has {} entries, expected {}", z0.size(),
-                                            tr_->num_variables()));
+    throw std::invalid_argument(
+        fmt::format("SqpSolver: z0 has {} entries, expected {}", z0.size(), tr_->num_variables()));
   // The problem's bounds (not the transcription's x_0 = x0 bounds: x_0 is
   // handled by dx_0 = x0 - x_0).
   for (int k = 0; k < N_; ++k) {
@@ -454,8 +473,9 @@ void EvaluateIntervals(const Eigen::VectorXd& z, Steps& steps, Work& work, Worke
 void SqpSolver::Measure(const Eigen::VectorXd& z, double* equality, double* bounds) {
   double e = (z.segment(tr_->state_offset(0), nx_) - tr_->x0()).lpNorm<Eigen::Infinity>();
   for (int k = 0; k < N_; ++k)
-    e = std::max(e, (work_[k].trial_next - z.segment(tr_->state_offset(k + 1), nx_))
-                        .lpNorm<Eigen::Infinity>());
+    e = std::max(
+        e,
+        (work_[k].trial_next - z.segment(tr_->state_offset(k + 1), nx_)).lpNorm<Eigen::Infinity>());
   if (terminal_)
     e = std::max(e, (z.segment(tr_->state_offset(N_), nx_) - tr_->X_ref().row(N_).transpose())
                         .lpNorm<Eigen::Infinity>());
@@ -490,7 +510,8 @@ SqpSolver::Summary SqpSolver::Finish(Summary s, Status status, const char* messa
   return s;
 }
 
-SqpSolver::Summary SqpSolver::Solve(const Eigen::VectorXd& z0, const IpoptSolver::Multipliers* warm) {
+SqpSolver::Summary SqpSolver::Solve(const Eigen::VectorXd& z0,
+                                    const IpoptSolver::Multipliers* warm) {
   if (collocation_) return collocation_->Solve(z0, warm);
   const auto start = Clock::now();
   eval_s_ = 0.0;
@@ -510,7 +531,8 @@ SqpSolver::Summary SqpSolver::Solve(const Eigen::VectorXd& z0, const IpoptSolver
   nu_merit_ = 0.0;
   const int n = tr_->num_variables();
   while (true) {
-    if (!Linearize()) return done(Status::kInvalidInput, "a model value or derivative is not finite");
+    if (!Linearize())
+      return done(Status::kInvalidInput, "a model value or derivative is not finite");
     s.kkt_residual = KktResidual();
     if (s.kkt_residual <= options_.tol) return done(Status::kConverged, "");
     if (s.iterations >= options_.max_iter) return done(Status::kMaxIterations, "iteration limit");

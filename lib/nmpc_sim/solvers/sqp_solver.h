@@ -83,9 +83,8 @@
 // Everything is allocated in the constructor; an iteration allocates
 // nothing (the QP solver neither), except with the exact Hessian for a
 // stage size nx + nu other than the shipped plants' 3, 5, 8, 16 (the
-// eigen-decomposition of a dynamic-size block allocates its workspace). Interval linearisations and merit
-// evaluations run on `num_threads` IntervalWorkers (bit-identical results
-// for any count).
+// eigen-decomposition of a dynamic-size block allocates its workspace). Interval linearisations and
+// merit evaluations run on `num_threads` IntervalWorkers (bit-identical results for any count).
 
 #include <memory>
 #include <string>
@@ -133,25 +132,32 @@ class SqpSolver {
   };
 
   enum class Status {
-    kNotSolved, kConverged, kMaxIterations, kMaxWallTime, kRtiStep, kQpInfeasible, kQpFailure,
-    kLineSearchFailure, kInvalidInput
+    kNotSolved,
+    kConverged,
+    kMaxIterations,
+    kMaxWallTime,
+    kRtiStep,
+    kQpInfeasible,
+    kQpFailure,
+    kLineSearchFailure,
+    kInvalidInput
   };
 
   struct Summary {
     Status status = Status::kNotSolved;
-    bool success = false;           ///< kConverged or kRtiStep
-    int iterations = 0;             ///< SQP iterations (QP solves)
-    int qp_iterations = 0;          ///< IPM iterations, summed over the QPs
-    double objective = 0.0;         ///< J at the returned iterate
+    bool success = false;               ///< kConverged or kRtiStep
+    int iterations = 0;                 ///< SQP iterations (QP solves)
+    int qp_iterations = 0;              ///< IPM iterations, summed over the QPs
+    double objective = 0.0;             ///< J at the returned iterate
     double constraint_violation = 0.0;  ///< max |equality| at the returned iterate
-    double bound_violation = 0.0;   ///< max bound violation at the returned iterate
-    double kkt_residual = 0.0;      ///< at the last check (NaN for an RTI step: not evaluated)
-    bool has_iterate = false;       ///< solution() is an iterate (finite)
-    double solve_wall_s = 0.0;      ///< whole Solve (or Prepare + Feedback)
-    double eval_wall_s = 0.0;       ///< in the model: linearisations and merit evaluations
-    double prepare_wall_s = 0.0;    ///< RTI: Prepare
-    double feedback_wall_s = 0.0;   ///< RTI: Feedback
-    std::string message;            ///< failures: what happened
+    double bound_violation = 0.0;       ///< max bound violation at the returned iterate
+    double kkt_residual = 0.0;          ///< at the last check (NaN for an RTI step: not evaluated)
+    bool has_iterate = false;           ///< solution() is an iterate (finite)
+    double solve_wall_s = 0.0;          ///< whole Solve (or Prepare + Feedback)
+    double eval_wall_s = 0.0;           ///< in the model: linearisations and merit evaluations
+    double prepare_wall_s = 0.0;        ///< RTI: Prepare
+    double feedback_wall_s = 0.0;       ///< RTI: Feedback
+    std::string message;                ///< failures: what happened
   };
 
   /// `transcription` must be a DirectTranscription or a HermiteSimpson, is
@@ -178,12 +184,12 @@ class SqpSolver {
 
  private:
   void Load(const Eigen::VectorXd& z0, const IpoptSolver::Multipliers* warm, bool pin_x0);
-  bool Linearize();                      // at z_, with pi_ for the exact Hessian
-  bool BuildQp();                        // from the linearisation; false if non-finite
-  double KktResidual();                  // at z_ with the current multipliers
+  bool Linearize();      // at z_, with pi_ for the exact Hessian
+  bool BuildQp();        // from the linearisation; false if non-finite
+  double KktResidual();  // at z_ with the current multipliers
   double Merit(const Eigen::VectorXd& z, double nu, double* objective, double* l1);
   void Measure(const Eigen::VectorXd& z, double* equality, double* bounds);
-  void StoreMultipliers();               // stagewise -> Ipopt layout
+  void StoreMultipliers();  // stagewise -> Ipopt layout
   Summary Finish(Summary s, Status status, const char* message);
 
   Transcription* tr_;
@@ -193,8 +199,8 @@ class SqpSolver {
   bool terminal_ = false;
   int defect_row0_ = 0, terminal_row_ = -1;
   double w_ = 1.0;
-  Eigen::MatrixXd Q_, QN_, R_;            // symmetric parts
-  Eigen::VectorXd xl_, xu_, ul_, uu_;     // +-inf where absent
+  Eigen::MatrixXd Q_, QN_, R_;         // symmetric parts
+  Eigen::VectorXd xl_, xu_, ul_, uu_;  // +-inf where absent
   std::unique_ptr<IntervalWorkers> workers_;
   std::vector<std::unique_ptr<PlantWorkspace>> workspaces_;  // one per workers_ slot
   std::vector<std::unique_ptr<Rk4Step>> steps_;

@@ -5,8 +5,8 @@
 #include <limits>
 #include <stdexcept>
 
-#include <Eigen/Cholesky>
 #include <fmt/format.h>
+#include <Eigen/Cholesky>
 
 namespace nmpc {
 
@@ -28,8 +28,8 @@ bool Finite(double v) { return std::isfinite(v); }
 enum class Acc { kSet, kAdd, kSub };
 template <Acc kAcc, typename Dst, typename L, typename R>
 inline void Product(Dst&& d, const L& l, const R& r) {
-  constexpr bool kFixed = L::RowsAtCompileTime != kDyn && L::ColsAtCompileTime != kDyn &&
-                          R::ColsAtCompileTime != kDyn;
+  constexpr bool kFixed =
+      L::RowsAtCompileTime != kDyn && L::ColsAtCompileTime != kDyn && R::ColsAtCompileTime != kDyn;
   if constexpr (kFixed) {
     using Col = Eigen::Matrix<double, L::RowsAtCompileTime, 1>;
     for (int j = 0; j < R::ColsAtCompileTime; ++j) {
@@ -109,22 +109,25 @@ bool StagewiseQp::HasShape(const StagewiseQpDims& d, std::string* error) const {
   else if (!SizeIs(ux, n1, d.nx, 1)) bad = "ux";
   else if (!SizeIs(lu, n, d.nu, 1)) bad = "lu";
   else if (!SizeIs(uu, n, d.nu, 1)) bad = "uu";
-  else if (C.size() != n1 || !std::all_of(C.begin(), C.end() - 1, [&](const auto& m) {
-             return m.rows() == d.ng && m.cols() == d.nx;
-           }) || C.back().rows() != d.ng_N || C.back().cols() != d.nx)
+  else if (C.size() != n1 ||
+           !std::all_of(C.begin(), C.end() - 1,
+                        [&](const auto& m) { return m.rows() == d.ng && m.cols() == d.nx; }) ||
+           C.back().rows() != d.ng_N || C.back().cols() != d.nx)
     bad = "C";
   else if (!SizeIs(D, n, d.ng, d.nu)) bad = "D";
-  else if (lg.size() != n1 || !std::all_of(lg.begin(), lg.end() - 1,
-                                           [&](const auto& v) { return v.size() == d.ng; }) ||
+  else if (lg.size() != n1 ||
+           !std::all_of(lg.begin(), lg.end() - 1,
+                        [&](const auto& v) { return v.size() == d.ng; }) ||
            lg.back().size() != d.ng_N)
     bad = "lg";
-  else if (ug.size() != n1 || !std::all_of(ug.begin(), ug.end() - 1,
-                                           [&](const auto& v) { return v.size() == d.ng; }) ||
+  else if (ug.size() != n1 ||
+           !std::all_of(ug.begin(), ug.end() - 1,
+                        [&](const auto& v) { return v.size() == d.ng; }) ||
            ug.back().size() != d.ng_N)
     bad = "ug";
-  else if (x0.size() != d.nx)
-    bad = "x0";
-  if (error) *error = bad ? fmt::format("stagewise QP member {} does not have the dims' shape", bad) : "";
+  else if (x0.size() != d.nx) bad = "x0";
+  if (error)
+    *error = bad ? fmt::format("stagewise QP member {} does not have the dims' shape", bad) : "";
   return bad == nullptr;
 }
 
@@ -164,12 +167,18 @@ bool SolutionHasShape(const StagewiseQpSolution& s, const StagewiseQpDims& d) {
 
 const char* ToString(Status status) {
   switch (status) {
-    case Status::kNotSolved: return "not_solved";
-    case Status::kConverged: return "converged";
-    case Status::kMaxIterations: return "max_iter";
-    case Status::kInfeasible: return "infeasible";
-    case Status::kNumericalFailure: return "numerical_failure";
-    case Status::kInvalidInput: return "invalid_input";
+    case Status::kNotSolved:
+      return "not_solved";
+    case Status::kConverged:
+      return "converged";
+    case Status::kMaxIterations:
+      return "max_iter";
+    case Status::kInfeasible:
+      return "infeasible";
+    case Status::kNumericalFailure:
+      return "numerical_failure";
+    case Status::kInvalidInput:
+      return "invalid_input";
   }
   return "unknown";
 }
@@ -221,17 +230,17 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
 
   // Stage k < N: v = [x; u].
   struct Stage {
-    MatXV AB;          // [A B]
-    MatVX ABt;         // [A B]'
+    MatXV AB;   // [A B]
+    MatVX ABt;  // [A B]'
     VecX b;
-    MatV H;            // [Q S'; S R]
-    VecV h;            // [q; r]
-    MatGV CD, W;       // [C D]; W = diag(Sigma_g) [C D]
+    MatV H;       // [Q S'; S R]
+    VecV h;       // [q; r]
+    MatGV CD, W;  // [C D]; W = diag(Sigma_g) [C D]
     VecV v, dv, grad, rhs, hbar;
     VecX pi, dpi, c, P_c, p;
-    MatX P;            // cost-to-go Hessian of this stage's x
-    MatU L;            // Cholesky factor of Rbar (lower triangle)
-    MatXU Yt, Kt;      // Hbar_xu L^-T, and K' = -Hbar_xu Rbar^-1
+    MatX P;        // cost-to-go Hessian of this stage's x
+    MatU L;        // Cholesky factor of Rbar (lower triangle)
+    MatXU Yt, Kt;  // Hbar_xu L^-T, and K' = -Hbar_xu Rbar^-1
     VecU kff;
   };
 
@@ -271,8 +280,8 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
       off_[k] = m;
       m += k < d.N ? nv_ + d.ng : nx_ + d.ng_N;
     }
-    for (Eigen::VectorXd* v : {&lo_, &up_, &ml_, &mu_, &sl_, &su_, &ll_, &lu_, &rpl_, &rpu_, &gv_,
-                               &dgv_, &dsl_, &dsu_, &dll_, &dlu_, &rcl_, &rcu_, &sig_, &w_})
+    for (Eigen::VectorXd* v : {&lo_, &up_,  &ml_,  &mu_,  &sl_,  &su_,  &ll_,  &lu_,  &rpl_, &rpu_,
+                               &gv_, &dgv_, &dsl_, &dsu_, &dll_, &dlu_, &rcl_, &rcu_, &sig_, &w_})
       v->setZero(m);
   }
 
@@ -298,17 +307,29 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
  private:
   // ---- block views ---------------------------------------------------------
   template <typename V>
-  auto Xp(V&& v) const { return v.template head<NX>(nx_); }
+  auto Xp(V&& v) const {
+    return v.template head<NX>(nx_);
+  }
   template <typename V>
-  auto Up(V&& v) const { return v.template segment<NU>(nx_, nu_); }
+  auto Up(V&& v) const {
+    return v.template segment<NU>(nx_, nu_);
+  }
   template <typename V>
-  auto Box(V&& v, int k) const { return v.template segment<NV>(off_[k], nv_); }
+  auto Box(V&& v, int k) const {
+    return v.template segment<NV>(off_[k], nv_);
+  }
   template <typename V>
-  auto Gen(V&& v, int k) const { return v.segment(off_[k] + nv_, d_.ng); }
+  auto Gen(V&& v, int k) const {
+    return v.segment(off_[k] + nv_, d_.ng);
+  }
   template <typename V>
-  auto BoxN(V&& v) const { return v.template segment<NX>(off_[d_.N], nx_); }
+  auto BoxN(V&& v) const {
+    return v.template segment<NX>(off_[d_.N], nx_);
+  }
   template <typename V>
-  auto GenN(V&& v) const { return v.segment(off_[d_.N] + nx_, d_.ng_N); }
+  auto GenN(V&& v) const {
+    return v.segment(off_[d_.N] + nx_, d_.ng_N);
+  }
   const MatX& Pnext(int k) const { return k + 1 < d_.N ? st_[k + 1].P : PN_; }
   const VecX& pnext(int k) const { return k + 1 < d_.N ? st_[k + 1].p : pN_; }
   const VecX& Xnext(int k) {
@@ -424,9 +445,11 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
       } else {
         s.v.setZero();
       }
-      if (dual) s.pi = sol.pi[k]; else s.pi.setZero();
+      if (dual) s.pi = sol.pi[k];
+      else s.pi.setZero();
     }
-    if (primal) xN_ = sol.x[d_.N]; else xN_.setZero();
+    if (primal) xN_ = sol.x[d_.N];
+    else xN_.setZero();
     if (d_.x0_fixed) Xp(st_[0].v) = x0_;
     ComputeGv();
     const double s0 = std::sqrt(o_.mu0), floor = o_.warm_start_floor;
@@ -492,8 +515,8 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
     stat = std::max(stat, (gradN_ - st_[d_.N - 1].pi).template lpNorm<Eigen::Infinity>());
     stationarity_ = stat;
     equality_ = eq;
-    inequality_ = std::max(rpl_.template lpNorm<Eigen::Infinity>(),
-                           rpu_.template lpNorm<Eigen::Infinity>());
+    inequality_ =
+        std::max(rpl_.template lpNorm<Eigen::Infinity>(), rpu_.template lpNorm<Eigen::Infinity>());
     double comp = 0.0, sum = 0.0;
     for (int i = 0; i < static_cast<int>(sl_.size()); ++i) {
       const double a = sl_[i] * ll_[i], b = su_[i] * lu_[i];
@@ -622,7 +645,8 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
         for (int i = 0; i < nu_; ++i) s.dv[nx_ + i] = s.kff[i] + s.Kt.col(i).dot(Xp(s.dv));
       xn_ = s.c;
       Product<Acc::kAdd>(xn_, s.AB, s.dv);
-      if (k + 1 < d_.N) Xp(st_[k + 1].dv) = xn_; else dxN_ = xn_;
+      if (k + 1 < d_.N) Xp(st_[k + 1].dv) = xn_;
+      else dxN_ = xn_;
       s.dpi = pnext(k) - s.pi;
       Product<Acc::kAdd>(s.dpi, Pnext(k), xn_);
     }
@@ -776,8 +800,8 @@ class RiccatiIpm final : public StagewiseQpSolver::Kernel {
   // Inequality rows (stacked): bounds, masks (1 = the bound exists), slacks,
   // multipliers, slack residuals, G v and G dv, steps, complementarity
   // residuals, Sigma and the condensed right-hand side.
-  Eigen::VectorXd lo_, up_, ml_, mu_, sl_, su_, ll_, lu_, rpl_, rpu_, gv_, dgv_, dsl_, dsu_,
-      dll_, dlu_, rcl_, rcu_, sig_, w_;
+  Eigen::VectorXd lo_, up_, ml_, mu_, sl_, su_, ll_, lu_, rpl_, rpu_, gv_, dgv_, dsl_, dsu_, dll_,
+      dlu_, rcl_, rcu_, sig_, w_;
   double stationarity_ = 0, equality_ = 0, inequality_ = 0, complementarity_ = 0, mu_avg_ = 0,
          kkt_ = 0;
 };
@@ -790,10 +814,8 @@ StagewiseQpSolver::StagewiseQpSolver(const StagewiseQpDims& dims, const Options&
   if (!dims.IsValid(&error)) throw std::invalid_argument("invalid stagewise QP dims: " + error);
   if (!options.IsValid(&error))
     throw std::invalid_argument("invalid stagewise QP options: " + error);
-  if (dims.nx == 12 && dims.nu == 4)
-    kernel_ = std::make_unique<RiccatiIpm<12, 4>>(dims, options);
-  else
-    kernel_ = std::make_unique<RiccatiIpm<kDyn, kDyn>>(dims, options);
+  if (dims.nx == 12 && dims.nu == 4) kernel_ = std::make_unique<RiccatiIpm<12, 4>>(dims, options);
+  else kernel_ = std::make_unique<RiccatiIpm<kDyn, kDyn>>(dims, options);
 }
 
 StagewiseQpSolver::~StagewiseQpSolver() = default;

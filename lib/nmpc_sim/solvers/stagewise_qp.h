@@ -24,8 +24,8 @@
 // (pi_{-1} := the multiplier of x_0 = xbar, reported as `lambda_x0`; it is
 // the gradient of the optimal value with respect to xbar). The iteration is
 // Mehrotra's predictor-corrector (Mehrotra, "On the implementation of a
-// primal-dual interior point method", SIAM J. Optim. 2, 1992): from the residuals, eliminating ds and
-// dlam leaves, per IPM iteration, the equality-constrained stagewise QP
+// primal-dual interior point method", SIAM J. Optim. 2, 1992): from the residuals, eliminating ds
+// and dlam leaves, per IPM iteration, the equality-constrained stagewise QP
 //
 //   min sum 1/2 dv_k' (H_k + G_k' Sigma_k G_k + delta I) dv_k + g_k' dv_k
 //   s.t. dx_{k+1} = A_k dx_k + B_k du_k + c_k     (c_k = dynamics residual),
@@ -87,11 +87,11 @@ namespace nmpc {
 
 /// The structure of a stagewise QP: fixed at construction.
 struct StagewiseQpDims {
-  int nx = 0;  ///< states per stage (>= 1)
-  int nu = 0;  ///< controls per stage (>= 1)
-  int N = 0;   ///< intervals (>= 1): stages 0..N-1 with controls, terminal stage N
-  int ng = 0;  ///< general constraint rows C_k x + D_k u at each stage 0..N-1
-  int ng_N = 0;  ///< general constraint rows C_N x_N at the terminal stage
+  int nx = 0;            ///< states per stage (>= 1)
+  int nu = 0;            ///< controls per stage (>= 1)
+  int N = 0;             ///< intervals (>= 1): stages 0..N-1 with controls, terminal stage N
+  int ng = 0;            ///< general constraint rows C_k x + D_k u at each stage 0..N-1
+  int ng_N = 0;          ///< general constraint rows C_N x_N at the terminal stage
   bool x0_fixed = true;  ///< x_0 = xbar (MPC); false: x_0 is free within its bounds
   bool IsValid(std::string* error) const;
 };
@@ -102,19 +102,19 @@ struct StagewiseQp {
   StagewiseQp() = default;
   explicit StagewiseQp(const StagewiseQpDims& dims);
 
-  std::vector<Eigen::MatrixXd> A, B;   ///< N each: nx x nx, nx x nu
-  std::vector<Eigen::VectorXd> b;      ///< N: nx
-  std::vector<Eigen::MatrixXd> Q;      ///< N + 1: nx x nx (Q[N] = terminal)
-  std::vector<Eigen::MatrixXd> S;      ///< N: nu x nx (cross term u' S x)
-  std::vector<Eigen::MatrixXd> R;      ///< N: nu x nu
-  std::vector<Eigen::VectorXd> q;      ///< N + 1: nx
-  std::vector<Eigen::VectorXd> r;      ///< N: nu
+  std::vector<Eigen::MatrixXd> A, B;    ///< N each: nx x nx, nx x nu
+  std::vector<Eigen::VectorXd> b;       ///< N: nx
+  std::vector<Eigen::MatrixXd> Q;       ///< N + 1: nx x nx (Q[N] = terminal)
+  std::vector<Eigen::MatrixXd> S;       ///< N: nu x nx (cross term u' S x)
+  std::vector<Eigen::MatrixXd> R;       ///< N: nu x nu
+  std::vector<Eigen::VectorXd> q;       ///< N + 1: nx
+  std::vector<Eigen::VectorXd> r;       ///< N: nu
   std::vector<Eigen::VectorXd> lx, ux;  ///< N + 1: nx (+-inf = absent)
   std::vector<Eigen::VectorXd> lu, uu;  ///< N: nu
-  std::vector<Eigen::MatrixXd> C;      ///< N + 1: ng x nx (C[N]: ng_N x nx)
-  std::vector<Eigen::MatrixXd> D;      ///< N: ng x nu
+  std::vector<Eigen::MatrixXd> C;       ///< N + 1: ng x nx (C[N]: ng_N x nx)
+  std::vector<Eigen::MatrixXd> D;       ///< N: ng x nu
   std::vector<Eigen::VectorXd> lg, ug;  ///< N + 1: ng (lg[N], ug[N]: ng_N)
-  Eigen::VectorXd x0;                  ///< xbar (used with x0_fixed)
+  Eigen::VectorXd x0;                   ///< xbar (used with x0_fixed)
 
   /// True if every member has the sizes `dims` gives.
   bool HasShape(const StagewiseQpDims& dims, std::string* error) const;
@@ -127,27 +127,32 @@ struct StagewiseQpSolution {
   /// kInvalidInput: a NaN anywhere, or an infinite entry in the matrices,
   /// vectors or x0 (bounds may be +-inf); nothing was iterated.
   enum class Status {
-    kNotSolved, kConverged, kMaxIterations, kInfeasible, kNumericalFailure, kInvalidInput
+    kNotSolved,
+    kConverged,
+    kMaxIterations,
+    kInfeasible,
+    kNumericalFailure,
+    kInvalidInput
   };
 
   StagewiseQpSolution() = default;
   explicit StagewiseQpSolution(const StagewiseQpDims& dims);
 
-  std::vector<Eigen::VectorXd> x;       ///< N + 1
-  std::vector<Eigen::VectorXd> u;       ///< N
-  std::vector<Eigen::VectorXd> pi;      ///< N: multipliers of the dynamics
-  Eigen::VectorXd lambda_x0;            ///< multiplier of x_0 = xbar (x0_fixed)
+  std::vector<Eigen::VectorXd> x;               ///< N + 1
+  std::vector<Eigen::VectorXd> u;               ///< N
+  std::vector<Eigen::VectorXd> pi;              ///< N: multipliers of the dynamics
+  Eigen::VectorXd lambda_x0;                    ///< multiplier of x_0 = xbar (x0_fixed)
   std::vector<Eigen::VectorXd> lam_lx, lam_ux;  ///< N + 1 (stage 0 zero with x0_fixed)
   std::vector<Eigen::VectorXd> lam_lu, lam_uu;  ///< N
   std::vector<Eigen::VectorXd> lam_lg, lam_ug;  ///< N + 1
 
   Status status = Status::kNotSolved;
-  const char* message = "";   ///< static text: why, for failures
-  int iterations = 0;         ///< IPM iterations (Riccati factorisations)
-  double kkt_residual = 0.0;  ///< max of the four below
-  double stationarity = 0.0;  ///< inf-norm of the Lagrangian gradient
-  double equality = 0.0;      ///< inf-norm of the dynamics residual
-  double inequality = 0.0;    ///< inf-norm of the bound violation (max(0, l - Gv, Gv - u))
+  const char* message = "";      ///< static text: why, for failures
+  int iterations = 0;            ///< IPM iterations (Riccati factorisations)
+  double kkt_residual = 0.0;     ///< max of the four below
+  double stationarity = 0.0;     ///< inf-norm of the Lagrangian gradient
+  double equality = 0.0;         ///< inf-norm of the dynamics residual
+  double inequality = 0.0;       ///< inf-norm of the bound violation (max(0, l - Gv, Gv - u))
   double complementarity = 0.0;  ///< max s_i lam_i
   double objective = 0.0;
 };

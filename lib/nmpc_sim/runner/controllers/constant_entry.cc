@@ -11,7 +11,8 @@ ControllerRegistration ConstantControllerEntry() {
   t.description = "a constant control";
   t.serialize = [](SpecArchive* a, ConstantControllerSpec* s) {
     a->Field("u", &s->u,
-             "the constant control: scalar, vector, or {control: value} naming every control", true);
+             "the constant control: scalar, vector, or {control: value} naming every control",
+             true);
   };
   t.resolve_names = [](ConstantControllerSpec* s, NamedVectors* v) {
     v->Controls("controller.u", &s->u, std::nullopt);

@@ -29,19 +29,18 @@ ControllerRegistration FiniteHorizonLqrControllerEntry() {
   };
   t.validate = [](const FiniteHorizonLqrSpec& l, ControllerChecks* c) {
     c->FiniteHorizonLqr("controller", l);
-    c->Bounds("controller.u_lower", l.u_lower, "controller.u_upper", l.u_upper, c->nu(),
-              "control");
+    c->Bounds("controller.u_lower", l.u_lower, "controller.u_upper", l.u_upper, c->nu(), "control");
     if (!c->reference_has_state() || !c->reference_has_control())
-      c->Error("controller.type", "finite_horizon_lqr tracks the reference as its nominal: it "
-                                  "needs a reference with state and control parts");
+      c->Error("controller.type",
+               "finite_horizon_lqr tracks the reference as its nominal: it "
+               "needs a reference with state and control parts");
   };
   t.make = [](const FiniteHorizonLqrSpec& l, const ControllerBuildContext& ctx) {
     if (!ctx.reference) throw std::invalid_argument("finite_horizon_lqr needs a reference");
     const double t0 = l.t0;
     const double tf = l.tf > l.t0 ? l.tf : ctx.scenario.simulation.t_end;
-    auto nominal = std::make_shared<NominalTrajectory>(
-        NominalFromReference(*ctx.reference, ctx.model, t0, tf,
-                             ParseNominalInterpolation(l.nominal_interpolation)));
+    auto nominal = std::make_shared<NominalTrajectory>(NominalFromReference(
+        *ctx.reference, ctx.model, t0, tf, ParseNominalInterpolation(l.nominal_interpolation)));
     return MakeFiniteHorizonLqr(BuildControllerModel(ctx.scenario), nominal, l, t0, tf,
                                 MakeControlBounds(l.u_lower, l.u_upper, ctx.model.num_controls()),
                                 &ctx.scenario);

@@ -29,10 +29,12 @@ ControllerRegistration LqrControllerEntry() {
     a->Field("u_eq", &l->u_eq, "equilibrium control: vector or {control: value} (default 0)");
     a->Field("Q", &l->Q, "state weight", true);
     a->Field("R", &l->R, "control weight", true);
-    a->Field("u_lower", &l->u_lower,
-             "the control is clipped to these: scalar, per control, or {control: bound} (default none)");
-    a->Field("u_upper", &l->u_upper,
-             "the control is clipped to these: scalar, per control, or {control: bound} (default none)");
+    a->Field(
+        "u_lower", &l->u_lower,
+        "the control is clipped to these: scalar, per control, or {control: bound} (default none)");
+    a->Field(
+        "u_upper", &l->u_upper,
+        "the control is clipped to these: scalar, per control, or {control: bound} (default none)");
   };
   t.resolve_names = [](LqrSpec* l, NamedVectors* v) {
     constexpr double kInf = std::numeric_limits<double>::infinity();

@@ -10,11 +10,11 @@
 namespace nmpc {
 
 struct LqrSpec {
-  std::string mode = "continuous";           ///< continuous | discrete
-  double dt = 0.1;                           ///< s, discrete only
-  VectorSpec x_eq, u_eq;                     ///< equilibrium (default 0)
+  std::string mode = "continuous";  ///< continuous | discrete
+  double dt = 0.1;                  ///< s, discrete only
+  VectorSpec x_eq, u_eq;            ///< equilibrium (default 0)
   MatrixSpec Q, R;
-  VectorSpec u_lower, u_upper;               ///< the law is clipped to these (default none)
+  VectorSpec u_lower, u_upper;  ///< the law is clipped to these (default none)
 };
 
 ControllerRegistration LqrControllerEntry();

@@ -20,13 +20,11 @@ void SerializeNmpc(SpecArchive* a, NmpcSpec* s) {
   a->Choice("method", &n.method, TranscriptionMethodNames(), "transcription", true);
   a->Field("N", &n.N, "horizon intervals");
   a->Field("dt", &n.dt, "horizon step and sample period [s]");
-  IfSupported(a, n.method, &TranscriptionCapabilities::rk4_substeps, "nh", "has no RK4 substeps",
-              [&] {
-                a->Field("nh", &n.nh,
-                         "RK4 substeps per interval (direct_transcription, direct_shooting)");
-              });
-  SerializeBoundsAndWeights(a, &n.Q, &n.QN, &n.R, &n.x_lower, &n.x_upper, &n.u_lower,
-                            &n.u_upper);
+  IfSupported(
+      a, n.method, &TranscriptionCapabilities::rk4_substeps, "nh", "has no RK4 substeps", [&] {
+        a->Field("nh", &n.nh, "RK4 substeps per interval (direct_transcription, direct_shooting)");
+      });
+  SerializeBoundsAndWeights(a, &n.Q, &n.QN, &n.R, &n.x_lower, &n.x_upper, &n.u_lower, &n.u_upper);
   SerializeRateAndPathConstraints(a, &n.R_du, &n.constraints, &n.x_bounds_soft, true);
   IfSupported(a, n.method, &TranscriptionCapabilities::terminal_state_constraint,
               "terminal_state_constraint", "has no terminal state constraint", [&] {
@@ -81,12 +79,10 @@ void SerializeNmpc(SpecArchive* a, NmpcSpec* s) {
   // An unreadable solver (empty) reads both sections.
   if (a->documenting() || n.solver != "ipopt")
     a->Section("sqp", "SQP options (solver: sqp)", [&] { SerializeSqp(a, &n.sqp); });
-  else
-    a->NotApplicable("sqp", "solver ipopt has no sqp options (set solver: sqp)");
+  else a->NotApplicable("sqp", "solver ipopt has no sqp options (set solver: sqp)");
   if (a->documenting() || n.solver != "sqp")
     a->Section("ipopt", "Ipopt options", [&] { SerializeIpopt(a, &n.ipopt); });
-  else
-    a->NotApplicable("ipopt", "solver sqp does not run Ipopt");
+  else a->NotApplicable("ipopt", "solver sqp does not run Ipopt");
 }
 
 // Samples, plans.csv rows and the closed loop's NLP variables within the
@@ -123,8 +119,7 @@ void CheckNmpc(const NmpcSpec& n, ControllerChecks* c) {
   c->Bounds("controller.u_lower", n.u_lower, "controller.u_upper", n.u_upper, nu, "control");
   if (!n.x_bounds_soft) c->StateBoundsSupported("controller", n.method, n.x_lower, n.x_upper);
   c->Weight("controller.R_du", n.R_du, nu, false, false);
-  c->PathConstraints("controller", n.method, n.constraints, n.x_bounds_soft, n.x_lower,
-                     n.x_upper);
+  c->PathConstraints("controller", n.method, n.constraints, n.x_bounds_soft, n.x_lower, n.x_upper);
   c->PositiveInt("controller.threads", n.threads, IntervalWorkers::kMaxThreads);
   if (!(n.max_solve_time >= 0) || !std::isfinite(n.max_solve_time))
     c->Error("controller.max_solve_time",
@@ -145,12 +140,14 @@ void CheckNmpc(const NmpcSpec& n, ControllerChecks* c) {
       c->Error("controller.x_bounds_soft",
                "soft state bounds are not supported by solver sqp; use solver: ipopt");
     if (n.R_du.is_set)
-      c->Error("controller.R_du", "the control-rate weight is not supported by solver sqp; "
-                                  "use solver: ipopt");
+      c->Error("controller.R_du",
+               "the control-rate weight is not supported by solver sqp; "
+               "use solver: ipopt");
     c->PositiveInt("controller.sqp.max_iter", n.sqp.max_iter, 100000);
     c->PositiveInt("controller.sqp.qp_max_iter", n.sqp.qp_max_iter, 100000);
     if (!(n.sqp.tol > 0) || !std::isfinite(n.sqp.tol))
-      c->Error("controller.sqp.tol", fmt::format("expected a finite number > 0, found {}", n.sqp.tol));
+      c->Error("controller.sqp.tol",
+               fmt::format("expected a finite number > 0, found {}", n.sqp.tol));
     if (!(n.sqp.qp_tol > 0) || !std::isfinite(n.sqp.qp_tol))
       c->Error("controller.sqp.qp_tol",
                fmt::format("expected a finite number > 0, found {}", n.sqp.qp_tol));
@@ -161,8 +158,10 @@ void CheckNmpc(const NmpcSpec& n, ControllerChecks* c) {
   const double t_end = c->scenario().simulation.t_end;
   const std::optional<double> table_end = c->reference_table_end();
   if (table_end && n.dt > 0 && n.N > 0 && *table_end < t_end + n.N * n.dt - 1e-9)
-    c->Error("reference.file", fmt::format("the table ends at t = {} but the horizon reaches t = {} "
-                                           "(t_end + N dt)", *table_end, t_end + n.N * n.dt));
+    c->Error("reference.file",
+             fmt::format("the table ends at t = {} but the horizon reaches t = {} "
+                         "(t_end + N dt)",
+                         *table_end, t_end + n.N * n.dt));
 }
 
 std::unique_ptr<Controller> MakeNmpc(const NmpcSpec& n, const ControllerBuildContext& ctx) {
