@@ -26,12 +26,14 @@ start-up included: rusage), of the run's total solve wall time
 (summary.json solves.solve_wall_s.total), of the per-run median solve time,
 the mean SQP/Ipopt iterations per solve, the position RMSE, the ratios of
 the process wall and CPU times and total solve times to Ipopt's (same
-binary), and, when summary.json has them (runner/run_timings.h), the phase
+binary) and Ipopt's CPU time over the configuration's (the speed-up), and, when summary.json has them (runner/run_timings.h), the phase
 medians: load, setup, simulate - solves, results, and the rest of the
 process (its wall time minus load, setup, simulate and results: start-up
 before main, writing summary.json and scenario.resolved.yaml, the commit,
-the exit). A benchmark, not a test: the figures depend on the machine and
-its load (the load average is printed before and after).
+the exit). Each round also runs `BINARY --version` once per binary (the
+process start-up alone: exec, dynamic loading, static initialisers, exit)
+and prints its medians. A benchmark, not a test: the figures depend on the
+machine and its load (the load average is printed before and after).
 """
 import json
 import os
@@ -98,10 +100,17 @@ def main():
     res = {k: {"wall": [], "cpu": [], "solve": [], "median": [], "it": [], "rmse": [],
                **{p: [] for p in PHASES}, "rest": []} for k in keys}
     refused, identical = {}, {}
+    startup = {b: {"wall": [], "cpu": []} for b, _ in binaries}
     work = tempfile.mkdtemp(prefix="solver_loops_")
     print("load average before:", os.getloadavg())
     try:
         for i in range(reps):
+            for bname, bpath in binaries:
+                code, wall, cpu, err = run([bpath, "--version"])
+                if code != 0:
+                    sys.exit(f"{bpath} --version: exit {code}: {err}")
+                startup[bname]["wall"].append(wall)
+                startup[bname]["cpu"].append(cpu)
             for scenario in scenarios:
                 for name, sets in CONFIGS:
                     outs = {}
@@ -148,20 +157,22 @@ def main():
     finally:
         shutil.rmtree(work, ignore_errors=True)
     print("load average after:", os.getloadavg())
-    for bname, bpath in binaries:
-        print(f"{bname}: {bpath}")
     ms = lambda v: f"{1e3 * v:.1f}"
+    for bname, bpath in binaries:
+        print(f"{bname}: {bpath}; `--version` (start-up alone): median wall "
+              f"{ms(statistics.median(startup[bname]['wall']))} ms, CPU "
+              f"{ms(statistics.median(startup[bname]['cpu']))} ms")
     for scenario in scenarios:
         print(f"\n{reps} runs each of {scenario} {' '.join(extra)}")
         print("| solver | binary | process wall | process CPU | total solve time | median solve | "
-              "iterations / solve | position RMSE | wall / Ipopt's | CPU / Ipopt's | solve / Ipopt's | "
-              "load | setup | simulate − solves | results | rest of the process |")
-        print("|" + "---|" * 17)
+              "iterations / solve | position RMSE | wall / Ipopt's | CPU / Ipopt's | Ipopt's CPU / CPU | "
+              "solve / Ipopt's | load | setup | simulate − solves | results | rest of the process |")
+        print("|" + "---|" * 18)
         for name, _ in CONFIGS:
             for bname, _ in binaries:
                 key = (scenario, name, bname)
                 if key in refused:
-                    print(f"| {name} | {bname} | refused: {refused[key]} |" + " |" * 14)
+                    print(f"| {name} | {bname} | refused: {refused[key]} |" + " |" * 15)
                     continue
                 m = {k: statistics.median(v) if v else float("nan") for k, v in res[key].items()}
                 ref = res.get((scenario, "ipopt", bname))
@@ -171,7 +182,7 @@ def main():
                           f"{ms(m['results_s'])} ms | {ms(m['rest'])} ms") if res[key]["load_s"] else "– | – | – | – | –"
                 print(f"| {name} | {bname} | {ms(m['wall'])} ms | {ms(m['cpu'])} ms | {ms(m['solve'])} ms "
                       f"| {1e3 * m['median']:.3f} ms | {m['it']:.2f} | {m['rmse']:.5g} m "
-                      f"| {m['wall'] / rm['wall']:.2f} | {m['cpu'] / rm['cpu']:.2f} "
+                      f"| {m['wall'] / rm['wall']:.2f} | {m['cpu'] / rm['cpu']:.2f} | {rm['cpu'] / m['cpu']:.2f}× "
                       f"| {m['solve'] / rm['solve']:.3f} | {phases} |")
         if identical:
             for name, _ in CONFIGS:

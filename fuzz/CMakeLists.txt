@@ -14,6 +14,18 @@ add_executable(fuzz_scenario fuzz_scenario.cc ${NMPC_SIM_FUZZ_LIB_SOURCES})
 target_include_directories(fuzz_scenario PRIVATE ${PROJECT_SOURCE_DIR}/lib)
 target_compile_options(fuzz_scenario PRIVATE ${NMPC_SIM_FUZZ_FLAGS})
 target_link_options(fuzz_scenario PRIVATE -fsanitize=fuzzer,address,undefined)
-target_link_libraries(fuzz_scenario PRIVATE Eigen3::Eigen fmt::fmt yaml-cpp PkgConfig::IPOPT Boost::boost Threads::Threads
-                      nlohmann_json::nlohmann_json)
+target_link_libraries(fuzz_scenario PRIVATE Eigen3::Eigen fmt::fmt yaml-cpp Boost::boost Threads::Threads
+                      nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_compile_definitions(fuzz_scenario PRIVATE NMPC_SIM_VERSION="${PROJECT_VERSION}")
+# The Ipopt module the fuzzed validation loads (lib/nmpc_sim/solvers/ipopt_module.h),
+# instrumented like the rest: Eigen allocates differently under AddressSanitizer.
+add_library(fuzz_ipopt_module MODULE ${PROJECT_SOURCE_DIR}/lib/ipopt_module/ipopt_module.cc
+            ${PROJECT_SOURCE_DIR}/lib/ipopt_module/linear_solver_probe.cc)
+target_include_directories(fuzz_ipopt_module PRIVATE ${PROJECT_SOURCE_DIR}/lib)
+target_compile_options(fuzz_ipopt_module PRIVATE ${NMPC_SIM_FUZZ_FLAGS})
+target_compile_definitions(fuzz_ipopt_module PRIVATE NMPC_SIM_VERSION="${PROJECT_VERSION}")
+target_link_libraries(fuzz_ipopt_module PRIVATE Eigen3::Eigen fmt::fmt PkgConfig::IPOPT)
+set_target_properties(fuzz_ipopt_module PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+add_dependencies(fuzz_scenario fuzz_ipopt_module)
+set_property(SOURCE ${PROJECT_SOURCE_DIR}/lib/nmpc_sim/solvers/ipopt_module.cc TARGET_DIRECTORY fuzz_scenario
+             APPEND PROPERTY COMPILE_DEFINITIONS NMPC_SIM_IPOPT_MODULE_BUILD_PATH="$<TARGET_FILE:fuzz_ipopt_module>")

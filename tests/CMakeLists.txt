@@ -2,7 +2,10 @@ find_package(Catch2 2 REQUIRED)
 include(Catch)
 file(GLOB NMPC_SIM_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cc)
 add_executable(nmpc_sim_tests test_main.cc ${NMPC_SIM_UNIT_TESTS})
-target_link_libraries(nmpc_sim_tests PRIVATE nmpc_sim Catch2::Catch2 yaml-cpp nlohmann_json::nlohmann_json)
+# libipopt itself too (the library loads it only on first use): the test of
+# Ipopt's own clock (test_ipopt_solver.cc) calls it directly.
+target_link_libraries(nmpc_sim_tests PRIVATE nmpc_sim Catch2::Catch2 yaml-cpp nlohmann_json::nlohmann_json
+                      ${IPOPT_LINK_LIBRARIES})
 target_compile_definitions(nmpc_sim_tests PRIVATE
   NMPC_SIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   NMPC_SIM_BINARY="$<TARGET_FILE:nmpc-sim>")

@@ -1,16 +1,14 @@
 #pragma once
 // Ipopt options by name, through Ipopt's own option registry: the value
 // type of scenario options, their conversion from YAML text, and the check
-// that validation runs before anything is built. Only this file and
-// ipopt_solver.cc include Ipopt's headers.
+// that validation runs before anything is built. The registry checks run in
+// the Ipopt module (solvers/ipopt_module.h), loaded by the first of them;
+// if it cannot be loaded, they fail with its message. No library file
+// includes Ipopt's headers; only lib/ipopt_module/ does.
 
 #include <string>
 #include <variant>
 #include <vector>
-
-namespace Ipopt {
-class IpoptApplication;
-}
 
 namespace nmpc {
 
@@ -30,10 +28,5 @@ bool CheckIpoptOption(const std::string& name, const IpoptOptionValue& value, st
 
 /// Every option name Ipopt registers (for "did you mean" suggestions).
 std::vector<std::string> IpoptOptionNames();
-
-/// Sets one option on `app` through its registry; on failure writes a
-/// message and returns false.
-bool SetIpoptOption(Ipopt::IpoptApplication* app, const std::string& name,
-                    const IpoptOptionValue& value, std::string* error);
 
 }  // namespace nmpc

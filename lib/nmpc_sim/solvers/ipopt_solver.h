@@ -30,8 +30,12 @@
 // passing it on to the linear solver: Ipopt then cuts the step back, or stops
 // (Invalid_Number_Detected or another failure status).
 //
-// The Ipopt header is kept out of this file (pimpl); Ipopt is a private
-// dependency of the library.
+// Ipopt itself is not linked into the library: the Ipopt side of this class
+// lives in the Ipopt module, which the first IpoptSolver (or the first
+// option check) loads (solvers/ipopt_module.h: where it is looked for, and
+// what a program that never uses Ipopt saves). If the module cannot be
+// loaded, the constructor throws std::runtime_error naming the paths tried
+// and Options::IsValid reports the same message.
 
 #include <map>
 #include <memory>
@@ -44,6 +48,10 @@
 #include "nmpc_sim/solvers/ipopt_options.h"
 
 namespace nmpc {
+
+namespace ipopt_module {
+class Solver;
+}
 
 class IpoptSolver {
  public:
@@ -104,7 +112,8 @@ class IpoptSolver {
   };
 
   /// `transcription` is not owned and must outlive the solver. Throws
-  /// std::invalid_argument if the options are invalid.
+  /// std::invalid_argument if the options are invalid, std::runtime_error
+  /// if the Ipopt module cannot be loaded.
   IpoptSolver(Transcription* transcription, const Options& options);
   ~IpoptSolver();
   IpoptSolver(const IpoptSolver&) = delete;
@@ -125,10 +134,9 @@ class IpoptSolver {
   Transcription* transcription() const { return transcription_; }
 
  private:
-  class Impl;
   Transcription* transcription_;
   Options options_;
-  std::unique_ptr<Impl> impl_;
+  std::unique_ptr<ipopt_module::Solver> impl_;  // in the Ipopt module
 };
 
 }  // namespace nmpc
