@@ -14,6 +14,7 @@
 #include "nmpc_sim/models/hessian_structure.h"
 #include "nmpc_sim/models/plant_factory.h"
 #include "nmpc_sim/ocp/transcription_registry.h"
+#include "nmpc_sim/runner/controllers/built_in_controllers.h"
 #include "nmpc_sim/scenario/scenario_io.h"
 #include "nmpc_sim/scenario/scenario_plant.h"
 
@@ -22,6 +23,7 @@ namespace {
 // 0: built-in, 1: equations (read from the shipped scenario).
 std::unique_ptr<nmpc::Plant> MakeQuadcopter(int64_t which) {
   if (which == 0) return nmpc::MakePlant("quadcopter");
+  nmpc::RegisterBuiltInControllers();
   const nmpc::Scenario s =
       nmpc::LoadScenario(std::string(NMPC_SIM_SOURCE_DIR) + "/scenarios/equations/quadcopter.yaml");
   return nmpc::MakeScenarioPlant(s.plant);

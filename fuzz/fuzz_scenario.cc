@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "nmpc_sim/runner/controllers/built_in_controllers.h"
 #include "nmpc_sim/runner/sweep.h"
 #include "nmpc_sim/scenario/scenario_io.h"
 
@@ -58,6 +59,7 @@ bool StartsWith(const std::string& s, const char* prefix) { return s.rfind(prefi
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  nmpc::RegisterBuiltInControllers();  // once; later calls return at once
   std::string yaml(reinterpret_cast<const char*>(data), size);
   // Trailing override lines, last first.
   std::vector<std::string> sets, grids;

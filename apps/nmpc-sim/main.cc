@@ -23,6 +23,7 @@
 #include <CLI/CLI.hpp>
 
 #include "nmpc_sim/models/plant_factory.h"
+#include "nmpc_sim/runner/controllers/built_in_controllers.h"
 #include "nmpc_sim/runner/run_scenario.h"
 #include "nmpc_sim/runner/run_trajopt.h"
 #include "nmpc_sim/runner/sweep.h"
@@ -196,6 +197,7 @@ int RunSweepCommand(const std::string& scenario_path, const std::vector<std::str
 
 int main(int argc, char** argv) {
   nmpc::TuneMallocForRepeatedSolves();  // this process solves NLP after NLP
+  nmpc::RegisterBuiltInControllers();
   CLI::App app{"nmpc-sim: nonlinear MPC and trajectory optimization from YAML scenarios"};
   app.set_version_flag("--version", std::string("nmpc-sim ") + NMPC_SIM_VERSION);
   app.require_subcommand(1);

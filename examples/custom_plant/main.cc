@@ -13,6 +13,7 @@
 
 #include "ball_and_beam.h"
 #include "nmpc_sim/models/plant_registry.h"
+#include "nmpc_sim/runner/controllers/built_in_controllers.h"
 #include "nmpc_sim/runner/run_scenario.h"
 #include "nmpc_sim/scenario/scenario_io.h"
 
@@ -46,6 +47,7 @@ simulation:
 }  // namespace
 
 int main(int argc, char** argv) {
+  nmpc::RegisterBuiltInControllers();  // before any scenario is read
   nmpc::RegisterPlant(nmpc::CompiledPlant<BallAndBeamModel>("ball and beam (Hauser et al. 1992)"));
 
   const std::string out = argc > 1 ? argv[1] : "custom_plant_results";

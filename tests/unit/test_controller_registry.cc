@@ -12,6 +12,7 @@
 #include "nmpc_sim/controllers/controller.h"
 #include "nmpc_sim/models/plant.h"
 #include "nmpc_sim/references/table_reference.h"
+#include "nmpc_sim/runner/controllers/built_in_controllers.h"
 #include "nmpc_sim/runner/run_scenario.h"
 #include "nmpc_sim/scenario/controller_registry.h"
 #include "nmpc_sim/scenario/scenario_io.h"
@@ -157,4 +158,14 @@ TEST_CASE("an unregistered controller type is an unknown choice", "[scenario][re
   CHECK_THROWS_AS(nmpc::UnregisterController("nmpc"), std::invalid_argument);
   const ScopedDummy dummy;
   CHECK_THROWS_AS(nmpc::RegisterController(DummyType()), std::invalid_argument);  // taken
+}
+
+TEST_CASE("the built-in controllers are set once, from the runner", "[scenario][registry]") {
+  // The tests' main registered them (runner/controllers/built_in_controllers.h).
+  const std::vector<std::string> names = nmpc::ControllerTypeNames();
+  nmpc::RegisterBuiltInControllers();  // a second call does nothing
+  CHECK(nmpc::ControllerTypeNames() == names);
+  CHECK_THROWS_AS(nmpc::SetBuiltInControllers({}), std::logic_error);
+  const ScopedDummy dummy;  // listed after the built-in ones
+  CHECK(nmpc::ControllerTypeNames().back() == "zero_order_dummy");
 }

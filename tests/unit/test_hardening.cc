@@ -18,8 +18,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "nmpc_sim/common/regular_file.h"
 #include "nmpc_sim/io/atomic_output.h"
-#include "nmpc_sim/io/regular_file.h"
 #include "nmpc_sim/references/table_reference.h"
 #include "nmpc_sim/scenario/scenario_io.h"
 #include "nmpc_sim/scenario/scenario_validate.h"

@@ -7,12 +7,12 @@
 #include <boost/numeric/odeint.hpp>
 #include <catch2/catch.hpp>
 
+#include "nmpc_sim/common/time_grid.h"
 #include "nmpc_sim/controllers/constant_controller.h"
 #include "nmpc_sim/controllers/open_loop_controller.h"
 #include "nmpc_sim/models/plant_factory.h"
 #include "nmpc_sim/references/flatness_reference.h"
 #include "nmpc_sim/simulation/simulator.h"
-#include "nmpc_sim/simulation/time_grid.h"
 
 using namespace nmpc;
 

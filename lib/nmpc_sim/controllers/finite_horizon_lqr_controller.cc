@@ -119,7 +119,6 @@ void FiniteHorizonLqrController::Evaluate(double t, TimeData* d, bool left_limit
 // y = [vec(S) (column-major); s]; dy/dtau at t = -tau.
 void FiniteHorizonLqrController::RiccatiRhs(double tau, const std::vector<double>& y,
                                             std::vector<double>* dy, bool left_limit) const {
-  ++num_rhs_evaluations_;
   const double t = -tau;
   TimeData d;
   Evaluate(t, &d, left_limit);

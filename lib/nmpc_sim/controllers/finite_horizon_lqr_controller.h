@@ -141,7 +141,6 @@ class FiniteHorizonLqrController final : public Controller {
   std::vector<double> solution_times() const;
   int num_accepted_steps() const { return num_accepted_; }
   int num_rejected_steps() const { return num_rejected_; }
-  long num_rhs_evaluations() const { return num_rhs_evaluations_; }
 
  private:
   struct TimeData;  // everything evaluated at one t
@@ -168,7 +167,6 @@ class FiniteHorizonLqrController final : public Controller {
   // midpoint.
   std::vector<std::vector<double>> start_slopes_, end_slopes_, midpoints_;
   int num_accepted_ = 0, num_rejected_ = 0;
-  mutable long num_rhs_evaluations_ = 0;
 };
 
 }  // namespace nmpc

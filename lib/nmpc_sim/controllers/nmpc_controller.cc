@@ -1,5 +1,4 @@
 #include "nmpc_sim/controllers/nmpc_controller.h"
-#include "nmpc_sim/simulation/time_grid.h"
 
 #include <cmath>
 #include <limits>
@@ -7,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "nmpc_sim/common/time_grid.h"
 #include "nmpc_sim/ocp/interval_workers.h"
 #include "nmpc_sim/ocp/transcription_capabilities.h"
 
@@ -42,8 +42,8 @@ bool NmpcControllerOptions::IsValid(std::string* error) const {
   }
   if (solver == Solver::kSqp) {
     // SQP takes max_wall_time from `ipopt` and nothing else: Ipopt's own
-    // checks (an application and a trial solve of its linear solver, some
-    // milliseconds) are for the solver that runs them.
+    // checks (an application and a trial solve of its linear solver) are for
+    // the solver that runs them.
     SqpSolver::Options checked = sqp;
     checked.max_wall_time = ipopt.max_wall_time;
     if (!checked.IsValid(&message)) {

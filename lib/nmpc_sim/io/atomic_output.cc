@@ -52,7 +52,7 @@ void RemoveStaleStaging(const fs::path& parent, const std::string& name) {
   std::vector<fs::path> stale, stale_old;
   // The entries' names straight from readdir: the parent may be a busy
   // folder (/tmp: thousands of entries), and a directory_iterator builds a
-  // path object for every one of them (about 1 us each).
+  // path object for every one of them.
   DIR* dir = ::opendir(parent.c_str());
   if (!dir) return;
   while (const dirent* entry = ::readdir(dir)) {

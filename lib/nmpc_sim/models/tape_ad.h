@@ -104,8 +104,6 @@ class HessianTape {
   void Preallocate(int n) {
     while (static_cast<int>(nodes_.size()) < n) AddSlot();
   }
-  /// Slots made so far (the longest recording, or Preallocate's n).
-  int capacity() const { return static_cast<int>(nodes_.size()); }
   int size() const { return size_; }
   /// Set (by the TapeScalar comparisons) when a comparison's lanes answered
   /// differently during the current recording (lanes.h); never for double.

@@ -78,9 +78,6 @@ class HermiteSimpson final : public Transcription {
   /// terminal multipliers kept.
   Eigen::VectorXd ShiftConstraintMultipliers(const Eigen::VectorXd& lambda) const override;
 
-  /// Size of an interval's local variable vector (2 nx + nu or 2 nx + 2 nu).
-  int num_local_variables() const { return nl_; }
-
  private:
   void Load(const ConstVectorRef& z, int k);  // xa_, xb_, ua_, ub_, uc_ and times
   void Midpoint();                            // xc_, xdc_ from fa_, fb_

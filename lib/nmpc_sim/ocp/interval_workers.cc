@@ -15,11 +15,11 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 // How long an idle worker polls before it sleeps. The transcriptions call
-// ForEach two or three times per Ipopt iteration, 0.1-1 ms apart, and a
-// sleeping worker costs a futex wake-up (tens of microseconds on a virtual
-// machine). Measured on the quadcopter closed loops (7 interleaved runs):
-// callbacks / solve with 100 us, 300 us and 1 ms, DT 22 %, 22 %, 22 %, DS
-// 38 %, 36 %, 31 %. The price: during a solve the worker keeps its core busy.
+// ForEach two or three times per Ipopt iteration, and waking a sleeping
+// worker costs a futex wake-up, so the spin outlasts the gap between two
+// calls of one solve. The price: during a solve the worker keeps its core
+// busy. To try another value, compare the two builds with
+// scripts/bench_threads.sh -B (docs/performance.md, "Threads").
 constexpr std::chrono::microseconds kWorkerSpin{1000};
 
 inline void CpuRelax() {

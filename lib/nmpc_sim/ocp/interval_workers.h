@@ -19,9 +19,8 @@
 // started indices of the other blocks from their backs. So an index
 // normally stays on the same thread from call to call (and its workspace in
 // that core's cache), and the caller never waits for a worker that starts
-// late or is descheduled, only for the indices already running. (On this
-// machine the threads' speeds differ for seconds at a time, and with fixed
-// blocks the caller of the DS closed loop waited up to 5 ms per run.) Each
+// late or is descheduled, only for the indices already running (the
+// hand-off's effect on the closed loops: docs/performance.md, "Threads"). Each
 // index runs on exactly one thread, so a body whose outputs depend only on
 // its index (and that writes only its own index's outputs) gives
 // bit-for-bit the same results for any thread count and any interleaving.
@@ -30,9 +29,8 @@
 // index from the front, the end from the back); an index is claimed by a
 // compare-and-swap on it, which fails for a stale job, so a worker that sees
 // a job late never runs an index of the next one. An idle worker polls the
-// generation for up to 1 ms (the calls come one to three per Ipopt
-// iteration, 0.1-1 ms apart; see interval_workers.cc for the measurement)
-// and then sleeps on a condition variable; the calling thread spins on a
+// generation for a while (interval_workers.cc: kWorkerSpin) and then sleeps
+// on a condition variable; the calling thread spins on a
 // count of finished indices. So during a solve a worker keeps its core
 // busy. With num_threads() == 1 there are no workers and ForEach is a plain
 // loop.

@@ -48,8 +48,6 @@ class PathRows {
   int num_slacks() const { return static_cast<int>(slacks_.size()); }
   const std::vector<Entry>& entries() const { return entries_; }
   const std::vector<Slack>& slacks() const { return slacks_; }
-  /// The constraint (index into the specs) of local row r.
-  int constraint_of_row(int r) const { return row_constraint_[static_cast<std::size_t>(r)]; }
   bool reads_control(const Entry& e) const { return !PathConstraints::IsStateGroup(e.group); }
 
   /// Row bounds (num_rows()) and slack bounds (num_slacks()).

@@ -31,8 +31,8 @@ void Transcription::SetNumThreads(int num_threads) {
   if (num_threads == workers_->num_threads()) return;
   workers_ = std::make_unique<IntervalWorkers>(num_threads);
   // Every slot's workspace is made (and sized) here, before the first solve:
-  // a worker growing its tapes in its first Hessian (1.3-2.1 ms on the
-  // quadcopter) would keep the calling thread waiting.
+  // a worker growing its tapes in its first Hessian would keep the calling
+  // thread waiting.
   workspaces_.resize(num_threads);
   for (auto& ws : workspaces_)
     if (!ws) ws = plant_.MakeWorkspace();

@@ -5,7 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "nmpc_sim/io/regular_file.h"
+#include "nmpc_sim/common/regular_file.h"
 
 namespace nmpc {
 

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "nmpc_sim/common/time_grid.h"
 #include "nmpc_sim/controllers/open_loop_controller.h"
 #include "nmpc_sim/io/atomic_output.h"
 #include "nmpc_sim/io/result_writers.h"
@@ -22,7 +23,6 @@
 #include "nmpc_sim/scenario/scenario_resolve.h"
 #include "nmpc_sim/scenario/scenario_validate.h"
 #include "nmpc_sim/simulation/simulator.h"
-#include "nmpc_sim/simulation/time_grid.h"
 #include "nmpc_sim/solvers/ipopt_solver.h"
 #include "nmpc_sim/solvers/sqp_solver.h"
 

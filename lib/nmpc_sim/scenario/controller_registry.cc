@@ -4,28 +4,39 @@
 #include <mutex>
 #include <stdexcept>
 
-#include "nmpc_sim/runner/controllers/constant_entry.h"
-#include "nmpc_sim/runner/controllers/finite_horizon_lqr_entry.h"
-#include "nmpc_sim/runner/controllers/lqr_entry.h"
-#include "nmpc_sim/runner/controllers/nmpc_entry.h"
-#include "nmpc_sim/runner/controllers/open_loop_entry.h"
-
 namespace nmpc {
 namespace {
 
 struct Registry {
   std::mutex mutex;
-  // A deque: FindController's pointers stay valid while controllers are added.
-  std::deque<ControllerRegistration> controllers;
-  std::size_t built_in = 0;
-  Registry() {
-    // The built-in controllers, in documentation order: one line each.
-    controllers.push_back(ConstantControllerEntry());
-    controllers.push_back(OpenLoopControllerEntry());
-    controllers.push_back(NmpcControllerEntry());
-    controllers.push_back(LqrControllerEntry());
-    controllers.push_back(FiniteHorizonLqrControllerEntry());
-    built_in = controllers.size();
+  bool built_in_set = false;
+  // Deques: FindController's pointers stay valid while controllers are added.
+  std::deque<ControllerRegistration> built_in;  ///< documentation order
+  std::deque<ControllerRegistration> added;     ///< RegisterController's, in order
+
+  /// Throws std::logic_error before the built-in controllers are set.
+  void RequireBuiltIn() const {
+    if (!built_in_set)
+      throw std::logic_error(
+          "the controller registry is empty: call nmpc::RegisterBuiltInControllers() "
+          "(nmpc_sim/runner/controllers/built_in_controllers.h) before reading scenarios");
+  }
+  const ControllerRegistration* Find(const std::string& name) const {
+    for (const std::deque<ControllerRegistration>* list : {&built_in, &added})
+      for (const ControllerRegistration& c : *list)
+        if (c.name == name) return &c;
+    return nullptr;
+  }
+  /// Throws std::invalid_argument unless `registration` can be added.
+  void CheckNew(const ControllerRegistration& registration) const {
+    if (registration.name.empty())
+      throw std::invalid_argument("RegisterController: a controller needs a name");
+    if (!registration.make_spec || !registration.serialize || !registration.make)
+      throw std::invalid_argument("RegisterController: '" + registration.name +
+                                  "' needs a spec, its keys (serialize) and a builder (make)");
+    if (Find(registration.name))
+      throw std::invalid_argument("RegisterController: a controller named '" + registration.name +
+                                  "' is registered already");
   }
 };
 
@@ -36,50 +47,58 @@ Registry& TheRegistry() {
 
 }  // namespace
 
+void SetBuiltInControllers(std::vector<ControllerRegistration> registrations) {
+  Registry& r = TheRegistry();
+  std::lock_guard<std::mutex> lock(r.mutex);
+  if (r.built_in_set)
+    throw std::logic_error("SetBuiltInControllers: the built-in controllers are set already");
+  for (ControllerRegistration& c : registrations) {
+    r.CheckNew(c);
+    r.built_in.push_back(std::move(c));
+  }
+  r.built_in_set = true;
+}
+
 std::vector<ControllerRegistration> RegisteredControllers() {
   Registry& r = TheRegistry();
   std::lock_guard<std::mutex> lock(r.mutex);
-  return {r.controllers.begin(), r.controllers.end()};
+  r.RequireBuiltIn();
+  std::vector<ControllerRegistration> all(r.built_in.begin(), r.built_in.end());
+  all.insert(all.end(), r.added.begin(), r.added.end());
+  return all;
 }
 
 std::vector<std::string> ControllerTypeNames() {
   Registry& r = TheRegistry();
   std::lock_guard<std::mutex> lock(r.mutex);
+  r.RequireBuiltIn();
   std::vector<std::string> names;
-  for (const ControllerRegistration& c : r.controllers) names.push_back(c.name);
+  for (const std::deque<ControllerRegistration>* list : {&r.built_in, &r.added})
+    for (const ControllerRegistration& c : *list) names.push_back(c.name);
   return names;
 }
 
 const ControllerRegistration* FindController(const std::string& name) {
   Registry& r = TheRegistry();
   std::lock_guard<std::mutex> lock(r.mutex);
-  for (const ControllerRegistration& c : r.controllers)
-    if (c.name == name) return &c;
-  return nullptr;
+  r.RequireBuiltIn();
+  return r.Find(name);
 }
 
 void RegisterController(ControllerRegistration registration) {
-  if (registration.name.empty())
-    throw std::invalid_argument("RegisterController: a controller needs a name");
-  if (!registration.make_spec || !registration.serialize || !registration.make)
-    throw std::invalid_argument("RegisterController: '" + registration.name +
-                                "' needs a spec, its keys (serialize) and a builder (make)");
   Registry& r = TheRegistry();
   std::lock_guard<std::mutex> lock(r.mutex);
-  for (const ControllerRegistration& c : r.controllers)
-    if (c.name == registration.name)
-      throw std::invalid_argument("RegisterController: a controller named '" + registration.name +
-                                  "' is registered already");
-  r.controllers.push_back(std::move(registration));
+  r.CheckNew(registration);
+  r.added.push_back(std::move(registration));
 }
 
 void UnregisterController(const std::string& name) {
   Registry& r = TheRegistry();
   std::lock_guard<std::mutex> lock(r.mutex);
-  if (r.controllers.size() <= r.built_in || r.controllers.back().name != name)
+  if (r.added.empty() || r.added.back().name != name)
     throw std::invalid_argument("UnregisterController: '" + name +
                                 "' is not the controller registered last");
-  r.controllers.pop_back();
+  r.added.pop_back();
 }
 
 const ControllerRegistration* FindController(const ControllerSpec& spec) {

@@ -7,8 +7,15 @@
 // validator, the sampled-loop checks, the builder and the run summary --
 // asks the registration, never the name. A new controller is one file
 // (its spec, keys, checks and builder: runner/controllers/*_entry.cc) plus
-// one line in controller_registry.cc; from a program linking the library,
-// one RegisterController call before scenarios are read.
+// one line in runner/controllers/built_in_controllers.cc; from a program
+// linking the library, one RegisterController call before scenarios are read.
+//
+// This layer holds the list but fills none of it: the built-in
+// registrations carry builders, which belong to the runner, so the runner's
+// RegisterBuiltInControllers() (runner/controllers/built_in_controllers.h)
+// hands them over, and every program that reads scenarios calls it once
+// first (the registry refuses to answer before; no static initialiser,
+// which a static library's linker would drop).
 //
 // A registration is written typed (ControllerType<Spec>, Spec the struct of
 // the type's own keys, default-constructed = the keys' defaults) and stored
@@ -99,8 +106,16 @@ struct ControllerType {
   ControllerRegistration Erase() const;
 };
 
+/// Sets the built-in controllers, in documentation order (what
+/// RegisterBuiltInControllers() in runner/controllers/built_in_controllers.h
+/// calls; a program calls that). Throws std::logic_error when they are set
+/// already, std::invalid_argument as RegisterController does.
+void SetBuiltInControllers(std::vector<ControllerRegistration> registrations);
+
 /// Every registered controller: the built-in ones in documentation order,
-/// then those added by RegisterController, in the order added.
+/// then those added by RegisterController, in the order added. This and
+/// every query below throw std::logic_error until SetBuiltInControllers was
+/// called (a program that forgot RegisterBuiltInControllers()).
 std::vector<ControllerRegistration> RegisteredControllers();
 
 /// The names of RegisteredControllers(), in order (controller.type's choices).
@@ -109,7 +124,8 @@ std::vector<std::string> ControllerTypeNames();
 /// The registration named `name`, or nullptr.
 const ControllerRegistration* FindController(const std::string& name);
 
-/// Adds a controller (a program's own; call before reading scenarios).
+/// Adds a controller (a program's own; call before reading scenarios; before
+/// or after the built-in ones are set, it is listed after them).
 /// Throws std::invalid_argument if the name is empty or taken, or a
 /// required function is missing. Thread-safe; registrations live until the
 /// program ends.

@@ -14,7 +14,7 @@
 #include <set>
 #include <type_traits>
 
-#include "nmpc_sim/io/regular_file.h"
+#include "nmpc_sim/common/regular_file.h"
 #include "nmpc_sim/scenario/scenario_io.h"
 #include "nmpc_sim/scenario/scenario_names.h"
 #include "nmpc_sim/scenario/scenario_overrides.h"

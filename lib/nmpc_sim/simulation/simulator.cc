@@ -1,5 +1,4 @@
 #include "nmpc_sim/simulation/simulator.h"
-#include "nmpc_sim/simulation/time_grid.h"
 
 #include <algorithm>
 #include <chrono>
@@ -9,6 +8,7 @@
 #include <fmt/format.h>
 #include <boost/numeric/odeint.hpp>
 
+#include "nmpc_sim/common/time_grid.h"
 #include "nmpc_sim/models/equations_plant.h"
 #include "nmpc_sim/models/plant_singularity.h"
 #include "nmpc_sim/models/plant_wrapper.h"

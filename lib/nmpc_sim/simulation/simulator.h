@@ -52,7 +52,7 @@ struct SimulatorOptions {
   double max_step = std::numeric_limits<double>::infinity();  ///< s, integrator step cap
   /// Accepted + rejected steps over the whole run, but at least 1000 per
   /// row: a run whose dynamics demand more (a tumbling or exploding plant)
-  /// ends as a fault in about a second instead of minutes.
+  /// ends as a fault instead of stepping on.
   long max_steps = 1000000;
   double wall_time_budget_s = 0.0;  ///< 0 = unlimited; checked between rows
   /// Times (s) where the plant's right-hand side jumps (a step

@@ -22,9 +22,9 @@ bool Finite(double v) { return std::isfinite(v); }
 
 // Small dense products on fixed-size blocks: d (=, +=, -=) l * r, one result
 // column at a time, accumulated in a fixed-size vector (in registers) from
-// the columns of l broadcast by the entries of r. For the quadcopter's
-// 12 x 16 blocks this is about 1.7x faster than Eigen's general product
-// kernel (which packs its operands); dynamic sizes use Eigen's product.
+// the columns of l broadcast by the entries of r, without the packing of
+// operands that Eigen's general product kernel does; dynamic sizes use
+// Eigen's product.
 enum class Acc { kSet, kAdd, kSub };
 template <Acc kAcc, typename Dst, typename L, typename R>
 inline void Product(Dst&& d, const L& l, const R& r) {

@@ -1,4 +1,4 @@
-#include "nmpc_sim/simulation/time_grid.h"
+#include "nmpc_sim/common/time_grid.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "nmpc_sim/io/regular_file.h"
+#include "nmpc_sim/common/regular_file.h"
 
 #include <cerrno>
 #include <cstring>
