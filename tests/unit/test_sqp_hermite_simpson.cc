@@ -217,25 +217,33 @@ TEST_CASE("sqp hermite_simpson: trajopt.solver sqp reaches Ipopt's optimum (plan
 }
 
 // KNOWN LIMITATION (reported by WARN on every run): on the acrobot swing-up
-// (and cartpole_swingup, car_parking) the first QP at the shipped guess fails
-// in the stagewise QP solver (a Riccati Cholesky failure for the acrobot, the
-// infeasibility heuristic for the others: a linearisation with bounded
-// controls and a hard terminal state need not be feasible; no elastic mode
-// yet). What is checked: the failure is a reported failed solve, as Ipopt's are.
+// the SQP does not converge yet. Its first QP (at the shipped guess) used to
+// end in a Riccati Cholesky failure (the pinned terminal state's barrier
+// weight ~1e18, see sqp_solver.h "Inexact QP steps"); with the inexact-QP
+// rule that QP's step is taken, and the second QP is then reported
+// infeasible by the IPM (a linearisation with bounded controls and a hard
+// terminal state need not be feasible; no elastic mode yet). What is
+// checked: the first QP no longer fails (at least two SQP iterations, no
+// QP_Failure), and the failure is a reported failed solve, as Ipopt's are.
 TEST_CASE("sqp hermite_simpson: a failed trajopt solve is reported as failed (acrobot swing-up)",
           "[sqp][hermite_simpson][trajopt][e2e]") {
   WARN("sqp: the acrobot swing-up does not converge with trajopt.solver sqp (known limitation)");
   const fs::path file = kSource / "scenarios/acrobot_swingup.yaml";
-  const auto [report, sqp] =
-      Trajopt(file, {"trajopt.solver=sqp", "trajopt.sqp.hessian=exact"}, "sqp");
-  if (report.ok) {
-    WARN("the acrobot SQP trajopt now converges: extend this test to compare with Ipopt");
-    return;
+  for (const char* hessian : {"gauss_newton", "exact"}) {
+    INFO(hessian);
+    const auto [report, sqp] = Trajopt(
+        file, {"trajopt.solver=sqp", std::string("trajopt.sqp.hessian=") + hessian}, hessian);
+    if (report.ok) {
+      WARN("the acrobot SQP trajopt now converges: extend this test to compare with Ipopt");
+      continue;
+    }
+    CHECK(sqp["solve"]["iterations"].get<int>() >= 2);
+    CHECK(sqp["solve"]["status"] != "QP_Failure");
+    CHECK(sqp["solve"]["success"] == false);
+    CHECK(sqp["solve"]["status"] != "Solve_Succeeded");
+    CHECK_FALSE(sqp["solve"]["message"].get<std::string>().empty());
+    CHECK(sqp["message"].get<std::string>().find("trajectory optimisation failed") !=
+          std::string::npos);
+    CHECK(report.status == nmpc::RunStatus::kFailed);
   }
-  CHECK(sqp["solve"]["success"] == false);
-  CHECK(sqp["solve"]["status"] != "Solve_Succeeded");
-  CHECK_FALSE(sqp["solve"]["message"].get<std::string>().empty());
-  CHECK(sqp["message"].get<std::string>().find("trajectory optimisation failed") !=
-        std::string::npos);
-  CHECK(report.status == nmpc::RunStatus::kFailed);
 }

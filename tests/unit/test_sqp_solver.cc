@@ -461,3 +461,29 @@ TEST_CASE("sqp: a problem with terms the stagewise QP does not hold is refused, 
   nmpc::DirectTranscription tr(pc.problem);
   CHECK_THROWS_WITH(SqpSolver(&tr, SqpSolver::Options()), Catch::Contains("R_du is not supported"));
 }
+
+// The inexact-QP rule (sqp_solver.h "Inexact QP steps"): a QP that stopped
+// on a numerical failure or its iteration limit gives its step only when its
+// last iterate's KKT residual is at most kInexactQpFactor times the NLP's;
+// an infeasible or invalid QP never does.
+TEST_CASE("sqp: an inexact QP step is taken only with a small enough QP residual", "[sqp]") {
+  using QpStatus = nmpc::StagewiseQpSolution::Status;
+  nmpc::StagewiseQpSolution qp;
+  qp.kkt_residual = 3.7e-5;  // the acrobot's first QP against its NLP residual 217.5
+  CHECK(nmpc::InexactQpStepUsable(QpStatus::kNumericalFailure, qp, 217.5));
+  CHECK(nmpc::InexactQpStepUsable(QpStatus::kMaxIterations, qp, 217.5));
+  CHECK_FALSE(nmpc::InexactQpStepUsable(QpStatus::kInfeasible, qp, 217.5));
+  CHECK_FALSE(nmpc::InexactQpStepUsable(QpStatus::kInvalidInput, qp, 217.5));
+  CHECK_FALSE(nmpc::InexactQpStepUsable(QpStatus::kNotSolved, qp, 217.5));
+  // The boundary: at most the factor times the NLP residual.
+  qp.kkt_residual = nmpc::kInexactQpFactor * 1e-2;
+  CHECK(nmpc::InexactQpStepUsable(QpStatus::kNumericalFailure, qp, 1e-2));
+  qp.kkt_residual = 2.0 * nmpc::kInexactQpFactor * 1e-2;
+  CHECK_FALSE(nmpc::InexactQpStepUsable(QpStatus::kNumericalFailure, qp, 1e-2));
+  // Non-finite residuals never pass.
+  qp.kkt_residual = std::numeric_limits<double>::quiet_NaN();
+  CHECK_FALSE(nmpc::InexactQpStepUsable(QpStatus::kNumericalFailure, qp, 1.0));
+  qp.kkt_residual = 0.0;
+  CHECK_FALSE(nmpc::InexactQpStepUsable(QpStatus::kNumericalFailure, qp,
+                                        std::numeric_limits<double>::quiet_NaN()));
+}

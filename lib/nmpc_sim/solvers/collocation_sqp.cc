@@ -449,7 +449,8 @@ CollocationSqp::Summary CollocationSqp::Solve(const Eigen::VectorXd& z0,
       return done(Status::kQpInfeasible, qp_sol_.message);
     if (status == StagewiseQpSolution::Status::kInvalidInput)
       return done(Status::kInvalidInput, qp_sol_.message);
-    if (status != StagewiseQpSolution::Status::kConverged)
+    if (status != StagewiseQpSolution::Status::kConverged &&
+        !InexactQpStepUsable(status, qp_sol_, s.kkt_residual))
       return done(Status::kQpFailure, qp_sol_.message);
     ReadQpSolution();
     const double dual = lambda_qp_.lpNorm<Eigen::Infinity>();

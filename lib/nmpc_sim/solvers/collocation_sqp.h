@@ -1,7 +1,8 @@
 #pragma once
 // CollocationSqp: the SQP of sqp_solver.h for the Hermite-Simpson NLP
 // (ocp/hermite_simpson.h), used by SqpSolver for that method. Same options,
-// statuses, globalisation (l1 merit, Armijo backtracking), convergence test
+// statuses, globalisation (l1 merit, Armijo backtracking), inexact-QP rule
+// (InexactQpStepUsable), convergence test
 // (the NLP's KKT residual, absolute inf-norm) and RTI split as the
 // direct-transcription SQP; this header states what differs.
 //

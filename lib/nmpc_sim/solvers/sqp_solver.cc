@@ -90,6 +90,14 @@ bool SqpSolver::Options::IsValid(std::string* error) const {
   return true;
 }
 
+bool InexactQpStepUsable(StagewiseQpSolution::Status status, const StagewiseQpSolution& qp,
+                         double nlp_kkt) {
+  if (status != StagewiseQpSolution::Status::kNumericalFailure &&
+      status != StagewiseQpSolution::Status::kMaxIterations)
+    return false;
+  return std::isfinite(nlp_kkt) && qp.kkt_residual <= kInexactQpFactor * nlp_kkt;
+}
+
 const char* ToString(SqpSolver::Status status) {
   switch (status) {
     case SqpSolver::Status::kNotSolved:
@@ -547,7 +555,8 @@ SqpSolver::Summary SqpSolver::Solve(const Eigen::VectorXd& z0,
       return done(Status::kQpInfeasible, qp_sol_.message);
     if (status == StagewiseQpSolution::Status::kInvalidInput)
       return done(Status::kInvalidInput, qp_sol_.message);
-    if (status != StagewiseQpSolution::Status::kConverged)
+    if (status != StagewiseQpSolution::Status::kConverged &&
+        !InexactQpStepUsable(status, qp_sol_, s.kkt_residual))
       return done(Status::kQpFailure, qp_sol_.message);
 
     // Step and merit.

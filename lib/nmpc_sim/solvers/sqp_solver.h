@@ -58,6 +58,26 @@
 // (the box is convex and z starts inside it: z0 is projected into the
 // bounds, as Ipopt does). Multipliers move by the same a.
 //
+// Inexact QP steps. An active state bound whose multiplier is large (a
+// hard terminal state x_N = xr_N, lx_N = ux_N, linearised far from the
+// solution: the acrobot swing-up's first QP has lam = 2.9e4 on q1(N) with
+// slack 4e-14) gives the IPM a barrier weight Sigma = lam/s ~ 1e18 in P_N.
+// The reduced Hessians of the Riccati recursion are PD in exact arithmetic
+// (the Gauss-Newton H is PSD with R > 0; the exact one is projected), but
+// P_k = Hbar_xx - Hbar_xu Rbar^-1 Hbar_ux then cancels terms of that size
+// and Rbar turns numerically indefinite a few stages back: a Cholesky
+// failure after the QP is nearly solved (its KKT residual 3.7e-5 against
+// the NLP's 2.2e2). No Hessian regularisation removes that (the Hessian is
+// not the cause). Such a QP (kNumericalFailure or kMaxIterations) still
+// gives its last iterate as the step when that iterate's KKT residual is at
+// most kInexactQpFactor = 1e-3 times the NLP's: an inexact Newton step with
+// forcing term 1e-3 (Dembo, Eisenstat & Steihaug, "Inexact Newton
+// methods", SIAM J. Numer. Anal. 19, 1982; for SQP, Byrd, Curtis & Nocedal,
+// "An inexact SQP method for equality constrained optimization", SIAM J.
+// Optim. 19, 2008), still validated by the merit line search. Convergence
+// is still decided by the NLP's own KKT residual, so an inexact step never
+// lets an unconverged iterate pass. RTI steps take no inexact QP.
+//
 // Convergence: the NLP's KKT residual at the iterate, all absolute inf-norms
 // with the current multipliers, at or below tol: the Lagrangian gradient
 // (u_k, and x_k for k >= 1; x_0's row is satisfied by the free multiplier
@@ -233,6 +253,13 @@ class SqpSolver {
   double nu_merit_ = 0.0;
   double eval_s_ = 0.0;
 };
+
+/// The inexact-QP rule above: a QP that ended with kNumericalFailure or
+/// kMaxIterations still gives the SQP its step when its last iterate's KKT
+/// residual is at most kInexactQpFactor times the NLP's (`nlp_kkt`).
+constexpr double kInexactQpFactor = 1e-3;
+bool InexactQpStepUsable(StagewiseQpSolution::Status status, const StagewiseQpSolution& qp,
+                         double nlp_kkt);
 
 const char* ToString(SqpSolver::Status status);
 /// "exact" / "gauss_newton".
