@@ -133,24 +133,37 @@ TEST_CASE(
       WARN("sqp: cstr.yaml excluded from the Ipopt comparison (known issue, see the test)");
       continue;
     }
-    // KNOWN ISSUES (Hermite-Simpson, reported by WARN on every run):
+    // KNOWN ISSUE (Hermite-Simpson, reported by WARN on every run):
     // cartpole_nmpc (a swing-up from theta = 0 to pi): every SQP solve fails
     // at its first QP with Infeasible_QP (the linearisation at the cold
     // guess, with |F| <= 12 and |x| <= 1, need not be feasible; the QP has no
-    // elastic mode). quad_lemniscate_ekf: Gauss-Newton's applied controls
-    // differ from Ipopt's by 1.7e-4, and the exact Hessian hits the iteration
-    // limit at t = 2.2 and 2.5 s. Not yet understood; excluded until they are.
-    if (entry.path().stem() == "cartpole_nmpc" || entry.path().stem() == "quad_lemniscate_ekf") {
+    // elastic mode). Excluded until it has one.
+    if (entry.path().stem() == "cartpole_nmpc") {
       WARN("sqp: " << entry.path().filename().string()
                    << " excluded from the Ipopt comparison (known issue, see the test)");
       continue;
     }
+    // quad_lemniscate_ekf: at t = 2.5 s the bound u1 >= 0 is weakly active;
+    // Ipopt at the shipped tol 1e-7 stops with u1 = 1.7e-4 inside it (its
+    // objective 7e-8 above SQP's), with tol 1e-12 at u1 = 0 as SQP does. The
+    // reference for that loop is therefore Ipopt at tol 1e-12 (Gauss-Newton
+    // then agrees to 2.6e-8). KNOWN ISSUE (WARN): the exact-Hessian SQP hits
+    // its iteration limit at t = 2.2 and 2.5 s there; not yet understood,
+    // that Hessian is not compared on this loop.
+    const bool ekf = entry.path().stem() == "quad_lemniscate_ekf";
+    if (ekf)
+      WARN(
+          "sqp: quad_lemniscate_ekf compared with Gauss-Newton only, against Ipopt at tol 1e-12 "
+          "(known issue, see the test)");
     ++scenarios;
     INFO(entry.path().filename().string());
     const nmpc::Scenario s = nmpc::LoadScenario(entry.path().string());
     const auto plant = nmpc::MakePlant(s.plant.type, s.plant.params);
-    const LoopResult ipopt = RunLoop(entry.path(), {"controller.solver=ipopt"}, "ipopt");
+    std::vector<std::string> ipopt_sets = {"controller.solver=ipopt"};
+    if (ekf) ipopt_sets.push_back("controller.ipopt.tol=1e-12");
+    const LoopResult ipopt = RunLoop(entry.path(), ipopt_sets, "ipopt");
     for (const char* hessian : {"gauss_newton", "exact"}) {
+      if (ekf && std::string(hessian) == "exact") continue;
       INFO(hessian);
       const LoopResult sqp =
           RunLoop(entry.path(),
