@@ -21,6 +21,7 @@
 #include "nmpc_sim/ocp/direct_transcription.h"
 #include "nmpc_sim/runner/run_scenario.h"
 #include "nmpc_sim/scenario/scenario_io.h"
+#include "nmpc_sim/scenario/scenario_plant.h"
 #include "nmpc_sim/solvers/sqp_solver.h"
 #include "test_support.h"
 
@@ -124,15 +125,18 @@ TEST_CASE(
   int scenarios = 0;
   for (const auto& entry : fs::directory_iterator(kSource / "scenarios")) {
     if (entry.path().extension() != ".yaml" || !IsSqpMethodNmpc(entry.path())) continue;
-    // KNOWN ISSUE (not hidden: reported by WARN on every run): on the CSTR
-    // loop (cstr.yaml, T ~ 350 K, the T <= 368 K bound active) the exact-
-    // Hessian SQP's applied T_c differs from Ipopt's by 2.8e-5 K (also with
-    // ipopt.tol 1e-10), and Gauss-Newton SQP stalls at the iteration limit at
-    // t = 0.35 and 0.65 min. Not yet understood; excluded until it is.
-    if (entry.path().stem() == "cstr") {
-      WARN("sqp: cstr.yaml excluded from the Ipopt comparison (known issue, see the test)");
-      continue;
-    }
+    // cstr.yaml (T ~ 350 K, the T <= 368 K bound active): Ipopt relaxes
+    // every bound by bound_relax_factor 1e-8 relative (3.7e-6 K here; its T
+    // reaches 368.00000013 K), SQP keeps T <= 368 K exactly, which moves the
+    // applied T_c by 2.8e-5 K. Against Ipopt with bound_relax_factor 0 and
+    // tol 1e-12 the exact-Hessian SQP agrees to 1.4e-9 K. KNOWN ISSUE (WARN):
+    // Gauss-Newton SQP stalls at its iteration limit at t = 0.3 min (a linear
+    // rate with the bound active); that Hessian is not compared on this loop.
+    const bool cstr = entry.path().stem() == "cstr";
+    if (cstr)
+      WARN(
+          "sqp: cstr compared with the exact Hessian only, against Ipopt with "
+          "bound_relax_factor 0 (known issue, see the test)");
     // KNOWN ISSUE (Hermite-Simpson, reported by WARN on every run):
     // cartpole_nmpc (a swing-up from theta = 0 to pi): every SQP solve fails
     // at its first QP with Infeasible_QP (the linearisation at the cold
@@ -158,12 +162,14 @@ TEST_CASE(
     ++scenarios;
     INFO(entry.path().filename().string());
     const nmpc::Scenario s = nmpc::LoadScenario(entry.path().string());
-    const auto plant = nmpc::MakePlant(s.plant.type, s.plant.params);
+    const auto plant = nmpc::MakeScenarioPlant(s.plant);
     std::vector<std::string> ipopt_sets = {"controller.solver=ipopt"};
-    if (ekf) ipopt_sets.push_back("controller.ipopt.tol=1e-12");
+    if (ekf || cstr) ipopt_sets.push_back("controller.ipopt.tol=1e-12");
+    if (cstr) ipopt_sets.push_back("controller.ipopt.options={bound_relax_factor: 0}");
     const LoopResult ipopt = RunLoop(entry.path(), ipopt_sets, "ipopt");
     for (const char* hessian : {"gauss_newton", "exact"}) {
-      if (ekf && std::string(hessian) == "exact") continue;
+      if ((ekf && std::string(hessian) == "exact") || (cstr && std::string(hessian) != "exact"))
+        continue;
       INFO(hessian);
       const LoopResult sqp =
           RunLoop(entry.path(),
