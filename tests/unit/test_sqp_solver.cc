@@ -21,6 +21,7 @@
 #include "nmpc_sim/ocp/direct_transcription.h"
 #include "nmpc_sim/runner/run_scenario.h"
 #include "nmpc_sim/scenario/scenario_io.h"
+#include "nmpc_sim/scenario/scenario_plant.h"
 #include "nmpc_sim/solvers/sqp_solver.h"
 #include "test_support.h"
 
@@ -124,33 +125,51 @@ TEST_CASE(
   int scenarios = 0;
   for (const auto& entry : fs::directory_iterator(kSource / "scenarios")) {
     if (entry.path().extension() != ".yaml" || !IsSqpMethodNmpc(entry.path())) continue;
-    // KNOWN ISSUE (not hidden: reported by WARN on every run): on the CSTR
-    // loop (cstr.yaml, T ~ 350 K, the T <= 368 K bound active) the exact-
-    // Hessian SQP's applied T_c differs from Ipopt's by 2.8e-5 K (also with
-    // ipopt.tol 1e-10), and Gauss-Newton SQP stalls at the iteration limit at
-    // t = 0.35 and 0.65 min. Not yet understood; excluded until it is.
-    if (entry.path().stem() == "cstr") {
-      WARN("sqp: cstr.yaml excluded from the Ipopt comparison (known issue, see the test)");
-      continue;
-    }
-    // KNOWN ISSUES (Hermite-Simpson, reported by WARN on every run):
+    // cstr.yaml (T ~ 350 K, the T <= 368 K bound active): Ipopt relaxes
+    // every bound by bound_relax_factor 1e-8 relative (3.7e-6 K here; its T
+    // reaches 368.00000013 K), SQP keeps T <= 368 K exactly, which moves the
+    // applied T_c by 2.8e-5 K. Against Ipopt with bound_relax_factor 0 and
+    // tol 1e-12 the exact-Hessian SQP agrees to 1.4e-9 K. KNOWN ISSUE (WARN):
+    // Gauss-Newton SQP stalls at its iteration limit at t = 0.3 min (a linear
+    // rate with the bound active); that Hessian is not compared on this loop.
+    const bool cstr = entry.path().stem() == "cstr";
+    if (cstr)
+      WARN(
+          "sqp: cstr compared with the exact Hessian only, against Ipopt with "
+          "bound_relax_factor 0 (known issue, see the test)");
+    // KNOWN ISSUE (Hermite-Simpson, reported by WARN on every run):
     // cartpole_nmpc (a swing-up from theta = 0 to pi): every SQP solve fails
     // at its first QP with Infeasible_QP (the linearisation at the cold
     // guess, with |F| <= 12 and |x| <= 1, need not be feasible; the QP has no
-    // elastic mode). quad_lemniscate_ekf: Gauss-Newton's applied controls
-    // differ from Ipopt's by 1.7e-4, and the exact Hessian hits the iteration
-    // limit at t = 2.2 and 2.5 s. Not yet understood; excluded until they are.
-    if (entry.path().stem() == "cartpole_nmpc" || entry.path().stem() == "quad_lemniscate_ekf") {
+    // elastic mode). Excluded until it has one.
+    if (entry.path().stem() == "cartpole_nmpc") {
       WARN("sqp: " << entry.path().filename().string()
                    << " excluded from the Ipopt comparison (known issue, see the test)");
       continue;
     }
+    // quad_lemniscate_ekf: at t = 2.5 s the bound u1 >= 0 is weakly active;
+    // Ipopt at the shipped tol 1e-7 stops with u1 = 1.7e-4 inside it (its
+    // objective 7e-8 above SQP's), with tol 1e-12 at u1 = 0 as SQP does. The
+    // reference for that loop is therefore Ipopt at tol 1e-12 (Gauss-Newton
+    // then agrees to 2.6e-8). KNOWN ISSUE (WARN): the exact-Hessian SQP hits
+    // its iteration limit at t = 2.2 and 2.5 s there; not yet understood,
+    // that Hessian is not compared on this loop.
+    const bool ekf = entry.path().stem() == "quad_lemniscate_ekf";
+    if (ekf)
+      WARN(
+          "sqp: quad_lemniscate_ekf compared with Gauss-Newton only, against Ipopt at tol 1e-12 "
+          "(known issue, see the test)");
     ++scenarios;
     INFO(entry.path().filename().string());
     const nmpc::Scenario s = nmpc::LoadScenario(entry.path().string());
-    const auto plant = nmpc::MakePlant(s.plant.type, s.plant.params);
-    const LoopResult ipopt = RunLoop(entry.path(), {"controller.solver=ipopt"}, "ipopt");
+    const auto plant = nmpc::MakeScenarioPlant(s.plant);
+    std::vector<std::string> ipopt_sets = {"controller.solver=ipopt"};
+    if (ekf || cstr) ipopt_sets.push_back("controller.ipopt.tol=1e-12");
+    if (cstr) ipopt_sets.push_back("controller.ipopt.options={bound_relax_factor: 0}");
+    const LoopResult ipopt = RunLoop(entry.path(), ipopt_sets, "ipopt");
     for (const char* hessian : {"gauss_newton", "exact"}) {
+      if ((ekf && std::string(hessian) == "exact") || (cstr && std::string(hessian) != "exact"))
+        continue;
       INFO(hessian);
       const LoopResult sqp =
           RunLoop(entry.path(),
@@ -460,4 +479,30 @@ TEST_CASE("sqp: a problem with terms the stagewise QP does not hold is refused, 
   pc.problem.R_du = Eigen::MatrixXd::Identity(1, 1);
   nmpc::DirectTranscription tr(pc.problem);
   CHECK_THROWS_WITH(SqpSolver(&tr, SqpSolver::Options()), Catch::Contains("R_du is not supported"));
+}
+
+// The inexact-QP rule (sqp_solver.h "Inexact QP steps"): a QP that stopped
+// on a numerical failure or its iteration limit gives its step only when its
+// last iterate's KKT residual is at most kInexactQpFactor times the NLP's;
+// an infeasible or invalid QP never does.
+TEST_CASE("sqp: an inexact QP step is taken only with a small enough QP residual", "[sqp]") {
+  using QpStatus = nmpc::StagewiseQpSolution::Status;
+  nmpc::StagewiseQpSolution qp;
+  qp.kkt_residual = 3.7e-5;  // the acrobot's first QP against its NLP residual 217.5
+  CHECK(nmpc::InexactQpStepUsable(QpStatus::kNumericalFailure, qp, 217.5));
+  CHECK(nmpc::InexactQpStepUsable(QpStatus::kMaxIterations, qp, 217.5));
+  CHECK_FALSE(nmpc::InexactQpStepUsable(QpStatus::kInfeasible, qp, 217.5));
+  CHECK_FALSE(nmpc::InexactQpStepUsable(QpStatus::kInvalidInput, qp, 217.5));
+  CHECK_FALSE(nmpc::InexactQpStepUsable(QpStatus::kNotSolved, qp, 217.5));
+  // The boundary: at most the factor times the NLP residual.
+  qp.kkt_residual = nmpc::kInexactQpFactor * 1e-2;
+  CHECK(nmpc::InexactQpStepUsable(QpStatus::kNumericalFailure, qp, 1e-2));
+  qp.kkt_residual = 2.0 * nmpc::kInexactQpFactor * 1e-2;
+  CHECK_FALSE(nmpc::InexactQpStepUsable(QpStatus::kNumericalFailure, qp, 1e-2));
+  // Non-finite residuals never pass.
+  qp.kkt_residual = std::numeric_limits<double>::quiet_NaN();
+  CHECK_FALSE(nmpc::InexactQpStepUsable(QpStatus::kNumericalFailure, qp, 1.0));
+  qp.kkt_residual = 0.0;
+  CHECK_FALSE(nmpc::InexactQpStepUsable(QpStatus::kNumericalFailure, qp,
+                                        std::numeric_limits<double>::quiet_NaN()));
 }
