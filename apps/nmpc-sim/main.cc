@@ -42,6 +42,7 @@ std::string DefaultOutputDir(const std::string& scenario_path) {
 
 std::vector<nmpc::ScenarioOverride> ParseOverrides(const std::vector<std::string>& sets) {
   std::vector<nmpc::ScenarioOverride> out;
+  out.reserve(sets.size());
   for (const auto& s : sets) out.push_back(nmpc::ParseOverride(s));
   return out;
 }
@@ -128,6 +129,7 @@ int RunSweepCommand(const std::string& scenario_path, const std::vector<std::str
       sampling.seed = value;
     }
     std::vector<nmpc::SweepGrid> grids;
+    grids.reserve(grid_texts.size());
     for (const auto& g : grid_texts) grids.push_back(nmpc::ParseSweepGrid(g));
     for (const auto& v : vary_texts) sampling.varies.push_back(nmpc::ParseSweepVary(v));
     if (output_dir.empty())
@@ -192,9 +194,7 @@ int RunSweepCommand(const std::string& scenario_path, const std::vector<std::str
   }
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int Main(int argc, char** argv) {
   nmpc::TuneMallocForRepeatedSolves();  // this process solves NLP after NLP
   CLI::App app{"nmpc-sim: nonlinear MPC and trajectory optimization from YAML scenarios"};
   app.set_version_flag("--version", std::string("nmpc-sim ") + NMPC_SIM_VERSION);
@@ -372,4 +372,17 @@ int main(int argc, char** argv) {
     }
   }
   return kExitOk;
+}
+
+}  // namespace
+
+// Main reports every error of a run where it happens; this catches what the
+// command-line set-up itself could throw (CLI11's construction errors, bad_alloc).
+int main(int argc, char** argv) {
+  try {
+    return Main(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitRunFailed;
+  }
 }

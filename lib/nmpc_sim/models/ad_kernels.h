@@ -465,7 +465,6 @@ class AdKernels {
     return true;
   }
 
- private:
   template <typename V>
   void PrepareRecording(Workspace* ws) const {
     const int n = 2 * recording_length_ + 64;

@@ -195,6 +195,7 @@ RunReport RunScenario(const Scenario& scenario, const RunOptions& options) {
           : std::vector<ConstraintSpec>();
   if (!checked.empty()) {
     std::vector<PathConstraintSpec> specs;
+    specs.reserve(checked.size());
     for (const ConstraintSpec& c : checked) specs.push_back(ToPathConstraintSpec(c));
     const PathConstraints constraints(specs, *model);
     path_constraints_json = CheckPathConstraintRows(

@@ -27,6 +27,7 @@
 #include "nmpc_sim/io/result_writers.h"
 #include "nmpc_sim/runner/sweep_statistics.h"
 
+// NOLINTNEXTLINE(readability-redundant-declaration): POSIX has the program declare it.
 extern char** environ;
 
 namespace nmpc {
@@ -72,9 +73,9 @@ std::string::size_type FlowEnd(const std::string& text) {
     const char c = text[i];
     if (c == '\'' || c == '"') {
       for (++i; i < text.size(); ++i) {
-        if (c == '"' && text[i] == '\\') ++i;
-        else if (text[i] == c && !(c == '\'' && i + 1 < text.size() && text[i + 1] == '\'')) break;
-        else if (text[i] == c) ++i;  // '' inside a single-quoted string
+        if (text[i] == c && !(c == '\'' && i + 1 < text.size() && text[i + 1] == '\'')) break;
+        // A \-escape in a double-quoted string, or '' inside a single-quoted one.
+        if ((c == '"' && text[i] == '\\') || text[i] == c) ++i;
       }
     } else if (c == '[' || c == '{') {
       ++depth;
@@ -429,7 +430,7 @@ SweepGrid ParseSweepGridUnchecked(const std::string& text) {
     }
   } else if (values.front() == '[') {
     if (const auto end = FlowEnd(values);
-        end != std::string::npos && Trim(values.substr(end)).size() > 0)
+        end != std::string::npos && !Trim(values.substr(end)).empty())
       throw std::invalid_argument("--grid " + text +
                                   ": values that are lists or maps are separated by ';' "
                                   "(e.g. plant.x0=[1,0];[0.5,0]) or given as one list of lists "
@@ -797,6 +798,7 @@ SweepTally RunSweep(const std::string& executable, const SweepPlan& plan, int jo
       }
       const std::vector<std::string> argv_s = PointCommand(executable, plan, point, out.staging());
       std::vector<char*> argv;
+      argv.reserve(argv_s.size() + 1);
       for (const auto& a : argv_s) argv.push_back(const_cast<char*>(a.c_str()));
       argv.push_back(nullptr);
       posix_spawn_file_actions_t actions;
@@ -1021,7 +1023,7 @@ SweepTally CollectSweep(const std::string& output_dir) {
   }
 
   // Pass 1: every point's summary, exit code and class; the state names.
-  struct Row {
+  struct Row {  // NOLINT(bugprone-exception-escape): the throw it sees is in nlohmann::json
     std::string label;
     std::vector<std::string> values;
     std::string sample, seed;

@@ -51,10 +51,12 @@ class SpecArchive {
  public:
   virtual ~SpecArchive() = default;
   virtual bool documenting() const = 0;
+  // NOLINTBEGIN(bugprone-macro-parentheses): T is a type (T* value); (T)* would not parse.
 #define NMPC_SPEC_ARCHIVE_FIELD(T) \
   virtual void Field(const char* key, T* value, const char* doc, bool required = false) = 0;
   NMPC_SPEC_ARCHIVE_TYPES(NMPC_SPEC_ARCHIVE_FIELD)
 #undef NMPC_SPEC_ARCHIVE_FIELD
+  // NOLINTEND(bugprone-macro-parentheses)
   virtual void Choice(const char* key, std::string* value, const std::vector<std::string>& choices,
                       const char* doc, bool required = false) = 0;
   virtual void NotApplicable(const char* key, const std::string& why) = 0;
@@ -105,12 +107,14 @@ class SpecArchiveOf final : public SpecArchive {
  public:
   explicit SpecArchiveOf(A* a) : a_(a) {}
   bool documenting() const override { return a_->documenting(); }
+  // NOLINTBEGIN(bugprone-macro-parentheses): T is a type (T* value); (T)* would not parse.
 #define NMPC_SPEC_ARCHIVE_FIELD(T)                                                 \
   void Field(const char* key, T* value, const char* doc, bool required) override { \
     a_->Field(key, value, doc, required);                                          \
   }
   NMPC_SPEC_ARCHIVE_TYPES(NMPC_SPEC_ARCHIVE_FIELD)
 #undef NMPC_SPEC_ARCHIVE_FIELD
+  // NOLINTEND(bugprone-macro-parentheses)
   void Choice(const char* key, std::string* value, const std::vector<std::string>& choices,
               const char* doc, bool required) override {
     a_->Choice(key, value, choices, doc, required);
