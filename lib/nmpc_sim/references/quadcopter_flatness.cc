@@ -18,7 +18,7 @@ Eigen::Matrix<double, 16, 1> QuadcopterFlatnessMap(const FlatOutputs& sigma,
   const double psi_flat = s0(3), dpsi_flat = s1(3), ddpsi_flat = s2(3);
 
   const Vector3d alpha = s2.head<3>() + Vector3d(0.0, 0.0, p.g);
-  const Vector3d beta = alpha;  // no rotor drag
+  const Vector3d& beta = alpha;  // no rotor drag
   const Vector3d xc(std::cos(psi_flat), std::sin(psi_flat), 0.0);
   const Vector3d yc(-std::sin(psi_flat), std::cos(psi_flat), 0.0);
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include "nmpc_sim/controllers/finite_horizon_lqr_controller.h"
 #include "nmpc_sim/models/autodiff_plant.h"
@@ -139,11 +140,12 @@ double Interpolate(const Eigen::VectorXd& times, const Eigen::VectorXd& values, 
 TimeVaryingMatrix DiagonalSchedule(Eigen::MatrixXd base, Eigen::VectorXd times,
                                    std::vector<std::pair<int, Eigen::VectorXd>> entries) {
   if (entries.empty()) return FiniteHorizonLqrProblem::Constant(base);
-  return [base, times, entries](double t) {
-    Eigen::MatrixXd M = base;
-    for (const auto& [i, values] : entries) M(i, i) = Interpolate(times, values, t);
-    return M;
-  };
+  return
+      [base = std::move(base), times = std::move(times), entries = std::move(entries)](double t) {
+        Eigen::MatrixXd M = base;
+        for (const auto& [i, values] : entries) M(i, i) = Interpolate(times, values, t);
+        return M;
+      };
 }
 
 }  // namespace
@@ -253,7 +255,8 @@ std::unique_ptr<Controller> BuildController(const Scenario& scenario, const Plan
   if (!scenario.controller) throw std::invalid_argument("the scenario has no controller");
   const ControllerSpec& c = *scenario.controller;
   const ControllerRegistration* r = FindController(c);
-  if (r != nullptr) return r->make(c.params, ControllerBuildContext{scenario, plant, reference});
+  if (r != nullptr)
+    return r->make(c.params, ControllerBuildContext{scenario, plant, std::move(reference)});
   throw std::invalid_argument("controller type '" + c.type + "' is not available in this build");
 }
 

@@ -36,7 +36,7 @@ class Writer {
     e << YAML::Flow << Encode(value);
     return e.c_str();
   }
-  explicit Writer(YAML::Node root) { stack_.push_back(root); }
+  explicit Writer(const YAML::Node& root) { stack_.push_back(root); }
   bool documenting() const { return false; }
   template <class T>
   void Field(const char* key, const T* value, const char*, bool = false) {
