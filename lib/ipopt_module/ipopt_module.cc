@@ -390,8 +390,9 @@ class TranscriptionTnlp final : public Ipopt::TNLP {
 // the IpoptSolver).
 class ModuleSolver final : public ipopt_module::Solver {
  public:
-  ModuleSolver(Ipopt::SmartPtr<TranscriptionTnlp> tnlp,
-               Ipopt::SmartPtr<Ipopt::IpoptApplication> app, double cpu_limit, double wall_limit)
+  ModuleSolver(const Ipopt::SmartPtr<TranscriptionTnlp>& tnlp,
+               const Ipopt::SmartPtr<Ipopt::IpoptApplication>& app, double cpu_limit,
+               double wall_limit)
       : tnlp_(tnlp), app_(app), cpu_limit_(cpu_limit), wall_limit_(wall_limit) {}
 
   IpoptSolver::Summary Solve(const Eigen::VectorXd& z0,
