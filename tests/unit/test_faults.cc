@@ -36,10 +36,7 @@ using nmpc_test::ReadText;
 
 const fs::path kSource = NMPC_SIM_SOURCE_DIR;
 
-struct Outcome {
-  int exit_code = -1;
-  std::string output;  // stdout + stderr
-};
+using Outcome = nmpc_test::CliOutcome;
 
 // Occurrences of `what` in `text`.
 int CountOf(const std::string& text, const std::string& what) {
@@ -50,19 +47,7 @@ int CountOf(const std::string& text, const std::string& what) {
 
 // `prefix` goes before the binary (e.g. "timeout 60 ").
 Outcome Run(const std::string& args, const std::string& prefix = "") {
-  const fs::path log =
-      fs::temp_directory_path() / ("nmpc_sim_faults_log_" + std::to_string(::getpid()));
-  const std::string cmd =
-      prefix + std::string(NMPC_SIM_BINARY) + " " + args + " > " + log.string() + " 2>&1";
-  const int status = std::system(cmd.c_str());
-  Outcome o;
-  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(log);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  o.output = ss.str();
-  fs::remove(log);
-  return o;
+  return nmpc_test::RunBinaryCaptured(args, prefix);
 }
 
 fs::path FreshDir(const std::string& name) { return nmpc_test::FreshDir("nmpc_sim_faults_", name); }

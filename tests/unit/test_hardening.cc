@@ -23,6 +23,7 @@
 #include "nmpc_sim/references/table_reference.h"
 #include "nmpc_sim/scenario/scenario_io.h"
 #include "nmpc_sim/scenario/scenario_validate.h"
+#include "test_support.h"
 
 using namespace nmpc;
 namespace fs = std::filesystem;
@@ -327,16 +328,8 @@ namespace {
 
 // Runs the nmpc-sim binary (bounded by `timeout`); the exit code and output.
 std::pair<int, std::string> RunCli(const std::string& args) {
-  const fs::path log =
-      fs::temp_directory_path() / ("nmpc_sim_harden_cli_" + std::to_string(::getpid()) + ".log");
-  const std::string cmd =
-      "timeout 300 " + std::string(NMPC_SIM_BINARY) + " " + args + " > " + log.string() + " 2>&1";
-  const int status = std::system(cmd.c_str());
-  std::ifstream in(log);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  fs::remove(log);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str()};
+  nmpc_test::CliOutcome o = nmpc_test::RunBinaryCaptured(args, "timeout 300 ");
+  return {o.exit_code, std::move(o.output)};
 }
 
 }  // namespace

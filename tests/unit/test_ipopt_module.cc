@@ -16,6 +16,7 @@
 
 #include "nmpc_sim/solvers/ipopt_module.h"
 #include "nmpc_sim/solvers/ipopt_options.h"
+#include "test_support.h"
 
 namespace fs = std::filesystem;
 
@@ -23,25 +24,10 @@ namespace {
 
 const fs::path kSource = NMPC_SIM_SOURCE_DIR;
 
-struct Outcome {
-  int exit_code = -1;  // -1: killed by a signal
-  std::string output;  // stdout + stderr
-};
+using Outcome = nmpc_test::CliOutcome;
 
 Outcome Run(const std::string& env, const std::string& args) {
-  const fs::path log =
-      fs::temp_directory_path() / ("nmpc_sim_ipopt_module_log_" + std::to_string(::getpid()));
-  const std::string cmd =
-      env + " " + std::string(NMPC_SIM_BINARY) + " " + args + " > " + log.string() + " 2>&1";
-  const int status = std::system(cmd.c_str());
-  Outcome o;
-  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(log);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  o.output = ss.str();
-  fs::remove(log);
-  return o;
+  return nmpc_test::RunBinaryCaptured(args, env + " ");
 }
 
 std::string Scenario(const std::string& name) { return (kSource / "scenarios" / name).string(); }

@@ -25,6 +25,31 @@ inline int RunBinary(const std::string& args) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+/// What a run of the binary printed and how it ended.
+struct CliOutcome {
+  int exit_code = -1;  ///< -1: it did not exit (killed by a signal)
+  std::string output;  ///< stdout + stderr
+};
+
+/// Runs `PREFIX nmpc-sim ARGS` (PREFIX e.g. "timeout 60 " or "VAR=value "),
+/// capturing stdout and stderr through a per-process log file.
+inline CliOutcome RunBinaryCaptured(const std::string& args, const std::string& prefix = "") {
+  const std::string log =
+      (std::filesystem::temp_directory_path() / ("nmpc_sim_cli_log_" + std::to_string(::getpid())))
+          .string();
+  const std::string cmd =
+      prefix + std::string(NMPC_SIM_BINARY) + " " + args + " > " + log + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  CliOutcome o;
+  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(log);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  o.output = ss.str();
+  std::filesystem::remove(log);
+  return o;
+}
+
 /// <tmp>/<prefix><name>_<pid>, removed if it exists (not created). Per
 /// process: other checkouts may run the suite at the same time.
 inline fs::path FreshDir(const std::string& prefix, const std::string& name) {
