@@ -22,7 +22,9 @@ target_compile_definitions(fuzz_scenario PRIVATE NMPC_SIM_VERSION="${PROJECT_VER
 add_library(fuzz_ipopt_module MODULE ${PROJECT_SOURCE_DIR}/lib/ipopt_module/ipopt_module.cc
             ${PROJECT_SOURCE_DIR}/lib/ipopt_module/linear_solver_probe.cc)
 target_include_directories(fuzz_ipopt_module PRIVATE ${PROJECT_SOURCE_DIR}/lib)
-target_compile_options(fuzz_ipopt_module PRIVATE ${NMPC_SIM_FUZZ_FLAGS})
+# Without UBSan's vptr check, which would refer to the typeinfo of the
+# library's classes that the fuzzer executable does not export.
+target_compile_options(fuzz_ipopt_module PRIVATE ${NMPC_SIM_FUZZ_FLAGS} -fno-sanitize=vptr)
 target_compile_definitions(fuzz_ipopt_module PRIVATE NMPC_SIM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(fuzz_ipopt_module PRIVATE Eigen3::Eigen fmt::fmt PkgConfig::IPOPT)
 set_target_properties(fuzz_ipopt_module PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)

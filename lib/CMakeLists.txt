@@ -25,6 +25,11 @@ target_link_libraries(nmpc_sim_ipopt PRIVATE Eigen3::Eigen fmt::fmt PkgConfig::I
 set_target_properties(nmpc_sim_ipopt PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 if(NOT NMPC_SIM_SANITIZE AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
   target_link_options(nmpc_sim_ipopt PRIVATE "LINKER:--no-undefined")
+else()
+  # UBSan's vptr check would make the module refer to the typeinfo of the
+  # library's classes (nmpc::Transcription), which the executable does not
+  # export: the module would not load. The library's side keeps the check.
+  target_compile_options(nmpc_sim_ipopt PRIVATE -fno-sanitize=vptr)
 endif()
 add_dependencies(nmpc_sim nmpc_sim_ipopt)
 # Where the loader looks (ipopt_module.h); on its own source only, so that
